@@ -1,0 +1,30 @@
+# Helpers shared by the core, the plugins and the tests.
+
+# Warnings for our own targets only (never global flags).
+function(rave_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+# rave_add_plugin(<name> SOURCES <files...> [LIBRARIES <targets...>])
+# Builds a plugin library the way the ABI requires: a MODULE (never linked against), hidden
+# visibility with one exported symbol enforced by a version script, and -z defs so that an
+# unresolved symbol fails at link time rather than at dlopen in a user's run.
+function(rave_add_plugin name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  set(target rave_plugin_${name})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE rave::sdk ${ARG_LIBRARIES})
+  target_compile_features(${target} PRIVATE cxx_std_20)
+  rave_set_warnings(${target})
+  set_target_properties(${target} PROPERTIES
+    OUTPUT_NAME "rave_${name}"
+    PREFIX "lib"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    LIBRARY_OUTPUT_DIRECTORY "${RAVE_BUILD_PLUGIN_DIR}")
+  target_link_options(${target} PRIVATE
+    "-Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/plugin.map" "-Wl,-z,defs")
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS "${PROJECT_SOURCE_DIR}/cmake/plugin.map")
+  install(TARGETS ${target} LIBRARY DESTINATION "${RAVE_INSTALL_PLUGIN_DIR}")
+  set_property(GLOBAL APPEND PROPERTY RAVE_PLUGIN_TARGETS ${target})
+endfunction()

@@ -1,0 +1,149 @@
+// rave/sdk/doppler.hpp - the Doppler measurement model shared by every estimator.
+//
+// A static detection at p seen from a radar moving with v has doppler = -(p/|p|) . v
+// (Kellner et al., "Instantaneous ego-motion estimation using Doppler radar", ITSC 2013, eq. 3).
+// Writing r = p/|p|, each detection gives one linear equation r . v = -doppler, so
+//  - a minimal sample is `dimensions` detections (a 2x2 or 3x3 linear system),
+//  - least squares is the normal equations (H^T W H) v = H^T W (-doppler),
+//  - the residual of a detection under v is e = doppler + r . v.
+// In 2-D only (vx, vy) is observable; the direction keeps its 3-D normalisation (exact when the
+// true vz is 0) and its z component is ignored.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "rave/plugin.h"
+
+namespace rave::sdk {
+
+// Unit directions and Doppler of a scan, precomputed once per call (struct-of-arrays so that
+// scoring a hypothesis is a tight loop).
+struct DopplerProblem {
+  int dimensions = 3;
+  std::vector<double> rx, ry, rz, doppler;
+  std::vector<double> snr;  // empty when the detections carry no SNR
+
+  std::size_t size() const { return doppler.size(); }
+
+  Eigen::Vector3d direction(std::size_t i) const { return {rx[i], ry[i], rz[i]}; }
+
+  // e_i = doppler_i + r_i . v (z ignored in 2-D).
+  double residual(std::size_t i, const Eigen::Vector3d& v) const {
+    double e = doppler[i] + rx[i] * v.x() + ry[i] * v.y();
+    if (dimensions == 3) e += rz[i] * v.z();
+    return e;
+  }
+};
+
+// Builds the problem; the caller (the SDK boundary) has already checked that every value is
+// finite and no detection sits at the origin.
+inline DopplerProblem make_problem(const rave_detections& d, int dimensions) {
+  DopplerProblem p;
+  p.dimensions = dimensions;
+  const std::size_t n = d.count;
+  p.rx.resize(n);
+  p.ry.resize(n);
+  p.rz.resize(n);
+  p.doppler.assign(d.doppler, d.doppler + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inv = 1.0 / std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
+    p.rx[i] = d.x[i] * inv;
+    p.ry[i] = d.y[i] * inv;
+    p.rz[i] = d.z[i] * inv;
+  }
+  if (d.snr != nullptr) p.snr.assign(d.snr, d.snr + n);
+  return p;
+}
+
+// Velocity from exactly `dimensions` detections, or nullopt when their directions are
+// degenerate: |det| of the unit-direction matrix below `min_abs_determinant` (the volume, or
+// area in 2-D, spanned by the directions; collinear or coplanar samples give ~0).
+inline std::optional<Eigen::Vector3d> solve_minimal(const DopplerProblem& p,
+                                                     std::span<const uint32_t> sample,
+                                                     double min_abs_determinant = 1e-3) {
+  if (p.dimensions == 2) {
+    const uint32_t a = sample[0], b = sample[1];
+    const double det = p.rx[a] * p.ry[b] - p.ry[a] * p.rx[b];
+    if (!(std::abs(det) >= min_abs_determinant)) return std::nullopt;
+    const double da = -p.doppler[a], db = -p.doppler[b];
+    return Eigen::Vector3d((da * p.ry[b] - db * p.ry[a]) / det, (p.rx[a] * db - p.rx[b] * da) / det,
+                           0.0);
+  }
+  Eigen::Matrix3d h;
+  Eigen::Vector3d rhs;
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t i = sample[static_cast<std::size_t>(k)];
+    h.row(k) << p.rx[i], p.ry[i], p.rz[i];
+    rhs(k) = -p.doppler[i];
+  }
+  const double det = h.determinant();
+  if (!(std::abs(det) >= min_abs_determinant)) return std::nullopt;
+  return Eigen::Vector3d(h.inverse() * rhs);
+}
+
+// Accumulates weighted normal equations of the first `dimensions` unknowns.
+struct NormalEquations {
+  Eigen::Matrix3d hth = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d htb = Eigen::Vector3d::Zero();
+  double weight_sum = 0.0;
+  std::size_t count = 0;
+
+  void add(const DopplerProblem& p, std::size_t i, double weight = 1.0) {
+    const Eigen::Vector3d r = p.direction(i);
+    hth.noalias() += weight * r * r.transpose();
+    htb.noalias() += weight * (-p.doppler[i]) * r;
+    weight_sum += weight;
+    ++count;
+  }
+
+  // The leading dims x dims block (the observable part).
+  Eigen::MatrixXd observable_block(int dims) const { return hth.topLeftCorner(dims, dims); }
+};
+
+// 2-norm condition number of the observable block of H^T W H (infinite when singular).
+inline double condition_number(const NormalEquations& ne, int dims) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ne.observable_block(dims),
+                                                     Eigen::EigenvaluesOnly);
+  const double lo = eig.eigenvalues().minCoeff(), hi = eig.eigenvalues().maxCoeff();
+  if (!(lo > 0.0)) return INFINITY;
+  return hi / lo;
+}
+
+// Solves the normal equations for the observable unknowns; vz = 0 in 2-D. nullopt when the
+// system is singular or its condition number exceeds `max_condition_number`.
+inline std::optional<Eigen::Vector3d> solve_normal_equations(const NormalEquations& ne, int dims,
+                                                             double max_condition_number = 1e8) {
+  if (ne.count < static_cast<std::size_t>(dims)) return std::nullopt;
+  if (!(condition_number(ne, dims) <= max_condition_number)) return std::nullopt;
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  if (dims == 2) {
+    v.head<2>() = ne.hth.topLeftCorner<2, 2>().ldlt().solve(ne.htb.head<2>());
+  } else {
+    v = ne.hth.ldlt().solve(ne.htb);
+  }
+  return v;
+}
+
+// Covariance of a (weighted) least-squares velocity: sigma^2 (H^T W H)^-1 over the observable
+// block, NaN in the rows and columns of z in 2-D. sigma^2 = sum w e^2 / (n - dims), the usual
+// unbiased residual variance; with n == dims there is no redundancy and the covariance is NaN.
+inline Eigen::Matrix3d least_squares_covariance(const NormalEquations& ne, int dims,
+                                                double weighted_squared_residual_sum) {
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Constant(NAN);
+  const double dof = static_cast<double>(ne.count) - dims;
+  if (dof <= 0) return cov;
+  const double sigma2 = weighted_squared_residual_sum / dof;
+  if (dims == 2) {
+    cov.topLeftCorner<2, 2>() = sigma2 * ne.hth.topLeftCorner<2, 2>().inverse();
+  } else {
+    cov = sigma2 * ne.hth.inverse();
+  }
+  return cov;
+}
+
+}  // namespace rave::sdk

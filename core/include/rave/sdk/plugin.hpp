@@ -1,0 +1,528 @@
+// rave/sdk/plugin.hpp - write a rave plugin as a small C++ class.
+//
+// The SDK implements the C ABI of rave/plugin.h so that a plugin author writes only the
+// estimator:
+//
+//   class MyRejector final : public rave::sdk::OutlierRejector {
+//    public:
+//     explicit MyRejector(rave::sdk::ConfigReader& config)
+//         : threshold_(config.get_double("inlier_threshold", 0.15, rave::sdk::Range::greater_than(0))) {}
+//     void reject(const rave::sdk::RejectorCall& call, rave::sdk::RejectorResult& result) override;
+//    private:
+//     double threshold_;
+//   };
+//
+//   inline constexpr rave_option_info kMyOptions[] = {
+//       {sizeof(rave_option_info), RAVE_VALUE_DOUBLE, "inlier_threshold", "0.15", "..."}};
+//   RAVE_PLUGIN_LIBRARY(rave::sdk::describe_rejector<MyRejector>("my_rejector", "1.0.0",
+//                                                                "one line", kMyOptions))
+//
+// What the SDK does at the boundary, so that no plugin has to:
+//  - validates the input (NULL pointers, struct sizes, dimensions, mask capacity) and rejects
+//    NaN / infinite values and detections at the origin with RAVE_STATUS_INVALID_DATA;
+//  - turns the config into typed reads with messages that name the key, what was expected and
+//    what was found, and refuses keys the plugin never read;
+//  - catches every exception: rave::sdk::Error carries its own status, anything else becomes
+//    RAVE_STATUS_INTERNAL_ERROR; the message is kept as the instance's last error;
+//  - copies results into the host's size-prefixed structs, writing only the fields that the
+//    host's struct_size covers.
+#pragma once
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rave/plugin.h"
+#include "rave/sdk/doppler.hpp"
+
+namespace rave::sdk {
+
+// An error with the rave_status to report. Throw it from a constructor or a call.
+class Error : public std::runtime_error {
+ public:
+  Error(rave_status status, const std::string& message)
+      : std::runtime_error(message), status_(status) {}
+  rave_status status() const { return status_; }
+
+ private:
+  rave_status status_;
+};
+
+// A configuration error blamed on one entry (index into rave_config.entries, or -1).
+class ConfigError : public Error {
+ public:
+  ConfigError(int32_t entry_index, const std::string& message)
+      : Error(RAVE_STATUS_INVALID_CONFIG, message), entry_index_(entry_index) {}
+  int32_t entry_index() const { return entry_index_; }
+
+ private:
+  int32_t entry_index_;
+};
+
+// Allowed range of a numeric option. Unset bounds are unbounded.
+struct Range {
+  std::optional<double> min;
+  std::optional<double> max;
+  bool min_open = false;  // true: value must be > min instead of >=
+  bool max_open = false;
+
+  static Range at_least(double lo) { return {lo, std::nullopt, false, false}; }
+  static Range greater_than(double lo) { return {lo, std::nullopt, true, false}; }
+  static Range between(double lo, double hi) { return {lo, hi, false, false}; }
+  // (lo, hi]: e.g. a probability that must be positive.
+  static Range above_up_to(double lo, double hi) { return {lo, hi, true, false}; }
+};
+
+// Typed, checked access to a plugin's configuration. Every get_* names the key in its errors;
+// finish() (called by the SDK after the constructor) refuses the keys nobody read.
+class ConfigReader {
+ public:
+  explicit ConfigReader(const rave_config* config) {
+    if (config != nullptr && config->entry_count > 0) {
+      entries_ = std::span(config->entries, config->entry_count);
+    }
+    used_.assign(entries_.size(), false);
+  }
+
+  double get_double(std::string_view key, double fallback, Range range = {}) {
+    const int32_t i = find(key);
+    if (i < 0) return fallback;
+    const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
+    double value = 0;
+    if (e.type == RAVE_VALUE_DOUBLE) {
+      value = e.double_value;
+    } else if (e.type == RAVE_VALUE_INT) {
+      value = static_cast<double>(e.int_value);
+    } else {
+      throw ConfigError(i, "key '" + std::string(key) + "': expected a number, found " +
+                               type_name(e.type));
+    }
+    check_range(i, key, value, range);
+    return value;
+  }
+
+  int64_t get_int(std::string_view key, int64_t fallback, Range range = {}) {
+    const int32_t i = find(key);
+    if (i < 0) return fallback;
+    const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
+    if (e.type != RAVE_VALUE_INT) {
+      throw ConfigError(i, "key '" + std::string(key) + "': expected an integer, found " +
+                               type_name(e.type));
+    }
+    check_range(i, key, static_cast<double>(e.int_value), range);
+    return e.int_value;
+  }
+
+  bool get_bool(std::string_view key, bool fallback) {
+    const int32_t i = find(key);
+    if (i < 0) return fallback;
+    const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
+    if (e.type != RAVE_VALUE_BOOL) {
+      throw ConfigError(i, "key '" + std::string(key) + "': expected true or false, found " +
+                               type_name(e.type));
+    }
+    return e.int_value != 0;
+  }
+
+  // A string option restricted to `allowed` (empty = any string).
+  std::string get_string(std::string_view key, std::string fallback,
+                         std::span<const std::string_view> allowed = {}) {
+    const int32_t i = find(key);
+    if (i < 0) return fallback;
+    const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
+    if (e.type != RAVE_VALUE_STRING || e.string_value == nullptr) {
+      throw ConfigError(i, "key '" + std::string(key) + "': expected a string, found " +
+                               type_name(e.type));
+    }
+    std::string value = e.string_value;
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+      std::string list;
+      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw ConfigError(i, "key '" + std::string(key) + "': expected one of " + list +
+                               ", found \"" + value + "\"");
+    }
+    return value;
+  }
+
+  // Throws for the first entry that no get_* asked for.
+  void finish() const {
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+      if (!used_[i]) {
+        const char* key = entries_[i].key != nullptr ? entries_[i].key : "(null)";
+        throw ConfigError(static_cast<int32_t>(i), "unknown key '" + std::string(key) + "'");
+      }
+    }
+  }
+
+ private:
+  int32_t find(std::string_view key) {
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+      if (entries_[i].key != nullptr && key == entries_[i].key) {
+        used_[i] = true;
+        return static_cast<int32_t>(i);
+      }
+    }
+    return -1;
+  }
+
+  static std::string type_name(rave_value_type t) {
+    switch (t) {
+      case RAVE_VALUE_BOOL: return "a boolean";
+      case RAVE_VALUE_INT: return "an integer";
+      case RAVE_VALUE_DOUBLE: return "a floating-point number";
+      case RAVE_VALUE_STRING: return "a string";
+      default: return "a value of unknown type " + std::to_string(t);
+    }
+  }
+
+  static void check_range(int32_t i, std::string_view key, double value, const Range& r) {
+    const bool below = r.min && (r.min_open ? !(value > *r.min) : !(value >= *r.min));
+    const bool above = r.max && (r.max_open ? !(value < *r.max) : !(value <= *r.max));
+    if (!below && !above && !std::isnan(value)) return;
+    std::string allowed;
+    if (r.min) allowed += (r.min_open ? "> " : ">= ") + format(*r.min);
+    if (r.min && r.max) allowed += " and ";
+    if (r.max) allowed += (r.max_open ? "< " : "<= ") + format(*r.max);
+    throw ConfigError(i, "key '" + std::string(key) + "': expected a value " + allowed +
+                             ", found " + format(value));
+  }
+
+  static std::string format(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", v);
+    return buffer;
+  }
+
+  std::span<const rave_config_entry> entries_;
+  std::vector<bool> used_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The C++ face of the two plugin kinds
+// ---------------------------------------------------------------------------------------------
+
+struct RejectorCall {
+  const rave_detections& detections;  // validated: finite, no point at the origin
+  const DopplerProblem& problem;      // unit directions and Doppler, built once by the SDK
+  int dimensions;                     // 2 or 3
+  std::optional<Eigen::Vector3d> prior;
+  uint64_t seed;
+};
+
+struct RejectorResult {
+  std::span<uint8_t> inlier_mask;  // one flag per detection, zeroed by the SDK
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  uint32_t iterations = 0;
+  uint32_t degenerate_samples = 0;
+  rave_termination termination = RAVE_TERMINATION_UNKNOWN;
+  bool prior_used = false;
+  double score = 0.0;
+};
+
+struct SolverCall {
+  const rave_detections& detections;  // validated
+  const DopplerProblem& problem;
+  int dimensions;
+  std::span<const uint8_t> inlier_mask;  // empty = all detections
+  std::span<const double> weights;       // empty = the solver's own choice
+  Eigen::Vector3d initial_velocity;
+
+  bool used(std::size_t i) const { return inlier_mask.empty() || inlier_mask[i] != 0; }
+};
+
+struct SolverResult {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(NAN);
+  uint32_t iterations = 0;
+  rave_termination termination = RAVE_TERMINATION_UNKNOWN;
+  double final_cost = 0.0;
+};
+
+class OutlierRejector {
+ public:
+  virtual ~OutlierRejector() = default;
+  virtual void reject(const RejectorCall& call, RejectorResult& result) = 0;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual void solve(const SolverCall& call, SolverResult& result) = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Boundary machinery (implementation detail of the macros below)
+// ---------------------------------------------------------------------------------------------
+namespace detail {
+
+template <class Impl>
+struct Instance {
+  rave_plugin_instance table{};
+  std::unique_ptr<Impl> impl;
+  std::string last_error;
+};
+
+inline void copy_message(rave_create_error* error, const char* message, int32_t entry_index) {
+  if (error == nullptr) return;
+  if (RAVE_STRUCT_HAS_FIELD(error, rave_create_error, entry_index)) error->entry_index = entry_index;
+  if (error->message != nullptr && error->message_capacity > 0) {
+    std::strncpy(error->message, message, error->message_capacity - 1);
+    error->message[error->message_capacity - 1] = '\0';
+  }
+}
+
+inline void check_detections(const rave_detections& d) {
+  if (d.struct_size < sizeof(rave_detections)) {
+    throw Error(RAVE_STATUS_INVALID_ARGUMENT, "rave_detections.struct_size is too small");
+  }
+  if (d.count > 0 && (d.x == nullptr || d.y == nullptr || d.z == nullptr || d.doppler == nullptr)) {
+    throw Error(RAVE_STATUS_INVALID_ARGUMENT, "a detection array is NULL");
+  }
+  for (uint32_t i = 0; i < d.count; ++i) {
+    const bool finite = std::isfinite(d.x[i]) && std::isfinite(d.y[i]) && std::isfinite(d.z[i]) &&
+                        std::isfinite(d.doppler[i]) && (d.snr == nullptr || std::isfinite(d.snr[i]));
+    if (!finite) {
+      throw Error(RAVE_STATUS_INVALID_DATA,
+                  "detection " + std::to_string(i) + " has a NaN or infinite value");
+    }
+    if (d.x[i] == 0.0 && d.y[i] == 0.0 && d.z[i] == 0.0) {
+      throw Error(RAVE_STATUS_INVALID_DATA,
+                  "detection " + std::to_string(i) + " is at the origin: it has no direction");
+    }
+  }
+}
+
+inline void check_dimensions(uint32_t dimensions) {
+  if (dimensions != 2 && dimensions != 3) {
+    throw Error(RAVE_STATUS_INVALID_ARGUMENT,
+                "dimensions must be 2 or 3, found " + std::to_string(dimensions));
+  }
+}
+
+template <class Impl, class Body>
+rave_status guarded(rave_plugin_instance* instance, Body&& body) {
+  auto* self = static_cast<Instance<Impl>*>(instance->self);
+  try {
+    self->last_error.clear();
+    body(*self->impl);
+    return RAVE_STATUS_OK;
+  } catch (const Error& e) {
+    self->last_error = e.what();
+    return e.status();
+  } catch (const std::exception& e) {
+    self->last_error = std::string("internal error: ") + e.what();
+    return RAVE_STATUS_INTERNAL_ERROR;
+  } catch (...) {
+    self->last_error = "internal error: unknown exception";
+    return RAVE_STATUS_INTERNAL_ERROR;
+  }
+}
+
+template <class Impl>
+rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_input* input,
+                         rave_rejector_output* output, rave_rejector_stats* stats) {
+  return guarded<Impl>(instance, [&](Impl& impl) {
+    if (input == nullptr || output == nullptr || stats == nullptr) {
+      throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: input, output and stats are required");
+    }
+    if (input->struct_size < offsetof(rave_rejector_input, seed) + sizeof(uint64_t) ||
+        output->struct_size < sizeof(rave_rejector_output) ||
+        stats->struct_size < offsetof(rave_rejector_stats, score) + sizeof(double)) {
+      throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: a struct_size is too small");
+    }
+    check_dimensions(input->dimensions);
+    check_detections(input->detections);
+    const uint32_t n = input->detections.count;
+    if (output->mask_capacity < n || (n > 0 && output->inlier_mask == nullptr)) {
+      throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: the inlier mask holds " +
+                                                    std::to_string(output->mask_capacity) +
+                                                    " flags for " + std::to_string(n) +
+                                                    " detections");
+    }
+    const int dims = static_cast<int>(input->dimensions);
+    const DopplerProblem problem = make_problem(input->detections, dims);
+    std::optional<Eigen::Vector3d> prior;
+    if (input->has_prior != 0) {
+      prior = Eigen::Vector3d(input->prior_velocity[0], input->prior_velocity[1],
+                              dims == 3 ? input->prior_velocity[2] : 0.0);
+      if (!prior->allFinite()) prior.reset();
+    }
+    const RejectorCall call{input->detections, problem, dims, prior, input->seed};
+    RejectorResult result;
+    result.inlier_mask = std::span(output->inlier_mask, n);
+    std::fill(result.inlier_mask.begin(), result.inlier_mask.end(), uint8_t{0});
+    impl.reject(call, result);
+    if (dims == 2) result.velocity.z() = 0.0;
+    for (int k = 0; k < 3; ++k) output->velocity[k] = result.velocity(k);
+    stats->iterations = result.iterations;
+    stats->inliers = static_cast<uint32_t>(
+        std::count_if(result.inlier_mask.begin(), result.inlier_mask.end(),
+                      [](uint8_t f) { return f != 0; }));
+    stats->degenerate_samples = result.degenerate_samples;
+    stats->termination = result.termination;
+    stats->prior_used = result.prior_used ? 1u : 0u;
+    stats->score = result.score;
+  });
+}
+
+template <class Impl>
+rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input* input,
+                        rave_solver_output* output, rave_solver_stats* stats) {
+  return guarded<Impl>(instance, [&](Impl& impl) {
+    if (input == nullptr || output == nullptr || stats == nullptr) {
+      throw Error(RAVE_STATUS_INVALID_ARGUMENT, "solve: input, output and stats are required");
+    }
+    if (input->struct_size < sizeof(rave_solver_input) ||
+        output->struct_size < sizeof(rave_solver_output) ||
+        stats->struct_size < sizeof(rave_solver_stats)) {
+      throw Error(RAVE_STATUS_INVALID_ARGUMENT, "solve: a struct_size is too small");
+    }
+    check_dimensions(input->dimensions);
+    check_detections(input->detections);
+    const uint32_t n = input->detections.count;
+    const int dims = static_cast<int>(input->dimensions);
+    std::span<const uint8_t> mask;
+    if (input->inlier_mask != nullptr) mask = std::span(input->inlier_mask, n);
+    std::span<const double> weights;
+    if (input->weights != nullptr) {
+      weights = std::span(input->weights, n);
+      for (uint32_t i = 0; i < n; ++i) {
+        if (!(std::isfinite(weights[i]) && weights[i] >= 0.0)) {
+          throw Error(RAVE_STATUS_INVALID_DATA,
+                      "weight " + std::to_string(i) + " is negative, NaN or infinite");
+        }
+      }
+    }
+    Eigen::Vector3d initial(input->initial_velocity[0], input->initial_velocity[1],
+                            dims == 3 ? input->initial_velocity[2] : 0.0);
+    if (!initial.allFinite()) initial.setZero();
+    const DopplerProblem problem = make_problem(input->detections, dims);
+    const SolverCall call{input->detections, problem, dims, mask, weights, initial};
+    SolverResult result;
+    impl.solve(call, result);
+    if (dims == 2) {
+      result.velocity.z() = 0.0;
+      result.covariance.row(2).setConstant(NAN);
+      result.covariance.col(2).setConstant(NAN);
+    }
+    for (int r = 0; r < 3; ++r) {
+      output->velocity[r] = result.velocity(r);
+      for (int c = 0; c < 3; ++c) output->covariance[3 * r + c] = result.covariance(r, c);
+    }
+    stats->iterations = result.iterations;
+    stats->termination = result.termination;
+    stats->final_cost = result.final_cost;
+  });
+}
+
+template <class Impl>
+const char* last_error_entry(const rave_plugin_instance* instance) {
+  return static_cast<const Instance<Impl>*>(instance->self)->last_error.c_str();
+}
+
+template <class Impl>
+void destroy_entry(rave_plugin_instance* instance) {
+  delete static_cast<Instance<Impl>*>(instance->self);
+}
+
+template <class Impl>
+rave_status create_entry(const rave_config* config, rave_plugin_instance** out,
+                         rave_create_error* error) {
+  if (out == nullptr) return RAVE_STATUS_INVALID_ARGUMENT;
+  *out = nullptr;
+  try {
+    ConfigReader reader(config);
+    auto instance = std::make_unique<Instance<Impl>>();
+    instance->impl = std::make_unique<Impl>(reader);
+    reader.finish();
+    rave_plugin_instance& t = instance->table;
+    t.struct_size = sizeof(rave_plugin_instance);
+    t.self = instance.get();
+    t.last_error = &last_error_entry<Impl>;
+    t.destroy = &destroy_entry<Impl>;
+    if constexpr (std::is_base_of_v<OutlierRejector, Impl>) t.reject = &reject_entry<Impl>;
+    if constexpr (std::is_base_of_v<Solver, Impl>) t.solve = &solve_entry<Impl>;
+    *out = &instance.release()->table;
+    return RAVE_STATUS_OK;
+  } catch (const ConfigError& e) {
+    copy_message(error, e.what(), e.entry_index());
+    return e.status();
+  } catch (const Error& e) {
+    copy_message(error, e.what(), -1);
+    return e.status();
+  } catch (const std::exception& e) {
+    copy_message(error, (std::string("internal error: ") + e.what()).c_str(), -1);
+    return RAVE_STATUS_INTERNAL_ERROR;
+  } catch (...) {
+    copy_message(error, "internal error: unknown exception", -1);
+    return RAVE_STATUS_INTERNAL_ERROR;
+  }
+}
+
+}  // namespace detail
+
+// Descriptor of an outlier rejector implemented by Impl (constructible from ConfigReader&).
+template <class Impl, std::size_t N>
+constexpr rave_plugin_descriptor describe_rejector(const char* id, const char* version,
+                                                   const char* description,
+                                                   const rave_option_info (&options)[N]) {
+  static_assert(std::is_base_of_v<OutlierRejector, Impl>);
+  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, id, version,
+          description, static_cast<uint32_t>(N), options, &detail::create_entry<Impl>};
+}
+
+// Descriptor of a solver implemented by Impl (constructible from ConfigReader&).
+template <class Impl, std::size_t N>
+constexpr rave_plugin_descriptor describe_solver(const char* id, const char* version,
+                                                 const char* description,
+                                                 const rave_option_info (&options)[N]) {
+  static_assert(std::is_base_of_v<Solver, Impl>);
+  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description,
+          static_cast<uint32_t>(N), options, &detail::create_entry<Impl>};
+}
+
+template <class Impl>
+constexpr rave_plugin_descriptor describe_rejector(const char* id, const char* version,
+                                                   const char* description) {
+  static_assert(std::is_base_of_v<OutlierRejector, Impl>);
+  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, id, version,
+          description, 0, nullptr, &detail::create_entry<Impl>};
+}
+
+template <class Impl>
+constexpr rave_plugin_descriptor describe_solver(const char* id, const char* version,
+                                                 const char* description) {
+  static_assert(std::is_base_of_v<Solver, Impl>);
+  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description, 0,
+          nullptr, &detail::create_entry<Impl>};
+}
+
+// One option's description, for the descriptor's table.
+constexpr rave_option_info option(rave_value_type type, const char* key, const char* default_value,
+                                  const char* help) {
+  return {sizeof(rave_option_info), type, key, default_value, help};
+}
+
+}  // namespace rave::sdk
+
+// Defines the library's one exported entry, listing the given descriptors.
+#define RAVE_PLUGIN_LIBRARY(...)                                                           \
+  extern "C" RAVE_PLUGIN_EXPORT const rave_library* rave_plugin_entry(void) {             \
+    static const rave_plugin_descriptor descriptors[] = {__VA_ARGS__};                    \
+    static const rave_library library = {                                                 \
+        {RAVE_ABI_VERSION_MAJOR, RAVE_ABI_VERSION_MINOR, RAVE_ABI_VERSION_PATCH},         \
+        sizeof(rave_library), static_cast<uint32_t>(sizeof(descriptors) / sizeof(descriptors[0])), \
+        descriptors};                                                                     \
+    return &library;                                                                      \
+  }
