@@ -1,0 +1,153 @@
+// rave/sdk/robust.hpp - what every solver plugin shares around the losses of losses.hpp:
+// the per-detection weights, the objective and its gradient, and the covariance at a solution.
+//
+// One implementation, so that bfgs, ceres and nlopt minimise and report the same objective
+//     F(v) = sum_i w_i rho(e_i),  e_i = doppler_i + r_i . v      (Kellner et al., ITSC 2013, eq. 3)
+// and give the same covariance at the same solution.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "rave/sdk/doppler.hpp"
+#include "rave/sdk/losses.hpp"
+#include "rave/sdk/plugin.hpp"
+
+namespace rave::sdk {
+
+// w_i for every detection, 0 for those outside the inlier mask. The host's weights, when given,
+// win over the configured mode. For WeightMode::snr: w_i = max(SNR_i, 0) / mean_j max(SNR_j, 0)
+// over the used detections, SNR in dB as stored in the detections (the paper's reference code
+// divides the SNR value by its mean; see losses.hpp).
+// Throws TOO_FEW_DETECTIONS when fewer than `dimensions` detections have a positive weight.
+inline std::vector<double> detection_weights(const SolverCall& call, WeightMode mode) {
+  const DopplerProblem& p = call.problem;
+  const std::size_t n = p.size();
+  std::vector<double> w(n, 0.0);
+  if (!call.weights.empty()) {
+    for (std::size_t i = 0; i < n; ++i) w[i] = call.used(i) ? call.weights[i] : 0.0;
+  } else if (mode == WeightMode::snr) {
+    if (p.snr.empty()) {
+      throw Error(RAVE_STATUS_INVALID_DATA,
+                  "weights = \"snr\" but the detections carry no SNR; use weights = \"none\"");
+    }
+    double sum = 0.0;
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!call.used(i)) continue;
+      w[i] = std::max(p.snr[i], 0.0);
+      sum += w[i];
+      ++used;
+    }
+    if (!(sum > 0.0)) {
+      throw Error(RAVE_STATUS_INVALID_DATA,
+                  "weights = \"snr\": no used detection has a positive SNR [dB] to weight by");
+    }
+    const double mean = sum / static_cast<double>(used);
+    for (double& wi : w) wi /= mean;
+  } else {
+    for (std::size_t i = 0; i < n; ++i) w[i] = call.used(i) ? 1.0 : 0.0;
+  }
+  std::size_t positive = 0;
+  for (double wi : w) positive += wi > 0.0 ? 1 : 0;
+  if (positive < static_cast<std::size_t>(call.dimensions)) {
+    throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
+                std::to_string(positive) + " usable (inlier, positive-weight) detections for a " +
+                    std::to_string(call.dimensions) + "-D velocity; at least " +
+                    std::to_string(call.dimensions) + " are needed");
+  }
+  return w;
+}
+
+// Refuses a problem whose weighted directions do not span the velocity space: no loss can fix
+// that, and an iterative solver would wander along the unobservable direction.
+inline void require_observable(const DopplerProblem& p, int dims, const std::vector<double>& w,
+                               double max_condition_number = 1e8) {
+  NormalEquations ne;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (w[i] > 0.0) ne.add(p, i, w[i]);
+  }
+  if (!(condition_number(ne, dims) <= max_condition_number)) {
+    throw Error(RAVE_STATUS_DEGENERATE,
+                "the detection directions do not span the " + std::to_string(dims) +
+                    "-D velocity space (normal matrix singular or condition number > " +
+                    std::to_string(max_condition_number) + ")");
+  }
+}
+
+// The objective F and its gradient, over the first `dims` components of v.
+struct RobustObjective {
+  const DopplerProblem& problem;
+  const std::vector<double>& weights;
+  LossSpec loss;
+  int dims;
+
+  double value(const Eigen::Vector3d& v) const {
+    double cost = 0.0;
+    for (std::size_t i = 0; i < problem.size(); ++i) {
+      if (weights[i] == 0.0) continue;
+      cost += weights[i] * loss.rho(problem.residual(i, v));
+    }
+    return cost;
+  }
+
+  // F(v); writes dF/dv (z entry 0 in 2-D) when gradient != nullptr.
+  double value_and_gradient(const Eigen::Vector3d& v, Eigen::Vector3d* gradient) const {
+    double cost = 0.0;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < problem.size(); ++i) {
+      if (weights[i] == 0.0) continue;
+      const double e = problem.residual(i, v);
+      const LossDerivatives d = loss.evaluate_squared(e * e);
+      cost += weights[i] * d.value;
+      g += (weights[i] * 2.0 * e * d.first) * problem.direction(i);
+    }
+    if (dims == 2) g.z() = 0.0;
+    if (gradient != nullptr) *gradient = g;
+    return cost;
+  }
+};
+
+// Covariance of the velocity at a solution v of a robust fit: the Gauss-Newton inverse
+// (J^T W J)^-1, J_i = r_i, W_i = w_i omega(e_i) with omega the loss's IRLS weight, scaled by the
+// robust-weighted residual variance
+//     sigma^2 = (sum W_i e_i^2 / sum W_i) * n_eff / (n_eff - dims),  n_eff = (sum W)^2 / sum W^2
+// (Kish's effective sample size). With the L2 loss and unit weights this is exactly
+// least_squares_covariance (sigma^2 = sum e^2 / (n - dims)); a robust loss that rejects a
+// detection (omega -> 0) removes it from both sigma^2 and the information matrix.
+// NaN rows and columns for z in 2-D. Throws DEGENERATE when J^T W J is singular.
+inline Eigen::Matrix3d robust_covariance(const DopplerProblem& p, int dims,
+                                         const std::vector<double>& w, const LossSpec& loss,
+                                         const Eigen::Vector3d& v,
+                                         double max_condition_number = 1e12) {
+  NormalEquations ne;
+  double weighted_square_sum = 0.0, weight_square_sum = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (w[i] == 0.0) continue;
+    const double e = p.residual(i, v);
+    const double robust_weight = w[i] * loss.irls_weight(e);
+    if (!(robust_weight > 0.0)) continue;
+    ne.add(p, i, robust_weight);
+    weighted_square_sum += robust_weight * e * e;
+    weight_square_sum += robust_weight * robust_weight;
+  }
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Constant(NAN);
+  if (!(condition_number(ne, dims) <= max_condition_number)) {
+    throw Error(RAVE_STATUS_DEGENERATE,
+                "the robust-weighted normal matrix J^T W J at the solution is singular: too few "
+                "detections keep a non-zero loss weight (loss_scale too small?)");
+  }
+  const double n_eff = ne.weight_sum * ne.weight_sum / weight_square_sum;
+  if (!(n_eff > dims)) return cov;
+  const double sigma2 = weighted_square_sum / ne.weight_sum * n_eff / (n_eff - dims);
+  if (dims == 2) {
+    cov.topLeftCorner<2, 2>() = sigma2 * ne.hth.topLeftCorner<2, 2>().inverse();
+  } else {
+    cov = sigma2 * ne.hth.inverse();
+  }
+  return cov;
+}
+
+}  // namespace rave::sdk

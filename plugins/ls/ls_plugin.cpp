@@ -1,0 +1,101 @@
+// ls - closed-form least squares on the inliers (Kellner et al., "Instantaneous ego-motion
+// estimation using Doppler radar", ITSC 2013, eq. 3-5: H v = -doppler solved by the normal
+// equations). With weights = "snr" it is the paper's weighted least squares (WLS): the normal
+// equations (H^T W H) v = H^T W (-doppler), W = diag(SNR_i / mean SNR), see rave/sdk/losses.hpp.
+//
+// Covariance: sigma^2 (H^T W H)^-1 with sigma^2 = sum w e^2 / (n - dims), the unbiased residual
+// variance (sdk::least_squares_covariance). final_cost = sum w_i e_i^2 / 2, the L2 loss of
+// losses.hpp, so that it compares with the iterative solvers run with loss = "l2".
+#include <string>
+#include <vector>
+
+#include "rave/sdk/doppler.hpp"
+#include "rave/sdk/losses.hpp"
+#include "rave/sdk/plugin.hpp"
+#include "rave/sdk/robust.hpp"
+
+namespace {
+
+using rave::sdk::ConfigReader;
+
+struct LeastSquaresOptions {
+  rave::sdk::WeightMode weights = rave::sdk::WeightMode::none;
+  double max_condition_number = 1e8;  // of H^T W H; beyond it the fit is refused as degenerate
+};
+
+// Reads `loss` only to refuse a robust loss with a message that says where to go instead: a
+// robust loss has no closed form.
+inline void require_l2_loss(ConfigReader& config, const char* plugin_id) {
+  static constexpr std::string_view kOnlyL2[] = {"l2"};
+  try {
+    config.get_string("loss", "l2", kOnlyL2);
+  } catch (const rave::sdk::ConfigError& e) {
+    throw rave::sdk::ConfigError(
+        e.entry_index(), std::string(e.what()) + ": " + plugin_id +
+                             " is a closed form and minimises the L2 loss only; use the bfgs, "
+                             "ceres or nlopt solver for a robust loss");
+  }
+}
+
+LeastSquaresOptions read_options(ConfigReader& config) {
+  LeastSquaresOptions o;
+  require_l2_loss(config, "ls");
+  o.weights = rave::sdk::read_weight_mode(config, o.weights);
+  o.max_condition_number = config.get_double("max_condition_number", o.max_condition_number,
+                                             rave::sdk::Range::at_least(1.0));
+  return o;
+}
+
+class LeastSquaresSolver final : public rave::sdk::Solver {
+ public:
+  explicit LeastSquaresSolver(ConfigReader& config) : options_(read_options(config)) {}
+
+  void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
+    const rave::sdk::DopplerProblem& p = call.problem;
+    const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
+    rave::sdk::NormalEquations ne;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (w[i] > 0.0) ne.add(p, i, w[i]);
+    }
+    const auto v = rave::sdk::solve_normal_equations(ne, call.dimensions,
+                                                     options_.max_condition_number);
+    if (!v) {
+      throw rave::sdk::Error(RAVE_STATUS_DEGENERATE,
+                             "ls: the normal matrix H^T W H is singular or its condition number "
+                             "exceeds max_condition_number: the directions do not span the "
+                             "velocity space");
+    }
+    double weighted_square_sum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (w[i] == 0.0) continue;
+      const double e = p.residual(i, *v);
+      weighted_square_sum += w[i] * e * e;
+    }
+    result.velocity = *v;
+    result.covariance =
+        rave::sdk::least_squares_covariance(ne, call.dimensions, weighted_square_sum);
+    result.final_cost = 0.5 * weighted_square_sum;
+    result.iterations = 0;
+    result.termination = RAVE_TERMINATION_CLOSED_FORM;
+  }
+
+ private:
+  LeastSquaresOptions options_;
+};
+
+inline constexpr rave_option_info kLeastSquaresOptions[] = {
+    rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"l2\"",
+                      "Loss to minimise; a closed form exists for \"l2\" only, which is the one "
+                      "value accepted."),
+    rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",
+                      "Per-detection weights: \"none\" (LS) or \"snr\" (WLS: SNR [dB] divided by "
+                      "its mean over the inliers)."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "max_condition_number", "1e8",
+                      "Largest condition number of H^T W H accepted before the fit is refused "
+                      "as degenerate; >= 1."),
+};
+
+}  // namespace
+
+RAVE_PLUGIN_LIBRARY(rave::sdk::describe_solver<LeastSquaresSolver>(
+    "ls", "1.0.0", "Closed-form (weighted) least squares on the inliers", kLeastSquaresOptions))
