@@ -1,0 +1,6 @@
+# Solver plugins, tested through the C ABI: each test dlopens the built modules from
+# RAVE_BUILD_PLUGIN_DIR, so it depends on them being built first.
+set(rave_solver_plugins rave_plugin_ls)
+
+rave_add_test(ls_test SOURCES ls_test.cpp LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
+add_dependencies(ls_test rave_plugin_ls)
