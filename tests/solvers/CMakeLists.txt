@@ -4,3 +4,6 @@ set(rave_solver_plugins rave_plugin_ls)
 
 rave_add_test(ls_test SOURCES ls_test.cpp LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
 add_dependencies(ls_test rave_plugin_ls)
+
+rave_add_test(tls_test SOURCES tls_test.cpp LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
+add_dependencies(tls_test rave_plugin_tls rave_plugin_ls)
