@@ -1,0 +1,438 @@
+// rave/sdk/sampling.hpp - the generic hypothesise-and-verify loop and its scoring policies.
+//
+// The split follows RansacLib (Sattler et al.) and PoseLib: a minimal solver is a free function
+// (sdk::solve_minimal), a per-problem *estimator* adapts a problem to the loop, a *scoring
+// policy* turns residuals into a score, and one sampling loop (`run_sampling`) does the rest:
+//  - RANSAC: Fischler & Bolles, "Random sample consensus", CACM 24(6), 1981;
+//  - the iteration count n = ceil(log(1 - p) / log(1 - w^s)) for success probability p, inlier
+//    ratio w and sample size s (Hartley & Zisserman, "Multiple View Geometry", 2nd ed., eq. 4.18),
+//    fixed from an assumed outlier ratio or updated from the best support so far (adaptive);
+//  - MSAC and MLESAC scores: Torr & Zisserman, "MLESAC: A new robust estimator with application
+//    to estimating image geometry", CVIU 78(1), 2000 (eq. 7 for MSAC, eqs. 15-18 for the
+//    mixture likelihood and its EM estimate of the inlier fraction gamma);
+//  - local optimisation: Chum, Matas, Kittler, "Locally optimized RANSAC", DAGM 2003 (here the
+//    simple "inner" variant: refit on the inliers of each new best and rescore, a few times).
+// Beyond the papers, the loop also tracks the best hypothesis near a prior (the last accepted
+// velocity) so that a scan dominated by one moving object can be rescued (see PriorOptions).
+//
+// An estimator provides (see DopplerEstimator below for the one every rave rejector uses):
+//   using Model = ...;
+//   uint32_t sample_size() const;                 // s
+//   uint32_t num_data() const;                    // N
+//   std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const;  // nullopt: degenerate
+//   double residual(uint32_t i, const Model&) const;
+//   std::optional<Model> refine(std::span<const uint32_t> inliers) const;  // non-minimal fit
+//   double distance(const Model&, const Model&) const;  // for the prior gate
+// A scoring policy provides
+//   template <class E> Score operator()(const E&, const typename E::Model&) const;
+//   double reported(const Score&) const;           // the number put in stats.score
+//
+// Randomness comes only from the seed passed to run_sampling (sdk::SplitMix64): the same seed
+// gives the same samples, hence the same bits, on every platform.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rave/plugin.h"
+#include "rave/sdk/doppler.hpp"
+#include "rave/sdk/random.hpp"
+
+namespace rave::sdk {
+
+// ---------------------------------------------------------------------------------------------
+// Options
+// ---------------------------------------------------------------------------------------------
+
+struct StoppingOptions {
+  double success_probability = 0.99999;  // p: chance that at least one sample is all inliers
+  double outlier_ratio = 0.5;  // assumed e; sets the count when `adaptive` is false
+  uint32_t min_iterations = 0;
+  uint32_t max_iterations = 1000;
+  // true: the needed count is recomputed from the best support so far (w = support / N), so a
+  // clean scan stops early and a dirty one runs longer; false: exactly
+  // clamp(n(1 - outlier_ratio), min_iterations, max_iterations) samples are drawn.
+  bool adaptive = true;
+
+  bool operator==(const StoppingOptions&) const = default;
+};
+
+struct LocalOptimizationOptions {
+  bool enabled = false;
+  uint32_t iterations = 5;  // refit-and-rescore rounds per new best hypothesis
+
+  bool operator==(const LocalOptimizationOptions&) const = default;
+};
+
+// The prior rescue. When the best-supported hypothesis is farther than `max_deviation` from the
+// prior, the loop returns the best hypothesis within `max_deviation` of the prior instead, if
+// its support is at least `min_support` times the best's. Why: a radar looking sideways from a
+// car often sees a truck fill most of the scan; the truck's velocity then has the majority and
+// plain consensus follows it, while the last accepted estimate still points at the truth.
+// max_deviation == 0 turns the rescue off (and the prior is then not even evaluated, so results
+// are exactly those of the plain estimator).
+struct PriorOptions {
+  double max_deviation = 0.0;  // [m/s], 0 = off
+  double min_support = 0.5;    // fraction of the best hypothesis' support
+
+  bool enabled() const { return max_deviation > 0.0; }
+  bool operator==(const PriorOptions&) const = default;
+};
+
+struct SamplingOptions {
+  StoppingOptions stopping;
+  LocalOptimizationOptions local_optimization;
+  PriorOptions prior;
+
+  bool operator==(const SamplingOptions&) const = default;
+};
+
+// The one check of a SamplingOptions; throws std::invalid_argument naming the bad field by its
+// config key, so that a plugin can pass the message straight on.
+inline void validate(const SamplingOptions& o) {
+  auto fail = [](const std::string& key, const std::string& what, double found) {
+    throw std::invalid_argument("key '" + key + "': expected " + what + ", found " +
+                                std::to_string(found));
+  };
+  const StoppingOptions& s = o.stopping;
+  if (!(s.success_probability > 0.0 && s.success_probability < 1.0)) {
+    fail("success_probability", "a value > 0 and < 1", s.success_probability);
+  }
+  if (!(s.outlier_ratio >= 0.0 && s.outlier_ratio < 1.0)) {
+    fail("outlier_ratio", "a value >= 0 and < 1", s.outlier_ratio);
+  }
+  if (s.max_iterations < 1) fail("max_iterations", "at least 1", s.max_iterations);
+  if (s.min_iterations > s.max_iterations) {
+    fail("min_iterations", "at most max_iterations (" + std::to_string(s.max_iterations) + ")",
+         s.min_iterations);
+  }
+  if (o.local_optimization.iterations < 1) {
+    fail("lo_iterations", "at least 1", o.local_optimization.iterations);
+  }
+  if (!(o.prior.max_deviation >= 0.0) || std::isinf(o.prior.max_deviation)) {
+    fail("prior_max_deviation", "a finite value >= 0 (0 = off)", o.prior.max_deviation);
+  }
+  if (!(o.prior.min_support >= 0.0 && o.prior.min_support <= 1.0)) {
+    fail("prior_min_support", "a value >= 0 and <= 1", o.prior.min_support);
+  }
+}
+
+// n = ceil(log(1 - p) / log(1 - w^s)) (Hartley & Zisserman eq. 4.18), as a double so that the
+// caller can clamp it; +infinity when w = 0 (no sample can be clean), 1 when w = 1.
+inline double required_iterations(double inlier_ratio, uint32_t sample_size,
+                                  double success_probability) {
+  if (!(inlier_ratio > 0.0)) return std::numeric_limits<double>::infinity();
+  if (inlier_ratio >= 1.0) return 1.0;
+  const double clean = std::pow(inlier_ratio, static_cast<double>(sample_size));
+  const double log_miss = std::log1p(-clean);
+  if (!(log_miss < 0.0)) return std::numeric_limits<double>::infinity();
+  return std::max(1.0, std::ceil(std::log(1.0 - success_probability) / log_miss));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scores and scoring policies
+// ---------------------------------------------------------------------------------------------
+
+struct Score {
+  double cost = std::numeric_limits<double>::infinity();  // the policy's objective, lower wins
+  uint32_t support = 0;          // inliers of the hypothesis (drives adaptive stopping)
+  double inlier_threshold = 0.0;  // |residual| < this is an inlier of the hypothesis
+};
+
+// Plain RANSAC consensus (Fischler & Bolles 1981): cost = -(number of |e| < threshold); ties
+// are broken by nothing, so the first hypothesis with the largest support stays.
+struct InlierCountScore {
+  double threshold = 0.15;
+
+  template <class E>
+  Score operator()(const E& estimator, const typename E::Model& model) const {
+    uint32_t support = 0;
+    const uint32_t n = estimator.num_data();
+    for (uint32_t i = 0; i < n; ++i) support += std::abs(estimator.residual(i, model)) < threshold;
+    return {-static_cast<double>(support), support, threshold};
+  }
+  // stats.score: the inlier count.
+  double reported(const Score& s) const { return s.support; }
+};
+
+// MSAC (Torr & Zisserman 2000, eq. 7): cost = sum_i min(e_i^2, t^2), a truncated quadratic, so
+// that among hypotheses with similar support the one that fits its inliers better wins.
+struct MsacScore {
+  double threshold = 0.15;
+
+  template <class E>
+  Score operator()(const E& estimator, const typename E::Model& model) const {
+    const double t2 = threshold * threshold;
+    double cost = 0.0;
+    uint32_t support = 0;
+    const uint32_t n = estimator.num_data();
+    for (uint32_t i = 0; i < n; ++i) {
+      const double e = estimator.residual(i, model);
+      const double e2 = e * e;
+      if (e2 < t2) {
+        cost += e2;
+        ++support;
+      } else {
+        cost += t2;
+      }
+    }
+    return {cost, support, threshold};
+  }
+  // stats.score: the MSAC cost [m^2/s^2].
+  double reported(const Score& s) const { return s.cost; }
+};
+
+// MLESAC (Torr & Zisserman 2000, eqs. 15-18): residuals are a mixture of inlier Gaussian noise
+// N(0, sigma^2) and outliers uniform over a span w,
+//     cost = -sum_i log(gamma N(e_i; 0, sigma^2) + (1 - gamma) / w),
+// with the inlier fraction gamma estimated per hypothesis by `em_iterations` EM steps from 0.5.
+// Inliers are the detections whose posterior inlier probability exceeds 0.5, i.e.
+//     gamma N(e) > (1 - gamma) / w  <=>  e^2 < 2 sigma^2 log(gamma w / ((1 - gamma) sigma sqrt(2 pi)))
+// so the inlier threshold adapts to the hypothesis (reported in Score::inlier_threshold).
+struct MlesacScore {
+  double sigma = 0.075;
+  double span = 1.0;  // w, > 0: the range over which outlier residuals are spread
+  uint32_t em_iterations = 5;
+
+  template <class E>
+  Score operator()(const E& estimator, const typename E::Model& model) const {
+    const uint32_t n = estimator.num_data();
+    const double peak = 1.0 / (sigma * std::sqrt(2.0 * std::numbers::pi));
+    const double uniform = 1.0 / span;
+    std::vector<double> density(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      const double e = estimator.residual(i, model) / sigma;
+      density[i] = peak * std::exp(-0.5 * e * e);
+    }
+    // gamma is kept off 0 and 1 so that both mixture terms stay alive and the logs finite.
+    constexpr double kEdge = 1e-9;
+    double gamma = 0.5;
+    for (uint32_t k = 0; k < em_iterations; ++k) {
+      double posterior_sum = 0.0;
+      for (uint32_t i = 0; i < n; ++i) {
+        const double in = gamma * density[i];
+        posterior_sum += in / (in + (1.0 - gamma) * uniform);
+      }
+      gamma = std::clamp(posterior_sum / n, kEdge, 1.0 - kEdge);
+    }
+    double cost = 0.0;
+    for (uint32_t i = 0; i < n; ++i) {
+      cost -= std::log(gamma * density[i] + (1.0 - gamma) * uniform);
+    }
+    const double ratio = gamma * peak / ((1.0 - gamma) * uniform);
+    const double threshold = ratio > 1.0 ? sigma * std::sqrt(2.0 * std::log(ratio)) : 0.0;
+    uint32_t support = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+      support += std::abs(estimator.residual(i, model)) < threshold;
+    }
+    return {cost, support, threshold};
+  }
+  // stats.score: the negative log-likelihood of the mixture.
+  double reported(const Score& s) const { return s.cost; }
+};
+
+// ---------------------------------------------------------------------------------------------
+// The Doppler estimator: adapts a DopplerProblem to the loop
+// ---------------------------------------------------------------------------------------------
+
+class DopplerEstimator {
+ public:
+  using Model = Eigen::Vector3d;
+
+  // min_abs_determinant: minimal samples whose directions span less (|det| of the 2x2 or 3x3
+  // direction matrix) are degenerate: near-collinear in 2-D, near-coplanar in 3-D.
+  DopplerEstimator(const DopplerProblem& problem, double min_abs_determinant)
+      : problem_(problem), min_abs_determinant_(min_abs_determinant) {}
+
+  uint32_t sample_size() const { return static_cast<uint32_t>(problem_.dimensions); }
+  uint32_t num_data() const { return static_cast<uint32_t>(problem_.size()); }
+
+  std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const {
+    return solve_minimal(problem_, sample, min_abs_determinant_);
+  }
+
+  double residual(uint32_t i, const Model& v) const { return problem_.residual(i, v); }
+
+  std::optional<Model> refine(std::span<const uint32_t> inliers) const {
+    NormalEquations ne;
+    for (uint32_t i : inliers) ne.add(problem_, i);
+    return solve_normal_equations(ne, problem_.dimensions);
+  }
+
+  // Over the observable components only (written out: a dynamic-size head() here trips a false
+  // -Warray-bounds in GCC 12).
+  double distance(const Model& a, const Model& b) const {
+    const Model d = a - b;
+    const double z = problem_.dimensions == 3 ? d.z() : 0.0;
+    return std::sqrt(d.x() * d.x() + d.y() * d.y() + z * z);
+  }
+
+ private:
+  const DopplerProblem& problem_;
+  double min_abs_determinant_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The loop
+// ---------------------------------------------------------------------------------------------
+
+struct SamplingStats {
+  uint32_t iterations = 0;          // minimal samples drawn (degenerate ones included)
+  uint32_t degenerate_samples = 0;  // samples the minimal solver refused
+  uint32_t local_optimizations = 0;  // refits accepted by local optimisation
+  rave_termination termination = RAVE_TERMINATION_UNKNOWN;
+  bool prior_used = false;  // the result is the prior-near hypothesis, not the best-supported
+  Score best_score;         // of the best-supported hypothesis (before the final refit)
+};
+
+template <class Model>
+struct SamplingResult {
+  std::optional<Model> model;     // nullopt: no non-degenerate sample was found
+  Score score;                    // of `model`
+  std::vector<uint32_t> inliers;  // of `model`, ascending
+  SamplingStats stats;
+};
+
+namespace detail {
+
+template <class E>
+std::vector<uint32_t> inliers_of(const E& estimator, const typename E::Model& model,
+                                 double threshold) {
+  std::vector<uint32_t> out;
+  const uint32_t n = estimator.num_data();
+  for (uint32_t i = 0; i < n; ++i) {
+    if (std::abs(estimator.residual(i, model)) < threshold) out.push_back(i);
+  }
+  return out;
+}
+
+template <class Model>
+struct Candidate {
+  std::optional<Model> model;
+  Score score;
+};
+
+}  // namespace detail
+
+// Draws minimal samples, scores each hypothesis with `scorer`, keeps the best (lowest cost; the
+// first one on ties), optionally locally optimises each new best, stops by the rule in
+// StoppingOptions, applies the prior rescue, and finally refits on the chosen hypothesis'
+// inliers (`estimator.refine`), returning that refit and its own inliers. When the refit fails
+// (too few or degenerate inliers) the hypothesis itself is returned.
+template <class E, class Scorer>
+SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer& scorer,
+                                               const SamplingOptions& options, uint64_t seed,
+                                               const std::optional<typename E::Model>& prior = {}) {
+  using Model = typename E::Model;
+  SamplingResult<Model> result;
+  SamplingStats& stats = result.stats;
+  const uint32_t n = estimator.num_data();
+  const uint32_t s = estimator.sample_size();
+  const StoppingOptions& stop = options.stopping;
+  if (n < s) return result;
+
+  const bool use_prior = options.prior.enabled() && prior.has_value();
+  detail::Candidate<Model> best, near_prior;
+  auto is_near_prior = [&](const Model& m) {
+    return use_prior && estimator.distance(m, *prior) <= options.prior.max_deviation;
+  };
+
+  // Local optimisation of a new best: refit on its inliers while that lowers the cost. For the
+  // prior-near candidate a refit that leaves the prior's neighbourhood is refused.
+  auto optimise = [&](detail::Candidate<Model>& c, bool keep_near_prior) {
+    if (!options.local_optimization.enabled) return;
+    for (uint32_t k = 0; k < options.local_optimization.iterations; ++k) {
+      const auto inliers = detail::inliers_of(estimator, *c.model, c.score.inlier_threshold);
+      if (inliers.size() < s) return;
+      std::optional<Model> refit = estimator.refine(inliers);
+      if (!refit || (keep_near_prior && !is_near_prior(*refit))) return;
+      const Score refit_score = scorer(estimator, *refit);
+      if (!(refit_score.cost < c.score.cost)) return;
+      c = {refit, refit_score};
+      ++stats.local_optimizations;
+    }
+  };
+
+  auto consider = [&](const Model& model) {
+    const Score score = scorer(estimator, model);
+    if (score.cost < best.score.cost) {
+      best = {model, score};
+      optimise(best, false);
+    }
+    if (is_near_prior(model) && score.cost < near_prior.score.cost) {
+      near_prior = {model, score};
+      optimise(near_prior, true);
+    }
+  };
+
+  // The prior competes as a hypothesis of its own, so that it can be returned even when no
+  // sample happens to land near it.
+  if (use_prior) consider(*prior);
+
+  auto needed_for_best = [&]() {
+    if (!best.model) return std::numeric_limits<double>::infinity();
+    return required_iterations(static_cast<double>(best.score.support) / n, s,
+                               stop.success_probability);
+  };
+  double required = stop.adaptive
+                        ? needed_for_best()
+                        : required_iterations(1.0 - stop.outlier_ratio, s, stop.success_probability);
+  auto clamp_count = [&](double r) {
+    return static_cast<uint32_t>(std::clamp(r, static_cast<double>(stop.min_iterations),
+                                            static_cast<double>(stop.max_iterations)));
+  };
+  uint32_t needed = clamp_count(required);
+
+  SplitMix64 rng(seed);
+  std::vector<uint32_t> sample(s);
+  while (stats.iterations < needed) {
+    ++stats.iterations;
+    sample_distinct(rng, n, s, sample.data());
+    const std::optional<Model> model = estimator.minimal_solve(sample);
+    if (!model) {
+      ++stats.degenerate_samples;
+      continue;
+    }
+    const uint32_t support_before = best.score.support;
+    consider(*model);
+    if (stop.adaptive && best.score.support != support_before) {
+      required = needed_for_best();
+      needed = clamp_count(required);
+    }
+  }
+  stats.termination = stats.iterations >= required ? RAVE_TERMINATION_CONFIDENCE_REACHED
+                                                   : RAVE_TERMINATION_MAX_ITERATIONS;
+  if (!best.model) return result;
+  stats.best_score = best.score;
+
+  detail::Candidate<Model> chosen = best;
+  if (use_prior && !is_near_prior(*best.model) && near_prior.model &&
+      near_prior.score.support >= options.prior.min_support * best.score.support) {
+    chosen = near_prior;
+    stats.prior_used = true;
+  }
+
+  const auto chosen_inliers =
+      detail::inliers_of(estimator, *chosen.model, chosen.score.inlier_threshold);
+  std::optional<Model> refit;
+  if (chosen_inliers.size() >= s) refit = estimator.refine(chosen_inliers);
+  if (refit) {
+    result.model = refit;
+    result.score = scorer(estimator, *refit);
+  } else {
+    result.model = chosen.model;
+    result.score = chosen.score;
+  }
+  result.inliers = detail::inliers_of(estimator, *result.model, result.score.inlier_threshold);
+  return result;
+}
+
+}  // namespace rave::sdk

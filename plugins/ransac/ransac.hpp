@@ -1,0 +1,83 @@
+// plugins/ransac/ransac.hpp - RANSAC / MSAC outlier rejection for Doppler ego-velocity.
+//
+// RANSAC: Fischler & Bolles, "Random sample consensus", CACM 24(6), 1981, applied to radar
+// Doppler as in Kellner et al., "Instantaneous ego-motion estimation using Doppler radar",
+// ITSC 2013 (minimal sample of 2 detections in 2-D, 3 in 3-D; residual e = doppler + r . v).
+// Scores: inlier count, or MSAC's truncated quadratic (Torr & Zisserman, CVIU 2000, eq. 7).
+// Optional LO-RANSAC (Chum, Matas, Kittler, DAGM 2003) and the prior rescue of
+// sdk::PriorOptions. The sampling loop and the scores live in rave/sdk/sampling.hpp; this unit
+// only maps options and results.
+//
+// Result: the velocity is the least-squares refit on the inliers of the chosen hypothesis, and
+// the mask marks the inliers (|e| < inlier_threshold) of that refit.
+// stats.score: the inlier count of the best hypothesis for score = "count", its MSAC cost
+// sum_i min(e_i^2, t^2) [m^2/s^2] for score = "msac". stats.iterations: minimal samples drawn.
+#pragma once
+
+#include "rave/sdk/plugin.hpp"
+#include "rave/sdk/sampling.hpp"
+
+namespace rave::plugins::ransac {
+
+enum class ScoreKind { count, msac };
+
+struct RansacOptions {
+  double inlier_threshold = 0.15;         // [m/s] on |doppler + r . v|
+  ScoreKind score = ScoreKind::count;
+  double min_sample_determinant = 1e-3;   // |det| of the sample's direction matrix
+  sdk::SamplingOptions sampling;
+
+  bool operator==(const RansacOptions&) const = default;
+};
+
+// Throws std::invalid_argument naming the bad field by its config key.
+void validate(const RansacOptions& options);
+
+// Reads every key of kRansacOptions (ranges checked by the reader), then validate().
+RansacOptions read_options(sdk::ConfigReader& config);
+
+// Keep in step with read_options: same keys, same defaults (a test checks it).
+inline constexpr rave_option_info kRansacOptions[] = {
+    sdk::option(RAVE_VALUE_DOUBLE, "inlier_threshold", "0.15",
+                "Inlier bound on |doppler + r.v| [m/s], > 0."),
+    sdk::option(RAVE_VALUE_DOUBLE, "success_probability", "0.99999",
+                "Probability of drawing at least one all-inlier sample, in (0, 1)."),
+    sdk::option(RAVE_VALUE_DOUBLE, "outlier_ratio", "0.5",
+                "Assumed outlier ratio that fixes the sample count when adaptive = false, in [0, 1)."),
+    sdk::option(RAVE_VALUE_INT, "min_iterations", "0",
+                "Fewest minimal samples drawn, in [0, max_iterations]."),
+    sdk::option(RAVE_VALUE_INT, "max_iterations", "1000",
+                "Most minimal samples drawn, in [1, 1000000]."),
+    sdk::option(RAVE_VALUE_BOOL, "adaptive", "true",
+                "Update the needed sample count from the best support found so far."),
+    sdk::option(RAVE_VALUE_BOOL, "local_optimization", "false",
+                "LO-RANSAC: refit each new best on its inliers and rescore."),
+    sdk::option(RAVE_VALUE_INT, "lo_iterations", "5",
+                "Refit-and-rescore rounds per new best when local_optimization is on, in [1, 100]."),
+    sdk::option(RAVE_VALUE_STRING, "score", "\"count\"",
+                "Hypothesis score: \"count\" (RANSAC) or \"msac\" (truncated quadratic)."),
+    sdk::option(RAVE_VALUE_DOUBLE, "min_sample_determinant", "0.001",
+                "Minimal samples whose direction matrix has a smaller |det| are skipped as "
+                "degenerate, >= 0."),
+    sdk::option(RAVE_VALUE_DOUBLE, "prior_max_deviation", "0",
+                "Prior rescue: largest distance [m/s] from the prior of a rescued hypothesis; "
+                "0 turns the rescue off."),
+    sdk::option(RAVE_VALUE_DOUBLE, "prior_min_support", "0.5",
+                "Prior rescue: least support of the rescued hypothesis as a fraction of the "
+                "best one's, in [0, 1]."),
+};
+
+class Ransac final : public sdk::OutlierRejector {
+ public:
+  explicit Ransac(sdk::ConfigReader& config) : Ransac(read_options(config)) {}
+  explicit Ransac(const RansacOptions& options);
+
+  void reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) override;
+
+  const RansacOptions& options() const { return options_; }
+
+ private:
+  RansacOptions options_;
+};
+
+}  // namespace rave::plugins::ransac
