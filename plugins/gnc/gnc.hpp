@@ -1,0 +1,95 @@
+// plugins/gnc/gnc.hpp - Graduated Non-Convexity outlier rejection for Doppler ego-velocity.
+//
+// Yang, Antonante, Tzoumas, Carlone, "Graduated Non-Convexity for Robust Spatial Perception:
+// From Non-Minimal Solvers to Global Outlier Rejection", RA-L 5(2), 2020. Non-minimal and
+// deterministic: alternate a weighted least-squares velocity (variable update) with the
+// closed-form weights of a surrogate loss rho_mu (weight update, Black-Rangarajan duality),
+// while mu moves the surrogate from convex to the target loss:
+//  - TLS (truncated least squares, Prop. / eq. for GNC-TLS): mu_0 = cbar^2 / (2 e_max^2 - cbar^2),
+//    mu <- 1.4 mu; w = 1 if e^2 <= mu/(mu+1) cbar^2, 0 if e^2 >= (mu+1)/mu cbar^2, else
+//    cbar/|e| sqrt(mu(mu+1)) - mu;
+//  - GM (Geman-McClure): mu_0 = 2 e_max^2 / cbar^2, mu <- max(1, mu / 1.4);
+//    w = (mu cbar^2 / (e^2 + mu cbar^2))^2.
+// e_max is the largest residual of the plain LS fit, e_i = doppler_i + r_i . v, and cbar the
+// noise bound. It stops when the TLS weights are all binary, when the relative change of the
+// weighted cost sum w e^2 falls below cost_tolerance (GM: only once mu has reached 1), or after
+// max_iterations.
+//
+// Inliers: weight > 0.5. Result: the LS refit on the inliers (the rejector's "first estimate
+// from the inliers"); stats.score: the surrogate cost sum_i rho_mu(e_i) at the last mu
+// [m^2/s^2]; stats.iterations: weighted LS solves.
+//
+// Prior rescue (sdk::PriorOptions semantics): GNC has one answer per starting point, so when
+// the answer from the LS start is farther than prior_max_deviation from the prior, GNC is run
+// again from the prior (residuals of the prior set mu_0); that run is returned when it stays
+// within prior_max_deviation and keeps at least prior_min_support of the first run's inliers.
+#pragma once
+
+#include <array>
+#include <string_view>
+
+#include "rave/sdk/plugin.hpp"
+#include "rave/sdk/sampling.hpp"
+
+namespace rave::plugins::gnc {
+
+enum class Surrogate { tls, gm };
+
+struct GncOptions {
+  Surrogate surrogate = Surrogate::tls;
+  double noise_bound = 0.15;  // cbar [m/s]
+  double mu_factor = 1.4;
+  uint32_t max_iterations = 100;
+  double cost_tolerance = 1e-6;  // relative
+  sdk::PriorOptions prior;
+
+  bool operator==(const GncOptions&) const = default;
+};
+
+void validate(const GncOptions& options);
+GncOptions read_options(sdk::ConfigReader& config);
+
+inline constexpr rave_option_info kGncOptions[] = {
+    sdk::option(RAVE_VALUE_STRING, "surrogate", "\"tls\"",
+                "Robust loss: \"tls\" (truncated least squares) or \"gm\" (Geman-McClure)."),
+    sdk::option(RAVE_VALUE_DOUBLE, "noise_bound", "0.15",
+                "cbar: largest inlier residual |doppler + r.v| [m/s], > 0."),
+    sdk::option(RAVE_VALUE_DOUBLE, "mu_factor", "1.4",
+                "Factor of the mu schedule per iteration, > 1."),
+    sdk::option(RAVE_VALUE_INT, "max_iterations", "100",
+                "Most weighted least-squares iterations, in [1, 100000]."),
+    sdk::option(RAVE_VALUE_DOUBLE, "cost_tolerance", "1e-06",
+                "Stop when the relative change of the weighted cost is below this, > 0."),
+    sdk::option(RAVE_VALUE_DOUBLE, "prior_max_deviation", "0",
+                "Prior rescue: largest distance [m/s] from the prior; 0 turns it off."),
+    sdk::option(RAVE_VALUE_DOUBLE, "prior_min_support", "0.5",
+                "Prior rescue: least inlier count as a fraction of the LS-started run's, in [0, 1]."),
+};
+
+// One GNC run from a starting velocity.
+struct GncRun {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // the last weighted LS solution
+  std::vector<double> weights;
+  uint32_t iterations = 0;
+  uint32_t inliers = 0;  // weights > 0.5
+  double surrogate_cost = 0.0;
+  rave_termination termination = RAVE_TERMINATION_UNKNOWN;
+};
+
+// Throws sdk::Error(RAVE_STATUS_DEGENERATE) when a weighted LS system is singular before any
+// answer exists.
+GncRun run_gnc(const sdk::DopplerProblem& problem, const GncOptions& options,
+               const Eigen::Vector3d& start);
+
+class Gnc final : public sdk::OutlierRejector {
+ public:
+  explicit Gnc(sdk::ConfigReader& config) : Gnc(read_options(config)) {}
+  explicit Gnc(const GncOptions& options);
+
+  void reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) override;
+
+ private:
+  GncOptions options_;
+};
+
+}  // namespace rave::plugins::gnc
