@@ -7,3 +7,7 @@ add_dependencies(ls_test rave_plugin_ls)
 
 rave_add_test(tls_test SOURCES tls_test.cpp LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
 add_dependencies(tls_test rave_plugin_tls rave_plugin_ls)
+
+rave_add_test(solver_agreement_test SOURCES solver_agreement_test.cpp
+  LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
+add_dependencies(solver_agreement_test rave_plugin_bfgs rave_plugin_ceres rave_plugin_nlopt)

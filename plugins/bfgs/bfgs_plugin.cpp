@@ -1,0 +1,128 @@
+// bfgs - robust ego-velocity by minimising F(v) = sum_i w_i rho(e_i), e_i = doppler_i + r_i . v
+// (Kellner et al., ITSC 2013, eq. 3; rho from rave/sdk/losses.hpp, e.g. Barron, CVPR 2019,
+// eq. 1) with dense BFGS and a strong-Wolfe line search (Nocedal & Wright 2006, eq. 6.17 and
+// Algorithms 3.5-3.6; see bfgs_minimizer.hpp). This is the paper's solver. It starts from the
+// call's initial velocity (warm start from the rejector or the previous scan): with a
+// non-convex loss (cauchy, geman_mcclure, welsch, truncated_l2, barron with alpha < 1) the
+// result is the local minimum of that basin.
+//
+// Covariance: sdk::robust_covariance at the solution (Gauss-Newton with the IRLS weights).
+#include <string>
+#include <vector>
+
+#include "bfgs_minimizer.hpp"
+#include "rave/sdk/losses.hpp"
+#include "rave/sdk/plugin.hpp"
+#include "rave/sdk/robust.hpp"
+
+namespace {
+
+using rave::sdk::ConfigReader;
+using rave::sdk::Range;
+
+struct BfgsSolverOptions {
+  rave::sdk::LossSpec loss{rave::sdk::LossKind::cauchy, 0.1, 1.0};
+  rave::sdk::WeightMode weights = rave::sdk::WeightMode::none;
+  rave::bfgs::BfgsOptions minimizer;
+};
+
+BfgsSolverOptions read_options(ConfigReader& config) {
+  BfgsSolverOptions o;
+  o.loss = rave::sdk::read_loss_spec(config, o.loss);
+  o.weights = rave::sdk::read_weight_mode(config, o.weights);
+  rave::bfgs::BfgsOptions& m = o.minimizer;
+  m.max_iterations = static_cast<int>(
+      config.get_int("max_iterations", m.max_iterations, Range::between(1, 100000)));
+  m.gradient_tolerance =
+      config.get_double("gradient_tolerance", m.gradient_tolerance, Range::at_least(0.0));
+  m.function_tolerance =
+      config.get_double("function_tolerance", m.function_tolerance, Range::at_least(0.0));
+  m.parameter_tolerance =
+      config.get_double("parameter_tolerance", m.parameter_tolerance, Range::at_least(0.0));
+  m.line_search.sufficient_decrease = config.get_double(
+      "wolfe_sufficient_decrease", m.line_search.sufficient_decrease, Range{0.0, 0.5, true, true});
+  m.line_search.curvature = config.get_double("wolfe_curvature", m.line_search.curvature,
+                                              Range{0.0, 1.0, true, true});
+  if (!(m.line_search.sufficient_decrease < m.line_search.curvature)) {
+    throw rave::sdk::ConfigError(-1, "keys 'wolfe_sufficient_decrease' and 'wolfe_curvature': "
+                                     "expected 0 < wolfe_sufficient_decrease < wolfe_curvature "
+                                     "< 1 (Nocedal & Wright eq. 3.7)");
+  }
+  return o;
+}
+
+rave_termination termination_of(rave::bfgs::BfgsStop stop) {
+  switch (stop) {
+    case rave::bfgs::BfgsStop::gradient:
+    case rave::bfgs::BfgsStop::function:
+    case rave::bfgs::BfgsStop::parameter: return RAVE_TERMINATION_CONVERGED;
+    case rave::bfgs::BfgsStop::max_iterations: return RAVE_TERMINATION_MAX_ITERATIONS;
+    case rave::bfgs::BfgsStop::line_search_failed: return RAVE_TERMINATION_NO_PROGRESS;
+  }
+  return RAVE_TERMINATION_UNKNOWN;
+}
+
+class BfgsSolver final : public rave::sdk::Solver {
+ public:
+  explicit BfgsSolver(ConfigReader& config) : options_(read_options(config)) {}
+
+  void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
+    const int dims = call.dimensions;
+    const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
+    rave::sdk::require_observable(call.problem, dims, w);
+    const rave::sdk::RobustObjective objective{call.problem, w, options_.loss, dims};
+    const rave::bfgs::Objective f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
+      Eigen::Vector3d v = Eigen::Vector3d::Zero(), g;
+      v.head(dims) = x;
+      const double cost = objective.value_and_gradient(v, &g);
+      gradient = g.head(dims);
+      return cost;
+    };
+    const Eigen::VectorXd start = call.initial_velocity.head(dims);
+    const rave::bfgs::BfgsSummary summary = rave::bfgs::minimize_bfgs(f, start, options_.minimizer);
+    if (!summary.x.allFinite() || !std::isfinite(summary.cost)) {
+      throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "bfgs: the iterate became NaN or infinite");
+    }
+    result.velocity.setZero();
+    result.velocity.head(dims) = summary.x;
+    result.final_cost = objective.value(result.velocity);
+    result.covariance =
+        rave::sdk::robust_covariance(call.problem, dims, w, options_.loss, result.velocity);
+    result.iterations = static_cast<uint32_t>(summary.iterations);
+    result.termination = termination_of(summary.stop);
+  }
+
+ private:
+  BfgsSolverOptions options_;
+};
+
+inline constexpr rave_option_info kBfgsOptions[] = {
+    rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"cauchy\"",
+                      "Loss rho: l2, truncated_l2, cauchy, huber, barron, geman_mcclure, welsch, "
+                      "l1_l2 or charbonnier (rave/sdk/losses.hpp)."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "loss_scale", "0.1",
+                      "Scale c of the loss [m/s], where it starts to down-weight a residual; > 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "barron_alpha", "1.0",
+                      "Shape alpha of the barron loss (Barron, CVPR 2019), from -inf to any "
+                      "finite value; 2 = L2, 0 = Cauchy-like, -2 = Geman-McClure."),
+    rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",
+                      "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean over the "
+                      "inliers)."),
+    rave::sdk::option(RAVE_VALUE_INT, "max_iterations", "200",
+                      "Most BFGS iterations; 1 to 100000."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "gradient_tolerance", "1e-10",
+                      "Stop when the gradient's largest component is at most this; >= 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "function_tolerance", "1e-14",
+                      "Stop when the cost changes by at most this fraction; >= 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "parameter_tolerance", "1e-12",
+                      "Stop when the step is at most this fraction of the velocity [m/s]; >= 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "wolfe_sufficient_decrease", "1e-4",
+                      "c1 of the Wolfe conditions; 0 < c1 < 0.5 and c1 < c2."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "wolfe_curvature", "0.9",
+                      "c2 of the strong Wolfe curvature condition; c1 < c2 < 1."),
+};
+
+}  // namespace
+
+RAVE_PLUGIN_LIBRARY(rave::sdk::describe_solver<BfgsSolver>(
+    "bfgs", "1.0.0", "Robust ego-velocity by BFGS with a strong-Wolfe line search", kBfgsOptions))

@@ -1,0 +1,172 @@
+// ceres - robust ego-velocity with Ceres Solver: one residual block per detection,
+// e_i = doppler_i + r_i . v (Kellner et al., ITSC 2013, eq. 3), its loss w_i rho (losses.hpp,
+// mapped exactly in ceres_losses.hpp), minimised by Levenberg-Marquardt (More, "The
+// Levenberg-Marquardt algorithm: implementation and theory", 1978; Ceres' robust loss handling
+// by Triggs et al., "Bundle adjustment - a modern synthesis", 1999, sec. 4.3) or, with
+// minimizer = "line_search", Ceres' line-search BFGS with a Wolfe line search. Starts from the
+// call's initial velocity. final_cost is sum_i w_i rho(e_i) of losses.hpp, which equals Ceres'
+// own cost; the covariance is sdk::robust_covariance, shared with the other solvers.
+#include <ceres/ceres.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ceres_losses.hpp"
+#include "rave/sdk/losses.hpp"
+#include "rave/sdk/plugin.hpp"
+#include "rave/sdk/robust.hpp"
+
+namespace {
+
+using rave::sdk::ConfigReader;
+using rave::sdk::Range;
+
+struct CeresSolverOptions {
+  rave::sdk::LossSpec loss{rave::sdk::LossKind::cauchy, 0.1, 1.0};
+  rave::sdk::WeightMode weights = rave::sdk::WeightMode::none;
+  bool line_search = false;  // minimizer = "line_search" (BFGS) instead of "trust_region" (LM)
+  int max_iterations = 100;
+  double function_tolerance = 1e-12;   // Ceres: |cost change| / cost
+  double gradient_tolerance = 1e-12;   // Ceres: |x - Proj(x - g)|_inf
+  double parameter_tolerance = 1e-12;  // Ceres: |step| <= tol (|x| + tol)
+};
+
+inline constexpr std::string_view kMinimizers[] = {"trust_region", "line_search"};
+
+CeresSolverOptions read_options(ConfigReader& config) {
+  CeresSolverOptions o;
+  o.loss = rave::sdk::read_loss_spec(config, o.loss);
+  o.weights = rave::sdk::read_weight_mode(config, o.weights);
+  o.line_search = config.get_string("minimizer", "trust_region", kMinimizers) == "line_search";
+  o.max_iterations = static_cast<int>(
+      config.get_int("max_iterations", o.max_iterations, Range::between(1, 100000)));
+  o.function_tolerance =
+      config.get_double("function_tolerance", o.function_tolerance, Range::at_least(0.0));
+  o.gradient_tolerance =
+      config.get_double("gradient_tolerance", o.gradient_tolerance, Range::at_least(0.0));
+  o.parameter_tolerance =
+      config.get_double("parameter_tolerance", o.parameter_tolerance, Range::at_least(0.0));
+  return o;
+}
+
+// e = doppler + r . v with its Jacobian r (z column absent in 2-D).
+class DopplerResidual final : public ceres::CostFunction {
+ public:
+  DopplerResidual(const Eigen::Vector3d& direction, double doppler, int dims)
+      : direction_(direction), doppler_(doppler), dims_(dims) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->push_back(dims);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* v = parameters[0];
+    double e = doppler_;
+    for (int k = 0; k < dims_; ++k) e += direction_(k) * v[k];
+    residuals[0] = e;
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      for (int k = 0; k < dims_; ++k) jacobians[0][k] = direction_(k);
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d direction_;
+  double doppler_;
+  int dims_;
+};
+
+class CeresSolver final : public rave::sdk::Solver {
+ public:
+  explicit CeresSolver(ConfigReader& config) : options_(read_options(config)) {}
+
+  void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
+    const rave::sdk::DopplerProblem& p = call.problem;
+    const int dims = call.dimensions;
+    const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
+    rave::sdk::require_observable(p, dims, w);
+
+    // The problem owns the cost functions; the losses live here so that one loss object serves
+    // every residual and each weight wraps it without copying.
+    ceres::Problem::Options problem_options;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    const std::unique_ptr<ceres::LossFunction> base = rave::ceres_solver::make_ceres_loss(options_.loss);
+    std::vector<std::unique_ptr<ceres::LossFunction>> scaled;
+    double v[3] = {call.initial_velocity.x(), call.initial_velocity.y(), call.initial_velocity.z()};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (w[i] == 0.0) continue;
+      ceres::LossFunction* loss = base.get();
+      if (w[i] != 1.0) {
+        scaled.push_back(
+            std::make_unique<ceres::ScaledLoss>(base.get(), w[i], ceres::DO_NOT_TAKE_OWNERSHIP));
+        loss = scaled.back().get();
+      }
+      problem.AddResidualBlock(new DopplerResidual(p.direction(i), p.doppler[i], dims), loss, v);
+    }
+
+    ceres::Solver::Options solver_options;
+    solver_options.minimizer_type = options_.line_search ? ceres::LINE_SEARCH : ceres::TRUST_REGION;
+    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    solver_options.line_search_direction_type = ceres::BFGS;
+    solver_options.line_search_type = ceres::WOLFE;  // BFGS needs the Wolfe conditions
+    solver_options.linear_solver_type = ceres::DENSE_QR;
+    solver_options.max_num_iterations = options_.max_iterations;
+    solver_options.function_tolerance = options_.function_tolerance;
+    solver_options.gradient_tolerance = options_.gradient_tolerance;
+    solver_options.parameter_tolerance = options_.parameter_tolerance;
+    solver_options.num_threads = 1;
+    solver_options.logging_type = ceres::SILENT;
+    solver_options.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &problem, &summary);
+    if (!summary.IsSolutionUsable()) {
+      throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "ceres: " + summary.message);
+    }
+    result.velocity.setZero();
+    for (int k = 0; k < dims; ++k) result.velocity(k) = v[k];
+    const rave::sdk::RobustObjective objective{p, w, options_.loss, dims};
+    result.final_cost = objective.value(result.velocity);
+    result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
+    result.iterations =
+        static_cast<uint32_t>(summary.num_successful_steps + summary.num_unsuccessful_steps);
+    result.termination = summary.termination_type == ceres::CONVERGENCE
+                             ? RAVE_TERMINATION_CONVERGED
+                             : summary.termination_type == ceres::NO_CONVERGENCE
+                                   ? RAVE_TERMINATION_MAX_ITERATIONS
+                                   : RAVE_TERMINATION_UNKNOWN;
+  }
+
+ private:
+  CeresSolverOptions options_;
+};
+
+inline constexpr rave_option_info kCeresOptions[] = {
+    rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"cauchy\"",
+                      "Loss rho: l2, truncated_l2, cauchy, huber, barron, geman_mcclure, welsch, "
+                      "l1_l2 or charbonnier (rave/sdk/losses.hpp)."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "loss_scale", "0.1",
+                      "Scale c of the loss [m/s], where it starts to down-weight a residual; > 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "barron_alpha", "1.0",
+                      "Shape alpha of the barron loss (Barron, CVPR 2019), from -inf to any "
+                      "finite value."),
+    rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",
+                      "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean over the "
+                      "inliers)."),
+    rave::sdk::option(RAVE_VALUE_STRING, "minimizer", "\"trust_region\"",
+                      "\"trust_region\" (Levenberg-Marquardt) or \"line_search\" (Ceres' BFGS "
+                      "with a Wolfe line search)."),
+    rave::sdk::option(RAVE_VALUE_INT, "max_iterations", "100", "Most iterations; 1 to 100000."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "function_tolerance", "1e-12",
+                      "Ceres' relative cost-change tolerance; >= 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "gradient_tolerance", "1e-12",
+                      "Ceres' gradient tolerance (largest component); >= 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "parameter_tolerance", "1e-12",
+                      "Ceres' relative step tolerance; >= 0."),
+};
+
+}  // namespace
+
+RAVE_PLUGIN_LIBRARY(rave::sdk::describe_solver<CeresSolver>(
+    "ceres", "1.0.0", "Robust ego-velocity with Ceres Solver (LM or line-search BFGS)",
+    kCeresOptions))

@@ -1,0 +1,161 @@
+// nlopt - robust ego-velocity with NLopt (S. G. Johnson, The NLopt nonlinear-optimization
+// package): minimises F(v) = sum_i w_i rho(e_i), e_i = doppler_i + r_i . v (Kellner et al.,
+// ITSC 2013, eq. 3; rho from rave/sdk/losses.hpp) with
+//   LD_LBFGS      limited-memory BFGS (Nocedal, Math. Comp. 35, 1980; Liu & Nocedal 1989),
+//   LD_SLSQP      sequential quadratic programming (Kraft, DFVLR-FB 88-28, 1988),
+//   LN_BOBYQA     derivative-free quadratic models (Powell, Cambridge NA2009/06),
+//   LN_NELDERMEAD the simplex method (Nelder & Mead, Comput. J. 7, 1965).
+// The gradient-based ones get the analytic gradient of sdk::RobustObjective. Starts from the
+// call's initial velocity; the covariance is sdk::robust_covariance, shared by all solvers.
+#include <nlopt.h>
+
+#include <string>
+#include <vector>
+
+#include "rave/sdk/losses.hpp"
+#include "rave/sdk/plugin.hpp"
+#include "rave/sdk/robust.hpp"
+
+namespace {
+
+using rave::sdk::ConfigReader;
+using rave::sdk::Range;
+
+inline constexpr std::string_view kAlgorithms[] = {"LD_LBFGS", "LD_SLSQP", "LN_BOBYQA",
+                                                   "LN_NELDERMEAD"};
+
+struct NloptSolverOptions {
+  rave::sdk::LossSpec loss{rave::sdk::LossKind::cauchy, 0.1, 1.0};
+  rave::sdk::WeightMode weights = rave::sdk::WeightMode::none;
+  nlopt_algorithm algorithm = NLOPT_LD_LBFGS;
+  double function_tolerance = 1e-14;   // nlopt ftol_rel
+  double parameter_tolerance = 1e-12;  // nlopt xtol_rel
+  int max_evaluations = 2000;
+  double initial_step = 0.5;  // [m/s], the first simplex / trust region of the derivative-free
+};
+
+nlopt_algorithm algorithm_from_name(const std::string& name) {
+  if (name == "LD_SLSQP") return NLOPT_LD_SLSQP;
+  if (name == "LN_BOBYQA") return NLOPT_LN_BOBYQA;
+  if (name == "LN_NELDERMEAD") return NLOPT_LN_NELDERMEAD;
+  return NLOPT_LD_LBFGS;
+}
+
+NloptSolverOptions read_options(ConfigReader& config) {
+  NloptSolverOptions o;
+  o.loss = rave::sdk::read_loss_spec(config, o.loss);
+  o.weights = rave::sdk::read_weight_mode(config, o.weights);
+  o.algorithm = algorithm_from_name(config.get_string("algorithm", "LD_LBFGS", kAlgorithms));
+  o.function_tolerance =
+      config.get_double("function_tolerance", o.function_tolerance, Range::at_least(0.0));
+  o.parameter_tolerance =
+      config.get_double("parameter_tolerance", o.parameter_tolerance, Range::at_least(0.0));
+  o.max_evaluations = static_cast<int>(
+      config.get_int("max_evaluations", o.max_evaluations, Range::between(1, 10000000)));
+  o.initial_step = config.get_double("initial_step", o.initial_step, Range::greater_than(0.0));
+  return o;
+}
+
+struct ObjectiveContext {
+  const rave::sdk::RobustObjective* objective;
+  int dims;
+};
+
+double nlopt_objective(unsigned n, const double* x, double* gradient, void* data) {
+  const auto* context = static_cast<const ObjectiveContext*>(data);
+  Eigen::Vector3d v = Eigen::Vector3d::Zero(), g;
+  for (unsigned k = 0; k < n; ++k) v(k) = x[k];
+  const double cost = context->objective->value_and_gradient(v, gradient != nullptr ? &g : nullptr);
+  if (gradient != nullptr) {
+    for (unsigned k = 0; k < n; ++k) gradient[k] = g(k);
+  }
+  return cost;
+}
+
+// An nlopt_opt that is destroyed on every path, exceptions included.
+struct NloptHandle {
+  nlopt_opt opt;
+  NloptHandle(nlopt_algorithm a, unsigned n) : opt(nlopt_create(a, n)) {}
+  ~NloptHandle() { nlopt_destroy(opt); }
+  NloptHandle(const NloptHandle&) = delete;
+  NloptHandle& operator=(const NloptHandle&) = delete;
+};
+
+class NloptSolver final : public rave::sdk::Solver {
+ public:
+  explicit NloptSolver(ConfigReader& config) : options_(read_options(config)) {}
+
+  void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
+    const rave::sdk::DopplerProblem& p = call.problem;
+    const int dims = call.dimensions;
+    const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
+    rave::sdk::require_observable(p, dims, w);
+    const rave::sdk::RobustObjective objective{p, w, options_.loss, dims};
+    ObjectiveContext context{&objective, dims};
+
+    const NloptHandle handle(options_.algorithm, static_cast<unsigned>(dims));
+    if (handle.opt == nullptr) throw rave::sdk::Error(RAVE_STATUS_INTERNAL_ERROR, "nlopt_create failed");
+    nlopt_set_min_objective(handle.opt, &nlopt_objective, &context);
+    nlopt_set_ftol_rel(handle.opt, options_.function_tolerance);
+    nlopt_set_xtol_rel(handle.opt, options_.parameter_tolerance);
+    nlopt_set_maxeval(handle.opt, options_.max_evaluations);
+    const double steps[3] = {options_.initial_step, options_.initial_step, options_.initial_step};
+    nlopt_set_initial_step(handle.opt, steps);
+
+    double x[3] = {call.initial_velocity.x(), call.initial_velocity.y(), call.initial_velocity.z()};
+    double cost = 0.0;
+    const nlopt_result code = nlopt_optimize(handle.opt, x, &cost);
+    // ROUNDOFF_LIMITED still leaves the best point found in x: at tight tolerances it is the
+    // normal end of L-BFGS, not a failure.
+    if (code < 0 && code != NLOPT_ROUNDOFF_LIMITED) {
+      throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED,
+                             std::string("nlopt: ") + nlopt_result_to_string(code));
+    }
+    result.velocity.setZero();
+    for (int k = 0; k < dims; ++k) result.velocity(k) = x[k];
+    if (!result.velocity.allFinite()) {
+      throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "nlopt: the solution is NaN or infinite");
+    }
+    result.final_cost = objective.value(result.velocity);
+    result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
+    result.iterations = static_cast<uint32_t>(nlopt_get_numevals(handle.opt));
+    result.termination = code == NLOPT_MAXEVAL_REACHED ? RAVE_TERMINATION_MAX_ITERATIONS
+                         : code == NLOPT_ROUNDOFF_LIMITED ? RAVE_TERMINATION_NO_PROGRESS
+                                                          : RAVE_TERMINATION_CONVERGED;
+  }
+
+ private:
+  NloptSolverOptions options_;
+};
+
+inline constexpr rave_option_info kNloptOptions[] = {
+    rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"cauchy\"",
+                      "Loss rho: l2, truncated_l2, cauchy, huber, barron, geman_mcclure, welsch, "
+                      "l1_l2 or charbonnier (rave/sdk/losses.hpp)."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "loss_scale", "0.1",
+                      "Scale c of the loss [m/s], where it starts to down-weight a residual; > 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "barron_alpha", "1.0",
+                      "Shape alpha of the barron loss (Barron, CVPR 2019), from -inf to any "
+                      "finite value."),
+    rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",
+                      "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean over the "
+                      "inliers)."),
+    rave::sdk::option(RAVE_VALUE_STRING, "algorithm", "\"LD_LBFGS\"",
+                      "NLopt algorithm: LD_LBFGS, LD_SLSQP (with gradient), LN_BOBYQA or "
+                      "LN_NELDERMEAD (derivative-free)."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "function_tolerance", "1e-14",
+                      "NLopt ftol_rel: stop when the cost changes by at most this fraction; >= 0."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "parameter_tolerance", "1e-12",
+                      "NLopt xtol_rel: stop when the step is at most this fraction of the "
+                      "velocity; >= 0."),
+    rave::sdk::option(RAVE_VALUE_INT, "max_evaluations", "2000",
+                      "Most objective evaluations; 1 to 10000000."),
+    rave::sdk::option(RAVE_VALUE_DOUBLE, "initial_step", "0.5",
+                      "First step of the derivative-free algorithms [m/s]; > 0."),
+};
+
+}  // namespace
+
+RAVE_PLUGIN_LIBRARY(rave::sdk::describe_solver<NloptSolver>(
+    "nlopt", "1.0.0", "Robust ego-velocity with NLopt (L-BFGS, SLSQP, BOBYQA, Nelder-Mead)",
+    kNloptOptions))
