@@ -11,3 +11,5 @@ add_dependencies(tls_test rave_plugin_tls rave_plugin_ls)
 rave_add_test(solver_agreement_test SOURCES solver_agreement_test.cpp
   LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
 add_dependencies(solver_agreement_test rave_plugin_bfgs rave_plugin_ceres rave_plugin_nlopt)
+
+rave_add_test(losses_test SOURCES losses_test.cpp LIBRARIES rave::sdk rave::synthetic)
