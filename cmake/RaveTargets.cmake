@@ -1,8 +1,11 @@
 # Helpers shared by the core, the plugins and the tests.
 
 # Warnings for our own targets only (never global flags).
+# -Wno-restrict: GCC 12 warns falsely on `"literal" + std::string` at -O2 and above
+# (GCC bug 105329, fixed in GCC 13); the warning has no true positive in this code base.
 function(rave_set_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
+    $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 endfunction()
 
 # rave_add_plugin(<name> SOURCES <files...> [LIBRARIES <targets...>])

@@ -1,0 +1,66 @@
+// The command-line parsing shared by the rave subcommands: `--name value` options and `--flag`s,
+// every unknown or incomplete one refused with the subcommand's usage.
+#pragma once
+
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rave::cli {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  // `valued` options take a value, `flags` do not; anything else not starting with "--" is a
+  // positional argument.
+  Args(int argc, char** argv, int first, std::set<std::string> valued, std::set<std::string> flags)
+      : valued_(std::move(valued)), flags_(std::move(flags)) {
+    for (int i = first; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--help" || a == "-h") {
+        help_ = true;
+      } else if (valued_.count(a) != 0) {
+        if (i + 1 >= argc) throw UsageError("option " + a + " needs a value");
+        values_[a] = argv[++i];
+      } else if (flags_.count(a) != 0) {
+        set_.insert(a);
+      } else if (a.rfind("--", 0) == 0) {
+        throw UsageError("unknown option " + a);
+      } else {
+        positional_.push_back(a);
+      }
+    }
+  }
+
+  bool help() const { return help_; }
+  bool flag(const std::string& name) const { return set_.count(name) != 0; }
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
+  std::string value(const std::string& name, const std::string& fallback = "") const {
+    const auto it = values_.find(name);
+    return it == values_.end() ? fallback : it->second;
+  }
+  std::string require(const std::string& name) const {
+    if (!has(name)) throw UsageError("missing required option " + name);
+    return value(name);
+  }
+  const std::vector<std::string>& positional() const { return positional_; }
+
+ private:
+  std::set<std::string> valued_, flags_, set_;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+// Subcommands: each returns the process exit code.
+int run_estimate(int argc, char** argv);
+int run_plugins(int argc, char** argv);
+int run_eval(int argc, char** argv);
+
+}  // namespace rave::cli

@@ -1,0 +1,45 @@
+// rave eval: accuracy of an estimates file against ground truth.
+#include <cstdio>
+
+#include "args.hpp"
+#include "rave/eval.hpp"
+#include "rave/io/estimates_csv.hpp"
+#include "rave/io/scan_source.hpp"
+
+namespace rave::cli {
+
+namespace {
+constexpr const char* kUsage =
+    "usage: rave eval --estimates FILE --truth FILE [--json]\n"
+    "\n"
+    "Per-axis RMSE and mean absolute error of the emitted estimates (status ok or\n"
+    "zero_velocity), the truth linearly interpolated at each estimate's stamp, and\n"
+    "coverage = emitted estimates / truth rows.\n"
+    "\n"
+    "  --estimates FILE  the output of rave estimate\n"
+    "  --truth FILE      stamp,vx,vy[,vz] (the data set's truth.csv)\n"
+    "  --json            print JSON instead of a table\n";
+}
+
+int run_eval(int argc, char** argv) {
+  const Args args(argc, argv, 2, {"--estimates", "--truth"}, {"--json"});
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (!args.positional().empty()) throw UsageError("unexpected argument " + args.positional()[0]);
+  const auto rows = io::read_estimates_csv(args.require("--estimates"));
+  const auto truth = io::read_truth_csv(args.require("--truth"));
+  std::vector<EstimateForEval> estimates;
+  estimates.reserve(rows.size());
+  for (const auto& r : rows) {
+    estimates.push_back({r.stamp, r.status == "ok" || r.status == "zero_velocity", r.status,
+                         r.velocity, r.vz_observable});
+  }
+  const EvalSummary summary = evaluate(estimates, truth);
+  std::fputs((args.flag("--json") ? format_summary_json(summary) : format_summary_table(summary)).c_str(),
+             stdout);
+  return 0;
+}
+
+}  // namespace rave::cli

@@ -1,0 +1,34 @@
+// rave/io/estimates_csv.hpp - the estimates file: one row per input scan.
+//
+// Header: stamp,vx,vy,vz,status,points,inliers,sigma_vx,sigma_vy,sigma_vz,runtime_us
+// status is ok, zero_velocity, rejected (by the feasibility filter; the refused estimate is
+// written) or failed (velocity columns empty). In 2-D, vz is 0 and sigma_vz is empty: vz is not
+// observable. With statistics, columns of each stage's statistics follow.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rave/pipeline/pipeline.hpp"
+
+namespace rave::io {
+
+struct EstimateColumns {
+  bool stats = false;  // add the rejector and solver statistics columns
+};
+
+std::string estimates_header(const EstimateColumns& columns);
+std::string format_estimate(const ScanEstimate& e, const EstimateColumns& columns);
+
+// One estimate as read back for scoring.
+struct EstimateRow {
+  double stamp = 0.0;
+  std::string status;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Constant(NAN);
+  bool vz_observable = true;  // false when sigma_vz is empty (a 2-D estimate)
+};
+
+std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file);
+
+}  // namespace rave::io

@@ -1,0 +1,59 @@
+// rave/io/scan_source.hpp - where scans come from: one interface for every data format.
+//
+// A ScanSource yields the scans of one sequence in time order, with ground truth when the format
+// carries it. open_source() picks the reader from the path: a `.csv` file (the canonical format),
+// or a folder holding `scans.csv`. Readers for further formats register in the table in
+// scan_source.cpp; every `rave` subcommand that reads scans goes through open_source().
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rave/scan.hpp"
+
+namespace rave::io {
+
+struct SourceOptions {
+  // Drop detections with a bad number, NaN/Inf or a stamp that goes backwards, instead of
+  // stopping with an error; the count is reported in ScanSource::notes().
+  bool skip_bad_rows = false;
+  // Ground truth file; when empty, a reader looks for the format's usual companion file
+  // (truth.csv beside scans.csv).
+  std::filesystem::path truth;
+  // For message-based formats (bags): the topic with the radar scans and a field preset name.
+  std::string topic;
+  std::string fields;
+};
+
+class ScanSource {
+ public:
+  virtual ~ScanSource() = default;
+  // Fills `scan` with the next scan; false after the last one. Throws InputError on bad data.
+  virtual bool next(Scan& scan) = 0;
+  // Ground truth of the sequence, or nullptr when there is none.
+  virtual const std::vector<TruthSample>* truth() const { return nullptr; }
+  // Things the user should know (rows skipped, fallbacks taken), filled as reading goes.
+  virtual std::vector<std::string> notes() const { return {}; }
+  // The path or name of the sequence, for messages and result tables.
+  virtual std::string name() const = 0;
+};
+
+std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
+                                        const SourceOptions& options = {});
+
+// Reads every scan of a source (a convenience for tools that need random access).
+std::vector<Scan> read_all(ScanSource& source);
+
+// The canonical CSV (header `stamp,x,y,z,doppler` plus optional `snr`, `rcs`, `label`, in any
+// order; unknown columns are ignored). Rows of one scan share one stamp. Parsed eagerly.
+std::unique_ptr<ScanSource> open_scans_csv(const std::filesystem::path& file,
+                                           const SourceOptions& options);
+
+// `stamp,vx,vy[,vz]`, stamps strictly increasing.
+std::vector<TruthSample> read_truth_csv(const std::filesystem::path& file);
+
+}  // namespace rave::io

@@ -1,0 +1,114 @@
+#include "rave/eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace rave {
+
+std::optional<Eigen::Vector3d> interpolate_truth(std::span<const TruthSample> truth, double stamp) {
+  if (truth.empty() || stamp < truth.front().stamp || stamp > truth.back().stamp) {
+    return std::nullopt;
+  }
+  const auto after = std::lower_bound(truth.begin(), truth.end(), stamp,
+                                      [](const TruthSample& t, double s) { return t.stamp < s; });
+  if (after->stamp == stamp || after == truth.begin()) return after->velocity;
+  const auto before = after - 1;
+  const double a = (stamp - before->stamp) / (after->stamp - before->stamp);
+  return Eigen::Vector3d((1.0 - a) * before->velocity + a * after->velocity);
+}
+
+EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const TruthSample> truth) {
+  EvalSummary s;
+  s.truth_rows = truth.size();
+  s.estimates = estimates.size();
+  Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero(), sum_abs = Eigen::Vector3d::Zero();
+  double speed_sq = 0.0;
+  bool any_3d = false;
+  for (const EstimateForEval& e : estimates) {
+    if (e.status == "ok") ++s.ok;
+    if (e.status == "zero_velocity") ++s.zero_velocity;
+    if (e.status == "rejected") ++s.rejected;
+    if (e.status == "failed") ++s.failed;
+    if (!e.emitted) continue;
+    ++s.emitted;
+    const auto t = interpolate_truth(truth, e.stamp);
+    if (!t) continue;
+    ++s.scored;
+    any_3d = any_3d || e.vz_observable;
+    const Eigen::Vector3d err = e.velocity - *t;
+    sum_sq += err.cwiseAbs2();
+    sum_abs += err.cwiseAbs();
+    const double speed_error = e.vz_observable ? e.velocity.norm() - t->norm()
+                                               : e.velocity.head<2>().norm() - t->head<2>().norm();
+    speed_sq += speed_error * speed_error;
+  }
+  s.coverage = s.truth_rows > 0 ? static_cast<double>(s.emitted) / static_cast<double>(s.truth_rows) : 0.0;
+  if (s.scored > 0) {
+    const double n = static_cast<double>(s.scored);
+    s.errors.rmse = (sum_sq / n).cwiseSqrt();
+    s.errors.mae = sum_abs / n;
+    s.speed_rmse = std::sqrt(speed_sq / n);
+  }
+  s.errors.vz_observable = any_3d;
+  if (!any_3d) {
+    s.errors.rmse.z() = NAN;
+    s.errors.mae.z() = NAN;
+  }
+  return s;
+}
+
+namespace {
+
+std::string number(double v, const char* format = "%.4f") {
+  if (!std::isfinite(v)) return "n/a";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+}  // namespace
+
+std::string format_summary_table(const EvalSummary& s) {
+  auto row = [](const char* name, const Eigen::Vector3d& v) {
+    char line[128];
+    std::snprintf(line, sizeof line, "%-6s %8s %8s %8s  m/s\n", name, number(v.x()).c_str(),
+                  number(v.y()).c_str(), number(v.z()).c_str());
+    return std::string(line);
+  };
+  std::string out = "           vx       vy       vz\n" + row("RMSE", s.errors.rmse) + row("MAE", s.errors.mae);
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "speed RMSE %s m/s\ncoverage %.1f %% (%zu emitted of %zu truth rows; %zu scored)\n"
+                "status: %zu ok, %zu zero_velocity, %zu rejected, %zu failed\n",
+                number(s.speed_rmse).c_str(), 100.0 * s.coverage, s.emitted, s.truth_rows, s.scored,
+                s.ok, s.zero_velocity, s.rejected, s.failed);
+  out += line;
+  if (!s.errors.vz_observable) out += "vz: not observable (2-D estimates), not scored\n";
+  return out;
+}
+
+std::string format_summary_json(const EvalSummary& s) {
+  auto vec = [](const Eigen::Vector3d& v) {
+    return "{\"vx\": " + json_number(v.x()) + ", \"vy\": " + json_number(v.y()) +
+           ", \"vz\": " + json_number(v.z()) + "}";
+  };
+  return "{\"rmse\": " + vec(s.errors.rmse) + ", \"mae\": " + vec(s.errors.mae) +
+         ", \"speed_rmse\": " + json_number(s.speed_rmse) +
+         ", \"coverage\": " + json_number(s.coverage) +
+         ", \"truth_rows\": " + std::to_string(s.truth_rows) +
+         ", \"estimates\": " + std::to_string(s.estimates) +
+         ", \"emitted\": " + std::to_string(s.emitted) + ", \"scored\": " + std::to_string(s.scored) +
+         ", \"ok\": " + std::to_string(s.ok) + ", \"zero_velocity\": " + std::to_string(s.zero_velocity) +
+         ", \"rejected\": " + std::to_string(s.rejected) + ", \"failed\": " + std::to_string(s.failed) +
+         ", \"vz_observable\": " + (s.errors.vz_observable ? "true" : "false") + "}\n";
+}
+
+}  // namespace rave

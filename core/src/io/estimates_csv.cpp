@@ -1,0 +1,114 @@
+#include "rave/io/estimates_csv.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "rave/io/csv.hpp"
+
+namespace rave::io {
+
+namespace {
+
+void append(std::string& line, const char* format, double value) {
+  char buffer[64];
+  if (std::isfinite(value)) {
+    std::snprintf(buffer, sizeof buffer, format, value);
+    line += buffer;
+  }
+  line += ',';
+}
+
+const char* termination_name(rave_termination t) {
+  switch (t) {
+    case RAVE_TERMINATION_CLOSED_FORM: return "closed_form";
+    case RAVE_TERMINATION_CONVERGED: return "converged";
+    case RAVE_TERMINATION_CONFIDENCE_REACHED: return "confidence_reached";
+    case RAVE_TERMINATION_MAX_ITERATIONS: return "max_iterations";
+    case RAVE_TERMINATION_NO_PROGRESS: return "no_progress";
+    case RAVE_TERMINATION_ALL_INLIERS: return "all_inliers";
+    default: return "unknown";
+  }
+}
+
+}  // namespace
+
+std::string estimates_header(const EstimateColumns& columns) {
+  std::string header = "stamp,vx,vy,vz,status,points,inliers,sigma_vx,sigma_vy,sigma_vz,runtime_us";
+  if (columns.stats) {
+    header += ",gated,rejector_iterations,rejector_score,rejector_termination,"
+              "rejector_degenerate_samples,prior_used,solver_iterations,solver_cost,"
+              "solver_termination,failure";
+  }
+  return header + "\n";
+}
+
+std::string format_estimate(const ScanEstimate& e, const EstimateColumns& columns) {
+  std::string line;
+  line.reserve(160);
+  append(line, "%.6f", e.stamp);
+  for (int k = 0; k < 3; ++k) append(line, "%.6f", e.velocity(k));
+  line += status_name(e.status);
+  line += ',' + std::to_string(e.points) + ',' + std::to_string(e.inliers) + ',';
+  for (int k = 0; k < 3; ++k) {
+    const double variance = e.covariance(k, k);
+    append(line, "%.6g", variance >= 0.0 ? std::sqrt(variance) : NAN);
+  }
+  char runtime[32];
+  std::snprintf(runtime, sizeof runtime, "%.1f", e.runtime_us);
+  line += runtime;
+  if (columns.stats) {
+    line += ',' + std::to_string(e.gated) + ',';
+    if (e.has_rejector_stats) {
+      line += std::to_string(e.rejector.iterations) + ',';
+      append(line, "%.6g", e.rejector.score);
+      line += std::string(termination_name(e.rejector.termination)) + ',' +
+              std::to_string(e.rejector.degenerate_samples) + ',' +
+              std::to_string(e.rejector.prior_used) + ',';
+    } else {
+      line += ",,,,,";
+    }
+    if (e.has_solver_stats) {
+      line += std::to_string(e.solver.iterations) + ',';
+      append(line, "%.9g", e.solver.final_cost);
+      line += termination_name(e.solver.termination);
+    } else {
+      line += ",";
+    }
+    // The failure reason is free text: keep the CSV parseable.
+    std::string reason = e.failure;
+    for (char& c : reason) {
+      if (c == ',' || c == '\n' || c == '\r') c = ';';
+    }
+    line += ',' + reason;
+  }
+  return line + '\n';
+}
+
+std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file) {
+  CsvReader csv(file);
+  const int c_stamp = csv.require("stamp");
+  const int c_vx = csv.require("vx");
+  const int c_vy = csv.require("vy");
+  const int c_vz = csv.require("vz");
+  const int c_status = csv.require("status");
+  const int c_sigma_vz = csv.column("sigma_vz");
+  std::vector<EstimateRow> rows;
+  while (csv.next_row()) {
+    EstimateRow row;
+    row.stamp = csv.finite_number(c_stamp);
+    row.status = std::string(csv.field(c_status));
+    if (row.status != "ok" && row.status != "zero_velocity" && row.status != "rejected" &&
+        row.status != "failed") {
+      throw InputError(csv.where() + "column 'status': expected ok, zero_velocity, rejected or "
+                       "failed, found '" + row.status + "'");
+    }
+    if (row.status == "ok" || row.status == "zero_velocity") {
+      row.velocity = {csv.finite_number(c_vx), csv.finite_number(c_vy), csv.finite_number(c_vz)};
+      row.vz_observable = c_sigma_vz < 0 || !csv.field(c_sigma_vz).empty();
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace rave::io
