@@ -175,7 +175,14 @@ inline BfgsSummary minimize_bfgs(const Objective& f, Eigen::VectorXd x, const Bf
     // update below is skipped if it gives no positive curvature); only no decrease at all stops.
     strong_wolfe_line_search(f, x, direction, start, first_step, o.line_search, accepted,
                              summary.evaluations);
-    if (accepted.step <= 0.0) return finish(BfgsStop::line_search_failed);
+    if (accepted.step <= 0.0) {
+      // The decrease the quadratic model predicts for the full step, -g.p/2, below the rounding
+      // of F itself cannot be resolved by any line search: F has converged to machine
+      // precision, which is the function tolerance at its tightest, not a failure.
+      const double rounding = 8.0 * std::numeric_limits<double>::epsilon() * std::abs(cost);
+      return finish(-0.5 * start.slope <= rounding ? BfgsStop::function
+                                                   : BfgsStop::line_search_failed);
+    }
     summary.iterations = k + 1;
     const Eigen::VectorXd s = accepted.step * direction;
     const Eigen::VectorXd y = accepted.gradient - gradient;

@@ -13,3 +13,7 @@ rave_add_test(solver_agreement_test SOURCES solver_agreement_test.cpp
 add_dependencies(solver_agreement_test rave_plugin_bfgs rave_plugin_ceres rave_plugin_nlopt)
 
 rave_add_test(losses_test SOURCES losses_test.cpp LIBRARIES rave::sdk rave::synthetic)
+
+rave_add_test(robust_loss_test SOURCES robust_loss_test.cpp LIBRARIES rave::synthetic ${CMAKE_DL_LIBS}
+  LABELS accuracy)
+add_dependencies(robust_loss_test rave_plugin_bfgs rave_plugin_ls)
