@@ -140,8 +140,9 @@ GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::V
       e2[i] = e * e;
     }
     const bool settled = o.surrogate == Surrogate::tls || mu <= 1.0;
-    const bool small_change =
-        std::abs(cost - previous_cost) <= o.cost_tolerance * std::max(previous_cost, 1e-300);
+    const bool small_change = std::isfinite(previous_cost) &&
+                              std::abs(cost - previous_cost) <=
+                                  o.cost_tolerance * std::max(previous_cost, 1e-300);
     if ((o.surrogate == Surrogate::tls && binary) || (settled && small_change)) {
       return finish(mu, RAVE_TERMINATION_CONVERGED);
     }

@@ -1,3 +1,12 @@
 # Outlier rejectors: the generic sampling loop, each rejector's logic compiled in directly, and
 # the built plugin modules through the C ABI (dlopen from RAVE_BUILD_PLUGIN_DIR).
+set(rejector_sources
+  "${PROJECT_SOURCE_DIR}/plugins/ransac/ransac.cpp"
+  "${PROJECT_SOURCE_DIR}/plugins/mlesac/mlesac.cpp"
+  "${PROJECT_SOURCE_DIR}/plugins/gnc/gnc.cpp"
+  "${PROJECT_SOURCE_DIR}/plugins/none/none.cpp")
+
 rave_add_test(sampling_test SOURCES sampling_test.cpp LIBRARIES rave::sdk)
+
+rave_add_test(rejectors_test SOURCES rejectors_test.cpp ${rejector_sources}
+  LIBRARIES rave::synthetic)
