@@ -17,3 +17,8 @@ rave_add_test(losses_test SOURCES losses_test.cpp LIBRARIES rave::sdk rave::synt
 rave_add_test(robust_loss_test SOURCES robust_loss_test.cpp LIBRARIES rave::synthetic ${CMAKE_DL_LIBS}
   LABELS accuracy)
 add_dependencies(robust_loss_test rave_plugin_bfgs rave_plugin_ls)
+
+rave_add_test(solver_options_test SOURCES solver_options_test.cpp
+  LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
+add_dependencies(solver_options_test rave_plugin_ls rave_plugin_tls rave_plugin_bfgs
+  rave_plugin_ceres rave_plugin_nlopt)
