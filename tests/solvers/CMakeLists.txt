@@ -22,3 +22,6 @@ rave_add_test(solver_options_test SOURCES solver_options_test.cpp
   LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
 add_dependencies(solver_options_test rave_plugin_ls rave_plugin_tls rave_plugin_bfgs
   rave_plugin_ceres rave_plugin_nlopt)
+
+rave_add_test(bfgs_minimizer_test SOURCES bfgs_minimizer_test.cpp LIBRARIES Eigen3::Eigen)
+rave_add_test(ceres_losses_test SOURCES ceres_losses_test.cpp LIBRARIES rave::sdk Ceres::ceres)
