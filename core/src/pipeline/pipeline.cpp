@@ -189,8 +189,14 @@ void Pipeline::run_stages(const Scan& scan, uint64_t scan_index, ScanEstimate& o
   sin.dimensions = static_cast<uint32_t>(dims);
   sin.detections = detections;
   sin.inlier_mask = mask_.data();
-  // Warm start: the rejector's estimate comes from this very scan, so it beats the prior.
-  for (int k = 0; k < 3; ++k) sin.initial_velocity[k] = rout.velocity[k];
+  // Warm start: a rejector's estimate comes from this very scan, so it beats the prior. But a
+  // rejector that kept every detection (`none`) returns plain LS over the outliers too, a start
+  // from which a non-convex loss such as Cauchy can fall into the wrong minimum: then the last
+  // accepted estimate (the paper's warm start) is the better starting point.
+  const bool rejected_nothing = out.rejector.termination == RAVE_TERMINATION_ALL_INLIERS;
+  for (int k = 0; k < 3; ++k) {
+    sin.initial_velocity[k] = rejected_nothing && prior ? (*prior)(k) : rout.velocity[k];
+  }
   rave_solver_output sout{};
   sout.struct_size = sizeof sout;
   out.solver.struct_size = sizeof out.solver;

@@ -151,9 +151,11 @@ void PluginRegistry::load_library(const std::filesystem::path& library) {
     }
     for (const PluginInfo& p : plugins_) {
       if (std::strcmp(p.descriptor->id, d->id) == 0) {
+        // The message is built before dlclose: d->id lives in the library being unloaded.
+        const std::string message = name + ": duplicate plugin id '" + d->id +
+                                    "', already provided by " + p.library.string();
         dlclose(handle);
-        throw PluginError(name + ": duplicate plugin id '" + d->id + "', already provided by " +
-                          p.library.string());
+        throw PluginError(message);
       }
     }
     found.push_back({d, canonical, table->abi_version});

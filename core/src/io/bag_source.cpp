@@ -1,0 +1,371 @@
+// The ROS 1 bag reader (rave/io/bag_source.hpp).
+//
+// Compiled as C++17 in its own library (core/core.cmake): the generated ROS 1 message headers use
+// std::allocator<void>::rebind, which C++20 removed. Keep this file free of C++20.
+#include "rave/io/bag_source.hpp"
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <geometry_msgs/TwistWithCovarianceStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <set>
+
+#include "rave/error.hpp"
+
+namespace rave::io {
+
+const std::vector<BagFieldPreset>& bag_field_presets() {
+  static const std::vector<BagFieldPreset> presets = {
+      {"irs", {"x", "y", "z", "snr_db", "noise_db", "v_doppler_mps"}, "v_doppler_mps", "snr_db"},
+      {"coloradar", {"x", "y", "z", "intensity", "range", "doppler"}, "doppler", "intensity"},
+      {"ti_mmwave", {"x", "y", "z", "intensity", "velocity"}, "velocity", "intensity"},
+  };
+  return presets;
+}
+
+namespace {
+
+std::string preset_names() {
+  std::string names;
+  for (const auto& p : bag_field_presets()) names += (names.empty() ? "" : ", ") + p.name;
+  return names;
+}
+
+// One field of a PointCloud2, ready to read a double from a point.
+struct FieldReader {
+  uint32_t offset = 0;
+  uint8_t datatype = 0;
+
+  double read(const uint8_t* point) const {
+    const uint8_t* p = point + offset;
+    switch (datatype) {
+      case sensor_msgs::PointField::INT8: { int8_t v; std::memcpy(&v, p, 1); return v; }
+      case sensor_msgs::PointField::UINT8: return *p;
+      case sensor_msgs::PointField::INT16: { int16_t v; std::memcpy(&v, p, 2); return v; }
+      case sensor_msgs::PointField::UINT16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
+      case sensor_msgs::PointField::INT32: { int32_t v; std::memcpy(&v, p, 4); return v; }
+      case sensor_msgs::PointField::UINT32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+      case sensor_msgs::PointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
+      default: { double v; std::memcpy(&v, p, 8); return v; }
+    }
+  }
+};
+
+uint32_t datatype_size(uint8_t datatype) {
+  switch (datatype) {
+    case sensor_msgs::PointField::INT8:
+    case sensor_msgs::PointField::UINT8: return 1;
+    case sensor_msgs::PointField::INT16:
+    case sensor_msgs::PointField::UINT16: return 2;
+    case sensor_msgs::PointField::INT32:
+    case sensor_msgs::PointField::UINT32:
+    case sensor_msgs::PointField::FLOAT32: return 4;
+    case sensor_msgs::PointField::FLOAT64: return 8;
+    default: return 0;
+  }
+}
+
+std::string field_names(const sensor_msgs::PointCloud2& cloud) {
+  std::string names;
+  for (const auto& f : cloud.fields) names += (names.empty() ? "" : ",") + f.name;
+  return names;
+}
+
+std::string topics_of_type(const rosbag::Bag& bag, const std::string& datatype) {
+  rosbag::View all(bag);
+  std::set<std::string> topics;
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+    if (datatype.empty() || c->datatype == datatype) topics.insert(c->topic + " (" + c->datatype + ")");
+  }
+  std::string list;
+  for (const auto& t : topics) list += (list.empty() ? "" : ", ") + t;
+  return list.empty() ? "none" : list;
+}
+
+// The datatype of a topic, or "" when the bag has no such topic.
+std::string topic_datatype(const rosbag::Bag& bag, const std::string& topic) {
+  rosbag::View view(bag, rosbag::TopicQuery(topic));
+  for (const rosbag::ConnectionInfo* c : view.getConnections()) return c->datatype;
+  return "";
+}
+
+double stamp_or_record_time(const ros::Time& header, const rosbag::MessageInstance& m, bool& fell_back) {
+  if (header.isZero()) {
+    fell_back = true;
+    return m.getTime().toSec();
+  }
+  return header.toSec();
+}
+
+class BagScanSource final : public ScanSource {
+ public:
+  BagScanSource(const std::filesystem::path& file, const SourceOptions& options) : name_(file.string()) {
+    rosbag::Bag bag;
+    try {
+      bag.open(file.string(), rosbag::bagmode::Read);
+    } catch (const rosbag::BagException& e) {
+      throw InputError(name_ + ": expected a ROS 1 bag (format 2.0), could not open it: " + e.what());
+    }
+    try {
+      topic_ = choose_topic(bag, options.topic);
+      read_scans(bag, options);
+      if (!options.truth_topic.empty()) {
+        read_truth_topic(bag, options);
+      } else if (!options.truth.empty()) {
+        truth_ = read_truth_csv(options.truth);
+      }
+    } catch (const rosbag::BagException& e) {
+      throw InputError(name_ + ": reading the bag failed: " + e.what());
+    } catch (const ros::Exception& e) {
+      throw InputError(name_ + ": a message could not be decoded: " + e.what());
+    }
+  }
+
+  bool next(Scan& scan) override {
+    if (cursor_ >= scans_.size()) return false;
+    scan = std::move(scans_[cursor_++]);
+    return true;
+  }
+  const std::vector<TruthSample>* truth() const override { return truth_.empty() ? nullptr : &truth_; }
+  std::vector<std::string> notes() const override { return notes_; }
+  std::string name() const override { return name_; }
+
+ private:
+  std::string choose_topic(const rosbag::Bag& bag, const std::string& requested) {
+    const std::string pointcloud = "sensor_msgs/PointCloud2";
+    if (!requested.empty()) {
+      const std::string datatype = topic_datatype(bag, requested);
+      if (datatype != pointcloud) {
+        throw InputError(name_ + ": topic '" + requested + "': expected a " + pointcloud +
+                         " topic, found " + (datatype.empty() ? "no such topic" : datatype) +
+                         "; PointCloud2 topics in the bag: " + topics_of_type(bag, pointcloud));
+      }
+      return requested;
+    }
+    rosbag::View all(bag);
+    std::set<std::string> candidates;
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+      if (c->datatype == pointcloud) candidates.insert(c->topic);
+    }
+    if (candidates.size() != 1) {
+      throw InputError(name_ + ": expected --topic (the bag has " + std::to_string(candidates.size()) +
+                       " " + pointcloud + " topics); topics in the bag: " + topics_of_type(bag, ""));
+    }
+    notes_.push_back(name_ + ": reading the only PointCloud2 topic, " + *candidates.begin());
+    return *candidates.begin();
+  }
+
+  const BagFieldPreset& choose_preset(const sensor_msgs::PointCloud2& cloud, const std::string& requested) {
+    if (!requested.empty()) {
+      for (const auto& p : bag_field_presets()) {
+        if (p.name == requested) return p;
+      }
+      throw InputError(name_ + ": --fields: expected one of " + preset_names() + ", found '" +
+                       requested + "'");
+    }
+    for (const auto& p : bag_field_presets()) {
+      const bool all = std::all_of(p.fields.begin(), p.fields.end(), [&](const std::string& name) {
+        return std::any_of(cloud.fields.begin(), cloud.fields.end(),
+                           [&](const sensor_msgs::PointField& f) { return f.name == name; });
+      });
+      if (all) {
+        notes_.push_back(name_ + ": topic " + topic_ + ": fields " + field_names(cloud) +
+                         " match the preset '" + p.name + "'");
+        return p;
+      }
+    }
+    throw InputError(name_ + ": topic " + topic_ + ": expected --fields (one of " + preset_names() +
+                     "); no preset matches the message's fields " + field_names(cloud));
+  }
+
+  FieldReader field(const sensor_msgs::PointCloud2& cloud, const std::string& wanted,
+                    const BagFieldPreset& preset, std::size_t message) const {
+    for (const auto& f : cloud.fields) {
+      if (f.name != wanted) continue;
+      const uint32_t size = datatype_size(f.datatype);
+      if (size == 0 || f.offset + size > cloud.point_step) {
+        throw InputError(name_ + ": topic " + topic_ + ", message " + std::to_string(message) +
+                         ": field '" + wanted + "': expected a numeric PointField inside point_step " +
+                         std::to_string(cloud.point_step) + ", found datatype " +
+                         std::to_string(f.datatype) + " at offset " + std::to_string(f.offset));
+      }
+      return {f.offset, f.datatype};
+    }
+    throw InputError(name_ + ": topic " + topic_ + ", message " + std::to_string(message) +
+                     ": expected the field '" + wanted + "' of the preset '" + preset.name +
+                     "', found fields " + field_names(cloud));
+  }
+
+  void read_scans(const rosbag::Bag& bag, const SourceOptions& options) {
+    rosbag::View view(bag, rosbag::TopicQuery(topic_));
+    const BagFieldPreset* preset = nullptr;
+    std::size_t message = 0, record_time_stamps = 0, dropped_points = 0, dropped_scans = 0;
+    double last_stamp = -INFINITY;
+    for (const rosbag::MessageInstance& m : view) {
+      const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
+      if (!cloud) continue;
+      const std::string where = name_ + ": topic " + topic_ + ", message " + std::to_string(message);
+      if (preset == nullptr) preset = &choose_preset(*cloud, options.fields);
+      if (cloud->is_bigendian) {
+        throw InputError(where + ": expected a little-endian PointCloud2, found is_bigendian = true");
+      }
+      const std::size_t points = static_cast<std::size_t>(cloud->width) * cloud->height;
+      if (cloud->data.size() < points * cloud->point_step && cloud->height <= 1) {
+        throw InputError(where + ": expected " + std::to_string(points * cloud->point_step) +
+                         " bytes of point data (width x height x point_step), found " +
+                         std::to_string(cloud->data.size()));
+      }
+      if (cloud->height > 1 && cloud->data.size() < static_cast<std::size_t>(cloud->row_step) * cloud->height) {
+        throw InputError(where + ": expected " + std::to_string(cloud->row_step * cloud->height) +
+                         " bytes of point data (row_step x height), found " + std::to_string(cloud->data.size()));
+      }
+      const FieldReader fx = field(*cloud, "x", *preset, message);
+      const FieldReader fy = field(*cloud, "y", *preset, message);
+      const FieldReader fz = field(*cloud, "z", *preset, message);
+      const FieldReader fd = field(*cloud, preset->doppler, *preset, message);
+      const FieldReader fs = field(*cloud, preset->snr, *preset, message);
+      bool fell_back = false;
+      const double stamp = stamp_or_record_time(cloud->header.stamp, m, fell_back);
+      if (fell_back) ++record_time_stamps;
+      ++message;
+      if (stamp < last_stamp) {
+        if (!options.skip_bad_rows) {
+          throw InputError(where + ": expected a stamp >= " + std::to_string(last_stamp) +
+                           " (scans in time order), found " + std::to_string(stamp));
+        }
+        ++dropped_scans;
+        continue;
+      }
+      last_stamp = stamp;
+      Scan scan;
+      scan.stamp = stamp;
+      scan.reserve(points);
+      scan.snr.reserve(points);
+      for (uint32_t row = 0; row < cloud->height; ++row) {
+        for (uint32_t column = 0; column < cloud->width; ++column) {
+          const uint8_t* point = cloud->data.data() + static_cast<std::size_t>(row) * cloud->row_step +
+                                 static_cast<std::size_t>(column) * cloud->point_step;
+          const double x = fx.read(point), y = fy.read(point), z = fz.read(point);
+          const double doppler = fd.read(point), snr = fs.read(point);
+          if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || !std::isfinite(doppler) ||
+              !std::isfinite(snr) || (x == 0.0 && y == 0.0 && z == 0.0)) {
+            ++dropped_points;
+            continue;
+          }
+          scan.x.push_back(x);
+          scan.y.push_back(y);
+          scan.z.push_back(z);
+          scan.doppler.push_back(doppler);
+          scan.snr.push_back(snr);
+        }
+      }
+      scans_.push_back(std::move(scan));
+    }
+    if (message == 0) {
+      throw InputError(name_ + ": topic " + topic_ + ": expected sensor_msgs/PointCloud2 messages, found none");
+    }
+    if (record_time_stamps > 0) {
+      notes_.push_back(name_ + ": topic " + topic_ + ": " + std::to_string(record_time_stamps) + " of " +
+                       std::to_string(message) +
+                       " scans have header stamp 0; their stamp is the bag's record time");
+    }
+    if (dropped_points > 0) {
+      notes_.push_back(name_ + ": topic " + topic_ + ": dropped " + std::to_string(dropped_points) +
+                       " point(s) with a non-finite value or at the origin");
+    }
+    if (dropped_scans > 0) {
+      notes_.push_back(name_ + ": topic " + topic_ + ": skipped " + std::to_string(dropped_scans) +
+                       " scan(s) whose stamp goes backwards");
+    }
+  }
+
+  void read_truth_topic(const rosbag::Bag& bag, const SourceOptions& options) {
+    const std::string& topic = options.truth_topic;
+    const std::string datatype = topic_datatype(bag, topic);
+    const std::string where = name_ + ": truth topic '" + topic + "'";
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    std::vector<BodyTwist> twists;
+    std::vector<BodyPose> poses;
+    bool fell_back = false;
+    const auto twist_of = [](const geometry_msgs::Twist& t, double stamp) {
+      BodyTwist b;
+      b.stamp = stamp;
+      b.linear = {t.linear.x, t.linear.y, t.linear.z};
+      b.angular = {t.angular.x, t.angular.y, t.angular.z};
+      return b;
+    };
+    for (const rosbag::MessageInstance& m : view) {
+      if (datatype == "geometry_msgs/TwistStamped") {
+        const auto msg = m.instantiate<geometry_msgs::TwistStamped>();
+        if (msg) twists.push_back(twist_of(msg->twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
+      } else if (datatype == "geometry_msgs/TwistWithCovarianceStamped") {
+        const auto msg = m.instantiate<geometry_msgs::TwistWithCovarianceStamped>();
+        if (msg) twists.push_back(twist_of(msg->twist.twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
+      } else if (datatype == "nav_msgs/Odometry") {
+        const auto msg = m.instantiate<nav_msgs::Odometry>();
+        if (msg) twists.push_back(twist_of(msg->twist.twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
+      } else if (datatype == "geometry_msgs/PoseStamped") {
+        const auto msg = m.instantiate<geometry_msgs::PoseStamped>();
+        if (!msg) continue;
+        BodyPose p;
+        p.stamp = stamp_or_record_time(msg->header.stamp, m, fell_back);
+        const auto& q = msg->pose.orientation;
+        p.position = {msg->pose.position.x, msg->pose.position.y, msg->pose.position.z};
+        p.orientation = Eigen::Quaterniond(q.w, q.x, q.y, q.z);
+        if (p.orientation.norm() < 1e-9) {
+          throw InputError(where + ": expected a unit quaternion, found one of norm 0");
+        }
+        poses.push_back(p);
+      } else {
+        throw InputError(where + ": expected geometry_msgs/TwistStamped, "
+                         "geometry_msgs/TwistWithCovarianceStamped, nav_msgs/Odometry or "
+                         "geometry_msgs/PoseStamped, found " +
+                         (datatype.empty() ? "no such topic; topics in the bag: " + topics_of_type(bag, "")
+                                           : datatype));
+      }
+    }
+    if (!poses.empty()) twists = twists_from_poses(poses, where);
+    if (twists.empty()) throw InputError(where + ": expected messages, found none");
+    for (std::size_t k = 1; k < twists.size(); ++k) {
+      if (!(twists[k].stamp > twists[k - 1].stamp)) {
+        throw InputError(where + ": expected strictly increasing stamps, found " +
+                         std::to_string(twists[k].stamp) + " after " + std::to_string(twists[k - 1].stamp));
+      }
+    }
+    std::vector<double> stamps;
+    stamps.reserve(scans_.size());
+    for (const Scan& s : scans_) stamps.push_back(s.stamp);
+    truth_ = radar_truth_at(twists, options, stamps);
+    if (fell_back) notes_.push_back(where + ": header stamps of 0 replaced by the bag's record time");
+    if (truth_.empty()) {
+      throw InputError(where + ": expected its time span [" + std::to_string(twists.front().stamp) + ", " +
+                       std::to_string(twists.back().stamp) + "] to overlap the scans', found no scan inside it");
+    }
+    notes_.push_back(where + ": " + datatype + " -> " + std::to_string(truth_.size()) +
+                     " truth rows in the radar frame");
+  }
+
+  std::string name_;
+  std::string topic_;
+  std::vector<Scan> scans_;
+  std::size_t cursor_ = 0;
+  std::vector<TruthSample> truth_;
+  std::vector<std::string> notes_;
+};
+
+}  // namespace
+
+std::unique_ptr<ScanSource> open_bag(const std::filesystem::path& file, const SourceOptions& options) {
+  return std::make_unique<BagScanSource>(file, options);
+}
+
+}  // namespace rave::io

@@ -1,0 +1,146 @@
+// End to end: `rave estimate` + `rave eval` on the recorded excerpt, and the CLI's promises about
+// errors (message, non-zero exit, no half-written output).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+using ::testing::HasSubstr;
+
+namespace {
+
+const std::string kRave = RAVE_BINARY;
+const std::string kExcerpt = std::string(RAVE_TEST_DATA_DIR) + "/radarscenes_108_radar3_excerpt";
+const std::string kDefault = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+
+struct Run {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+Run run(const std::string& arguments) {
+  const std::string command = "RAVE_PLUGIN_PATH= " + kRave + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "rave_cli_test";
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+double json_field(const std::string& json, const std::string& object, const std::string& key) {
+  const std::regex pattern("\"" + object + "\": \\{[^}]*\"" + key + "\": ([-0-9.eE+]+)");
+  std::smatch m;
+  if (!std::regex_search(json, m, pattern)) return NAN;
+  return std::stod(m[1]);
+}
+
+// Drops the runtime_us column (the last of the 11 columns).
+std::string without_runtime(const std::string& csv) {
+  std::stringstream in(csv), out;
+  std::string line;
+  while (std::getline(in, line)) out << line.substr(0, line.rfind(',')) << '\n';
+  return out.str();
+}
+
+}  // namespace
+
+TEST(Cli, EstimateAndEvalOnTheRecordedExcerpt) {
+  const auto out = scratch("excerpt.csv");
+  std::filesystem::remove(out);
+  const Run estimate = run("estimate --config " + kDefault + " --scans " + kExcerpt + " --out " + out.string());
+  ASSERT_EQ(estimate.exit_code, 0) << estimate.output;
+  EXPECT_THAT(estimate.output, HasSubstr("80 scans"));
+  const std::string csv = read_file(out);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "stamp,vx,vy,vz,status,points,inliers,sigma_vx,sigma_vy,sigma_vz,runtime_us");
+  const Run eval = run("eval --json --estimates " + out.string() + " --truth " + kExcerpt + "/truth.csv");
+  ASSERT_EQ(eval.exit_code, 0) << eval.output;
+  // On the full radar3 sequence default.toml reaches RMSE 0.078 / 0.096 m/s; the excerpt (the
+  // first 80 scans) gives 0.064 / 0.086. The bounds leave ~25 % for legitimate algorithm
+  // changes while still catching a broken estimator (plain LS without rejection gives > 0.3).
+  EXPECT_LT(json_field(eval.output, "rmse", "vx"), 0.08) << eval.output;
+  EXPECT_LT(json_field(eval.output, "rmse", "vy"), 0.11) << eval.output;
+  EXPECT_THAT(eval.output, HasSubstr("\"coverage\": 1"));
+  EXPECT_THAT(eval.output, HasSubstr("\"vz_observable\": false"));
+}
+
+TEST(Cli, SameSeedSameOutputExceptRuntime) {
+  const auto a = scratch("a.csv"), b = scratch("b.csv");
+  ASSERT_EQ(run("estimate --quiet --config " + kDefault + " --scans " + kExcerpt + " --out " + a.string()).exit_code, 0);
+  ASSERT_EQ(run("estimate --quiet --config " + kDefault + " --scans " + kExcerpt + " --out " + b.string()).exit_code, 0);
+  EXPECT_EQ(without_runtime(read_file(a)), without_runtime(read_file(b)));
+}
+
+TEST(Cli, BadConfigKeyFailsWithLineAndLeavesNoOutput) {
+  const auto config = scratch("bad.toml");
+  std::ofstream(config) << "[rejector]\nplugin = \"ransac\"\n[solver]\nplugin = \"ls\"\n[filter]\nwindow = 0\n";
+  const auto out = scratch("never.csv");
+  std::filesystem::remove(out);
+  const Run r = run("estimate --config " + config.string() + " --scans " + kExcerpt + " --out " + out.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("bad.toml:6: key 'filter.window': expected an integer from 1"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(Cli, BadScanFileFailsWithLineAndLeavesNoOutput) {
+  const auto scans = scratch("bad_scans.csv");
+  std::ofstream(scans) << "stamp,x,y,z,doppler\n1,1,0,0,-1\n1,2,0,0,-1\n1,3,1,0,-1\n1,1,1,0,-1\n"
+                          "2,1,0,0,-1\n2,1,x,0,-1\n";
+  const auto out = scratch("never2.csv");
+  std::filesystem::remove(out);
+  const Run r = run("estimate --config " + kDefault + " --scans " + scans.string() + " --out " + out.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("bad_scans.csv:7: column 'y': expected a number, found 'x'"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_TRUE(std::filesystem::is_empty(out.parent_path()) ||
+              !std::filesystem::exists(out.string() + ".tmp"));
+  const Run skipped = run("estimate --skip-bad-rows --config " + kDefault + " --scans " + scans.string() +
+                          " --out " + out.string());
+  EXPECT_EQ(skipped.exit_code, 0) << skipped.output;
+  EXPECT_THAT(skipped.output, HasSubstr("skipped 1 bad row(s)"));
+}
+
+TEST(Cli, StatsAndInliersFiles) {
+  const auto out = scratch("stats.csv"), inliers = scratch("inliers.csv");
+  const Run r = run("estimate --quiet --stats --inliers " + inliers.string() + " --config " + kDefault +
+                    " --scans " + kExcerpt + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = read_file(out);
+  EXPECT_THAT(csv.substr(0, csv.find('\n')), HasSubstr("rejector_iterations,rejector_score"));
+  const std::string flags = read_file(inliers);
+  EXPECT_EQ(flags.substr(0, flags.find('\n')), "stamp,detection,inlier,label");
+  // One row per detection of the excerpt (10,638) plus the header.
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), '\n'), 10639);
+}
+
+TEST(Cli, HelpAndUsageErrors) {
+  for (const char* command : {"estimate", "eval", "plugins"}) {
+    const Run help = run(std::string(command) + " --help");
+    EXPECT_EQ(help.exit_code, 0) << command;
+    EXPECT_THAT(help.output, HasSubstr("usage: rave " + std::string(command)));
+  }
+  EXPECT_EQ(run("estimate --config").exit_code, 2);
+  EXPECT_EQ(run("frobnicate").exit_code, 2);
+  const Run plugins = run("plugins");
+  EXPECT_EQ(plugins.exit_code, 0);
+  EXPECT_THAT(plugins.output, HasSubstr("ransac"));
+  EXPECT_THAT(plugins.output, HasSubstr("rejector"));
+}

@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "rave/io/csv.hpp"
+#include "rave/io/scan_source.hpp"
+
+using ::testing::HasSubstr;
+
+namespace {
+
+std::filesystem::path write_file(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "rave_csv_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::vector<rave::Scan> read(const std::string& text, bool skip = false,
+                             std::vector<std::string>* notes = nullptr) {
+  rave::io::SourceOptions options;
+  options.skip_bad_rows = skip;
+  auto source = rave::io::open_source(write_file("scans.csv", text), options);
+  auto scans = rave::io::read_all(*source);
+  if (notes) *notes = source->notes();
+  return scans;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    read(text);
+  } catch (const rave::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(CsvScans, GroupsRowsByStamp) {
+  const auto scans = read("stamp,x,y,z,doppler\n1.0,1,0,0,-1\n1.0,0,1,0,-2\n2.0,1,1,0,0.5\n");
+  ASSERT_EQ(scans.size(), 2u);
+  EXPECT_EQ(scans[0].size(), 2u);
+  EXPECT_DOUBLE_EQ(scans[0].stamp, 1.0);
+  EXPECT_DOUBLE_EQ(scans[0].doppler[1], -2.0);
+  EXPECT_EQ(scans[1].size(), 1u);
+  EXPECT_FALSE(scans[0].has_snr());
+  EXPECT_FALSE(scans[0].has_labels());
+}
+
+TEST(CsvScans, AcceptsAnyColumnOrderAndIgnoresUnknownColumns) {
+  const auto scans = read("label,doppler,colour,z,y,x,snr,stamp,rcs\n1,-1.5,red,0,2,3,12.5,7,3.1\n");
+  ASSERT_EQ(scans.size(), 1u);
+  EXPECT_DOUBLE_EQ(scans[0].x[0], 3.0);
+  EXPECT_DOUBLE_EQ(scans[0].y[0], 2.0);
+  EXPECT_DOUBLE_EQ(scans[0].doppler[0], -1.5);
+  EXPECT_DOUBLE_EQ(scans[0].snr[0], 12.5);
+  EXPECT_EQ(scans[0].label[0], 1);
+}
+
+TEST(CsvScans, MissingColumnNamesTheColumnAndTheHeader) {
+  const std::string e = error_of("stamp,x,y,doppler\n1,1,0,0\n");
+  EXPECT_THAT(e, HasSubstr("scans.csv:1: missing column 'z'"));
+  EXPECT_THAT(e, HasSubstr("stamp,x,y,doppler"));
+}
+
+TEST(CsvScans, BadNumberNamesLineColumnAndValue) {
+  const std::string e = error_of("stamp,x,y,z,doppler\n1,1,0,0,-1\n1,1,abc,0,-1\n");
+  EXPECT_THAT(e, HasSubstr("scans.csv:3: column 'y': expected a number, found 'abc'"));
+}
+
+TEST(CsvScans, NanAndInfAreErrors) {
+  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,nan,0,0,-1\n"),
+              HasSubstr(":2: column 'x': expected a finite number, found 'nan'"));
+  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,1,0,0,inf\n"),
+              HasSubstr(":2: column 'doppler': expected a finite number"));
+}
+
+TEST(CsvScans, StampGoingBackwardsIsAnError) {
+  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n2,1,0,0,-1\n1,1,0,0,-1\n"),
+              HasSubstr(":3: column 'stamp': expected a time >= 2"));
+}
+
+TEST(CsvScans, WrongFieldCountAndOriginAreErrors) {
+  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,1,0,0\n"),
+              HasSubstr(":2: expected 5 fields as in the header, found 4"));
+  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,0,0,0,1\n"), HasSubstr(":2: expected a detection away"));
+}
+
+TEST(CsvScans, EmptyFileIsAnError) {
+  EXPECT_THAT(error_of(""), HasSubstr("empty file, expected a header line"));
+}
+
+TEST(CsvScans, SkipBadRowsDropsAndCountsThem) {
+  std::vector<std::string> notes;
+  const auto scans = read("stamp,x,y,z,doppler\n1,1,0,0,-1\n1,nan,0,0,-1\n1,0,1,0,x\n2,1,1,0,0\n0.5,1,0,0,1\n",
+                          true, &notes);
+  ASSERT_EQ(scans.size(), 2u);
+  EXPECT_EQ(scans[0].size(), 1u);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_THAT(notes[0], HasSubstr("skipped 3 bad row(s)"));
+  EXPECT_THAT(notes[0], HasSubstr(":3:"));
+}
+
+TEST(CsvScans, HeaderOnlyGivesNoScans) {
+  EXPECT_TRUE(read("stamp,x,y,z,doppler\n").empty());
+}
+
+TEST(CsvTruth, ReadsSiblingTruthAndChecksOrder) {
+  const auto dir = std::filesystem::temp_directory_path() / "rave_csv_truth";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "scans.csv") << "stamp,x,y,z,doppler\n1,1,0,0,-1\n";
+  std::ofstream(dir / "truth.csv") << "stamp,vx,vy,vz\n0.5,1,0,0\n1.5,2,0,0\n";
+  auto source = rave::io::open_source(dir);
+  ASSERT_NE(source->truth(), nullptr);
+  EXPECT_EQ(source->truth()->size(), 2u);
+  std::ofstream(dir / "bad_truth.csv") << "stamp,vx,vy\n1,1,0\n1,2,0\n";
+  EXPECT_THROW(rave::io::read_truth_csv(dir / "bad_truth.csv"), rave::InputError);
+}
+
+TEST(OpenSource, UnknownExtensionAndMissingFileAreErrors) {
+  try {
+    rave::io::open_source(write_file("scans.xyz", "x"));
+    FAIL();
+  } catch (const rave::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown scan format '.xyz'"));
+  }
+  EXPECT_THROW(rave::io::open_source("/nonexistent/scans.csv"), rave::InputError);
+}

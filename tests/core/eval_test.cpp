@@ -1,0 +1,34 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rave/eval.hpp"
+
+TEST(Eval, InterpolatesTruthLinearly) {
+  const std::vector<rave::TruthSample> truth = {{0.0, {0, 0, 0}}, {1.0, {2, -2, 0}}};
+  EXPECT_NEAR(rave::interpolate_truth(truth, 0.25)->x(), 0.5, 1e-12);
+  EXPECT_NEAR(rave::interpolate_truth(truth, 1.0)->y(), -2.0, 1e-12);
+  EXPECT_FALSE(rave::interpolate_truth(truth, 1.5).has_value());
+  EXPECT_FALSE(rave::interpolate_truth(truth, -0.1).has_value());
+}
+
+TEST(Eval, RmseMaeAndCoverageOverEmittedEstimates) {
+  const std::vector<rave::TruthSample> truth = {
+      {0.0, {1, 0, 0}}, {1.0, {1, 0, 0}}, {2.0, {1, 0, 0}}, {3.0, {1, 0, 0}}};
+  const std::vector<rave::EstimateForEval> estimates = {
+      {0.0, true, "ok", {1.1, 0, 0}, false},
+      {1.0, true, "ok", {0.7, 0.4, 0}, false},
+      {2.0, false, "rejected", {50, 50, 0}, false},  // not emitted: must not count
+      {3.0, false, "failed", {NAN, NAN, NAN}, false}};
+  const rave::EvalSummary s = rave::evaluate(estimates, truth);
+  EXPECT_EQ(s.emitted, 2u);
+  EXPECT_EQ(s.scored, 2u);
+  EXPECT_DOUBLE_EQ(s.coverage, 0.5);
+  EXPECT_NEAR(s.errors.rmse.x(), std::sqrt((0.01 + 0.09) / 2), 1e-12);
+  EXPECT_NEAR(s.errors.rmse.y(), std::sqrt(0.16 / 2), 1e-12);
+  EXPECT_NEAR(s.errors.mae.x(), 0.2, 1e-12);
+  EXPECT_FALSE(s.errors.vz_observable);
+  EXPECT_TRUE(std::isnan(s.errors.rmse.z()));
+  EXPECT_EQ(s.rejected, 1u);
+  EXPECT_EQ(s.failed, 1u);
+}
