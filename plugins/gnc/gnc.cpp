@@ -85,7 +85,8 @@ struct Surrogates {
 
 }  // namespace
 
-GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::Vector3d& start) {
+GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::Vector3d& start,
+               double max_initial_residual) {
   const std::size_t n = p.size();
   const Surrogates rho{o.surrogate, o.noise_bound * o.noise_bound};
   GncRun run;
@@ -113,6 +114,7 @@ GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::V
     // Every residual of the start is already inside the bound: TLS is plain LS there.
     return finish(1e12, RAVE_TERMINATION_CONVERGED);
   }
+  e2_max = std::min(e2_max, max_initial_residual * max_initial_residual);
   double mu = o.surrogate == Surrogate::tls ? rho.c2 / (2.0 * e2_max - rho.c2)
                                             : std::max(1.0, 2.0 * e2_max / rho.c2);
   double previous_cost = std::numeric_limits<double>::infinity();
@@ -176,7 +178,9 @@ void Gnc::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   };
   if (options_.prior.enabled() && call.prior &&
       distance(run.velocity, *call.prior) > options_.prior.max_deviation) {
-    GncRun from_prior = run_gnc(p, options_, *call.prior);
+    // Started from the prior, residuals beyond 3 cbar already count as outliers (mu_0 from
+    // e_max = 3 cbar): from the fully convex start GNC would forget the prior after one step.
+    GncRun from_prior = run_gnc(p, options_, *call.prior, 3.0 * options_.noise_bound);
     iterations += from_prior.iterations;
     if (distance(from_prior.velocity, *call.prior) <= options_.prior.max_deviation &&
         from_prior.inliers >= options_.prior.min_support * run.inliers) {

@@ -21,11 +21,12 @@
 //
 // Prior rescue (sdk::PriorOptions semantics): GNC has one answer per starting point, so when
 // the answer from the LS start is farther than prior_max_deviation from the prior, GNC is run
-// again from the prior (residuals of the prior set mu_0); that run is returned when it stays
+// again from the prior (mu_0 from e_max = min(largest prior residual, 3 cbar)); that run is returned when it stays
 // within prior_max_deviation and keeps at least prior_min_support of the first run's inliers.
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string_view>
 
 #include "rave/sdk/plugin.hpp"
@@ -77,9 +78,10 @@ struct GncRun {
 };
 
 // Throws sdk::Error(RAVE_STATUS_DEGENERATE) when a weighted LS system is singular before any
-// answer exists.
+// answer exists. max_initial_residual caps e_max in mu_0 (a warm start is less convex).
 GncRun run_gnc(const sdk::DopplerProblem& problem, const GncOptions& options,
-               const Eigen::Vector3d& start);
+               const Eigen::Vector3d& start,
+               double max_initial_residual = std::numeric_limits<double>::infinity());
 
 class Gnc final : public sdk::OutlierRejector {
  public:

@@ -325,8 +325,9 @@ struct Candidate {
 // Draws minimal samples, scores each hypothesis with `scorer`, keeps the best (lowest cost; the
 // first one on ties), optionally locally optimises each new best, stops by the rule in
 // StoppingOptions, applies the prior rescue, and finally refits on the chosen hypothesis'
-// inliers (`estimator.refine`), returning that refit and its own inliers. When the refit fails
-// (too few or degenerate inliers) the hypothesis itself is returned.
+// inliers (`estimator.refine`, repeated until the inlier set is stable), returning that refit
+// and its own inliers. When the refit fails (too few or degenerate inliers) the last good model
+// is returned.
 template <class E, class Scorer>
 SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer& scorer,
                                                const SamplingOptions& options, uint64_t seed,
@@ -420,18 +421,25 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
     stats.prior_used = true;
   }
 
-  const auto chosen_inliers =
-      detail::inliers_of(estimator, *chosen.model, chosen.score.inlier_threshold);
-  std::optional<Model> refit;
-  if (chosen_inliers.size() >= s) refit = estimator.refine(chosen_inliers);
-  if (refit) {
+  // Final refit, repeated until its inlier set stops changing (at most kFinalRefits times), so
+  // that the velocity is the LS solution of exactly the inliers it reports: a single refit of a
+  // noisy minimal hypothesis can still hold a stray detection or miss a good one.
+  constexpr int kFinalRefits = 5;
+  result.model = chosen.model;
+  result.score = chosen.score;
+  result.inliers = detail::inliers_of(estimator, *chosen.model, chosen.score.inlier_threshold);
+  for (int k = 0; k < kFinalRefits && result.inliers.size() >= s; ++k) {
+    const std::optional<Model> refit = estimator.refine(result.inliers);
+    if (!refit) break;
+    const Score refit_score = scorer(estimator, *refit);
+    std::vector<uint32_t> refit_inliers =
+        detail::inliers_of(estimator, *refit, refit_score.inlier_threshold);
+    const bool settled = refit_inliers == result.inliers;
     result.model = refit;
-    result.score = scorer(estimator, *refit);
-  } else {
-    result.model = chosen.model;
-    result.score = chosen.score;
+    result.score = refit_score;
+    result.inliers = std::move(refit_inliers);
+    if (settled) break;
   }
-  result.inliers = detail::inliers_of(estimator, *result.model, result.score.inlier_threshold);
   return result;
 }
 
