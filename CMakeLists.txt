@@ -22,6 +22,7 @@ set(RAVE_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/rave/plugins")
 
 add_subdirectory(core)
 add_subdirectory(plugins)
+include(RaveInstall)
 
 if(RAVE_BUILD_TESTS)
   enable_testing()

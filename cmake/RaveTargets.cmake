@@ -1,4 +1,5 @@
 # Helpers shared by the core, the plugins and the tests.
+include("${CMAKE_CURRENT_LIST_DIR}/RavePluginProperties.cmake")
 
 # Warnings for our own targets only (never global flags).
 # -Wno-restrict: GCC 12 warns falsely on `"literal" + std::string` at -O2 and above
@@ -19,15 +20,11 @@ function(rave_add_plugin name)
   target_link_libraries(${target} PRIVATE rave::sdk ${ARG_LIBRARIES})
   target_compile_features(${target} PRIVATE cxx_std_20)
   rave_set_warnings(${target})
+  # The visibility, version script and -z defs rules, shared with outside plugins (installed).
+  rave_plugin_properties(${target})
   set_target_properties(${target} PROPERTIES
     OUTPUT_NAME "rave_${name}"
-    PREFIX "lib"
-    CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON
     LIBRARY_OUTPUT_DIRECTORY "${RAVE_BUILD_PLUGIN_DIR}")
-  target_link_options(${target} PRIVATE
-    "-Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/plugin.map" "-Wl,-z,defs")
-  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS "${PROJECT_SOURCE_DIR}/cmake/plugin.map")
   install(TARGETS ${target} LIBRARY DESTINATION "${RAVE_INSTALL_PLUGIN_DIR}")
   set_property(GLOBAL APPEND PROPERTY RAVE_PLUGIN_TARGETS ${target})
 endfunction()

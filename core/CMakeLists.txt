@@ -1,6 +1,7 @@
 # The C ABI: plain C11 headers, the contract with plugin libraries.
 add_library(rave_abi INTERFACE)
 add_library(rave::abi ALIAS rave_abi)
+set_target_properties(rave_abi PROPERTIES EXPORT_NAME abi)
 target_include_directories(rave_abi INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -9,6 +10,7 @@ target_compile_features(rave_abi INTERFACE c_std_11)
 # The plugin SDK: header-only C++ over the ABI, compiled into each plugin.
 add_library(rave_sdk INTERFACE)
 add_library(rave::sdk ALIAS rave_sdk)
+set_target_properties(rave_sdk PROPERTIES EXPORT_NAME sdk)
 target_link_libraries(rave_sdk INTERFACE rave::abi Eigen3::Eigen)
 target_compile_features(rave_sdk INTERFACE cxx_std_20)
 

@@ -19,8 +19,8 @@ target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD
 rave_set_warnings(rave_core)
 
 # The command-line tool.
-add_executable(rave cli/main.cpp cli/estimate.cpp cli/eval.cpp cli/plugins.cpp)
-target_link_libraries(rave PRIVATE rave::core)
+add_executable(rave cli/main.cpp cli/estimate.cpp cli/eval.cpp cli/plugins.cpp cli/plugin_check.cpp)
+target_link_libraries(rave PRIVATE rave::core rave::synthetic)
 rave_set_warnings(rave)
 set_target_properties(rave PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 install(TARGETS rave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -62,5 +62,6 @@ class Args {
 int run_estimate(int argc, char** argv);
 int run_plugins(int argc, char** argv);
 int run_eval(int argc, char** argv);
+int run_plugin_check(int argc, char** argv);
 
 }  // namespace rave::cli

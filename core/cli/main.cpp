@@ -16,6 +16,7 @@ constexpr const char* kUsage =
     "  estimate   estimate the radar's velocity for every scan of a sequence\n"
     "  eval       score estimates against ground truth (RMSE, MAE, coverage)\n"
     "  plugins    list the plugins found on the plugin path\n"
+    "  plugin-check  run the plugin ABI conformance suite over a plugin library\n"
     "\n"
     "`rave <command> --help` describes each command.\n";
 
@@ -28,6 +29,7 @@ constexpr Command kCommands[] = {
     {"estimate", &rave::cli::run_estimate},
     {"eval", &rave::cli::run_eval},
     {"plugins", &rave::cli::run_plugins},
+    {"plugin-check", &rave::cli::run_plugin_check},
 };
 
 }  // namespace

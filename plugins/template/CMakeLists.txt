@@ -1,0 +1,20 @@
+# A rave plugin built outside the rave source tree, against the installed package:
+#
+#   cmake -S . -B build -DCMAKE_PREFIX_PATH=/where/rave/is/installed
+#   cmake --build build
+#   RAVE_PLUGIN_PATH=$PWD/build/plugins rave plugins
+#
+# Copy this folder, rename the project and the plugin (here "lmeds"), and replace the sources.
+cmake_minimum_required(VERSION 3.22)
+project(rave_lmeds VERSION 1.0.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# rave::sdk (the C ABI, the header-only SDK, Eigen) and rave_add_plugin().
+find_package(rave 0.1 REQUIRED)
+
+# Writes build/plugins/librave_lmeds.so (MODULE, one exported symbol, -z defs) and installs it
+# to <prefix>/lib/rave/plugins, where a rave installed under the same prefix finds it.
+rave_add_plugin(lmeds SOURCES plugin.cpp lmeds.cpp)

@@ -1,0 +1,27 @@
+# libFuzzer targets (clang only). Off in a normal build: tests/fuzz/run.sh configures its own
+# build directory with RAVE_BUILD_FUZZERS=ON, clang and the sanitizers, builds these and runs
+# each for a bounded time on the committed corpus (corpus/<target>/).
+option(RAVE_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+if(NOT RAVE_BUILD_FUZZERS)
+  return()
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "rave: RAVE_BUILD_FUZZERS needs clang (libFuzzer), found ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+function(rave_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES})
+  target_compile_features(${name} PRIVATE cxx_std_20)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  rave_set_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
+endfunction()
+
+rave_add_fuzzer(fuzz_csv SOURCES fuzz_csv.cpp LIBRARIES rave::core)
+rave_add_fuzzer(fuzz_config SOURCES fuzz_config.cpp LIBRARIES rave::core)
+rave_add_fuzzer(fuzz_pipeline SOURCES fuzz_pipeline.cpp LIBRARIES rave::core)
+target_compile_definitions(fuzz_pipeline PRIVATE RAVE_FUZZ_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
+add_dependencies(fuzz_pipeline rave_plugin_ransac rave_plugin_ls)

@@ -1,0 +1,79 @@
+#!/bin/sh
+# install_test.sh CMAKE SOURCE_DIR BUILD_DIR
+# Installs BUILD_DIR to a temporary prefix, builds SOURCE_DIR/plugins/template against the
+# installed package only, and runs the installed rave with it. Fails on the first problem.
+set -eu
+cmake="$1" src="$2" build="$3"
+work=$(mktemp -d "${TMPDIR:-/tmp}/rave-install-test.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+prefix="$work/prefix"
+step() { echo "install_test: $*"; }
+fail() { echo "install_test: FAILED: $*" >&2; exit 1; }
+
+step "install to $prefix"
+"$cmake" --install "$build" --prefix "$prefix" > "$work/install.log"
+for f in bin/rave include/rave/plugin.h include/rave/version.h include/rave/sdk/plugin.hpp \
+         include/rave/sdk/sampling.hpp lib/cmake/rave/raveConfig.cmake \
+         lib/cmake/rave/raveConfigVersion.cmake lib/cmake/rave/raveTargets.cmake \
+         lib/cmake/rave/RaveAddPlugin.cmake lib/cmake/rave/plugin.map \
+         lib/rave/plugins/librave_ransac.so lib/rave/plugins/librave_ls.so; do
+  [ -e "$prefix/$f" ] || fail "$f was not installed"
+done
+rave="$prefix/bin/rave"
+
+step "the installed rave finds the installed plugins by itself"
+env -u RAVE_PLUGIN_PATH "$rave" plugins > "$work/plugins.txt"
+grep -q "^ransac .*$prefix/lib/rave/plugins/librave_ransac.so" "$work/plugins.txt" ||
+  { cat "$work/plugins.txt"; fail "installed rave does not list $prefix/lib/rave/plugins/librave_ransac.so"; }
+
+step "build plugins/template out of tree against the package (a copy: the tree stays clean)"
+cp -r "$src/plugins/template" "$work/template-src"
+"$cmake" -S "$work/template-src" -B "$work/template-build" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_INSTALL_PREFIX="$prefix" > "$work/configure.log" ||
+  { cat "$work/configure.log"; fail "configuring the template against the package"; }
+"$cmake" --build "$work/template-build" > "$work/build.log" 2>&1 ||
+  { cat "$work/build.log"; fail "building the template"; }
+grep -q "warning:" "$work/build.log" && { cat "$work/build.log"; fail "the template builds with warnings"; }
+library="$work/template-build/plugins/librave_lmeds.so"
+[ -f "$library" ] || fail "no $library"
+exported=$(nm -D --defined-only "$library" | awk '{print $3}' | grep -v '^$' | sort -u)
+[ "$exported" = "rave_plugin_entry" ] || fail "the template exports more than rave_plugin_entry: $exported"
+
+step "RAVE_PLUGIN_PATH=... rave plugins lists it"
+RAVE_PLUGIN_PATH="$work/template-build/plugins" "$rave" plugins > "$work/plugins.txt"
+grep -q "^lmeds .*rejector.*librave_lmeds.so" "$work/plugins.txt" ||
+  { cat "$work/plugins.txt"; fail "rave plugins does not list lmeds"; }
+
+step "rave plugin-check passes on it"
+"$rave" plugin-check "$library" > "$work/check.txt" || { cat "$work/check.txt"; fail "plugin-check"; }
+grep -q "^PASS lmeds: accuracy" "$work/check.txt" || { cat "$work/check.txt"; fail "no accuracy check ran"; }
+
+step "rave estimate and eval with a config that uses it"
+cat > "$work/lmeds.toml" <<TOML
+[pipeline]
+seed = 7
+
+[rejector]
+plugin = "lmeds"
+min_scale = 0.02
+
+[solver]
+plugin = "ls"
+TOML
+data="$src/tests/data/radarscenes_108_radar3_excerpt"
+RAVE_PLUGIN_PATH="$work/template-build/plugins" "$rave" estimate --config "$work/lmeds.toml" \
+  --scans "$data/scans.csv" --out "$work/estimates.csv" --quiet
+rows=$(($(wc -l < "$work/estimates.csv") - 1))
+ok=$(grep -c ',ok,' "$work/estimates.csv" || true)
+[ "$rows" -gt 0 ] || fail "no estimates written"
+[ "$ok" -gt $((rows / 2)) ] || { head "$work/estimates.csv"; fail "only $ok of $rows scans ok"; }
+step "$ok of $rows scans ok"
+RAVE_PLUGIN_PATH="$work/template-build/plugins" "$rave" eval --estimates "$work/estimates.csv" \
+  --truth "$data/truth.csv" > "$work/eval.txt" 2>&1 || { cat "$work/eval.txt"; fail "rave eval"; }
+cat "$work/eval.txt"
+
+step "installed next to rave, it is found without RAVE_PLUGIN_PATH"
+"$cmake" --install "$work/template-build" > /dev/null
+env -u RAVE_PLUGIN_PATH "$rave" plugins | grep -q "^lmeds .*$prefix/lib/rave/plugins/librave_lmeds.so" ||
+  fail "the installed lmeds is not found"
+step "ok"
