@@ -60,7 +60,25 @@ min_scale = 0.02
 [solver]
 plugin = "ls"
 TOML
-data="$src/tests/data/radarscenes_108_radar3_excerpt"
+# A synthetic 2-D sequence: 20 scans of 60 detections, every fifth one a moving object, the
+# radar at (1.5 + 0.02 k, -0.4) m/s; truth.csv beside it.
+data="$work/data"
+mkdir -p "$data"
+awk 'BEGIN {
+  srand(7); pi = atan2(0, -1)
+  print "stamp,x,y,z,doppler" > "'"$data"'/scans.csv"
+  print "stamp,vx,vy,vz" > "'"$data"'/truth.csv"
+  for (k = 0; k < 20; k++) {
+    t = 0.1 * k; vx = 1.5 + 0.02 * k; vy = -0.4
+    printf "%.3f,%.6f,%.6f,0\n", t, vx, vy >> "'"$data"'/truth.csv"
+    for (i = 0; i < 60; i++) {
+      a = (rand() - 0.5) * 2 * pi / 3; r = 2 + 40 * rand()
+      d = -(cos(a) * vx + sin(a) * vy) + 0.03 * (rand() + rand() + rand() - 1.5)
+      if (i % 5 == 0) d = 8 * (rand() - 0.5)
+      printf "%.3f,%.5f,%.5f,0,%.5f\n", t, r * cos(a), r * sin(a), d >> "'"$data"'/scans.csv"
+    }
+  }
+}'
 RAVE_PLUGIN_PATH="$work/template-build/plugins" "$rave" estimate --config "$work/lmeds.toml" \
   --scans "$data/scans.csv" --out "$work/estimates.csv" --quiet
 rows=$(($(wc -l < "$work/estimates.csv") - 1))
