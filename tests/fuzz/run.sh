@@ -32,7 +32,9 @@ for t in $targets; do
 done
 
 # UBSan findings stop the run (halt_on_error) so that they are reported like crashes.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+# verify_asan_link_order=0: with -shared-libsan and the static libFuzzer main, the runtime is not
+# the first library of the fuzzers; both sides still use the one shared runtime.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:verify_asan_link_order=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 status=0
 summary=""
