@@ -62,6 +62,7 @@ class Args {
 int run_estimate(int argc, char** argv);
 int run_plugins(int argc, char** argv);
 int run_eval(int argc, char** argv);
+int run_experiment(int argc, char** argv);
 int run_plugin_check(int argc, char** argv);
 
 }  // namespace rave::cli

@@ -29,6 +29,7 @@ constexpr Command kCommands[] = {
     {"estimate", &rave::cli::run_estimate},
     {"eval", &rave::cli::run_eval},
     {"plugins", &rave::cli::run_plugins},
+    {"experiment", &rave::cli::run_experiment},
     {"plugin-check", &rave::cli::run_plugin_check},
 };
 

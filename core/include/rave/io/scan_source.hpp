@@ -1,9 +1,16 @@
 // rave/io/scan_source.hpp - where scans come from: one interface for every data format.
 //
 // A ScanSource yields the scans of one sequence in time order, with ground truth when the format
-// carries it. open_source() picks the reader from the path: a `.csv` file (the canonical format),
-// or a folder holding `scans.csv`. Readers for further formats register in the table in
-// scan_source.cpp; every `rave` subcommand that reads scans goes through open_source().
+// carries it. open_source() picks the reader from the path:
+//   - a `.csv` file (the canonical format), or a folder holding `scans.csv`;
+//   - a `.bag` file (ROS 1, sensor_msgs/PointCloud2; rave/io/bag_source.hpp), when rave was built
+//     with RAVE_WITH_ROSBAG;
+//   - a View-of-Delft / KITTI-style radar `.bin` file, or a folder of them
+//     (rave/io/bin_source.hpp);
+//   - `synthetic:NAME[:key=value,...]`, a named, seeded synthetic scenario
+//     (rave/io/synthetic_source.hpp).
+// Readers for further formats register in the table in scan_source.cpp; every `rave` subcommand
+// that reads scans goes through open_source().
 #pragma once
 
 #include <cstddef>
@@ -12,6 +19,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "rave/scan.hpp"
 
@@ -27,6 +36,18 @@ struct SourceOptions {
   // For message-based formats (bags): the topic with the radar scans and a field preset name.
   std::string topic;
   std::string fields;
+
+  // Ground truth from a topic of the same bag: geometry_msgs/TwistStamped,
+  // geometry_msgs/TwistWithCovarianceStamped, nav_msgs/Odometry (its twist, in the child frame)
+  // or geometry_msgs/PoseStamped (the body's pose in a world frame; differentiated by central
+  // differences). Twists are taken as the body frame's linear velocity v_b and angular velocity
+  // w_b, expressed in the body frame. Empty: no truth topic (`truth` may still name a CSV).
+  std::string truth_topic;
+  // The radar's mounting in that body frame (extrinsics): its origin p_br [m] and the rotation
+  // R_br taking radar-frame vectors to body-frame vectors. The radar's velocity, in the radar
+  // frame, is then v_r = R_br^T (v_b + w_b x p_br) (the lever arm). Identity: radar = body.
+  Eigen::Vector3d radar_translation = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond radar_rotation = Eigen::Quaterniond::Identity();
 };
 
 class ScanSource {
