@@ -1,0 +1,224 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "bag_writer.hpp"
+#include "rave/error.hpp"
+#include "rave/io/scan_source.hpp"
+
+namespace rave::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_file(const std::string& name) {
+  return fs::temp_directory_path() / ("rave_bag_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
+std::string error_of(const fs::path& file, const SourceOptions& options) {
+  try {
+    open_source(file, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+bool has_note(const ScanSource& source, const std::string& text) {
+  for (const auto& n : source.notes()) {
+    if (n.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(BagSource, TiMmwavePresetMapsVelocityAndIntensityAndFallsBackToRecordTime) {
+  const fs::path file = temp_file("ti.bag");
+  {
+    test::BagWriter bag(file.string());
+    // ti_mmwave layout: x, y, z, (pad), intensity, velocity, point_step 32 as in the real bag.
+    bag.cloud("/ti/pcl", 0.0, 50.0, {"x", "y", "z", "pad", "intensity", "velocity"},
+              {{1, 0, 0, 0, 12, -0.5f}, {0, 2, 0, 0, 20, 0.25f}, {0, 0, 0, 0, 5, 1.0f}}, 32);
+    bag.cloud("/ti/pcl", 0.0, 50.1, {"x", "y", "z", "pad", "intensity", "velocity"}, {{3, 1, 1, 0, 9, 0.0f}}, 32);
+    bag.twist_stamped("/other", 50.0, {1, 0, 0}, {0, 0, 0});
+  }
+  SourceOptions options;
+  options.topic = "/ti/pcl";
+  options.fields = "ti_mmwave";
+  const auto source = open_source(file, options);
+  const auto scans = read_all(*source);
+  ASSERT_EQ(scans.size(), 2u);
+  ASSERT_EQ(scans[0].size(), 2u);  // the point at the origin is dropped
+  EXPECT_DOUBLE_EQ(scans[0].stamp, 50.0);
+  EXPECT_NEAR(scans[1].stamp, 50.1, 1e-9);
+  EXPECT_FLOAT_EQ(scans[0].doppler[0], -0.5f);
+  EXPECT_FLOAT_EQ(scans[0].snr[1], 20.0f);
+  EXPECT_FLOAT_EQ(scans[1].z[0], 1.0f);
+  EXPECT_TRUE(has_note(*source, "header stamp 0; their stamp is the bag's record time"));
+  EXPECT_TRUE(has_note(*source, "dropped 1 point(s)"));
+  EXPECT_EQ(source->truth(), nullptr);
+  fs::remove(file);
+}
+
+TEST(BagSource, IrsAndColoradarPresetsAndAutoDetection) {
+  const fs::path file = temp_file("irs.bag");
+  {
+    test::BagWriter bag(file.string());
+    bag.cloud("/irs", 7.0, 9.0, {"x", "y", "z", "snr_db", "noise_db", "v_doppler_mps"}, {{1, 1, 0, 30, 3, 0.7f}});
+    bag.cloud("/coloradar", 7.0, 9.0, {"x", "y", "z", "intensity", "range", "doppler"}, {{1, 1, 0, 4, 1.4f, -0.3f}});
+  }
+  SourceOptions irs;
+  irs.topic = "/irs";  // no --fields: detected from the field names
+  const auto a = open_source(file, irs);
+  const auto sa = read_all(*a);
+  ASSERT_EQ(sa.size(), 1u);
+  EXPECT_DOUBLE_EQ(sa[0].stamp, 7.0);  // header stamp, not the record time
+  EXPECT_FLOAT_EQ(sa[0].doppler[0], 0.7f);
+  EXPECT_FLOAT_EQ(sa[0].snr[0], 30.0f);
+  EXPECT_TRUE(has_note(*a, "match the preset 'irs'"));
+  SourceOptions coloradar;
+  coloradar.topic = "/coloradar";
+  coloradar.fields = "coloradar";
+  const auto sb = read_all(*open_source(file, coloradar));
+  EXPECT_FLOAT_EQ(sb[0].doppler[0], -0.3f);
+  EXPECT_FLOAT_EQ(sb[0].snr[0], 4.0f);
+  fs::remove(file);
+}
+
+TEST(BagSource, UserErrorsNameTopicFieldAndWhatWasFound) {
+  const fs::path file = temp_file("errors.bag");
+  {
+    test::BagWriter bag(file.string());
+    bag.cloud("/radar", 1.0, 1.0, {"x", "y", "z", "intensity", "velocity"}, {{1, 0, 0, 1, 1}});
+    bag.cloud("/radar2", 1.0, 1.0, {"x", "y", "z", "intensity", "velocity"}, {{1, 0, 0, 1, 1}});
+    bag.twist_stamped("/twist", 1.0, {1, 0, 0}, {0, 0, 0});
+  }
+  SourceOptions o;
+  EXPECT_NE(error_of(file, o).find("expected --topic (the bag has 2 sensor_msgs/PointCloud2 topics)"),
+            std::string::npos);
+  o.topic = "/twist";
+  const std::string wrong_type = error_of(file, o);
+  EXPECT_NE(wrong_type.find("topic '/twist': expected a sensor_msgs/PointCloud2 topic, found "
+                            "geometry_msgs/TwistStamped"),
+            std::string::npos)
+      << wrong_type;
+  EXPECT_NE(wrong_type.find("/radar (sensor_msgs/PointCloud2)"), std::string::npos) << wrong_type;
+  o.topic = "/radar";
+  o.fields = "irs";
+  const std::string missing = error_of(file, o);
+  EXPECT_NE(missing.find("expected the field 'v_doppler_mps' of the preset 'irs', found fields x,y,z,intensity,velocity"),
+            std::string::npos)
+      << missing;
+  o.fields = "velodyne";
+  EXPECT_NE(error_of(file, o).find("--fields: expected one of irs, coloradar, ti_mmwave, found 'velodyne'"),
+            std::string::npos);
+  o.fields = "";
+  o.truth_topic = "/radar2";
+  EXPECT_NE(error_of(file, o).find("truth topic '/radar2': expected geometry_msgs/TwistStamped"), std::string::npos);
+  const fs::path not_a_bag = temp_file("text.bag");
+  std::ofstream(not_a_bag) << "hello";
+  EXPECT_NE(error_of(not_a_bag, {}).find("expected a ROS 1 bag"), std::string::npos);
+  fs::remove(not_a_bag);
+  fs::remove(file);
+}
+
+// Scans at 0.05 s steps; the truth topic at 0.1 s steps: scans between truth samples interpolate.
+void write_truth_bag(const fs::path& file, const std::string& kind) {
+  test::BagWriter bag(file.string());
+  for (int k = 0; k < 10; ++k) {
+    bag.cloud("/radar", 100.0 + 0.05 * k, 100.0 + 0.05 * k, {"x", "y", "z", "intensity", "velocity"},
+              {{1, 0, 0, 1, 1}, {0, 1, 0, 1, 1}, {0, 0, 1, 1, 1}});
+  }
+  for (int k = 0; k < 6; ++k) {
+    const double t = 100.0 + 0.1 * k;
+    const Eigen::Vector3d v(1.0 + k, 0.0, 0.0), w(0.0, 0.0, 0.5);
+    if (kind == "twist") bag.twist_stamped("/truth", t, v, w);
+    if (kind == "twist_cov") bag.twist_with_covariance("/truth", t, v, w);
+    if (kind == "odom") bag.odometry("/truth", t, v, w);
+  }
+  if (kind == "pose") {
+    // Straight line along world y at 2 m/s, body yawed 90 degrees: forward (body x) 2 m/s.
+    for (int k = 0; k < 6; ++k) {
+      const double t = 100.0 + 0.1 * k;
+      bag.pose("/truth", t, {0.0, 2.0 * (t - 100.0), 0.0},
+               Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())));
+    }
+  }
+}
+
+TEST(BagSource, TruthFromTwistOdometryAndPoseTopicsInTheRadarFrame) {
+  for (const std::string kind : {"twist", "twist_cov", "odom"}) {
+    const fs::path file = temp_file(kind + ".bag");
+    write_truth_bag(file, kind);
+    SourceOptions o;
+    o.topic = "/radar";
+    o.truth_topic = "/truth";
+    o.radar_translation = {0.0, 1.0, 0.0};  // lever arm: w x p = (-0.5, 0, 0)
+    const auto source = open_source(file, o);
+    read_all(*source);
+    ASSERT_NE(source->truth(), nullptr) << kind;
+    const auto& truth = *source->truth();
+    ASSERT_EQ(truth.size(), 10u) << kind;  // all scans in [100.0, 100.5]
+    EXPECT_NEAR(truth[1].stamp, 100.05, 1e-6) << kind;
+    EXPECT_NEAR(truth[1].velocity.x(), 1.5 - 0.5, 1e-6) << kind;  // halfway between 1 and 2
+    EXPECT_NEAR(truth[4].velocity.x(), 3.0 - 0.5, 1e-6) << kind;
+    fs::remove(file);
+  }
+  const fs::path file = temp_file("pose.bag");
+  write_truth_bag(file, "pose");
+  SourceOptions o;
+  o.topic = "/radar";
+  o.truth_topic = "/truth";
+  const auto source = open_source(file, o);
+  read_all(*source);
+  ASSERT_NE(source->truth(), nullptr);
+  for (const TruthSample& t : *source->truth()) {
+    EXPECT_NEAR(t.velocity.x(), 2.0, 1e-6);
+    EXPECT_NEAR(t.velocity.y(), 0.0, 1e-6);
+  }
+  fs::remove(file);
+}
+
+const fs::path kTiBag = fs::path(RAVE_SHARED_DATA_DIR) / "ti_mmwave_rosbag/ti_mmwave_rospkg_demo.bag";
+
+TEST(BagSource, RecordedTiMmwaveBagLoadsEveryScanAndPoint) {
+  if (!fs::exists(kTiBag)) GTEST_SKIP() << "missing " << kTiBag;
+  SourceOptions o;
+  o.topic = "/ti_mmwave/radar_scan_pcl";
+  o.fields = "ti_mmwave";
+  const auto source = open_source(kTiBag, o);
+  const auto scans = read_all(*source);
+  std::size_t points = 0;
+  for (const Scan& s : scans) points += s.size();
+  EXPECT_EQ(scans.size(), 412u);
+  EXPECT_EQ(points, 17872u);
+  EXPECT_TRUE(has_note(*source, "412 of 412 scans have header stamp 0"));
+  for (std::size_t k = 1; k < scans.size(); ++k) EXPECT_GE(scans[k].stamp, scans[k - 1].stamp);
+}
+
+TEST(BagSource, RaveEstimateRunsOnTheRecordedTiMmwaveBag) {
+  if (!fs::exists(kTiBag)) GTEST_SKIP() << "missing " << kTiBag;
+  const fs::path out = temp_file("est.csv");
+  const std::string command = std::string(RAVE_EXECUTABLE) + " estimate --config " + RAVE_SOURCE_DIR +
+                              "/configs/default.toml --scans " + kTiBag.string() +
+                              " --topic /ti_mmwave/radar_scan_pcl --fields ti_mmwave --quiet --out " + out.string();
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  std::ifstream in(out);
+  std::string line;
+  std::size_t rows = 0, ok = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("stamp,vx,vy,vz,status", 0), 0u);
+  while (std::getline(in, line)) {
+    ++rows;
+    ok += line.find(",ok,") != std::string::npos || line.find(",zero_velocity,") != std::string::npos;
+  }
+  EXPECT_EQ(rows, 412u);
+  EXPECT_GT(ok, 300u);  // a handheld rig: most scans give an estimate
+  fs::remove(out);
+}
+
+}  // namespace
+}  // namespace rave::io
