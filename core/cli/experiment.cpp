@@ -54,7 +54,8 @@ constexpr const char* kUsage =
     "\n"
     "  --out DIR      output folder (created)\n"
     "  --threads N    worker threads (default: [experiment] threads, else 2)\n"
-    "  --plots        then draw the figures with tools/plot_experiment.py (python3-matplotlib)\n"
+    "  --plots        then draw the figures with tools/plot_experiment.py (python3-matplotlib;\n"
+    "                 interpreter: $RAVE_PYTHON, else /usr/bin/python3, else python3)\n"
     "\n"
     "Experiment file (paths relative to it):\n"
     "  [experiment]  threads = 2\n"
@@ -712,7 +713,15 @@ int run_experiment(int argc, char** argv) {
       throw InputError("--plots: expected tools/plot_experiment.py beside the build or install (or "
                        "$RAVE_PLOT_SCRIPT), found none");
     }
-    const std::string command = "python3 " + shell_quote(script.string()) + " " + shell_quote(out_dir.string());
+    // The system interpreter carries Debian's python3-matplotlib; a python3 first on PATH (pyenv,
+    // a venv) may not. $RAVE_PYTHON overrides.
+    const char* python_env = std::getenv("RAVE_PYTHON");
+    std::error_code exists_error;
+    const std::string python = python_env != nullptr && *python_env != '\0' ? python_env
+                               : std::filesystem::exists("/usr/bin/python3", exists_error) ? "/usr/bin/python3"
+                                                                                            : "python3";
+    const std::string command = shell_quote(python) + " " + shell_quote(script.string()) + " " +
+                                shell_quote(out_dir.string());
     const int status = std::system(command.c_str());
     if (status != 0) {
       throw InputError("--plots: " + command + " failed (exit status " + std::to_string(status) +
