@@ -1,0 +1,66 @@
+#include "bench_data.hpp"
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "rave/io/synthetic_source.hpp"
+#include "rave/synthetic.hpp"
+
+namespace rave::bench {
+
+namespace {
+std::unique_ptr<PluginRegistry> g_registry;
+}
+
+void load_registry() {
+  g_registry = std::make_unique<PluginRegistry>();
+  g_registry->load_path(PluginRegistry::search_path(nullptr));
+}
+
+const PluginRegistry& registry() { return *g_registry; }
+
+const std::vector<NamedConfig>& pipelines() {
+  static const std::vector<NamedConfig> list = [] {
+    std::vector<NamedConfig> out;
+    const std::filesystem::path dir = std::filesystem::path(RAVE_SOURCE_DIR) / "configs/experiments/pipelines";
+    for (const char* name : {"ransac_ls", "ransac_tls", "ransac_bfgs_cauchy", "ransac_ceres_cauchy",
+                             "ransac_nlopt_cauchy", "mlesac_ls", "gnc_ls", "none_bfgs_cauchy"}) {
+      out.push_back({name, load_config(dir / (std::string(name) + ".toml"))});
+    }
+    out.push_back({"ransac_ls_fixed87", parse_config(R"(
+[rejector]
+plugin = "ransac"
+inlier_threshold = 0.15
+adaptive = false
+success_probability = 0.99999
+outlier_ratio = 0.5
+[solver]
+plugin = "ls"
+)", "ransac_ls_fixed87")});
+    return out;
+  }();
+  return list;
+}
+
+const Sequence& sequence(const std::string& scenario, uint32_t detections) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, uint32_t>, Sequence> cache;
+  const std::lock_guard lock(mutex);
+  auto [it, inserted] = cache.try_emplace({scenario, detections});
+  if (inserted) {
+    const io::SyntheticSequence spec =
+        io::parse_synthetic_spec("synthetic:" + scenario + ":detections=" + std::to_string(detections));
+    for (uint32_t k = 0; k < kScansPerSequence; ++k) {
+      double stamp = 0.0;
+      synthetic::LabeledScan s = synthetic::make_scan(io::synthetic_scan_spec(spec, k, stamp));
+      s.scan.stamp = stamp;
+      it->second.scans.push_back(std::move(s.scan));
+      it->second.truth.push_back(s.velocity);
+    }
+  }
+  return it->second;
+}
+
+}  // namespace rave::bench

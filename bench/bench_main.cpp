@@ -1,0 +1,33 @@
+// The benchmark harness: loads the plugins, registers every benchmark at run time, runs them.
+//
+//   build-harness/bin/rave_bench [--benchmark_filter=REGEX] [--benchmark_out=FILE.json
+//                                 --benchmark_out_format=json]
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+
+#include "bench_data.hpp"
+#include "rave/error.hpp"
+
+namespace rave::bench {
+void register_plugin_benchmarks();
+void register_pipeline_benchmarks();
+void register_throughput_benchmarks();
+}  // namespace rave::bench
+
+int main(int argc, char** argv) {
+  try {
+    rave::bench::load_registry();
+    rave::bench::register_plugin_benchmarks();
+    rave::bench::register_pipeline_benchmarks();
+    rave::bench::register_throughput_benchmarks();
+  } catch (const rave::InputError& e) {
+    std::fprintf(stderr, "rave_bench: error: %s\n", e.what());
+    return 1;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,45 @@
+// Scans per second on 1 and 2 threads, each thread with its own Pipeline (its own plugin
+// instances) over the same read-only scans: the scaling the experiment runner relies on.
+// Wall-clock rates (UseRealTime): items_per_second is the scans/s of all threads together.
+#include <benchmark/benchmark.h>
+
+#include "bench_data.hpp"
+#include "rave/pipeline/pipeline.hpp"
+
+namespace rave::bench {
+
+namespace {
+
+void throughput_benchmark(benchmark::State& state, const NamedConfig* config) {
+  const Sequence& data = sequence("vehicle_urban_3d", 300);
+  Pipeline pipeline(config->config, registry());
+  std::size_t k = static_cast<std::size_t>(state.thread_index()) * 7 % data.scans.size();
+  for (auto _ : state) {
+    if (k == data.scans.size()) {
+      k = 0;
+      pipeline.reset();
+    }
+    const ScanEstimate e = pipeline.process(data.scans[k], k);
+    benchmark::DoNotOptimize(e.velocity);
+    ++k;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+}  // namespace
+
+void register_throughput_benchmarks() {
+  // Build the data before any thread starts timing.
+  sequence("vehicle_urban_3d", 300);
+  for (const NamedConfig& config : pipelines()) {
+    if (config.name != "ransac_ls" && config.name != "ransac_bfgs_cauchy") continue;
+    benchmark::RegisterBenchmark(("throughput/" + config.name + "/vehicle_urban_3d/n=300").c_str(),
+                                 throughput_benchmark, &config)
+        ->Threads(1)
+        ->Threads(2)
+        ->UseRealTime()
+        ->Unit(benchmark::kMicrosecond);
+  }
+}
+
+}  // namespace rave::bench
