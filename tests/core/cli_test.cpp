@@ -17,12 +17,12 @@ const std::string kRave = RAVE_BINARY;
 const std::string kExcerpt = std::string(RAVE_TEST_DATA_DIR) + "/radarscenes_108_radar3_excerpt";
 const std::string kDefault = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
 
-struct Run {
+struct CommandResult {
   int exit_code;
   std::string output;  // stdout and stderr
 };
 
-Run run(const std::string& arguments) {
+CommandResult run(const std::string& arguments) {
   const std::string command = "RAVE_PLUGIN_PATH= " + kRave + " " + arguments + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
@@ -65,13 +65,13 @@ std::string without_runtime(const std::string& csv) {
 TEST(Cli, EstimateAndEvalOnTheRecordedExcerpt) {
   const auto out = scratch("excerpt.csv");
   std::filesystem::remove(out);
-  const Run estimate = run("estimate --config " + kDefault + " --scans " + kExcerpt + " --out " + out.string());
+  const CommandResult estimate = run("estimate --config " + kDefault + " --scans " + kExcerpt + " --out " + out.string());
   ASSERT_EQ(estimate.exit_code, 0) << estimate.output;
   EXPECT_THAT(estimate.output, HasSubstr("80 scans"));
   const std::string csv = read_file(out);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "stamp,vx,vy,vz,status,points,inliers,sigma_vx,sigma_vy,sigma_vz,runtime_us");
-  const Run eval = run("eval --json --estimates " + out.string() + " --truth " + kExcerpt + "/truth.csv");
+  const CommandResult eval = run("eval --json --estimates " + out.string() + " --truth " + kExcerpt + "/truth.csv");
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
   // On the full radar3 sequence default.toml reaches RMSE 0.078 / 0.096 m/s; the excerpt (the
   // first 80 scans) gives 0.064 / 0.086. The bounds leave ~25 % for legitimate algorithm
@@ -94,7 +94,7 @@ TEST(Cli, BadConfigKeyFailsWithLineAndLeavesNoOutput) {
   std::ofstream(config) << "[rejector]\nplugin = \"ransac\"\n[solver]\nplugin = \"ls\"\n[filter]\nwindow = 0\n";
   const auto out = scratch("never.csv");
   std::filesystem::remove(out);
-  const Run r = run("estimate --config " + config.string() + " --scans " + kExcerpt + " --out " + out.string());
+  const CommandResult r = run("estimate --config " + config.string() + " --scans " + kExcerpt + " --out " + out.string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("bad.toml:6: key 'filter.window': expected an integer from 1"));
   EXPECT_FALSE(std::filesystem::exists(out));
@@ -106,13 +106,13 @@ TEST(Cli, BadScanFileFailsWithLineAndLeavesNoOutput) {
                           "2,1,0,0,-1\n2,1,x,0,-1\n";
   const auto out = scratch("never2.csv");
   std::filesystem::remove(out);
-  const Run r = run("estimate --config " + kDefault + " --scans " + scans.string() + " --out " + out.string());
+  const CommandResult r = run("estimate --config " + kDefault + " --scans " + scans.string() + " --out " + out.string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("bad_scans.csv:7: column 'y': expected a number, found 'x'"));
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_TRUE(std::filesystem::is_empty(out.parent_path()) ||
               !std::filesystem::exists(out.string() + ".tmp"));
-  const Run skipped = run("estimate --skip-bad-rows --config " + kDefault + " --scans " + scans.string() +
+  const CommandResult skipped = run("estimate --skip-bad-rows --config " + kDefault + " --scans " + scans.string() +
                           " --out " + out.string());
   EXPECT_EQ(skipped.exit_code, 0) << skipped.output;
   EXPECT_THAT(skipped.output, HasSubstr("skipped 1 bad row(s)"));
@@ -120,7 +120,7 @@ TEST(Cli, BadScanFileFailsWithLineAndLeavesNoOutput) {
 
 TEST(Cli, StatsAndInliersFiles) {
   const auto out = scratch("stats.csv"), inliers = scratch("inliers.csv");
-  const Run r = run("estimate --quiet --stats --inliers " + inliers.string() + " --config " + kDefault +
+  const CommandResult r = run("estimate --quiet --stats --inliers " + inliers.string() + " --config " + kDefault +
                     " --scans " + kExcerpt + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string csv = read_file(out);
@@ -133,13 +133,13 @@ TEST(Cli, StatsAndInliersFiles) {
 
 TEST(Cli, HelpAndUsageErrors) {
   for (const char* command : {"estimate", "eval", "plugins"}) {
-    const Run help = run(std::string(command) + " --help");
+    const CommandResult help = run(std::string(command) + " --help");
     EXPECT_EQ(help.exit_code, 0) << command;
     EXPECT_THAT(help.output, HasSubstr("usage: rave " + std::string(command)));
   }
   EXPECT_EQ(run("estimate --config").exit_code, 2);
   EXPECT_EQ(run("frobnicate").exit_code, 2);
-  const Run plugins = run("plugins");
+  const CommandResult plugins = run("plugins");
   EXPECT_EQ(plugins.exit_code, 0);
   EXPECT_THAT(plugins.output, HasSubstr("ransac"));
   EXPECT_THAT(plugins.output, HasSubstr("rejector"));
