@@ -7,7 +7,7 @@
 //  - least squares is the normal equations (H^T W H) v = H^T W (-doppler),
 //  - the residual of a detection under v is e = doppler + r . v.
 // In 2-D only (vx, vy) is observable; the direction keeps its 3-D normalisation (exact when the
-// true vz is 0) and its z component is ignored.
+// true vz is 0) and its z component is stored as 0.
 #pragma once
 
 #include <Eigen/Dense>
@@ -32,11 +32,32 @@ struct DopplerProblem {
 
   Eigen::Vector3d direction(std::size_t i) const { return {rx[i], ry[i], rz[i]}; }
 
-  // e_i = doppler_i + r_i . v (z ignored in 2-D).
+  // e_i = doppler_i + r_i . v. In 2-D rz is stored as 0 (see make_problem), so z drops out
+  // without a branch and scoring loops over residuals vectorise.
   double residual(std::size_t i, const Eigen::Vector3d& v) const {
-    double e = doppler[i] + rx[i] * v.x() + ry[i] * v.y();
-    if (dimensions == 3) e += rz[i] * v.z();
-    return e;
+    return doppler[i] + rx[i] * v.x() + ry[i] * v.y() + rz[i] * v.z();
+  }
+
+  // Number of detections with |e_i| < threshold: the inner loop of RANSAC scoring (hypotheses x
+  // detections per scan). The count is kept in a double and the loop marked as a SIMD reduction
+  // (rave::sdk compiles with -fopenmp-simd) because GCC will not vectorise an integer count of
+  // double comparisons for baseline x86-64 (SSE2): this runs 2 lanes at a time there.
+  uint32_t count_within(const Eigen::Vector3d& v, double threshold) const {
+    const double *d = doppler.data(), *x = rx.data(), *y = ry.data(), *z = rz.data();
+    const double vx = v.x(), vy = v.y(), vz = v.z();
+    auto inside = [&](std::size_t i) {
+      return std::abs(d[i] + x[i] * vx + y[i] * vy + z[i] * vz) < threshold ? 1.0 : 0.0;
+    };
+    // Two halves summed in independent chains: one chain is bound by the latency of its adds.
+    const std::size_t n = size(), half = n / 2;
+    double low = 0.0, high = 0.0;
+#pragma omp simd reduction(+ : low, high)
+    for (std::size_t i = 0; i < half; ++i) {
+      low += inside(i);
+      high += inside(i + half);
+    }
+    if (n % 2 != 0) low += inside(n - 1);
+    return static_cast<uint32_t>(low + high);
   }
 };
 
@@ -54,7 +75,8 @@ inline DopplerProblem make_problem(const rave_detections& d, int dimensions) {
     const double inv = 1.0 / std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
     p.rx[i] = d.x[i] * inv;
     p.ry[i] = d.y[i] * inv;
-    p.rz[i] = d.z[i] * inv;
+    // 2-D: z is not observable; a zero rz removes it from every residual and normal matrix.
+    p.rz[i] = dimensions == 3 ? d.z[i] * inv : 0.0;
   }
   if (d.snr != nullptr) p.snr.assign(d.snr, d.snr + n);
   return p;

@@ -155,8 +155,12 @@ struct InlierCountScore {
   template <class E>
   Score operator()(const E& estimator, const typename E::Model& model) const {
     uint32_t support = 0;
-    const uint32_t n = estimator.num_data();
-    for (uint32_t i = 0; i < n; ++i) support += std::abs(estimator.residual(i, model)) < threshold;
+    if constexpr (requires { estimator.count_within(model, threshold); }) {
+      support = estimator.count_within(model, threshold);  // the estimator's vectorised loop
+    } else {
+      const uint32_t n = estimator.num_data();
+      for (uint32_t i = 0; i < n; ++i) support += std::abs(estimator.residual(i, model)) < threshold;
+    }
     return {-static_cast<double>(support), support, threshold};
   }
   // stats.score: the inlier count.
@@ -260,6 +264,9 @@ class DopplerEstimator {
   }
 
   double residual(uint32_t i, const Model& v) const { return problem_.residual(i, v); }
+  uint32_t count_within(const Model& v, double threshold) const {
+    return problem_.count_within(v, threshold);
+  }
 
   std::optional<Model> refine(std::span<const uint32_t> inliers) const {
     NormalEquations ne;
