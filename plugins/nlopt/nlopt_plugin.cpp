@@ -129,17 +129,7 @@ class NloptSolver final : public rave::sdk::Solver {
 };
 
 inline constexpr rave_option_info kNloptOptions[] = {
-    rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"cauchy\"",
-                      "Loss rho: l2, truncated_l2, cauchy, huber, barron, geman_mcclure, welsch, "
-                      "l1_l2 or charbonnier (rave/sdk/losses.hpp)."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "loss_scale", "0.1",
-                      "Scale c of the loss [m/s], where it starts to down-weight a residual; > 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "barron_alpha", "1.0",
-                      "Shape alpha of the barron loss (Barron, CVPR 2019), from -inf to any "
-                      "finite value."),
-    rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",
-                      "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean over the "
-                      "inliers)."),
+    RAVE_SDK_LOSS_OPTIONS,
     rave::sdk::option(RAVE_VALUE_STRING, "algorithm", "\"LD_LBFGS\"",
                       "NLopt algorithm: LD_LBFGS, LD_SLSQP (with gradient), LN_BOBYQA or "
                       "LN_NELDERMEAD (derivative-free)."),

@@ -186,3 +186,20 @@ inline WeightMode read_weight_mode(ConfigReader& config, WeightMode fallback) {
 }
 
 }  // namespace rave::sdk
+
+// The rave_option_info entries of `loss`, `loss_scale`, `barron_alpha` and `weights` with the
+// defaults of the iterative solvers (Cauchy, c = 0.1 m/s), for their descriptor tables: one text
+// for every solver that reads them with read_loss_spec and read_weight_mode.
+#define RAVE_SDK_LOSS_OPTIONS                                                                   \
+  rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"cauchy\"",                                   \
+                    "Loss rho: l2, truncated_l2, cauchy, huber, barron, geman_mcclure, welsch, " \
+                    "l1_l2 or charbonnier (rave/sdk/losses.hpp)."),                             \
+      rave::sdk::option(RAVE_VALUE_DOUBLE, "loss_scale", "0.1",                                 \
+                        "Scale c of the loss [m/s], where it starts to down-weight a residual; " \
+                        "> 0."),                                                                 \
+      rave::sdk::option(RAVE_VALUE_DOUBLE, "barron_alpha", "1.0",                               \
+                        "Shape alpha of the barron loss (Barron, CVPR 2019), from -inf to any "  \
+                        "finite value; 2 = L2, 0 = Cauchy-like, -2 = Geman-McClure."),           \
+      rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",                              \
+                        "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean over " \
+                        "the inliers).")
