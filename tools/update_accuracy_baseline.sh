@@ -1,14 +1,14 @@
 #!/bin/sh
 # Rewrites tests/accuracy/baseline.csv from the current code, then shows the diff to review.
 #
-#   tools/update_accuracy_baseline.sh [BUILD_DIR]     (default: build-harness)
+#   tools/update_accuracy_baseline.sh [BUILD_DIR]     (default: build)
 #
 # The accuracy suite (ctest -L accuracy) fails when an RMSE exceeds this baseline by more than
 # the tolerance stated in tests/accuracy/accuracy_test.cpp. Commit a changed baseline only with a
 # reason (an intended accuracy change), and never to make a regression pass.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-"$root/build-harness"}
+build=${1:-"$root/build"}
 cmake --build "$build" --target accuracy_test >/dev/null
 test_binary=$(find "$build" -name accuracy_test -type f -perm -u+x | head -n 1)
 [ -n "$test_binary" ] || { echo "update_accuracy_baseline: accuracy_test not found under $build" >&2; exit 1; }
