@@ -73,11 +73,11 @@ TEST(Cli, EstimateAndEvalOnTheRecordedExcerpt) {
             "stamp,vx,vy,vz,status,points,inliers,sigma_vx,sigma_vy,sigma_vz,runtime_us");
   const CommandResult eval = run("eval --json --estimates " + out.string() + " --truth " + kExcerpt + "/truth.csv");
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
-  // On the full radar3 sequence default.toml reaches RMSE 0.078 / 0.096 m/s; the excerpt (the
-  // first 80 scans) gives 0.064 / 0.086. The bounds leave ~25 % for legitimate algorithm
-  // changes while still catching a broken estimator (plain LS without rejection gives > 0.3).
-  EXPECT_LT(json_field(eval.output, "rmse", "vx"), 0.08) << eval.output;
-  EXPECT_LT(json_field(eval.output, "rmse", "vy"), 0.11) << eval.output;
+  // default.toml gives RMSE 0.053 / 0.030 m/s on this excerpt (0.078 / 0.097 on all of radar3).
+  // The bounds leave ~30 % for legitimate algorithm changes while still catching a broken
+  // estimator: without outlier rejection the full sequence gives 0.81 / 1.14.
+  EXPECT_LT(json_field(eval.output, "rmse", "vx"), 0.07) << eval.output;
+  EXPECT_LT(json_field(eval.output, "rmse", "vy"), 0.045) << eval.output;
   EXPECT_THAT(eval.output, HasSubstr("\"coverage\": 1"));
   EXPECT_THAT(eval.output, HasSubstr("\"vz_observable\": false"));
 }
