@@ -13,9 +13,10 @@ constexpr const char* kUsage =
     "usage: rave <command> [options]\n"
     "\n"
     "commands:\n"
-    "  estimate   estimate the radar's velocity for every scan of a sequence\n"
-    "  eval       score estimates against ground truth (RMSE, MAE, coverage)\n"
-    "  plugins    list the plugins found on the plugin path\n"
+    "  estimate      estimate the radar's velocity for every scan of a sequence\n"
+    "  eval          score estimates against ground truth (RMSE, MAE, coverage)\n"
+    "  experiment    run pipelines x sequences and write result tables (and plots)\n"
+    "  plugins       list the plugins found on the plugin path\n"
     "  plugin-check  run the plugin ABI conformance suite over a plugin library\n"
     "\n"
     "`rave <command> --help` describes each command.\n";
