@@ -69,29 +69,12 @@ double outlier_span(const sdk::DopplerProblem& problem, double sigma) {
 Mlesac::Mlesac(const MlesacOptions& options) : options_(options) { validate(options_); }
 
 void Mlesac::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
-  const std::size_t needed = static_cast<std::size_t>(call.dimensions);
-  if (call.problem.size() < needed) {
-    throw sdk::Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
-                     "mlesac: " + std::to_string(call.problem.size()) + " detections, a " +
-                         std::to_string(call.dimensions) + "-D minimal sample needs " +
-                         std::to_string(needed));
-  }
+  sdk::require_minimal_sample("mlesac", call);
   const sdk::DopplerEstimator estimator(call.problem, options_.min_sample_determinant);
   const sdk::MlesacScore scorer{options_.sigma, outlier_span(call.problem, options_.sigma),
                                 options_.em_iterations};
   const auto run = sdk::run_sampling(estimator, scorer, options_.sampling, call.seed, call.prior);
-  result.iterations = run.stats.iterations;
-  result.degenerate_samples = run.stats.degenerate_samples;
-  if (!run.model) {
-    throw sdk::Error(RAVE_STATUS_DEGENERATE,
-                     "mlesac: none of " + std::to_string(run.stats.iterations) +
-                         " minimal samples spans the velocity space");
-  }
-  result.velocity = *run.model;
-  for (uint32_t i : run.inliers) result.inlier_mask[i] = 1;
-  result.termination = run.stats.termination;
-  result.prior_used = run.stats.prior_used;
-  result.score = scorer.reported(run.stats.best_score);
+  sdk::write_rejector_result("mlesac", scorer, run, result);
 }
 
 }  // namespace rave::plugins::mlesac

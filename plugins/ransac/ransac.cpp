@@ -65,31 +65,13 @@ void run(const RansacOptions& options, const Scorer& scorer, const sdk::Rejector
          sdk::RejectorResult& result) {
   const sdk::DopplerEstimator estimator(call.problem, options.min_sample_determinant);
   const auto run = sdk::run_sampling(estimator, scorer, options.sampling, call.seed, call.prior);
-  result.iterations = run.stats.iterations;
-  result.degenerate_samples = run.stats.degenerate_samples;
-  if (!run.model) {
-    throw sdk::Error(RAVE_STATUS_DEGENERATE,
-                     "ransac: none of " + std::to_string(run.stats.iterations) +
-                         " minimal samples spans the velocity space (all detections on one "
-                         "line of sight or plane?)");
-  }
-  result.velocity = *run.model;
-  for (uint32_t i : run.inliers) result.inlier_mask[i] = 1;
-  result.termination = run.stats.termination;
-  result.prior_used = run.stats.prior_used;
-  result.score = scorer.reported(run.stats.best_score);
+  sdk::write_rejector_result("ransac", scorer, run, result);
 }
 
 }  // namespace
 
 void Ransac::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
-  const std::size_t needed = static_cast<std::size_t>(call.dimensions);
-  if (call.problem.size() < needed) {
-    throw sdk::Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
-                     "ransac: " + std::to_string(call.problem.size()) + " detections, a " +
-                         std::to_string(call.dimensions) + "-D minimal sample needs " +
-                         std::to_string(needed));
-  }
+  sdk::require_minimal_sample("ransac", call);
   if (options_.score == ScoreKind::msac) {
     run(options_, sdk::MsacScore{options_.inlier_threshold}, call, result);
   } else {

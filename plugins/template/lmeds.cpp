@@ -41,18 +41,7 @@ void Lmeds::reject(const rave::sdk::RejectorCall& call, rave::sdk::RejectorResul
   const LmedsScore score{options_.min_scale};
   // The prior rescue of sdk::PriorOptions stays off (its default): plain LMedS.
   const auto run = rave::sdk::run_sampling(estimator, score, options_.sampling, call.seed);
-  result.iterations = run.stats.iterations;
-  result.degenerate_samples = run.stats.degenerate_samples;
-  if (!run.model) {
-    throw rave::sdk::Error(RAVE_STATUS_DEGENERATE,
-                           "lmeds: none of " + std::to_string(run.stats.iterations) +
-                               " subsets spans the velocity space (all detections on one line "
-                               "of sight or plane?)");
-  }
-  result.velocity = *run.model;
-  for (uint32_t i : run.inliers) result.inlier_mask[i] = 1;
-  result.termination = run.stats.termination;
-  result.score = score.reported(run.stats.best_score);
+  rave::sdk::write_rejector_result("lmeds", score, run, result);
 }
 
 }  // namespace rave_template

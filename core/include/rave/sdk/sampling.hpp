@@ -44,6 +44,7 @@
 
 #include "rave/plugin.h"
 #include "rave/sdk/doppler.hpp"
+#include "rave/sdk/plugin.hpp"
 #include "rave/sdk/random.hpp"
 
 namespace rave::sdk {
@@ -448,6 +449,41 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
     if (settled) break;
   }
   return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// From the loop to a rejector plugin's result (shared by ransac, mlesac and the LMedS template)
+// ---------------------------------------------------------------------------------------------
+
+// Refuses a scan with fewer detections than one minimal sample (RAVE_STATUS_TOO_FEW_DETECTIONS).
+inline void require_minimal_sample(std::string_view plugin, const RejectorCall& call) {
+  const auto needed = static_cast<std::size_t>(call.dimensions);
+  if (call.problem.size() < needed) {
+    throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
+                std::string(plugin) + ": " + std::to_string(call.problem.size()) +
+                    " detections, a " + std::to_string(call.dimensions) +
+                    "-D minimal sample needs " + std::to_string(needed));
+  }
+}
+
+// Writes a finished run into `result`: velocity, mask, statistics and the policy's reported
+// score. A run without a model (every minimal sample degenerate) is RAVE_STATUS_DEGENERATE.
+template <class Scorer>
+void write_rejector_result(std::string_view plugin, const Scorer& scorer,
+                           const SamplingResult<Eigen::Vector3d>& run, RejectorResult& result) {
+  result.iterations = run.stats.iterations;
+  result.degenerate_samples = run.stats.degenerate_samples;
+  if (!run.model) {
+    throw Error(RAVE_STATUS_DEGENERATE,
+                std::string(plugin) + ": none of " + std::to_string(run.stats.iterations) +
+                    " minimal samples spans the velocity space (all detections on one line of "
+                    "sight or plane?)");
+  }
+  result.velocity = *run.model;
+  for (uint32_t i : run.inliers) result.inlier_mask[i] = 1;
+  result.termination = run.stats.termination;
+  result.prior_used = run.stats.prior_used;
+  result.score = scorer.reported(run.stats.best_score);
 }
 
 }  // namespace rave::sdk
