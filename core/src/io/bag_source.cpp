@@ -106,9 +106,10 @@ double stamp_or_record_time(const ros::Time& header, const rosbag::MessageInstan
   return header.toSec();
 }
 
-class BagScanSource final : public ScanSource {
+class BagScanSource final : public InMemoryScanSource {
  public:
-  BagScanSource(const std::filesystem::path& file, const SourceOptions& options) : name_(file.string()) {
+  BagScanSource(const std::filesystem::path& file, const SourceOptions& options)
+      : InMemoryScanSource(file.string()) {
     rosbag::Bag bag;
     try {
       bag.open(file.string(), rosbag::bagmode::Read);
@@ -129,15 +130,6 @@ class BagScanSource final : public ScanSource {
       throw InputError(name_ + ": a message could not be decoded: " + e.what());
     }
   }
-
-  bool next(Scan& scan) override {
-    if (cursor_ >= scans_.size()) return false;
-    scan = std::move(scans_[cursor_++]);
-    return true;
-  }
-  const std::vector<TruthSample>* truth() const override { return truth_.empty() ? nullptr : &truth_; }
-  std::vector<std::string> notes() const override { return notes_; }
-  std::string name() const override { return name_; }
 
  private:
   std::string choose_topic(const rosbag::Bag& bag, const std::string& requested) {
@@ -354,12 +346,7 @@ class BagScanSource final : public ScanSource {
                      " truth rows in the radar frame");
   }
 
-  std::string name_;
   std::string topic_;
-  std::vector<Scan> scans_;
-  std::size_t cursor_ = 0;
-  std::vector<TruthSample> truth_;
-  std::vector<std::string> notes_;
 };
 
 }  // namespace

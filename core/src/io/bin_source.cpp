@@ -66,9 +66,10 @@ std::vector<double> read_timestamps(const std::filesystem::path& file, std::size
   return stamps;
 }
 
-class BinScanSource final : public ScanSource {
+class BinScanSource final : public InMemoryScanSource {
  public:
-  BinScanSource(const std::filesystem::path& path, const SourceOptions& options) : name_(path.string()) {
+  BinScanSource(const std::filesystem::path& path, const SourceOptions& options)
+      : InMemoryScanSource(path.string()) {
     std::vector<std::filesystem::path> files;
     std::error_code error;
     if (std::filesystem::is_directory(path, error)) {
@@ -144,15 +145,6 @@ class BinScanSource final : public ScanSource {
     }
   }
 
-  bool next(Scan& scan) override {
-    if (cursor_ >= scans_.size()) return false;
-    scan = std::move(scans_[cursor_++]);
-    return true;
-  }
-  const std::vector<TruthSample>* truth() const override { return truth_.empty() ? nullptr : &truth_; }
-  std::vector<std::string> notes() const override { return notes_; }
-  std::string name() const override { return name_; }
-
  private:
   // Least squares of ego_i = -(p_i/|p_i|) . v over the scan's points.
   static std::optional<Eigen::Vector3d> fit_ego_velocity(const Scan& scan, const std::vector<double>& ego) {
@@ -179,11 +171,6 @@ class BinScanSource final : public ScanSource {
     return v;
   }
 
-  std::string name_;
-  std::vector<Scan> scans_;
-  std::size_t cursor_ = 0;
-  std::vector<TruthSample> truth_;
-  std::vector<std::string> notes_;
 };
 
 }  // namespace

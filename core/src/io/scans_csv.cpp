@@ -9,10 +9,10 @@ namespace rave::io {
 
 namespace {
 
-class CsvScanSource final : public ScanSource {
+class CsvScanSource final : public InMemoryScanSource {
  public:
   CsvScanSource(const std::filesystem::path& file, const SourceOptions& options)
-      : name_(file.string()) {
+      : InMemoryScanSource(file.string()) {
     CsvReader csv(file);
     parse(csv, options);
     std::filesystem::path truth_file = options.truth;
@@ -22,19 +22,6 @@ class CsvScanSource final : public ScanSource {
     }
     if (!truth_file.empty()) truth_ = read_truth_csv(truth_file);
   }
-
-  bool next(Scan& scan) override {
-    if (cursor_ >= scans_.size()) return false;
-    scan = std::move(scans_[cursor_++]);
-    return true;
-  }
-
-  const std::vector<TruthSample>* truth() const override {
-    return truth_ ? &*truth_ : nullptr;
-  }
-
-  std::vector<std::string> notes() const override { return notes_; }
-  std::string name() const override { return name_; }
 
  private:
   void parse(CsvReader& csv, const SourceOptions& options) {
@@ -97,11 +84,6 @@ class CsvScanSource final : public ScanSource {
     }
   }
 
-  std::string name_;
-  std::vector<Scan> scans_;
-  std::size_t cursor_ = 0;
-  std::optional<std::vector<TruthSample>> truth_;
-  std::vector<std::string> notes_;
 };
 
 }  // namespace

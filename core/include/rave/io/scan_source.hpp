@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -61,6 +62,34 @@ class ScanSource {
   virtual std::vector<std::string> notes() const { return {}; }
   // The path or name of the sequence, for messages and result tables.
   virtual std::string name() const = 0;
+};
+
+// A source that reads its whole sequence when it is opened (the recorded files are a few MB):
+// the CSV, bag and .bin readers fill scans_, truth_ (empty = no truth), notes_ in their
+// constructors and inherit the rest.
+class InMemoryScanSource : public ScanSource {
+ public:
+  bool next(Scan& scan) override {
+    if (cursor_ >= scans_.size()) return false;
+    scan = std::move(scans_[cursor_++]);
+    return true;
+  }
+  const std::vector<TruthSample>* truth() const override {
+    return truth_.empty() ? nullptr : &truth_;
+  }
+  std::vector<std::string> notes() const override { return notes_; }
+  std::string name() const override { return name_; }
+
+ protected:
+  explicit InMemoryScanSource(std::string name) : name_(std::move(name)) {}
+
+  std::string name_;
+  std::vector<Scan> scans_;
+  std::vector<TruthSample> truth_;
+  std::vector<std::string> notes_;
+
+ private:
+  std::size_t cursor_ = 0;
 };
 
 std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
