@@ -34,19 +34,12 @@ RansacOptions read_options(sdk::ConfigReader& config) {
   stop.max_iterations = static_cast<uint32_t>(
       config.get_int("max_iterations", stop.max_iterations, Range::between(1, 1e6)));
   stop.adaptive = config.get_bool("adaptive", stop.adaptive);
-  sdk::LocalOptimizationOptions& lo = o.sampling.local_optimization;
-  lo.enabled = config.get_bool("local_optimization", lo.enabled);
-  lo.iterations = static_cast<uint32_t>(
-      config.get_int("lo_iterations", lo.iterations, Range::between(1, 100)));
+  sdk::read_local_optimization_and_prior(config, o.sampling);
   static constexpr std::array<std::string_view, 2> kScores{"count", "msac"};
   o.score = config.get_string("score", "count", kScores) == "msac" ? ScoreKind::msac
                                                                    : ScoreKind::count;
   o.min_sample_determinant = config.get_double("min_sample_determinant",
                                                o.min_sample_determinant, Range::at_least(0.0));
-  o.sampling.prior.max_deviation = config.get_double(
-      "prior_max_deviation", o.sampling.prior.max_deviation, Range::at_least(0.0));
-  o.sampling.prior.min_support = config.get_double(
-      "prior_min_support", o.sampling.prior.min_support, Range::between(0.0, 1.0));
   try {
     validate(o);
   } catch (const std::invalid_argument& e) {

@@ -455,6 +455,20 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
 // From the loop to a rejector plugin's result (shared by ransac, mlesac and the LMedS template)
 // ---------------------------------------------------------------------------------------------
 
+// Reads the option keys every sampling rejector shares: `local_optimization`, `lo_iterations`,
+// `prior_max_deviation` and `prior_min_support`. The stopping keys differ per plugin (RANSAC's
+// confidence and outlier ratio, MLESAC's hypothesis count) and stay with each plugin.
+inline void read_local_optimization_and_prior(ConfigReader& config, SamplingOptions& options) {
+  LocalOptimizationOptions& lo = options.local_optimization;
+  lo.enabled = config.get_bool("local_optimization", lo.enabled);
+  lo.iterations =
+      static_cast<uint32_t>(config.get_int("lo_iterations", lo.iterations, Range::between(1, 100)));
+  options.prior.max_deviation =
+      config.get_double("prior_max_deviation", options.prior.max_deviation, Range::at_least(0.0));
+  options.prior.min_support =
+      config.get_double("prior_min_support", options.prior.min_support, Range::between(0.0, 1.0));
+}
+
 // Refuses a scan with fewer detections than one minimal sample (RAVE_STATUS_TOO_FEW_DETECTIONS).
 inline void require_minimal_sample(std::string_view plugin, const RejectorCall& call) {
   const auto needed = static_cast<std::size_t>(call.dimensions);
