@@ -1,8 +1,6 @@
 // The View-of-Delft / KITTI-style radar .bin reader (rave/io/bin_source.hpp).
 #include "rave/io/bin_source.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <sstream>
 
 #include "rave/error.hpp"
+#include "rave/sdk/doppler.hpp"
 
 namespace rave::io {
 
@@ -162,13 +161,9 @@ class BinScanSource final : public InMemoryScanSource {
       ++used;
     }
     if (used < static_cast<std::size_t>(dims) + 1) return std::nullopt;
-    const Eigen::MatrixXd a = hth.topLeftCorner(dims, dims);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a, Eigen::EigenvaluesOnly);
-    const double lo = eig.eigenvalues().minCoeff(), hi = eig.eigenvalues().maxCoeff();
-    if (!(lo > 0.0) || hi / lo > 1e4) return std::nullopt;
-    Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    v.head(dims) = a.ldlt().solve(hte.head(dims));
-    return v;
+    const sdk::EigenvalueRange range = sdk::eigenvalue_range(hth, dims);
+    if (!(range.min > 0.0) || range.max / range.min > 1e4) return std::nullopt;
+    return sdk::solve_positive_definite(hth, hte, dims);
   }
 
 };

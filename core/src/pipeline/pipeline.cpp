@@ -1,12 +1,12 @@
 #include "rave/pipeline/pipeline.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <utility>
 
 #include "rave/pipeline/gate.hpp"
 #include "rave/pipeline/zero_velocity.hpp"
+#include "rave/sdk/doppler.hpp"
 #include "rave/sdk/random.hpp"
 
 namespace rave {
@@ -36,18 +36,6 @@ void check_velocity(const double (&v)[3], int dims, const std::string& plugin) {
   }
 }
 
-// Smallest and largest eigenvalue of the observable block of a symmetric matrix. Fixed-size
-// solvers: this runs twice per scan and a dynamic-size one would allocate.
-std::pair<double, double> eigenvalue_range(const Eigen::Matrix3d& m, int dims) {
-  if (dims == 2) {
-    const Eigen::Matrix2d block = m.topLeftCorner<2, 2>();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(block, Eigen::EigenvaluesOnly);
-    return {eig.eigenvalues().minCoeff(), eig.eigenvalues().maxCoeff()};
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m, Eigen::EigenvaluesOnly);
-  return {eig.eigenvalues().minCoeff(), eig.eigenvalues().maxCoeff()};
-}
-
 void check_covariance(const Eigen::Matrix3d& cov, int dims, const std::string& plugin) {
   Eigen::Matrix3d block = Eigen::Matrix3d::Zero();
   block.topLeftCorner(dims, dims) = cov.topLeftCorner(dims, dims);
@@ -59,7 +47,7 @@ void check_covariance(const Eigen::Matrix3d& cov, int dims, const std::string& p
   if ((block - block.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) {
     throw ScanFailure{"plugin '" + plugin + "' returned a covariance that is not symmetric"};
   }
-  if (eigenvalue_range(block, dims).first < -1e-9 * scale) {
+  if (sdk::eigenvalue_range(block, dims).min < -1e-9 * scale) {
     throw ScanFailure{"plugin '" + plugin +
                       "' returned a covariance that is not positive semi-definite"};
   }
@@ -187,7 +175,7 @@ void Pipeline::run_stages(const Scan& scan, uint64_t scan_index, ScanEstimate& o
     r.normalize();
     hth.noalias() += r * r.transpose();
   }
-  const auto [lo, hi] = eigenvalue_range(hth, dims);
+  const auto [lo, hi] = sdk::eigenvalue_range(hth, dims);
   if (!(lo > 0.0) || hi / lo > options_.max_condition_number) {
     throw ScanFailure{"degenerate geometry: condition number of the inliers' normal matrix " +
                       (lo > 0.0 ? std::to_string(hi / lo) : std::string("infinite")) +

@@ -122,18 +122,64 @@ struct NormalEquations {
     weight_sum += weight;
     ++count;
   }
-
-  // The leading dims x dims block (the observable part).
-  Eigen::MatrixXd observable_block(int dims) const { return hth.topLeftCorner(dims, dims); }
 };
+
+// Smallest and largest eigenvalue of the leading dims x dims block of a symmetric matrix.
+// Closed form (Eigen's computeDirect, a cubic in 3-D, a quadratic in 2-D) rather than the
+// iterative SelfAdjointEigenSolver: no heap allocation (this runs in every refit), and it is
+// what every translation unit that includes the SDK compiles, so it must compile fast (the
+// iterative solver added ~6 s to each). Its absolute error is a few eps times the largest
+// eigenvalue, far inside the condition-number limits it is compared with (1e4 to 1e12).
+struct EigenvalueRange {
+  double min = 0.0, max = 0.0;
+};
+
+inline EigenvalueRange eigenvalue_range(const Eigen::Matrix3d& m, int dims) {
+  if (dims == 2) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig;
+    eig.computeDirect(m.topLeftCorner<2, 2>(), Eigen::EigenvaluesOnly);
+    return {eig.eigenvalues().minCoeff(), eig.eigenvalues().maxCoeff()};
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(m, Eigen::EigenvaluesOnly);
+  return {eig.eigenvalues().minCoeff(), eig.eigenvalues().maxCoeff()};
+}
 
 // 2-norm condition number of the observable block of H^T W H (infinite when singular).
 inline double condition_number(const NormalEquations& ne, int dims) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ne.observable_block(dims),
-                                                     Eigen::EigenvaluesOnly);
-  const double lo = eig.eigenvalues().minCoeff(), hi = eig.eigenvalues().maxCoeff();
-  if (!(lo > 0.0)) return INFINITY;
-  return hi / lo;
+  const EigenvalueRange range = eigenvalue_range(ne.hth, dims);
+  if (!(range.min > 0.0)) return INFINITY;
+  return range.max / range.min;
+}
+
+// x with A x = b over the leading dims x dims block (x.z() = 0 in 2-D) for a symmetric positive
+// definite A, by Cholesky A = L L^T written out: Eigen's LLT/LDLT cost ~2 s of compile time in
+// every translation unit of the SDK, for a 3x3 system.
+inline Eigen::Vector3d solve_positive_definite(const Eigen::Matrix3d& a, const Eigen::Vector3d& b,
+                                               int dims) {
+  Eigen::Matrix3d l = Eigen::Matrix3d::Zero();
+  for (int j = 0; j < dims; ++j) {
+    double diagonal = a(j, j);
+    for (int k = 0; k < j; ++k) diagonal -= l(j, k) * l(j, k);
+    l(j, j) = std::sqrt(diagonal);
+    for (int i = j + 1; i < dims; ++i) {
+      double sum = a(i, j);
+      for (int k = 0; k < j; ++k) sum -= l(i, k) * l(j, k);
+      l(i, j) = sum / l(j, j);
+    }
+  }
+  Eigen::Vector3d y = Eigen::Vector3d::Zero(), x = Eigen::Vector3d::Zero();
+  for (int i = 0; i < dims; ++i) {  // L y = b
+    double sum = b(i);
+    for (int k = 0; k < i; ++k) sum -= l(i, k) * y(k);
+    y(i) = sum / l(i, i);
+  }
+  for (int i = dims - 1; i >= 0; --i) {  // L^T x = y
+    double sum = y(i);
+    for (int k = i + 1; k < dims; ++k) sum -= l(k, i) * x(k);
+    x(i) = sum / l(i, i);
+  }
+  return x;
 }
 
 // Solves the normal equations for the observable unknowns; vz = 0 in 2-D. nullopt when the
@@ -142,13 +188,7 @@ inline std::optional<Eigen::Vector3d> solve_normal_equations(const NormalEquatio
                                                              double max_condition_number = 1e8) {
   if (ne.count < static_cast<std::size_t>(dims)) return std::nullopt;
   if (!(condition_number(ne, dims) <= max_condition_number)) return std::nullopt;
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  if (dims == 2) {
-    v.head<2>() = ne.hth.topLeftCorner<2, 2>().ldlt().solve(ne.htb.head<2>());
-  } else {
-    v = ne.hth.ldlt().solve(ne.htb);
-  }
-  return v;
+  return solve_positive_definite(ne.hth, ne.htb, dims);
 }
 
 // Covariance of a (weighted) least-squares velocity: sigma^2 (H^T W H)^-1 over the observable
