@@ -32,53 +32,127 @@ struct DopplerProblem {
 
   Eigen::Vector3d direction(std::size_t i) const { return {rx[i], ry[i], rz[i]}; }
 
-  // e_i = doppler_i + r_i . v. In 2-D rz is stored as 0 (see make_problem), so z drops out
+  // e_i = doppler_i + r_i . v. In 2-D rz is stored as 0 (see fill_problem), so z drops out
   // without a branch and scoring loops over residuals vectorise.
   double residual(std::size_t i, const Eigen::Vector3d& v) const {
     return doppler[i] + rx[i] * v.x() + ry[i] * v.y() + rz[i] * v.z();
   }
 
   // Number of detections with |e_i| < threshold: the inner loop of RANSAC scoring (hypotheses x
-  // detections per scan). The count is kept in a double and the loop marked as a SIMD reduction
-  // (rave::sdk compiles with -fopenmp-simd) because GCC will not vectorise an integer count of
-  // double comparisons for baseline x86-64 (SSE2): this runs 2 lanes at a time there.
-  uint32_t count_within(const Eigen::Vector3d& v, double threshold) const {
-    const double *d = doppler.data(), *x = rx.data(), *y = ry.data(), *z = rz.data();
-    const double vx = v.x(), vy = v.y(), vz = v.z();
-    auto inside = [&](std::size_t i) {
-      return std::abs(d[i] + x[i] * vx + y[i] * vy + z[i] * vz) < threshold ? 1.0 : 0.0;
-    };
-    // Two halves summed in independent chains: one chain is bound by the latency of its adds.
-    const std::size_t n = size(), half = n / 2;
+  // detections per scan). A caller that only needs counts above `must_exceed` (the support of
+  // the best hypothesis so far) gets, as soon as the detections left cannot lift the count above
+  // it, the partial count instead (<= must_exceed): most hypotheses of a dirty scan are dropped
+  // after a third of the scan. The exact count is returned whenever it exceeds must_exceed.
+  uint32_t count_within(const Eigen::Vector3d& v, double threshold, uint32_t must_exceed = 0) const;
+};
+
+namespace detail {
+
+// The body of DopplerProblem::count_within, compiled twice (baseline x86-64 and AVX2, chosen at
+// run time): blocks of 64 detections, each a SIMD reduction, with the early-exit test between
+// blocks. The count is kept in doubles because GCC will not vectorise an integer count of
+// double comparisons (rave::sdk compiles with -fopenmp-simd). Each block is summed as two
+// halves in independent chains (one chain is bound by the latency of its adds), addressed
+// through two base pointers: an index expression such as `begin + half + i` makes GCC emit
+// gathers for AVX2, which are several times slower than the contiguous loads. Both versions do
+// the same IEEE operations per detection (no FMA), so they return the same count.
+struct CountWithin {
+  const double *d, *x, *y, *z;
+  std::size_t n;
+  double vx, vy, vz, threshold;
+
+  // Detections [begin, begin + half) and [begin + half, begin + 2 half).
+  [[gnu::always_inline]] inline double count_halves(std::size_t begin, std::size_t half) const {
+    const double *d0 = d + begin, *x0 = x + begin, *y0 = y + begin, *z0 = z + begin;
+    const double *d1 = d0 + half, *x1 = x0 + half, *y1 = y0 + half, *z1 = z0 + half;
+    const double ax = vx, ay = vy, az = vz, t = threshold;
     double low = 0.0, high = 0.0;
 #pragma omp simd reduction(+ : low, high)
     for (std::size_t i = 0; i < half; ++i) {
-      low += inside(i);
-      high += inside(i + half);
+      low += std::abs(d0[i] + x0[i] * ax + y0[i] * ay + z0[i] * az) < t ? 1.0 : 0.0;
+      high += std::abs(d1[i] + x1[i] * ax + y1[i] * ay + z1[i] * az) < t ? 1.0 : 0.0;
     }
-    if (n % 2 != 0) low += inside(n - 1);
-    return static_cast<uint32_t>(low + high);
+    return low + high;
+  }
+
+  [[gnu::always_inline]] inline uint32_t run(uint32_t must_exceed) const {
+    constexpr std::size_t kBlock = 64;
+    double count = 0.0;
+    std::size_t begin = 0;
+    for (; begin + kBlock <= n; begin += kBlock) {
+      count += count_halves(begin, kBlock / 2);
+      if (count + static_cast<double>(n - begin - kBlock) <= must_exceed) {
+        return static_cast<uint32_t>(count);
+      }
+    }
+    const std::size_t rest = n - begin;
+    count += count_halves(begin, rest / 2);
+    if (rest % 2 != 0) {
+      const std::size_t i = n - 1;
+      count += std::abs(d[i] + x[i] * vx + y[i] * vy + z[i] * vz) < threshold ? 1.0 : 0.0;
+    }
+    return static_cast<uint32_t>(count);
   }
 };
 
-// Builds the problem; the caller (the SDK boundary) has already checked that every value is
-// finite and no detection sits at the origin.
-inline DopplerProblem make_problem(const rave_detections& d, int dimensions) {
-  DopplerProblem p;
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+[[gnu::target("avx2")]] inline uint32_t count_within_avx2(const CountWithin& c, uint32_t must_exceed) {
+  return c.run(must_exceed);
+}
+inline bool cpu_has_avx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();  // needed before the first query from a dlopen()ed library
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+#endif
+
+}  // namespace detail
+
+inline uint32_t DopplerProblem::count_within(const Eigen::Vector3d& v, double threshold,
+                                             uint32_t must_exceed) const {
+  const detail::CountWithin c{doppler.data(), rx.data(), ry.data(), rz.data(), size(),
+                              v.x(),          v.y(),     v.z(),     threshold};
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (detail::cpu_has_avx2()) return detail::count_within_avx2(c, must_exceed);
+#endif
+  return c.run(must_exceed);
+}
+
+// Builds the problem into `p`, reusing its storage (the SDK keeps one per plugin instance, so a
+// scan costs no allocation once the largest scan has been seen); the caller (the SDK boundary)
+// has already checked that every value is finite and no detection sits at the origin.
+inline void fill_problem(DopplerProblem& p, const rave_detections& d, int dimensions) {
   p.dimensions = dimensions;
   const std::size_t n = d.count;
   p.rx.resize(n);
   p.ry.resize(n);
   p.rz.resize(n);
   p.doppler.assign(d.doppler, d.doppler + n);
+  // Local pointers (the caller's arrays never overlap the problem's own) so that the loop
+  // vectorises; 2-D: z is not observable, a zero rz removes it from every residual and normal
+  // matrix, but |p| still includes z, as the range does.
+  const double *__restrict x = d.x, *__restrict y = d.y, *__restrict z = d.z;
+  double *__restrict rx = p.rx.data(), *__restrict ry = p.ry.data(), *__restrict rz = p.rz.data();
+#pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
-    const double inv = 1.0 / std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
-    p.rx[i] = d.x[i] * inv;
-    p.ry[i] = d.y[i] * inv;
-    // 2-D: z is not observable; a zero rz removes it from every residual and normal matrix.
-    p.rz[i] = dimensions == 3 ? d.z[i] * inv : 0.0;
+    const double inv = 1.0 / std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
+    rx[i] = x[i] * inv;
+    ry[i] = y[i] * inv;
+    rz[i] = z[i] * inv;
   }
-  if (d.snr != nullptr) p.snr.assign(d.snr, d.snr + n);
+  if (dimensions != 3) std::fill(p.rz.begin(), p.rz.end(), 0.0);
+  if (d.snr != nullptr) {
+    p.snr.assign(d.snr, d.snr + n);
+  } else {
+    p.snr.clear();
+  }
+}
+
+inline DopplerProblem make_problem(const rave_detections& d, int dimensions) {
+  DopplerProblem p;
+  fill_problem(p, d, dimensions);
   return p;
 }
 

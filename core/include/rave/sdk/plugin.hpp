@@ -271,6 +271,7 @@ struct Instance {
   rave_plugin_instance table{};
   std::unique_ptr<Impl> impl;
   std::string last_error;
+  DopplerProblem problem;  // rebuilt for every call, its storage kept (one instance per thread)
 };
 
 inline void copy_message(rave_create_error* error, const char* message, int32_t entry_index) {
@@ -289,6 +290,19 @@ inline void check_detections(const rave_detections& d) {
   if (d.count > 0 && (d.x == nullptr || d.y == nullptr || d.z == nullptr || d.doppler == nullptr)) {
     throw Error(RAVE_STATUS_INVALID_ARGUMENT, "a detection array is NULL");
   }
+  // Fast pass first, branch-free so that it vectorises: v - v is 0 for a finite v and NaN for a
+  // NaN or an infinity, so `bad` ends NaN (or 1 for a detection at the origin) when any value
+  // is unusable. Only then the slow pass below finds and names the detection.
+  double bad = 0.0;
+  const bool has_snr = d.snr != nullptr;
+#pragma omp simd reduction(+ : bad)
+  for (uint32_t i = 0; i < d.count; ++i) {
+    const double x = d.x[i], y = d.y[i], z = d.z[i];
+    const double snr = has_snr ? d.snr[i] : 0.0;
+    bad += (x - x) + (y - y) + (z - z) + (d.doppler[i] - d.doppler[i]) + (snr - snr) +
+           (x * x + y * y + z * z == 0.0 ? 1.0 : 0.0);
+  }
+  if (bad == 0.0) return;
   for (uint32_t i = 0; i < d.count; ++i) {
     const bool finite = std::isfinite(d.x[i]) && std::isfinite(d.y[i]) && std::isfinite(d.z[i]) &&
                         std::isfinite(d.doppler[i]) && (d.snr == nullptr || std::isfinite(d.snr[i]));
@@ -296,7 +310,8 @@ inline void check_detections(const rave_detections& d) {
       throw Error(RAVE_STATUS_INVALID_DATA,
                   "detection " + std::to_string(i) + " has a NaN or infinite value");
     }
-    if (d.x[i] == 0.0 && d.y[i] == 0.0 && d.z[i] == 0.0) {
+    // |p|^2 == 0 also catches a point so close to the origin that its direction underflows.
+    if (d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i] == 0.0) {
       throw Error(RAVE_STATUS_INVALID_DATA,
                   "detection " + std::to_string(i) + " is at the origin: it has no direction");
     }
@@ -315,7 +330,7 @@ rave_status guarded(rave_plugin_instance* instance, Body&& body) {
   auto* self = static_cast<Instance<Impl>*>(instance->self);
   try {
     self->last_error.clear();
-    body(*self->impl);
+    body(*self);
     return RAVE_STATUS_OK;
   } catch (const Error& e) {
     self->last_error = e.what();
@@ -332,7 +347,8 @@ rave_status guarded(rave_plugin_instance* instance, Body&& body) {
 template <class Impl>
 rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_input* input,
                          rave_rejector_output* output, rave_rejector_stats* stats) {
-  return guarded<Impl>(instance, [&](Impl& impl) {
+  return guarded<Impl>(instance, [&](Instance<Impl>& self) {
+    Impl& impl = *self.impl;
     if (input == nullptr || output == nullptr || stats == nullptr) {
       throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: input, output and stats are required");
     }
@@ -351,7 +367,8 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
                                                     " detections");
     }
     const int dims = static_cast<int>(input->dimensions);
-    const DopplerProblem problem = make_problem(input->detections, dims);
+    DopplerProblem& problem = self.problem;
+    fill_problem(problem, input->detections, dims);
     std::optional<Eigen::Vector3d> prior;
     if (input->has_prior != 0) {
       prior = Eigen::Vector3d(input->prior_velocity[0], input->prior_velocity[1],
@@ -379,7 +396,8 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
 template <class Impl>
 rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input* input,
                         rave_solver_output* output, rave_solver_stats* stats) {
-  return guarded<Impl>(instance, [&](Impl& impl) {
+  return guarded<Impl>(instance, [&](Instance<Impl>& self) {
+    Impl& impl = *self.impl;
     if (input == nullptr || output == nullptr || stats == nullptr) {
       throw Error(RAVE_STATUS_INVALID_ARGUMENT, "solve: input, output and stats are required");
     }
@@ -407,7 +425,8 @@ rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input*
     Eigen::Vector3d initial(input->initial_velocity[0], input->initial_velocity[1],
                             dims == 3 ? input->initial_velocity[2] : 0.0);
     if (!initial.allFinite()) initial.setZero();
-    const DopplerProblem problem = make_problem(input->detections, dims);
+    DopplerProblem& problem = self.problem;
+    fill_problem(problem, input->detections, dims);
     const SolverCall call{input->detections, problem, dims, mask, weights, initial};
     SolverResult result;
     impl.solve(call, result);

@@ -23,9 +23,16 @@
 //   double residual(uint32_t i, const Model&) const;
 //   std::optional<Model> refine(std::span<const uint32_t> inliers) const;  // non-minimal fit
 //   double distance(const Model&, const Model&) const;  // for the prior gate
+//   optional: uint32_t count_within(const Model&, double threshold, uint32_t must_exceed) const;
+//             // a fast loop for InlierCountScore (see DopplerProblem::count_within)
 // A scoring policy provides
-//   template <class E> Score operator()(const E&, const typename E::Model&) const;
+//   template <class E> Score operator()(const E&, const typename E::Model&
+//                                       [, double cost_to_beat]) const;
 //   double reported(const Score&) const;           // the number put in stats.score
+// The optional cost_to_beat lets a policy stop early: once the hypothesis provably cannot reach
+// a cost below it, the policy may return any Score with cost >= cost_to_beat (the loop then
+// drops it). This is the early termination of verification in RansacLib and PoseLib: the
+// results are those of full scoring, only faster.
 //
 // Randomness comes only from the seed passed to run_sampling (sdk::SplitMix64): the same seed
 // gives the same samples, hence the same bits, on every platform.
@@ -154,10 +161,15 @@ struct InlierCountScore {
   double threshold = 0.15;
 
   template <class E>
-  Score operator()(const E& estimator, const typename E::Model& model) const {
+  Score operator()(const E& estimator, const typename E::Model& model,
+                   double cost_to_beat = std::numeric_limits<double>::infinity()) const {
     uint32_t support = 0;
-    if constexpr (requires { estimator.count_within(model, threshold); }) {
-      support = estimator.count_within(model, threshold);  // the estimator's vectorised loop
+    if constexpr (requires { estimator.count_within(model, threshold, 0u); }) {
+      // The estimator's vectorised loop; it may stop once the support cannot exceed the support
+      // to beat (-cost_to_beat), returning a count that is not above it.
+      const uint32_t must_exceed =
+          cost_to_beat < 0.0 ? static_cast<uint32_t>(-cost_to_beat) : 0u;
+      support = estimator.count_within(model, threshold, must_exceed);
     } else {
       const uint32_t n = estimator.num_data();
       for (uint32_t i = 0; i < n; ++i) support += std::abs(estimator.residual(i, model)) < threshold;
@@ -174,7 +186,8 @@ struct MsacScore {
   double threshold = 0.15;
 
   template <class E>
-  Score operator()(const E& estimator, const typename E::Model& model) const {
+  Score operator()(const E& estimator, const typename E::Model& model,
+                   double cost_to_beat = std::numeric_limits<double>::infinity()) const {
     const double t2 = threshold * threshold;
     double cost = 0.0;
     uint32_t support = 0;
@@ -188,6 +201,8 @@ struct MsacScore {
       } else {
         cost += t2;
       }
+      // Every term is >= 0: once the partial sum reaches cost_to_beat the hypothesis has lost.
+      if (i % 64 == 63 && cost >= cost_to_beat) break;
     }
     return {cost, support, threshold};
   }
@@ -207,6 +222,7 @@ struct MlesacScore {
   double span = 1.0;  // w, > 0: the range over which outlier residuals are spread
   uint32_t em_iterations = 5;
 
+  // No cost_to_beat: the EM estimate of gamma needs every residual before any cost is known.
   template <class E>
   Score operator()(const E& estimator, const typename E::Model& model) const {
     const uint32_t n = estimator.num_data();
@@ -265,8 +281,8 @@ class DopplerEstimator {
   }
 
   double residual(uint32_t i, const Model& v) const { return problem_.residual(i, v); }
-  uint32_t count_within(const Model& v, double threshold) const {
-    return problem_.count_within(v, threshold);
+  uint32_t count_within(const Model& v, double threshold, uint32_t must_exceed) const {
+    return problem_.count_within(v, threshold, must_exceed);
   }
 
   std::optional<Model> refine(std::span<const uint32_t> inliers) const {
@@ -314,11 +330,16 @@ namespace detail {
 template <class E>
 std::vector<uint32_t> inliers_of(const E& estimator, const typename E::Model& model,
                                  double threshold) {
-  std::vector<uint32_t> out;
+  // Branch-free compaction: every index is written, the end advances only past inliers. The
+  // inlier pattern of a scan is random, so a branch here mispredicts about once per outlier.
   const uint32_t n = estimator.num_data();
+  std::vector<uint32_t> out(n);
+  uint32_t kept = 0;
   for (uint32_t i = 0; i < n; ++i) {
-    if (std::abs(estimator.residual(i, model)) < threshold) out.push_back(i);
+    out[kept] = i;
+    kept += std::abs(estimator.residual(i, model)) < threshold ? 1u : 0u;
   }
+  out.resize(kept);
   return out;
 }
 
@@ -370,13 +391,23 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
     }
   };
 
+  // A hypothesis matters only if it beats the best, or, near the prior, the best near it: the
+  // scorer may stop as soon as it cannot beat the weaker of those two.
   auto consider = [&](const Model& model) {
-    const Score score = scorer(estimator, model);
+    const bool near = is_near_prior(model);
+    const double cost_to_beat =
+        near ? std::max(best.score.cost, near_prior.score.cost) : best.score.cost;
+    Score score;
+    if constexpr (requires { scorer(estimator, model, cost_to_beat); }) {
+      score = scorer(estimator, model, cost_to_beat);
+    } else {  // a policy without early termination (the parameter is optional)
+      score = scorer(estimator, model);
+    }
     if (score.cost < best.score.cost) {
       best = {model, score};
       optimise(best, false);
     }
-    if (is_near_prior(model) && score.cost < near_prior.score.cost) {
+    if (near && score.cost < near_prior.score.cost) {
       near_prior = {model, score};
       optimise(near_prior, true);
     }
