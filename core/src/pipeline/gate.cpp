@@ -18,21 +18,42 @@ void gate_scan(const Scan& scan, const GateOptions& options, Scan& kept,
   const double max_elevation = options.max_elevation_deg * deg;
   const double min_range2 = options.min_range * options.min_range;
   const double max_range2 = options.max_range * options.max_range;
-  for (std::size_t i = 0; i < scan.size(); ++i) {
+  // Every detection is written at the end of `kept`, which then advances only past the kept
+  // ones: no branch on the (data-dependent) outcome, and no push_back per array.
+  const std::size_t n = scan.size();
+  const bool has_snr = scan.has_snr();
+  kept.x.resize(n);
+  kept.y.resize(n);
+  kept.z.resize(n);
+  kept.doppler.resize(n);
+  if (has_snr) kept.snr.resize(n);
+  kept_index.resize(n);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
     const double x = scan.x[i], y = scan.y[i], z = scan.z[i];
     const double horizontal2 = x * x + y * y;
     const double range2 = horizontal2 + z * z;
-    if (range2 < min_range2 || range2 > max_range2) continue;
-    if (check_azimuth && std::abs(std::atan2(y, x)) > max_azimuth) continue;
-    if (check_elevation && std::abs(std::atan2(z, std::sqrt(horizontal2))) > max_elevation) continue;
-    if (check_snr && scan.snr[i] < options.min_snr) continue;
-    kept.x.push_back(x);
-    kept.y.push_back(y);
-    kept.z.push_back(z);
-    kept.doppler.push_back(scan.doppler[i]);
-    if (scan.has_snr()) kept.snr.push_back(scan.snr[i]);
-    kept_index.push_back(static_cast<uint32_t>(i));
+    // Written as "not outside" so that a NaN passes on to the stage that reports it.
+    bool keep = !(range2 < min_range2 || range2 > max_range2);
+    if (check_azimuth) keep = keep && !(std::abs(std::atan2(y, x)) > max_azimuth);
+    if (check_elevation) {
+      keep = keep && !(std::abs(std::atan2(z, std::sqrt(horizontal2))) > max_elevation);
+    }
+    if (check_snr) keep = keep && !(scan.snr[i] < options.min_snr);
+    kept.x[k] = x;
+    kept.y[k] = y;
+    kept.z[k] = z;
+    kept.doppler[k] = scan.doppler[i];
+    if (has_snr) kept.snr[k] = scan.snr[i];
+    kept_index[k] = static_cast<uint32_t>(i);
+    k += keep ? 1 : 0;
   }
+  kept.x.resize(k);
+  kept.y.resize(k);
+  kept.z.resize(k);
+  kept.doppler.resize(k);
+  if (has_snr) kept.snr.resize(k);
+  kept_index.resize(k);
 }
 
 }  // namespace rave

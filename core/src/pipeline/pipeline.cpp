@@ -168,13 +168,24 @@ void Pipeline::run_stages(const Scan& scan, uint64_t scan_index, ScanEstimate& o
   }
 
   // Degenerate geometry: the inlier directions must span the velocity space well enough.
-  Eigen::Matrix3d hth = Eigen::Matrix3d::Zero();
+  // sum r r^T over the inliers, r = p/|p|, as sum p p^T / |p|^2: no square root, and the six
+  // sums vectorise.
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  const double *px = gated_.x.data(), *py = gated_.y.data(), *pz = gated_.z.data();
+  const uint8_t* inlier = mask_.data();
+#pragma omp simd reduction(+ : xx, xy, xz, yy, yz, zz)
   for (uint32_t i = 0; i < n; ++i) {
-    if (mask_[i] == 0) continue;
-    Eigen::Vector3d r(gated_.x[i], gated_.y[i], gated_.z[i]);
-    r.normalize();
-    hth.noalias() += r * r.transpose();
+    const double x = px[i], y = py[i], z = pz[i];
+    const double w = inlier[i] != 0 ? 1.0 / (x * x + y * y + z * z) : 0.0;
+    xx += w * x * x;
+    xy += w * x * y;
+    xz += w * x * z;
+    yy += w * y * y;
+    yz += w * y * z;
+    zz += w * z * z;
   }
+  Eigen::Matrix3d hth;
+  hth << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   const auto [lo, hi] = sdk::eigenvalue_range(hth, dims);
   if (!(lo > 0.0) || hi / lo > options_.max_condition_number) {
     throw ScanFailure{"degenerate geometry: condition number of the inliers' normal matrix " +
