@@ -2,8 +2,9 @@
 // 3-variable) problems of the bfgs solver plugin. Independent of radar: a function of x.
 //
 // Nocedal & Wright, "Numerical Optimization", 2nd ed., 2006:
-//  - BFGS inverse-Hessian update, eq. 6.17, with the initial scaling of eq. 6.20 before the first
-//    update; the update is skipped when the curvature y^T s is not positive (it cannot be with a
+//  - BFGS inverse-Hessian update, eq. 6.17, starting from the caller's H0 when it has one (sec.
+//    6.1: "the inverse of an approximate Hessian" at x0), else from the identity rescaled by
+//    eq. 6.20 before the first update; the update is skipped when the curvature y^T s is not positive (it cannot be with a
 //    strong-Wolfe step on a smooth function, but the losses with a kink, Huber and truncated L2,
 //    are only piecewise smooth);
 //  - line search, Algorithm 3.5, with zoom, Algorithm 3.6; the trial step inside zoom is the
@@ -140,14 +141,22 @@ inline bool strong_wolfe_line_search(const Objective& f, const Eigen::VectorXd& 
   return false;
 }
 
-inline BfgsSummary minimize_bfgs(const Objective& f, Eigen::VectorXd x, const BfgsOptions& o) {
+// `initial_inverse_hessian` (n x n, symmetric positive definite), when given, is H0: with the
+// inverse of the true Hessian at x the first step is Newton's and the iteration is superlinear
+// from the start; without it H0 is the identity, rescaled after the first step (eq. 6.20).
+inline BfgsSummary minimize_bfgs(const Objective& f, Eigen::VectorXd x, const BfgsOptions& o,
+                                 const Eigen::MatrixXd* initial_inverse_hessian = nullptr) {
   const Eigen::Index n = x.size();
   BfgsSummary summary;
   Eigen::VectorXd gradient(n);
   double cost = f(x, gradient);
   summary.evaluations = 1;
   Eigen::MatrixXd inverse_hessian = Eigen::MatrixXd::Identity(n, n);
-  bool scaled = false;
+  bool scaled = false;  // H has the problem's units: steps of length 1 are the natural guess
+  if (initial_inverse_hessian != nullptr) {
+    inverse_hessian = *initial_inverse_hessian;
+    scaled = true;
+  }
   auto finish = [&](BfgsStop stop) {
     summary.x = x;
     summary.cost = cost;

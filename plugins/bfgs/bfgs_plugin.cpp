@@ -7,7 +7,9 @@
 // result is the local minimum of that basin.
 //
 // Covariance: sdk::robust_covariance at the solution (Gauss-Newton with the IRLS weights).
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bfgs_minimizer.hpp"
@@ -20,16 +22,35 @@ namespace {
 using rave::sdk::ConfigReader;
 using rave::sdk::Range;
 
+// H0 of the BFGS iteration. `loss`: the inverse Hessian of F at the start (Newton's first
+// step; the IRLS matrix where the Hessian of a non-convex loss is not positive definite), so
+// that from a warm start the iteration is superlinear at once: about half the iterations of
+// `identity`, the textbook identity rescaled after the first step (N&W eq. 6.20).
+enum class InitialHessian { loss, identity };
+inline constexpr std::string_view kInitialHessianNames[] = {"loss", "identity"};
+
 struct BfgsSolverOptions {
   rave::sdk::LossSpec loss{rave::sdk::LossKind::cauchy, 0.1, 1.0};
   rave::sdk::WeightMode weights = rave::sdk::WeightMode::none;
+  InitialHessian initial_hessian = InitialHessian::loss;
   rave::bfgs::BfgsOptions minimizer;
 };
+
+// The inverse of the leading dims x dims block of h when it is safely positive definite
+// (condition number below 1e12), else nothing.
+std::optional<Eigen::MatrixXd> inverse_if_positive_definite(const Eigen::Matrix3d& h, int dims) {
+  const auto [lo, hi] = rave::sdk::eigenvalue_range(h, dims);
+  if (!(lo > 0.0) || !(hi / lo < 1e12)) return std::nullopt;
+  if (dims == 2) return Eigen::MatrixXd(h.topLeftCorner<2, 2>().inverse());
+  return Eigen::MatrixXd(h.inverse());
+}
 
 BfgsSolverOptions read_options(ConfigReader& config) {
   BfgsSolverOptions o;
   o.loss = rave::sdk::read_loss_spec(config, o.loss);
   o.weights = rave::sdk::read_weight_mode(config, o.weights);
+  const std::string h0 = config.get_string("initial_hessian", "loss", kInitialHessianNames);
+  o.initial_hessian = h0 == "loss" ? InitialHessian::loss : InitialHessian::identity;
   rave::bfgs::BfgsOptions& m = o.minimizer;
   m.max_iterations = static_cast<int>(
       config.get_int("max_iterations", m.max_iterations, Range::between(1, 100000)));
@@ -79,13 +100,20 @@ class BfgsSolver final : public rave::sdk::Solver {
       return cost;
     };
     const Eigen::VectorXd start = call.initial_velocity.head(dims);
-    const rave::bfgs::BfgsSummary summary = rave::bfgs::minimize_bfgs(f, start, options_.minimizer);
+    std::optional<Eigen::MatrixXd> h0;
+    if (options_.initial_hessian == InitialHessian::loss) {
+      const Eigen::Vector3d v0 = call.initial_velocity;
+      h0 = inverse_if_positive_definite(objective.hessian(v0, false), dims);
+      if (!h0) h0 = inverse_if_positive_definite(objective.hessian(v0, true), dims);
+    }
+    const rave::bfgs::BfgsSummary summary =
+        rave::bfgs::minimize_bfgs(f, start, options_.minimizer, h0 ? &*h0 : nullptr);
     if (!summary.x.allFinite() || !std::isfinite(summary.cost)) {
       throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "bfgs: the iterate became NaN or infinite");
     }
     result.velocity.setZero();
     result.velocity.head(dims) = summary.x;
-    result.final_cost = objective.value(result.velocity);
+    result.final_cost = summary.cost;  // F at summary.x, the last point the minimiser evaluated
     result.covariance =
         rave::sdk::robust_covariance(call.problem, dims, w, options_.loss, result.velocity);
     result.iterations = static_cast<uint32_t>(summary.iterations);
@@ -98,6 +126,10 @@ class BfgsSolver final : public rave::sdk::Solver {
 
 inline constexpr rave_option_info kBfgsOptions[] = {
     RAVE_SDK_LOSS_OPTIONS,
+    rave::sdk::option(RAVE_VALUE_STRING, "initial_hessian", "\"loss\"",
+                      "H0 of BFGS: \"loss\" (inverse Hessian of the loss at the start, the IRLS "
+                      "matrix where that is not positive definite) or \"identity\" (rescaled, "
+                      "N&W eq. 6.20)."),
     rave::sdk::option(RAVE_VALUE_INT, "max_iterations", "200",
                       "Most BFGS iterations; 1 to 100000."),
     rave::sdk::option(RAVE_VALUE_DOUBLE, "gradient_tolerance", "1e-10",

@@ -74,8 +74,14 @@ TEST(RobustLoss, CauchyNeedsAGoodStartAndFailsFromABadOne) {
   EXPECT_LT((good.velocity - data.velocity).norm(), 0.05);
   EXPECT_EQ(good.stats.termination, RAVE_TERMINATION_CONVERGED);
 
+  // Plain BFGS (H0 = identity) walks downhill into the minimum of the basin it starts in. The
+  // default H0, the loss's Hessian or IRLS matrix at the start, makes the first step an IRLS
+  // step, which from this start happens to jump into the right basin; the wrong minimum is still
+  // there, and only the plain iteration shows it reliably.
+  Config plain = loss("cauchy");
+  plain.emplace_back("initial_hessian", std::string("identity"));
   const Eigen::Vector3d far_away(6.3, -9.1, 0.8);
-  const auto bad = bfgs.solve(loss("cauchy"), data.scan, 3, far_away);
+  const auto bad = bfgs.solve(plain, data.scan, 3, far_away);
   ASSERT_EQ(bad.status, RAVE_STATUS_OK) << bad.error;
   std::cout << "[local-minimum] good " << good.velocity.transpose() << " cost "
             << good.stats.final_cost << "; from far " << bad.velocity.transpose() << " cost "
@@ -84,7 +90,7 @@ TEST(RobustLoss, CauchyNeedsAGoodStartAndFailsFromABadOne) {
   EXPECT_GT((bad.velocity - data.velocity).norm(), 1.0);          // a wrong answer...
   EXPECT_GT(bad.stats.final_cost, good.stats.final_cost * 1.05);  // ...at a worse minimum
   // It is a genuine minimum, not an early stop: a fresh start next to it returns to it.
-  const auto again = bfgs.solve(loss("cauchy"), data.scan, 3,
+  const auto again = bfgs.solve(plain, data.scan, 3,
                                 bad.velocity + Eigen::Vector3d(0.01, -0.01, 0.01));
   EXPECT_LT((again.velocity - bad.velocity).norm(), 1e-4);
 }

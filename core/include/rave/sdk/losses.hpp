@@ -50,6 +50,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "rave/sdk/plugin.hpp"
 
@@ -107,25 +108,50 @@ struct LossSpec {
     }
   }
 
+  // Calls fn(std::integral_constant<LossKind, kind>{}): a loop over detections written inside
+  // fn is compiled once per loss with the loss fixed, so the switch below runs once per loop
+  // instead of once per detection, and what the loop does not use (f'' in a gradient) is dropped.
+  template <class Fn>
+  decltype(auto) with_kind(Fn&& fn) const {
+    using K = LossKind;
+    switch (kind) {
+      case K::l2: return fn(std::integral_constant<K, K::l2>{});
+      case K::truncated_l2: return fn(std::integral_constant<K, K::truncated_l2>{});
+      case K::cauchy: return fn(std::integral_constant<K, K::cauchy>{});
+      case K::huber: return fn(std::integral_constant<K, K::huber>{});
+      case K::barron: return fn(std::integral_constant<K, K::barron>{});
+      case K::geman_mcclure: return fn(std::integral_constant<K, K::geman_mcclure>{});
+      case K::welsch: return fn(std::integral_constant<K, K::welsch>{});
+      case K::l1_l2: return fn(std::integral_constant<K, K::l1_l2>{});
+      case K::charbonnier: break;
+    }
+    return fn(std::integral_constant<K, K::charbonnier>{});
+  }
+
+  // f, f', f'' at s = e^2 >= 0, for the loss K (== kind; see with_kind).
+  template <LossKind K>
+  LossDerivatives evaluate_squared_as(double s) const {
+    const double c2 = scale * scale;
+    if constexpr (K == LossKind::l2) {
+      return {0.5 * s, 0.5, 0.0};
+    } else if constexpr (K == LossKind::truncated_l2) {
+      if (s < c2) return {0.5 * s, 0.5, 0.0};
+      return {0.5 * c2, 0.0, 0.0};
+    } else if constexpr (K == LossKind::cauchy) {
+      const double u = 1.0 + s / c2;
+      return {0.5 * c2 * std::log1p(s / c2), 0.5 / u, -0.5 / (c2 * u * u)};
+    } else if constexpr (K == LossKind::huber) {
+      if (s <= c2) return {0.5 * s, 0.5, 0.0};
+      const double root = std::sqrt(s);
+      return {scale * root - 0.5 * c2, 0.5 * scale / root, -0.25 * scale / (s * root)};
+    } else {
+      return barron(s, barron_shape(), c2);
+    }
+  }
+
   // f, f', f'' at s = e^2 >= 0.
   LossDerivatives evaluate_squared(double s) const {
-    const double c2 = scale * scale;
-    switch (kind) {
-      case LossKind::l2: return {0.5 * s, 0.5, 0.0};
-      case LossKind::truncated_l2:
-        if (s < c2) return {0.5 * s, 0.5, 0.0};
-        return {0.5 * c2, 0.0, 0.0};
-      case LossKind::cauchy: {
-        const double u = 1.0 + s / c2;
-        return {0.5 * c2 * std::log1p(s / c2), 0.5 / u, -0.5 / (c2 * u * u)};
-      }
-      case LossKind::huber: {
-        if (s <= c2) return {0.5 * s, 0.5, 0.0};
-        const double root = std::sqrt(s);
-        return {scale * root - 0.5 * c2, 0.5 * scale / root, -0.25 * scale / (s * root)};
-      }
-      default: return barron(s, barron_shape(), c2);
-    }
+    return with_kind([&](auto k) { return evaluate_squared_as<decltype(k)::value>(s); });
   }
 
   double rho(double e) const { return evaluate_squared(e * e).value; }

@@ -6,6 +6,8 @@
 // and give the same covariance at the same solution.
 #pragma once
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <string>
@@ -77,37 +79,100 @@ inline void require_observable(const DopplerProblem& p, int dims, const std::vec
   }
 }
 
-// The objective F and its gradient, over the first `dims` components of v.
-struct RobustObjective {
-  const DopplerProblem& problem;
-  const std::vector<double>& weights;
-  LossSpec loss;
-  int dims;
+// The objective F and its gradient, over the first `dims` components of v. The detections
+// with a non-zero weight are copied once, contiguously, at construction: an iterative solver
+// evaluates F tens of times per scan, and after outlier rejection a third of the detections or
+// more may carry weight 0. The sums run over the used detections in their original order, so F
+// is bit-identical to the sum over all detections that skips the zero weights.
+class RobustObjective {
+ public:
+  RobustObjective(const DopplerProblem& problem, const std::vector<double>& weights, LossSpec loss,
+                  int dims)
+      : loss_(loss), dims_(dims) {
+    for (std::size_t i = 0; i < problem.size(); ++i) {
+      if (weights[i] == 0.0) continue;
+      rx_.push_back(problem.rx[i]);
+      ry_.push_back(problem.ry[i]);
+      rz_.push_back(problem.rz[i]);
+      doppler_.push_back(problem.doppler[i]);
+      weight_.push_back(weights[i]);
+    }
+  }
 
   double value(const Eigen::Vector3d& v) const {
-    double cost = 0.0;
-    for (std::size_t i = 0; i < problem.size(); ++i) {
-      if (weights[i] == 0.0) continue;
-      cost += weights[i] * loss.rho(problem.residual(i, v));
-    }
-    return cost;
+    return loss_.with_kind([&](auto kind) {
+      double cost = 0.0;
+      for (std::size_t i = 0; i < weight_.size(); ++i) {
+        const double e = residual(i, v);
+        cost += weight_[i] * loss_.evaluate_squared_as<decltype(kind)::value>(e * e).value;
+      }
+      return cost;
+    });
   }
 
-  // F(v); writes dF/dv (z entry 0 in 2-D) when gradient != nullptr.
+  // F(v); writes dF/dv (z entry 0 in 2-D) when gradient != nullptr. Blocks of kBlock
+  // detections in three passes: residuals, the loss (a libm call per detection for most losses;
+  // with nothing else live across it, nothing is spilled around it), then the sums, in the
+  // order of the detections.
   double value_and_gradient(const Eigen::Vector3d& v, Eigen::Vector3d* gradient) const {
-    double cost = 0.0;
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < problem.size(); ++i) {
-      if (weights[i] == 0.0) continue;
-      const double e = problem.residual(i, v);
-      const LossDerivatives d = loss.evaluate_squared(e * e);
-      cost += weights[i] * d.value;
-      g += (weights[i] * 2.0 * e * d.first) * problem.direction(i);
-    }
-    if (dims == 2) g.z() = 0.0;
-    if (gradient != nullptr) *gradient = g;
-    return cost;
+    return loss_.with_kind([&](auto kind) {
+      constexpr std::size_t kBlock = 64;
+      double e[kBlock], value[kBlock], first[kBlock];
+      double cost = 0.0, gx = 0.0, gy = 0.0, gz = 0.0;
+      const std::size_t n = weight_.size();
+      for (std::size_t begin = 0; begin < n; begin += kBlock) {
+        const std::size_t m = std::min(kBlock, n - begin);
+        for (std::size_t j = 0; j < m; ++j) e[j] = residual(begin + j, v);
+        for (std::size_t j = 0; j < m; ++j) {
+          const LossDerivatives d = loss_.evaluate_squared_as<decltype(kind)::value>(e[j] * e[j]);
+          value[j] = d.value;
+          first[j] = d.first;
+        }
+        for (std::size_t j = 0; j < m; ++j) {
+          const std::size_t i = begin + j;
+          cost += weight_[i] * value[j];
+          const double scale = weight_[i] * 2.0 * e[j] * first[j];
+          gx += scale * rx_[i];
+          gy += scale * ry_[i];
+          gz += scale * rz_[i];
+        }
+      }
+      if (dims_ == 2) gz = 0.0;
+      if (gradient != nullptr) *gradient = Eigen::Vector3d(gx, gy, gz);
+      return cost;
+    });
   }
+
+  // d^2 F / dv^2 = sum_i w_i rho''(e_i) r_i r_i^T with rho''(e) = 2 f'(s) + 4 s f''(s); with
+  // `gauss_newton` the IRLS matrix sum_i w_i 2 f'(s_i) r_i r_i^T instead, which is positive
+  // semi-definite for every loss (f' >= 0) where the exact Hessian of a non-convex loss need not
+  // be. The z row and column are 0 in 2-D.
+  Eigen::Matrix3d hessian(const Eigen::Vector3d& v, bool gauss_newton) const {
+    return loss_.with_kind([&](auto kind) {
+      Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+      for (std::size_t i = 0; i < weight_.size(); ++i) {
+        const double e = residual(i, v), s = e * e;
+        const LossDerivatives d = loss_.evaluate_squared_as<decltype(kind)::value>(s);
+        const double curvature = gauss_newton ? 2.0 * d.first : 2.0 * d.first + 4.0 * s * d.second;
+        const Eigen::Vector3d r(rx_[i], ry_[i], rz_[i]);
+        h.noalias() += (weight_[i] * curvature) * r * r.transpose();
+      }
+      if (dims_ == 2) {
+        h.row(2).setZero();
+        h.col(2).setZero();
+      }
+      return h;
+    });
+  }
+
+ private:
+  double residual(std::size_t i, const Eigen::Vector3d& v) const {
+    return doppler_[i] + rx_[i] * v.x() + ry_[i] * v.y() + rz_[i] * v.z();
+  }
+
+  LossSpec loss_;
+  int dims_;
+  std::vector<double> rx_, ry_, rz_, doppler_, weight_;
 };
 
 // Covariance of the velocity at a solution v of a robust fit: the Gauss-Newton inverse
