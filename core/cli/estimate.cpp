@@ -33,11 +33,17 @@ constexpr const char* kUsage =
     "                     backwards instead of stopping; the count is reported\n"
     "  --topic T          topic with the radar scans (bag files)\n"
     "  --fields PRESET    field mapping preset (bag files)\n"
+    "  --truth-topic T    ground-truth topic of the bag (twist, odometry or pose; default:\n"
+    "                     the bag's only such topic, 'none' for none)\n"
+    "  --truth-out FILE   write the sequence's ground truth in the radar frame\n"
+    "                     (stamp,vx,vy,vz, what rave eval --truth reads)\n"
     "  --quiet            no summary on stderr\n";
 }
 
 int run_estimate(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--config", "--scans", "--out", "--inliers", "--topic", "--fields"},
+  const Args args(argc, argv, 2,
+                  {"--config", "--scans", "--out", "--inliers", "--topic", "--fields",
+                   "--truth-topic", "--truth-out"},
                   {"--stats", "--skip-bad-rows", "--quiet"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
@@ -57,7 +63,17 @@ int run_estimate(int argc, char** argv) {
   source_options.skip_bad_rows = args.flag("--skip-bad-rows");
   source_options.topic = args.value("--topic");
   source_options.fields = args.value("--fields");
+  source_options.truth_topic = args.value("--truth-topic");
   const auto source = io::open_source(scans_path, source_options);
+  std::optional<io::AtomicFile> truth_out;
+  if (args.has("--truth-out")) {
+    if (source->truth() == nullptr) {
+      throw InputError(scans_path + ": --truth-out: expected ground truth (a truth file beside the "
+                       "scans, or a bag's truth topic), found none");
+    }
+    truth_out.emplace(args.value("--truth-out"));
+    truth_out->write(io::format_truth_csv(*source->truth()));
+  }
 
   const io::EstimateColumns columns{args.flag("--stats")};
   io::AtomicFile out(out_path);
@@ -95,6 +111,7 @@ int run_estimate(int argc, char** argv) {
     }
   }
   out.commit();
+  if (truth_out) truth_out->commit();
   if (inliers) {
     if (!inliers_header) inliers->write("stamp,detection,inlier\n");
     inliers->commit();

@@ -42,6 +42,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: rave experiment FILE.toml --out DIR [--threads N] [--plots]\n"
+    "                       [--scans PATH [--name N] [--topic T] [--fields PRESET]\n"
+    "                        [--truth FILE | --truth-topic T]]\n"
     "\n"
     "Runs every pipeline of the experiment on every sequence and writes under DIR:\n"
     "  results.csv, results.json   one row / object per pipeline x sequence run\n"
@@ -56,6 +58,14 @@ constexpr const char* kUsage =
     "  --threads N    worker threads (default: [experiment] threads, else 2)\n"
     "  --plots        then draw the figures with tools/plot_experiment.py (python3-matplotlib;\n"
     "                 interpreter: $RAVE_PYTHON, else /usr/bin/python3, else python3)\n"
+    "  --scans PATH   run on this one sequence instead of the file's [[sequence]] tables (every\n"
+    "                 table then has this one column), e.g. a bag of the IRS or ColoRadar data\n"
+    "                 set: rave experiment configs/experiments/methods.toml --scans run.bag\n"
+    "                 --fields irs --out DIR\n"
+    "  --name N       its column name (default: the file name without extension)\n"
+    "  --topic T, --fields PRESET, --truth FILE, --truth-topic T (or none)\n"
+    "                 as the sequence keys topic, fields, truth, truth_topic below; a bag's\n"
+    "                 only twist/odometry/pose topic is its truth unless told otherwise\n"
     "\n"
     "Experiment file (paths relative to it):\n"
     "  [experiment]  threads = 2\n"
@@ -205,7 +215,8 @@ std::size_t index_of(const std::vector<std::string>& names, const std::string& n
   return static_cast<std::size_t>(it - names.begin());
 }
 
-Experiment load_experiment(const std::filesystem::path& file) {
+// `sequences_optional`: the command line gives the sequence (--scans), so the file may have none.
+Experiment load_experiment(const std::filesystem::path& file, bool sequences_optional) {
   Experiment ex;
   ex.file = file;
   const std::string name = file.string();
@@ -249,7 +260,8 @@ Experiment load_experiment(const std::filesystem::path& file) {
     ex.pipelines.push_back(std::move(p));
   }
   index = 0;
-  for (const toml::node& node : *array_of_tables(root, "sequence", name, true)) {
+  const toml::array* sequence_tables = array_of_tables(root, "sequence", name, !sequences_optional);
+  for (const toml::node& node : sequence_tables != nullptr ? *sequence_tables : toml::array{}) {
     const TomlTable r{*node.as_table(), name, "[[sequence]] " + std::to_string(++index)};
     r.check_keys({"name", "path", "truth", "topic", "fields", "truth_topic", "radar_translation",
                   "radar_rpy_deg"});
@@ -611,14 +623,38 @@ std::string shell_quote(const std::string& s) {
 }  // namespace
 
 int run_experiment(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--out", "--threads"}, {"--plots"});
+  const Args args(argc, argv, 2,
+                  {"--out", "--threads", "--scans", "--name", "--topic", "--fields", "--truth",
+                   "--truth-topic"},
+                  {"--plots"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
     return 0;
   }
   if (args.positional().size() != 1) throw UsageError("expected one experiment file");
+  const bool one_sequence = args.has("--scans");
+  for (const char* option : {"--name", "--topic", "--fields", "--truth", "--truth-topic"}) {
+    if (args.has(option) && !one_sequence) {
+      throw UsageError(std::string(option) + " describes the sequence of --scans, which is missing");
+    }
+  }
+  if (args.has("--truth") && args.has("--truth-topic")) {
+    throw UsageError("--truth and --truth-topic: expected one source of ground truth, found both");
+  }
   const auto start = std::chrono::steady_clock::now();
-  Experiment ex = load_experiment(args.positional()[0]);
+  Experiment ex = load_experiment(args.positional()[0], one_sequence);
+  if (one_sequence) {
+    SequenceSpec s;
+    s.path = args.value("--scans");
+    s.name = args.has("--name") ? args.value("--name") : s.path.stem().string();
+    if (s.name.empty()) s.name = s.path.filename().string();  // e.g. synthetic:NAME
+    s.options.topic = args.value("--topic");
+    s.options.fields = args.value("--fields");
+    s.options.truth = args.value("--truth");
+    s.options.truth_topic = args.value("--truth-topic");
+    ex.sequences.assign(1, std::move(s));
+    for (TableSpec& t : ex.tables) t.sequences.assign(1, 0);
+  }
   const std::filesystem::path out_dir = args.require("--out");
   int threads = ex.threads;
   if (args.has("--threads")) {
@@ -662,12 +698,7 @@ int run_experiment(int argc, char** argv) {
     for (const std::string& note : s.notes) std::fprintf(stderr, "rave experiment: %s: %s\n", s.name.c_str(), note.c_str());
     if (!s.has_truth) std::fprintf(stderr, "rave experiment: %s: no ground truth; only timing is reported\n", s.name.c_str());
     if (!s.has_truth) continue;
-    std::string text = "stamp,vx,vy,vz\n";
-    for (const TruthSample& t : s.truth) {
-      text += number(t.stamp, "%.6f") + ',' + number(t.velocity.x(), "%.6f") + ',' + number(t.velocity.y(), "%.6f") +
-              ',' + number(t.velocity.z(), "%.6f") + '\n';
-    }
-    write_file(out_dir / "truth" / (file_name(s.name) + ".csv"), text);
+    write_file(out_dir / "truth" / (file_name(s.name) + ".csv"), io::format_truth_csv(s.truth));
   }
 
   // Only the runs some table (or plot) needs.

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "bag_writer.hpp"
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
+#include "rave/synthetic.hpp"
 
 namespace rave::io {
 namespace {
@@ -59,7 +61,13 @@ TEST(BagSource, TiMmwavePresetMapsVelocityAndIntensityAndFallsBackToRecordTime) 
   EXPECT_FLOAT_EQ(scans[1].z[0], 1.0f);
   EXPECT_TRUE(has_note(*source, "header stamp 0; their stamp is the bag's record time"));
   EXPECT_TRUE(has_note(*source, "dropped 1 point(s)"));
-  EXPECT_EQ(source->truth(), nullptr);
+  // No truth topic given: the bag's only twist topic is the truth, and a note says so; "none"
+  // reads none.
+  EXPECT_NE(source->truth(), nullptr);
+  EXPECT_TRUE(has_note(*source, "ground truth from the only twist/odometry/pose topic, /other "
+                                "(geometry_msgs/TwistStamped)"));
+  options.truth_topic = kNoTruthTopic;
+  EXPECT_EQ(open_source(file, options)->truth(), nullptr);
   fs::remove(file);
 }
 
@@ -218,6 +226,98 @@ TEST(BagSource, RaveEstimateRunsOnTheRecordedTiMmwaveBag) {
   EXPECT_EQ(rows, 412u);
   EXPECT_GT(ok, 300u);  // a handheld rig: most scans give an estimate
   fs::remove(out);
+}
+
+// An IRS-style run: 40 scans at 10 Hz (fields of the irs preset) of a static scene with 20 %
+// outliers, seen from a radar moving at `velocity`, and the body's pose on /ground_truth/pose
+// (radar = body frame). `extra_odometry` adds a second candidate truth topic, /odom.
+void write_irs_run(const fs::path& file, const Eigen::Vector3d& velocity, bool extra_odometry) {
+  test::BagWriter bag(file.string());
+  for (int k = 0; k < 40; ++k) {
+    const double t = 100.0 + 0.1 * k;
+    synthetic::ScanSpec spec;
+    spec.detections = 150;
+    spec.velocity = velocity;
+    spec.outlier_fraction = 0.2;
+    spec.seed = 1000 + static_cast<uint64_t>(k);
+    const Scan scan = synthetic::make_scan(spec).scan;
+    std::vector<std::vector<float>> points;
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      points.push_back({static_cast<float>(scan.x[i]), static_cast<float>(scan.y[i]),
+                        static_cast<float>(scan.z[i]), static_cast<float>(scan.snr[i]), 3.0f,
+                        static_cast<float>(scan.doppler[i])});
+    }
+    bag.cloud("/radar/scan", t, t, {"x", "y", "z", "snr_db", "noise_db", "v_doppler_mps"}, points);
+  }
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 99.9 + 0.1 * k;
+    bag.pose("/ground_truth/pose", t, velocity * (t - 100.0), Eigen::Quaterniond::Identity());
+    if (extra_odometry) bag.odometry("/odom", t, velocity, Eigen::Vector3d::Zero());
+  }
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// rave experiment configs/experiments/methods.toml --scans RUN.bag --fields irs: every method
+// of the table, scored against the bag's own truth topic, in one command.
+TEST(BagSource, MethodsTableFromAnIrsBagInOneCommand) {
+  const Eigen::Vector3d velocity(1.5, -0.4, 0.2);
+  const fs::path bag = temp_file("irs_run.bag"), out = temp_file("irs_results"),
+                 log = temp_file("irs_log.txt");
+  write_irs_run(bag, velocity, false);
+  const std::string experiment = std::string(RAVE_EXECUTABLE) + " experiment " + RAVE_SOURCE_DIR +
+                                 "/configs/experiments/methods.toml --scans " + bag.string() +
+                                 " --fields irs --out " + out.string();
+  ASSERT_EQ(std::system((experiment + " 2> " + log.string()).c_str()), 0) << read_text(log);
+  EXPECT_NE(read_text(log).find("ground truth from the only twist/odometry/pose topic, "
+                                "/ground_truth/pose"),
+            std::string::npos)
+      << read_text(log);
+  std::ifstream csv(out / "results.csv");
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) f.push_back(cell);
+    ASSERT_GT(f.size(), 14u) << line;
+    ++rows;
+    EXPECT_EQ(f[1], "rave_bag_test_" + std::to_string(::getpid()) + "_irs_run") << line;
+    EXPECT_EQ(f[4], "40") << line;  // truth rows: every scan lies inside the poses' time span
+    EXPECT_GE(std::stod(f[11]), 0.9) << line;  // coverage
+    // 150 detections, Doppler noise 0.05 m/s: a few cm/s per axis at most; ransac_ls reaches
+    // ~0.01 (the accuracy tests hold the precise figures).
+    for (int axis = 12; axis <= 14; ++axis) EXPECT_LT(std::stod(f[axis]), 0.05) << line;
+  }
+  EXPECT_EQ(rows, 8);  // the methods table's pipelines
+  EXPECT_NE(read_text(out / "results.md").find("Methods"), std::string::npos);
+  fs::remove_all(out);
+
+  // Two candidate truth topics: no guess, a note naming both; --truth-topic picks one.
+  write_irs_run(bag, velocity, true);
+  ASSERT_EQ(std::system((experiment + " 2> " + log.string()).c_str()), 0) << read_text(log);
+  const std::string notes = read_text(log);
+  EXPECT_NE(notes.find("several candidate truth topics (/ground_truth/pose "
+                       "(geometry_msgs/PoseStamped), /odom (nav_msgs/Odometry))"),
+            std::string::npos)
+      << notes;
+  EXPECT_NE(notes.find("no ground truth; only timing is reported"), std::string::npos) << notes;
+  fs::remove_all(out);
+  ASSERT_EQ(std::system((experiment + " --truth-topic /odom 2> " + log.string()).c_str()), 0)
+      << read_text(log);
+  std::ifstream again(out / "results.csv");
+  std::getline(again, line);
+  std::getline(again, line);
+  EXPECT_NE(line.find(",40,"), std::string::npos) << line;  // truth rows from /odom
+  fs::remove_all(out);
+  fs::remove(bag);
+  fs::remove(log);
 }
 
 }  // namespace

@@ -80,6 +80,11 @@ std::string field_names(const sensor_msgs::PointCloud2& cloud) {
   return names;
 }
 
+// The message types read_truth_topic understands.
+constexpr const char* kTruthTypes[] = {"geometry_msgs/TwistStamped",
+                                       "geometry_msgs/TwistWithCovarianceStamped",
+                                       "nav_msgs/Odometry", "geometry_msgs/PoseStamped"};
+
 std::string topics_of_type(const rosbag::Bag& bag, const std::string& datatype) {
   rosbag::View all(bag);
   std::set<std::string> topics;
@@ -119,10 +124,15 @@ class BagScanSource final : public InMemoryScanSource {
     try {
       topic_ = choose_topic(bag, options.topic);
       read_scans(bag, options);
-      if (!options.truth_topic.empty()) {
-        read_truth_topic(bag, options);
+      if (options.truth_topic == kNoTruthTopic) {
+        // the caller asked for no truth topic (a truth CSV may still be given)
+        if (!options.truth.empty()) truth_ = read_truth_csv(options.truth);
+      } else if (!options.truth_topic.empty()) {
+        read_truth_topic(bag, options, options.truth_topic);
       } else if (!options.truth.empty()) {
         truth_ = read_truth_csv(options.truth);
+      } else if (const std::string only = only_truth_topic(bag); !only.empty()) {
+        read_truth_topic(bag, options, only);
       }
     } catch (const rosbag::BagException& e) {
       throw InputError(name_ + ": reading the bag failed: " + e.what());
@@ -280,8 +290,32 @@ class BagScanSource final : public InMemoryScanSource {
     }
   }
 
-  void read_truth_topic(const rosbag::Bag& bag, const SourceOptions& options) {
-    const std::string& topic = options.truth_topic;
+  // With neither a truth topic nor a truth CSV given: the bag's one topic of a ground-truth type,
+  // named in notes(); "" (and a note listing them) when there are several, "" when none.
+  std::string only_truth_topic(const rosbag::Bag& bag) {
+    rosbag::View all(bag);
+    std::set<std::string> candidates;
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+      for (const char* type : kTruthTypes) {
+        if (c->datatype == type) candidates.insert(c->topic + " (" + c->datatype + ")");
+      }
+    }
+    if (candidates.size() > 1) {
+      std::string list;
+      for (const auto& t : candidates) list += (list.empty() ? "" : ", ") + t;
+      notes_.push_back(name_ + ": no ground truth read: several candidate truth topics (" + list +
+                       "); choose one with --truth-topic / truth_topic");
+      return "";
+    }
+    if (candidates.empty()) return "";
+    const std::string& entry = *candidates.begin();
+    const std::string topic = entry.substr(0, entry.rfind(" ("));
+    notes_.push_back(name_ + ": ground truth from the only twist/odometry/pose topic, " + entry +
+                     " (--truth-topic none to ignore it)");
+    return topic;
+  }
+
+  void read_truth_topic(const rosbag::Bag& bag, const SourceOptions& options, const std::string& topic) {
     const std::string datatype = topic_datatype(bag, topic);
     const std::string where = name_ + ": truth topic '" + topic + "'";
     rosbag::View view(bag, rosbag::TopicQuery(topic));

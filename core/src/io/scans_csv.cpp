@@ -1,5 +1,6 @@
 // The canonical CSV reader.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "rave/io/csv.hpp"
@@ -91,6 +92,17 @@ class CsvScanSource final : public InMemoryScanSource {
 std::unique_ptr<ScanSource> open_scans_csv(const std::filesystem::path& file,
                                            const SourceOptions& options) {
   return std::make_unique<CsvScanSource>(file, options);
+}
+
+std::string format_truth_csv(const std::vector<TruthSample>& truth) {
+  std::string text = "stamp,vx,vy,vz\n";
+  char row[160];
+  for (const TruthSample& t : truth) {
+    std::snprintf(row, sizeof row, "%.6f,%.6f,%.6f,%.6f\n", t.stamp, t.velocity.x(), t.velocity.y(),
+                  t.velocity.z());
+    text += row;
+  }
+  return text;
 }
 
 std::vector<TruthSample> read_truth_csv(const std::filesystem::path& file) {

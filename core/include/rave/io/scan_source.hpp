@@ -27,6 +27,9 @@
 
 namespace rave::io {
 
+// SourceOptions::truth_topic that reads no truth topic at all.
+inline constexpr const char* kNoTruthTopic = "none";
+
 struct SourceOptions {
   // Drop detections with a bad number, NaN/Inf or a stamp that goes backwards, instead of
   // stopping with an error; the count is reported in ScanSource::notes().
@@ -42,7 +45,8 @@ struct SourceOptions {
   // geometry_msgs/TwistWithCovarianceStamped, nav_msgs/Odometry (its twist, in the child frame)
   // or geometry_msgs/PoseStamped (the body's pose in a world frame; differentiated by central
   // differences). Twists are taken as the body frame's linear velocity v_b and angular velocity
-  // w_b, expressed in the body frame. Empty: no truth topic (`truth` may still name a CSV).
+  // w_b, expressed in the body frame. Empty: `truth` when it names a CSV, else the bag's only
+  // topic of one of those types, if it has exactly one (named in notes()); kNoTruthTopic: none.
   std::string truth_topic;
   // The radar's mounting in that body frame (extrinsics): its origin p_br [m] and the rotation
   // R_br taking radar-frame vectors to body-frame vectors. The radar's velocity, in the radar
@@ -105,5 +109,7 @@ std::unique_ptr<ScanSource> open_scans_csv(const std::filesystem::path& file,
 
 // `stamp,vx,vy[,vz]`, stamps strictly increasing.
 std::vector<TruthSample> read_truth_csv(const std::filesystem::path& file);
+// The same format (with vz), 6 decimals: what read_truth_csv and `rave eval --truth` read.
+std::string format_truth_csv(const std::vector<TruthSample>& truth);
 
 }  // namespace rave::io
