@@ -1,6 +1,7 @@
-# libFuzzer targets (clang only). Off in a normal build: tests/fuzz/run.sh configures its own
-# build directory with RAVE_BUILD_FUZZERS=ON, clang and the sanitizers, builds these and runs
-# each for a bounded time on the committed corpus (corpus/<target>/).
+# libFuzzer targets (clang only). Off in a normal build: tests/fuzz/run.sh builds them in the
+# sanitized build that tests/sanitize.sh uses too (tests/configure_sanitized.sh: clang,
+# RAVE_BUILD_FUZZERS=ON, ASan and UBSan) and runs each for a bounded time on the committed corpus
+# (corpus/<target>/).
 option(RAVE_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 if(NOT RAVE_BUILD_FUZZERS)
   return()

@@ -1,32 +1,20 @@
 #!/bin/sh
 # tests/fuzz/run.sh [SECONDS] [TARGET...]
-# Builds the libFuzzer targets with clang and -fsanitize=fuzzer,address,undefined in their own
-# build directory (RAVE_FUZZ_BUILD_DIR, default <repo>/build-fuzz) and runs each for SECONDS
-# (default 60) on the committed seeds in tests/fuzz/corpus/<target>/. New inputs go to a working
-# corpus in the build directory (the committed seeds stay small); a crash leaves its input there
-# as crash-* and makes this script fail. Targets: csv config pipeline (default: all).
+# Builds the libFuzzer targets in the sanitized build (tests/configure_sanitized.sh: clang,
+# -fsanitize=fuzzer-no-link,address,undefined) in RAVE_SANITIZE_BUILD_DIR (default
+# <repo>/build-sanitize, shared with tests/sanitize.sh) and runs each for SECONDS (default 60)
+# on the committed seeds in tests/fuzz/corpus/<target>/. New inputs go to a working corpus in
+# the build directory (the committed seeds stay small); a crash leaves its input there as
+# crash-* and makes this script fail. Targets: csv config pipeline (default: all).
 set -eu
 seconds="${1:-60}"
 [ $# -gt 0 ] && shift
 targets="${*:-csv config pipeline}"
 here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/../.." && pwd)
-build="${RAVE_FUZZ_BUILD_DIR:-$src/build-fuzz}"
-cc="${CC:-clang-14}" cxx="${CXX:-clang++-14}"
-jobs="${RAVE_FUZZ_JOBS:-2}"
-
-# One shared sanitizer runtime for the fuzzers and the dlopen()ed plugins (-shared-libsan), so
-# that the plugins link with -z defs and both sides report into one ASan; its folder goes into
-# the rpath. Plugins get ASan/UBSan and coverage too (fuzzer-no-link), the fuzzer main only in
-# the fuzz targets (tests/fuzz/CMakeLists.txt).
-runtime_dir=$(dirname "$("$cxx" -print-file-name=libclang_rt.asan-x86_64.so)")
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link -shared-libsan -fno-omit-frame-pointer -g"
-cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
-  -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-Wl,-rpath,$runtime_dir" -DCMAKE_MODULE_LINKER_FLAGS="-Wl,-rpath,$runtime_dir" \
-  -DRAVE_BUILD_FUZZERS=ON -DRAVE_BUILD_TESTS=ON -DRAVE_BUILD_BENCHMARKS=OFF > "$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log"; exit 1; }
+build="${RAVE_SANITIZE_BUILD_DIR:-$src/build-sanitize}"
+jobs="${RAVE_SANITIZE_JOBS:-2}"
+"$here/../configure_sanitized.sh" "$build"
 for t in $targets; do
   cmake --build "$build" -j "$jobs" --target "fuzz_$t"
 done

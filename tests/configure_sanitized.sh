@@ -1,0 +1,23 @@
+#!/bin/sh
+# tests/configure_sanitized.sh BUILD_DIR
+# Configures the one sanitized build that both tests/sanitize.sh (the whole test suite) and
+# tests/fuzz/run.sh (the libFuzzer targets) build into, so that the library and the plugins are
+# compiled once for both: clang ($CC/$CXX, default clang-14), -fsanitize=address,undefined with
+# UBSan findings fatal, coverage for libFuzzer (fuzzer-no-link; the fuzzer main is linked only
+# into the fuzz targets, tests/fuzz/CMakeLists.txt), benchmarks off.
+# One shared sanitizer runtime for the executables and the dlopen()ed plugins (-shared-libsan),
+# so that the plugins link with -z defs and both sides report into one ASan; its folder goes
+# into the rpath.
+set -eu
+build="$1"
+src=$(cd "$(dirname "$0")/.." && pwd)
+cc="${CC:-clang-14}" cxx="${CXX:-clang++-14}"
+runtime_dir=$(dirname "$("$cxx" -print-file-name=libclang_rt.asan-x86_64.so)")
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link -shared-libsan -fno-omit-frame-pointer -g"
+cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="-Wl,-rpath,$runtime_dir" -DCMAKE_MODULE_LINKER_FLAGS="-Wl,-rpath,$runtime_dir" \
+  -DCMAKE_SHARED_LINKER_FLAGS="-Wl,-rpath,$runtime_dir" \
+  -DRAVE_BUILD_FUZZERS=ON -DRAVE_BUILD_TESTS=ON -DRAVE_BUILD_BENCHMARKS=OFF > "$build.configure.log" 2>&1 ||
+  { cat "$build.configure.log"; exit 1; }
