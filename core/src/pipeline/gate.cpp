@@ -22,12 +22,15 @@ void gate_scan(const Scan& scan, const GateOptions& options, Scan& kept,
   // ones: no branch on the (data-dependent) outcome, and no push_back per array.
   const std::size_t n = scan.size();
   const bool has_snr = scan.has_snr();
-  kept.x.resize(n);
-  kept.y.resize(n);
-  kept.z.resize(n);
-  kept.doppler.resize(n);
-  if (has_snr) kept.snr.resize(n);
-  kept_index.resize(n);
+  const auto resize = [&](std::size_t size) {
+    kept.x.resize(size);
+    kept.y.resize(size);
+    kept.z.resize(size);
+    kept.doppler.resize(size);
+    if (has_snr) kept.snr.resize(size);
+    kept_index.resize(size);
+  };
+  resize(n);
   std::size_t k = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double x = scan.x[i], y = scan.y[i], z = scan.z[i];
@@ -48,12 +51,7 @@ void gate_scan(const Scan& scan, const GateOptions& options, Scan& kept,
     kept_index[k] = static_cast<uint32_t>(i);
     k += keep ? 1 : 0;
   }
-  kept.x.resize(k);
-  kept.y.resize(k);
-  kept.z.resize(k);
-  kept.doppler.resize(k);
-  if (has_snr) kept.snr.resize(k);
-  kept_index.resize(k);
+  resize(k);
 }
 
 }  // namespace rave
