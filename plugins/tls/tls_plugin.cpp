@@ -12,7 +12,8 @@
 // Covariance: the first-order (Gauss-Newton) covariance sigma^2 (H^T W H)^-1 with sigma^2 from
 // the residuals at the TLS solution (sdk::robust_covariance with the L2 loss). TLS and LS have
 // the same first-order error when the direction noise is small against the Doppler noise.
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,40 @@ TotalLeastSquaresOptions read_options(ConfigReader& config) {
   return o;
 }
 
+// The eigenvector of the smallest eigenvalue of A^T A, A = W^(1/2) [H, -doppler] with K - 1
+// observable columns of H (K = dims + 1), padded to 4 entries with 0 (the Doppler component
+// is entry K - 1). Throws DEGENERATE when no unique TLS solution exists: the smallest
+// eigenvalue is not simple, or its vector has no Doppler component (Golub & Van Loan 1980,
+// Thm. 4.1).
+template <int K>
+Eigen::Vector4d null_vector_of(const rave::sdk::DopplerProblem& p, const std::vector<double>& w) {
+  Eigen::Matrix<double, K, K> gram = Eigen::Matrix<double, K, K>::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(w[i] > 0.0)) continue;
+    Eigen::Matrix<double, K, 1> row;
+    row(0) = p.rx[i];
+    row(1) = p.ry[i];
+    if constexpr (K == 4) row(2) = p.rz[i];
+    row(K - 1) = -p.doppler[i];
+    gram.noalias() += w[i] * row * row.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, K, K>> eigen(gram);
+  // Ascending eigenvalues; sigma_i = sqrt(lambda_i), rounding can leave the smallest < 0.
+  const double smallest = std::max(eigen.eigenvalues()(0), 0.0), next = eigen.eigenvalues()(1);
+  const Eigen::Matrix<double, K, 1> v = eigen.eigenvectors().col(0);
+  if (eigen.info() != Eigen::Success || !(next > smallest * (1.0 + 2e-12)) ||
+      !(std::abs(v(K - 1)) > 1e-12 * v.norm())) {
+    throw rave::sdk::Error(RAVE_STATUS_DEGENERATE,
+                           "tls: the smallest singular value of [H, -doppler] is not simple or "
+                           "its singular vector has no Doppler component: no unique TLS "
+                           "solution");
+  }
+  Eigen::Vector4d out = Eigen::Vector4d::Zero();
+  out.head<K - 1>() = v.template head<K - 1>();
+  out(3) = v(K - 1);
+  return out;
+}
+
 class TotalLeastSquaresSolver final : public rave::sdk::Solver {
  public:
   explicit TotalLeastSquaresSolver(ConfigReader& config) : options_(read_options(config)) {}
@@ -57,33 +92,15 @@ class TotalLeastSquaresSolver final : public rave::sdk::Solver {
     const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
     rave::sdk::require_observable(p, dims, w, options_.max_condition_number);
 
-    std::vector<std::size_t> rows;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (w[i] > 0.0) rows.push_back(i);
-    }
-    Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), dims + 1);
-    for (Eigen::Index k = 0; k < a.rows(); ++k) {
-      const std::size_t i = rows[static_cast<std::size_t>(k)];
-      const double root_w = std::sqrt(w[i]);
-      a(k, 0) = root_w * p.rx[i];
-      a(k, 1) = root_w * p.ry[i];
-      if (dims == 3) a(k, 2) = root_w * p.rz[i];
-      a(k, dims) = root_w * -p.doppler[i];
-    }
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinV);
-    const Eigen::VectorXd& sigma = svd.singularValues();
-    const Eigen::VectorXd null_vector = svd.matrixV().col(dims);
-    // The TLS solution exists and is unique when the smallest singular value is simple and the
-    // last component of its singular vector is non-zero (Golub & Van Loan 1980, Thm. 4.1).
-    if (!(sigma(dims - 1) > sigma(dims) * (1.0 + 1e-12)) ||
-        !(std::abs(null_vector(dims)) > 1e-12 * null_vector.norm())) {
-      throw rave::sdk::Error(RAVE_STATUS_DEGENERATE,
-                             "tls: the smallest singular value of [H, -doppler] is not simple "
-                             "or its singular vector has no Doppler component: no unique TLS "
-                             "solution");
-    }
+    // The right singular vectors of A = W^(1/2) [H, -doppler] are the eigenvectors of the
+    // (dims+1) x (dims+1) matrix A^T A, accumulated in one pass: no n x (dims+1) copy and no
+    // n-row SVD (whose O(n) allocations cost ~1 ms per 3000-detection scan). Forming A^T A
+    // squares the singular values, so the null vector's error grows from eps * sigma_max /
+    // (sigma_d-1 - sigma_d) to eps * sigma_max^2 / (sigma_d-1^2 - sigma_d^2): for unit
+    // directions and speeds of tens of m/s about 1e-12 of the velocity, far below the noise.
+    const Eigen::Vector4d null_vector = dims == 3 ? null_vector_of<4>(p, w) : null_vector_of<3>(p, w);
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    v.head(dims) = -null_vector.head(dims) / null_vector(dims);
+    v.head(dims) = -null_vector.head(dims) / null_vector(3);
 
     const rave::sdk::LossSpec l2{rave::sdk::LossKind::l2};
     const rave::sdk::RobustObjective objective{p, w, l2, dims};

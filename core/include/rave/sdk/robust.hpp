@@ -89,20 +89,35 @@ class RobustObjective {
   RobustObjective(const DopplerProblem& problem, const std::vector<double>& weights, LossSpec loss,
                   int dims)
       : loss_(loss), dims_(dims) {
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < problem.size(); ++i) used += weights[i] != 0.0 ? 1 : 0;
+    // One exact allocation for the five arrays: growing five vectors by push_back cost more
+    // than the evaluations at a few thousand detections.
+    storage_.resize(5 * used);
+    rx_ = storage_.data();
+    ry_ = rx_ + used;
+    rz_ = ry_ + used;
+    doppler_ = rz_ + used;
+    weight_ = doppler_ + used;
+    size_ = used;
+    std::size_t k = 0;
     for (std::size_t i = 0; i < problem.size(); ++i) {
       if (weights[i] == 0.0) continue;
-      rx_.push_back(problem.rx[i]);
-      ry_.push_back(problem.ry[i]);
-      rz_.push_back(problem.rz[i]);
-      doppler_.push_back(problem.doppler[i]);
-      weight_.push_back(weights[i]);
+      rx_[k] = problem.rx[i];
+      ry_[k] = problem.ry[i];
+      rz_[k] = problem.rz[i];
+      doppler_[k] = problem.doppler[i];
+      weight_[k] = weights[i];
+      ++k;
     }
   }
+  RobustObjective(const RobustObjective&) = delete;  // the array pointers point into storage_
+  RobustObjective& operator=(const RobustObjective&) = delete;
 
   double value(const Eigen::Vector3d& v) const {
     return loss_.with_kind([&](auto kind) {
       double cost = 0.0;
-      for (std::size_t i = 0; i < weight_.size(); ++i) {
+      for (std::size_t i = 0; i < size_; ++i) {
         const double e = residual(i, v);
         cost += weight_[i] * loss_.evaluate_squared_as<decltype(kind)::value>(e * e).value;
       }
@@ -119,7 +134,7 @@ class RobustObjective {
       constexpr std::size_t kBlock = 64;
       double e[kBlock], value[kBlock], first[kBlock];
       double cost = 0.0, gx = 0.0, gy = 0.0, gz = 0.0;
-      const std::size_t n = weight_.size();
+      const std::size_t n = size_;
       for (std::size_t begin = 0; begin < n; begin += kBlock) {
         const std::size_t m = std::min(kBlock, n - begin);
         for (std::size_t j = 0; j < m; ++j) e[j] = residual(begin + j, v);
@@ -150,7 +165,7 @@ class RobustObjective {
   Eigen::Matrix3d hessian(const Eigen::Vector3d& v, bool gauss_newton) const {
     return loss_.with_kind([&](auto kind) {
       Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-      for (std::size_t i = 0; i < weight_.size(); ++i) {
+      for (std::size_t i = 0; i < size_; ++i) {
         const double e = residual(i, v), s = e * e;
         const LossDerivatives d = loss_.evaluate_squared_as<decltype(kind)::value>(s);
         const double curvature = gauss_newton ? 2.0 * d.first : 2.0 * d.first + 4.0 * s * d.second;
@@ -172,7 +187,9 @@ class RobustObjective {
 
   LossSpec loss_;
   int dims_;
-  std::vector<double> rx_, ry_, rz_, doppler_, weight_;
+  std::vector<double> storage_;
+  double *rx_, *ry_, *rz_, *doppler_, *weight_;
+  std::size_t size_;
 };
 
 // Covariance of the velocity at a solution v of a robust fit: the Gauss-Newton inverse
