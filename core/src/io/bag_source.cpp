@@ -194,7 +194,7 @@ class BagScanSource final : public InMemoryScanSource {
     for (const auto& f : cloud.fields) {
       if (f.name != wanted) continue;
       const uint32_t size = datatype_size(f.datatype);
-      if (size == 0 || f.offset + size > cloud.point_step) {
+      if (size == 0 || static_cast<uint64_t>(f.offset) + size > cloud.point_step) {
         throw InputError(name_ + ": topic " + topic_ + ", message " + std::to_string(message) +
                          ": field '" + wanted + "': expected a numeric PointField inside point_step " +
                          std::to_string(cloud.point_step) + ", found datatype " +
@@ -226,9 +226,17 @@ class BagScanSource final : public InMemoryScanSource {
                          " bytes of point data (width x height x point_step), found " +
                          std::to_string(cloud->data.size()));
       }
-      if (cloud->height > 1 && cloud->data.size() < static_cast<std::size_t>(cloud->row_step) * cloud->height) {
-        throw InputError(where + ": expected " + std::to_string(cloud->row_step * cloud->height) +
-                         " bytes of point data (row_step x height), found " + std::to_string(cloud->data.size()));
+      const std::size_t row_bytes = static_cast<std::size_t>(cloud->width) * cloud->point_step;
+      if (cloud->height > 1 && cloud->row_step < row_bytes) {
+        throw InputError(where + ": expected row_step >= width x point_step = " +
+                         std::to_string(row_bytes) + " (rows that do not overlap), found " +
+                         std::to_string(cloud->row_step));
+      }
+      const std::size_t rows_bytes = static_cast<std::size_t>(cloud->row_step) * cloud->height;
+      if (cloud->height > 1 && cloud->data.size() < rows_bytes) {
+        throw InputError(where + ": expected " + std::to_string(rows_bytes) +
+                         " bytes of point data (row_step x height), found " +
+                         std::to_string(cloud->data.size()));
       }
       const FieldReader fx = field(*cloud, "x", *preset, message);
       const FieldReader fy = field(*cloud, "y", *preset, message);
