@@ -31,10 +31,13 @@ if(RAVE_WITH_ROSBAG AND NOT Rosbag_FOUND)
 elseif(RAVE_WITH_ROSBAG)
   # bag_source_truth.cpp (frame conversions, no ROS headers) lives here too: the reader calls it,
   # and a static library must not call back into rave_core, which links it.
-  add_library(rave_bag_source STATIC src/io/bag_source.cpp src/io/bag_source_truth.cpp)
+  # bag_check.cpp checks a bag's structure before librosbag reads it and decompresses its chunks
+  # itself (libbz2, and roslz4 from Rosbag::Rosbag).
+  find_package(BZip2 REQUIRED)
+  add_library(rave_bag_source STATIC src/io/bag_source.cpp src/io/bag_source_truth.cpp src/io/bag_check.cpp)
   target_include_directories(rave_bag_source PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(rave_bag_source PUBLIC Eigen3::Eigen PRIVATE Rosbag::Rosbag)
+  target_link_libraries(rave_bag_source PUBLIC Eigen3::Eigen PRIVATE Rosbag::Rosbag BZip2::BZip2)
   set_target_properties(rave_bag_source PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                         CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
   rave_set_warnings(rave_bag_source)

@@ -19,6 +19,7 @@
 #include <cstring>
 #include <set>
 
+#include "bag_check.hpp"
 #include "rave/error.hpp"
 
 namespace rave::io {
@@ -115,6 +116,8 @@ class BagScanSource final : public InMemoryScanSource {
  public:
   BagScanSource(const std::filesystem::path& file, const SourceOptions& options)
       : InMemoryScanSource(file.string()) {
+    // librosbag reads a damaged bag past its buffers instead of throwing: check it first.
+    check_bag_structure(file);
     rosbag::Bag bag;
     try {
       bag.open(file.string(), rosbag::bagmode::Read);
@@ -138,6 +141,11 @@ class BagScanSource final : public InMemoryScanSource {
       throw InputError(name_ + ": reading the bag failed: " + e.what());
     } catch (const ros::Exception& e) {
       throw InputError(name_ + ": a message could not be decoded: " + e.what());
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      // Thrown by rosbag's dependencies (ros::Time on an out-of-range time, pluginlib).
+      throw InputError(name_ + ": reading the bag failed: " + e.what());
     }
   }
 
@@ -213,6 +221,8 @@ class BagScanSource final : public InMemoryScanSource {
     std::size_t message = 0, record_time_stamps = 0, dropped_points = 0, dropped_scans = 0;
     double last_stamp = -INFINITY;
     for (const rosbag::MessageInstance& m : view) {
+      // Connections of this type only: check_bag_structure checked the lengths in their messages.
+      if (m.getDataType() != "sensor_msgs/PointCloud2") continue;
       const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
       if (!cloud) continue;
       const std::string where = name_ + ": topic " + topic_ + ", message " + std::to_string(message);
