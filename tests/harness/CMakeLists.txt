@@ -15,6 +15,7 @@ if(RAVE_WITH_ROSBAG)
                         CXX_EXTENSIONS OFF)
   rave_set_warnings(rave_test_bag_writer)
   rave_add_test(bag_truth_test SOURCES bag_truth_test.cpp LIBRARIES rave::core)
+  rave_add_test(bag_check_test SOURCES bag_check_test.cpp LIBRARIES rave::core rave_test_bag_writer)
   rave_add_test(bag_source_test SOURCES bag_source_test.cpp LIBRARIES rave::core rave_test_bag_writer)
   target_compile_definitions(bag_source_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>"
                              RAVE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -33,8 +33,13 @@ ros::Time record_of(double stamp) { return ros::Time(stamp == 0.0 ? 1.0 : stamp)
 
 }  // namespace
 
-BagWriter::BagWriter(const std::string& file) : impl_(std::make_unique<Impl>()) {
+BagWriter::BagWriter(const std::string& file, Compression compression) : impl_(std::make_unique<Impl>()) {
   impl_->bag.open(file, rosbag::bagmode::Write);
+  switch (compression) {
+    case Compression::none: impl_->bag.setCompression(rosbag::compression::Uncompressed); break;
+    case Compression::bz2: impl_->bag.setCompression(rosbag::compression::BZ2); break;
+    case Compression::lz4: impl_->bag.setCompression(rosbag::compression::LZ4); break;
+  }
 }
 
 BagWriter::~BagWriter() { close(); }

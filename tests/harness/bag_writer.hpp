@@ -15,7 +15,10 @@ namespace rave::test {
 
 class BagWriter {
  public:
-  explicit BagWriter(const std::string& file);
+  // How the bag's chunks are stored (rosbag::compression::CompressionType).
+  enum class Compression { none, bz2, lz4 };
+
+  explicit BagWriter(const std::string& file, Compression compression = Compression::none);
   ~BagWriter();
   BagWriter(const BagWriter&) = delete;
   BagWriter& operator=(const BagWriter&) = delete;
