@@ -90,6 +90,44 @@ RAVE_PLUGIN_PATH="$work/template-build/plugins" "$rave" eval --estimates "$work/
   --truth "$data/truth.csv" > "$work/eval.txt" 2>&1 || { cat "$work/eval.txt"; fail "rave eval"; }
 cat "$work/eval.txt"
 
+step "rave experiment scores it next to a built-in pipeline"
+cat > "$work/ransac_ls.toml" <<TOML
+[rejector]
+plugin = "ransac"
+[solver]
+plugin = "ls"
+TOML
+cat > "$work/experiment.toml" <<TOML
+[[pipeline]]
+name = "lmeds_ls"
+config = "lmeds.toml"
+[[pipeline]]
+name = "ransac_ls"
+config = "ransac_ls.toml"
+[[sequence]]
+name = "synthetic_2d"
+path = "data"
+TOML
+RAVE_PLUGIN_PATH="$work/template-build/plugins" "$rave" experiment "$work/experiment.toml" \
+  --out "$work/experiment" 2> "$work/experiment.log" || { cat "$work/experiment.log"; fail "rave experiment"; }
+for p in lmeds_ls ransac_ls; do
+  grep -q "^$p,synthetic_2d,20," "$work/experiment/results.csv" ||
+    { cat "$work/experiment/results.csv"; fail "results.csv has no row for $p"; }
+done
+grep "^| lmeds_ls\|^| ransac_ls" "$work/experiment/results.md" | head -2
+
+step "the build's benchmark harness (not rebuilt) benchmarks it"
+if [ -x "$build/bin/rave_bench" ]; then
+  RAVE_PLUGIN_PATH="$work/template-build/plugins" "$build/bin/rave_bench" \
+    --benchmark_filter='plugin/rejector/lmeds/3d/n=50$' --benchmark_min_time=0.01 > "$work/bench.txt" 2>&1 ||
+    { cat "$work/bench.txt"; fail "rave_bench"; }
+  grep -q "^plugin/rejector/lmeds/3d/n=50 .*err_mps=" "$work/bench.txt" ||
+    { cat "$work/bench.txt"; fail "rave_bench did not benchmark lmeds"; }
+  grep "^plugin/rejector/lmeds" "$work/bench.txt"
+else
+  step "skipped: this build has no rave_bench (RAVE_BUILD_BENCHMARKS=OFF)"
+fi
+
 step "installed next to rave, it is found without RAVE_PLUGIN_PATH"
 "$cmake" --install "$work/template-build" > /dev/null
 env -u RAVE_PLUGIN_PATH "$rave" plugins | grep -q "^lmeds .*$prefix/lib/rave/plugins/librave_lmeds.so" ||
