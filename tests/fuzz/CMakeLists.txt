@@ -26,3 +26,15 @@ rave_add_fuzzer(fuzz_config SOURCES fuzz_config.cpp LIBRARIES rave::core)
 rave_add_fuzzer(fuzz_pipeline SOURCES fuzz_pipeline.cpp LIBRARIES rave::core)
 target_compile_definitions(fuzz_pipeline PRIVATE RAVE_FUZZ_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 add_dependencies(fuzz_pipeline rave_plugin_ransac rave_plugin_ls)
+
+if(RAVE_WITH_ROSBAG)
+  rave_add_fuzzer(fuzz_bag SOURCES fuzz_bag.cpp LIBRARIES rave::core)
+  # The seed bags are written with the rosbag API by the tests' BagWriter (tests/harness); built
+  # only on request, to refresh corpus/bag/ (see make_bag_seeds.cpp).
+  add_executable(make_bag_seeds EXCLUDE_FROM_ALL make_bag_seeds.cpp)
+  target_link_libraries(make_bag_seeds PRIVATE rave_test_bag_writer)
+  target_include_directories(make_bag_seeds PRIVATE "${PROJECT_SOURCE_DIR}")
+  target_compile_features(make_bag_seeds PRIVATE cxx_std_20)
+  rave_set_warnings(make_bag_seeds)
+  set_target_properties(make_bag_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
+endif()

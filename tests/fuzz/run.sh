@@ -5,16 +5,22 @@
 # <repo>/build-sanitize, shared with tests/sanitize.sh) and runs each for SECONDS (default 60)
 # on the committed seeds in tests/fuzz/corpus/<target>/. New inputs go to a working corpus in
 # the build directory (the committed seeds stay small); a crash leaves its input there as
-# crash-* and makes this script fail. Targets: csv config pipeline (default: all).
+# crash-* and makes this script fail. Targets: csv config pipeline, and bag when the bag
+# reader is built (default: all of them).
 set -eu
 seconds="${1:-60}"
 [ $# -gt 0 ] && shift
-targets="${*:-csv config pipeline}"
 here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/../.." && pwd)
 build="${RAVE_SANITIZE_BUILD_DIR:-$src/build-sanitize}"
 jobs="${RAVE_SANITIZE_JOBS:-2}"
 "$here/../configure_sanitized.sh" "$build"
+# fuzz_bag exists only with the bag reader (RAVE_WITH_ROSBAG: librosbag-storage-dev found).
+all="csv config pipeline"
+if grep -q '^RAVE_WITH_ROSBAG:BOOL=ON$' "$build/CMakeCache.txt"; then
+  all="$all bag"
+fi
+targets="${*:-$all}"
 for t in $targets; do
   cmake --build "$build" -j "$jobs" --target "fuzz_$t"
 done
@@ -30,9 +36,14 @@ for t in $targets; do
   work="$build/fuzz/corpus-$t"
   mkdir -p "$work" "$build/fuzz/artifacts-$t"
   log="$build/fuzz/$t.log"
+  # The seed bags are 6-13 KB (a bag header alone is 4 KB); the text and scan inputs stay small.
+  case "$t" in
+    bag) max_len=32768 ;;
+    *) max_len=8192 ;;
+  esac
   echo "fuzz_$t: running for ${seconds}s (log $log)"
   if "$build/fuzz/fuzz_$t" "$work" "$here/corpus/$t" -max_total_time="$seconds" -timeout=20 \
-       -rss_limit_mb=4096 -max_len=8192 -print_final_stats=1 \
+       -rss_limit_mb=4096 -max_len="$max_len" -print_final_stats=1 \
        -artifact_prefix="$build/fuzz/artifacts-$t/" > "$log" 2>&1; then
     result="ok"
   else

@@ -1,0 +1,128 @@
+// Writes the seed corpus of fuzz_bag (tests/fuzz/corpus/bag/) with the rosbag API, through the
+// tests' BagWriter: small valid bags for each field preset, each chunk compression and each kind
+// of truth topic, truncated copies (a cut chunk, a missing index), and two clouds whose layout
+// fields the reader once trusted (rows running past the data, a field offset that wraps around
+// uint32): both read outside the message before bag_source.cpp checked them. Run it again after
+// changing what the bags hold and commit the result:
+//   cmake --build build-sanitize --target make_bag_seeds
+//   build-sanitize/fuzz/make_bag_seeds tests/fuzz/corpus/bag
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "tests/harness/bag_writer.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using rave::test::BagWriter;
+
+// Two scans of three points on `topic`; the second has header stamp 0 (the reader falls back to
+// the record time), the first a point at the origin (dropped).
+void clouds(BagWriter& bag, const std::vector<std::string>& fields, unsigned point_step = 0) {
+  std::vector<std::vector<float>> first = {{1, 0, 0}, {0, 2, 0.5f}, {0, 0, 0}};
+  std::vector<std::vector<float>> second = {{3, 1, 1}, {2, -1, 0}, {1, 1, -1}};
+  float value = 0.25f;
+  for (auto* scan : {&first, &second}) {
+    for (auto& point : *scan) {
+      while (point.size() < fields.size()) point.push_back(value += 0.5f);
+    }
+  }
+  bag.cloud("/radar", 10.0, 10.0, fields, first, point_step);
+  bag.cloud("/radar", 0.0, 10.1, fields, second, point_step);
+}
+
+std::string read_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const fs::path& file, const std::string& bytes) {
+  std::ofstream(file, std::ios::binary) << bytes;
+}
+
+void put_u32(std::string& bytes, std::size_t at, uint32_t value) {
+  std::memcpy(&bytes[at], &value, 4);
+}
+uint32_t get_u32(const std::string& bytes, std::size_t at) {
+  uint32_t value;
+  std::memcpy(&value, &bytes[at], 4);
+  return value;
+}
+
+// Where the first cloud's layout fields sit in an uncompressed bag written by clouds(): its height
+// follows the frame_id "radar", then width, the PointFields (name, offset, datatype, count),
+// is_bigendian, point_step, row_step.
+struct CloudLayout {
+  std::size_t height, first_field_offset, row_step;
+};
+
+CloudLayout first_cloud(const std::string& bag) {
+  const std::string frame("\x05\0\0\0radar", 9);
+  CloudLayout layout{};
+  layout.height = bag.find(frame) + frame.size();
+  std::size_t at = layout.height + 8;
+  const uint32_t fields = get_u32(bag, at);
+  at += 4;
+  for (uint32_t f = 0; f < fields; ++f) {
+    const uint32_t name = get_u32(bag, at);
+    if (f == 0) layout.first_field_offset = at + 4 + name;
+    at += 4 + name + 9;
+  }
+  layout.row_step = at + 1 + 4;
+  return layout;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: make_bag_seeds OUTPUT_FOLDER\n");
+    return 2;
+  }
+  const fs::path out = argv[1];
+  fs::create_directories(out);
+  const std::vector<std::string> ti = {"x", "y", "z", "intensity", "velocity"};
+  {
+    BagWriter bag((out / "ti_mmwave_twist.bag").string());
+    clouds(bag, ti);
+    bag.twist_stamped("/truth", 9.9, {1, 0, 0}, {0, 0, 0.1});
+    bag.twist_stamped("/truth", 10.2, {1.2, 0, 0}, {0, 0, 0.1});
+  }
+  {
+    BagWriter bag((out / "irs_pose_lz4.bag").string(), BagWriter::Compression::lz4);
+    clouds(bag, {"x", "y", "z", "snr_db", "noise_db", "v_doppler_mps"});
+    bag.pose("/truth", 9.9, {0, 0, 0}, Eigen::Quaterniond::Identity());
+    bag.pose("/truth", 10.0, {0.1, 0, 0}, Eigen::Quaterniond::Identity());
+    bag.pose("/truth", 10.2, {0.3, 0, 0}, Eigen::Quaterniond::Identity());
+  }
+  {
+    // point_step 32 with padding after the fields, as the real ti_mmwave driver writes.
+    BagWriter bag((out / "coloradar_padded_bz2.bag").string(), BagWriter::Compression::bz2);
+    clouds(bag, {"x", "y", "z", "intensity", "range", "doppler"}, 32);
+  }
+  // Truncated copies of the first bag: inside its chunk, and before its index.
+  const std::string whole = read_bytes(out / "ti_mmwave_twist.bag");
+  write_bytes(out / "truncated_chunk.bag", whole.substr(0, whole.size() / 2));
+  write_bytes(out / "truncated_index.bag", whole.substr(0, whole.size() - 200));
+  const CloudLayout layout = first_cloud(whole);
+  // 2 rows of 3 points of 20 bytes, 30 bytes apart in 60 bytes of data: the second runs past it.
+  std::string rows = whole;
+  put_u32(rows, layout.height, 2);
+  put_u32(rows, layout.row_step, 30);
+  write_bytes(out / "rows_past_data.bag", rows);
+  // Offset 0xffffffff + 4 bytes of float32 wraps around uint32 to 3, inside point_step.
+  std::string wrap = whole;
+  put_u32(wrap, layout.first_field_offset, 0xffffffffu);
+  write_bytes(out / "field_offset_wraps.bag", wrap);
+  for (const auto& entry : fs::directory_iterator(out)) {
+    std::printf("%s: %ju bytes\n", entry.path().c_str(),
+                static_cast<std::uintmax_t>(entry.file_size()));
+  }
+  return 0;
+}
