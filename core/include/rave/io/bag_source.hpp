@@ -22,6 +22,9 @@
 // radar frame with the extrinsics and linearly interpolated at each scan's stamp (scans outside
 // the truth's time span get no truth row); or SourceOptions::truth, a truth CSV.
 //
+// Format 2.0 only, unencrypted. The file's structure is checked before librosbag reads it
+// (core/src/io/bag_check.hpp): a damaged or truncated bag is an InputError naming the byte.
+//
 // Built only with RAVE_WITH_ROSBAG (Debian: librosbag-storage-dev libsensor-msgs-dev
 // libgeometry-msgs-dev libnav-msgs-dev). This header compiles as C++17 because the ROS message
 // headers cannot be compiled as C++20 (see cmake/FindRosbag.cmake).
