@@ -73,6 +73,19 @@ TEST(BagCheck, WellFormedBagsOfEveryCompressionPass) {
   }
 }
 
+// A bag without messages ends with its file header (index_pos = the file's size): the reader's
+// own message, not a damaged bag.
+TEST(BagCheck, EmptyBagIsNotDamaged) {
+  const fs::path file = temp_file("empty.bag");
+  BagWriter(file.string()).close();
+  const std::string error = error_of(file);
+  EXPECT_NE(
+      error.find("topic '/radar': expected a sensor_msgs/PointCloud2 topic, found no such topic"),
+      std::string::npos)
+      << error;
+  fs::remove(file);
+}
+
 // What fuzz_bag found first: a header field whose length runs past its header made
 // ros::Header::parse read beyond librosbag's buffer.
 TEST(BagCheck, HeaderFieldLongerThanItsHeaderNamesFileAndByte) {

@@ -361,7 +361,8 @@ void check_bag_structure(const std::filesystem::path& path) {
                "expected an indexed bag, found index_pos 0 (a recording that was not closed; "
                "`rosbag reindex` rebuilds the index)");
   }
-  if (index_pos < header.end() || index_pos >= file.size()) {
+  // A bag without messages ends with its file header, and its index_pos is the file's size.
+  if (index_pos < header.end() || index_pos > file.size()) {
     check.fail(file, header.pos,
                "expected index_pos between the file header's end (" + std::to_string(header.end()) +
                    ") and the file's end (" + std::to_string(file.size()) + "), found " +
