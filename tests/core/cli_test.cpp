@@ -2,9 +2,11 @@
 // errors (message, non-zero exit, no half-written output).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -33,7 +35,8 @@ CommandResult run(const std::string& arguments) {
 }
 
 std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "rave_cli_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rave_cli_test_" + std::to_string(::getpid()));  // ctest runs tests in parallel
   std::filesystem::create_directories(dir);
   return dir / name;
 }

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <gmock/gmock.h>
 
 #include <filesystem>
+#include <string>
 #include <fstream>
 
 #include "rave/io/csv.hpp"
@@ -12,7 +14,8 @@ using ::testing::HasSubstr;
 namespace {
 
 std::filesystem::path write_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "rave_csv_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rave_csv_test_" + std::to_string(::getpid()));  // ctest runs tests in parallel
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path) << text;
@@ -110,7 +113,8 @@ TEST(CsvScans, HeaderOnlyGivesNoScans) {
 }
 
 TEST(CsvTruth, ReadsSiblingTruthAndChecksOrder) {
-  const auto dir = std::filesystem::temp_directory_path() / "rave_csv_truth";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rave_csv_truth_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "scans.csv") << "stamp,x,y,z,doppler\n1,1,0,0,-1\n";
   std::ofstream(dir / "truth.csv") << "stamp,vx,vy,vz\n0.5,1,0,0\n1.5,2,0,0\n";

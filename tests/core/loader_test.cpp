@@ -2,8 +2,10 @@
 // missing-symbol libraries are exercised with the broken test plugins in tests/plugin_check.)
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <string>
 #include <fstream>
 
 #include "rave/config.hpp"
@@ -16,7 +18,8 @@ namespace {
 const std::filesystem::path kPlugins = RAVE_BUILD_PLUGIN_DIR;
 
 std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("rave_loader_test_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rave_loader_test_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
