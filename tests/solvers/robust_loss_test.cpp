@@ -79,7 +79,7 @@ TEST(RobustLoss, CauchyNeedsAGoodStartAndFailsFromABadOne) {
   // step, which from this start happens to jump into the right basin; the wrong minimum is still
   // there, and only the plain iteration shows it reliably.
   Config plain = loss("cauchy");
-  plain.emplace_back("initial_hessian", std::string("identity"));
+  plain.push_back({"initial_hessian", std::string("identity")});
   const Eigen::Vector3d far_away(6.3, -9.1, 0.8);
   const auto bad = bfgs.solve(plain, data.scan, 3, far_away);
   ASSERT_EQ(bad.status, RAVE_STATUS_OK) << bad.error;
