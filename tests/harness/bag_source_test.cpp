@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -187,6 +188,31 @@ TEST(BagSource, TruthFromTwistOdometryAndPoseTopicsInTheRadarFrame) {
     EXPECT_NEAR(t.velocity.x(), 2.0, 1e-6);
     EXPECT_NEAR(t.velocity.y(), 0.0, 1e-6);
   }
+  fs::remove(file);
+}
+
+TEST(BagSource, NonFiniteTruthIsAnErrorNamingTopicAndMessage) {
+  const fs::path file = temp_file("nan_truth.bag");
+  {
+    test::BagWriter bag(file.string());
+    bag.cloud("/radar", 100.0, 100.0, {"x", "y", "z", "intensity", "velocity"}, {{1, 0, 0, 1, 1}});
+    bag.twist_stamped("/truth", 99.0, {1, 0, 0}, {0, 0, 0});
+    bag.twist_stamped("/truth", 101.0, {NAN, 0, 0}, {0, 0, 0});
+    bag.pose("/pose", 99.0, {0, 0, 0}, Eigen::Quaterniond::Identity());
+    bag.pose("/pose", 101.0, {INFINITY, 0, 0}, Eigen::Quaterniond::Identity());
+  }
+  SourceOptions o;
+  o.topic = "/radar";
+  o.truth_topic = "/truth";
+  EXPECT_NE(error_of(file, o).find("truth topic '/truth': message 1 (stamp 101.000000): expected a "
+                                   "finite twist, found NaN or Inf"),
+            std::string::npos)
+      << error_of(file, o);
+  o.truth_topic = "/pose";
+  EXPECT_NE(error_of(file, o).find("truth topic '/pose': message 1 (stamp 101.000000): expected a "
+                                   "finite pose"),
+            std::string::npos)
+      << error_of(file, o);
   fs::remove(file);
 }
 

@@ -377,6 +377,19 @@ class BagScanSource final : public InMemoryScanSource {
                                            : datatype));
       }
     }
+    // A NaN in the truth would turn into NaN errors in every score: refused, as in a truth CSV.
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      if (!poses[k].position.allFinite() || !poses[k].orientation.coeffs().allFinite()) {
+        throw InputError(where + ": message " + std::to_string(k) + " (stamp " +
+                         std::to_string(poses[k].stamp) + "): expected a finite pose, found NaN or Inf");
+      }
+    }
+    for (std::size_t k = 0; k < twists.size(); ++k) {
+      if (!twists[k].linear.allFinite() || !twists[k].angular.allFinite()) {
+        throw InputError(where + ": message " + std::to_string(k) + " (stamp " +
+                         std::to_string(twists[k].stamp) + "): expected a finite twist, found NaN or Inf");
+      }
+    }
     if (!poses.empty()) twists = twists_from_poses(poses, where);
     if (twists.empty()) throw InputError(where + ": expected messages, found none");
     for (std::size_t k = 1; k < twists.size(); ++k) {
