@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/harness/bag_bytes.hpp"
 #include "tests/harness/bag_writer.hpp"
 
 namespace {
@@ -37,23 +38,10 @@ void clouds(BagWriter& bag, const std::vector<std::string>& fields, unsigned poi
   bag.cloud("/radar", 0.0, 10.1, fields, second, point_step);
 }
 
-std::string read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_bytes(const fs::path& file, const std::string& bytes) {
-  std::ofstream(file, std::ios::binary) << bytes;
-}
-
-void put_u32(std::string& bytes, std::size_t at, uint32_t value) {
-  std::memcpy(&bytes[at], &value, 4);
-}
-uint32_t get_u32(const std::string& bytes, std::size_t at) {
-  uint32_t value;
-  std::memcpy(&value, &bytes[at], 4);
-  return value;
-}
+using rave::test::get_u32;
+using rave::test::put_u32;
+using rave::test::read_bytes;
+using rave::test::write_bytes;
 
 // Where the first cloud's layout fields sit in an uncompressed bag written by clouds(): its height
 // follows the frame_id "radar", then width, the PointFields (name, offset, datatype, count),

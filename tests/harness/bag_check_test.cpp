@@ -11,6 +11,7 @@
 #include <iterator>
 #include <string>
 
+#include "bag_bytes.hpp"
 #include "bag_writer.hpp"
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
@@ -38,18 +39,9 @@ void write_bag(const fs::path& file, BagWriter::Compression compression) {
   bag.twist_stamped("/truth", 10.2, {1, 0, 0}, {0, 0, 0});
 }
 
-std::string read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_bytes(const fs::path& file, const std::string& bytes) {
-  std::ofstream(file, std::ios::binary) << bytes;
-}
-
-void put_u32(std::string& bytes, std::size_t at, uint32_t value) {
-  std::memcpy(&bytes[at], &value, 4);
-}
+using rave::test::put_u32;
+using rave::test::read_bytes;
+using rave::test::write_bytes;
 
 std::string error_of(const fs::path& file) {
   try {
