@@ -8,10 +8,7 @@
 //   build-sanitize/fuzz/make_bag_seeds tests/fuzz/corpus/bag
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -38,33 +35,11 @@ void clouds(BagWriter& bag, const std::vector<std::string>& fields, unsigned poi
   bag.cloud("/radar", 0.0, 10.1, fields, second, point_step);
 }
 
-using rave::test::get_u32;
+using rave::test::CloudLayout;
+using rave::test::first_cloud;
 using rave::test::put_u32;
 using rave::test::read_bytes;
 using rave::test::write_bytes;
-
-// Where the first cloud's layout fields sit in an uncompressed bag written by clouds(): its height
-// follows the frame_id "radar", then width, the PointFields (name, offset, datatype, count),
-// is_bigendian, point_step, row_step.
-struct CloudLayout {
-  std::size_t height, first_field_offset, row_step;
-};
-
-CloudLayout first_cloud(const std::string& bag) {
-  const std::string frame("\x05\0\0\0radar", 9);
-  CloudLayout layout{};
-  layout.height = bag.find(frame) + frame.size();
-  std::size_t at = layout.height + 8;
-  const uint32_t fields = get_u32(bag, at);
-  at += 4;
-  for (uint32_t f = 0; f < fields; ++f) {
-    const uint32_t name = get_u32(bag, at);
-    if (f == 0) layout.first_field_offset = at + 4 + name;
-    at += 4 + name + 9;
-  }
-  layout.row_step = at + 1 + 4;
-  return layout;
-}
 
 }  // namespace
 

@@ -5,10 +5,7 @@
 #include <unistd.h>
 
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 
 #include "bag_bytes.hpp"
@@ -123,8 +120,7 @@ TEST(BagCheck, CompressedChunkOfAnotherSizeThanDeclared) {
     // The chunk record's header: compression=..., op=0x05, size=<uncompressed bytes>.
     const std::size_t size_field = bytes.find("size=");
     ASSERT_NE(size_field, std::string::npos);
-    uint32_t size;
-    std::memcpy(&size, &bytes[size_field + 5], 4);
+    const uint32_t size = rave::test::get_u32(bytes, size_field + 5);
     put_u32(bytes, size_field + 5, size + 1);
     write_bytes(file, bytes);
     const std::string error = error_of(file);
@@ -140,25 +136,12 @@ TEST(BagCheck, CloudLayoutOutsideItsDataIsRefused) {
   const fs::path file = temp_file("layout.bag");
   write_bag(file, BagWriter::Compression::none);
   const std::string whole = read_bytes(file);
-  // The first cloud: frame_id "radar", then height, width, the PointFields, is_bigendian,
-  // point_step, row_step (point_step 20, 3 points: 60 bytes of data).
-  const std::string frame("\x05\0\0\0radar", 9);
-  const std::size_t height = whole.find(frame) + frame.size();
-  std::size_t at = height + 8;  // the number of PointFields
-  uint32_t fields;
-  std::memcpy(&fields, &whole[at], 4);
-  at += 4;
-  const std::size_t first_offset = at + 4 + 1;  // after the name "x"
-  for (uint32_t f = 0; f < fields; ++f) {
-    uint32_t name;
-    std::memcpy(&name, &whole[at], 4);
-    at += 4 + name + 4 + 1 + 4;  // name, offset, datatype, count
-  }
-  const std::size_t row_step = at + 1 + 4;  // after is_bigendian and point_step
+  // The first cloud: point_step 20, 3 points, 60 bytes of data.
+  const rave::test::CloudLayout layout = rave::test::first_cloud(whole);
 
   std::string rows = whole;
-  put_u32(rows, height, 2);
-  put_u32(rows, row_step, 30);
+  put_u32(rows, layout.height, 2);
+  put_u32(rows, layout.row_step, 30);
   write_bytes(file, rows);
   EXPECT_NE(
       error_of(file).find("message 0: expected row_step >= width x point_step = 60 (rows that do "
@@ -167,7 +150,7 @@ TEST(BagCheck, CloudLayoutOutsideItsDataIsRefused) {
       << error_of(file);
 
   std::string wrap = whole;
-  put_u32(wrap, first_offset, 0xffffffffu);
+  put_u32(wrap, layout.first_field_offset, 0xffffffffu);
   write_bytes(file, wrap);
   EXPECT_NE(
       error_of(file).find("field 'x': expected a numeric PointField inside point_step 20, found "
