@@ -187,6 +187,17 @@ class Checker {
     return v;
   }
 
+  // A record whose data is `count` entries of `entry_bytes` each, e.g. "connection counts".
+  void entries(const Bytes& bytes, const Record& r, uint32_t count, uint32_t entry_bytes,
+               const std::string& what) const {
+    const uint64_t expected = static_cast<uint64_t>(entry_bytes) * count;
+    if (r.data_size != expected) {
+      fail(bytes, r.pos,
+           "expected " + std::to_string(expected) + " bytes for " + std::to_string(count) + " " +
+               what + ", found " + std::to_string(r.data_size));
+    }
+  }
+
   // A ros::Time (seconds, nanoseconds): ros::Time throws std::runtime_error on nanoseconds that
   // carry over a maximal second, and a bag never stores time 0 (rosbag refuses to write it).
   void time(const Bytes& bytes, uint64_t pos, uint32_t sec, uint32_t nsec,
@@ -394,12 +405,7 @@ void check_bag_structure(const std::filesystem::path& path) {
     check.time_field(file, r, "start_time");
     check.time_field(file, r, "end_time");
     const uint32_t count = check.number<uint32_t>(file, r, "count");
-    if (r.data_size != 8 * static_cast<uint64_t>(count)) {
-      check.fail(file, r.pos,
-                 "expected " + std::to_string(8 * static_cast<uint64_t>(count)) + " bytes for " +
-                     std::to_string(count) + " connection counts, found " +
-                     std::to_string(r.data_size));
-    }
+    check.entries(file, r, count, 8, "connection counts");
     const std::string data = file.read(r.data_pos, r.data_size);
     std::set<uint32_t> connections;
     for (uint32_t k = 0; k < count; ++k) connections.insert(u32_at(data.data() + 8 * k));
@@ -430,12 +436,7 @@ void check_bag_structure(const std::filesystem::path& path) {
                    "expected an index of a connection the bag declares, found connection " +
                        std::to_string(connection));
       }
-      if (r.data_size != 12 * static_cast<uint64_t>(count)) {
-        check.fail(file, r.pos,
-                   "expected " + std::to_string(12 * static_cast<uint64_t>(count)) + " bytes for " +
-                       std::to_string(count) + " index entries, found " +
-                       std::to_string(r.data_size));
-      }
+      check.entries(file, r, count, 12, "index entries");
       const std::string data = file.read(r.data_pos, r.data_size);
       for (uint32_t e = 0; e < count; ++e) {
         const char* entry = data.data() + 12 * static_cast<std::size_t>(e);
