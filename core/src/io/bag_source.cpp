@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <set>
 
 #include "bag_check.hpp"
@@ -127,15 +128,16 @@ class BagScanSource final : public InMemoryScanSource {
     try {
       topic_ = choose_topic(bag, options.topic);
       read_scans(bag, options);
-      if (options.truth_topic == kNoTruthTopic) {
-        // the caller asked for no truth topic (a truth CSV may still be given)
-        if (!options.truth.empty()) truth_ = read_truth_csv(options.truth);
-      } else if (!options.truth_topic.empty()) {
+      // A named truth topic, else a truth CSV, else (unless told "none") the only truth topic.
+      const bool named = !options.truth_topic.empty() && options.truth_topic != kNoTruthTopic;
+      if (named) {
         read_truth_topic(bag, options, options.truth_topic);
       } else if (!options.truth.empty()) {
         truth_ = read_truth_csv(options.truth);
-      } else if (const std::string only = only_truth_topic(bag); !only.empty()) {
-        read_truth_topic(bag, options, only);
+      } else if (options.truth_topic.empty()) {
+        if (const std::string only = only_truth_topic(bag); !only.empty()) {
+          read_truth_topic(bag, options, only);
+        }
       }
     } catch (const rosbag::BagException& e) {
       throw InputError(name_ + ": reading the bag failed: " + e.what());
@@ -312,25 +314,23 @@ class BagScanSource final : public InMemoryScanSource {
   // named in notes(); "" (and a note listing them) when there are several, "" when none.
   std::string only_truth_topic(const rosbag::Bag& bag) {
     rosbag::View all(bag);
-    std::set<std::string> candidates;
+    std::map<std::string, std::string> candidates;  // topic -> its type
     for (const rosbag::ConnectionInfo* c : all.getConnections()) {
       for (const char* type : kTruthTypes) {
-        if (c->datatype == type) candidates.insert(c->topic + " (" + c->datatype + ")");
+        if (c->datatype == type) candidates.emplace(c->topic, c->datatype);
       }
     }
+    std::string list;
+    for (const auto& [topic, type] : candidates) list += (list.empty() ? "" : ", ") + topic + " (" + type + ")";
     if (candidates.size() > 1) {
-      std::string list;
-      for (const auto& t : candidates) list += (list.empty() ? "" : ", ") + t;
       notes_.push_back(name_ + ": no ground truth read: several candidate truth topics (" + list +
                        "); choose one with --truth-topic / truth_topic");
       return "";
     }
     if (candidates.empty()) return "";
-    const std::string& entry = *candidates.begin();
-    const std::string topic = entry.substr(0, entry.rfind(" ("));
-    notes_.push_back(name_ + ": ground truth from the only twist/odometry/pose topic, " + entry +
+    notes_.push_back(name_ + ": ground truth from the only twist/odometry/pose topic, " + list +
                      " (--truth-topic none to ignore it)");
-    return topic;
+    return candidates.begin()->first;
   }
 
   void read_truth_topic(const rosbag::Bag& bag, const SourceOptions& options, const std::string& topic) {
