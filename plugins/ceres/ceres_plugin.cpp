@@ -125,8 +125,7 @@ class CeresSolver final : public rave::sdk::Solver {
     }
     result.velocity.setZero();
     for (int k = 0; k < dims; ++k) result.velocity(k) = v[k];
-    const rave::sdk::RobustObjective objective{p, w, options_.loss, dims};
-    result.final_cost = objective.value(result.velocity);
+    result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.velocity);
     result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
     result.iterations =
         static_cast<uint32_t>(summary.num_successful_steps + summary.num_unsuccessful_steps);

@@ -116,7 +116,7 @@ class NloptSolver final : public rave::sdk::Solver {
     if (!result.velocity.allFinite()) {
       throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "nlopt: the solution is NaN or infinite");
     }
-    result.final_cost = objective.value(result.velocity);
+    result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.velocity);
     result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
     result.iterations = static_cast<uint32_t>(nlopt_get_numevals(handle.opt));
     result.termination = code == NLOPT_MAXEVAL_REACHED ? RAVE_TERMINATION_MAX_ITERATIONS

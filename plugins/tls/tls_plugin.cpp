@@ -103,10 +103,9 @@ class TotalLeastSquaresSolver final : public rave::sdk::Solver {
     v.head(dims) = -null_vector.head(dims) / null_vector(3);
 
     const rave::sdk::LossSpec l2{rave::sdk::LossKind::l2};
-    const rave::sdk::RobustObjective objective{p, w, l2, dims};
     result.velocity = v;
     result.covariance = rave::sdk::robust_covariance(p, dims, w, l2, v);
-    result.final_cost = objective.value(v);
+    result.final_cost = rave::sdk::robust_cost(p, w, l2, v);
     result.iterations = 0;
     result.termination = RAVE_TERMINATION_CLOSED_FORM;
   }

@@ -6,9 +6,8 @@
 // and give the same covariance at the same solution.
 #pragma once
 
-#include <algorithm>
-
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -79,6 +78,22 @@ inline void require_observable(const DopplerProblem& p, int dims, const std::vec
   }
 }
 
+// F(v) = sum_i w_i rho(e_i) once, at a solution (every solver's final_cost): a plain pass over
+// the problem, skipping zero weights, without RobustObjective's copy of the used detections.
+// The same sum, in the same order, as RobustObjective::value_and_gradient.
+inline double robust_cost(const DopplerProblem& p, const std::vector<double>& w,
+                          const LossSpec& loss, const Eigen::Vector3d& v) {
+  return loss.with_kind([&](auto kind) {
+    double cost = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (w[i] == 0.0) continue;
+      const double e = p.residual(i, v);
+      cost += w[i] * loss.evaluate_squared_as<decltype(kind)::value>(e * e).value;
+    }
+    return cost;
+  });
+}
+
 // The objective F and its gradient, over the first `dims` components of v. The detections
 // with a non-zero weight are copied once, contiguously, at construction: an iterative solver
 // evaluates F tens of times per scan, and after outlier rejection a third of the detections or
@@ -113,17 +128,6 @@ class RobustObjective {
   }
   RobustObjective(const RobustObjective&) = delete;  // the array pointers point into storage_
   RobustObjective& operator=(const RobustObjective&) = delete;
-
-  double value(const Eigen::Vector3d& v) const {
-    return loss_.with_kind([&](auto kind) {
-      double cost = 0.0;
-      for (std::size_t i = 0; i < size_; ++i) {
-        const double e = residual(i, v);
-        cost += weight_[i] * loss_.evaluate_squared_as<decltype(kind)::value>(e * e).value;
-      }
-      return cost;
-    });
-  }
 
   // F(v); writes dF/dv (z entry 0 in 2-D) when gradient != nullptr. Blocks of kBlock
   // detections in three passes: residuals, the loss (a libm call per detection for most losses;
