@@ -4,9 +4,9 @@
 // Nocedal & Wright, "Numerical Optimization", 2nd ed., 2006:
 //  - BFGS inverse-Hessian update, eq. 6.17, starting from the caller's H0 when it has one (sec.
 //    6.1: "the inverse of an approximate Hessian" at x0), else from the identity rescaled by
-//    eq. 6.20 before the first update; the update is skipped when the curvature y^T s is not positive (it cannot be with a
-//    strong-Wolfe step on a smooth function, but the losses with a kink, Huber and truncated L2,
-//    are only piecewise smooth);
+//    eq. 6.20 before the first update; the update is skipped when the curvature y^T s is not
+//    positive (it cannot be with a strong-Wolfe step on a smooth function, but the losses with
+//    a kink, Huber and truncated L2, are only piecewise smooth);
 //  - line search, Algorithm 3.5, with zoom, Algorithm 3.6; the trial step inside zoom is the
 //    minimiser of the cubic through both ends (eq. 3.59), safeguarded to the inner 80 % of the
 //    bracket, else bisection.

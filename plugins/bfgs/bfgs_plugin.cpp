@@ -24,8 +24,9 @@ using rave::sdk::Range;
 
 // H0 of the BFGS iteration. `loss`: the inverse Hessian of F at the start (Newton's first
 // step; the IRLS matrix where the Hessian of a non-convex loss is not positive definite), so
-// that from a warm start the iteration is superlinear at once: about half the iterations of
-// `identity`, the textbook identity rescaled after the first step (N&W eq. 6.20).
+// that from a warm start the iteration is superlinear at once (radar3 after RANSAC: 4.0
+// iterations per scan against 6.6 with `identity`, the textbook identity rescaled after the
+// first step, N&W eq. 6.20).
 enum class InitialHessian { loss, identity };
 inline constexpr std::string_view kInitialHessianNames[] = {"loss", "identity"};
 
