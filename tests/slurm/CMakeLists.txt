@@ -1,0 +1,10 @@
+# tools/slurm/ on a real single-node Slurm cluster that the test starts and stops (cluster.sh).
+# Needs root and Debian's slurm-wlm and munge; elsewhere it exits 77 and ctest reports it skipped
+# with the reason. CI runs as root, so CI runs it for real.
+find_program(RAVE_BASH bash)
+if(RAVE_BASH)
+  add_test(NAME slurm.array_merge_resume
+    COMMAND "${RAVE_BASH}" "${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh" "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(slurm.array_merge_resume PROPERTIES
+    LABELS slurm TIMEOUT 180 SKIP_RETURN_CODE 77)
+endif()
