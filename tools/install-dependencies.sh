@@ -17,6 +17,8 @@ packages=(
   python3 python3-matplotlib
   # fuzzers and sanitizers (tests/fuzz, tests/sanitize.sh)
   clang libclang-rt-14-dev
+  # the single-node Slurm cluster of tests/slurm (tools/slurm/ is run there for real as root)
+  slurm-wlm munge
 )
 
 missing=()
