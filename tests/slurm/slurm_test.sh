@@ -36,6 +36,7 @@ cleanup() {
   exit "$status"
 }
 trap cleanup EXIT
+trap 'exit 143' TERM INT # so that ctest's or a user's interrupt still stops the cluster
 
 # submit_run NAME [submit.sh options...]: submits a 4-shard run into $work/NAME, logging the
 # fake's calls to $work/NAME.calls; sets array_id and merge_id.
@@ -123,6 +124,8 @@ step "run failing: task 3 failed with the shard's status 3, the merge never ran"
 expect_equal "failing: array tasks" "$(printf '1 COMPLETED 0:0\n2 COMPLETED 0:0\n3 FAILED 3:0\n4 COMPLETED 0:0')" \
   "$(job_states "$failing_array")"
 expect_equal "failing: merge job" "- CANCELLED 0:0" "$(job_states "$failing_merge")"
+scontrol -o show job "$failing_merge" | grep -q ' Reason=DependencyNeverSatisfied ' ||
+  fail "failing: the merge was not cancelled for its dependency: $(scontrol -o show job "$failing_merge")"
 expect_shards_ran_once failing 0 1 2 4
 grep -q '^shard 3/' "$work/failing.calls" && fail "failing: shard 3 logged a finished run"
 grep -q '^merge ' "$work/failing.calls" && fail "failing: the merge ran after a failed shard"
