@@ -8,7 +8,7 @@
 #   slurm_cluster_start                # exports SLURM_CONF, sets SLURM_CLUSTER_DIR
 #   ... sbatch / squeue / scontrol ...
 #   slurm_wait_jobs 120 JOBID...       # until every job (and array task) has ended
-#   slurm_cluster_stop                 # cancels its jobs, stops its daemons by pid, removes the folder
+#   slurm_cluster_stop                 # cancels jobs, stops its daemons by pid, removes the folder
 #
 # As a command (to try tools/slurm/ by hand):
 #   tests/slurm/cluster.sh start       # prints the folder and `export SLURM_CONF=...`
@@ -35,10 +35,9 @@ slurm_cluster_unavailable() {
     return 0
   fi
   local tool
-  for tool in munged mungekey munge unmunge slurmctld slurmd sbatch squeue scontrol sinfo scancel \
-              python3; do
+  for tool in munged mungekey munge unmunge slurmctld slurmd sbatch squeue scontrol sinfo scancel; do
     if ! command -v "$tool" > /dev/null 2>&1 && [ ! -x "/usr/sbin/$tool" ]; then
-      echo "$tool not found (Debian packages munge, slurm-wlm, slurm-client, python3)"
+      echo "$tool not found (Debian packages munge, slurm-wlm, slurm-client)"
       return 0
     fi
   done
@@ -49,14 +48,28 @@ slurm_cluster_unavailable() {
 # what /proc/PID/exe shows for the running daemon.
 _slurm_bin() { readlink -f "$(command -v "$1" 2> /dev/null || echo "/usr/sbin/$1")"; }
 
-# Two free TCP ports on 127.0.0.1, from the kernel (bind to port 0), for slurmctld and slurmd.
+# Two TCP ports for slurmctld and slurmd: random in 20000..32767 (below Linux's ephemeral range,
+# so no outgoing connection holds them) and not listened on now (/proc/net/tcp*, hex in column 2,
+# state 0A = LISTEN). Read with builtins only: a loaded CI machine makes every fork slow.
 _slurm_free_ports() {
-  python3 -c '
-import socket
-socks = [socket.socket() for _ in range(2)]
-for s in socks:
-    s.bind(("127.0.0.1", 0))
-print(*[s.getsockname()[1] for s in socks])'
+  local -A taken=()
+  local table address state port ports=() _
+  for table in /proc/net/tcp /proc/net/tcp6; do
+    [ -r "$table" ] || continue
+    {
+      read -r _ # the header
+      while read -r _ address _ state _; do
+        [ "$state" != 0A ] || taken[$((16#${address##*:}))]=1
+      done
+    } < "$table"
+  done
+  while [ ${#ports[@]} -lt 2 ]; do
+    port=$((20000 + RANDOM % 12768))
+    [ -z "${taken[$port]:-}" ] || continue
+    taken[$port]=1
+    ports+=("$port")
+  done
+  echo "${ports[@]}"
 }
 
 # The node line of slurm.conf: this machine's real CPUs, sockets, cores and memory as slurmd
@@ -65,7 +78,8 @@ _slurm_node_line() {
   local measured
   measured=$("$(_slurm_bin slurmd)" -C | head -n 1) || return 1
   measured=${measured#NodeName=* }
-  echo "NodeName=$SLURM_CLUSTER_NODE NodeHostname=localhost NodeAddr=127.0.0.1 $measured State=UNKNOWN"
+  echo "NodeName=$SLURM_CLUSTER_NODE NodeHostname=localhost NodeAddr=127.0.0.1" \
+    "$measured State=UNKNOWN"
 }
 
 _slurm_write_conf() {
@@ -103,7 +117,7 @@ ReturnToService=2
 SchedulerParameters=batch_sched_delay=0
 KillWait=2
 $node_line
-PartitionName=$SLURM_CLUSTER_PARTITION Nodes=$SLURM_CLUSTER_NODE Default=YES MaxTime=INFINITE State=UP
+PartitionName=$SLURM_CLUSTER_PARTITION Nodes=$SLURM_CLUSTER_NODE Default=YES State=UP
 EOF
 }
 
@@ -120,10 +134,10 @@ _slurm_spawn() {
 
 # Whether a pid is one of our daemons and still running (a zombie has already exited).
 _slurm_alive() {
-  local pid=$1 executable=$2 state
+  local pid=$1 executable=$2 state _
   [ "$(readlink "/proc/$pid/exe" 2> /dev/null)" = "$executable" ] || return 1
-  state=$(sed -n 's/^State:[[:space:]]*\([A-Z]\).*/\1/p' "/proc/$pid/status" 2> /dev/null)
-  [ -n "$state" ] && [ "$state" != Z ]
+  read -r _ _ state _ < "/proc/$pid/stat" 2> /dev/null || return 1 # pid (comm) state ...
+  [ "$state" != Z ]
 }
 
 # Polls COMMAND (quietly) until it succeeds; fails after TIMEOUT seconds or when a daemon died.
@@ -192,15 +206,13 @@ slurm_cluster_pids() {
 
 # Whether every job of JOBID... has ended (no task pending, running, completing, ...).
 _slurm_jobs_ended() {
-  local states job
+  local ended='COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE'
+  local job states
   for job in "$@"; do # scontrol shows one job (all tasks of an array) per call
-    states+=$(scontrol -o show job "$job" | sed -n 's/.* JobState=\([A-Z_]*\) .*/\1/p') || return 1
-    states+=$'\n'
+    states=$(scontrol -o show job "$job" | sed -n 's/.* JobState=\([A-Z_]*\) .*/\1/p') || return 1
+    [ -n "$states" ] || return 1
+    ! grep -qvE "^($ended|PREEMPTED)\$" <<< "$states" || return 1
   done
-  [ -n "${states//$'\n'/}" ] || return 1
-  states=${states%$'\n'}
-  ! grep -qvE '^(COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE|PREEMPTED)$' \
-    <<< "$states"
 }
 
 # slurm_wait_jobs TIMEOUT JOBID...: waits until the jobs (all tasks of an array) have ended.
@@ -219,14 +231,19 @@ slurm_cluster_stop() {
   if [ -n "$(squeue -h -o %A 2> /dev/null)" ]; then
     scancel --quiet --user=root 2> /dev/null || true
     deadline=$((SECONDS + SLURM_CLUSTER_STOP_TIMEOUT))
-    while [ -n "$(squeue -h -o %A 2> /dev/null)" ] && [ "$SECONDS" -lt "$deadline" ]; do sleep 0.2; done
+    while [ -n "$(squeue -h -o %A 2> /dev/null)" ] && [ "$SECONDS" -lt "$deadline" ]; do
+      sleep 0.2
+    done
   fi
   while read -r pid executable; do
     _slurm_alive "$pid" "$executable" && kill -TERM "$pid" 2> /dev/null
     deadline=$((SECONDS + SLURM_CLUSTER_STOP_TIMEOUT))
-    while _slurm_alive "$pid" "$executable" && [ "$SECONDS" -lt "$deadline" ]; do sleep 0.1; done
+    while _slurm_alive "$pid" "$executable" && [ "$SECONDS" -lt "$deadline" ]; do
+      sleep 0.1
+    done
     if _slurm_alive "$pid" "$executable"; then
-      _slurm_log "$executable (pid $pid) ignored SIGTERM for ${SLURM_CLUSTER_STOP_TIMEOUT} s: SIGKILL"
+      _slurm_log "$executable (pid $pid) still runs ${SLURM_CLUSTER_STOP_TIMEOUT} s after" \
+        "SIGTERM: SIGKILL"
       kill -KILL "$pid" 2> /dev/null
       status=1
       while _slurm_alive "$pid" "$executable"; do sleep 0.1; done
@@ -250,7 +267,10 @@ if [ "${BASH_SOURCE[0]}" = "$0" ]; then
       echo "export SLURM_CONF=$SLURM_CONF"
       ;;
     stop)
-      [ $# -eq 2 ] && [ -f "$2/pids" ] || { _slurm_log "usage: $0 stop DIR (a folder from start)"; exit 2; }
+      if [ $# -ne 2 ] || [ ! -f "$2/pids" ]; then
+        _slurm_log "usage: $0 stop DIR (a folder that start printed)"
+        exit 2
+      fi
       SLURM_CLUSTER_DIR=$2 SLURM_CONF=$2/slurm.conf
       export SLURM_CONF
       slurm_cluster_stop

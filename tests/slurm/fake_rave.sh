@@ -34,7 +34,8 @@ fi
 [ $# -ge 5 ] && [ $# -le 6 ] || fail "expected FILE --shard i/n --out DIR [--resume], got '$*'"
 file=$1
 [ -f "$file" ] || fail "experiment file '$file' does not exist"
-[ "$2" = --shard ] && [[ $3 =~ ^([1-9][0-9]*)/([1-9][0-9]*)$ ]] || fail "expected --shard i/n, got '$2 $3'"
+[ "$2" = --shard ] && [[ $3 =~ ^([1-9][0-9]*)/([1-9][0-9]*)$ ]] ||
+  fail "expected --shard i/n, got '$2 $3'"
 shard=${BASH_REMATCH[1]} shards=${BASH_REMATCH[2]}
 [ "$4" = --out ] || fail "expected --out, got '$4'"
 out=$5

@@ -52,13 +52,16 @@ submit_run() {
 
 # "TASK STATE EXITCODE" per array task of JOBID (sorted by task), or "- STATE EXITCODE" for a job.
 job_states() {
-  local line task state code
-  scontrol -o show job "$1" | while read -r line; do
-    task=$(sed -n 's/.* ArrayTaskId=\([0-9]*\) .*/\1/p' <<< "$line")
-    state=$(sed -n 's/.* JobState=\([A-Z_]*\) .*/\1/p' <<< "$line")
-    code=$(sed -n 's/.* ExitCode=\([0-9:]*\).*/\1/p' <<< "$line")
-    echo "${task:--} $state $code"
-  done | sort -n
+  scontrol -o show job "$1" | awk '{
+    task = "-"
+    for (i = 1; i <= NF; i++) {
+      split($i, pair, "=")
+      if (pair[1] == "ArrayTaskId") task = pair[2]
+      else if (pair[1] == "JobState") state = pair[2]
+      else if (pair[1] == "ExitCode") code = pair[2]
+    }
+    print task, state, code
+  }' | sort -n
 }
 
 expect_equal() { # WHAT EXPECTED ACTUAL
@@ -70,14 +73,19 @@ $3"
 
 # Every shard i in SHARDS ran exactly once in run NAME as array task i, with resume flag RESUME.
 expect_shards_ran_once() {
-  local name=$1 resume=$2 shard line
+  local name=$1 resume=$2 shard line runs calls
   shift 2
+  mapfile -t calls < "$work/$name.calls"
   for shard in "$@"; do
-    line=$(grep "^shard $shard/" "$work/$name.calls" || true)
-    [ "$(grep -c . <<< "$line")" -eq 1 ] && [ -n "$line" ] ||
-      fail "$name: shard $shard ran $(grep -c . <<< "$line") times, expected once: $line"
-    [[ $line == "shard $shard/4 task=$shard resume=$resume "* ]] ||
-      fail "$name: shard $shard ran as '$line', expected shard $shard/4 by task $shard, resume=$resume"
+    runs=()
+    for line in "${calls[@]}"; do
+      [[ $line != "shard $shard/"* ]] || runs+=("$line")
+    done
+    [ ${#runs[@]} -eq 1 ] ||
+      fail "$name: shard $shard ran ${#runs[@]} times, expected once: ${runs[*]}"
+    [[ ${runs[0]} == "shard $shard/4 task=$shard resume=$resume "* ]] ||
+      fail "$name: shard $shard ran as '${runs[0]}', expected $shard/4 by task $shard," \
+        "resume=$resume"
   done
 }
 
@@ -90,8 +98,10 @@ expect_merged_after_shards() {
     "${merges% start_ns=*}"
   start=${merges##*start_ns=}
   last_end=$(sed -n 's/^shard .* end_ns=\([0-9]*\)$/\1/p' "$work/$name.calls" | sort -n | tail -n 1)
-  [ "$start" -gt "$last_end" ] || fail "$name: merge started at $start ns, before a shard ended ($last_end)"
-  expect_equal "$name: merged.txt" "$(for i in 1 2 3 4; do echo "shard $i/4 of $work/experiment.toml"; done)" \
+  [ "$start" -gt "$last_end" ] ||
+    fail "$name: merge started at $start ns, before the last shard ended ($last_end ns)"
+  expect_equal "$name: merged.txt" \
+    "$(for i in 1 2 3 4; do echo "shard $i/4 of $work/experiment.toml"; done)" \
     "$(cat "$work/$name/merged/merged.txt")"
 }
 
@@ -121,11 +131,13 @@ done
 expect_log_line "$work/ok/logs/merge-job$ok_merge.out" "rave-merge: exit status 0"
 
 step "run failing: task 3 failed with the shard's status 3, the merge never ran"
-expect_equal "failing: array tasks" "$(printf '1 COMPLETED 0:0\n2 COMPLETED 0:0\n3 FAILED 3:0\n4 COMPLETED 0:0')" \
+expect_equal "failing: array tasks" \
+  "$(printf '1 COMPLETED 0:0\n2 COMPLETED 0:0\n3 FAILED 3:0\n4 COMPLETED 0:0')" \
   "$(job_states "$failing_array")"
 expect_equal "failing: merge job" "- CANCELLED 0:0" "$(job_states "$failing_merge")"
 scontrol -o show job "$failing_merge" | grep -q ' Reason=DependencyNeverSatisfied ' ||
-  fail "failing: the merge was not cancelled for its dependency: $(scontrol -o show job "$failing_merge")"
+  fail "failing: the merge was not cancelled for its dependency:" \
+    "$(scontrol -o show job "$failing_merge")"
 expect_shards_ran_once failing 0 1 2 4
 grep -q '^shard 3/' "$work/failing.calls" && fail "failing: shard 3 logged a finished run"
 grep -q '^merge ' "$work/failing.calls" && fail "failing: the merge ran after a failed shard"
@@ -146,7 +158,8 @@ cluster_dir=$SLURM_CLUSTER_DIR
 pids=$(slurm_cluster_pids)
 slurm_cluster_stop
 for pid in $pids; do
-  [ ! -e "/proc/$pid" ] || fail "daemon pid $pid is still there: $(tr '\0' ' ' < "/proc/$pid/cmdline")"
+  [ ! -e "/proc/$pid" ] ||
+    fail "daemon pid $pid is still there: $(tr '\0' ' ' < "/proc/$pid/cmdline")"
 done
 left=$(pgrep -a -f "$cluster_dir" || true)
 [ -z "$left" ] || fail "processes of the cluster left: $left"
