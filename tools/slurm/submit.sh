@@ -53,7 +53,8 @@ fi
 [ -f "$experiment" ] || fail "experiment file '$experiment' does not exist"
 experiment=$(realpath "$experiment")
 if [[ $rave != */* ]]; then
-  rave=$(command -v "$rave") || fail "no '$rave' on PATH: give the binary with --rave PATH"
+  found=$(command -v "$rave") || fail "no '$rave' on PATH: give the binary with --rave PATH"
+  rave=$found
 fi
 [ -x "$rave" ] || fail "rave binary '$rave' is not an executable file"
 rave=$(realpath "$rave")
