@@ -1,6 +1,7 @@
 # The host library: I/O, configuration, plugin loading, the pipeline stages and scoring.
 add_library(rave_core STATIC
   src/config/config.cpp
+  src/config/toml_table.cpp
   src/eval/eval.cpp
   src/io/atomic_file.cpp
   src/io/bin_source.cpp
