@@ -1,14 +1,15 @@
 // Whole pipelines (gate -> zero-velocity -> reject -> solve -> filter) per scenario and
-// detections per scan. The scans are built before the timed loop; the loop cycles through a
-// sequence of kScansPerSequence scans so the warm start and the filter behave as on real data.
-// Counters: RMSE per axis against the truth, coverage (emitted / processed), and the median and
-// p95 of the pipeline's own per-scan time (ScanEstimate::runtime_us).
+// detections per scan, through run_sequence() as every caller runs them. The scans are built
+// before the timed loop; one iteration is one pass over a sequence of kScansPerSequence scans, so
+// the warm start and the filter behave as on real data. Counters: time_per_scan (wall clock),
+// RMSE per axis against the truth, coverage (emitted / scans), and the median and p95 of the
+// pipeline's own per-scan time (ScanEstimate::runtime_us); items_per_second counts scans.
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <cmath>
+#include <vector>
 
 #include "bench_data.hpp"
+#include "rave/experiment/run_sequence.hpp"
 #include "rave/io/synthetic_source.hpp"
 #include "rave/pipeline/pipeline.hpp"
 
@@ -16,46 +17,37 @@ namespace rave::bench {
 
 namespace {
 
-double percentile(std::vector<double>& v, double q) {
-  if (v.empty()) return NAN;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 void pipeline_benchmark(benchmark::State& state, const NamedConfig* config, std::string scenario,
                         uint32_t detections) {
   const Sequence& data = sequence(scenario, detections);
-  Pipeline pipeline(config->config, registry());
-  Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero();
-  std::size_t emitted = 0, processed = 0;
-  std::vector<double> times;
-  times.reserve(1 << 16);
-  std::size_t k = 0;
-  for (auto _ : state) {
-    if (k == data.scans.size()) {
-      k = 0;
-      pipeline.reset();  // the sequence starts over: no warm start across the jump
-    }
-    const ScanEstimate e = pipeline.process(data.scans[k], k);
-    benchmark::DoNotOptimize(e.velocity);
-    ++processed;
-    if (e.emitted()) {
-      ++emitted;
-      sum_sq += (e.velocity - data.truth[k]).cwiseAbs2();
-    }
-    if (times.size() < times.capacity()) times.push_back(e.runtime_us);
-    ++k;
+  std::vector<TruthSample> truth;
+  for (std::size_t k = 0; k < data.scans.size(); ++k) {
+    truth.push_back({data.scans[k].stamp, data.truth[k]});
   }
-  const Eigen::Vector3d rmse = emitted ? Eigen::Vector3d((sum_sq / static_cast<double>(emitted)).cwiseSqrt())
-                                       : Eigen::Vector3d::Constant(NAN);
+  Pipeline pipeline(config->config, registry());
+  SequenceRun run;
+  std::vector<double> times;
+  for (auto _ : state) {
+    run = run_sequence(pipeline, data.scans, &truth);
+    benchmark::DoNotOptimize(run.estimates.data());
+    if (times.size() < (1u << 16)) {
+      times.insert(times.end(), run.runtimes_us.begin(), run.runtimes_us.end());
+    }
+  }
+  // Every pass gives the same estimates (run_sequence starts the pipeline afresh): the last
+  // pass's score is every pass's.
+  const Eigen::Vector3d& rmse = run.score.errors.rmse;
   state.counters["rmse_vx"] = rmse.x();
   state.counters["rmse_vy"] = rmse.y();
-  state.counters["rmse_vz"] = scenario.ends_with("_2d") ? NAN : rmse.z();
-  state.counters["coverage"] = processed ? static_cast<double>(emitted) / static_cast<double>(processed) : NAN;
-  state.counters["p50_us"] = percentile(times, 0.5);
-  state.counters["p95_us"] = percentile(times, 0.95);
-  state.SetItemsProcessed(state.iterations());
+  state.counters["rmse_vz"] = rmse.z();  // NaN in 2-D
+  state.counters["coverage"] = run.score.coverage;
+  state.counters["p50_us"] = quantile(times, 0.5);
+  state.counters["p95_us"] = quantile(times, 0.95);
+  const auto scans = static_cast<double>(state.iterations() * data.scans.size());
+  state.SetItemsProcessed(static_cast<int64_t>(scans));
+  // Seconds per scan, wall clock: the figure the timing targets are stated in.
+  state.counters["time_per_scan"] =
+      benchmark::Counter(scans, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 // Scans per second on 1 and 2 threads, each thread with its own Pipeline (its own plugin
 // instances) over the same read-only scans: the scaling the experiment runner relies on.
-// Wall-clock rates (UseRealTime): items_per_second is the scans/s of all threads together.
+// One iteration is one run_sequence() pass over the scans. Wall-clock rates (UseRealTime):
+// items_per_second is the scans/s of all threads together.
 #include <benchmark/benchmark.h>
 
 #include "bench_data.hpp"
+#include "rave/experiment/run_sequence.hpp"
 #include "rave/pipeline/pipeline.hpp"
 
 namespace rave::bench {
@@ -13,17 +15,11 @@ namespace {
 void throughput_benchmark(benchmark::State& state, const NamedConfig* config) {
   const Sequence& data = sequence("vehicle_urban_3d", 300);
   Pipeline pipeline(config->config, registry());
-  std::size_t k = static_cast<std::size_t>(state.thread_index()) * 7 % data.scans.size();
   for (auto _ : state) {
-    if (k == data.scans.size()) {
-      k = 0;
-      pipeline.reset();
-    }
-    const ScanEstimate e = pipeline.process(data.scans[k], k);
-    benchmark::DoNotOptimize(e.velocity);
-    ++k;
+    const SequenceRun run = run_sequence(pipeline, data.scans, nullptr);
+    benchmark::DoNotOptimize(run.estimates.data());
   }
-  state.SetItemsProcessed(state.iterations());
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * data.scans.size()));
 }
 
 }  // namespace

@@ -3,10 +3,15 @@ add_library(rave_core STATIC
   src/config/config.cpp
   src/config/toml_table.cpp
   src/eval/eval.cpp
+  src/experiment/reports.cpp
+  src/experiment/run_sequence.cpp
+  src/experiment/runner.cpp
+  src/experiment/schema.cpp
   src/io/atomic_file.cpp
   src/io/bin_source.cpp
   src/io/csv.cpp
   src/io/estimates_csv.cpp
+  src/io/number_format.cpp
   src/io/scan_source.cpp
   src/io/scans_csv.cpp
   src/io/synthetic_source.cpp

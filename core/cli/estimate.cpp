@@ -2,9 +2,11 @@
 #include <chrono>
 #include <cstdio>
 #include <optional>
+#include <string>
 
 #include "args.hpp"
 #include "rave/config.hpp"
+#include "rave/experiment/run_sequence.hpp"
 #include "rave/io/atomic_file.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
@@ -38,7 +40,75 @@ constexpr const char* kUsage =
     "  --truth-out FILE   write the sequence's ground truth in the radar frame\n"
     "                     (stamp,vx,vy,vz, what rave eval --truth reads)\n"
     "  --quiet            no summary on stderr\n";
+
+// --inliers: stamp,detection,inlier[,label] per detection, the header chosen by the first scan.
+class InlierWriter {
+ public:
+  explicit InlierWriter(const std::string& path) : out_(path) {}
+
+  void write(const Scan& scan, const ScanEstimate& e) {
+    if (!header_written_) {
+      out_.write(scan.has_labels() ? "stamp,detection,inlier,label\n" : "stamp,detection,inlier\n");
+      header_written_ = true;
+    }
+    char stamp[32];
+    std::snprintf(stamp, sizeof stamp, "%.6f", scan.stamp);
+    text_.clear();
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      text_ += stamp;
+      text_ += ',' + std::to_string(i) + ',' + (e.inlier_mask[i] ? '1' : '0');
+      if (scan.has_labels()) text_ += ',' + std::to_string(static_cast<int>(scan.label[i]));
+      text_ += '\n';
+    }
+    out_.write(text_);
+  }
+
+  void commit() {
+    if (!header_written_) out_.write("stamp,detection,inlier\n");
+    out_.commit();
+  }
+
+ private:
+  io::AtomicFile out_;
+  std::string text_;
+  bool header_written_ = false;
+};
+
+io::SourceOptions source_options(const Args& args) {
+  io::SourceOptions options;
+  options.skip_bad_rows = args.flag("--skip-bad-rows");
+  options.topic = args.value("--topic");
+  options.fields = args.value("--fields");
+  options.truth_topic = args.value("--truth-topic");
+  return options;
 }
+
+// --truth-out: written before the scans are read, committed with the estimates.
+void open_truth_file(const Args& args, const io::ScanSource& source,
+                     const std::string& scans_path, std::optional<io::AtomicFile>& out) {
+  if (!args.has("--truth-out")) return;
+  if (source.truth() == nullptr) {
+    throw InputError(scans_path + ": --truth-out: expected ground truth (a truth file beside the "
+                     "scans, or a bag's truth topic), found none");
+  }
+  out.emplace(args.value("--truth-out"));
+  out->write(io::format_truth_csv(*source.truth()));
+}
+
+void print_summary(const SequenceRun& run, const io::ScanSource& source, double seconds,
+                   const std::string& out_path) {
+  for (const std::string& note : source.notes()) {
+    std::fprintf(stderr, "rave estimate: %s\n", note.c_str());
+  }
+  const EvalSummary& s = run.score;
+  std::fprintf(stderr,
+               "rave estimate: %zu scans, %zu detections in %.3f s: %zu ok, %zu zero_velocity, "
+               "%zu rejected, %zu failed -> %s\n",
+               run.scans, run.detections, seconds, s.ok, s.zero_velocity, s.rejected, s.failed,
+               out_path.c_str());
+}
+
+}  // namespace
 
 int run_estimate(int argc, char** argv) {
   const Args args(argc, argv, 2,
@@ -58,73 +128,26 @@ int run_estimate(int argc, char** argv) {
   PluginRegistry registry;
   registry.load_path(PluginRegistry::search_path(&config));
   Pipeline pipeline(config, registry);
-
-  io::SourceOptions source_options;
-  source_options.skip_bad_rows = args.flag("--skip-bad-rows");
-  source_options.topic = args.value("--topic");
-  source_options.fields = args.value("--fields");
-  source_options.truth_topic = args.value("--truth-topic");
-  const auto source = io::open_source(scans_path, source_options);
+  const auto source = io::open_source(scans_path, source_options(args));
   std::optional<io::AtomicFile> truth_out;
-  if (args.has("--truth-out")) {
-    if (source->truth() == nullptr) {
-      throw InputError(scans_path + ": --truth-out: expected ground truth (a truth file beside the "
-                       "scans, or a bag's truth topic), found none");
-    }
-    truth_out.emplace(args.value("--truth-out"));
-    truth_out->write(io::format_truth_csv(*source->truth()));
-  }
+  open_truth_file(args, *source, scans_path, truth_out);
 
   const io::EstimateColumns columns{args.flag("--stats")};
   io::AtomicFile out(out_path);
   out.write(io::estimates_header(columns));
-  std::optional<io::AtomicFile> inliers;
-  if (args.has("--inliers")) {
-    inliers.emplace(args.value("--inliers"));
-  }
-  std::size_t counts[4] = {0, 0, 0, 0};
-  std::size_t scans = 0, detections = 0;
-  Scan scan;
-  std::string text;
-  bool inliers_header = false;
-  while (source->next(scan)) {
-    const ScanEstimate e = pipeline.process(scan, scans);
-    out.write(io::format_estimate(e, columns));
-    ++counts[static_cast<int>(e.status)];
-    ++scans;
-    detections += scan.size();
-    if (inliers) {
-      if (!inliers_header) {
-        inliers->write(scan.has_labels() ? "stamp,detection,inlier,label\n" : "stamp,detection,inlier\n");
-        inliers_header = true;
-      }
-      char stamp[32];
-      std::snprintf(stamp, sizeof stamp, "%.6f", scan.stamp);
-      text.clear();
-      for (std::size_t i = 0; i < scan.size(); ++i) {
-        text += stamp;
-        text += ',' + std::to_string(i) + ',' + (e.inlier_mask[i] ? '1' : '0');
-        if (scan.has_labels()) text += ',' + std::to_string(static_cast<int>(scan.label[i]));
-        text += '\n';
-      }
-      inliers->write(text);
-    }
-  }
+  std::optional<InlierWriter> inliers;
+  if (args.has("--inliers")) inliers.emplace(args.value("--inliers"));
+  const SequenceRun run =
+      run_sequence(pipeline, *source, [&](const Scan& scan, const ScanEstimate& e) {
+        out.write(io::format_estimate(e, columns));
+        if (inliers) inliers->write(scan, e);
+      });
   out.commit();
   if (truth_out) truth_out->commit();
-  if (inliers) {
-    if (!inliers_header) inliers->write("stamp,detection,inlier\n");
-    inliers->commit();
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!args.flag("--quiet")) {
-    for (const std::string& note : source->notes()) std::fprintf(stderr, "rave estimate: %s\n", note.c_str());
-    std::fprintf(stderr,
-                 "rave estimate: %zu scans, %zu detections in %.3f s: %zu ok, %zu zero_velocity, "
-                 "%zu rejected, %zu failed -> %s\n",
-                 scans, detections, seconds, counts[0], counts[1], counts[2], counts[3],
-                 out_path.c_str());
-  }
+  if (inliers) inliers->commit();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!args.flag("--quiet")) print_summary(run, *source, seconds, out_path);
   return 0;
 }
 

@@ -32,13 +32,10 @@ int run_eval(int argc, char** argv) {
   const auto truth = io::read_truth_csv(args.require("--truth"));
   std::vector<EstimateForEval> estimates;
   estimates.reserve(rows.size());
-  for (const auto& r : rows) {
-    estimates.push_back({r.stamp, r.status == "ok" || r.status == "zero_velocity", r.status,
-                         r.velocity, r.vz_observable});
-  }
+  for (const auto& r : rows) estimates.push_back({r.stamp, r.status, r.velocity, r.vz_observable});
   const EvalSummary summary = evaluate(estimates, truth);
-  std::fputs((args.flag("--json") ? format_summary_json(summary) : format_summary_table(summary)).c_str(),
-             stdout);
+  const bool json = args.flag("--json");
+  std::fputs((json ? format_summary_json(summary) : format_summary_table(summary)).c_str(), stdout);
   return 0;
 }
 

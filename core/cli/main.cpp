@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
     try {
       return command.run(argc, argv);
     } catch (const rave::cli::UsageError& e) {
-      std::fprintf(stderr, "rave %s: %s (see rave %s --help)\n", command.name, e.what(), command.name);
+      std::fprintf(stderr, "rave %s: %s (see rave %s --help)\n", command.name, e.what(),
+                   command.name);
       return 2;
     } catch (const rave::InputError& e) {
       std::fprintf(stderr, "rave %s: error: %s\n", command.name, e.what());

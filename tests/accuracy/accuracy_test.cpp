@@ -20,6 +20,7 @@
 
 #include "rave/config.hpp"
 #include "rave/eval.hpp"
+#include "rave/experiment/run_sequence.hpp"
 #include "rave/io/csv.hpp"
 #include "rave/io/scan_source.hpp"
 #include "rave/loader.hpp"
@@ -78,15 +79,9 @@ Measured measure(const Case& c) {
       load_config(fs::path(RAVE_SOURCE_DIR) / "configs/experiments/pipelines" / (c.pipeline + ".toml"));
   Pipeline pipeline(config, registry());
   const auto source = io::open_source(c.path);
-  std::vector<EstimateForEval> estimates;
-  Scan scan;
-  for (uint64_t k = 0; source->next(scan); ++k) {
-    const ScanEstimate e = pipeline.process(scan, k);
-    estimates.push_back({e.stamp, e.emitted(), status_name(e.status), e.velocity, e.dimensions == 3});
-  }
-  if (source->truth() == nullptr) throw InputError(c.path + ": expected ground truth, found none");
-  const EvalSummary s = evaluate(estimates, *source->truth());
-  return {s.errors.rmse, s.coverage};
+  const SequenceRun run = run_sequence(pipeline, *source);
+  if (!run.has_truth) throw InputError(c.path + ": expected ground truth, found none");
+  return {run.score.errors.rmse, run.score.coverage};
 }
 
 std::map<std::string, Measured> read_baseline() {

@@ -55,15 +55,18 @@ TEST(TomlTable, ErrorsNameFileLineKeyExpectedAndFound) {
   rave::TomlTable filter = root.table("filter");
   EXPECT_EQ(error_of([&] { filter.integer("window", 1, 10); }),
             "t.toml:3: key 'filter.window': expected an integer, found the string \"five\"");
-  EXPECT_EQ(error_of([&] { filter.number("scale", {0.0, 1.0}); }),
+  EXPECT_EQ(error_of([&] {
+              filter.number("scale", {0.0, 1.0});
+            }),
             "t.toml:4: key 'filter.scale': expected a number >= 0 and <= 1, found the number 1.5");
   EXPECT_EQ(error_of([&] { root.integer("threads", 4, 8); }),
             "t.toml:1: key 'threads': expected an integer from 4 to 8, found the integer 3");
   auto pipelines = root.tables("pipeline");
   EXPECT_THAT(error_of([&] { pipelines[0].require_string("label"); }),
               HasSubstr("t.toml:5: [[pipeline]] 1: key 'label': expected a string, found nothing"));
-  EXPECT_THAT(error_of([&] { pipelines[1].numbers("offset", 2); }),
-              HasSubstr("key 'offset': expected an array of 2 finite numbers, found an array of 3"));
+  EXPECT_THAT(
+      error_of([&] { pipelines[1].numbers("offset", 2); }),
+      HasSubstr("key 'offset': expected an array of 2 finite numbers, found an array of 3"));
   EXPECT_THAT(error_of([&] { root.tables("sequence", true); }),
               HasSubstr("expected at least one [[sequence]] table"));
 }
@@ -78,7 +81,8 @@ TEST(TomlTable, FinishRefusesKeysNoReadAskedFor) {
             "t.toml:9: [[pipeline]] 2: unknown key 'colour'; expected one of name, offset");
   pipelines[0].string("name");
   EXPECT_NO_THROW(pipelines[0].finish());
-  EXPECT_THAT(error_of([&] { root.finish("table"); }), "t.toml:2: unknown table 'filter'; expected one of pipeline");
+  EXPECT_THAT(error_of([&] { root.finish("table"); }),
+              "t.toml:2: unknown table 'filter'; expected one of pipeline");
 }
 
 TEST(TomlTable, ParseErrorsAndScalarsFromText) {

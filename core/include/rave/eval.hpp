@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rave/pipeline/pipeline.hpp"
 #include "rave/scan.hpp"
 
 namespace rave {
@@ -37,16 +38,34 @@ struct EvalSummary {
 // Linear interpolation of the truth at `stamp`; nullopt outside [first, last] stamp.
 std::optional<Eigen::Vector3d> interpolate_truth(std::span<const TruthSample> truth, double stamp);
 
+// One estimate as scoring sees it: from a ScanEstimate in memory or a row of an estimates file.
 struct EstimateForEval {
   double stamp;
-  bool emitted;
-  std::string_view status;
+  EstimateStatus status;
   Eigen::Vector3d velocity;
   bool vz_observable;
+
+  bool emitted() const {
+    return status == EstimateStatus::ok || status == EstimateStatus::zero_velocity;
+  }
 };
+
+EstimateForEval for_eval(const ScanEstimate& estimate);
 
 EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const TruthSample> truth);
 
+// Inlier precision and recall against a scan's labels (1 static, 0 moving, < 0 unknown): an
+// inlier is a positive, a static detection the truth. Detections without a label are skipped.
+struct InlierScore {
+  bool labelled = false;  // some scan carried labels
+  std::size_t true_positives = 0, false_positives = 0, false_negatives = 0;
+
+  void add(const Scan& scan, std::span<const uint8_t> inlier_mask);
+  double precision() const;  // NaN without labels or without a positive
+  double recall() const;     // NaN without labels or without a static detection
+};
+
+// rave eval's outputs; missing values follow rave/io/number_format.hpp (n/a, null).
 std::string format_summary_table(const EvalSummary& summary);
 std::string format_summary_json(const EvalSummary& summary);
 

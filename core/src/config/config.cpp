@@ -51,9 +51,13 @@ std::vector<std::filesystem::path> read_plugin_path(TomlTable& pipeline,
   const toml::node* paths = pipeline.node("plugin_path");
   if (paths == nullptr) return out;
   const toml::array* array = paths->as_array();
-  if (array == nullptr) pipeline.fail(*paths, "plugin_path", "an array of paths", describe_toml(*paths));
+  if (array == nullptr) {
+    pipeline.fail(*paths, "plugin_path", "an array of paths", describe_toml(*paths));
+  }
   for (const toml::node& entry : *array) {
-    if (!entry.is_string()) pipeline.fail(entry, "plugin_path", "a path string", describe_toml(entry));
+    if (!entry.is_string()) {
+      pipeline.fail(entry, "plugin_path", "a path string", describe_toml(entry));
+    }
     std::filesystem::path path(*entry.value<std::string>());
     if (path.is_relative()) path = name.parent_path() / path;
     out.push_back(path);
@@ -91,7 +95,8 @@ Config parse_config(const std::string& text, const std::filesystem::path& name) 
   gate.read("min_snr", p.gate.min_snr);
   gate.finish();
   if (p.gate.max_range <= p.gate.min_range) {
-    gate.fail("max_range", "a value above gate.min_range (" + format_toml_number(p.gate.min_range) + ")",
+    const std::string min_range = format_toml_number(p.gate.min_range);
+    gate.fail("max_range", "a value above gate.min_range (" + min_range + ")",
               format_toml_number(p.gate.max_range));
   }
 

@@ -24,8 +24,8 @@ toml::table parse_toml(std::string_view text, const std::string& file) {
   try {
     return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    throw InputError(file + ":" + std::to_string(e.source().begin.line) + ": invalid TOML: " +
-                     std::string(e.description()));
+    throw InputError(file + ":" + std::to_string(e.source().begin.line) +
+                     ": invalid TOML: " + std::string(e.description()));
   }
 }
 
@@ -48,13 +48,18 @@ std::string describe_toml(const toml::node& node) {
   switch (node.type()) {
     case toml::node_type::string:
       return "the string \"" + std::string(*node.value<std::string_view>()) + "\"";
-    case toml::node_type::integer: return "the integer " + std::to_string(*node.value<int64_t>());
+    case toml::node_type::integer:
+      return "the integer " + std::to_string(*node.value<int64_t>());
     case toml::node_type::floating_point:
       return "the number " + format_toml_number(*node.value<double>());
-    case toml::node_type::boolean: return *node.value<bool>() ? "true" : "false";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
+    case toml::node_type::boolean:
+      return *node.value<bool>() ? "true" : "false";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
   }
 }
 
@@ -136,8 +141,8 @@ std::vector<TomlTable> TomlTable::tables(std::string_view key, bool required) {
   }
   for (const toml::node& element : *array) {
     const std::string context = "[[" + std::string(key) + "]] " + std::to_string(out.size() + 1);
-    out.push_back(TomlTable(element.as_table(), file_, "", context_ + context + ": ",
-                            line_of(element)));
+    out.push_back(
+        TomlTable(element.as_table(), file_, "", context_ + context + ": ", line_of(element)));
   }
   return out;
 }

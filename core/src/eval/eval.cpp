@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rave/io/number_format.hpp"
+
 namespace rave {
 
 std::optional<Eigen::Vector3d> interpolate_truth(std::span<const TruthSample> truth, double stamp) {
@@ -26,11 +28,13 @@ EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const
   double speed_sq = 0.0;
   bool any_3d = false;
   for (const EstimateForEval& e : estimates) {
-    if (e.status == "ok") ++s.ok;
-    if (e.status == "zero_velocity") ++s.zero_velocity;
-    if (e.status == "rejected") ++s.rejected;
-    if (e.status == "failed") ++s.failed;
-    if (!e.emitted) continue;
+    switch (e.status) {
+      case EstimateStatus::ok: ++s.ok; break;
+      case EstimateStatus::zero_velocity: ++s.zero_velocity; break;
+      case EstimateStatus::rejected: ++s.rejected; break;
+      case EstimateStatus::failed: ++s.failed; break;
+    }
+    if (!e.emitted()) continue;
     ++s.emitted;
     const auto t = interpolate_truth(truth, e.stamp);
     if (!t) continue;
@@ -58,23 +62,40 @@ EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const
   return s;
 }
 
+EstimateForEval for_eval(const ScanEstimate& e) {
+  return {e.stamp, e.status, e.velocity, e.dimensions == 3};
+}
+
+void InlierScore::add(const Scan& scan, std::span<const uint8_t> inlier_mask) {
+  if (!scan.has_labels()) return;
+  labelled = true;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (scan.label[i] < 0) continue;
+    const bool inlier = inlier_mask[i] != 0, is_static = scan.label[i] == 1;
+    true_positives += inlier && is_static;
+    false_positives += inlier && !is_static;
+    false_negatives += !inlier && is_static;
+  }
+}
+
 namespace {
 
-std::string number(double v, const char* format = "%.4f") {
-  if (!std::isfinite(v)) return "n/a";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
+double ratio(std::size_t part, std::size_t whole) {
+  return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : NAN;
 }
 
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
+std::string number(double v) { return io::format_number(v, "%.4f", io::Medium::text); }
+std::string json_number(double v) { return io::format_number(v, "%.6g", io::Medium::json); }
 
 }  // namespace
+
+double InlierScore::precision() const {
+  return labelled ? ratio(true_positives, true_positives + false_positives) : NAN;
+}
+
+double InlierScore::recall() const {
+  return labelled ? ratio(true_positives, true_positives + false_negatives) : NAN;
+}
 
 std::string format_summary_table(const EvalSummary& s) {
   auto row = [](const char* name, const Eigen::Vector3d& v) {

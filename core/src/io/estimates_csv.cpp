@@ -4,17 +4,14 @@
 #include <cstdio>
 
 #include "rave/io/csv.hpp"
+#include "rave/io/number_format.hpp"
 
 namespace rave::io {
 
 namespace {
 
 void append(std::string& line, const char* format, double value) {
-  char buffer[64];
-  if (std::isfinite(value)) {
-    std::snprintf(buffer, sizeof buffer, format, value);
-    line += buffer;
-  }
+  line += format_number(value, format, Medium::csv);
   line += ',';
 }
 
@@ -84,6 +81,14 @@ std::string format_estimate(const ScanEstimate& e, const EstimateColumns& column
   return line + '\n';
 }
 
+std::optional<EstimateStatus> parse_status(std::string_view name) {
+  for (const EstimateStatus status : {EstimateStatus::ok, EstimateStatus::zero_velocity,
+                                      EstimateStatus::rejected, EstimateStatus::failed}) {
+    if (name == status_name(status)) return status;
+  }
+  return std::nullopt;
+}
+
 std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file) {
   CsvReader csv(file);
   const int c_stamp = csv.require("stamp");
@@ -96,13 +101,13 @@ std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file) {
   while (csv.next_row()) {
     EstimateRow row;
     row.stamp = csv.finite_number(c_stamp);
-    row.status = std::string(csv.field(c_status));
-    if (row.status != "ok" && row.status != "zero_velocity" && row.status != "rejected" &&
-        row.status != "failed") {
+    const auto status = parse_status(csv.field(c_status));
+    if (!status) {
       throw InputError(csv.where() + "column 'status': expected ok, zero_velocity, rejected or "
-                       "failed, found '" + row.status + "'");
+                       "failed, found '" + std::string(csv.field(c_status)) + "'");
     }
-    if (row.status == "ok" || row.status == "zero_velocity") {
+    row.status = *status;
+    if (row.status == EstimateStatus::ok || row.status == EstimateStatus::zero_velocity) {
       row.velocity = {csv.finite_number(c_vx), csv.finite_number(c_vy), csv.finite_number(c_vz)};
       row.vz_observable = c_sigma_vz < 0 || !csv.field(c_sigma_vz).empty();
     }

@@ -12,6 +12,8 @@
 // table, listing the ones asked for, so that the allowed keys are written once (by the reads).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -20,8 +22,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "rave/plugin.h"
 
@@ -114,8 +114,8 @@ class TomlTable {
   const std::string& file() const { return file_; }
 
  private:
-  TomlTable(const toml::table* table, std::string file, std::string key_prefix,
-            std::string context, int line);
+  TomlTable(const toml::table* table, std::string file, std::string key_prefix, std::string context,
+            int line);
 
   const toml::table* table_;
   std::string file_;

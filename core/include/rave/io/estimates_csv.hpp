@@ -7,7 +7,9 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rave/pipeline/pipeline.hpp"
@@ -24,10 +26,13 @@ std::string format_estimate(const ScanEstimate& e, const EstimateColumns& column
 // One estimate as read back for scoring.
 struct EstimateRow {
   double stamp = 0.0;
-  std::string status;
+  EstimateStatus status = EstimateStatus::failed;
   Eigen::Vector3d velocity = Eigen::Vector3d::Constant(NAN);
   bool vz_observable = true;  // false when sigma_vz is empty (a 2-D estimate)
 };
+
+// The status named as in the file (status_name's spelling); nullopt for any other text.
+std::optional<EstimateStatus> parse_status(std::string_view name);
 
 std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file);
 

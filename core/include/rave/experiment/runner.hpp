@@ -1,0 +1,87 @@
+// rave/experiment/runner.hpp - an experiment as a list of cells run on a thread pool.
+//
+// A cell is one pipeline on one sequence (later also a seed and a sweep's values). run_cell() is
+// a pure function of its cell and its inputs: it writes nothing and its result depends neither
+// on the thread nor on the order cells run in (timing figures aside). Everything that outlives
+// a cell (the estimates file, the tables) is made from CellResults by the caller and by
+// rave/experiment/reports.hpp, so that cells can later be sharded, resumed or run in a child
+// process without changing what they compute.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "rave/eval.hpp"
+#include "rave/experiment/run_sequence.hpp"
+#include "rave/experiment/schema.hpp"
+#include "rave/loader.hpp"
+
+namespace rave::experiment {
+
+struct Cell {
+  std::size_t pipeline = 0;  // index into Experiment::pipelines
+  std::size_t sequence = 0;  // index into Experiment::sequences
+
+  friend bool operator==(const Cell&, const Cell&) = default;
+  friend auto operator<=>(const Cell&, const Cell&) = default;
+};
+
+// The cells some table needs, each once, in (pipeline, sequence) order.
+std::vector<Cell> cells_of(const Experiment& experiment);
+
+// A sequence read into memory once, then shared read-only by the cells that run on it.
+struct LoadedSequence {
+  std::vector<Scan> scans;
+  std::vector<TruthSample> truth;
+  bool has_truth = false;
+  std::vector<std::string> notes;  // the reader's (rows skipped, truth topic chosen, ...)
+
+  const std::vector<TruthSample>* truth_or_null() const { return has_truth ? &truth : nullptr; }
+};
+
+LoadedSequence load_sequence(const SequenceSpec& sequence);
+
+struct CellResult {
+  Cell cell;
+  std::size_t scans = 0, detections = 0;
+  bool has_truth = false;
+  EvalSummary score;
+  TimingSummary timing;
+  InlierScore inliers;
+  double wall_seconds = 0.0;
+  std::string estimates_csv;   // the cell's estimates in rave estimate's format
+  std::string estimates_file;  // where reports say it is: estimates/<pipeline>__<sequence>.csv
+};
+
+// estimates/<pipeline>__<sequence>.csv, relative to the output folder.
+std::string estimates_file_of(const Experiment& experiment, const Cell& cell);
+
+struct CellInput {
+  const Experiment& experiment;
+  const LoadedSequence& sequence;
+  const PluginRegistry& registry;
+};
+
+CellResult run_cell(const Cell& cell, const CellInput& input);
+
+// Runs fn(i) for i in [0, n) on `threads` threads (the caller's among them); the first
+// exception stops the others from starting new items and is rethrown.
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
+
+// Called once per finished cell, from its worker thread but one call at a time: `done` cells
+// of `total` are finished.
+using CellDone = std::function<void(CellResult& result, std::size_t done, std::size_t total)>;
+
+// Runs the cells on `threads` threads, longest sequence first (both threads stay busy to the
+// end). Results come back in the order of `cells`.
+std::vector<CellResult> run_cells(const std::vector<Cell>& cells, const Experiment& experiment,
+                                  const std::vector<LoadedSequence>& sequences,
+                                  const PluginRegistry& registry, int threads,
+                                  const CellDone& on_done = {});
+
+// One registry for every pipeline of the experiment: the union of their search paths.
+void load_plugins(const Experiment& experiment, PluginRegistry& registry);
+
+}  // namespace rave::experiment

@@ -1,0 +1,19 @@
+// rave/io/number_format.hpp - how every table and file of rave writes a number.
+//
+// The one rule: a value that is not finite (NaN: not measured, not observable, no data) is
+// missing, and a missing value is written as the missing marker of the medium it goes to:
+//   Medium::csv   the empty field      (estimates, results.csv; what CsvReader reads as absent)
+//   Medium::json  null                 (results.json, rave eval --json)
+//   Medium::text  n/a                  (tables for people: results.md, rave eval's table)
+// A finite value is printed with the printf `format` given (e.g. "%.6f").
+#pragma once
+
+#include <string>
+
+namespace rave::io {
+
+enum class Medium { csv, json, text };
+
+std::string format_number(double value, const char* format, Medium medium);
+
+}  // namespace rave::io

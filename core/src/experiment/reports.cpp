@@ -1,0 +1,287 @@
+#include "rave/experiment/reports.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+#include "rave/error.hpp"
+#include "rave/io/atomic_file.hpp"
+#include "rave/io/number_format.hpp"
+
+namespace rave::experiment {
+
+namespace {
+
+std::string csv_number(double value, const char* format = "%.4f") {
+  return io::format_number(value, format, io::Medium::csv);
+}
+
+std::string json_number(double value) { return io::format_number(value, "%.6g", io::Medium::json); }
+
+std::string text_number(double value, const char* format) {
+  return io::format_number(value, format, io::Medium::text);
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+template <class Item, class Format>
+std::string json_list(const std::vector<Item>& items, Format format) {
+  std::string text;
+  for (std::size_t i = 0; i < items.size(); ++i) text += (i ? ", " : "") + format(items[i]);
+  return "[" + text + "]";
+}
+
+std::string json_vector(const Eigen::Vector3d& v) {
+  return "[" + json_number(v.x()) + ", " + json_number(v.y()) + ", " + json_number(v.z()) + "]";
+}
+
+const std::string& pipeline_name(const ReportInput& in, const CellResult& r) {
+  return in.experiment.pipelines[r.cell.pipeline].name;
+}
+
+const std::string& sequence_name(const ReportInput& in, const CellResult& r) {
+  return in.experiment.sequences[r.cell.sequence].name;
+}
+
+std::string csv_row(const ReportInput& in, const CellResult& r) {
+  const EvalSummary& s = r.score;
+  std::string text = pipeline_name(in, r) + ',' + sequence_name(in, r);
+  for (std::size_t count : {r.scans, r.detections, s.truth_rows, s.emitted, s.ok, s.zero_velocity,
+                            s.rejected, s.failed, s.scored}) {
+    text += ',' + std::to_string(count);
+  }
+  text += ',' + (r.has_truth ? csv_number(s.coverage) : "") + ',';
+  for (int k = 0; k < 3; ++k) text += csv_number(s.errors.rmse(k), "%.6f") + ',';
+  for (int k = 0; k < 3; ++k) text += csv_number(s.errors.mae(k), "%.6f") + ',';
+  text += csv_number(s.speed_rmse, "%.6f") + ',' + csv_number(r.timing.median_us, "%.2f") + ',' +
+          csv_number(r.timing.p95_us, "%.2f") + ',' + csv_number(r.timing.mean_us, "%.2f") + ',' +
+          csv_number(r.inliers.precision()) + ',' + csv_number(r.inliers.recall()) + ',' +
+          csv_number(r.wall_seconds, "%.3f") + ',' + r.estimates_file + '\n';
+  return text;
+}
+
+std::string json_cell(const ReportInput& in, const CellResult& r) {
+  const EvalSummary& s = r.score;
+  const auto count = [](const char* key, std::size_t n) {
+    return std::string(", \"") + key + "\": " + std::to_string(n);
+  };
+  return "{\"pipeline\": " + json_string(pipeline_name(in, r)) +
+         ", \"sequence\": " + json_string(sequence_name(in, r)) + count("scans", r.scans) +
+         count("detections", r.detections) + count("truth_rows", s.truth_rows) +
+         count("emitted", s.emitted) + count("ok", s.ok) + count("zero_velocity", s.zero_velocity) +
+         count("rejected", s.rejected) + count("failed", s.failed) + count("scored", s.scored) +
+         ", \"coverage\": " + (r.has_truth ? json_number(s.coverage) : "null") +
+         ", \"rmse\": " + json_vector(s.errors.rmse) + ", \"mae\": " + json_vector(s.errors.mae) +
+         ", \"speed_rmse\": " + json_number(s.speed_rmse) +
+         ", \"median_us\": " + json_number(r.timing.median_us) +
+         ", \"p95_us\": " + json_number(r.timing.p95_us) +
+         ", \"mean_us\": " + json_number(r.timing.mean_us) +
+         ", \"inlier_precision\": " + json_number(r.inliers.precision()) +
+         ", \"inlier_recall\": " + json_number(r.inliers.recall()) +
+         ", \"wall_s\": " + json_number(r.wall_seconds) +
+         ", \"estimates\": " + json_string(r.estimates_file) + "}";
+}
+
+using CellIndex = std::map<std::pair<std::size_t, std::size_t>, const CellResult*>;
+
+// Per column and axis, the lowest finite RMSE of the table's pipelines.
+std::vector<Eigen::Vector3d> best_per_column(const TableSpec& t, const CellIndex& cells) {
+  std::vector<Eigen::Vector3d> best(t.sequences.size(), Eigen::Vector3d::Constant(INFINITY));
+  for (std::size_t c = 0; c < t.sequences.size(); ++c) {
+    for (std::size_t p : t.pipelines) {
+      const auto it = cells.find({p, t.sequences[c]});
+      if (it == cells.end()) continue;
+      for (int k = 0; k < 3; ++k) {
+        const double v = it->second->score.errors.rmse(k);
+        if (std::isfinite(v)) best[c](k) = std::min(best[c](k), v);
+      }
+    }
+  }
+  return best;
+}
+
+// "0.012 / **0.010** / 0.020": the observable axes, the column's best in bold.
+std::string rmse_cell(const CellResult& r, const Eigen::Vector3d& best) {
+  std::string cell;
+  for (int k = 0; k < 3; ++k) {
+    const double v = r.score.errors.rmse(k);
+    if (!std::isfinite(v)) continue;
+    const std::string text = text_number(v, "%.3f");
+    const bool is_best = text == text_number(best(k), "%.3f");
+    cell += (cell.empty() ? "" : " / ") + (is_best ? "**" + text + "**" : text);
+  }
+  return cell;
+}
+
+std::string markdown_table(const ReportInput& in, const TableSpec& t, const CellIndex& cells) {
+  std::string md = "\n## " + t.title + "\n\n| pipeline |";
+  for (std::size_t s : t.sequences) md += " " + in.experiment.sequences[s].name + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < t.sequences.size(); ++i) md += "---|";
+  md += "\n";
+  const std::vector<Eigen::Vector3d> best = best_per_column(t, cells);
+  for (std::size_t p : t.pipelines) {
+    md += "| " + in.experiment.pipelines[p].label + " |";
+    for (std::size_t c = 0; c < t.sequences.size(); ++c) {
+      const auto it = cells.find({p, t.sequences[c]});
+      const bool scored = it != cells.end() && it->second->has_truth && it->second->score.scored;
+      md += " " + (scored ? rmse_cell(*it->second, best[c]) : "n/a") + " |";
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+std::string markdown_cell_row(const ReportInput& in, const CellResult& r) {
+  const EvalSummary& s = r.score;
+  std::string mae;
+  for (int k = 0; k < 3; ++k) {
+    if (std::isfinite(s.errors.mae(k))) {
+      mae += (mae.empty() ? "" : " / ") + text_number(s.errors.mae(k), "%.3f");
+    }
+  }
+  return "| " + in.experiment.pipelines[r.cell.pipeline].label + " | " + sequence_name(in, r) +
+         " | " + std::to_string(r.scans) + " | " +
+         (r.has_truth ? text_number(s.coverage, "%.3f") : "n/a") + " | " +
+         (mae.empty() ? "n/a" : mae) + " | " + text_number(r.timing.median_us, "%.1f") + " | " +
+         text_number(r.timing.p95_us, "%.1f") + " | " + text_number(r.inliers.precision(), "%.3f") +
+         " | " + text_number(r.inliers.recall(), "%.3f") + " |\n";
+}
+
+}  // namespace
+
+std::string results_csv(const ReportInput& in) {
+  std::string text =
+      "pipeline,sequence,scans,detections,truth_rows,emitted,ok,zero_velocity,rejected,failed,"
+      "scored,coverage,rmse_vx,rmse_vy,rmse_vz,mae_vx,mae_vy,mae_vz,speed_rmse,median_us,p95_us,"
+      "mean_us,inlier_precision,inlier_recall,wall_s,estimates\n";
+  for (const CellResult& r : in.cells) text += csv_row(in, r);
+  return text;
+}
+
+std::string results_json(const ReportInput& in) {
+  const Experiment& ex = in.experiment;
+  const auto pipeline = [](const PipelineSpec& p) {
+    return "{\"name\": " + json_string(p.name) + ", \"label\": " + json_string(p.label) +
+           ", \"config\": " + json_string(p.config.file.string()) + "}";
+  };
+  std::size_t index = 0;
+  const auto sequence = [&](const SequenceSpec& s) {
+    const bool truth = index < in.sequence_has_truth.size() && in.sequence_has_truth[index++];
+    return "{\"name\": " + json_string(s.name) + ", \"path\": " + json_string(s.path.string()) +
+           ", \"truth\": " + (truth ? json_string("truth/" + file_name(s.name) + ".csv") : "null") +
+           "}";
+  };
+  std::string text = "{\n  \"experiment\": " + json_string(ex.file.string()) +
+                     ",\n  \"threads\": " + std::to_string(in.threads) +
+                     ",\n  \"wall_s\": " + json_number(in.wall_seconds) +
+                     ",\n  \"pipelines\": " + json_list(ex.pipelines, pipeline) +
+                     ",\n  \"sequences\": " + json_list(ex.sequences, sequence) +
+                     ",\n  \"plot_pipelines\": " + json_list(ex.plot_pipelines, json_string) +
+                     ",\n  \"runs\": [\n";
+  for (std::size_t i = 0; i < in.cells.size(); ++i) {
+    text += "    " + json_cell(in, in.cells[i]) + (i + 1 < in.cells.size() ? "," : "") + "\n";
+  }
+  return text + "  ]\n}\n";
+}
+
+std::string results_markdown(const ReportInput& in) {
+  CellIndex cells;
+  for (const CellResult& r : in.cells) cells[{r.cell.pipeline, r.cell.sequence}] = &r;
+  std::string md = "# Experiment " + in.experiment.file.filename().string() + "\n\n" +
+                   std::to_string(in.cells.size()) + " runs on " + std::to_string(in.threads) +
+                   " threads in " + text_number(in.wall_seconds, "%.1f") +
+                   " s. RMSE in m/s as vx / vy / vz (vz omitted where the data is 2-D); bold: "
+                   "the best of the column for that axis. Errors are over the emitted estimates; "
+                   "a pipeline that fails or is filtered out on a scan loses coverage instead.\n";
+  for (const TableSpec& t : in.experiment.tables) md += markdown_table(in, t, cells);
+  md +=
+      "\n## Per run\n\n"
+      "| pipeline | sequence | scans | coverage | MAE vx / vy / vz [m/s] | median [µs] | "
+      "p95 [µs] | inlier precision | inlier recall |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const CellResult& r : in.cells) md += markdown_cell_row(in, r);
+  return md;
+}
+
+void write_file(const std::filesystem::path& file, const std::string& text) {
+  io::AtomicFile out(file);
+  out.write(text);
+  out.commit();
+}
+
+void write_reports(const std::filesystem::path& dir, const ReportInput& input) {
+  write_file(dir / "results.csv", results_csv(input));
+  write_file(dir / "results.json", results_json(input));
+  write_file(dir / "results.md", results_markdown(input));
+}
+
+std::filesystem::path executable_dir() {
+  std::error_code error;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::filesystem::path() : self.parent_path();
+}
+
+std::filesystem::path find_plot_script(const std::filesystem::path& experiment_file) {
+  const char* env = std::getenv("RAVE_PLOT_SCRIPT");
+  if (env != nullptr && *env != '\0') return env;
+  const std::filesystem::path exe = executable_dir();
+  for (const auto& candidate :
+       {exe / "../../tools/plot_experiment.py", exe / "../share/rave/tools/plot_experiment.py",
+        experiment_file.parent_path() / "../../tools/plot_experiment.py"}) {
+    std::error_code error;
+    if (std::filesystem::exists(candidate, error)) return candidate.lexically_normal();
+  }
+  return {};
+}
+
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string python_interpreter() {
+  const char* env = std::getenv("RAVE_PYTHON");
+  if (env != nullptr && *env != '\0') return env;
+  // A python3 first on PATH (pyenv, a venv) may lack Debian's python3-matplotlib.
+  std::error_code error;
+  return std::filesystem::exists("/usr/bin/python3", error) ? "/usr/bin/python3" : "python3";
+}
+
+}  // namespace
+
+void plot_experiment(const std::filesystem::path& dir,
+                     const std::filesystem::path& experiment_file) {
+  const std::filesystem::path script = find_plot_script(experiment_file);
+  if (script.empty()) {
+    throw InputError(
+        "--plots: expected tools/plot_experiment.py beside the build or install (or "
+        "$RAVE_PLOT_SCRIPT), found none");
+  }
+  const std::string command = shell_quote(python_interpreter()) + " " +
+                              shell_quote(script.string()) + " " + shell_quote(dir.string());
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    throw InputError("--plots: " + command + " failed (exit status " + std::to_string(status) +
+                     "); it needs python3-matplotlib");
+  }
+}
+
+}  // namespace rave::experiment

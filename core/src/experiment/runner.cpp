@@ -1,0 +1,122 @@
+#include "rave/experiment/runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <numeric>
+#include <set>
+#include <thread>
+
+#include "rave/io/estimates_csv.hpp"
+#include "rave/pipeline/pipeline.hpp"
+
+namespace rave::experiment {
+
+std::vector<Cell> cells_of(const Experiment& experiment) {
+  std::set<Cell> wanted;
+  for (const TableSpec& table : experiment.tables) {
+    for (std::size_t p : table.pipelines) {
+      for (std::size_t s : table.sequences) wanted.insert({p, s});
+    }
+  }
+  return {wanted.begin(), wanted.end()};
+}
+
+LoadedSequence load_sequence(const SequenceSpec& sequence) {
+  LoadedSequence loaded;
+  const auto source = io::open_source(sequence.path, sequence.options);
+  loaded.scans = io::read_all(*source);
+  if (const auto* truth = source->truth()) {
+    loaded.truth = *truth;
+    loaded.has_truth = true;
+  }
+  loaded.notes = source->notes();
+  return loaded;
+}
+
+std::string estimates_file_of(const Experiment& experiment, const Cell& cell) {
+  return "estimates/" + file_name(experiment.pipelines[cell.pipeline].name) + "__" +
+         file_name(experiment.sequences[cell.sequence].name) + ".csv";
+}
+
+CellResult run_cell(const Cell& cell, const CellInput& input) {
+  const auto start = std::chrono::steady_clock::now();
+  Pipeline pipeline(input.experiment.pipelines[cell.pipeline].config, input.registry);
+  const io::EstimateColumns columns{false};
+  CellResult r;
+  r.cell = cell;
+  r.estimates_csv = io::estimates_header(columns);
+  const SequenceRun run =
+      run_sequence(pipeline, input.sequence.scans, input.sequence.truth_or_null(),
+                   [&](const Scan&, const ScanEstimate& e) {
+                     r.estimates_csv += io::format_estimate(e, columns);
+                   });
+  r.scans = run.scans;
+  r.detections = run.detections;
+  r.has_truth = run.has_truth;
+  r.score = run.score;
+  r.timing = summarize_times(run.runtimes_us);
+  r.inliers = run.inliers;
+  r.estimates_file = estimates_file_of(input.experiment, cell);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+std::vector<CellResult> run_cells(const std::vector<Cell>& cells, const Experiment& experiment,
+                                  const std::vector<LoadedSequence>& sequences,
+                                  const PluginRegistry& registry, int threads,
+                                  const CellDone& on_done) {
+  std::vector<std::size_t> order(cells.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return sequences[cells[a].sequence].scans.size() > sequences[cells[b].sequence].scans.size();
+  });
+  std::vector<CellResult> results(cells.size());
+  std::size_t done = 0;
+  std::mutex done_mutex;
+  parallel_for(order.size(), threads, [&](std::size_t i) {
+    const Cell& cell = cells[order[i]];
+    CellResult& result = results[order[i]];
+    result = run_cell(cell, {experiment, sequences[cell.sequence], registry});
+    const std::lock_guard lock(done_mutex);
+    ++done;
+    if (on_done) on_done(result, done, cells.size());
+  });
+  return results;
+}
+
+void load_plugins(const Experiment& experiment, PluginRegistry& registry) {
+  std::vector<std::filesystem::path> search;
+  for (const PipelineSpec& p : experiment.pipelines) {
+    for (const auto& entry : PluginRegistry::search_path(&p.config)) {
+      if (std::find(search.begin(), search.end(), entry) == search.end()) search.push_back(entry);
+    }
+  }
+  registry.load_path(search);
+}
+
+}  // namespace rave::experiment

@@ -1,0 +1,24 @@
+#include "rave/io/number_format.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace rave::io {
+
+std::string format_number(double value, const char* format, Medium medium) {
+  if (!std::isfinite(value)) {
+    switch (medium) {
+      case Medium::csv:
+        return "";
+      case Medium::json:
+        return "null";
+      case Medium::text:
+        return "n/a";
+    }
+  }
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+}  // namespace rave::io

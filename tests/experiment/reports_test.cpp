@@ -1,0 +1,75 @@
+#include "rave/experiment/reports.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+using ::testing::HasSubstr;
+namespace ex = rave::experiment;
+
+namespace {
+
+ex::Experiment two_by_one() {
+  ex::Experiment e;
+  e.file = "/x/exp.toml";
+  e.pipelines = {{"a", "A", {}}, {"b", "B", {}}};
+  e.sequences = {{"s", "/x/s.csv", {}}};
+  e.tables = {{"t", "Title", {0, 1}, {0}}};
+  return e;
+}
+
+ex::CellResult cell(std::size_t pipeline, double rmse_x, double rmse_y) {
+  ex::CellResult r;
+  r.cell = {pipeline, 0};
+  r.scans = 10;
+  r.detections = 100;
+  r.has_truth = true;
+  r.score.truth_rows = 10;
+  r.score.estimates = 10;
+  r.score.emitted = r.score.ok = r.score.scored = 8;
+  r.score.failed = 2;
+  r.score.coverage = 0.8;
+  r.score.errors.rmse = {rmse_x, rmse_y, NAN};  // 2-D: vz not observable
+  r.score.errors.mae = {0.01, 0.02, NAN};
+  r.score.speed_rmse = 0.05;
+  r.timing = {12.0, 20.0, 13.5};
+  r.wall_seconds = 0.25;
+  r.estimates_file = "estimates/x.csv";
+  return r;
+}
+
+}  // namespace
+
+TEST(Reports, CsvRowHasEveryColumnAndEmptyMissingValues) {
+  const ex::Experiment e = two_by_one();
+  const std::vector<ex::CellResult> cells = {cell(0, 0.1, 0.2)};
+  const std::string csv = ex::results_csv({e, cells, {true}, 1.0, 2});
+  EXPECT_THAT(csv, HasSubstr("\na,s,10,100,10,8,8,0,0,2,8,0.8000,0.100000,0.200000,,0.010000,"
+                             "0.020000,,0.050000,12.00,20.00,13.50,,,0.250,estimates/x.csv\n"));
+}
+
+TEST(Reports, JsonWritesNullForMissingAndNamesTheTruthFile) {
+  const ex::Experiment e = two_by_one();
+  std::vector<ex::CellResult> cells = {cell(0, 0.1, 0.2)};
+  cells[0].inliers.labelled = true;
+  cells[0].inliers.true_positives = 3;
+  cells[0].inliers.false_positives = 1;
+  const std::string json = ex::results_json({e, cells, {true}, 1.0, 2});
+  EXPECT_THAT(json, HasSubstr("\"rmse\": [0.1, 0.2, null]"));
+  EXPECT_THAT(json, HasSubstr("\"inlier_precision\": 0.75, \"inlier_recall\": 1"));
+  EXPECT_THAT(json, HasSubstr("\"truth\": \"truth/s.csv\""));
+  const std::string without = ex::results_json({e, cells, {false}, 1.0, 2});
+  EXPECT_THAT(without, HasSubstr("\"truth\": null"));
+}
+
+TEST(Reports, MarkdownBoldsTheBestPerAxisAndSaysNaForMissing) {
+  const ex::Experiment e = two_by_one();
+  std::vector<ex::CellResult> cells = {cell(0, 0.1, 0.3), cell(1, 0.2, 0.25)};
+  const std::string md = ex::results_markdown({e, cells, {true}, 1.0, 2});
+  EXPECT_THAT(md, HasSubstr("## Title\n\n| pipeline | s |\n|---|---|\n"));
+  EXPECT_THAT(md, HasSubstr("| A | **0.100** / 0.300 |\n| B | 0.200 / **0.250** |\n"));
+  // No labels: precision and recall are n/a.
+  EXPECT_THAT(md, HasSubstr("| A | s | 10 | 0.800 | 0.010 / 0.020 | 12.0 | 20.0 | n/a | n/a |"));
+  cells[1].has_truth = false;
+  const std::string no_truth = ex::results_markdown({e, cells, {true}, 1.0, 2});
+  EXPECT_THAT(no_truth, HasSubstr("| B | n/a |\n"));
+}

@@ -1,0 +1,93 @@
+#include "rave/experiment/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <sstream>
+#include <stdexcept>
+
+#include "rave/error.hpp"
+
+namespace ex = rave::experiment;
+
+namespace {
+
+ex::Experiment experiment() {
+  const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+  return ex::parse_experiment(
+      "[[pipeline]]\nname = \"ransac\"\nconfig = \"" + config +
+          "\"\n"
+          "[[pipeline]]\nname = \"no filter\"\nconfig = \"" +
+          config +
+          "\"\nfilter = false\n"
+          "[[sequence]]\nname = \"short\"\npath = \"synthetic:automotive_2d:scans=10,seed=2\"\n"
+          "[[sequence]]\nname = \"long\"\npath = \"synthetic:vehicle_urban_3d:scans=30\"\n"
+          "[[table]]\nname = \"one\"\npipelines = [\"ransac\"]\nsequences = [\"long\"]\n"
+          "[[table]]\nname = \"two\"\nsequences = [\"long\", \"short\"]\n",
+      "/x/exp.toml", ex::Sequences::required);
+}
+
+// The estimates without the last column (runtime_us, which differs from run to run).
+std::string without_runtime(const std::string& csv) {
+  std::string out;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+}  // namespace
+
+TEST(Runner, CellsAreTheTablesUnionInPipelineSequenceOrder) {
+  const auto cells = ex::cells_of(experiment());
+  const std::vector<ex::Cell> expected = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
+  EXPECT_EQ(cells, expected);
+  EXPECT_EQ(ex::estimates_file_of(experiment(), {1, 0}), "estimates/no_filter__short.csv");
+}
+
+TEST(Runner, ResultsDoNotDependOnThreadsOrOrder) {
+  const ex::Experiment e = experiment();
+  rave::PluginRegistry registry;
+  ex::load_plugins(e, registry);
+  std::vector<ex::LoadedSequence> sequences;
+  for (const auto& s : e.sequences) sequences.push_back(ex::load_sequence(s));
+  EXPECT_EQ(sequences[1].scans.size(), 30u);
+  const auto cells = ex::cells_of(e);
+  std::vector<std::size_t> done_counts;
+  const auto one = ex::run_cells(cells, e, sequences, registry, 1,
+                                 [&](ex::CellResult& r, std::size_t done, std::size_t total) {
+                                   EXPECT_EQ(total, 4u);
+                                   EXPECT_FALSE(r.estimates_csv.empty());
+                                   done_counts.push_back(done);
+                                 });
+  EXPECT_EQ(done_counts, (std::vector<std::size_t>{1, 2, 3, 4}));
+  const auto two = ex::run_cells(cells, e, sequences, registry, 2);
+  ASSERT_EQ(one.size(), 4u);
+  ASSERT_EQ(two.size(), 4u);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    EXPECT_EQ(one[i].cell, cells[i]);
+    EXPECT_EQ(two[i].cell, cells[i]);
+    EXPECT_EQ(one[i].scans, e.sequences[cells[i].sequence].name == "long" ? 30u : 10u);
+    EXPECT_EQ(one[i].score.errors.rmse.head<2>(), two[i].score.errors.rmse.head<2>());
+    EXPECT_EQ(without_runtime(one[i].estimates_csv), without_runtime(two[i].estimates_csv));
+    EXPECT_EQ(one[i].score.ok, two[i].score.ok);
+    // A lone cell run gives the same as inside the pool.
+    const ex::CellResult alone =
+        ex::run_cell(cells[i], {e, sequences[cells[i].sequence], registry});
+    EXPECT_EQ(without_runtime(alone.estimates_csv), without_runtime(one[i].estimates_csv));
+  }
+}
+
+TEST(Runner, ParallelForRunsEveryItemAndRethrowsTheFirstFailure) {
+  std::atomic<int> sum{0};
+  ex::parallel_for(100, 2, [&](std::size_t i) { sum += static_cast<int>(i); });
+  EXPECT_EQ(sum, 4950);
+  EXPECT_THROW(ex::parallel_for(10, 2,
+                                [](std::size_t i) {
+                                  if (i == 3) throw rave::InputError("item 3");
+                                }),
+               rave::InputError);
+}
+
+TEST(Runner, MissingSequenceFileIsAnInputError) {
+  EXPECT_THROW(ex::load_sequence({"gone", "/nonexistent/scans.csv", {}}), rave::InputError);
+}
