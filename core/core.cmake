@@ -2,6 +2,7 @@
 add_library(rave_core STATIC
   src/config/config.cpp
   src/eval/eval.cpp
+  src/eval/oracle.cpp
   src/io/atomic_file.cpp
   src/io/bin_source.cpp
   src/io/csv.cpp
@@ -11,6 +12,7 @@ add_library(rave_core STATIC
   src/io/synthetic_source.cpp
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp
+  src/pipeline/mode_selection.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/zero_velocity.cpp
   src/plugins/loader.cpp)

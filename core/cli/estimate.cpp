@@ -5,6 +5,7 @@
 
 #include "args.hpp"
 #include "rave/config.hpp"
+#include "rave/eval/oracle.hpp"
 #include "rave/io/atomic_file.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
@@ -37,13 +38,15 @@ constexpr const char* kUsage =
     "                     the bag's only such topic, 'none' for none)\n"
     "  --truth-out FILE   write the sequence's ground truth in the radar frame\n"
     "                     (stamp,vx,vy,vz, what rave eval --truth reads)\n"
+    "  --oracle-out FILE  write the oracle (LS on the truly static detections, needs labels:\n"
+    "                     synthetic: sequences) as estimates, what rave eval --oracle reads\n"
     "  --quiet            no summary on stderr\n";
 }
 
 int run_estimate(int argc, char** argv) {
   const Args args(argc, argv, 2,
                   {"--config", "--scans", "--out", "--inliers", "--topic", "--fields",
-                   "--truth-topic", "--truth-out"},
+                   "--truth-topic", "--truth-out", "--oracle-out"},
                   {"--stats", "--skip-bad-rows", "--quiet"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
@@ -82,6 +85,11 @@ int run_estimate(int argc, char** argv) {
   if (args.has("--inliers")) {
     inliers.emplace(args.value("--inliers"));
   }
+  std::optional<io::AtomicFile> oracle_out;
+  if (args.has("--oracle-out")) {
+    oracle_out.emplace(args.value("--oracle-out"));
+    oracle_out->write(io::estimates_header({}));
+  }
   std::size_t counts[4] = {0, 0, 0, 0};
   std::size_t scans = 0, detections = 0;
   Scan scan;
@@ -91,6 +99,13 @@ int run_estimate(int argc, char** argv) {
     const ScanEstimate e = pipeline.process(scan, scans);
     out.write(io::format_estimate(e, columns));
     ++counts[static_cast<int>(e.status)];
+    if (oracle_out) {
+      if (!scan.has_labels()) {
+        throw InputError(scans_path + ": --oracle-out: expected static/moving labels in the scans "
+                         "(synthetic: sequences have them), found none");
+      }
+      oracle_out->write(io::format_estimate(oracle_estimate(scan), {}));
+    }
     ++scans;
     detections += scan.size();
     if (inliers) {
@@ -112,6 +127,7 @@ int run_estimate(int argc, char** argv) {
   }
   out.commit();
   if (truth_out) truth_out->commit();
+  if (oracle_out) oracle_out->commit();
   if (inliers) {
     if (!inliers_header) inliers->write("stamp,detection,inlier\n");
     inliers->commit();

@@ -3,6 +3,7 @@
 
 #include "args.hpp"
 #include "rave/eval.hpp"
+#include "rave/eval/oracle.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
 
@@ -10,7 +11,7 @@ namespace rave::cli {
 
 namespace {
 constexpr const char* kUsage =
-    "usage: rave eval --estimates FILE --truth FILE [--json]\n"
+    "usage: rave eval --estimates FILE --truth FILE [--oracle FILE] [--json]\n"
     "\n"
     "Per-axis RMSE and mean absolute error of the emitted estimates (status ok or\n"
     "zero_velocity), the truth linearly interpolated at each estimate's stamp, and\n"
@@ -18,11 +19,14 @@ constexpr const char* kUsage =
     "\n"
     "  --estimates FILE  the output of rave estimate\n"
     "  --truth FILE      stamp,vx,vy[,vz] (the data set's truth.csv)\n"
+    "  --oracle FILE     the oracle's estimates (rave estimate --oracle-out): add the\n"
+    "                    RMSE ratios to it per axis and of |v_est - v_true|, the\n"
+    "                    catastrophic rate (|e| > 0.3 m/s and > 5x the oracle's) and mean NEES\n"
     "  --json            print JSON instead of a table\n";
 }
 
 int run_eval(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--estimates", "--truth"}, {"--json"});
+  const Args args(argc, argv, 2, {"--estimates", "--truth", "--oracle"}, {"--json"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -37,8 +41,12 @@ int run_eval(int argc, char** argv) {
                          r.velocity, r.vz_observable});
   }
   const EvalSummary summary = evaluate(estimates, truth);
-  std::fputs((args.flag("--json") ? format_summary_json(summary) : format_summary_table(summary)).c_str(),
-             stdout);
+  std::string text = args.flag("--json") ? format_summary_json(summary) : format_summary_table(summary);
+  if (args.has("--oracle")) {
+    const OracleComparison c = compare_to_oracle(rows, io::read_estimates_csv(args.value("--oracle")), truth);
+    text = args.flag("--json") ? append_oracle_json(std::move(text), c) : text + format_oracle_table(c);
+  }
+  std::fputs(text.c_str(), stdout);
   return 0;
 }
 

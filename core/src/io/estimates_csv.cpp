@@ -91,7 +91,8 @@ std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file) {
   const int c_vy = csv.require("vy");
   const int c_vz = csv.require("vz");
   const int c_status = csv.require("status");
-  const int c_sigma_vz = csv.column("sigma_vz");
+  const int c_sigma[3] = {csv.column("sigma_vx"), csv.column("sigma_vy"), csv.column("sigma_vz")};
+  const int c_sigma_vz = c_sigma[2];
   std::vector<EstimateRow> rows;
   while (csv.next_row()) {
     EstimateRow row;
@@ -105,6 +106,9 @@ std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file) {
     if (row.status == "ok" || row.status == "zero_velocity") {
       row.velocity = {csv.finite_number(c_vx), csv.finite_number(c_vy), csv.finite_number(c_vz)};
       row.vz_observable = c_sigma_vz < 0 || !csv.field(c_sigma_vz).empty();
+      for (int k = 0; k < 3; ++k) {
+        if (c_sigma[k] >= 0 && !csv.field(c_sigma[k]).empty()) row.sigma(k) = csv.finite_number(c_sigma[k]);
+      }
     }
     rows.push_back(row);
   }

@@ -27,6 +27,7 @@ struct EstimateRow {
   std::string status;
   Eigen::Vector3d velocity = Eigen::Vector3d::Constant(NAN);
   bool vz_observable = true;  // false when sigma_vz is empty (a 2-D estimate)
+  Eigen::Vector3d sigma = Eigen::Vector3d::Constant(NAN);  // NaN where the column is empty
 };
 
 std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file);

@@ -1,0 +1,201 @@
+#include "rave/pipeline/mode_selection.hpp"
+
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+#include "rave/sdk/random.hpp"
+
+namespace rave {
+namespace {
+
+Mode mode(double vx, double log_likelihood, uint32_t inliers, double sigma = 0.03) {
+  Mode m;
+  m.velocity = {vx, 0.0, 0.0};
+  m.covariance = sigma * sigma * Eigen::Matrix3d::Identity();
+  m.log_likelihood = log_likelihood;
+  m.inliers = inliers;
+  return m;
+}
+
+// Twenty scans at 10 Hz at 1 m/s (t = 0 ... 1.9 s): a settled track whose process acceleration
+// has come down from the fallback to its lower bound.
+ModeSelector settled(const ModeSelectionOptions& options = {}) {
+  ModeSelector selector(options);
+  for (int k = 0; k < 20; ++k) {
+    const std::vector<Mode> modes{mode(1.0, 0.0, 50)};
+    EXPECT_FALSE(selector.update(0.1 * k, modes).refused());
+  }
+  return selector;
+}
+
+TEST(ModeSelection, FirstScanInitialisesOnTheBiggestConsensus) {
+  ModeSelector selector;
+  const std::vector<Mode> modes{mode(1.0, -5.0, 40), mode(2.5, -1.0, 60)};
+  const ModeChoice c = selector.update(0.0, modes);
+  EXPECT_EQ(c.decision, ModeDecision::initialised);
+  EXPECT_EQ(c.mode, 1);
+  EXPECT_DOUBLE_EQ(c.filtered_velocity.x(), 2.5);
+}
+
+TEST(ModeSelection, ChoosesTheConsistentModeOverABiggerOne) {
+  ModeSelector selector = settled();
+  // A mover 1 m/s off the prediction with the bigger consensus, the static scene near 1 m/s.
+  const std::vector<Mode> modes{mode(2.0, 10.0, 120), mode(1.02, 0.0, 40)};
+  const ModeChoice c = selector.update(2.0, modes);
+  EXPECT_EQ(c.decision, ModeDecision::accepted);
+  EXPECT_EQ(c.mode, 1);
+  EXPECT_NEAR(c.filtered_velocity.x(), 1.0, 0.02);
+}
+
+TEST(ModeSelection, AmongConsistentModesTheConsensusDecides) {
+  ModeSelector selector = settled();
+  const std::vector<Mode> modes{mode(1.01, -3.0, 40), mode(0.99, 2.0, 45)};
+  EXPECT_EQ(selector.update(2.0, modes).mode, 1);
+}
+
+TEST(ModeSelection, RefusesWhenNoModeIsConsistentAndSaysWhy) {
+  ModeSelector selector = settled();
+  const std::vector<Mode> modes{mode(2.5, 0.0, 100)};
+  const ModeChoice c = selector.update(2.0, modes);
+  EXPECT_EQ(c.decision, ModeDecision::refused_no_consistent_mode);
+  EXPECT_TRUE(c.refused());
+  EXPECT_NE(c.reason.find("gate"), std::string::npos);
+  EXPECT_EQ(selector.statistics().refused_no_consistent_mode, 1u);
+}
+
+TEST(ModeSelection, RefusesAConsistentModeWithTooFewInliers) {
+  ModeSelector selector = settled();
+  const std::vector<Mode> modes{mode(1.0, 0.0, 8)};
+  const ModeChoice c = selector.update(2.0, modes);
+  EXPECT_EQ(c.decision, ModeDecision::refused_few_inliers);
+  EXPECT_NE(c.reason.find("8 inliers, expected >= 12"), std::string::npos);
+  EXPECT_EQ(selector.statistics().refused_few_inliers, 1u);
+}
+
+TEST(ModeSelection, RefusalKeepsThePredictionAndGrowsItsCovariance) {
+  ModeSelector selector = settled();
+  const ModeChoice before = selector.update(2.0, std::vector<Mode>{mode(1.0, 0.0, 50)});
+  const ModeChoice refused = selector.update(2.1, std::vector<Mode>{mode(3.0, 0.0, 50)});
+  EXPECT_DOUBLE_EQ(refused.filtered_velocity.x(), before.filtered_velocity.x());
+  EXPECT_GT(refused.filtered_covariance(0, 0), before.filtered_covariance(0, 0));
+}
+
+TEST(ModeSelection, RelocksAfterAgreeingScansAgainstThePrediction) {
+  ModeSelectionOptions options;
+  options.relock_scans = 3;
+  ModeSelector selector = settled(options);
+  // The track was wrong: from now on the scene says 2.5 m/s, far outside the gate.
+  EXPECT_EQ(selector.update(2.0, std::vector<Mode>{mode(2.5, 0.0, 80)}).decision,
+            ModeDecision::refused_no_consistent_mode);
+  EXPECT_EQ(selector.update(2.1, std::vector<Mode>{mode(2.51, 0.0, 80)}).decision,
+            ModeDecision::refused_no_consistent_mode);
+  const ModeChoice third = selector.update(2.2, std::vector<Mode>{mode(2.49, 0.0, 80)});
+  EXPECT_EQ(third.decision, ModeDecision::relocked);
+  EXPECT_EQ(third.mode, 0);
+  EXPECT_DOUBLE_EQ(third.filtered_velocity.x(), 2.49);
+  EXPECT_EQ(selector.update(2.3, std::vector<Mode>{mode(2.5, 0.0, 80)}).decision, ModeDecision::accepted);
+  EXPECT_EQ(selector.statistics().relocked, 1u);
+  EXPECT_EQ(selector.statistics().refused_no_consistent_mode, 2u);
+}
+
+TEST(ModeSelection, DisagreeingRefusedScansDoNotRelock) {
+  ModeSelector selector = settled();
+  const double wrong[] = {2.5, -1.0, 3.5, 0.0 - 2.0, 4.5};
+  for (int k = 0; k < 5; ++k) {
+    const ModeChoice c = selector.update(2.0 + 0.1 * k, std::vector<Mode>{mode(wrong[k], 0.0, 80)});
+    EXPECT_EQ(c.decision, ModeDecision::refused_no_consistent_mode) << k;
+  }
+  EXPECT_EQ(selector.statistics().relocked, 0u);
+}
+
+TEST(ModeSelection, AGapReinitialises) {
+  ModeSelector selector = settled();
+  const ModeChoice c = selector.update(5.0, std::vector<Mode>{mode(3.0, 0.0, 50)});
+  EXPECT_EQ(c.decision, ModeDecision::initialised);
+  EXPECT_EQ(selector.statistics().initialised, 2u);
+}
+
+TEST(ModeSelection, ProcessAccelerationFollowsTheMotionWithinItsBounds) {
+  ModeSelectionOptions options;
+  options.acceleration_window = 5;
+  ModeSelector selector(options);
+  EXPECT_DOUBLE_EQ(selector.process_acceleration(), options.max_acceleration);  // the fallback
+  // Exactly 1 m/s^2 on vx, noise-free modes: RMS over the axes = 1/sqrt(3).
+  for (int k = 0; k <= 5; ++k) {
+    selector.update(0.1 * k, std::vector<Mode>{mode(1.0 + 0.1 * k, 0.0, 50, 0.0)});
+  }
+  EXPECT_NEAR(selector.process_acceleration(), 2.0 / std::sqrt(3.0), 1e-9);
+  // Constant velocity: clipped at the lower bound.
+  for (int k = 6; k <= 12; ++k) selector.update(0.1 * k, std::vector<Mode>{mode(1.6, 0.0, 50, 0.0)});
+  EXPECT_DOUBLE_EQ(selector.process_acceleration(), options.min_acceleration);
+}
+
+TEST(ModeSelection, StampsMustIncrease) {
+  ModeSelector selector = settled();
+  EXPECT_THROW(selector.update(0.5, std::vector<Mode>{mode(1.0, 0.0, 50)}), std::invalid_argument);
+}
+
+TEST(ModeSelection, ValidationNamesTheField) {
+  const auto message = [](ModeSelectionOptions o) {
+    try {
+      validate(o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  ModeSelectionOptions o;
+  EXPECT_EQ(message(o), "no error");
+  o.max_acceleration = 0.1;
+  EXPECT_NE(message(o).find("ModeSelectionOptions::max_acceleration: expected >= min_acceleration"),
+            std::string::npos);
+  o = {};
+  o.dimensions = 4;
+  EXPECT_NE(message(o).find("ModeSelectionOptions::dimensions"), std::string::npos);
+  o = {};
+  o.acceleration_window = 1;
+  EXPECT_NE(message(o).find("acceleration_window: expected >= 2, found 1"), std::string::npos);
+  EXPECT_THROW(ModeSelector{o}, std::invalid_argument);
+}
+
+// A simulated track: white acceleration of std a on each axis, one measured mode per scan with
+// its true covariance. With the process acceleration pinned to a, the filter is the exact
+// Kalman filter of the simulation and its mean NEES must be near the degrees of freedom.
+TEST(ModeSelection, FilteredCovarianceShrinksAndStaysConsistent) {
+  const double a = 0.3, dt = 0.1, sigma = 0.05;
+  ModeSelectionOptions options;
+  options.min_acceleration = options.max_acceleration = a;
+  options.gate_chi2 = 1e6;  // a 99.9 % gate would refuse a couple of these 2000 honest scans
+  ModeSelector selector(options);
+  sdk::SplitMix64 rng(42);
+  Eigen::Vector3d truth(1.0, 0.2, 0.0);
+  double nees = 0.0;
+  int counted = 0;
+  double first_variance = 0.0, last_variance = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    if (k > 0) {
+      for (int i = 0; i < 3; ++i) truth(i) += a * dt * rng.normal();
+    }
+    Mode m = mode(0.0, 0.0, 50, sigma);
+    for (int i = 0; i < 3; ++i) m.velocity(i) = truth(i) + sigma * rng.normal();
+    const ModeChoice c = selector.update(dt * k, std::vector<Mode>{m});
+    ASSERT_FALSE(c.refused()) << k;
+    if (k == 0) first_variance = c.filtered_covariance(0, 0);
+    last_variance = c.filtered_covariance(0, 0);
+    if (k >= 20) {
+      const Eigen::Vector3d e = c.filtered_velocity - truth;
+      nees += e.dot(c.filtered_covariance.inverse() * e);
+      ++counted;
+    }
+  }
+  EXPECT_LT(last_variance, 0.8 * first_variance);
+  const double mean_nees = nees / counted;
+  EXPECT_GT(mean_nees, 0.7 * 3);
+  EXPECT_LT(mean_nees, 1.5 * 3);
+}
+
+}  // namespace
+}  // namespace rave
