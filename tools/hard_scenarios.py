@@ -39,8 +39,10 @@ def estimate(rave, config, scenario, out, extra=()):
          "--quiet", *extra])
 
 
-def cell(value, fmt="{:.2f}"):
-    return "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) else fmt.format(value)
+def cell(value, fmt="{:.2f}", scale=1.0):
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "n/a"
+    return fmt.format(scale * value)
 
 
 def score(rave, estimates, truth, oracle):
@@ -99,8 +101,8 @@ def main():
                 name = os.path.relpath(config, ROOT)
                 print(f"| {name} | {cell(r['norm'])} ({cell(o['norm_rmse'], '{:.3f}')} vs "
                       f"{cell(o['oracle_norm_rmse'], '{:.3f}')} m/s) | {cell(r['vx'])} | {cell(r['vy'])} | "
-                      f"{cell(r['vz'])} | {cell(100 * o['catastrophic_rate'])} % ({o['catastrophic']}) | "
-                      f"{cell(100 * s['coverage'], '{:.1f}')} % | {cell(o['mean_nees'])} ({o['dof']}) |")
+                      f"{cell(r['vz'])} | {cell(o['catastrophic_rate'], scale=100)} % ({o['catastrophic']}) | "
+                      f"{cell(s['coverage'], '{:.1f}', 100)} % | {cell(o['mean_nees'])} ({o['dof']}) |")
 
 
 if __name__ == "__main__":

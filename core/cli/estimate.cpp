@@ -101,7 +101,8 @@ int run_estimate(int argc, char** argv) {
     ++counts[static_cast<int>(e.status)];
     if (oracle_out) {
       if (!scan.has_labels()) {
-        throw InputError(scans_path + ": --oracle-out: expected static/moving labels in the scans "
+        throw InputError(scans_path +
+                         ": --oracle-out: expected static/moving labels in the scans "
                          "(synthetic: sequences have them), found none");
       }
       oracle_out->write(io::format_estimate(oracle_estimate(scan), {}));

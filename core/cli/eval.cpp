@@ -41,10 +41,13 @@ int run_eval(int argc, char** argv) {
                          r.velocity, r.vz_observable});
   }
   const EvalSummary summary = evaluate(estimates, truth);
-  std::string text = args.flag("--json") ? format_summary_json(summary) : format_summary_table(summary);
+  std::string text =
+      args.flag("--json") ? format_summary_json(summary) : format_summary_table(summary);
   if (args.has("--oracle")) {
-    const OracleComparison c = compare_to_oracle(rows, io::read_estimates_csv(args.value("--oracle")), truth);
-    text = args.flag("--json") ? append_oracle_json(std::move(text), c) : text + format_oracle_table(c);
+    const OracleComparison c =
+        compare_to_oracle(rows, io::read_estimates_csv(args.value("--oracle")), truth);
+    text = args.flag("--json") ? append_oracle_json(std::move(text), c)
+                               : text + format_oracle_table(c);
   }
   std::fputs(text.c_str(), stdout);
   return 0;

@@ -106,8 +106,10 @@ SceneScan make_scene_scan(const SceneSpec& spec) {
     Eigen::Vector3d relative = labeled.velocity;
     if (mover >= 0) relative -= spec.movers[static_cast<std::size_t>(mover)].velocity;
     if (planar) relative.z() = 0.0;
-    double doppler = -direction(azimuth, elevation).dot(relative) + spec.doppler_noise * rng.normal();
-    if (origin == Origin::ghost) doppler = rng.uniform(-spec.max_ghost_doppler, spec.max_ghost_doppler);
+    double doppler =
+        -direction(azimuth, elevation).dot(relative) + spec.doppler_noise * rng.normal();
+    if (origin == Origin::ghost)
+      doppler = rng.uniform(-spec.max_ghost_doppler, spec.max_ghost_doppler);
     const double azimuth_error = spec.azimuth_noise_deg * kDegree * rng.normal();
     const double elevation_error = planar ? 0.0 : spec.elevation_noise_deg * kDegree * rng.normal();
     const Eigen::Vector3d reported =

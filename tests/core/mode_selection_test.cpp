@@ -1,11 +1,16 @@
 #include "rave/pipeline/mode_selection.hpp"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+#include <algorithm>
+#include <cstdio>
+#include <iterator>
 #include <stdexcept>
 #include <vector>
 
+#include "rave/eval/oracle.hpp"
+#include "rave/io/synthetic_source.hpp"
 #include "rave/sdk/random.hpp"
 
 namespace rave {
@@ -96,7 +101,8 @@ TEST(ModeSelection, RelocksAfterAgreeingScansAgainstThePrediction) {
   EXPECT_EQ(third.decision, ModeDecision::relocked);
   EXPECT_EQ(third.mode, 0);
   EXPECT_DOUBLE_EQ(third.filtered_velocity.x(), 2.49);
-  EXPECT_EQ(selector.update(2.3, std::vector<Mode>{mode(2.5, 0.0, 80)}).decision, ModeDecision::accepted);
+  EXPECT_EQ(selector.update(2.3, std::vector<Mode>{mode(2.5, 0.0, 80)}).decision,
+            ModeDecision::accepted);
   EXPECT_EQ(selector.statistics().relocked, 1u);
   EXPECT_EQ(selector.statistics().refused_no_consistent_mode, 2u);
 }
@@ -129,7 +135,8 @@ TEST(ModeSelection, ProcessAccelerationFollowsTheMotionWithinItsBounds) {
   }
   EXPECT_NEAR(selector.process_acceleration(), 2.0 / std::sqrt(3.0), 1e-9);
   // Constant velocity: clipped at the lower bound.
-  for (int k = 6; k <= 12; ++k) selector.update(0.1 * k, std::vector<Mode>{mode(1.6, 0.0, 50, 0.0)});
+  for (int k = 6; k <= 12; ++k)
+    selector.update(0.1 * k, std::vector<Mode>{mode(1.6, 0.0, 50, 0.0)});
   EXPECT_DOUBLE_EQ(selector.process_acceleration(), options.min_acceleration);
 }
 
@@ -195,6 +202,144 @@ TEST(ModeSelection, FilteredCovarianceShrinksAndStaysConsistent) {
   const double mean_nees = nees / counted;
   EXPECT_GT(mean_nees, 0.7 * 3);
   EXPECT_LT(mean_nees, 1.5 * 3);
+}
+
+// --- On the hard scenarios, with modes searched here (the ABI does not return them yet) -------
+
+// LS fit of the detections in `members`, with covariance s^2 (A^T A)^-1.
+Mode fit(const Scan& scan, const std::vector<uint32_t>& members, double scale) {
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (uint32_t i : members) {
+    const Eigen::Vector3d r = Eigen::Vector3d(scan.x[i], scan.y[i], scan.z[i]).normalized();
+    normal += r * r.transpose();
+    rhs -= r * scan.doppler[i];
+  }
+  Mode m;
+  m.velocity = normal.ldlt().solve(rhs);
+  m.covariance = scale * scale * normal.inverse();
+  m.inliers = static_cast<uint32_t>(members.size());
+  return m;
+}
+
+// Up to three modes, each the best MSAC consensus of 3-point samples among the detections the
+// earlier modes left, with the band 3 s(v), s(v)^2 = sigma_d^2 + |v|^2 sigma_theta^2 (the
+// scenario's noise, known here).
+std::vector<Mode> search_modes(const Scan& scan, double sigma_d, double sigma_theta,
+                               uint64_t seed) {
+  sdk::SplitMix64 rng(seed);
+  std::vector<uint32_t> left(scan.size());
+  for (uint32_t i = 0; i < left.size(); ++i) left[i] = i;
+  std::vector<Mode> modes;
+  while (modes.size() < 3 && left.size() >= 12) {
+    double best_cost = 1e300;
+    std::vector<uint32_t> best;
+    for (int it = 0; it < 150; ++it) {
+      uint32_t pick[3];
+      sdk::sample_distinct(rng, static_cast<uint32_t>(left.size()), 3, pick);
+      const Mode h = fit(scan, {left[pick[0]], left[pick[1]], left[pick[2]]}, 1.0);
+      if (!h.velocity.allFinite()) continue;
+      const double s =
+          std::sqrt(sigma_d * sigma_d + h.velocity.squaredNorm() * sigma_theta * sigma_theta);
+      double cost = 0.0;
+      std::vector<uint32_t> in;
+      for (uint32_t i : left) {
+        const Eigen::Vector3d r = Eigen::Vector3d(scan.x[i], scan.y[i], scan.z[i]).normalized();
+        const double z = (scan.doppler[i] + r.dot(h.velocity)) / s;
+        cost += std::min(z * z, 9.0);
+        if (z * z < 9.0) in.push_back(i);
+      }
+      if (cost < best_cost) best_cost = cost, best = std::move(in);
+    }
+    if (best.size() < 12) break;
+    Mode m = fit(scan, best, 1.0);
+    const double s =
+        std::sqrt(sigma_d * sigma_d + m.velocity.squaredNorm() * sigma_theta * sigma_theta);
+    m = fit(scan, best, s);
+    m.log_likelihood = 0.0;  // MSAC over the whole scan, so that the modes compare
+    for (uint32_t i = 0; i < scan.size(); ++i) {
+      const Eigen::Vector3d r = Eigen::Vector3d(scan.x[i], scan.y[i], scan.z[i]).normalized();
+      const double z = (scan.doppler[i] + r.dot(m.velocity)) / s;
+      m.log_likelihood -= 0.5 * std::min(z * z, 9.0);
+    }
+    modes.push_back(m);
+    std::vector<uint32_t> rest;
+    std::set_difference(left.begin(), left.end(), best.begin(), best.end(),
+                        std::back_inserter(rest));
+    left = std::move(rest);
+  }
+  return modes;
+}
+
+struct Outcome {
+  uint32_t scans = 0, captured_single = 0, captured_selected = 0, refused = 0;
+  double oracle_sq = 0, selected_sq = 0, filtered_sq = 0, filtered_nees = 0;  // over accepted scans
+  uint32_t accepted = 0;
+};
+
+// A scan is captured when its error exceeds 0.3 m/s and 5x the oracle's (as rave eval scores).
+Outcome run_scenario(const std::string& name, double sigma_d, double sigma_theta_deg) {
+  const io::SyntheticSequence sequence = io::parse_synthetic_spec("synthetic:" + name);
+  ModeSelector selector;
+  Outcome out;
+  const auto captured = [](const Eigen::Vector3d& v, const Eigen::Vector3d& truth,
+                           const Eigen::Vector3d& oracle) {
+    const double e = (v - truth).norm();
+    return e > 0.3 && e > 5.0 * (oracle - truth).norm();
+  };
+  for (uint32_t k = 0; k < io::synthetic_scan_count(sequence); ++k) {
+    double stamp = 0.0;
+    const synthetic::LabeledScan labeled = io::synthetic_sequence_scan(sequence, k, stamp);
+    const ScanEstimate oracle = oracle_estimate(labeled.scan);
+    const std::vector<Mode> modes =
+        search_modes(labeled.scan, sigma_d, sigma_theta_deg * 0.01745, k);
+    if (modes.empty() || oracle.status != EstimateStatus::ok) continue;
+    ++out.scans;
+    out.captured_single += captured(modes[0].velocity, labeled.velocity, oracle.velocity);
+    const ModeChoice c = selector.update(stamp, modes);
+    if (c.refused()) {
+      ++out.refused;
+      continue;
+    }
+    const Eigen::Vector3d& chosen = modes[static_cast<std::size_t>(c.mode)].velocity;
+    out.captured_selected += captured(chosen, labeled.velocity, oracle.velocity);
+    if (k < 10) continue;  // the filter's start
+    const Eigen::Vector3d filtered_error = c.filtered_velocity - labeled.velocity;
+    ++out.accepted;
+    out.oracle_sq += (oracle.velocity - labeled.velocity).squaredNorm();
+    out.selected_sq += (chosen - labeled.velocity).squaredNorm();
+    out.filtered_sq += filtered_error.squaredNorm();
+    out.filtered_nees += filtered_error.dot(c.filtered_covariance.inverse() * filtered_error);
+  }
+  return out;
+}
+
+// The biggest consensus is captured on a few scans of each scenario; choosing among the modes
+// with the tracker removes (nearly) all of them, at a coverage cost of a few refused scans, and
+// its filtered estimate is near the per-scan oracle with an honest covariance. (The modes come
+// from a small MSAC search written here, with the scenario's noise known: a stand-in for the
+// rejector modes of the coming ABI extension, not part of the library.)
+TEST(ModeSelectionOnHardScenarios, FewerCapturedScansThanTheBiggestConsensus) {
+  struct Case {
+    const char* name;
+    double sigma_d, sigma_theta_deg;
+  };
+  for (const Case& c : {Case{"hard_handheld_3d", 0.03, 2.5}, Case{"hard_crowd_3d", 0.05, 2.25}}) {
+    const Outcome o = run_scenario(c.name, c.sigma_d, c.sigma_theta_deg);
+    std::printf(
+        "%s: %u scans, biggest consensus captured on %u, selector on %u (refused %u); "
+        "RMSE |e| / oracle: selected %.2f, filtered %.2f; filtered NEES %.2f (dof 3)\n",
+        c.name, o.scans, o.captured_single, o.captured_selected, o.refused,
+        std::sqrt(o.selected_sq / o.oracle_sq), std::sqrt(o.filtered_sq / o.oracle_sq),
+        o.filtered_nees / o.accepted);
+    EXPECT_GE(o.captured_single, 3u) << c.name;
+    EXPECT_LE(o.captured_selected, 1u) << c.name;
+    EXPECT_LE(o.refused, o.scans / 50) << c.name;
+    EXPECT_LT(std::sqrt(o.selected_sq / o.oracle_sq), 1.2) << c.name;
+    EXPECT_LT(std::sqrt(o.filtered_sq / o.oracle_sq), 1.1) << c.name;
+    EXPECT_GT(o.filtered_nees / o.accepted, 0.7 * 3) << c.name;
+    EXPECT_LT(o.filtered_nees / o.accepted, 1.5 * 3) << c.name;
+  }
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 #include "rave/eval/oracle.hpp"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -79,13 +79,16 @@ io::EstimateRow row(double stamp, double vx, double vy, double vz, const char* s
 }
 
 TEST(Oracle, ComparisonGivesRatiosCatastrophicScansAndNees) {
-  const std::vector<TruthSample> truth{{0.0, {1, 0, 0}}, {1.0, {1, 0, 0}}, {2.0, {1, 0, 0}}, {3.0, {1, 0, 0}}};
+  const std::vector<TruthSample> truth{
+      {0.0, {1, 0, 0}}, {1.0, {1, 0, 0}}, {2.0, {1, 0, 0}}, {3.0, {1, 0, 0}}};
   // Oracle errors: 0.1 on vx on every scan.
-  const std::vector<io::EstimateRow> oracle{row(0, 1.1, 0, 0, "ok", 0.1), row(1, 1.1, 0, 0, "ok", 0.1),
-                                            row(2, 1.1, 0, 0, "ok", 0.1), row(3, 1.1, 0, 0, "failed")};
+  const std::vector<io::EstimateRow> oracle{
+      row(0, 1.1, 0, 0, "ok", 0.1), row(1, 1.1, 0, 0, "ok", 0.1), row(2, 1.1, 0, 0, "ok", 0.1),
+      row(3, 1.1, 0, 0, "failed")};
   // Estimate errors: 0.2 vx; 0.2 vx; 0.6 vy (catastrophic: > 0.3 and > 5 x 0.1); scan 3 has no
   // oracle and is not scored.
-  const std::vector<io::EstimateRow> estimates{row(0, 1.2, 0, 0, "ok", 0.2), row(1, 1.2, 0, 0, "ok", 0.2),
+  const std::vector<io::EstimateRow> estimates{row(0, 1.2, 0, 0, "ok", 0.2),
+                                               row(1, 1.2, 0, 0, "ok", 0.2),
                                                row(2, 1.0, 0.6, 0, "ok", 0.2), row(3, 5, 5, 5)};
   const OracleComparison c = compare_to_oracle(estimates, oracle, truth);
   EXPECT_EQ(c.paired, 3u);

@@ -1,3 +1,5 @@
+#include "rave/io/synthetic_source.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
-#include "rave/io/synthetic_source.hpp"
 
 namespace rave::io {
 namespace {
@@ -151,7 +152,8 @@ TEST(SyntheticScenes, AngularNoiseIsInTheReportedDirection) {
       const Eigen::Vector3d reported = Eigen::Vector3d(s.x[i], s.y[i], s.z[i]).normalized();
       const double az = std::atan2(reported.y(), reported.x()) - scene.azimuth_error[i];
       const double el = std::asin(reported.z()) - scene.elevation_error[i];
-      const Eigen::Vector3d truth(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const Eigen::Vector3d truth(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                  std::sin(el));
       true_sq += std::pow(s.doppler[i] + truth.dot(spec.velocity), 2);
       reported_sq += std::pow(s.doppler[i] + reported.dot(spec.velocity), 2);
       az_sq += scene.azimuth_error[i] * scene.azimuth_error[i];
@@ -163,7 +165,7 @@ TEST(SyntheticScenes, AngularNoiseIsInTheReportedDirection) {
   ASSERT_GT(n, 5000u);
   EXPECT_NEAR(std::sqrt(az_sq / n), 1.0 * deg, 0.05 * deg);  // the table: 1 deg, 1 deg
   EXPECT_NEAR(std::sqrt(el_sq / n), 1.0 * deg, 0.05 * deg);
-  EXPECT_NEAR(std::sqrt(true_sq / n), 0.1, 0.005);  // the Doppler noise
+  EXPECT_NEAR(std::sqrt(true_sq / n), 0.1, 0.005);   // the Doppler noise
   EXPECT_GT(std::sqrt(reported_sq / n), 1.3 * 0.1);  // at speed the angle noise dominates
 }
 
@@ -173,7 +175,8 @@ TEST(SyntheticScenes, OutliersHaveLowerSnrThanStatics) {
     const SyntheticSequence sequence = parse_synthetic_spec("synthetic:" + std::string(name));
     for (uint32_t k = 0; k < 100; ++k) {
       double stamp = 0.0;
-      const synthetic::SceneScan scene = synthetic::make_scene_scan(synthetic_scene_spec(sequence, k, stamp));
+      const synthetic::SceneScan scene =
+          synthetic::make_scene_scan(synthetic_scene_spec(sequence, k, stamp));
       for (std::size_t i = 0; i < scene.origin.size(); ++i) {
         const int kind = scene.origin[i] == synthetic::Origin::static_scene ? 0
                          : scene.origin[i] == synthetic::Origin::ghost      ? 2
@@ -182,7 +185,8 @@ TEST(SyntheticScenes, OutliersHaveLowerSnrThanStatics) {
         ++count[kind];
       }
     }
-    const double statics = sum[0] / count[0], movers = sum[1] / count[1], ghosts = sum[2] / count[2];
+    const double statics = sum[0] / count[0], movers = sum[1] / count[1],
+                 ghosts = sum[2] / count[2];
     EXPECT_GT(statics, movers + 3.0) << name;
     EXPECT_GT(movers, ghosts + 2.0) << name;
   }
@@ -197,7 +201,8 @@ TEST(SyntheticScenes, MotionIsSmoothWithStopsAndTheVehicleReachesSpeed) {
   uint32_t stopped = 0;
   for (std::size_t k = 1; k < handheld.size(); ++k) {
     const double dt = handheld[k].stamp - handheld[k - 1].stamp;
-    max_acceleration = std::max(max_acceleration, (handheld[k].velocity - handheld[k - 1].velocity).norm() / dt);
+    max_acceleration =
+        std::max(max_acceleration, (handheld[k].velocity - handheld[k - 1].velocity).norm() / dt);
     stopped += handheld[k].velocity.norm() < 0.05;
   }
   EXPECT_LT(max_acceleration, 3.0);
@@ -205,7 +210,8 @@ TEST(SyntheticScenes, MotionIsSmoothWithStopsAndTheVehicleReachesSpeed) {
   EXPECT_GT(stopped, 10u);
   EXPECT_LT(stopped, handheld.size() / 2);
   double top_speed = 0.0;
-  for (const TruthSample& t : truth("synthetic:hard_vehicle_3d")) top_speed = std::max(top_speed, t.velocity.norm());
+  for (const TruthSample& t : truth("synthetic:hard_vehicle_3d"))
+    top_speed = std::max(top_speed, t.velocity.norm());
   EXPECT_GT(top_speed, 12.0);
   EXPECT_LT(top_speed, 15.1);
   for (const TruthSample& t : truth("synthetic:hard_automotive_2d")) EXPECT_EQ(t.velocity.z(), 0.0);

@@ -47,6 +47,10 @@ struct EstimateForEval {
 
 EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const TruthSample> truth);
 
+// How the score tables and JSON print a number: with `format`, or "n/a" / null when not finite.
+std::string format_score(double v, const char* format = "%.4f");
+std::string format_score_json(double v);
+
 std::string format_summary_table(const EvalSummary& summary);
 std::string format_summary_json(const EvalSummary& summary);
 

@@ -53,16 +53,16 @@ LabeledScan make_scan(const ScanSpec& spec);
 // One object moving with its own velocity: its detections lie in an azimuth sector.
 struct Mover {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // over ground, in the radar's axes
-  double share = 0.1;           // fraction of the scan's detections on it
-  double azimuth_deg = 0.0;     // centre of its sector
-  double width_deg = 10.0;      // sector width
+  double share = 0.1;                                  // fraction of the scan's detections on it
+  double azimuth_deg = 0.0;                            // centre of its sector
+  double width_deg = 10.0;                             // sector width
 };
 
 enum class Origin : int8_t { ghost = -1, static_scene = 0 };  // mover k is Origin(k + 1)
 
 struct SceneSpec {
   uint32_t detections = 200;
-  int dimensions = 3;  // 2: z = 0 and vz = 0, no elevation noise
+  int dimensions = 3;                                  // 2: z = 0 and vz = 0, no elevation noise
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // the radar's, in its own axes
   double doppler_noise = 0.05;       // standard deviation of every detection's Doppler [m/s]
   double azimuth_noise_deg = 0.0;    // standard deviation of the reported azimuth's error
@@ -80,10 +80,10 @@ struct SceneSpec {
 };
 
 struct SceneScan {
-  LabeledScan labeled;                 // label 1 = static scene, 0 = mover or ghost
-  std::vector<Origin> origin;          // per detection
-  std::vector<double> azimuth_error;   // reported - true azimuth [rad], per detection
-  std::vector<double> elevation_error; // reported - true elevation [rad] (0 in 2-D)
+  LabeledScan labeled;                  // label 1 = static scene, 0 = mover or ghost
+  std::vector<Origin> origin;           // per detection
+  std::vector<double> azimuth_error;    // reported - true azimuth [rad], per detection
+  std::vector<double> elevation_error;  // reported - true elevation [rad] (0 in 2-D)
 };
 
 SceneScan make_scene_scan(const SceneSpec& spec);

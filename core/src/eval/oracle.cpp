@@ -49,8 +49,8 @@ ScanEstimate oracle_estimate(const Scan& scan) {
     ++e.inliers;
   }
   if (e.inliers < static_cast<uint32_t>(p) + 1) {
-    return failed_oracle(e, "oracle: " + std::to_string(e.inliers) + " static detections, expected >= " +
-                                std::to_string(p + 1));
+    return failed_oracle(e, "oracle: " + std::to_string(e.inliers) +
+                                " static detections, expected >= " + std::to_string(p + 1));
   }
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal.topLeftCorner(p, p));
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) {
@@ -63,8 +63,7 @@ ScanEstimate oracle_estimate(const Scan& scan) {
   e.velocity.setZero();
   e.velocity.head(p) = v;
   e.covariance.setConstant(NAN);
-  e.covariance.topLeftCorner(p, p) =
-      variance * ldlt.solve(Eigen::MatrixXd::Identity(p, p));
+  e.covariance.topLeftCorner(p, p) = variance * ldlt.solve(Eigen::MatrixXd::Identity(p, p));
   if (p == 2) e.covariance(2, 2) = NAN;
   e.status = EstimateStatus::ok;
   e.inlier_mask.assign(scan.size(), 0);
@@ -83,7 +82,9 @@ void validate(const OracleOptions& options) {
 
 namespace {
 
-bool emitted(const io::EstimateRow& row) { return row.status == "ok" || row.status == "zero_velocity"; }
+bool emitted(const io::EstimateRow& row) {
+  return row.status == "ok" || row.status == "zero_velocity";
+}
 
 const io::EstimateRow* oracle_at(std::span<const io::EstimateRow> oracle, double stamp) {
   const auto it = std::lower_bound(oracle.begin(), oracle.end(), stamp - 1e-7,
@@ -120,18 +121,21 @@ void finish(OracleComparison& c, const Sums& s) {
   c.norm_ratio = c.norm_rmse / c.oracle_norm_rmse;
   c.catastrophic_rate = static_cast<double>(c.catastrophic) / n;
   if (c.nees_scans > 0) c.mean_nees = s.nees / static_cast<double>(c.nees_scans);
-  if (s.oracle_nees_scans > 0) c.oracle_mean_nees = s.oracle_nees / static_cast<double>(s.oracle_nees_scans);
+  if (s.oracle_nees_scans > 0)
+    c.oracle_mean_nees = s.oracle_nees / static_cast<double>(s.oracle_nees_scans);
 }
 
 }  // namespace
 
 OracleComparison compare_to_oracle(std::span<const io::EstimateRow> estimates,
                                    std::span<const io::EstimateRow> oracle,
-                                   std::span<const TruthSample> truth, const OracleOptions& options) {
+                                   std::span<const TruthSample> truth,
+                                   const OracleOptions& options) {
   validate(options);
   OracleComparison c;
-  c.vz_observable = std::any_of(estimates.begin(), estimates.end(),
-                                [](const io::EstimateRow& r) { return emitted(r) && r.vz_observable; });
+  c.vz_observable = std::any_of(estimates.begin(), estimates.end(), [](const io::EstimateRow& r) {
+    return emitted(r) && r.vz_observable;
+  });
   c.dof = c.vz_observable ? 3 : 2;
   Sums s;
   for (const io::EstimateRow& row : estimates) {
@@ -163,52 +167,40 @@ OracleComparison compare_to_oracle(std::span<const io::EstimateRow> estimates,
   return c;
 }
 
-namespace {
-
-std::string fixed(double v, const char* format = "%.3f") {
-  if (!std::isfinite(v)) return "n/a";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
-
-std::string json(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-}  // namespace
-
 std::string format_oracle_table(const OracleComparison& c) {
   const Eigen::Vector3d& r = c.axis_ratio;
   char text[512];
-  std::snprintf(text, sizeof text,
-                "oracle ratio  vx %s  vy %s  vz %s  |e| %s  (RMSE |e| %s vs oracle %s m/s, %zu scans)\n"
-                "catastrophic %s %% (%zu scans: |e| > 0.3 m/s and > 5x the oracle's)\n"
-                "mean NEES %s (dof %d, %zu scans; oracle %s)\n",
-                fixed(r.x()).c_str(), fixed(r.y()).c_str(), fixed(r.z()).c_str(),
-                fixed(c.norm_ratio).c_str(), fixed(c.norm_rmse, "%.4f").c_str(),
-                fixed(c.oracle_norm_rmse, "%.4f").c_str(), c.paired,
-                fixed(100.0 * c.catastrophic_rate, "%.2f").c_str(), c.catastrophic,
-                fixed(c.mean_nees, "%.2f").c_str(), c.dof, c.nees_scans,
-                fixed(c.oracle_mean_nees, "%.2f").c_str());
+  std::snprintf(
+      text, sizeof text,
+      "oracle ratio  vx %s  vy %s  vz %s  |e| %s  (RMSE |e| %s vs oracle %s m/s, %zu scans)\n"
+      "catastrophic %s %% (%zu scans: |e| > 0.3 m/s and > 5x the oracle's)\n"
+      "mean NEES %s (dof %d, %zu scans; oracle %s)\n",
+      format_score(r.x(), "%.3f").c_str(), format_score(r.y(), "%.3f").c_str(),
+      format_score(r.z(), "%.3f").c_str(), format_score(c.norm_ratio, "%.3f").c_str(),
+      format_score(c.norm_rmse, "%.4f").c_str(), format_score(c.oracle_norm_rmse, "%.4f").c_str(),
+      c.paired, format_score(100.0 * c.catastrophic_rate, "%.2f").c_str(), c.catastrophic,
+      format_score(c.mean_nees, "%.2f").c_str(), c.dof, c.nees_scans,
+      format_score(c.oracle_mean_nees, "%.2f").c_str());
   return text;
 }
 
 std::string append_oracle_json(std::string summary_json, const OracleComparison& c) {
   const std::size_t close = summary_json.rfind('}');
-  if (close == std::string::npos) throw std::invalid_argument("append_oracle_json: expected a JSON object");
+  if (close == std::string::npos)
+    throw std::invalid_argument("append_oracle_json: expected a JSON object");
   const Eigen::Vector3d& r = c.axis_ratio;
   const std::string oracle =
-      ", \"oracle\": {\"paired\": " + std::to_string(c.paired) + ", \"ratio\": {\"vx\": " + json(r.x()) +
-      ", \"vy\": " + json(r.y()) + ", \"vz\": " + json(r.z()) + ", \"norm\": " + json(c.norm_ratio) +
-      "}, \"norm_rmse\": " + json(c.norm_rmse) + ", \"oracle_norm_rmse\": " + json(c.oracle_norm_rmse) +
+      ", \"oracle\": {\"paired\": " + std::to_string(c.paired) +
+      ", \"ratio\": {\"vx\": " + format_score_json(r.x()) +
+      ", \"vy\": " + format_score_json(r.y()) + ", \"vz\": " + format_score_json(r.z()) +
+      ", \"norm\": " + format_score_json(c.norm_ratio) +
+      "}, \"norm_rmse\": " + format_score_json(c.norm_rmse) +
+      ", \"oracle_norm_rmse\": " + format_score_json(c.oracle_norm_rmse) +
       ", \"catastrophic\": " + std::to_string(c.catastrophic) +
-      ", \"catastrophic_rate\": " + json(c.catastrophic_rate) + ", \"dof\": " + std::to_string(c.dof) +
-      ", \"nees_scans\": " + std::to_string(c.nees_scans) + ", \"mean_nees\": " + json(c.mean_nees) +
-      ", \"oracle_mean_nees\": " + json(c.oracle_mean_nees) + "}";
+      ", \"catastrophic_rate\": " + format_score_json(c.catastrophic_rate) +
+      ", \"dof\": " + std::to_string(c.dof) + ", \"nees_scans\": " + std::to_string(c.nees_scans) +
+      ", \"mean_nees\": " + format_score_json(c.mean_nees) +
+      ", \"oracle_mean_nees\": " + format_score_json(c.oracle_mean_nees) + "}";
   summary_json.insert(close, oracle);
   return summary_json;
 }

@@ -107,7 +107,8 @@ std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file) {
       row.velocity = {csv.finite_number(c_vx), csv.finite_number(c_vy), csv.finite_number(c_vz)};
       row.vz_observable = c_sigma_vz < 0 || !csv.field(c_sigma_vz).empty();
       for (int k = 0; k < 3; ++k) {
-        if (c_sigma[k] >= 0 && !csv.field(c_sigma[k]).empty()) row.sigma(k) = csv.finite_number(c_sigma[k]);
+        if (c_sigma[k] >= 0 && !csv.field(c_sigma[k]).empty())
+          row.sigma(k) = csv.finite_number(c_sigma[k]);
       }
     }
     rows.push_back(row);

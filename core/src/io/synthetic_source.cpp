@@ -99,20 +99,20 @@ const std::vector<Scenario>& scenarios() {
 // velocity is smooth (continuous acceleration) and a temporal tracker has honest motion to follow.
 
 struct Motion {
-  double leg_s = 5.0;                  // duration of one leg
+  double leg_s = 5.0;  // duration of one leg
   double min_speed = 0.0, max_speed = 1.0;
-  double stop_probability = 0.0;       // a leg with speed 0
-  double acceleration = 1.0;           // of the speed changes [m/s^2] (smoothstep peak: 1.5x)
-  double heading_sway = 0.3;           // amplitude of the heading's swing [rad]
-  double heading_rate = 0.3;           // its angular frequency [rad/s]
-  double bob_amplitude = 0.0;          // vertical velocity oscillation [m/s] at full speed
+  double stop_probability = 0.0;  // a leg with speed 0
+  double acceleration = 1.0;      // of the speed changes [m/s^2] (smoothstep peak: 1.5x)
+  double heading_sway = 0.3;      // amplitude of the heading's swing [rad]
+  double heading_rate = 0.3;      // its angular frequency [rad/s]
+  double bob_amplitude = 0.0;     // vertical velocity oscillation [m/s] at full speed
   double bob_hz = 0.0;
 };
 
 struct Clutter {
   double ghost_fraction = 0.1;
   double max_ghost_doppler = 5.0;
-  uint32_t min_movers = 0, max_movers = 2;  // ordinary movers per scan
+  uint32_t min_movers = 0, max_movers = 2;   // ordinary movers per scan
   double min_share = 0.03, max_share = 0.1;  // each one's fraction of the detections
   double min_mover_speed = 0.5, max_mover_speed = 2.0;
 };
@@ -210,8 +210,13 @@ const SceneScenario* find_scene_scenario(std::string_view name) {
 }
 
 // Streams of the sequence seed, one per use, so that changing one draw leaves the others alone.
-enum Stream : uint64_t { kLegStream = 0x1e65, kPhaseStream = 0x9a5e, kMoverStream = 0x30e5,
-                         kCaptureStream = 0xca97, kCountStream = 0xc0f7 };
+enum Stream : uint64_t {
+  kLegStream = 0x1e65,
+  kPhaseStream = 0x9a5e,
+  kMoverStream = 0x30e5,
+  kCaptureStream = 0xca97,
+  kCountStream = 0xc0f7
+};
 
 double leg_target(const Motion& m, uint64_t seed, int64_t leg) {
   if (leg < 0) return 0.0;  // every sequence starts at rest
@@ -232,13 +237,15 @@ double smooth_speed(const Motion& m, uint64_t seed, double t) {
 Eigen::Vector3d scene_velocity(const SceneScenario& s, uint64_t seed, double t) {
   const Motion& m = s.motion;
   sdk::SplitMix64 phases(seed ^ kPhaseStream);
-  const double p1 = phases.uniform(0.0, 6.283185307179586), p2 = phases.uniform(0.0, 6.283185307179586);
+  const double p1 = phases.uniform(0.0, 6.283185307179586),
+               p2 = phases.uniform(0.0, 6.283185307179586);
   const double speed = smooth_speed(m, seed, t);
   const double heading = m.heading_sway * (std::sin(m.heading_rate * t + p1) +
                                            0.5 * std::sin(2.3 * m.heading_rate * t + p2));
   Eigen::Vector3d v(speed * std::cos(heading), speed * std::sin(heading), 0.0);
   if (s.dimensions == 3 && m.max_speed > 0.0) {
-    v.z() = m.bob_amplitude * (speed / m.max_speed) * std::sin(6.283185307179586 * m.bob_hz * t + p2);
+    v.z() =
+        m.bob_amplitude * (speed / m.max_speed) * std::sin(6.283185307179586 * m.bob_hz * t + p2);
   }
   return v;
 }
@@ -273,7 +280,8 @@ std::optional<synthetic::Mover> capture_mover(const SceneScenario& s, uint64_t s
 [[noreturn]] void unknown_scenario(const std::string& name, std::string_view spec) {
   std::string names;
   for (const std::string& n : synthetic_scenario_names()) names += (names.empty() ? "" : ", ") + n;
-  throw InputError(std::string(spec) + ": unknown synthetic scenario '" + name + "', expected one of " + names);
+  throw InputError(std::string(spec) + ": unknown synthetic scenario '" + name +
+                   "', expected one of " + names);
 }
 
 const Scenario& scenario(const std::string& name, std::string_view spec) {
@@ -362,7 +370,8 @@ SyntheticSequence parse_synthetic_spec(std::string_view spec) {
   const std::size_t colon = rest.find(':');
   SyntheticSequence sequence;
   sequence.scenario = std::string(rest.substr(0, colon));
-  if (!is_scene_scenario(sequence.scenario)) scenario(sequence.scenario, spec);  // validates the name
+  if (!is_scene_scenario(sequence.scenario))
+    scenario(sequence.scenario, spec);  // validates the name
   if (colon == std::string_view::npos) return sequence;
   std::string_view keys = rest.substr(colon + 1);
   while (!keys.empty()) {
@@ -406,15 +415,17 @@ uint32_t synthetic_scan_count(const SyntheticSequence& sequence) {
   return scenario(sequence.scenario, sequence.scenario).scans;
 }
 
-synthetic::SceneSpec synthetic_scene_spec(const SyntheticSequence& sequence, uint32_t k, double& stamp) {
+synthetic::SceneSpec synthetic_scene_spec(const SyntheticSequence& sequence, uint32_t k,
+                                          double& stamp) {
   const SceneScenario& s = scene_scenario(sequence.scenario);
   stamp = static_cast<double>(k) / s.rate_hz;
   synthetic::SceneSpec spec;
   spec.seed = sdk::derive_seed(sequence.seed, k);
   sdk::SplitMix64 count_rng(sdk::derive_seed(sequence.seed ^ kCountStream, k));
-  spec.detections = sequence.detections != 0
-                        ? sequence.detections
-                        : s.min_detections + count_rng.below(s.max_detections - s.min_detections + 1);
+  spec.detections =
+      sequence.detections != 0
+          ? sequence.detections
+          : s.min_detections + count_rng.below(s.max_detections - s.min_detections + 1);
   spec.dimensions = s.dimensions;
   spec.velocity = scene_velocity(s, sequence.seed, stamp);
   spec.doppler_noise = s.doppler_noise;
@@ -439,12 +450,14 @@ synthetic::SceneSpec synthetic_scene_spec(const SyntheticSequence& sequence, uin
   sdk::SplitMix64 rng(sdk::derive_seed(sequence.seed ^ kMoverStream, k));
   const uint32_t movers = c.min_movers + rng.below(c.max_movers - c.min_movers + 1);
   for (uint32_t m = 0; m < movers; ++m) {
-    spec.movers.push_back(draw_mover(s, rng, c.min_share, c.max_share, c.min_mover_speed, c.max_mover_speed));
+    spec.movers.push_back(
+        draw_mover(s, rng, c.min_share, c.max_share, c.min_mover_speed, c.max_mover_speed));
   }
   return spec;
 }
 
-synthetic::LabeledScan synthetic_sequence_scan(const SyntheticSequence& sequence, uint32_t k, double& stamp) {
+synthetic::LabeledScan synthetic_sequence_scan(const SyntheticSequence& sequence, uint32_t k,
+                                               double& stamp) {
   if (is_scene_scenario(sequence.scenario)) {
     return synthetic::make_scene_scan(synthetic_scene_spec(sequence, k, stamp)).labeled;
   }

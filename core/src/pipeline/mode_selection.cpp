@@ -14,8 +14,8 @@ namespace rave {
 namespace {
 
 [[noreturn]] void bad_option(const char* field, const char* expected, double found) {
-  throw std::invalid_argument(std::string("ModeSelectionOptions::") + field + ": expected " + expected +
-                              ", found " + std::to_string(found));
+  throw std::invalid_argument(std::string("ModeSelectionOptions::") + field + ": expected " +
+                              expected + ", found " + std::to_string(found));
 }
 
 // The index of the mode with the largest consensus log-likelihood among those with enough
@@ -25,7 +25,8 @@ int best_consensus(std::span<const Mode> modes, uint32_t min_inliers) {
   for (int pass = 0; pass < 2 && best < 0; ++pass) {
     for (std::size_t m = 0; m < modes.size(); ++m) {
       if (pass == 0 && modes[m].inliers < min_inliers) continue;
-      if (best < 0 || modes[m].log_likelihood > modes[static_cast<std::size_t>(best)].log_likelihood) {
+      if (best < 0 ||
+          modes[m].log_likelihood > modes[static_cast<std::size_t>(best)].log_likelihood) {
         best = static_cast<int>(m);
       }
     }
@@ -50,19 +51,27 @@ void validate(const ModeSelectionOptions& o) {
 
 const char* decision_name(ModeDecision decision) {
   switch (decision) {
-    case ModeDecision::initialised: return "initialised";
-    case ModeDecision::accepted: return "accepted";
-    case ModeDecision::relocked: return "relocked";
-    case ModeDecision::refused_no_consistent_mode: return "refused_no_consistent_mode";
-    case ModeDecision::refused_few_inliers: return "refused_few_inliers";
-    case ModeDecision::refused_no_modes: return "refused_no_modes";
+    case ModeDecision::initialised:
+      return "initialised";
+    case ModeDecision::accepted:
+      return "accepted";
+    case ModeDecision::relocked:
+      return "relocked";
+    case ModeDecision::refused_no_consistent_mode:
+      return "refused_no_consistent_mode";
+    case ModeDecision::refused_few_inliers:
+      return "refused_few_inliers";
+    case ModeDecision::refused_no_modes:
+      return "refused_no_modes";
   }
   return "unknown";
 }
 
 ModeSelector::ModeSelector(const ModeSelectionOptions& options) : options_(options) {
   validate(options_);
-  gate_ = options_.gate_chi2 > 0.0 ? options_.gate_chi2 : options_.dimensions == 2 ? 13.816 : 16.266;
+  gate_ = options_.gate_chi2 > 0.0   ? options_.gate_chi2
+          : options_.dimensions == 2 ? 13.816
+                                     : 16.266;
   stats_.process_acceleration = options_.max_acceleration;
 }
 
@@ -74,7 +83,8 @@ double ModeSelector::process_acceleration() const {
                     options_.max_acceleration);
 }
 
-double ModeSelector::chi2(const Eigen::Vector3d& innovation, const Eigen::Matrix3d& covariance) const {
+double ModeSelector::chi2(const Eigen::Vector3d& innovation,
+                          const Eigen::Matrix3d& covariance) const {
   const int p = dims();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(covariance.topLeftCorner(p, p));
   if (ldlt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
@@ -89,13 +99,15 @@ void ModeSelector::remember_acceleration(const Mode& mode, double dt) {
     const double change = (mode.velocity - last_mode_.velocity).head(p).squaredNorm();
     const double noise = (mode.covariance + last_mode_.covariance).topLeftCorner(p, p).trace();
     acceleration_sq_.push_back(std::max(0.0, change - noise) / (dt * dt) / p);
-    if (acceleration_sq_.size() > options_.acceleration_window) acceleration_sq_.erase(acceleration_sq_.begin());
+    if (acceleration_sq_.size() > options_.acceleration_window)
+      acceleration_sq_.erase(acceleration_sq_.begin());
   }
   has_last_mode_ = true;
   last_mode_ = mode;
 }
 
-ModeChoice ModeSelector::initialise(double stamp, std::span<const Mode> modes, ModeDecision decision) {
+ModeChoice ModeSelector::initialise(double stamp, std::span<const Mode> modes,
+                                    ModeDecision decision) {
   const int best = best_consensus(modes, options_.min_inliers);
   const Mode& mode = modes[static_cast<std::size_t>(best)];
   initialised_ = true;
@@ -128,7 +140,8 @@ bool ModeSelector::challenge(double stamp, std::span<const Mode> modes) {
   const double a = options_.max_acceleration * (stamp - last_challenger_stamp_);
   const Eigen::Matrix3d spread =
       mode.covariance + last_challenger_.covariance + a * a * Eigen::Matrix3d::Identity();
-  const bool agrees = challengers_ > 0 && chi2(mode.velocity - last_challenger_.velocity, spread) <= gate_;
+  const bool agrees =
+      challengers_ > 0 && chi2(mode.velocity - last_challenger_.velocity, spread) <= gate_;
   challengers_ = agrees ? challengers_ + 1 : 1;
   last_challenger_ = mode;
   last_challenger_stamp_ = stamp;
@@ -169,7 +182,8 @@ ModeChoice ModeSelector::update(double stamp, std::span<const Mode> modes) {
   stats_.process_acceleration = a;
   stamp_ = stamp;
   covariance_ += (a * dt) * (a * dt) * Eigen::Matrix3d::Identity();
-  if (modes.empty()) return refuse(stamp, modes, ModeDecision::refused_no_modes, "no candidate modes");
+  if (modes.empty())
+    return refuse(stamp, modes, ModeDecision::refused_no_modes, "no candidate modes");
 
   int chosen = -1;
   double chosen_score = -std::numeric_limits<double>::infinity(), chosen_chi2 = 0.0;
@@ -193,8 +207,8 @@ ModeChoice ModeSelector::update(double stamp, std::span<const Mode> modes) {
   const Mode& mode = modes[static_cast<std::size_t>(chosen)];
   if (mode.inliers < options_.min_inliers) {
     return refuse(stamp, modes, ModeDecision::refused_few_inliers,
-                  "the consistent mode has " + std::to_string(mode.inliers) + " inliers, expected >= " +
-                      std::to_string(options_.min_inliers));
+                  "the consistent mode has " + std::to_string(mode.inliers) +
+                      " inliers, expected >= " + std::to_string(options_.min_inliers));
   }
   // Kalman update on the observable axes, Joseph form (stays symmetric positive definite).
   const Eigen::MatrixXd s = (covariance_ + mode.covariance).topLeftCorner(p, p);

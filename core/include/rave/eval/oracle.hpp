@@ -56,7 +56,8 @@ struct OracleComparison {
 
 OracleComparison compare_to_oracle(std::span<const io::EstimateRow> estimates,
                                    std::span<const io::EstimateRow> oracle,
-                                   std::span<const TruthSample> truth, const OracleOptions& options = {});
+                                   std::span<const TruthSample> truth,
+                                   const OracleOptions& options = {});
 
 std::string format_oracle_table(const OracleComparison& comparison);
 // `summary_json` is format_summary_json's object; returns it with an "oracle" member added.

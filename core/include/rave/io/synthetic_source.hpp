@@ -67,10 +67,12 @@ synthetic::ScanSpec synthetic_scan_spec(const SyntheticSequence& sequence, uint3
 // True for the hard scenarios, made by synthetic::make_scene_scan (synthetic_scene_spec);
 // the others by synthetic::make_scan (synthetic_scan_spec, which refuses a scene scenario).
 bool is_scene_scenario(std::string_view name);
-synthetic::SceneSpec synthetic_scene_spec(const SyntheticSequence& sequence, uint32_t k, double& stamp);
+synthetic::SceneSpec synthetic_scene_spec(const SyntheticSequence& sequence, uint32_t k,
+                                          double& stamp);
 
 // Scan k of any scenario with its labels and truth, as the source delivers it.
-synthetic::LabeledScan synthetic_sequence_scan(const SyntheticSequence& sequence, uint32_t k, double& stamp);
+synthetic::LabeledScan synthetic_sequence_scan(const SyntheticSequence& sequence, uint32_t k,
+                                               double& stamp);
 
 std::unique_ptr<ScanSource> open_synthetic(std::string_view spec, const SourceOptions& options);
 

@@ -39,7 +39,7 @@ namespace rave {
 struct Mode {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // of the velocity (the z row/column
-                                                              // is ignored in 2-D)
+                                                             // is ignored in 2-D)
   double log_likelihood = 0.0;  // consensus log-likelihood; comparable among one scan's modes
   uint32_t inliers = 0;
 };
@@ -61,9 +61,9 @@ struct ModeSelectionOptions {
 void validate(const ModeSelectionOptions& options);
 
 enum class ModeDecision : uint8_t {
-  initialised,     // first scan or after a gap: the best consensus mode starts the track
-  accepted,        // the mode with the best combined evidence, inside the gate
-  relocked,        // `relock_scans` refused scans agreed with each other: the track follows them
+  initialised,  // first scan or after a gap: the best consensus mode starts the track
+  accepted,     // the mode with the best combined evidence, inside the gate
+  relocked,     // `relock_scans` refused scans agreed with each other: the track follows them
   refused_no_consistent_mode,
   refused_few_inliers,
   refused_no_modes,
@@ -73,8 +73,8 @@ const char* decision_name(ModeDecision decision);
 
 struct ModeChoice {
   ModeDecision decision = ModeDecision::refused_no_modes;
-  int mode = -1;       // index into the scan's modes; -1 when refused
-  std::string reason;  // why, when refused
+  int mode = -1;                 // index into the scan's modes; -1 when refused
+  std::string reason;            // why, when refused
   double innovation_chi2 = 0.0;  // of the chosen mode (0 for initialised / relocked)
   // The filter's estimate after this scan (the prediction when refused) and its covariance
   // (in 2-D, the z row and column carry no meaning).
@@ -106,7 +106,8 @@ class ModeSelector {
  private:
   ModeChoice initialise(double stamp, std::span<const Mode> modes, ModeDecision decision);
   bool challenge(double stamp, std::span<const Mode> modes);
-  ModeChoice refuse(double stamp, std::span<const Mode> modes, ModeDecision decision, std::string reason);
+  ModeChoice refuse(double stamp, std::span<const Mode> modes, ModeDecision decision,
+                    std::string reason);
   void remember_acceleration(const Mode& mode, double dt);
   double chi2(const Eigen::Vector3d& innovation, const Eigen::Matrix3d& covariance) const;
   int dims() const { return options_.dimensions; }
