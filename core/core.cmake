@@ -7,6 +7,7 @@ add_library(rave_core STATIC
   src/experiment/run_sequence.cpp
   src/experiment/runner.cpp
   src/experiment/schema.cpp
+  src/eval/oracle.cpp
   src/io/atomic_file.cpp
   src/io/bin_source.cpp
   src/io/csv.cpp
@@ -17,6 +18,7 @@ add_library(rave_core STATIC
   src/io/synthetic_source.cpp
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp
+  src/pipeline/mode_selection.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/zero_velocity.cpp
   src/plugins/loader.cpp)

@@ -7,6 +7,7 @@
 #include "args.hpp"
 #include "rave/config.hpp"
 #include "rave/experiment/run_sequence.hpp"
+#include "rave/eval/oracle.hpp"
 #include "rave/io/atomic_file.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
@@ -39,6 +40,8 @@ constexpr const char* kUsage =
     "                     the bag's only such topic, 'none' for none)\n"
     "  --truth-out FILE   write the sequence's ground truth in the radar frame\n"
     "                     (stamp,vx,vy,vz, what rave eval --truth reads)\n"
+    "  --oracle-out FILE  write the oracle (LS on the truly static detections, needs labels:\n"
+    "                     synthetic: sequences) as estimates, what rave eval --oracle reads\n"
     "  --quiet            no summary on stderr\n";
 
 // --inliers: stamp,detection,inlier[,label] per detection, the header chosen by the first scan.
@@ -95,6 +98,15 @@ void open_truth_file(const Args& args, const io::ScanSource& source,
   out->write(io::format_truth_csv(*source.truth()));
 }
 
+// --oracle-out: least squares on the truly static detections, which needs the scans' labels.
+void write_oracle(const Scan& scan, const std::string& scans_path, io::AtomicFile& out) {
+  if (!scan.has_labels()) {
+    throw InputError(scans_path + ": --oracle-out: expected static/moving labels in the scans "
+                     "(synthetic: sequences have them), found none");
+  }
+  out.write(io::format_estimate(oracle_estimate(scan), {}));
+}
+
 void print_summary(const SequenceRun& run, const io::ScanSource& source, double seconds,
                    const std::string& out_path) {
   for (const std::string& note : source.notes()) {
@@ -113,7 +125,7 @@ void print_summary(const SequenceRun& run, const io::ScanSource& source, double 
 int run_estimate(int argc, char** argv) {
   const Args args(argc, argv, 2,
                   {"--config", "--scans", "--out", "--inliers", "--topic", "--fields",
-                   "--truth-topic", "--truth-out"},
+                   "--truth-topic", "--truth-out", "--oracle-out"},
                   {"--stats", "--skip-bad-rows", "--quiet"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
@@ -137,13 +149,20 @@ int run_estimate(int argc, char** argv) {
   out.write(io::estimates_header(columns));
   std::optional<InlierWriter> inliers;
   if (args.has("--inliers")) inliers.emplace(args.value("--inliers"));
+  std::optional<io::AtomicFile> oracle_out;
+  if (args.has("--oracle-out")) {
+    oracle_out.emplace(args.value("--oracle-out"));
+    oracle_out->write(io::estimates_header({}));
+  }
   const SequenceRun run =
       run_sequence(pipeline, *source, [&](const Scan& scan, const ScanEstimate& e) {
         out.write(io::format_estimate(e, columns));
         if (inliers) inliers->write(scan, e);
+        if (oracle_out) write_oracle(scan, scans_path, *oracle_out);
       });
   out.commit();
   if (truth_out) truth_out->commit();
+  if (oracle_out) oracle_out->commit();
   if (inliers) inliers->commit();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -29,6 +29,7 @@ struct EstimateRow {
   EstimateStatus status = EstimateStatus::failed;
   Eigen::Vector3d velocity = Eigen::Vector3d::Constant(NAN);
   bool vz_observable = true;  // false when sigma_vz is empty (a 2-D estimate)
+  Eigen::Vector3d sigma = Eigen::Vector3d::Constant(NAN);  // NaN where the column is empty
 };
 
 // The status named as in the file (status_name's spelling); nullopt for any other text.
