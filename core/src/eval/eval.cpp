@@ -100,8 +100,8 @@ double InlierScore::recall() const {
 std::string format_summary_table(const EvalSummary& s) {
   auto row = [](const char* name, const Eigen::Vector3d& v) {
     char line[128];
-    std::snprintf(line, sizeof line, "%-6s %8s %8s %8s  m/s\n", name, format_score(v.x()).c_str(),
-                  format_score(v.y()).c_str(), format_score(v.z()).c_str());
+    std::snprintf(line, sizeof line, "%-6s %8s %8s %8s  m/s\n", name, number(v.x()).c_str(),
+                  number(v.y()).c_str(), number(v.z()).c_str());
     return std::string(line);
   };
   std::string out = "           vx       vy       vz\n" + row("RMSE", s.errors.rmse) + row("MAE", s.errors.mae);
@@ -109,7 +109,7 @@ std::string format_summary_table(const EvalSummary& s) {
   std::snprintf(line, sizeof line,
                 "speed RMSE %s m/s\ncoverage %.1f %% (%zu emitted of %zu truth rows; %zu scored)\n"
                 "status: %zu ok, %zu zero_velocity, %zu rejected, %zu failed\n",
-                format_score(s.speed_rmse).c_str(), 100.0 * s.coverage, s.emitted, s.truth_rows,
+                number(s.speed_rmse).c_str(), 100.0 * s.coverage, s.emitted, s.truth_rows,
                 s.scored, s.ok, s.zero_velocity, s.rejected, s.failed);
   out += line;
   if (!s.errors.vz_observable) out += "vz: not observable (2-D estimates), not scored\n";
@@ -118,12 +118,12 @@ std::string format_summary_table(const EvalSummary& s) {
 
 std::string format_summary_json(const EvalSummary& s) {
   auto vec = [](const Eigen::Vector3d& v) {
-    return "{\"vx\": " + format_score_json(v.x()) + ", \"vy\": " + format_score_json(v.y()) +
-           ", \"vz\": " + format_score_json(v.z()) + "}";
+    return "{\"vx\": " + json_number(v.x()) + ", \"vy\": " + json_number(v.y()) +
+           ", \"vz\": " + json_number(v.z()) + "}";
   };
   return "{\"rmse\": " + vec(s.errors.rmse) + ", \"mae\": " + vec(s.errors.mae) +
-         ", \"speed_rmse\": " + format_score_json(s.speed_rmse) +
-         ", \"coverage\": " + format_score_json(s.coverage) +
+         ", \"speed_rmse\": " + json_number(s.speed_rmse) +
+         ", \"coverage\": " + json_number(s.coverage) +
          ", \"truth_rows\": " + std::to_string(s.truth_rows) +
          ", \"estimates\": " + std::to_string(s.estimates) +
          ", \"emitted\": " + std::to_string(s.emitted) +
