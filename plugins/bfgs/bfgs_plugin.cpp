@@ -8,6 +8,7 @@
 //
 // Covariance: sdk::robust_covariance at the solution (Gauss-Newton with the IRLS weights).
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,7 +29,6 @@ using rave::sdk::Range;
 // iterations per scan against 6.6 with `identity`, the textbook identity rescaled after the
 // first step, N&W eq. 6.20).
 enum class InitialHessian { loss, identity };
-inline constexpr std::string_view kInitialHessianNames[] = {"loss", "identity"};
 
 struct BfgsSolverOptions {
   rave::sdk::LossSpec loss{rave::sdk::LossKind::cauchy, 0.1, 1.0};
@@ -42,36 +42,62 @@ struct BfgsSolverOptions {
 std::optional<Eigen::MatrixXd> inverse_if_positive_definite(const Eigen::Matrix3d& h, int dims) {
   const auto [lo, hi] = rave::sdk::eigenvalue_range(h, dims);
   if (!(lo > 0.0) || !(hi / lo < 1e12)) return std::nullopt;
-  if (dims == 2) return Eigen::MatrixXd(h.topLeftCorner<2, 2>().inverse());
-  return Eigen::MatrixXd(h.inverse());
+  return Eigen::MatrixXd(rave::sdk::observable_inverse(h, dims).topLeftCorner(dims, dims));
 }
 
-BfgsSolverOptions read_options(ConfigReader& config) {
-  BfgsSolverOptions o;
-  o.loss = rave::sdk::read_loss_spec(config, o.loss);
-  o.weights = rave::sdk::read_weight_mode(config, o.weights);
-  const std::string h0 = config.get_string("initial_hessian", "loss", kInitialHessianNames);
-  o.initial_hessian = h0 == "loss" ? InitialHessian::loss : InitialHessian::identity;
-  rave::bfgs::BfgsOptions& m = o.minimizer;
-  m.max_iterations = static_cast<int>(
-      config.get_int("max_iterations", m.max_iterations, Range::between(1, 100000)));
-  m.gradient_tolerance =
-      config.get_double("gradient_tolerance", m.gradient_tolerance, Range::at_least(0.0));
-  m.function_tolerance =
-      config.get_double("function_tolerance", m.function_tolerance, Range::at_least(0.0));
-  m.parameter_tolerance =
-      config.get_double("parameter_tolerance", m.parameter_tolerance, Range::at_least(0.0));
-  m.line_search.sufficient_decrease = config.get_double(
-      "wolfe_sufficient_decrease", m.line_search.sufficient_decrease, Range{0.0, 0.5, true, true});
-  m.line_search.curvature = config.get_double("wolfe_curvature", m.line_search.curvature,
-                                              Range{0.0, 1.0, true, true});
-  if (!(m.line_search.sufficient_decrease < m.line_search.curvature)) {
-    throw rave::sdk::ConfigError(-1, "keys 'wolfe_sufficient_decrease' and 'wolfe_curvature': "
-                                     "expected 0 < wolfe_sufficient_decrease < wolfe_curvature "
-                                     "< 1 (Nocedal & Wright eq. 3.7)");
+// c1 < c2 (Nocedal & Wright eq. 3.7): the one rule between two keys.
+void validate(const BfgsSolverOptions& o) {
+  const rave::bfgs::LineSearchOptions& l = o.minimizer.line_search;
+  if (!(l.sufficient_decrease < l.curvature)) {
+    throw std::invalid_argument("keys 'wolfe_sufficient_decrease' and 'wolfe_curvature': "
+                                "expected 0 < wolfe_sufficient_decrease < wolfe_curvature "
+                                "< 1 (Nocedal & Wright eq. 3.7)");
   }
-  return o;
 }
+
+using rave::bfgs::BfgsOptions;
+using rave::bfgs::LineSearchOptions;
+using rave::sdk::path;
+
+const rave::sdk::OptionTable<BfgsSolverOptions> kBfgsOptions{
+    rave::sdk::join(
+        rave::sdk::loss_options(&BfgsSolverOptions::loss, &BfgsSolverOptions::weights),
+        {
+            rave::sdk::choice("initial_hessian", &BfgsSolverOptions::initial_hessian,
+                              {{"loss", InitialHessian::loss},
+                               {"identity", InitialHessian::identity}},
+                              "H0 of BFGS: \"loss\" (inverse Hessian of the loss at the start, the "
+                              "IRLS matrix where that is not positive definite) or \"identity\" "
+                              "(rescaled, N&W eq. 6.20)."),
+            rave::sdk::option("max_iterations",
+                              path(&BfgsSolverOptions::minimizer, &BfgsOptions::max_iterations),
+                              Range::between(1, 100000), "Most BFGS iterations; 1 to 100000."),
+            rave::sdk::option("gradient_tolerance",
+                              path(&BfgsSolverOptions::minimizer, &BfgsOptions::gradient_tolerance),
+                              Range::at_least(0.0),
+                              "Stop when the gradient's largest component is at most this; >= 0."),
+            rave::sdk::option("function_tolerance",
+                              path(&BfgsSolverOptions::minimizer, &BfgsOptions::function_tolerance),
+                              Range::at_least(0.0),
+                              "Stop when the cost changes by at most this fraction; >= 0."),
+            rave::sdk::option("parameter_tolerance",
+                              path(&BfgsSolverOptions::minimizer,
+                                   &BfgsOptions::parameter_tolerance),
+                              Range::at_least(0.0),
+                              "Stop when the step is at most this fraction of the velocity "
+                              "[m/s]; >= 0."),
+            rave::sdk::option("wolfe_sufficient_decrease",
+                              path(&BfgsSolverOptions::minimizer, &BfgsOptions::line_search,
+                                   &LineSearchOptions::sufficient_decrease),
+                              Range{0.0, 0.5, true, true},
+                              "c1 of the Wolfe conditions; 0 < c1 < 0.5 and c1 < c2."),
+            rave::sdk::option("wolfe_curvature",
+                              path(&BfgsSolverOptions::minimizer, &BfgsOptions::line_search,
+                                   &LineSearchOptions::curvature),
+                              Range{0.0, 1.0, true, true},
+                              "c2 of the strong Wolfe curvature condition; c1 < c2 < 1."),
+        }),
+    &validate};
 
 rave_termination termination_of(rave::bfgs::BfgsStop stop) {
   switch (stop) {
@@ -86,7 +112,7 @@ rave_termination termination_of(rave::bfgs::BfgsStop stop) {
 
 class BfgsSolver final : public rave::sdk::Solver {
  public:
-  explicit BfgsSolver(ConfigReader& config) : options_(read_options(config)) {}
+  explicit BfgsSolver(ConfigReader& config) : options_(kBfgsOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const int dims = call.dimensions;
@@ -123,26 +149,6 @@ class BfgsSolver final : public rave::sdk::Solver {
 
  private:
   BfgsSolverOptions options_;
-};
-
-inline constexpr rave_option_info kBfgsOptions[] = {
-    RAVE_SDK_LOSS_OPTIONS,
-    rave::sdk::option(RAVE_VALUE_STRING, "initial_hessian", "\"loss\"",
-                      "H0 of BFGS: \"loss\" (inverse Hessian of the loss at the start, the IRLS "
-                      "matrix where that is not positive definite) or \"identity\" (rescaled, "
-                      "N&W eq. 6.20)."),
-    rave::sdk::option(RAVE_VALUE_INT, "max_iterations", "200",
-                      "Most BFGS iterations; 1 to 100000."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "gradient_tolerance", "1e-10",
-                      "Stop when the gradient's largest component is at most this; >= 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "function_tolerance", "1e-14",
-                      "Stop when the cost changes by at most this fraction; >= 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "parameter_tolerance", "1e-12",
-                      "Stop when the step is at most this fraction of the velocity [m/s]; >= 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "wolfe_sufficient_decrease", "1e-4",
-                      "c1 of the Wolfe conditions; 0 < c1 < 0.5 and c1 < c2."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "wolfe_curvature", "0.9",
-                      "c2 of the strong Wolfe curvature condition; c1 < c2 < 1."),
 };
 
 }  // namespace

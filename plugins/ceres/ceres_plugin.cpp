@@ -32,23 +32,23 @@ struct CeresSolverOptions {
   double parameter_tolerance = 1e-12;  // Ceres: |step| <= tol (|x| + tol)
 };
 
-inline constexpr std::string_view kMinimizers[] = {"trust_region", "line_search"};
-
-CeresSolverOptions read_options(ConfigReader& config) {
-  CeresSolverOptions o;
-  o.loss = rave::sdk::read_loss_spec(config, o.loss);
-  o.weights = rave::sdk::read_weight_mode(config, o.weights);
-  o.line_search = config.get_string("minimizer", "trust_region", kMinimizers) == "line_search";
-  o.max_iterations = static_cast<int>(
-      config.get_int("max_iterations", o.max_iterations, Range::between(1, 100000)));
-  o.function_tolerance =
-      config.get_double("function_tolerance", o.function_tolerance, Range::at_least(0.0));
-  o.gradient_tolerance =
-      config.get_double("gradient_tolerance", o.gradient_tolerance, Range::at_least(0.0));
-  o.parameter_tolerance =
-      config.get_double("parameter_tolerance", o.parameter_tolerance, Range::at_least(0.0));
-  return o;
-}
+const rave::sdk::OptionTable<CeresSolverOptions> kCeresOptions{rave::sdk::join(
+    rave::sdk::loss_options(&CeresSolverOptions::loss, &CeresSolverOptions::weights),
+    {
+        rave::sdk::choice("minimizer", &CeresSolverOptions::line_search,
+                          {{"trust_region", false}, {"line_search", true}},
+                          "\"trust_region\" (Levenberg-Marquardt) or \"line_search\" (Ceres' BFGS "
+                          "with a Wolfe line search)."),
+        rave::sdk::option("max_iterations", &CeresSolverOptions::max_iterations,
+                          Range::between(1, 100000), "Most iterations; 1 to 100000."),
+        rave::sdk::option("function_tolerance", &CeresSolverOptions::function_tolerance,
+                          Range::at_least(0.0), "Ceres' relative cost-change tolerance; >= 0."),
+        rave::sdk::option("gradient_tolerance", &CeresSolverOptions::gradient_tolerance,
+                          Range::at_least(0.0),
+                          "Ceres' gradient tolerance (largest component); >= 0."),
+        rave::sdk::option("parameter_tolerance", &CeresSolverOptions::parameter_tolerance,
+                          Range::at_least(0.0), "Ceres' relative step tolerance; >= 0."),
+    })};
 
 // e = doppler + r . v with its Jacobian r (z column absent in 2-D).
 class DopplerResidual final : public ceres::CostFunction {
@@ -78,7 +78,7 @@ class DopplerResidual final : public ceres::CostFunction {
 
 class CeresSolver final : public rave::sdk::Solver {
  public:
-  explicit CeresSolver(ConfigReader& config) : options_(read_options(config)) {}
+  explicit CeresSolver(ConfigReader& config) : options_(kCeresOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
@@ -138,20 +138,6 @@ class CeresSolver final : public rave::sdk::Solver {
 
  private:
   CeresSolverOptions options_;
-};
-
-inline constexpr rave_option_info kCeresOptions[] = {
-    RAVE_SDK_LOSS_OPTIONS,
-    rave::sdk::option(RAVE_VALUE_STRING, "minimizer", "\"trust_region\"",
-                      "\"trust_region\" (Levenberg-Marquardt) or \"line_search\" (Ceres' BFGS "
-                      "with a Wolfe line search)."),
-    rave::sdk::option(RAVE_VALUE_INT, "max_iterations", "100", "Most iterations; 1 to 100000."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "function_tolerance", "1e-12",
-                      "Ceres' relative cost-change tolerance; >= 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "gradient_tolerance", "1e-12",
-                      "Ceres' gradient tolerance (largest component); >= 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "parameter_tolerance", "1e-12",
-                      "Ceres' relative step tolerance; >= 0."),
 };
 
 }  // namespace

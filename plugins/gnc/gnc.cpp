@@ -18,35 +18,7 @@ void validate(const GncOptions& o) {
   if (!(o.mu_factor > 1.0) || std::isinf(o.mu_factor)) fail("mu_factor", "a value > 1", o.mu_factor);
   if (o.max_iterations < 1) fail("max_iterations", "at least 1", o.max_iterations);
   if (!(o.cost_tolerance > 0.0)) fail("cost_tolerance", "a value > 0", o.cost_tolerance);
-  if (!(o.prior.max_deviation >= 0.0) || std::isinf(o.prior.max_deviation)) {
-    fail("prior_max_deviation", "a finite value >= 0", o.prior.max_deviation);
-  }
-  if (!(o.prior.min_support >= 0.0 && o.prior.min_support <= 1.0)) {
-    fail("prior_min_support", "a value in [0, 1]", o.prior.min_support);
-  }
-}
-
-GncOptions read_options(sdk::ConfigReader& config) {
-  using sdk::Range;
-  GncOptions o;
-  static constexpr std::array<std::string_view, 2> kSurrogates{"tls", "gm"};
-  o.surrogate = config.get_string("surrogate", "tls", kSurrogates) == "gm" ? Surrogate::gm
-                                                                          : Surrogate::tls;
-  o.noise_bound = config.get_double("noise_bound", o.noise_bound, Range::greater_than(0.0));
-  o.mu_factor = config.get_double("mu_factor", o.mu_factor, Range::greater_than(1.0));
-  o.max_iterations = static_cast<uint32_t>(
-      config.get_int("max_iterations", o.max_iterations, Range::between(1, 1e5)));
-  o.cost_tolerance = config.get_double("cost_tolerance", o.cost_tolerance, Range::greater_than(0.0));
-  o.prior.max_deviation =
-      config.get_double("prior_max_deviation", o.prior.max_deviation, Range::at_least(0.0));
-  o.prior.min_support =
-      config.get_double("prior_min_support", o.prior.min_support, Range::between(0.0, 1.0));
-  try {
-    validate(o);
-  } catch (const std::invalid_argument& e) {
-    throw sdk::ConfigError(-1, e.what());
-  }
-  return o;
+  sdk::validate(o.prior);
 }
 
 namespace {
@@ -159,11 +131,7 @@ Gnc::Gnc(const GncOptions& options) : options_(options) { validate(options_); }
 void Gnc::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   const sdk::DopplerProblem& p = call.problem;
   const int dims = call.dimensions;
-  if (p.size() < static_cast<std::size_t>(dims)) {
-    throw sdk::Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
-                     "gnc: " + std::to_string(p.size()) + " detections, " + std::to_string(dims) +
-                         "-D needs at least " + std::to_string(dims));
-  }
+  sdk::require_detections("gnc", call, static_cast<std::size_t>(dims), "least-squares start");
   const std::vector<double> ones(p.size(), 1.0);
   const std::optional<Eigen::Vector3d> ls = weighted_ls(p, ones);
   if (!ls) {
@@ -172,9 +140,8 @@ void Gnc::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   }
   GncRun run = run_gnc(p, options_, *ls);
   uint32_t iterations = run.iterations;
-  auto distance = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    const Eigen::Vector3d d = a - b;
-    return std::sqrt(d.x() * d.x() + d.y() * d.y() + (dims == 3 ? d.z() * d.z() : 0.0));
+  auto distance = [dims](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return sdk::velocity_distance(a, b, dims);
   };
   if (options_.prior.enabled() && call.prior &&
       distance(run.velocity, *call.prior) > options_.prior.max_deviation) {

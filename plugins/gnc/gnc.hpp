@@ -25,9 +25,7 @@
 // within prior_max_deviation and keeps at least prior_min_support of the first run's inliers.
 #pragma once
 
-#include <array>
 #include <limits>
-#include <string_view>
 
 #include "rave/sdk/plugin.hpp"
 #include "rave/sdk/sampling.hpp"
@@ -47,25 +45,35 @@ struct GncOptions {
   bool operator==(const GncOptions&) const = default;
 };
 
+// Throws std::invalid_argument naming the bad field by its config key.
 void validate(const GncOptions& options);
-GncOptions read_options(sdk::ConfigReader& config);
 
-inline constexpr rave_option_info kGncOptions[] = {
-    sdk::option(RAVE_VALUE_STRING, "surrogate", "\"tls\"",
-                "Robust loss: \"tls\" (truncated least squares) or \"gm\" (Geman-McClure)."),
-    sdk::option(RAVE_VALUE_DOUBLE, "noise_bound", "0.15",
-                "cbar: largest inlier residual |doppler + r.v| [m/s], > 0."),
-    sdk::option(RAVE_VALUE_DOUBLE, "mu_factor", "1.4",
-                "Factor of the mu schedule per iteration, > 1."),
-    sdk::option(RAVE_VALUE_INT, "max_iterations", "100",
-                "Most weighted least-squares iterations, in [1, 100000]."),
-    sdk::option(RAVE_VALUE_DOUBLE, "cost_tolerance", "1e-06",
-                "Stop when the relative change of the weighted cost is below this, > 0."),
-    sdk::option(RAVE_VALUE_DOUBLE, "prior_max_deviation", "0",
-                "Prior rescue: largest distance [m/s] from the prior; 0 turns it off."),
-    sdk::option(RAVE_VALUE_DOUBLE, "prior_min_support", "0.5",
-                "Prior rescue: least inlier count as a fraction of the LS-started run's, in [0, 1]."),
-};
+// Every key of the plugin: its field in GncOptions (whose initializer is the default), type,
+// range and help; read() ends with validate().
+inline const sdk::OptionTable<GncOptions> kGncOptions{
+    {
+        sdk::choice("surrogate", &GncOptions::surrogate,
+                    {{"tls", Surrogate::tls}, {"gm", Surrogate::gm}},
+                    "Robust loss: \"tls\" (truncated least squares) or \"gm\" (Geman-McClure)."),
+        sdk::option("noise_bound", &GncOptions::noise_bound, sdk::Range::greater_than(0.0),
+                    "cbar: largest inlier residual |doppler + r.v| [m/s], > 0."),
+        sdk::option("mu_factor", &GncOptions::mu_factor, sdk::Range::greater_than(1.0),
+                    "Factor of the mu schedule per iteration, > 1."),
+        sdk::option("max_iterations", &GncOptions::max_iterations, sdk::Range::between(1, 1e5),
+                    "Most weighted least-squares iterations, in [1, 100000]."),
+        sdk::option("cost_tolerance", &GncOptions::cost_tolerance, sdk::Range::greater_than(0.0),
+                    "Stop when the relative change of the weighted cost is below this, > 0."),
+        sdk::option("prior_max_deviation",
+                    sdk::path(&GncOptions::prior, &sdk::PriorOptions::max_deviation),
+                    sdk::Range::at_least(0.0),
+                    "Prior rescue: largest distance [m/s] from the prior; 0 turns it off."),
+        sdk::option("prior_min_support",
+                    sdk::path(&GncOptions::prior, &sdk::PriorOptions::min_support),
+                    sdk::Range::between(0.0, 1.0),
+                    "Prior rescue: least inlier count as a fraction of the LS-started run's, in "
+                    "[0, 1]."),
+    },
+    &validate};
 
 // One GNC run from a starting velocity.
 struct GncRun {
@@ -85,7 +93,7 @@ GncRun run_gnc(const sdk::DopplerProblem& problem, const GncOptions& options,
 
 class Gnc final : public sdk::OutlierRejector {
  public:
-  explicit Gnc(sdk::ConfigReader& config) : Gnc(read_options(config)) {}
+  explicit Gnc(sdk::ConfigReader& config) : Gnc(kGncOptions.read(config)) {}
   explicit Gnc(const GncOptions& options);
 
   void reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) override;

@@ -23,32 +23,23 @@ struct LeastSquaresOptions {
   double max_condition_number = 1e8;  // of H^T W H; beyond it the fit is refused as degenerate
 };
 
-// Reads `loss` only to refuse a robust loss with a message that says where to go instead: a
-// robust loss has no closed form.
-inline void require_l2_loss(ConfigReader& config, const char* plugin_id) {
-  static constexpr std::string_view kOnlyL2[] = {"l2"};
-  try {
-    config.get_string("loss", "l2", kOnlyL2);
-  } catch (const rave::sdk::ConfigError& e) {
-    throw rave::sdk::ConfigError(
-        e.entry_index(), std::string(e.what()) + ": " + plugin_id +
-                             " is a closed form and minimises the L2 loss only; use the bfgs, "
-                             "ceres or nlopt solver for a robust loss");
-  }
-}
-
-LeastSquaresOptions read_options(ConfigReader& config) {
-  LeastSquaresOptions o;
-  require_l2_loss(config, "ls");
-  o.weights = rave::sdk::read_weight_mode(config, o.weights);
-  o.max_condition_number = config.get_double("max_condition_number", o.max_condition_number,
-                                             rave::sdk::Range::at_least(1.0));
-  return o;
-}
+const rave::sdk::OptionTable<LeastSquaresOptions> kLeastSquaresOptions{{
+    rave::sdk::closed_form_loss_option<LeastSquaresOptions>(
+        "ls", "Loss to minimise; a closed form exists for \"l2\" only, which is the one value "
+              "accepted."),
+    rave::sdk::weights_option(&LeastSquaresOptions::weights,
+                              "Per-detection weights: \"none\" (LS) or \"snr\" (WLS: SNR [dB] "
+                              "divided by its mean over the inliers)."),
+    rave::sdk::option("max_condition_number", &LeastSquaresOptions::max_condition_number,
+                      rave::sdk::Range::at_least(1.0),
+                      "Largest condition number of H^T W H accepted before the fit is refused "
+                      "as degenerate; >= 1."),
+}};
 
 class LeastSquaresSolver final : public rave::sdk::Solver {
  public:
-  explicit LeastSquaresSolver(ConfigReader& config) : options_(read_options(config)) {}
+  explicit LeastSquaresSolver(ConfigReader& config)
+      : options_(kLeastSquaresOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
@@ -81,18 +72,6 @@ class LeastSquaresSolver final : public rave::sdk::Solver {
 
  private:
   LeastSquaresOptions options_;
-};
-
-inline constexpr rave_option_info kLeastSquaresOptions[] = {
-    rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"l2\"",
-                      "Loss to minimise; a closed form exists for \"l2\" only, which is the one "
-                      "value accepted."),
-    rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",
-                      "Per-detection weights: \"none\" (LS) or \"snr\" (WLS: SNR [dB] divided by "
-                      "its mean over the inliers)."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "max_condition_number", "1e8",
-                      "Largest condition number of H^T W H accepted before the fit is refused "
-                      "as degenerate; >= 1."),
 };
 
 }  // namespace

@@ -1,2 +1,3 @@
-rave_add_plugin(mlesac SOURCES plugin.cpp mlesac.cpp)
-target_include_directories(rave_plugin_mlesac PRIVATE "${PROJECT_SOURCE_DIR}")
+# The entry point (plugin.cpp) in the module; the estimator (mlesac.cpp) compiled once into
+# rave::plugin_mlesac, which the module and the tests in tests/rejectors link.
+rave_add_plugin(mlesac SOURCES plugin.cpp LOGIC mlesac.cpp)

@@ -21,66 +21,91 @@
 
 namespace rave::plugins::mlesac {
 
+// One field per key. The stopping rule is kept as the keys say it (`iterations` is the exact
+// hypothesis count when adaptive = false, the cap when true) and turned into the sampling loop's
+// options by sampling().
 struct MlesacOptions {
   double sigma = 0.075;  // [m/s] inlier Doppler noise
+  uint32_t iterations = 300;  // the RAVE paper's code draws 300 hypotheses exactly
+  bool adaptive = false;
+  double success_probability = 0.99999;
+  uint32_t min_iterations = 0;  // when adaptive
   uint32_t em_iterations = 5;
+  sdk::LocalOptimizationOptions local_optimization;
   double min_sample_determinant = 1e-3;
-  sdk::SamplingOptions sampling = default_sampling();
+  sdk::PriorOptions prior;
 
-  // 300 hypotheses exactly, as the RAVE paper's code draws.
-  static sdk::SamplingOptions default_sampling() {
+  // A fixed count is min = max = iterations: the loop's count then ignores the confidence.
+  sdk::SamplingOptions sampling() const {
     sdk::SamplingOptions s;
-    s.stopping.adaptive = false;
-    s.stopping.min_iterations = 300;
-    s.stopping.max_iterations = 300;
+    s.stopping.adaptive = adaptive;
+    s.stopping.success_probability = success_probability;
+    s.stopping.max_iterations = iterations;
+    s.stopping.min_iterations = adaptive ? min_iterations : iterations;
+    s.local_optimization = local_optimization;
+    s.prior = prior;
     return s;
   }
 
   bool operator==(const MlesacOptions&) const = default;
 };
 
+// Throws std::invalid_argument naming the bad field by its config key.
 void validate(const MlesacOptions& options);
-MlesacOptions read_options(sdk::ConfigReader& config);
 
 // The Doppler span floor: a scan whose Doppler values are (nearly) all equal would give a
 // uniform outlier density above the Gaussian peak; 6 sigma keeps the mixture meaningful.
 double outlier_span(const sdk::DopplerProblem& problem, double sigma);
 
-// `iterations` is the exact hypothesis count when adaptive = false, the cap when true.
-inline constexpr rave_option_info kMlesacOptions[] = {
-    sdk::option(RAVE_VALUE_DOUBLE, "sigma", "0.075",
-                "Standard deviation of the inlier Doppler noise [m/s], > 0."),
-    sdk::option(RAVE_VALUE_INT, "iterations", "300",
-                "Hypotheses drawn (exactly when adaptive = false, at most when true), in [1, 1000000]."),
-    sdk::option(RAVE_VALUE_BOOL, "adaptive", "false",
-                "Stop early once success_probability is reached for the best support so far."),
-    sdk::option(RAVE_VALUE_DOUBLE, "success_probability", "0.99999",
-                "Confidence used when adaptive = true, in (0, 1)."),
-    sdk::option(RAVE_VALUE_INT, "min_iterations", "0",
-                "Fewest hypotheses when adaptive = true, in [0, iterations]."),
-    sdk::option(RAVE_VALUE_INT, "em_iterations", "5",
-                "EM steps estimating the inlier fraction per hypothesis, in [1, 100]."),
-    sdk::option(RAVE_VALUE_BOOL, "local_optimization", "false",
-                "Refit each new best on its inliers and rescore."),
-    sdk::option(RAVE_VALUE_INT, "lo_iterations", "5",
-                "Refit-and-rescore rounds per new best, in [1, 100]."),
-    sdk::option(RAVE_VALUE_DOUBLE, "min_sample_determinant", "0.001",
-                "Minimal samples with a smaller |det| of their directions are skipped, >= 0."),
-    sdk::option(RAVE_VALUE_DOUBLE, "prior_max_deviation", "0",
-                "Prior rescue: largest distance [m/s] from the prior; 0 turns it off."),
-    sdk::option(RAVE_VALUE_DOUBLE, "prior_min_support", "0.5",
-                "Prior rescue: least support as a fraction of the best hypothesis', in [0, 1]."),
-};
+// Every key of the plugin: its field in MlesacOptions (whose initializer is the default), type,
+// range and help; read() ends with validate().
+inline const sdk::OptionTable<MlesacOptions> kMlesacOptions{
+    {
+        sdk::option("sigma", &MlesacOptions::sigma, sdk::Range::greater_than(0.0),
+                    "Standard deviation of the inlier Doppler noise [m/s], > 0."),
+        sdk::option("iterations", &MlesacOptions::iterations, sdk::Range::between(1, 1e6),
+                    "Hypotheses drawn (exactly when adaptive = false, at most when true), in [1, "
+                    "1000000]."),
+        sdk::option("adaptive", &MlesacOptions::adaptive,
+                    "Stop early once success_probability is reached for the best support so far."),
+        sdk::option("success_probability", &MlesacOptions::success_probability,
+                    {0.0, 1.0, true, true}, "Confidence used when adaptive = true, in (0, 1)."),
+        sdk::option("min_iterations", &MlesacOptions::min_iterations, sdk::Range::between(0, 1e6),
+                    "Fewest hypotheses when adaptive = true, in [0, iterations]."),
+        sdk::option("em_iterations", &MlesacOptions::em_iterations, sdk::Range::between(1, 100),
+                    "EM steps estimating the inlier fraction per hypothesis, in [1, 100]."),
+        sdk::option("local_optimization",
+                    sdk::path(&MlesacOptions::local_optimization,
+                              &sdk::LocalOptimizationOptions::enabled),
+                    "Refit each new best on its inliers and rescore."),
+        sdk::option("lo_iterations",
+                    sdk::path(&MlesacOptions::local_optimization,
+                              &sdk::LocalOptimizationOptions::iterations),
+                    sdk::Range::between(1, 100), "Refit-and-rescore rounds per new best, in [1, 100]."),
+        sdk::option("min_sample_determinant", &MlesacOptions::min_sample_determinant,
+                    sdk::Range::at_least(0.0),
+                    "Minimal samples with a smaller |det| of their directions are skipped, >= 0."),
+        sdk::option("prior_max_deviation",
+                    sdk::path(&MlesacOptions::prior, &sdk::PriorOptions::max_deviation),
+                    sdk::Range::at_least(0.0),
+                    "Prior rescue: largest distance [m/s] from the prior; 0 turns it off."),
+        sdk::option("prior_min_support",
+                    sdk::path(&MlesacOptions::prior, &sdk::PriorOptions::min_support),
+                    sdk::Range::between(0.0, 1.0),
+                    "Prior rescue: least support as a fraction of the best hypothesis', in [0, 1]."),
+    },
+    &validate};
 
 class Mlesac final : public sdk::OutlierRejector {
  public:
-  explicit Mlesac(sdk::ConfigReader& config) : Mlesac(read_options(config)) {}
+  explicit Mlesac(sdk::ConfigReader& config) : Mlesac(kMlesacOptions.read(config)) {}
   explicit Mlesac(const MlesacOptions& options);
 
   void reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) override;
 
  private:
   MlesacOptions options_;
+  sdk::SamplingOptions sampling_;  // options_.sampling(), made once
 };
 
 }  // namespace rave::plugins::mlesac

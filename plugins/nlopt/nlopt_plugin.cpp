@@ -21,9 +21,6 @@ namespace {
 using rave::sdk::ConfigReader;
 using rave::sdk::Range;
 
-inline constexpr std::string_view kAlgorithms[] = {"LD_LBFGS", "LD_SLSQP", "LN_BOBYQA",
-                                                   "LN_NELDERMEAD"};
-
 struct NloptSolverOptions {
   rave::sdk::LossSpec loss{rave::sdk::LossKind::cauchy, 0.1, 1.0};
   rave::sdk::WeightMode weights = rave::sdk::WeightMode::none;
@@ -34,27 +31,30 @@ struct NloptSolverOptions {
   double initial_step = 0.5;  // [m/s], the first simplex / trust region of the derivative-free
 };
 
-nlopt_algorithm algorithm_from_name(const std::string& name) {
-  if (name == "LD_SLSQP") return NLOPT_LD_SLSQP;
-  if (name == "LN_BOBYQA") return NLOPT_LN_BOBYQA;
-  if (name == "LN_NELDERMEAD") return NLOPT_LN_NELDERMEAD;
-  return NLOPT_LD_LBFGS;
-}
-
-NloptSolverOptions read_options(ConfigReader& config) {
-  NloptSolverOptions o;
-  o.loss = rave::sdk::read_loss_spec(config, o.loss);
-  o.weights = rave::sdk::read_weight_mode(config, o.weights);
-  o.algorithm = algorithm_from_name(config.get_string("algorithm", "LD_LBFGS", kAlgorithms));
-  o.function_tolerance =
-      config.get_double("function_tolerance", o.function_tolerance, Range::at_least(0.0));
-  o.parameter_tolerance =
-      config.get_double("parameter_tolerance", o.parameter_tolerance, Range::at_least(0.0));
-  o.max_evaluations = static_cast<int>(
-      config.get_int("max_evaluations", o.max_evaluations, Range::between(1, 10000000)));
-  o.initial_step = config.get_double("initial_step", o.initial_step, Range::greater_than(0.0));
-  return o;
-}
+const rave::sdk::OptionTable<NloptSolverOptions> kNloptOptions{rave::sdk::join(
+    rave::sdk::loss_options(&NloptSolverOptions::loss, &NloptSolverOptions::weights),
+    {
+        rave::sdk::choice("algorithm", &NloptSolverOptions::algorithm,
+                          {{"LD_LBFGS", NLOPT_LD_LBFGS},
+                           {"LD_SLSQP", NLOPT_LD_SLSQP},
+                           {"LN_BOBYQA", NLOPT_LN_BOBYQA},
+                           {"LN_NELDERMEAD", NLOPT_LN_NELDERMEAD}},
+                          "NLopt algorithm: LD_LBFGS, LD_SLSQP (with gradient), LN_BOBYQA or "
+                          "LN_NELDERMEAD (derivative-free)."),
+        rave::sdk::option("function_tolerance", &NloptSolverOptions::function_tolerance,
+                          Range::at_least(0.0),
+                          "NLopt ftol_rel: stop when the cost changes by at most this fraction; "
+                          ">= 0."),
+        rave::sdk::option("parameter_tolerance", &NloptSolverOptions::parameter_tolerance,
+                          Range::at_least(0.0),
+                          "NLopt xtol_rel: stop when the step is at most this fraction of the "
+                          "velocity; >= 0."),
+        rave::sdk::option("max_evaluations", &NloptSolverOptions::max_evaluations,
+                          Range::between(1, 10000000), "Most objective evaluations; 1 to 10000000."),
+        rave::sdk::option("initial_step", &NloptSolverOptions::initial_step,
+                          Range::greater_than(0.0),
+                          "First step of the derivative-free algorithms [m/s]; > 0."),
+    })};
 
 struct ObjectiveContext {
   const rave::sdk::RobustObjective* objective;
@@ -83,7 +83,7 @@ struct NloptHandle {
 
 class NloptSolver final : public rave::sdk::Solver {
  public:
-  explicit NloptSolver(ConfigReader& config) : options_(read_options(config)) {}
+  explicit NloptSolver(ConfigReader& config) : options_(kNloptOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
@@ -126,22 +126,6 @@ class NloptSolver final : public rave::sdk::Solver {
 
  private:
   NloptSolverOptions options_;
-};
-
-inline constexpr rave_option_info kNloptOptions[] = {
-    RAVE_SDK_LOSS_OPTIONS,
-    rave::sdk::option(RAVE_VALUE_STRING, "algorithm", "\"LD_LBFGS\"",
-                      "NLopt algorithm: LD_LBFGS, LD_SLSQP (with gradient), LN_BOBYQA or "
-                      "LN_NELDERMEAD (derivative-free)."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "function_tolerance", "1e-14",
-                      "NLopt ftol_rel: stop when the cost changes by at most this fraction; >= 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "parameter_tolerance", "1e-12",
-                      "NLopt xtol_rel: stop when the step is at most this fraction of the "
-                      "velocity; >= 0."),
-    rave::sdk::option(RAVE_VALUE_INT, "max_evaluations", "2000",
-                      "Most objective evaluations; 1 to 10000000."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "initial_step", "0.5",
-                      "First step of the derivative-free algorithms [m/s]; > 0."),
 };
 
 }  // namespace

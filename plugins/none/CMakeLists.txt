@@ -1,2 +1,3 @@
-rave_add_plugin(none SOURCES plugin.cpp none.cpp)
-target_include_directories(rave_plugin_none PRIVATE "${PROJECT_SOURCE_DIR}")
+# The entry point (plugin.cpp) in the module; the estimator (none.cpp) compiled once into
+# rave::plugin_none, which the module and the tests in tests/rejectors link.
+rave_add_plugin(none SOURCES plugin.cpp LOGIC none.cpp)

@@ -6,12 +6,8 @@ namespace rave::plugins::none {
 
 void NoRejection::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   const sdk::DopplerProblem& p = call.problem;
-  if (p.size() < static_cast<std::size_t>(call.dimensions)) {
-    throw sdk::Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
-                     "none: " + std::to_string(p.size()) + " detections, " +
-                         std::to_string(call.dimensions) + "-D least squares needs at least " +
-                         std::to_string(call.dimensions));
-  }
+  sdk::require_detections("none", call, static_cast<std::size_t>(call.dimensions),
+                          "least-squares fit");
   sdk::NormalEquations ne;
   for (std::size_t i = 0; i < p.size(); ++i) ne.add(p, i);
   const std::optional<Eigen::Vector3d> v = sdk::solve_normal_equations(ne, call.dimensions);

@@ -1,3 +1,3 @@
-rave_add_plugin(ransac SOURCES plugin.cpp ransac.cpp)
-# The sources include "plugins/ransac/ransac.hpp" so that tests see the same path.
-target_include_directories(rave_plugin_ransac PRIVATE "${PROJECT_SOURCE_DIR}")
+# The entry point (plugin.cpp) in the module; the estimator (ransac.cpp) compiled once into
+# rave::plugin_ransac, which the module and the tests in tests/rejectors link.
+rave_add_plugin(ransac SOURCES plugin.cpp LOGIC ransac.cpp)

@@ -33,43 +33,71 @@ struct RansacOptions {
 // Throws std::invalid_argument naming the bad field by its config key.
 void validate(const RansacOptions& options);
 
-// Reads every key of kRansacOptions (ranges checked by the reader), then validate().
-RansacOptions read_options(sdk::ConfigReader& config);
-
-// Keep in step with read_options: same keys, same defaults (a test checks it).
-inline constexpr rave_option_info kRansacOptions[] = {
-    sdk::option(RAVE_VALUE_DOUBLE, "inlier_threshold", "0.15",
-                "Inlier bound on |doppler + r.v| [m/s], > 0."),
-    sdk::option(RAVE_VALUE_DOUBLE, "success_probability", "0.99999",
-                "Probability of drawing at least one all-inlier sample, in (0, 1)."),
-    sdk::option(RAVE_VALUE_DOUBLE, "outlier_ratio", "0.5",
-                "Assumed outlier ratio that fixes the sample count when adaptive = false, in [0, 1)."),
-    sdk::option(RAVE_VALUE_INT, "min_iterations", "0",
-                "Fewest minimal samples drawn, in [0, max_iterations]."),
-    sdk::option(RAVE_VALUE_INT, "max_iterations", "1000",
-                "Most minimal samples drawn, in [1, 1000000]."),
-    sdk::option(RAVE_VALUE_BOOL, "adaptive", "true",
-                "Update the needed sample count from the best support found so far."),
-    sdk::option(RAVE_VALUE_BOOL, "local_optimization", "false",
-                "LO-RANSAC: refit each new best on its inliers and rescore."),
-    sdk::option(RAVE_VALUE_INT, "lo_iterations", "5",
-                "Refit-and-rescore rounds per new best when local_optimization is on, in [1, 100]."),
-    sdk::option(RAVE_VALUE_STRING, "score", "\"count\"",
-                "Hypothesis score: \"count\" (RANSAC) or \"msac\" (truncated quadratic)."),
-    sdk::option(RAVE_VALUE_DOUBLE, "min_sample_determinant", "0.001",
-                "Minimal samples whose direction matrix has a smaller |det| are skipped as "
-                "degenerate, >= 0."),
-    sdk::option(RAVE_VALUE_DOUBLE, "prior_max_deviation", "0",
-                "Prior rescue: largest distance [m/s] from the prior of a rescued hypothesis; "
-                "0 turns the rescue off."),
-    sdk::option(RAVE_VALUE_DOUBLE, "prior_min_support", "0.5",
-                "Prior rescue: least support of the rescued hypothesis as a fraction of the "
-                "best one's, in [0, 1]."),
-};
+// Every key of the plugin: its field in RansacOptions (whose initializer is the default), type,
+// range and help; read() ends with validate().
+inline const sdk::OptionTable<RansacOptions> kRansacOptions{
+    {
+        sdk::option("inlier_threshold", &RansacOptions::inlier_threshold,
+                    sdk::Range::greater_than(0.0), "Inlier bound on |doppler + r.v| [m/s], > 0."),
+        sdk::option("success_probability",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::stopping,
+                              &sdk::StoppingOptions::success_probability),
+                    {0.0, 1.0, true, true},
+                    "Probability of drawing at least one all-inlier sample, in (0, 1)."),
+        sdk::option("outlier_ratio",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::stopping,
+                              &sdk::StoppingOptions::outlier_ratio),
+                    {0.0, 1.0, false, true},
+                    "Assumed outlier ratio that fixes the sample count when adaptive = false, in "
+                    "[0, 1)."),
+        sdk::option("min_iterations",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::stopping,
+                              &sdk::StoppingOptions::min_iterations),
+                    sdk::Range::between(0, 1e6),
+                    "Fewest minimal samples drawn, in [0, max_iterations]."),
+        sdk::option("max_iterations",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::stopping,
+                              &sdk::StoppingOptions::max_iterations),
+                    sdk::Range::between(1, 1e6), "Most minimal samples drawn, in [1, 1000000]."),
+        sdk::option("adaptive",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::stopping,
+                              &sdk::StoppingOptions::adaptive),
+                    "Update the needed sample count from the best support found so far."),
+        sdk::option("local_optimization",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::local_optimization,
+                              &sdk::LocalOptimizationOptions::enabled),
+                    "LO-RANSAC: refit each new best on its inliers and rescore."),
+        sdk::option("lo_iterations",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::local_optimization,
+                              &sdk::LocalOptimizationOptions::iterations),
+                    sdk::Range::between(1, 100),
+                    "Refit-and-rescore rounds per new best when local_optimization is on, in "
+                    "[1, 100]."),
+        sdk::choice("score", &RansacOptions::score,
+                    {{"count", ScoreKind::count}, {"msac", ScoreKind::msac}},
+                    "Hypothesis score: \"count\" (RANSAC) or \"msac\" (truncated quadratic)."),
+        sdk::option("min_sample_determinant", &RansacOptions::min_sample_determinant,
+                    sdk::Range::at_least(0.0),
+                    "Minimal samples whose direction matrix has a smaller |det| are skipped as "
+                    "degenerate, >= 0."),
+        sdk::option("prior_max_deviation",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::prior,
+                              &sdk::PriorOptions::max_deviation),
+                    sdk::Range::at_least(0.0),
+                    "Prior rescue: largest distance [m/s] from the prior of a rescued hypothesis; "
+                    "0 turns the rescue off."),
+        sdk::option("prior_min_support",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::prior,
+                              &sdk::PriorOptions::min_support),
+                    sdk::Range::between(0.0, 1.0),
+                    "Prior rescue: least support of the rescued hypothesis as a fraction of the "
+                    "best one's, in [0, 1]."),
+    },
+    &validate};
 
 class Ransac final : public sdk::OutlierRejector {
  public:
-  explicit Ransac(sdk::ConfigReader& config) : Ransac(read_options(config)) {}
+  explicit Ransac(sdk::ConfigReader& config) : Ransac(kRansacOptions.read(config)) {}
   explicit Ransac(const RansacOptions& options);
 
   void reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) override;

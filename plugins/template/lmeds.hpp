@@ -84,29 +84,49 @@ struct LmedsScore {
   double reported(const rave::sdk::Score& s) const { return s.cost; }
 };
 
-// Reads the options of kLmedsOptions; throws sdk::ConfigError naming the key.
-LmedsOptions read_options(rave::sdk::ConfigReader& config);
+// The rules between the sampling keys (min_iterations <= max_iterations, ...).
+inline void validate(const LmedsOptions& o) { rave::sdk::validate(o.sampling); }
 
-// Keep in step with read_options: same keys, same defaults (rave plugin-check creates the
-// plugin with each of these defaults).
-inline constexpr rave_option_info kLmedsOptions[] = {
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "min_scale", "0.005",
-                      "Floor of the robust scale s [m/s]; inliers have |e| < 2.5 s, > 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "min_sample_determinant", "0.001",
-                      "Subsets whose direction matrix has a smaller |det| are skipped, >= 0."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "success_probability", "0.99999",
-                      "Probability that at least one subset is outlier-free, in (0, 1)."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "outlier_ratio", "0.5",
-                      "Assumed outlier ratio that sets the subset count, in [0, 0.5]."),
-    rave::sdk::option(RAVE_VALUE_INT, "max_iterations", "1000",
-                      "Most subsets drawn, in [1, 1000000]."),
-    rave::sdk::option(RAVE_VALUE_BOOL, "adaptive", "false",
-                      "Update the subset count from the best subset's inlier support."),
-};
+// Every key of the plugin, declared once: its field in LmedsOptions (whose initializer is the
+// default), its range and its help. kLmedsOptions.read(config) fills an LmedsOptions (errors name
+// the key), and the descriptor lists kLmedsOptions with each default written from the struct.
+inline const rave::sdk::OptionTable<LmedsOptions> kLmedsOptions{
+    {
+        rave::sdk::option("min_scale", &LmedsOptions::min_scale,
+                          rave::sdk::Range::greater_than(0.0),
+                          "Floor of the robust scale s [m/s]; inliers have |e| < 2.5 s, > 0."),
+        rave::sdk::option("min_sample_determinant", &LmedsOptions::min_sample_determinant,
+                          rave::sdk::Range::at_least(0.0),
+                          "Subsets whose direction matrix has a smaller |det| are skipped, >= 0."),
+        rave::sdk::option("success_probability",
+                          rave::sdk::path(&LmedsOptions::sampling,
+                                          &rave::sdk::SamplingOptions::stopping,
+                                          &rave::sdk::StoppingOptions::success_probability),
+                          {0.0, 1.0, true, true},
+                          "Probability that at least one subset is outlier-free, in (0, 1)."),
+        // Above 0.5 the median itself is an outlier's residual: LMedS cannot work there.
+        rave::sdk::option("outlier_ratio",
+                          rave::sdk::path(&LmedsOptions::sampling,
+                                          &rave::sdk::SamplingOptions::stopping,
+                                          &rave::sdk::StoppingOptions::outlier_ratio),
+                          rave::sdk::Range::between(0.0, 0.5),
+                          "Assumed outlier ratio that sets the subset count, in [0, 0.5]."),
+        rave::sdk::option("max_iterations",
+                          rave::sdk::path(&LmedsOptions::sampling,
+                                          &rave::sdk::SamplingOptions::stopping,
+                                          &rave::sdk::StoppingOptions::max_iterations),
+                          rave::sdk::Range::between(1, 1e6), "Most subsets drawn, in [1, 1000000]."),
+        rave::sdk::option("adaptive",
+                          rave::sdk::path(&LmedsOptions::sampling,
+                                          &rave::sdk::SamplingOptions::stopping,
+                                          &rave::sdk::StoppingOptions::adaptive),
+                          "Update the subset count from the best subset's inlier support."),
+    },
+    &validate};
 
 class Lmeds final : public rave::sdk::OutlierRejector {
  public:
-  explicit Lmeds(rave::sdk::ConfigReader& config) : options_(read_options(config)) {}
+  explicit Lmeds(rave::sdk::ConfigReader& config) : options_(kLmedsOptions.read(config)) {}
   explicit Lmeds(const LmedsOptions& options) : options_(options) {}
 
   void reject(const rave::sdk::RejectorCall& call, rave::sdk::RejectorResult& result) override;

@@ -31,22 +31,17 @@ struct TotalLeastSquaresOptions {
   double max_condition_number = 1e8;  // of H^T W H, as for ls
 };
 
-TotalLeastSquaresOptions read_options(ConfigReader& config) {
-  TotalLeastSquaresOptions o;
-  static constexpr std::string_view kOnlyL2[] = {"l2"};
-  try {
-    config.get_string("loss", "l2", kOnlyL2);
-  } catch (const rave::sdk::ConfigError& e) {
-    throw rave::sdk::ConfigError(e.entry_index(),
-                                 std::string(e.what()) +
-                                     ": tls is a closed form of the L2 loss only; use the bfgs, "
-                                     "ceres or nlopt solver for a robust loss");
-  }
-  o.weights = rave::sdk::read_weight_mode(config, o.weights);
-  o.max_condition_number = config.get_double("max_condition_number", o.max_condition_number,
-                                             rave::sdk::Range::at_least(1.0));
-  return o;
-}
+const rave::sdk::OptionTable<TotalLeastSquaresOptions> kTotalLeastSquaresOptions{{
+    rave::sdk::closed_form_loss_option<TotalLeastSquaresOptions>(
+        "tls", "Loss; total least squares exists for \"l2\" only, the one value accepted."),
+    rave::sdk::weights_option(&TotalLeastSquaresOptions::weights,
+                              "Per-detection weights: \"none\" (TLS) or \"snr\" (WTLS: rows "
+                              "scaled by sqrt(SNR [dB] / its mean over the inliers))."),
+    rave::sdk::option("max_condition_number", &TotalLeastSquaresOptions::max_condition_number,
+                      rave::sdk::Range::at_least(1.0),
+                      "Largest condition number of H^T W H accepted before the fit is refused "
+                      "as degenerate; >= 1."),
+}};
 
 // The eigenvector of the smallest eigenvalue of A^T A, A = W^(1/2) [H, -doppler] with K - 1
 // observable columns of H (K = dims + 1), padded to 4 entries with 0 (the Doppler component
@@ -84,7 +79,8 @@ Eigen::Vector4d null_vector_of(const rave::sdk::DopplerProblem& p, const std::ve
 
 class TotalLeastSquaresSolver final : public rave::sdk::Solver {
  public:
-  explicit TotalLeastSquaresSolver(ConfigReader& config) : options_(read_options(config)) {}
+  explicit TotalLeastSquaresSolver(ConfigReader& config)
+      : options_(kTotalLeastSquaresOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
@@ -112,18 +108,6 @@ class TotalLeastSquaresSolver final : public rave::sdk::Solver {
 
  private:
   TotalLeastSquaresOptions options_;
-};
-
-inline constexpr rave_option_info kTotalLeastSquaresOptions[] = {
-    rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"l2\"",
-                      "Loss; total least squares exists for \"l2\" only, the one value "
-                      "accepted."),
-    rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",
-                      "Per-detection weights: \"none\" (TLS) or \"snr\" (WTLS: rows scaled by "
-                      "sqrt(SNR [dB] / its mean over the inliers))."),
-    rave::sdk::option(RAVE_VALUE_DOUBLE, "max_condition_number", "1e8",
-                      "Largest condition number of H^T W H accepted before the fit is refused "
-                      "as degenerate; >= 1."),
 };
 
 }  // namespace

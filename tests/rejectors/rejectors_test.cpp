@@ -252,9 +252,9 @@ struct Table {
   CreateFn create;
   std::span<const rave_option_info> options;
 };
-const Table kTables[] = {{"ransac", kRansac, rave::plugins::ransac::kRansacOptions},
-                         {"mlesac", kMlesac, rave::plugins::mlesac::kMlesacOptions},
-                         {"gnc", kGnc, rave::plugins::gnc::kGncOptions}};
+const Table kTables[] = {{"ransac", kRansac, rave::plugins::ransac::kRansacOptions.info()},
+                         {"mlesac", kMlesac, rave::plugins::mlesac::kMlesacOptions.info()},
+                         {"gnc", kGnc, rave::plugins::gnc::kGncOptions.info()}};
 
 // A config that sets every listed option to its listed default.
 Config from_defaults(std::span<const rave_option_info> options) {
@@ -274,23 +274,23 @@ Config from_defaults(std::span<const rave_option_info> options) {
 
 TEST(RejectorConfig, ListedDefaultsAreTheDefaults) {
   using namespace rave::plugins;
-  auto parse = [](auto read, const Config& c) {
+  auto parse = [](const auto& table, const Config& c) {
     const rave_config v = c.view();
     rave::sdk::ConfigReader reader(&v);
-    auto o = read(reader);
+    auto o = table.read(reader);
     reader.finish();
     return o;
   };
   const Config empty;
-  EXPECT_EQ(parse(&ransac::read_options, from_defaults(ransac::kRansacOptions)),
-            parse(&ransac::read_options, empty));
-  EXPECT_EQ(parse(&mlesac::read_options, from_defaults(mlesac::kMlesacOptions)),
-            parse(&mlesac::read_options, empty));
-  EXPECT_EQ(parse(&gnc::read_options, from_defaults(gnc::kGncOptions)),
-            parse(&gnc::read_options, empty));
-  EXPECT_EQ(parse(&ransac::read_options, empty), ransac::RansacOptions{});
-  EXPECT_EQ(parse(&mlesac::read_options, empty), mlesac::MlesacOptions{});
-  EXPECT_EQ(parse(&gnc::read_options, empty), gnc::GncOptions{});
+  EXPECT_EQ(parse(ransac::kRansacOptions, from_defaults(ransac::kRansacOptions.info())),
+            parse(ransac::kRansacOptions, empty));
+  EXPECT_EQ(parse(mlesac::kMlesacOptions, from_defaults(mlesac::kMlesacOptions.info())),
+            parse(mlesac::kMlesacOptions, empty));
+  EXPECT_EQ(parse(gnc::kGncOptions, from_defaults(gnc::kGncOptions.info())),
+            parse(gnc::kGncOptions, empty));
+  EXPECT_EQ(parse(ransac::kRansacOptions, empty), ransac::RansacOptions{});
+  EXPECT_EQ(parse(mlesac::kMlesacOptions, empty), mlesac::MlesacOptions{});
+  EXPECT_EQ(parse(gnc::kGncOptions, empty), gnc::GncOptions{});
 }
 
 TEST(RejectorConfig, UnknownKeyWrongTypeAndOutOfRangeNameTheKey) {

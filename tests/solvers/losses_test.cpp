@@ -189,15 +189,25 @@ rave_config_entry double_entry(const char* key, double value) {
   return e;
 }
 
+// The options struct of a solver that reads the shared loss options.
+struct LossOptions {
+  LossSpec loss{LossKind::cauchy, 0.1, 1.0};
+  rave::sdk::WeightMode weights = rave::sdk::WeightMode::none;
+};
+const rave::sdk::OptionTable<LossOptions> kLossTable{
+    rave::sdk::loss_options(&LossOptions::loss, &LossOptions::weights)};
+
 TEST(Losses, ConfigIsParsedAndBadValuesNameTheirKey) {
   const rave_config_entry good[] = {string_entry("loss", "barron"), double_entry("loss_scale", 0.3),
-                                    double_entry("barron_alpha", -kInf)};
-  rave_config config{sizeof(rave_config), 3, good};
+                                    double_entry("barron_alpha", -kInf),
+                                    string_entry("weights", "snr")};
+  rave_config config{sizeof(rave_config), 4, good};
   rave::sdk::ConfigReader reader(&config);
-  const LossSpec parsed = rave::sdk::read_loss_spec(reader, LossSpec{});
-  EXPECT_EQ(parsed.kind, LossKind::barron);
-  EXPECT_EQ(parsed.scale, 0.3);
-  EXPECT_EQ(parsed.alpha, -kInf);
+  const LossOptions parsed = kLossTable.read(reader);
+  EXPECT_EQ(parsed.loss.kind, LossKind::barron);
+  EXPECT_EQ(parsed.loss.scale, 0.3);
+  EXPECT_EQ(parsed.loss.alpha, -kInf);
+  EXPECT_EQ(parsed.weights, rave::sdk::WeightMode::snr);
   EXPECT_NO_THROW(reader.finish());
 
   const std::pair<rave_config_entry, const char*> bad[] = {
@@ -210,14 +220,35 @@ TEST(Losses, ConfigIsParsedAndBadValuesNameTheirKey) {
     rave_config one{sizeof(rave_config), 1, &entry};
     rave::sdk::ConfigReader r(&one);
     try {
-      (void)rave::sdk::read_loss_spec(r, LossSpec{});
-      (void)rave::sdk::read_weight_mode(r, rave::sdk::WeightMode::none);
+      (void)kLossTable.read(r);
       ADD_FAILURE() << key << " accepted";
     } catch (const rave::sdk::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
       EXPECT_EQ(e.entry_index(), 0);
     }
   }
+}
+
+// The option table lists what the struct's initializers say, as TOML text that reads back to the
+// same value: the struct is the one place a default is written.
+TEST(Losses, OptionTableListsTheStructDefaultsAsToml) {
+  const auto info = kLossTable.info();
+  ASSERT_EQ(info.size(), 4u);
+  EXPECT_STREQ(info[0].key, "loss");
+  EXPECT_EQ(info[0].type, RAVE_VALUE_STRING);
+  EXPECT_STREQ(info[0].default_value, "\"cauchy\"");
+  EXPECT_STREQ(info[1].default_value, "0.1");
+  EXPECT_EQ(info[1].type, RAVE_VALUE_DOUBLE);
+  EXPECT_STREQ(info[2].default_value, "1.0");  // a float in TOML, not the integer 1
+  EXPECT_STREQ(info[3].default_value, "\"none\"");
+  for (const rave_option_info& o : info) {
+    EXPECT_EQ(o.struct_size, sizeof(rave_option_info));
+    EXPECT_GT(std::string(o.help).size(), 10u) << o.key;
+  }
+  EXPECT_EQ(rave::sdk::toml_double(1e-4), "1e-04");
+  EXPECT_EQ(rave::sdk::toml_double(0.0), "0.0");
+  EXPECT_EQ(rave::sdk::toml_double(-kInf), "-inf");
+  EXPECT_EQ(std::stod(rave::sdk::toml_double(0.1 + 0.2)), 0.1 + 0.2);
 }
 
 // With the L2 loss and unit weights the shared robust covariance is the least-squares one.

@@ -19,6 +19,17 @@
 
 #include "rave/plugin.h"
 
+// `#pragma omp simd` on the SDK's hot loops, where the plugin's flags (rave_plugin_properties in
+// cmake/RavePluginProperties.cmake: -fopenmp-simd -DRAVE_SDK_SIMD=1) turn it on. A host or a test
+// that includes the SDK without those flags compiles the same loops without the pragma (and
+// without an unknown-pragma warning).
+#if defined(RAVE_SDK_SIMD) && RAVE_SDK_SIMD
+#define RAVE_SDK_PRAGMA(...) _Pragma(#__VA_ARGS__)
+#define RAVE_SDK_OMP_SIMD(...) RAVE_SDK_PRAGMA(omp simd __VA_ARGS__)
+#else
+#define RAVE_SDK_OMP_SIMD(...)
+#endif
+
 namespace rave::sdk {
 
 // Unit directions and Doppler of a scan, precomputed once per call (struct-of-arrays so that
@@ -51,7 +62,7 @@ namespace detail {
 // The body of DopplerProblem::count_within, compiled twice (baseline x86-64 and AVX2, chosen at
 // run time): blocks of 64 detections, each a SIMD reduction, with the early-exit test between
 // blocks. The count is kept in doubles because GCC will not vectorise an integer count of
-// double comparisons (rave::sdk compiles with -fopenmp-simd). Each block is summed as two
+// double comparisons (plugins compile with -fopenmp-simd). Each block is summed as two
 // halves in independent chains (one chain is bound by the latency of its adds), addressed
 // through two base pointers: an index expression such as `begin + half + i` makes GCC emit
 // gathers for AVX2, which are several times slower than the contiguous loads. Both versions do
@@ -67,7 +78,7 @@ struct CountWithin {
     const double *d1 = d0 + half, *x1 = x0 + half, *y1 = y0 + half, *z1 = z0 + half;
     const double ax = vx, ay = vy, az = vz, t = threshold;
     double low = 0.0, high = 0.0;
-#pragma omp simd reduction(+ : low, high)
+RAVE_SDK_OMP_SIMD(reduction(+ : low, high))
     for (std::size_t i = 0; i < half; ++i) {
       low += std::abs(d0[i] + x0[i] * ax + y0[i] * ay + z0[i] * az) < t ? 1.0 : 0.0;
       high += std::abs(d1[i] + x1[i] * ax + y1[i] * ay + z1[i] * az) < t ? 1.0 : 0.0;
@@ -135,7 +146,7 @@ inline void fill_problem(DopplerProblem& p, const rave_detections& d, int dimens
   // matrix, but |p| still includes z, as the range does.
   const double *__restrict x = d.x, *__restrict y = d.y, *__restrict z = d.z;
   double *__restrict rx = p.rx.data(), *__restrict ry = p.ry.data(), *__restrict rz = p.rz.data();
-#pragma omp simd
+RAVE_SDK_OMP_SIMD()
   for (std::size_t i = 0; i < n; ++i) {
     const double inv = 1.0 / std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
     rx[i] = x[i] * inv;
@@ -265,6 +276,23 @@ inline std::optional<Eigen::Vector3d> solve_normal_equations(const NormalEquatio
   return solve_positive_definite(ne.hth, ne.htb, dims);
 }
 
+// The inverse of the leading dims x dims block of m (the observable velocity components), NaN
+// in the rows and columns of z in 2-D: the shape of every covariance a solver reports.
+inline Eigen::Matrix3d observable_inverse(const Eigen::Matrix3d& m, int dims) {
+  if (dims == 3) return m.inverse();
+  Eigen::Matrix3d inverse = Eigen::Matrix3d::Constant(NAN);
+  inverse.topLeftCorner<2, 2>() = m.topLeftCorner<2, 2>().inverse();
+  return inverse;
+}
+
+// Distance between two velocities over the observable components (written out: a dynamic-size
+// head() here trips a false -Warray-bounds in GCC 12).
+inline double velocity_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, int dims) {
+  const Eigen::Vector3d d = a - b;
+  const double z = dims == 3 ? d.z() : 0.0;
+  return std::sqrt(d.x() * d.x() + d.y() * d.y() + z * z);
+}
+
 // Covariance of a (weighted) least-squares velocity: sigma^2 (H^T W H)^-1 over the observable
 // block, NaN in the rows and columns of z in 2-D. sigma^2 = sum w e^2 / (n - dims), the usual
 // unbiased residual variance; with n == dims there is no redundancy and the covariance is NaN.
@@ -274,12 +302,7 @@ inline Eigen::Matrix3d least_squares_covariance(const NormalEquations& ne, int d
   const double dof = static_cast<double>(ne.count) - dims;
   if (dof <= 0) return cov;
   const double sigma2 = weighted_squared_residual_sum / dof;
-  if (dims == 2) {
-    cov.topLeftCorner<2, 2>() = sigma2 * ne.hth.topLeftCorner<2, 2>().inverse();
-  } else {
-    cov = sigma2 * ne.hth.inverse();
-  }
-  return cov;
+  return sigma2 * observable_inverse(ne.hth, dims);
 }
 
 }  // namespace rave::sdk

@@ -51,7 +51,9 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
+#include "rave/sdk/options.hpp"
 #include "rave/sdk/plugin.hpp"
 
 namespace rave::sdk {
@@ -74,13 +76,6 @@ inline constexpr std::array<std::string_view, 9> kLossNames = {
 
 inline std::string_view loss_name(LossKind kind) { return kLossNames[static_cast<std::size_t>(kind)]; }
 
-inline LossKind loss_kind_from_name(std::string_view name) {
-  for (std::size_t i = 0; i < kLossNames.size(); ++i) {
-    if (kLossNames[i] == name) return static_cast<LossKind>(i);
-  }
-  throw Error(RAVE_STATUS_INVALID_CONFIG, "unknown loss \"" + std::string(name) + "\"");
-}
-
 // The value of a loss and its first two derivatives with respect to s = e^2 (Ceres' layout,
 // but of f = rho_ceres / 2: see the convention above).
 struct LossDerivatives {
@@ -89,7 +84,7 @@ struct LossDerivatives {
   double second = 0.0;  // f''(s)
 };
 
-// A loss with its parameters; an aggregate, parsed from the config by read_loss_spec().
+// A loss with its parameters; an aggregate, read from the config by loss_options().
 struct LossSpec {
   LossKind kind = LossKind::l2;
   double scale = 0.1;   // c [m/s], > 0; unused by l2
@@ -170,7 +165,7 @@ struct LossSpec {
       const double u = 1.0 + 0.5 * x2;
       return {c2 * std::log1p(0.5 * x2), 0.5 / u, -0.25 / (c2 * u * u)};
     }
-    if (std::isinf(alpha)) {  // -inf (Welsch); +inf is refused by read_loss_spec
+    if (std::isinf(alpha)) {  // -inf (Welsch); +inf is refused by loss_options' range
       const double g = std::exp(-0.5 * x2);
       return {-c2 * std::expm1(-0.5 * x2), 0.5 * g, -0.25 * g / c2};
     }
@@ -185,47 +180,60 @@ struct LossSpec {
   }
 };
 
-// Reads `loss`, `loss_scale` and `barron_alpha`. `defaults` gives the values when a key is
-// absent (and must match the plugin's rave_option_info table).
-inline LossSpec read_loss_spec(ConfigReader& config, const LossSpec& defaults) {
-  LossSpec spec = defaults;
-  spec.kind = loss_kind_from_name(
-      config.get_string("loss", std::string(loss_name(defaults.kind)), kLossNames));
-  spec.scale = config.get_double("loss_scale", defaults.scale, Range::greater_than(0.0));
-  // Any shape from -inf (Welsch) upwards; +inf is not a loss (Barron's eq. 2 has no such limit
-  // that stays bounded near zero), so the upper bound is the largest finite double.
-  spec.alpha = config.get_double("barron_alpha", defaults.alpha,
-                                 Range{std::nullopt, std::numeric_limits<double>::max()});
-  return spec;
-}
-
 // How the per-detection weights w_i are chosen when the host passes none.
 enum class WeightMode { none, snr };
 
 inline constexpr std::array<std::string_view, 2> kWeightModeNames = {"none", "snr"};
 
-inline WeightMode read_weight_mode(ConfigReader& config, WeightMode fallback) {
-  const std::string value = config.get_string(
-      "weights", std::string(kWeightModeNames[static_cast<std::size_t>(fallback)]),
-      kWeightModeNames);
-  return value == "snr" ? WeightMode::snr : WeightMode::none;
+// The `weights` option ("none" or "snr") over a WeightMode field.
+template <class Options>
+Option<Options> weights_option(WeightMode Options::*weights, const char* help) {
+  return choice("weights", weights, {{"none", WeightMode::none}, {"snr", WeightMode::snr}}, help);
+}
+
+// The options `loss`, `loss_scale`, `barron_alpha` and `weights` of every iterative solver, over
+// the LossSpec and WeightMode fields of its options struct (whose initializers are the
+// defaults): one declaration and one help text for bfgs, ceres and nlopt.
+template <class Options>
+std::vector<Option<Options>> loss_options(LossSpec Options::*loss, WeightMode Options::*weights) {
+  Choices<LossKind> kinds;
+  for (std::size_t i = 0; i < kLossNames.size(); ++i) {
+    kinds.emplace_back(kLossNames[i], static_cast<LossKind>(i));
+  }
+  // Any shape from -inf (Welsch) upwards; +inf is not a loss (Barron's eq. 2 has no such limit
+  // that stays bounded near zero), so the upper bound is the largest finite double.
+  const Range any_finite_or_minus_infinity{std::nullopt, std::numeric_limits<double>::max()};
+  return {
+      choice("loss", under(loss, path(&LossSpec::kind)), kinds,
+             "Loss rho: l2, truncated_l2, cauchy, huber, barron, geman_mcclure, welsch, l1_l2 or "
+             "charbonnier (rave/sdk/losses.hpp)."),
+      option("loss_scale", under(loss, path(&LossSpec::scale)), Range::greater_than(0.0),
+             "Scale c of the loss [m/s], where it starts to down-weight a residual; > 0."),
+      option("barron_alpha", under(loss, path(&LossSpec::alpha)), any_finite_or_minus_infinity,
+             "Shape alpha of the barron loss (Barron, CVPR 2019), from -inf to any finite value; "
+             "2 = L2, 0 = Cauchy-like, -2 = Geman-McClure."),
+      weights_option(weights, "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean "
+                              "over the inliers)."),
+  };
+}
+
+// The `loss` option of a closed-form solver (ls, tls): "l2" is the one value accepted, and any
+// other is refused with where to go instead, since a robust loss has no closed form.
+template <class Options>
+Option<Options> closed_form_loss_option(const char* plugin, const char* help) {
+  return {"loss", RAVE_VALUE_STRING, help,
+          [plugin](ConfigReader& config, Options&) {
+            static constexpr std::string_view kOnlyL2[] = {"l2"};
+            try {
+              config.get_string("loss", "l2", kOnlyL2);
+            } catch (const ConfigError& e) {
+              throw ConfigError(e.entry_index(),
+                                std::string(e.what()) + ": " + plugin +
+                                    " is a closed form of the L2 loss only; use the bfgs, ceres "
+                                    "or nlopt solver for a robust loss");
+            }
+          },
+          [](const Options&) { return std::string("\"l2\""); }};
 }
 
 }  // namespace rave::sdk
-
-// The rave_option_info entries of `loss`, `loss_scale`, `barron_alpha` and `weights` with the
-// defaults of the iterative solvers (Cauchy, c = 0.1 m/s), for their descriptor tables: one text
-// for every solver that reads them with read_loss_spec and read_weight_mode.
-#define RAVE_SDK_LOSS_OPTIONS                                                                   \
-  rave::sdk::option(RAVE_VALUE_STRING, "loss", "\"cauchy\"",                                   \
-                    "Loss rho: l2, truncated_l2, cauchy, huber, barron, geman_mcclure, welsch, " \
-                    "l1_l2 or charbonnier (rave/sdk/losses.hpp)."),                             \
-      rave::sdk::option(RAVE_VALUE_DOUBLE, "loss_scale", "0.1",                                 \
-                        "Scale c of the loss [m/s], where it starts to down-weight a residual; " \
-                        "> 0."),                                                                 \
-      rave::sdk::option(RAVE_VALUE_DOUBLE, "barron_alpha", "1.0",                               \
-                        "Shape alpha of the barron loss (Barron, CVPR 2019), from -inf to any "  \
-                        "finite value; 2 = L2, 0 = Cauchy-like, -2 = Geman-McClure."),           \
-      rave::sdk::option(RAVE_VALUE_STRING, "weights", "\"none\"",                              \
-                        "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean over " \
-                        "the inliers).")

@@ -3,20 +3,25 @@
 // The SDK implements the C ABI of rave/plugin.h so that a plugin author writes only the
 // estimator:
 //
+//   struct MyOptions {
+//     double inlier_threshold = 0.15;  // the one place the default is written
+//   };
+//   inline const rave::sdk::OptionTable<MyOptions> kMyOptions{{rave::sdk::option(
+//       "inlier_threshold", &MyOptions::inlier_threshold, rave::sdk::Range::greater_than(0),
+//       "Inlier bound [m/s], > 0.")}};
+//
 //   class MyRejector final : public rave::sdk::OutlierRejector {
 //    public:
-//     explicit MyRejector(rave::sdk::ConfigReader& config)
-//         : threshold_(config.get_double("inlier_threshold", 0.15, rave::sdk::Range::greater_than(0))) {}
+//     explicit MyRejector(rave::sdk::ConfigReader& config) : options_(kMyOptions.read(config)) {}
 //     void reject(const rave::sdk::RejectorCall& call, rave::sdk::RejectorResult& result) override;
 //    private:
-//     double threshold_;
+//     MyOptions options_;
 //   };
 //
-//   inline constexpr rave_option_info kMyOptions[] = {
-//       {sizeof(rave_option_info), RAVE_VALUE_DOUBLE, "inlier_threshold", "0.15", "..."}};
 //   RAVE_PLUGIN_LIBRARY(rave::sdk::describe_rejector<MyRejector>("my_rejector", "1.0.0",
 //                                                                "one line", kMyOptions))
 //
+// (rave/sdk/options.hpp: how options are declared, read and listed.)
 // What the SDK does at the boundary, so that no plugin has to:
 //  - validates the input (NULL pointers, struct sizes, dimensions, mask capacity) and rejects
 //    NaN / infinite values and detections at the origin with RAVE_STATUS_INVALID_DATA;
@@ -45,168 +50,9 @@
 
 #include "rave/plugin.h"
 #include "rave/sdk/doppler.hpp"
+#include "rave/sdk/options.hpp"
 
 namespace rave::sdk {
-
-// An error with the rave_status to report. Throw it from a constructor or a call.
-class Error : public std::runtime_error {
- public:
-  Error(rave_status status, const std::string& message)
-      : std::runtime_error(message), status_(status) {}
-  rave_status status() const { return status_; }
-
- private:
-  rave_status status_;
-};
-
-// A configuration error blamed on one entry (index into rave_config.entries, or -1).
-class ConfigError : public Error {
- public:
-  ConfigError(int32_t entry_index, const std::string& message)
-      : Error(RAVE_STATUS_INVALID_CONFIG, message), entry_index_(entry_index) {}
-  int32_t entry_index() const { return entry_index_; }
-
- private:
-  int32_t entry_index_;
-};
-
-// Allowed range of a numeric option. Unset bounds are unbounded.
-struct Range {
-  std::optional<double> min;
-  std::optional<double> max;
-  bool min_open = false;  // true: value must be > min instead of >=
-  bool max_open = false;
-
-  static Range at_least(double lo) { return {lo, std::nullopt, false, false}; }
-  static Range greater_than(double lo) { return {lo, std::nullopt, true, false}; }
-  static Range between(double lo, double hi) { return {lo, hi, false, false}; }
-  // (lo, hi]: e.g. a probability that must be positive.
-  static Range above_up_to(double lo, double hi) { return {lo, hi, true, false}; }
-};
-
-// Typed, checked access to a plugin's configuration. Every get_* names the key in its errors;
-// finish() (called by the SDK after the constructor) refuses the keys nobody read.
-class ConfigReader {
- public:
-  explicit ConfigReader(const rave_config* config) {
-    if (config != nullptr && config->entry_count > 0) {
-      entries_ = std::span(config->entries, config->entry_count);
-    }
-    used_.assign(entries_.size(), false);
-  }
-
-  double get_double(std::string_view key, double fallback, Range range = {}) {
-    const int32_t i = find(key);
-    if (i < 0) return fallback;
-    const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
-    double value = 0;
-    if (e.type == RAVE_VALUE_DOUBLE) {
-      value = e.double_value;
-    } else if (e.type == RAVE_VALUE_INT) {
-      value = static_cast<double>(e.int_value);
-    } else {
-      throw ConfigError(i, "key '" + std::string(key) + "': expected a number, found " +
-                               type_name(e.type));
-    }
-    check_range(i, key, value, range);
-    return value;
-  }
-
-  int64_t get_int(std::string_view key, int64_t fallback, Range range = {}) {
-    const int32_t i = find(key);
-    if (i < 0) return fallback;
-    const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
-    if (e.type != RAVE_VALUE_INT) {
-      throw ConfigError(i, "key '" + std::string(key) + "': expected an integer, found " +
-                               type_name(e.type));
-    }
-    check_range(i, key, static_cast<double>(e.int_value), range);
-    return e.int_value;
-  }
-
-  bool get_bool(std::string_view key, bool fallback) {
-    const int32_t i = find(key);
-    if (i < 0) return fallback;
-    const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
-    if (e.type != RAVE_VALUE_BOOL) {
-      throw ConfigError(i, "key '" + std::string(key) + "': expected true or false, found " +
-                               type_name(e.type));
-    }
-    return e.int_value != 0;
-  }
-
-  // A string option restricted to `allowed` (empty = any string).
-  std::string get_string(std::string_view key, std::string fallback,
-                         std::span<const std::string_view> allowed = {}) {
-    const int32_t i = find(key);
-    if (i < 0) return fallback;
-    const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
-    if (e.type != RAVE_VALUE_STRING || e.string_value == nullptr) {
-      throw ConfigError(i, "key '" + std::string(key) + "': expected a string, found " +
-                               type_name(e.type));
-    }
-    std::string value = e.string_value;
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
-      std::string list;
-      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      throw ConfigError(i, "key '" + std::string(key) + "': expected one of " + list +
-                               ", found \"" + value + "\"");
-    }
-    return value;
-  }
-
-  // Throws for the first entry that no get_* asked for.
-  void finish() const {
-    for (std::size_t i = 0; i < entries_.size(); ++i) {
-      if (!used_[i]) {
-        const char* key = entries_[i].key != nullptr ? entries_[i].key : "(null)";
-        throw ConfigError(static_cast<int32_t>(i), "unknown key '" + std::string(key) + "'");
-      }
-    }
-  }
-
- private:
-  int32_t find(std::string_view key) {
-    for (std::size_t i = 0; i < entries_.size(); ++i) {
-      if (entries_[i].key != nullptr && key == entries_[i].key) {
-        used_[i] = true;
-        return static_cast<int32_t>(i);
-      }
-    }
-    return -1;
-  }
-
-  static std::string type_name(rave_value_type t) {
-    switch (t) {
-      case RAVE_VALUE_BOOL: return "a boolean";
-      case RAVE_VALUE_INT: return "an integer";
-      case RAVE_VALUE_DOUBLE: return "a floating-point number";
-      case RAVE_VALUE_STRING: return "a string";
-      default: return "a value of unknown type " + std::to_string(t);
-    }
-  }
-
-  static void check_range(int32_t i, std::string_view key, double value, const Range& r) {
-    const bool below = r.min && (r.min_open ? !(value > *r.min) : !(value >= *r.min));
-    const bool above = r.max && (r.max_open ? !(value < *r.max) : !(value <= *r.max));
-    if (!below && !above && !std::isnan(value)) return;
-    std::string allowed;
-    if (r.min) allowed += (r.min_open ? "> " : ">= ") + format(*r.min);
-    if (r.min && r.max) allowed += " and ";
-    if (r.max) allowed += (r.max_open ? "< " : "<= ") + format(*r.max);
-    throw ConfigError(i, "key '" + std::string(key) + "': expected a value " + allowed +
-                             ", found " + format(value));
-  }
-
-  static std::string format(double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%g", v);
-    return buffer;
-  }
-
-  std::span<const rave_config_entry> entries_;
-  std::vector<bool> used_;
-};
 
 // ---------------------------------------------------------------------------------------------
 // The C++ face of the two plugin kinds
@@ -229,6 +75,18 @@ struct RejectorResult {
   bool prior_used = false;
   double score = 0.0;
 };
+
+// Refuses a scan with fewer than `needed` detections (RAVE_STATUS_TOO_FEW_DETECTIONS); `fit`
+// names what needs them ("minimal sample", "least-squares fit").
+inline void require_detections(std::string_view plugin, const RejectorCall& call,
+                               std::size_t needed, std::string_view fit) {
+  if (call.problem.size() < needed) {
+    throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
+                std::string(plugin) + ": " + std::to_string(call.problem.size()) +
+                    " detections, a " + std::to_string(call.dimensions) + "-D " +
+                    std::string(fit) + " needs " + std::to_string(needed));
+  }
+}
 
 struct SolverCall {
   const rave_detections& detections;  // validated
@@ -295,7 +153,7 @@ inline void check_detections(const rave_detections& d) {
   // is unusable. Only then the slow pass below finds and names the detection.
   double bad = 0.0;
   const bool has_snr = d.snr != nullptr;
-#pragma omp simd reduction(+ : bad)
+RAVE_SDK_OMP_SIMD(reduction(+ : bad))
   for (uint32_t i = 0; i < d.count; ++i) {
     const double x = d.x[i], y = d.y[i], z = d.z[i];
     const double snr = has_snr ? d.snr[i] : 0.0;
@@ -491,26 +349,31 @@ rave_status create_entry(const rave_config* config, rave_plugin_instance** out,
 
 }  // namespace detail
 
-// Descriptor of an outlier rejector implemented by Impl (constructible from ConfigReader&).
-template <class Impl, std::size_t N>
-constexpr rave_plugin_descriptor describe_rejector(const char* id, const char* version,
-                                                   const char* description,
-                                                   const rave_option_info (&options)[N]) {
+// Descriptor of an outlier rejector implemented by Impl (constructible from ConfigReader&),
+// listing the options of `options` (which must outlive the library: a namespace-scope table).
+template <class Impl, class Options>
+rave_plugin_descriptor describe_rejector(const char* id, const char* version,
+                                         const char* description,
+                                         const OptionTable<Options>& options) {
   static_assert(std::is_base_of_v<OutlierRejector, Impl>);
+  const std::span<const rave_option_info> info = options.info();
   return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, id, version,
-          description, static_cast<uint32_t>(N), options, &detail::create_entry<Impl>};
+          description, static_cast<uint32_t>(info.size()), info.data(),
+          &detail::create_entry<Impl>};
 }
 
 // Descriptor of a solver implemented by Impl (constructible from ConfigReader&).
-template <class Impl, std::size_t N>
-constexpr rave_plugin_descriptor describe_solver(const char* id, const char* version,
-                                                 const char* description,
-                                                 const rave_option_info (&options)[N]) {
+template <class Impl, class Options>
+rave_plugin_descriptor describe_solver(const char* id, const char* version,
+                                       const char* description,
+                                       const OptionTable<Options>& options) {
   static_assert(std::is_base_of_v<Solver, Impl>);
+  const std::span<const rave_option_info> info = options.info();
   return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description,
-          static_cast<uint32_t>(N), options, &detail::create_entry<Impl>};
+          static_cast<uint32_t>(info.size()), info.data(), &detail::create_entry<Impl>};
 }
 
+// Descriptors of plugins without options.
 template <class Impl>
 constexpr rave_plugin_descriptor describe_rejector(const char* id, const char* version,
                                                    const char* description) {
@@ -525,12 +388,6 @@ constexpr rave_plugin_descriptor describe_solver(const char* id, const char* ver
   static_assert(std::is_base_of_v<Solver, Impl>);
   return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description, 0,
           nullptr, &detail::create_entry<Impl>};
-}
-
-// One option's description, for the descriptor's table.
-constexpr rave_option_info option(rave_value_type type, const char* key, const char* default_value,
-                                  const char* help) {
-  return {sizeof(rave_option_info), type, key, default_value, help};
 }
 
 }  // namespace rave::sdk

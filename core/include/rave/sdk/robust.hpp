@@ -228,12 +228,7 @@ inline Eigen::Matrix3d robust_covariance(const DopplerProblem& p, int dims,
   const double n_eff = ne.weight_sum * ne.weight_sum / weight_square_sum;
   if (!(n_eff > dims)) return cov;
   const double sigma2 = weighted_square_sum / ne.weight_sum * n_eff / (n_eff - dims);
-  if (dims == 2) {
-    cov.topLeftCorner<2, 2>() = sigma2 * ne.hth.topLeftCorner<2, 2>().inverse();
-  } else {
-    cov = sigma2 * ne.hth.inverse();
-  }
-  return cov;
+  return sigma2 * observable_inverse(ne.hth, dims);
 }
 
 }  // namespace rave::sdk

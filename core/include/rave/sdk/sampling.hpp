@@ -103,6 +103,21 @@ struct SamplingOptions {
   bool operator==(const SamplingOptions&) const = default;
 };
 
+// The one check of a PriorOptions (every rejector with a prior rescue shares it); throws
+// std::invalid_argument naming the bad field by its config key.
+inline void validate(const PriorOptions& prior) {
+  auto fail = [](const std::string& key, const std::string& what, double found) {
+    throw std::invalid_argument("key '" + key + "': expected " + what + ", found " +
+                                std::to_string(found));
+  };
+  if (!(prior.max_deviation >= 0.0) || std::isinf(prior.max_deviation)) {
+    fail("prior_max_deviation", "a finite value >= 0 (0 = off)", prior.max_deviation);
+  }
+  if (!(prior.min_support >= 0.0 && prior.min_support <= 1.0)) {
+    fail("prior_min_support", "a value >= 0 and <= 1", prior.min_support);
+  }
+}
+
 // The one check of a SamplingOptions; throws std::invalid_argument naming the bad field by its
 // config key, so that a plugin can pass the message straight on.
 inline void validate(const SamplingOptions& o) {
@@ -125,12 +140,7 @@ inline void validate(const SamplingOptions& o) {
   if (o.local_optimization.iterations < 1) {
     fail("lo_iterations", "at least 1", o.local_optimization.iterations);
   }
-  if (!(o.prior.max_deviation >= 0.0) || std::isinf(o.prior.max_deviation)) {
-    fail("prior_max_deviation", "a finite value >= 0 (0 = off)", o.prior.max_deviation);
-  }
-  if (!(o.prior.min_support >= 0.0 && o.prior.min_support <= 1.0)) {
-    fail("prior_min_support", "a value >= 0 and <= 1", o.prior.min_support);
-  }
+  validate(o.prior);
 }
 
 // n = ceil(log(1 - p) / log(1 - w^s)) (Hartley & Zisserman eq. 4.18), as a double so that the
@@ -291,12 +301,9 @@ class DopplerEstimator {
     return solve_normal_equations(ne, problem_.dimensions);
   }
 
-  // Over the observable components only (written out: a dynamic-size head() here trips a false
-  // -Warray-bounds in GCC 12).
+  // Over the observable components only.
   double distance(const Model& a, const Model& b) const {
-    const Model d = a - b;
-    const double z = problem_.dimensions == 3 ? d.z() : 0.0;
-    return std::sqrt(d.x() * d.x() + d.y() * d.y() + z * z);
+    return velocity_distance(a, b, problem_.dimensions);
   }
 
  private:
@@ -486,29 +493,9 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
 // From the loop to a rejector plugin's result (shared by ransac, mlesac and the LMedS template)
 // ---------------------------------------------------------------------------------------------
 
-// Reads the option keys every sampling rejector shares: `local_optimization`, `lo_iterations`,
-// `prior_max_deviation` and `prior_min_support`. The stopping keys differ per plugin (RANSAC's
-// confidence and outlier ratio, MLESAC's hypothesis count) and stay with each plugin.
-inline void read_local_optimization_and_prior(ConfigReader& config, SamplingOptions& options) {
-  LocalOptimizationOptions& lo = options.local_optimization;
-  lo.enabled = config.get_bool("local_optimization", lo.enabled);
-  lo.iterations =
-      static_cast<uint32_t>(config.get_int("lo_iterations", lo.iterations, Range::between(1, 100)));
-  options.prior.max_deviation =
-      config.get_double("prior_max_deviation", options.prior.max_deviation, Range::at_least(0.0));
-  options.prior.min_support =
-      config.get_double("prior_min_support", options.prior.min_support, Range::between(0.0, 1.0));
-}
-
 // Refuses a scan with fewer detections than one minimal sample (RAVE_STATUS_TOO_FEW_DETECTIONS).
 inline void require_minimal_sample(std::string_view plugin, const RejectorCall& call) {
-  const auto needed = static_cast<std::size_t>(call.dimensions);
-  if (call.problem.size() < needed) {
-    throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
-                std::string(plugin) + ": " + std::to_string(call.problem.size()) +
-                    " detections, a " + std::to_string(call.dimensions) +
-                    "-D minimal sample needs " + std::to_string(needed));
-  }
+  require_detections(plugin, call, static_cast<std::size_t>(call.dimensions), "minimal sample");
 }
 
 // Writes a finished run into `result`: velocity, mask, statistics and the policy's reported
