@@ -13,11 +13,9 @@ add_library(rave::sdk ALIAS rave_sdk)
 set_target_properties(rave_sdk PROPERTIES EXPORT_NAME sdk)
 target_link_libraries(rave_sdk INTERFACE rave::abi Eigen3::Eigen)
 target_compile_features(rave_sdk INTERFACE cxx_std_20)
-# SIMD reductions in the hot scoring loops (`#pragma omp simd`, no OpenMP runtime): every plugin
-# built against the SDK, in the tree or outside it, gets the vectorised loops.
-# -fno-math-errno lets std::sqrt in those loops (the unit directions) vectorise too: nothing in
-# rave reads errno, and the results are the same IEEE square roots.
-target_compile_options(rave_sdk INTERFACE -fopenmp-simd -fno-math-errno)
+# The SDK's compile flags (-fopenmp-simd -fno-math-errno) are not part of this interface: they
+# are given to each plugin privately by rave_plugin_properties() (cmake/RavePluginProperties.cmake,
+# installed, so outside plugins get them too), never to the host through a link.
 
 # Synthetic scans, shared by tests and benchmarks.
 add_library(rave_synthetic STATIC src/synthetic.cpp)

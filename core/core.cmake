@@ -19,6 +19,9 @@ target_link_libraries(rave_core PUBLIC rave::sdk rave::synthetic tomlplusplus::t
 target_compile_features(rave_core PUBLIC cxx_std_20)
 target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 rave_set_warnings(rave_core)
+# The pipeline's own SIMD reduction (the inlier geometry, `#pragma omp simd` in pipeline.cpp; no
+# OpenMP runtime). The plugins' SDK flags are theirs alone (rave_plugin_compile_options).
+target_compile_options(rave_core PRIVATE -fopenmp-simd)
 
 # The ROS 1 bag reader (optional). The ROS message headers do not compile as C++20
 # (cmake/FindRosbag.cmake), so the reader is a C++17 library of its own.
