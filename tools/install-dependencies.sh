@@ -16,7 +16,9 @@ packages=(
   # plots of `rave experiment --plots`
   python3 python3-matplotlib
   # fuzzers and sanitizers (tests/fuzz, tests/sanitize.sh)
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev lld
+  # the format check (tools/check-format.sh)
+  clang-format
 )
 
 missing=()
