@@ -8,16 +8,26 @@
 # One shared sanitizer runtime for the executables and the dlopen()ed plugins (-shared-libsan),
 # so that the plugins link with -z defs and both sides report into one ASan; its folder goes
 # into the rpath.
+# Build time (CI builds this once per run): -O1 (what the ASan documentation recommends; it
+# compiles faster than -O2) and -gline-tables-only (the file:line of every frame in a sanitizer
+# report and a fuzzer crash, without the full debug info of Eigen's and Ceres' templates, which
+# made the objects twice as large), linked by lld when installed (faster than ld.bfd on the 40
+# test executables).
 set -eu
 build="$1"
 src=$(cd "$(dirname "$0")/.." && pwd)
 cc="${CC:-clang-14}" cxx="${CXX:-clang++-14}"
 runtime_dir=$(dirname "$("$cxx" -print-file-name=libclang_rt.asan-x86_64.so)")
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link -shared-libsan -fno-omit-frame-pointer -g"
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link -shared-libsan -fno-omit-frame-pointer -gline-tables-only"
+link="-Wl,-rpath,$runtime_dir"
+if command -v ld.lld > /dev/null 2>&1; then
+  link="$link -fuse-ld=lld"
+fi
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-Wl,-rpath,$runtime_dir" -DCMAKE_MODULE_LINKER_FLAGS="-Wl,-rpath,$runtime_dir" \
-  -DCMAKE_SHARED_LINKER_FLAGS="-Wl,-rpath,$runtime_dir" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
+  -DCMAKE_EXE_LINKER_FLAGS="$link" -DCMAKE_MODULE_LINKER_FLAGS="$link" \
+  -DCMAKE_SHARED_LINKER_FLAGS="$link" \
   -DRAVE_BUILD_FUZZERS=ON -DRAVE_BUILD_TESTS=ON -DRAVE_BUILD_BENCHMARKS=OFF > "$build.configure.log" 2>&1 ||
   { cat "$build.configure.log"; exit 1; }

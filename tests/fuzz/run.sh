@@ -6,7 +6,9 @@
 # on the committed seeds in tests/fuzz/corpus/<target>/. New inputs go to a working corpus in
 # the build directory (the committed seeds stay small); a crash leaves its input there as
 # crash-* and makes this script fail. Targets: csv config pipeline, and bag when the bag
-# reader is built (default: all of them).
+# reader is built (default: all of them). RAVE_FUZZ_JOBS (default 1) fuzzers run at once, each
+# for SECONDS with one thread of its own: on a machine with that many cores every target still
+# gets its full time, in 1/RAVE_FUZZ_JOBS of the wall time (CI runs 2 on its 2 cores).
 set -eu
 seconds="${1:-60}"
 [ $# -gt 0 ] && shift
@@ -30,9 +32,9 @@ done
 # the first library of the fuzzers; both sides still use the one shared runtime.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:verify_asan_link_order=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
-status=0
-summary=""
-for t in $targets; do
+# Runs fuzzer $1 for $seconds; writes its summary line to $build/fuzz/$1.result.
+run_one() {
+  t=$1
   work="$build/fuzz/corpus-$t"
   mkdir -p "$work" "$build/fuzz/artifacts-$t"
   log="$build/fuzz/$t.log"
@@ -48,12 +50,37 @@ for t in $targets; do
     result="ok"
   else
     result="FAILED (see $log and $build/fuzz/artifacts-$t/)"
-    status=1
   fi
   runs=$(grep -Eo 'Done [0-9]+ runs in [0-9]+ second' "$log" | tail -1 || true)
   [ -n "$runs" ] || runs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$log" | tail -1 || true)
+  echo "fuzz_$t: $result; ${runs:-no run count}; corpus $(ls "$work" | wc -l) inputs" \
+    > "$build/fuzz/$t.result"
+}
+
+jobs_at_once="${RAVE_FUZZ_JOBS:-1}"
+mkdir -p "$build/fuzz"
+running=0
+for t in $targets; do
+  rm -f "$build/fuzz/$t.result"
+  run_one "$t" &
+  running=$((running + 1))
+  if [ "$running" -ge "$jobs_at_once" ]; then
+    wait
+    running=0
+  fi
+done
+wait
+
+status=0
+summary=""
+for t in $targets; do
+  line=$(cat "$build/fuzz/$t.result" 2>/dev/null || echo "fuzz_$t: FAILED (no result)")
+  case "$line" in
+    "fuzz_$t: ok;"*) ;;
+    *) status=1 ;;
+  esac
   summary="$summary
-fuzz_$t: $result; ${runs:-no run count}; corpus $(ls "$work" | wc -l) inputs"
+$line"
 done
 echo "$summary"
 exit $status
