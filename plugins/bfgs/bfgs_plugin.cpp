@@ -49,9 +49,10 @@ std::optional<Eigen::MatrixXd> inverse_if_positive_definite(const Eigen::Matrix3
 void validate(const BfgsSolverOptions& o) {
   const rave::bfgs::LineSearchOptions& l = o.minimizer.line_search;
   if (!(l.sufficient_decrease < l.curvature)) {
-    throw std::invalid_argument("keys 'wolfe_sufficient_decrease' and 'wolfe_curvature': "
-                                "expected 0 < wolfe_sufficient_decrease < wolfe_curvature "
-                                "< 1 (Nocedal & Wright eq. 3.7)");
+    throw std::invalid_argument(
+        "keys 'wolfe_sufficient_decrease' and 'wolfe_curvature': "
+        "expected 0 < wolfe_sufficient_decrease < wolfe_curvature "
+        "< 1 (Nocedal & Wright eq. 3.7)");
   }
 }
 
@@ -63,12 +64,12 @@ const rave::sdk::OptionTable<BfgsSolverOptions> kBfgsOptions{
     rave::sdk::join(
         rave::sdk::loss_options(&BfgsSolverOptions::loss, &BfgsSolverOptions::weights),
         {
-            rave::sdk::choice("initial_hessian", &BfgsSolverOptions::initial_hessian,
-                              {{"loss", InitialHessian::loss},
-                               {"identity", InitialHessian::identity}},
-                              "H0 of BFGS: \"loss\" (inverse Hessian of the loss at the start, the "
-                              "IRLS matrix where that is not positive definite) or \"identity\" "
-                              "(rescaled, N&W eq. 6.20)."),
+            rave::sdk::choice(
+                "initial_hessian", &BfgsSolverOptions::initial_hessian,
+                {{"loss", InitialHessian::loss}, {"identity", InitialHessian::identity}},
+                "H0 of BFGS: \"loss\" (inverse Hessian of the loss at the start, the "
+                "IRLS matrix where that is not positive definite) or \"identity\" "
+                "(rescaled, N&W eq. 6.20)."),
             rave::sdk::option("max_iterations",
                               path(&BfgsSolverOptions::minimizer, &BfgsOptions::max_iterations),
                               Range::between(1, 100000), "Most BFGS iterations; 1 to 100000."),
@@ -80,12 +81,12 @@ const rave::sdk::OptionTable<BfgsSolverOptions> kBfgsOptions{
                               path(&BfgsSolverOptions::minimizer, &BfgsOptions::function_tolerance),
                               Range::at_least(0.0),
                               "Stop when the cost changes by at most this fraction; >= 0."),
-            rave::sdk::option("parameter_tolerance",
-                              path(&BfgsSolverOptions::minimizer,
-                                   &BfgsOptions::parameter_tolerance),
-                              Range::at_least(0.0),
-                              "Stop when the step is at most this fraction of the velocity "
-                              "[m/s]; >= 0."),
+            rave::sdk::option(
+                "parameter_tolerance",
+                path(&BfgsSolverOptions::minimizer, &BfgsOptions::parameter_tolerance),
+                Range::at_least(0.0),
+                "Stop when the step is at most this fraction of the velocity "
+                "[m/s]; >= 0."),
             rave::sdk::option("wolfe_sufficient_decrease",
                               path(&BfgsSolverOptions::minimizer, &BfgsOptions::line_search,
                                    &LineSearchOptions::sufficient_decrease),

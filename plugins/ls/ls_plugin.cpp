@@ -25,21 +25,18 @@ struct LeastSquaresOptions {
 
 const rave::sdk::OptionTable<LeastSquaresOptions> kLeastSquaresOptions{{
     rave::sdk::closed_form_loss_option<LeastSquaresOptions>(
-        "ls", "Loss to minimise; a closed form exists for \"l2\" only, which is the one value "
-              "accepted."),
+        "ls",
+        "Loss to minimise; a closed form exists for \"l2\" only, which is the one value "
+        "accepted."),
     rave::sdk::weights_option(&LeastSquaresOptions::weights,
                               "Per-detection weights: \"none\" (LS) or \"snr\" (WLS: SNR [dB] "
                               "divided by its mean over the inliers)."),
-    rave::sdk::option("max_condition_number", &LeastSquaresOptions::max_condition_number,
-                      rave::sdk::Range::at_least(1.0),
-                      "Largest condition number of H^T W H accepted before the fit is refused "
-                      "as degenerate; >= 1."),
+    rave::sdk::max_condition_number_option(&LeastSquaresOptions::max_condition_number),
 }};
 
 class LeastSquaresSolver final : public rave::sdk::Solver {
  public:
-  explicit LeastSquaresSolver(ConfigReader& config)
-      : options_(kLeastSquaresOptions.read(config)) {}
+  explicit LeastSquaresSolver(ConfigReader& config) : options_(kLeastSquaresOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;

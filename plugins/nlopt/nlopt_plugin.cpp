@@ -50,7 +50,8 @@ const rave::sdk::OptionTable<NloptSolverOptions> kNloptOptions{rave::sdk::join(
                           "NLopt xtol_rel: stop when the step is at most this fraction of the "
                           "velocity; >= 0."),
         rave::sdk::option("max_evaluations", &NloptSolverOptions::max_evaluations,
-                          Range::between(1, 10000000), "Most objective evaluations; 1 to 10000000."),
+                          Range::between(1, 10000000),
+                          "Most objective evaluations; 1 to 10000000."),
         rave::sdk::option("initial_step", &NloptSolverOptions::initial_step,
                           Range::greater_than(0.0),
                           "First step of the derivative-free algorithms [m/s]; > 0."),

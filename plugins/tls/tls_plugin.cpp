@@ -37,10 +37,7 @@ const rave::sdk::OptionTable<TotalLeastSquaresOptions> kTotalLeastSquaresOptions
     rave::sdk::weights_option(&TotalLeastSquaresOptions::weights,
                               "Per-detection weights: \"none\" (TLS) or \"snr\" (WTLS: rows "
                               "scaled by sqrt(SNR [dB] / its mean over the inliers))."),
-    rave::sdk::option("max_condition_number", &TotalLeastSquaresOptions::max_condition_number,
-                      rave::sdk::Range::at_least(1.0),
-                      "Largest condition number of H^T W H accepted before the fit is refused "
-                      "as degenerate; >= 1."),
+    rave::sdk::max_condition_number_option(&TotalLeastSquaresOptions::max_condition_number),
 }};
 
 // The eigenvector of the smallest eigenvalue of A^T A, A = W^(1/2) [H, -doppler] with K - 1

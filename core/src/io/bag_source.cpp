@@ -4,13 +4,12 @@
 // std::allocator<void>::rebind, which C++20 removed. Keep this file free of C++20.
 #include "rave/io/bag_source.hpp"
 
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include <algorithm>
@@ -22,6 +21,7 @@
 
 #include "bag_check.hpp"
 #include "rave/error.hpp"
+#include "rave/io/usable_detection.hpp"
 
 namespace rave::io {
 
@@ -278,8 +278,7 @@ class BagScanSource final : public InMemoryScanSource {
                                  static_cast<std::size_t>(column) * cloud->point_step;
           const double x = fx.read(point), y = fy.read(point), z = fz.read(point);
           const double doppler = fd.read(point), snr = fs.read(point);
-          if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || !std::isfinite(doppler) ||
-              !std::isfinite(snr) || (x == 0.0 && y == 0.0 && z == 0.0)) {
+          if (!usable_detection(x, y, z, doppler, snr)) {
             ++dropped_points;
             continue;
           }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "rave/error.hpp"
+#include "rave/io/usable_detection.hpp"
 #include "rave/sdk/doppler.hpp"
 
 namespace rave::io {
@@ -107,8 +108,7 @@ class BinScanSource final : public InMemoryScanSource {
       for (std::size_t i = 0; i < n; ++i) {
         const float* row = &v[i * kColumns];
         const double x = row[0], y = row[1], z = row[2], v_r = row[4], v_comp = row[5];
-        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || !std::isfinite(v_r) ||
-            (x == 0.0 && y == 0.0 && z == 0.0)) {
+        if (!usable_detection(x, y, z, v_r)) {
           if (!options.skip_bad_rows) {
             throw InputError(files[k].string() + ": point " + std::to_string(i) +
                              ": expected finite x, y, z, v_r away from the origin, found (" +

@@ -5,6 +5,7 @@
 
 #include "rave/io/csv.hpp"
 #include "rave/io/scan_source.hpp"
+#include "rave/io/usable_detection.hpp"
 
 namespace rave::io {
 
@@ -57,7 +58,8 @@ class CsvScanSource final : public InMemoryScanSource {
           }
           label = static_cast<int8_t>(l);
         }
-        if (x == 0.0 && y == 0.0 && z == 0.0) {
+        // Every value is finite already (finite_number): only the origin can fail here.
+        if (!usable_detection(x, y, z, doppler, snr)) {
           throw CsvRowError(csv.where() + "expected a detection away from the radar, found one at "
                             "the origin (x = y = z = 0), which has no direction");
         }

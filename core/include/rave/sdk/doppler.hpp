@@ -78,7 +78,7 @@ struct CountWithin {
     const double *d1 = d0 + half, *x1 = x0 + half, *y1 = y0 + half, *z1 = z0 + half;
     const double ax = vx, ay = vy, az = vz, t = threshold;
     double low = 0.0, high = 0.0;
-RAVE_SDK_OMP_SIMD(reduction(+ : low, high))
+    RAVE_SDK_OMP_SIMD(reduction(+ : low, high))
     for (std::size_t i = 0; i < half; ++i) {
       low += std::abs(d0[i] + x0[i] * ax + y0[i] * ay + z0[i] * az) < t ? 1.0 : 0.0;
       high += std::abs(d1[i] + x1[i] * ax + y1[i] * ay + z1[i] * az) < t ? 1.0 : 0.0;
@@ -146,7 +146,7 @@ inline void fill_problem(DopplerProblem& p, const rave_detections& d, int dimens
   // matrix, but |p| still includes z, as the range does.
   const double *__restrict x = d.x, *__restrict y = d.y, *__restrict z = d.z;
   double *__restrict rx = p.rx.data(), *__restrict ry = p.ry.data(), *__restrict rz = p.rz.data();
-RAVE_SDK_OMP_SIMD()
+  RAVE_SDK_OMP_SIMD()
   for (std::size_t i = 0; i < n; ++i) {
     const double inv = 1.0 / std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
     rx[i] = x[i] * inv;

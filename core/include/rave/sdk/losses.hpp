@@ -212,8 +212,9 @@ std::vector<Option<Options>> loss_options(LossSpec Options::*loss, WeightMode Op
       option("barron_alpha", under(loss, path(&LossSpec::alpha)), any_finite_or_minus_infinity,
              "Shape alpha of the barron loss (Barron, CVPR 2019), from -inf to any finite value; "
              "2 = L2, 0 = Cauchy-like, -2 = Geman-McClure."),
-      weights_option(weights, "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean "
-                              "over the inliers)."),
+      weights_option(weights,
+                     "Per-detection weights: \"none\" or \"snr\" (SNR [dB] / its mean "
+                     "over the inliers)."),
   };
 }
 
@@ -234,6 +235,15 @@ Option<Options> closed_form_loss_option(const char* plugin, const char* help) {
             }
           },
           [](const Options&) { return std::string("\"l2\""); }};
+}
+
+// The `max_condition_number` option of a closed-form solver (ls, tls): the largest condition
+// number of H^T W H it accepts before refusing the fit as degenerate.
+template <class Options>
+Option<Options> max_condition_number_option(double Options::*field) {
+  return option("max_condition_number", field, Range::at_least(1.0),
+                "Largest condition number of H^T W H accepted before the fit is refused as "
+                "degenerate; >= 1.");
 }
 
 }  // namespace rave::sdk

@@ -10,7 +10,8 @@
 //   inline const rave::sdk::OptionTable<MyOptions> kMyOptions{
 //       {rave::sdk::option("inlier_threshold", &MyOptions::inlier_threshold,
 //                          rave::sdk::Range::greater_than(0), "Inlier bound [m/s], > 0."),
-//        rave::sdk::choice("kind", &MyOptions::kind, {{"count", Kind::count}, {"msac", Kind::msac}},
+//        rave::sdk::choice("kind", &MyOptions::kind, {{"count", Kind::count}, {"msac",
+//        Kind::msac}},
 //                          "Score: \"count\" or \"msac\".")}};
 //
 // From that one declaration come both sides of the contract:
@@ -101,8 +102,8 @@ class ConfigReader {
     } else if (e.type == RAVE_VALUE_INT) {
       value = static_cast<double>(e.int_value);
     } else {
-      throw ConfigError(i, "key '" + std::string(key) + "': expected a number, found " +
-                               type_name(e.type));
+      throw ConfigError(
+          i, "key '" + std::string(key) + "': expected a number, found " + type_name(e.type));
     }
     check_range(i, key, value, range);
     return value;
@@ -113,8 +114,8 @@ class ConfigReader {
     if (i < 0) return fallback;
     const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
     if (e.type != RAVE_VALUE_INT) {
-      throw ConfigError(i, "key '" + std::string(key) + "': expected an integer, found " +
-                               type_name(e.type));
+      throw ConfigError(
+          i, "key '" + std::string(key) + "': expected an integer, found " + type_name(e.type));
     }
     check_range(i, key, static_cast<double>(e.int_value), range);
     return e.int_value;
@@ -125,8 +126,8 @@ class ConfigReader {
     if (i < 0) return fallback;
     const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
     if (e.type != RAVE_VALUE_BOOL) {
-      throw ConfigError(i, "key '" + std::string(key) + "': expected true or false, found " +
-                               type_name(e.type));
+      throw ConfigError(
+          i, "key '" + std::string(key) + "': expected true or false, found " + type_name(e.type));
     }
     return e.int_value != 0;
   }
@@ -138,8 +139,8 @@ class ConfigReader {
     if (i < 0) return fallback;
     const rave_config_entry& e = entries_[static_cast<std::size_t>(i)];
     if (e.type != RAVE_VALUE_STRING || e.string_value == nullptr) {
-      throw ConfigError(i, "key '" + std::string(key) + "': expected a string, found " +
-                               type_name(e.type));
+      throw ConfigError(
+          i, "key '" + std::string(key) + "': expected a string, found " + type_name(e.type));
     }
     std::string value = e.string_value;
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
@@ -174,11 +175,16 @@ class ConfigReader {
 
   static std::string type_name(rave_value_type t) {
     switch (t) {
-      case RAVE_VALUE_BOOL: return "a boolean";
-      case RAVE_VALUE_INT: return "an integer";
-      case RAVE_VALUE_DOUBLE: return "a floating-point number";
-      case RAVE_VALUE_STRING: return "a string";
-      default: return "a value of unknown type " + std::to_string(t);
+      case RAVE_VALUE_BOOL:
+        return "a boolean";
+      case RAVE_VALUE_INT:
+        return "an integer";
+      case RAVE_VALUE_DOUBLE:
+        return "a floating-point number";
+      case RAVE_VALUE_STRING:
+        return "a string";
+      default:
+        return "a value of unknown type " + std::to_string(t);
     }
   }
 
@@ -232,8 +238,10 @@ auto& follow(C& object, T C::*member, Rest... rest) {
 // path(&Options::sampling, &SamplingOptions::stopping, &StoppingOptions::max_iterations).
 template <class C, class T, class... Rest>
 auto path(T C::*first, Rest... rest) {
-  using Field = std::remove_reference_t<decltype(detail::follow(std::declval<C&>(), first, rest...))>;
-  return FieldPath<C, Field>{[=](C& root) -> Field& { return detail::follow(root, first, rest...); }};
+  using Field =
+      std::remove_reference_t<decltype(detail::follow(std::declval<C&>(), first, rest...))>;
+  return FieldPath<C, Field>{
+      [=](C& root) -> Field& { return detail::follow(root, first, rest...); }};
 }
 
 // The same path seen from a struct that holds Root at `member` (for shared option groups).
@@ -278,7 +286,8 @@ Option<Options> option(const char* key, FieldPath<Options, Field> field, Range r
             [=](ConfigReader& c, Options& o) { field(o) = c.get_double(key, field(o), range); },
             [=](const Options& o) { return toml_double(field(o)); }};
   } else {
-    static_assert(std::is_integral_v<Field>, "an option is a double, an integer, a bool or a choice");
+    static_assert(std::is_integral_v<Field>,
+                  "an option is a double, an integer, a bool or a choice");
     return {key, RAVE_VALUE_INT, help,
             [=](ConfigReader& c, Options& o) {
               field(o) = static_cast<Field>(c.get_int(key, static_cast<int64_t>(field(o)), range));

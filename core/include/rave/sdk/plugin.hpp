@@ -83,8 +83,8 @@ inline void require_detections(std::string_view plugin, const RejectorCall& call
   if (call.problem.size() < needed) {
     throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
                 std::string(plugin) + ": " + std::to_string(call.problem.size()) +
-                    " detections, a " + std::to_string(call.dimensions) + "-D " +
-                    std::string(fit) + " needs " + std::to_string(needed));
+                    " detections, a " + std::to_string(call.dimensions) + "-D " + std::string(fit) +
+                    " needs " + std::to_string(needed));
   }
 }
 
@@ -153,7 +153,7 @@ inline void check_detections(const rave_detections& d) {
   // is unusable. Only then the slow pass below finds and names the detection.
   double bad = 0.0;
   const bool has_snr = d.snr != nullptr;
-RAVE_SDK_OMP_SIMD(reduction(+ : bad))
+  RAVE_SDK_OMP_SIMD(reduction(+ : bad))
   for (uint32_t i = 0; i < d.count; ++i) {
     const double x = d.x[i], y = d.y[i], z = d.z[i];
     const double snr = has_snr ? d.snr[i] : 0.0;
@@ -357,20 +357,30 @@ rave_plugin_descriptor describe_rejector(const char* id, const char* version,
                                          const OptionTable<Options>& options) {
   static_assert(std::is_base_of_v<OutlierRejector, Impl>);
   const std::span<const rave_option_info> info = options.info();
-  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, id, version,
-          description, static_cast<uint32_t>(info.size()), info.data(),
+  return {sizeof(rave_plugin_descriptor),
+          RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
+          id,
+          version,
+          description,
+          static_cast<uint32_t>(info.size()),
+          info.data(),
           &detail::create_entry<Impl>};
 }
 
 // Descriptor of a solver implemented by Impl (constructible from ConfigReader&).
 template <class Impl, class Options>
-rave_plugin_descriptor describe_solver(const char* id, const char* version,
-                                       const char* description,
+rave_plugin_descriptor describe_solver(const char* id, const char* version, const char* description,
                                        const OptionTable<Options>& options) {
   static_assert(std::is_base_of_v<Solver, Impl>);
   const std::span<const rave_option_info> info = options.info();
-  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description,
-          static_cast<uint32_t>(info.size()), info.data(), &detail::create_entry<Impl>};
+  return {sizeof(rave_plugin_descriptor),
+          RAVE_PLUGIN_KIND_SOLVER,
+          id,
+          version,
+          description,
+          static_cast<uint32_t>(info.size()),
+          info.data(),
+          &detail::create_entry<Impl>};
 }
 
 // Descriptors of plugins without options.
