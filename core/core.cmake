@@ -1,4 +1,36 @@
-# The host library: I/O, configuration, plugin loading, the pipeline stages and scoring.
+# The host's side of the plugin ABI: the loader, the typed client and the output check. A library
+# of its own so that the conformance suite, installed for plugin authors, needs nothing else of
+# the host.
+add_library(rave_plugin_client STATIC
+  src/plugins/abi_text.cpp
+  src/plugins/client.cpp
+  src/plugins/loader.cpp
+  src/plugins/validate.cpp)
+add_library(rave::plugin_client ALIAS rave_plugin_client)
+set_target_properties(rave_plugin_client PROPERTIES EXPORT_NAME plugin_client
+                      POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(rave_plugin_client PUBLIC rave::sdk ${CMAKE_DL_LIBS})
+target_compile_features(rave_plugin_client PUBLIC cxx_std_20)
+target_compile_definitions(rave_plugin_client PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
+rave_set_warnings(rave_plugin_client)
+
+# The conformance suite of the ABI (rave plugin-check, and plugin authors' gtests through
+# rave/conformance/gtest.hpp). toml++ is header-only and only read inside, hence BUILD_INTERFACE.
+add_library(rave_conformance STATIC
+  src/conformance/answers.cpp
+  src/conformance/isolation.cpp
+  src/conformance/option_defaults.cpp
+  src/conformance/plugin_checks.cpp
+  src/conformance/problems.cpp
+  src/conformance/suite.cpp)
+add_library(rave::conformance ALIAS rave_conformance)
+set_target_properties(rave_conformance PROPERTIES EXPORT_NAME conformance
+                      POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(rave_conformance PUBLIC rave::plugin_client rave::synthetic Threads::Threads
+                      PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+rave_set_warnings(rave_conformance)
+
+# The host library: I/O, configuration, the pipeline stages and scoring.
 add_library(rave_core STATIC
   src/config/config.cpp
   src/eval/eval.cpp
@@ -12,10 +44,9 @@ add_library(rave_core STATIC
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp
   src/pipeline/pipeline.cpp
-  src/pipeline/zero_velocity.cpp
-  src/plugins/loader.cpp)
+  src/pipeline/zero_velocity.cpp)
 add_library(rave::core ALIAS rave_core)
-target_link_libraries(rave_core PUBLIC rave::sdk rave::synthetic tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(rave_core PUBLIC rave::plugin_client rave::sdk rave::synthetic tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_features(rave_core PUBLIC cxx_std_20)
 target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 rave_set_warnings(rave_core)
@@ -52,7 +83,7 @@ endif()
 # The command-line tool.
 add_executable(rave cli/main.cpp cli/estimate.cpp cli/eval.cpp cli/plugins.cpp cli/plugin_check.cpp)
 target_sources(rave PRIVATE cli/experiment.cpp)
-target_link_libraries(rave PRIVATE rave::core rave::synthetic)
+target_link_libraries(rave PRIVATE rave::core rave::conformance rave::synthetic)
 rave_set_warnings(rave)
 set_target_properties(rave PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 install(TARGETS rave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,33 +1,31 @@
-// rave/loader.hpp - finds plugin libraries, checks them and makes plugin instances.
+// rave/loader.hpp - finds plugin libraries, checks them and registers their plugins.
 //
 // A library is dlopen()ed with RTLD_NOW | RTLD_LOCAL (unresolved symbols fail at load time, and
 // two plugins may use different versions of one dependency), its `rave_plugin_entry` is called
 // and its ABI major compared with the host's. Plugins are registered by id; two libraries that
-// provide the same id are an error, never a silent choice.
+// provide the same id are an error, never a silent choice. PluginLibrary and the *_problem
+// checks below are the one implementation of those steps: the registry runs them in a row, the
+// conformance suite (rave/conformance/suite.hpp) one check at a time.
 //
 // Search order (first to last): the config's `plugin_path`, then the folders in the environment
 // variable RAVE_PLUGIN_PATH (':'-separated), then the install's `lib/rave/plugins` beside the
 // executable or, in a build tree, the build's plugin folder. Each entry may be a folder (every
 // `lib*.so` in it is loaded) or one library file.
+//
+// Instances are made and called through rave/plugins/client.hpp (PluginInstance).
 #pragma once
 
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "rave/config.hpp"
-#include "rave/error.hpp"
 #include "rave/plugin.h"
+#include "rave/plugins/abi_text.hpp"
+#include "rave/plugins/client.hpp"
 
 namespace rave {
-
-// A plugin library failed to load or is not acceptable; the message names the library path.
-class PluginError : public InputError {
- public:
-  using InputError::InputError;
-};
 
 struct PluginInfo {
   const rave_plugin_descriptor* descriptor = nullptr;
@@ -35,7 +33,39 @@ struct PluginInfo {
   rave_version abi_version{};
 };
 
-const char* kind_name(rave_plugin_kind kind);
+// The folder of the running executable (/proc/self/exe), empty when unknown: where an install's
+// other parts are found (lib/rave/plugins here, share/rave/tools for the experiment's plots).
+std::filesystem::path executable_dir();
+
+// One dlopen()ed plugin library; dlclose()d on destruction unless released.
+class PluginLibrary {
+ public:
+  // Throws PluginError "<file>: not a loadable shared library: <why>".
+  explicit PluginLibrary(const std::filesystem::path& file);
+  ~PluginLibrary();
+  PluginLibrary(PluginLibrary&& other) noexcept;
+  PluginLibrary& operator=(PluginLibrary&&) = delete;
+  PluginLibrary(const PluginLibrary&) = delete;
+  PluginLibrary& operator=(const PluginLibrary&) = delete;
+
+  // The exported rave_plugin_entry; throws PluginError "<file>: no entry symbol ...".
+  rave_plugin_entry_fn entry() const;
+  const std::filesystem::path& file() const { return file_; }
+  // Keeps the library loaded for the rest of the process and returns its handle.
+  void* release();
+
+ private:
+  std::filesystem::path file_;
+  void* handle_ = nullptr;
+};
+
+// Each returns "" when acceptable, else what is wrong (without the library's name).
+// Another ABI major than the host's (any minor is accepted).
+std::string abi_version_problem(const rave_version& library_version);
+// The table's struct_size and its plugin list pointer.
+std::string library_table_problem(const rave_library& table);
+// What the loader needs of a descriptor: struct_size, an id of [a-z0-9_], a known kind, create.
+std::string descriptor_problem(const rave_plugin_descriptor& descriptor);
 
 class PluginRegistry {
  public:
@@ -60,28 +90,6 @@ class PluginRegistry {
   std::vector<void*> handles_;
   std::vector<std::filesystem::path> loaded_;
   std::vector<PluginInfo> plugins_;
-};
-
-// An owned plugin instance (destroyed with the plugin's own destroy).
-class PluginInstance {
- public:
-  // Creates the plugin named by `selection` with its options. `config_file` is used in error
-  // messages, which name the file and the line of the offending key. Throws InputError.
-  PluginInstance(const PluginRegistry& registry, const PluginSelection& selection,
-                 rave_plugin_kind kind, const std::filesystem::path& config_file);
-  ~PluginInstance();
-  PluginInstance(const PluginInstance&) = delete;
-  PluginInstance& operator=(const PluginInstance&) = delete;
-
-  rave_plugin_instance* get() const { return instance_; }
-  const PluginInfo& info() const { return *info_; }
-  const std::string& id() const { return id_; }
-  std::string last_error() const;
-
- private:
-  rave_plugin_instance* instance_ = nullptr;
-  const PluginInfo* info_ = nullptr;
-  std::string id_;
 };
 
 }  // namespace rave

@@ -56,6 +56,19 @@
  *    state, no unsynchronised static caches.
  *  - Determinism: a plugin that draws random numbers takes them only from the `seed` it is given
  *    per call, so that the same input and seed give the same bits on every run and thread.
+ *
+ * What the host checks of an answer
+ * ---------------------------------
+ * The host does not trust a plugin. An answer with RAVE_STATUS_OK must satisfy the following,
+ * or the host's pipeline makes the scan `failed` (naming the plugin) and `rave plugin-check`
+ * fails the check; both apply this one rule (rave/plugins/validate.hpp):
+ *  - velocity: the observable components (vx, vy, and vz in 3-D) finite; vz exactly 0 in 2-D;
+ *  - rejector: every one of the `count` mask flags written, each 0 or 1, nothing written past
+ *    mask_capacity, and stats.inliers equal to the number of 1 flags;
+ *  - solver covariance: the observable block (3x3 in 3-D, the top-left 2x2 in 2-D) is either
+ *    entirely NaN, meaning unknown (no redundancy to estimate the noise from, e.g. as many
+ *    inliers as unknowns), or finite, symmetric and positive semi-definite, both to 1e-9 of its
+ *    largest entry; in 2-D every entry of the z row and column is NaN.
  */
 #ifndef RAVE_PLUGIN_H
 #define RAVE_PLUGIN_H

@@ -1,0 +1,189 @@
+// rave/plugins/client.hpp - the host's one typed client of the plugin ABI (rave/plugin.h).
+//
+// Every host-side call into a plugin goes through here: the pipeline, the conformance suite, the
+// benchmarks and the test harnesses (PJRT's pjrt_c_api_helpers.h is the model). The client
+//  - builds the `rave_config_entry` list of a create call (PluginConfig),
+//  - creates an instance and checks that its table is complete for its kind (PluginInstance),
+//  - fills the rave_rejector_* / rave_solver_* structs, sets every struct_size, lends host-owned
+//    buffers with their capacity (the mask with one guard byte behind it, so that a write past the
+//    capacity shows), and turns the status code and last_error into a typed result.
+// It does not judge an OK answer: validate_rejector_output / validate_solver_output
+// (rave/plugins/validate.hpp) do, with the one strictness the pipeline and the suite share.
+//
+// Where the ABI grows: a field added in a minor version is added to the request or result types
+// here (RejectRequest, RejectResult, SolveRequest, SolveResult), filled or read only when the
+// plugin's struct_size covers it; callers keep their code. The next minor (1.1) is expected to
+// add a per-detection noise scale and linear-model rows to the requests, several hypotheses to
+// RejectResult and capability flags to the descriptor (see the NEXT notes below).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rave/config.hpp"
+#include "rave/error.hpp"
+#include "rave/plugin.h"
+#include "rave/scan.hpp"
+
+namespace rave {
+
+class PluginRegistry;
+
+// A plugin library or instance is not acceptable, or a plugin refused to be created; the message
+// names the library or plugin and what is wrong.
+class PluginError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// The typed key/value pairs given to a plugin's create: owns its keys and strings and keeps the
+// rave_config_entry list that points into them up to date (copies and moves rebuild it).
+class PluginConfig {
+ public:
+  PluginConfig() = default;
+  PluginConfig(const PluginConfig& other) : options_(other.options_) { rebuild(); }
+  PluginConfig(PluginConfig&& other) noexcept : options_(std::move(other.options_)) { rebuild(); }
+  PluginConfig& operator=(const PluginConfig& other);
+  PluginConfig& operator=(PluginConfig&& other) noexcept;
+
+  // The host config's options as load_config() read them (their lines stay for messages).
+  static PluginConfig from_options(const std::vector<PluginOption>& options);
+
+  PluginConfig& set(const std::string& key, bool value);
+  PluginConfig& set(const std::string& key, int value) { return set(key, int64_t{value}); }
+  PluginConfig& set(const std::string& key, int64_t value);
+  PluginConfig& set(const std::string& key, double value);
+  PluginConfig& set(const std::string& key, const std::string& value);
+  PluginConfig& set(const std::string& key, const char* value) { return set(key, std::string(value)); }
+  PluginConfig& add(const PluginOption& option);
+
+  // The config to pass to create, valid while this object lives and is not changed.
+  const rave_config& view() const { return config_; }
+  std::size_t size() const { return options_.size(); }
+  const std::vector<PluginOption>& options() const { return options_; }
+
+ private:
+  void rebuild();
+  std::vector<PluginOption> options_;
+  std::vector<rave_config_entry> entries_;
+  rave_config config_{sizeof(rave_config), 0, nullptr};
+};
+
+struct CreateResult;
+
+// The inputs of one reject call. The scan is borrowed for the call.
+// NEXT (ABI 1.1): per-detection noise scale (sigma_i), linear-model rows (a_i, b_i) beside the
+// detections, the number of hypotheses wanted.
+struct RejectRequest {
+  const Scan* scan = nullptr;  // required
+  int dimensions = 3;          // 2 or 3, passed on as is (a plugin refuses anything else)
+  std::optional<Eigen::Vector3d> prior;  // the last accepted estimate (vz = 0 in 2-D)
+  uint64_t seed = 0;                     // the call's only source of randomness
+  // The capacity announced for the mask; default the detection count. Smaller only to test that
+  // a plugin refuses it (the conformance suite).
+  std::optional<uint32_t> mask_capacity;
+};
+
+// What one reject call gave. Reused across calls, its buffers keep their capacity.
+// NEXT (ABI 1.1): a vector of hypotheses (velocity, covariance, score, inlier count, mask), the
+// first of which is the fields below.
+struct RejectResult {
+  rave_status status = RAVE_STATUS_INTERNAL_ERROR;
+  std::string error;  // last_error when status is not OK
+  Eigen::Vector3d velocity = Eigen::Vector3d::Constant(NAN);
+  // One flag per detection; the client fills it with kUnwrittenFlag first, so a flag the plugin
+  // did not write shows.
+  std::vector<uint8_t> mask;
+  bool wrote_past_mask = false;  // the plugin wrote behind mask_capacity (into the guard byte)
+  rave_rejector_stats stats{};
+  bool ok() const { return status == RAVE_STATUS_OK; }
+};
+
+// The inputs of one solve call, borrowed for the call.
+// NEXT (ABI 1.1): per-detection noise scale (sigma_i), linear-model rows.
+struct SolveRequest {
+  const Scan* scan = nullptr;           // required
+  int dimensions = 3;                   // 2 or 3, passed on as is
+  std::span<const uint8_t> inlier_mask;  // one flag per detection, or empty: every detection
+  std::span<const double> weights;       // one weight per detection, or empty: the solver's own
+  Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
+};
+
+struct SolveResult {
+  rave_status status = RAVE_STATUS_INTERNAL_ERROR;
+  std::string error;  // last_error when status is not OK
+  Eigen::Vector3d velocity = Eigen::Vector3d::Constant(NAN);
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(NAN);  // as the plugin wrote it
+  rave_solver_stats stats{};
+  bool ok() const { return status == RAVE_STATUS_OK; }
+};
+
+// The value a mask flag has before the plugin writes it: neither 0 nor 1.
+inline constexpr uint8_t kUnwrittenFlag = 0xAB;
+
+// One owned plugin instance (destroyed with the plugin's own destroy) and the typed calls on it.
+// Not thread-safe, like the instance it wraps: one PluginInstance per thread.
+class PluginInstance {
+ public:
+  // Creates `descriptor`'s plugin with `config`; throws PluginError naming the plugin, the
+  // status and the plugin's message.
+  explicit PluginInstance(const rave_plugin_descriptor& descriptor, const PluginConfig& config = {});
+  // Creates the plugin a config's [rejector] or [solver] table selects. Messages name
+  // `config_file` and the line of the offending key. Throws InputError / PluginError.
+  PluginInstance(const PluginRegistry& registry, const PluginSelection& selection,
+                 rave_plugin_kind kind, const std::filesystem::path& config_file);
+  ~PluginInstance();
+  PluginInstance(PluginInstance&& other) noexcept;
+  PluginInstance& operator=(PluginInstance&& other) noexcept;
+  PluginInstance(const PluginInstance&) = delete;
+  PluginInstance& operator=(const PluginInstance&) = delete;
+
+  const rave_plugin_descriptor& descriptor() const { return *descriptor_; }
+  std::string id() const { return descriptor_->id; }
+  rave_plugin_kind kind() const { return descriptor_->kind; }
+  // The instance's message for its last failed call ("" when none).
+  std::string last_error() const;
+
+  // One reject call (a rejector instance only). `result` keeps its buffers across calls, so the
+  // pipeline's steady state allocates nothing. Throws std::invalid_argument for a host bug (no
+  // scan, not a rejector).
+  void reject(const RejectRequest& request, RejectResult& result);
+  RejectResult reject(const RejectRequest& request);
+  // One solve call (a solver instance only); throws std::invalid_argument for a host bug (no
+  // scan, not a solver, a mask or weights of the wrong length).
+  void solve(const SolveRequest& request, SolveResult& result);
+  SolveResult solve(const SolveRequest& request);
+
+ private:
+  friend CreateResult try_create(const rave_plugin_descriptor&, const rave_config*);
+  PluginInstance(const rave_plugin_descriptor& descriptor, rave_plugin_instance* adopted) noexcept
+      : descriptor_(&descriptor), instance_(adopted) {}
+
+  const rave_plugin_descriptor* descriptor_ = nullptr;
+  rave_plugin_instance* instance_ = nullptr;
+};
+
+// One call of a descriptor's create, never throwing for the plugin's refusal.
+struct CreateResult {
+  std::optional<PluginInstance> instance;  // set when created and the instance table is complete
+  rave_status status = RAVE_STATUS_INTERNAL_ERROR;  // what create returned
+  std::string message;       // create's message on a refusal, or what the instance table lacks
+  int32_t entry_index = -1;  // the config entry create blamed, -1 when none
+  bool refused_but_set_out = false;  // refused and still wrote *out (destroyed by the client)
+  bool ok() const { return instance.has_value(); }
+};
+
+// Makes an instance of `descriptor` with `config` (nullptr: create(NULL, ...), all defaults).
+CreateResult try_create(const rave_plugin_descriptor& descriptor, const rave_config* config);
+
+// What the instance table lacks for a plugin of `kind`, or "" when it is complete: struct_size,
+// destroy, last_error (which must not return NULL), and reject or solve as the kind requires
+// (and the other NULL).
+std::string instance_table_problem(const rave_plugin_instance& instance, rave_plugin_kind kind);
+
+}  // namespace rave
