@@ -10,12 +10,14 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rave/config.hpp"
 #include "rave/loader.hpp"
 #include "rave/pipeline/feasibility_filter.hpp"
+#include "rave/plugins/client.hpp"
 #include "rave/scan.hpp"
 
 namespace rave {
@@ -66,7 +68,15 @@ class Pipeline {
   const PipelineOptions& options() const { return options_; }
 
  private:
+  // The steps of one scan, in order; each throws ScanFailure (pipeline.cpp) to end it `failed`.
   void run_stages(const Scan& scan, uint64_t scan_index, ScanEstimate& out);
+  void gate(const Scan& scan, int dims, ScanEstimate& out);
+  void report_standstill(const Scan& scan, int dims, ScanEstimate& out);
+  void reject_outliers(int dims, uint64_t scan_index, const std::optional<Eigen::Vector3d>& prior,
+                       ScanEstimate& out);
+  void check_inlier_geometry(int dims) const;
+  void solve_on_inliers(int dims, const std::optional<Eigen::Vector3d>& prior, ScanEstimate& out);
+  void report_solution(const Scan& scan, int dims, ScanEstimate& out);
 
   PipelineOptions options_;
   PluginInstance rejector_;
@@ -75,7 +85,8 @@ class Pipeline {
   // Scratch reused across scans so that the steady state allocates nothing.
   Scan gated_;
   std::vector<uint32_t> gated_index_;
-  std::vector<uint8_t> mask_;
+  RejectResult rejection_;
+  SolveResult solution_;
   std::vector<double> scratch_;
 };
 
