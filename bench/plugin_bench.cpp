@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bench_data.hpp"
+#include "rave/plugins/client.hpp"
 #include "rave/sdk/random.hpp"
 #include "rave/synthetic.hpp"
 
@@ -24,33 +25,24 @@ synthetic::LabeledScan plugin_scan(uint32_t detections) {
 
 void rejector_benchmark(benchmark::State& state, const PluginInfo* info, uint32_t detections) {
   const synthetic::LabeledScan data = plugin_scan(detections);
-  const PluginSelection selection{"rejector", info->descriptor->id, 0, {}};
-  PluginInstance instance(registry(), selection, RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, "<bench>");
-  rave_plugin_instance* p = instance.get();
-  rave_rejector_input in{};
-  in.struct_size = sizeof in;
-  in.dimensions = 3;
-  in.detections = data.scan.view();
-  std::vector<uint8_t> mask(detections);
-  rave_rejector_output out{};
-  out.struct_size = sizeof out;
-  out.mask_capacity = detections;
-  out.inlier_mask = mask.data();
-  rave_rejector_stats stats{};
-  stats.struct_size = sizeof stats;
+  PluginInstance instance(*info->descriptor);
+  RejectRequest request;
+  request.scan = &data.scan;
+  request.dimensions = 3;
+  RejectResult result;
   double error_sum = 0.0, iterations = 0.0;
   std::size_t runs = 0, failures = 0;
   uint64_t k = 0;
   for (auto _ : state) {
-    in.seed = sdk::derive_seed(7, k++);
-    const rave_status status = p->reject(p, &in, &out, &stats);
-    benchmark::DoNotOptimize(out.velocity);
-    if (status != RAVE_STATUS_OK) {
+    request.seed = sdk::derive_seed(7, k++);
+    instance.reject(request, result);
+    benchmark::DoNotOptimize(result.velocity);
+    if (!result.ok()) {
       ++failures;
       continue;
     }
-    error_sum += (Eigen::Vector3d(out.velocity[0], out.velocity[1], out.velocity[2]) - data.velocity).norm();
-    iterations += stats.iterations;
+    error_sum += (result.velocity - data.velocity).norm();
+    iterations += result.stats.iterations;
     ++runs;
   }
   state.counters["err_mps"] = runs ? error_sum / static_cast<double>(runs) : NAN;
@@ -61,31 +53,21 @@ void rejector_benchmark(benchmark::State& state, const PluginInfo* info, uint32_
 
 void solver_benchmark(benchmark::State& state, const PluginInfo* info, uint32_t detections) {
   const synthetic::LabeledScan data = plugin_scan(detections);
-  const PluginSelection selection{"solver", info->descriptor->id, 0, {}};
-  PluginInstance instance(registry(), selection, RAVE_PLUGIN_KIND_SOLVER, "<bench>");
-  rave_plugin_instance* p = instance.get();
-  rave_solver_input in{};
-  in.struct_size = sizeof in;
-  in.dimensions = 3;
-  in.detections = data.scan.view();
-  in.inlier_mask = data.is_inlier.data();
-  const Eigen::Vector3d start = data.velocity + Eigen::Vector3d(0.05, -0.04, 0.03);
-  for (int i = 0; i < 3; ++i) in.initial_velocity[i] = start(i);
-  rave_solver_output out{};
-  out.struct_size = sizeof out;
-  rave_solver_stats stats{};
-  stats.struct_size = sizeof stats;
-  double error = NAN, iterations = 0.0;
+  PluginInstance instance(*info->descriptor);
+  SolveRequest request;
+  request.scan = &data.scan;
+  request.dimensions = 3;
+  request.inlier_mask = data.is_inlier;
+  request.initial_velocity = data.velocity + Eigen::Vector3d(0.05, -0.04, 0.03);
+  SolveResult result;
   std::size_t failures = 0;
   for (auto _ : state) {
-    const rave_status status = p->solve(p, &in, &out, &stats);
-    benchmark::DoNotOptimize(out.velocity);
-    if (status != RAVE_STATUS_OK) ++failures;
+    instance.solve(request, result);
+    benchmark::DoNotOptimize(result.velocity);
+    if (!result.ok()) ++failures;
   }
-  error = (Eigen::Vector3d(out.velocity[0], out.velocity[1], out.velocity[2]) - data.velocity).norm();
-  iterations = stats.iterations;
-  state.counters["err_mps"] = error;
-  state.counters["iterations"] = iterations;
+  state.counters["err_mps"] = (result.velocity - data.velocity).norm();
+  state.counters["iterations"] = result.stats.iterations;
   state.counters["failures"] = static_cast<double>(failures);
   state.SetItemsProcessed(state.iterations());
 }

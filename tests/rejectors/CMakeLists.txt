@@ -14,13 +14,13 @@ rave_set_warnings(rave_test_rejector_logic)
 rave_add_test(sampling_test SOURCES sampling_test.cpp LIBRARIES rave::sdk)
 
 rave_add_test(rejectors_test SOURCES rejectors_test.cpp
-  LIBRARIES rave_test_rejector_logic rave::synthetic)
+  LIBRARIES rave_test_rejector_logic rave::plugin_client rave::synthetic)
 
 rave_add_test(rejectors_accuracy_test SOURCES rejectors_accuracy_test.cpp
-  LIBRARIES rave_test_rejector_logic rave::synthetic LABELS accuracy)
+  LIBRARIES rave_test_rejector_logic rave::plugin_client rave::synthetic LABELS accuracy)
 
 rave_add_test(rejectors_abi_test SOURCES rejectors_abi_test.cpp
-  LIBRARIES rave::synthetic ${CMAKE_DL_LIBS})
+  LIBRARIES rave::plugin_client rave::synthetic ${CMAKE_DL_LIBS})
 foreach(plugin ransac mlesac gnc none)
   add_dependencies(rejectors_abi_test rave_plugin_${plugin})
 endforeach()

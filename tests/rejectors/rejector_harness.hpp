@@ -1,47 +1,29 @@
-// Drives a rejector through its C ABI entry points: either compiled in (the SDK's create entry
-// of the class) or loaded from a built module. Shared by the rejector tests.
+// Drives a rejector through its C ABI entry points with the host's client
+// (rave/plugins/client.hpp): either compiled in (the SDK's create entry of the class) or loaded
+// from a built module. Shared by the rejector tests.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "rave/plugin.h"
+#include "rave/plugins/client.hpp"
 #include "rave/scan.hpp"
 #include "rave/sdk/plugin.hpp"
 
 namespace rave::test {
 
 using CreateFn = rave_status (*)(const rave_config*, rave_plugin_instance**, rave_create_error*);
+using Config = rave::PluginConfig;
 
-// A config whose entries own their strings.
-class Config {
- public:
-  Config& set(const std::string& key, double v) { return add(key, RAVE_VALUE_DOUBLE, 0, v, ""); }
-  Config& set(const std::string& key, int v) { return add(key, RAVE_VALUE_INT, v, 0, ""); }
-  Config& set(const std::string& key, bool v) { return add(key, RAVE_VALUE_BOOL, v, 0, ""); }
-  Config& set(const std::string& key, const char* v) { return add(key, RAVE_VALUE_STRING, 0, 0, v); }
-
-  rave_config view() const {
-    return {sizeof(rave_config), static_cast<uint32_t>(entries_.size()),
-            entries_.empty() ? nullptr : entries_.data()};
-  }
-
- private:
-  Config& add(const std::string& key, rave_value_type type, int64_t i, double d,
-              const std::string& s) {
-    const std::string& k = strings_.emplace_back(key);
-    const std::string& v = strings_.emplace_back(s);
-    entries_.push_back({sizeof(rave_config_entry), type, k.c_str(), i, d,
-                        type == RAVE_VALUE_STRING ? v.c_str() : nullptr});
-    return *this;
-  }
-  std::deque<std::string> strings_;  // stable addresses
-  std::vector<rave_config_entry> entries_;
-};
+// A descriptor around a compiled-in create entry, for the client.
+inline rave_plugin_descriptor rejector_descriptor(CreateFn create) {
+  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, "under_test", "0",
+          "a rejector under test", 0, nullptr, create};
+}
 
 struct CreateOutcome {
   rave_status status = RAVE_STATUS_OK;
@@ -50,56 +32,30 @@ struct CreateOutcome {
 };
 
 inline CreateOutcome try_create(CreateFn create, const Config& config) {
-  char buffer[512] = {};
-  rave_create_error error{sizeof(rave_create_error), sizeof buffer, buffer, -1};
-  rave_plugin_instance* instance = nullptr;
-  const rave_config c = config.view();
-  CreateOutcome out;
-  out.status = create(&c, &instance, &error);
-  out.message = buffer;
-  out.entry_index = error.entry_index;
-  if (instance != nullptr) instance->destroy(instance);
-  return out;
+  const rave_plugin_descriptor descriptor = rejector_descriptor(create);
+  const CreateResult created = rave::try_create(descriptor, &config.view());
+  return {created.status, created.message, created.entry_index};
 }
 
-struct Rejection {
-  rave_status status = RAVE_STATUS_OK;
-  std::string error;
-  Eigen::Vector3d velocity = Eigen::Vector3d::Constant(NAN);
-  std::vector<uint8_t> mask;
-  rave_rejector_stats stats{};
-};
+using Rejection = rave::RejectResult;
 
 inline Rejection reject(CreateFn create, const Scan& scan, int dimensions, uint64_t seed,
                         const Config& config = {},
                         const std::optional<Eigen::Vector3d>& prior = std::nullopt) {
+  const rave_plugin_descriptor descriptor = rejector_descriptor(create);
+  CreateResult created = rave::try_create(descriptor, &config.view());
   Rejection out;
-  rave_plugin_instance* instance = nullptr;
-  const rave_config c = config.view();
-  out.status = create(&c, &instance, nullptr);
-  if (out.status != RAVE_STATUS_OK) {
-    out.error = "create failed";
+  if (!created.ok()) {
+    out.status = created.status;
+    out.error = "create failed: " + created.message;
     return out;
   }
-  rave_rejector_input input{};
-  input.struct_size = sizeof input;
-  input.dimensions = static_cast<uint32_t>(dimensions);
-  input.detections = scan.view();
-  input.has_prior = prior ? 1u : 0u;
-  if (prior) {
-    for (int k = 0; k < 3; ++k) input.prior_velocity[k] = (*prior)(k);
-  }
-  input.seed = seed;
-  out.mask.assign(scan.size(), 2);  // neither 0 nor 1: a flag left unwritten shows
-  rave_rejector_output output{};
-  output.struct_size = sizeof output;
-  output.mask_capacity = static_cast<uint32_t>(out.mask.size());
-  output.inlier_mask = out.mask.data();
-  out.stats.struct_size = sizeof out.stats;
-  out.status = instance->reject(instance, &input, &output, &out.stats);
-  out.error = instance->last_error(instance);
-  out.velocity = Eigen::Vector3d(output.velocity[0], output.velocity[1], output.velocity[2]);
-  instance->destroy(instance);
+  RejectRequest request;
+  request.scan = &scan;
+  request.dimensions = dimensions;
+  request.prior = prior;
+  request.seed = seed;
+  created.instance->reject(request, out);
   return out;
 }
 

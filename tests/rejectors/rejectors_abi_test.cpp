@@ -1,5 +1,8 @@
 // The built rejector modules through the C ABI alone: dlopen from RAVE_BUILD_PLUGIN_DIR, find
-// the one entry, create by descriptor, reject a synthetic scan. Independent of the host loader.
+// the one entry, create by descriptor, reject a synthetic scan. The library is opened with raw
+// dlopen/dlsym on purpose, not with the host's PluginLibrary/PluginRegistry: this test checks
+// the modules independently of the loader, so that a loader bug cannot hide a module bug (the
+// calls themselves go through the host's client, via rejector_harness.hpp).
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 

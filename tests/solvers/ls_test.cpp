@@ -118,11 +118,10 @@ TEST(LeastSquares, SnrWeightsGiveTheWeightedSolution) {
 
 TEST(LeastSquares, RefusesARobustLossNamingTheKey) {
   SolverPlugin ls("ls", "ls");
-  rave_plugin_instance* instance = nullptr;
   const auto created =
-      ls.try_create({{"weights", std::string("none")}, {"loss", std::string("cauchy")}}, &instance);
+      ls.try_create({{"weights", std::string("none")}, {"loss", std::string("cauchy")}});
   EXPECT_EQ(created.status, RAVE_STATUS_INVALID_CONFIG);
-  EXPECT_EQ(instance, nullptr);
+  EXPECT_FALSE(created.refused_but_set_out);
   EXPECT_EQ(created.entry_index, 1);
   EXPECT_NE(created.message.find("'loss'"), std::string::npos) << created.message;
   EXPECT_NE(created.message.find("bfgs"), std::string::npos) << created.message;

@@ -60,12 +60,11 @@ TEST(SolverOptions, DocumentedDefaultsAreTheDefaults) {
 TEST(SolverOptions, UnknownKeysAndBadValuesNameTheKey) {
   for (const char* id : kSolvers) {
     SolverPlugin plugin(id, id);
-    rave_plugin_instance* instance = nullptr;
-    auto created = plugin.try_create({{"weights", std::string("none")}, {"tolerance", 1.0}}, &instance);
+    auto created = plugin.try_create({{"weights", std::string("none")}, {"tolerance", 1.0}});
     EXPECT_EQ(created.status, RAVE_STATUS_INVALID_CONFIG) << id;
     EXPECT_EQ(created.entry_index, 1) << id;
     EXPECT_NE(created.message.find("'tolerance'"), std::string::npos) << created.message;
-    created = plugin.try_create({{"weights", int64_t{1}}}, &instance);
+    created = plugin.try_create({{"weights", int64_t{1}}});
     EXPECT_EQ(created.status, RAVE_STATUS_INVALID_CONFIG) << id;
     EXPECT_NE(created.message.find("'weights'"), std::string::npos) << created.message;
   }
@@ -76,8 +75,7 @@ TEST(SolverOptions, UnknownKeysAndBadValuesNameTheKey) {
       {"nlopt", {"initial_step", 0.0}},            {"nlopt", {"barron_alpha", INFINITY}}};
   for (const auto& [id, item] : bad) {
     SolverPlugin plugin(id, id);
-    rave_plugin_instance* instance = nullptr;
-    const auto created = plugin.try_create({item}, &instance);
+    const auto created = plugin.try_create({item});
     EXPECT_EQ(created.status, RAVE_STATUS_INVALID_CONFIG) << id << " " << item.key;
     EXPECT_NE(created.message.find("'" + item.key + "'"), std::string::npos) << created.message;
   }

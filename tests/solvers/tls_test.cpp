@@ -62,8 +62,7 @@ TEST(TotalLeastSquares, TwoDimensionalScanHasZeroVzAndNanZCovariance) {
 
 TEST(TotalLeastSquares, RefusesARobustLoss) {
   SolverPlugin tls("tls", "tls");
-  rave_plugin_instance* instance = nullptr;
-  const auto created = tls.try_create({{"loss", std::string("huber")}}, &instance);
+  const auto created = tls.try_create({{"loss", std::string("huber")}});
   EXPECT_EQ(created.status, RAVE_STATUS_INVALID_CONFIG);
   EXPECT_EQ(created.entry_index, 0);
   EXPECT_NE(created.message.find("'loss'"), std::string::npos) << created.message;
