@@ -3,16 +3,23 @@
 #   bin/rave                              the tool (installed in core/CMakeLists.txt)
 #   lib/rave/plugins/librave_*.so         the in-tree plugins (installed by rave_add_plugin)
 #   include/rave/**                       the C ABI, the SDK and the host headers
+#   lib/librave_{plugin_client,conformance,synthetic}.a
+#                                         the host's ABI client, the conformance suite (with its
+#                                         gtest adapter, rave/conformance/gtest.hpp) and the
+#                                         synthetic scans it uses, for a plugin author's tests
 #   lib/cmake/rave/                       the package: raveConfig.cmake, its version file, the
-#                                         exported rave::abi / rave::sdk targets, rave_add_plugin()
-#                                         and plugin.map
+#                                         exported rave::abi / rave::sdk / rave::plugin_client /
+#                                         rave::conformance targets, rave_add_plugin() and
+#                                         plugin.map
 include(CMakePackageConfigHelpers)
 
 set(RAVE_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/rave")
 
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/core/include/rave" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 
-install(TARGETS rave_abi rave_sdk EXPORT raveTargets)
+set_target_properties(rave_synthetic PROPERTIES EXPORT_NAME synthetic)
+install(TARGETS rave_abi rave_sdk rave_synthetic rave_plugin_client rave_conformance
+        EXPORT raveTargets ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 install(EXPORT raveTargets NAMESPACE rave:: DESTINATION "${RAVE_INSTALL_CMAKEDIR}")
 
 # The ABI version is read from the header, the one place it is defined.

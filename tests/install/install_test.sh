@@ -13,7 +13,9 @@ fail() { echo "install_test: FAILED: $*" >&2; exit 1; }
 step "install to $prefix"
 "$cmake" --install "$build" --prefix "$prefix" > "$work/install.log"
 for f in bin/rave include/rave/plugin.h include/rave/version.h include/rave/sdk/plugin.hpp \
-         include/rave/sdk/sampling.hpp lib/cmake/rave/raveConfig.cmake \
+         include/rave/sdk/sampling.hpp include/rave/plugins/client.hpp \
+         include/rave/conformance/suite.hpp include/rave/conformance/gtest.hpp \
+         lib/librave_conformance.a lib/librave_plugin_client.a lib/cmake/rave/raveConfig.cmake \
          lib/cmake/rave/raveConfigVersion.cmake lib/cmake/rave/raveTargets.cmake \
          lib/cmake/rave/RaveAddPlugin.cmake lib/cmake/rave/plugin.map \
          lib/rave/plugins/librave_ransac.so lib/rave/plugins/librave_ls.so; do
@@ -38,6 +40,16 @@ library="$work/template-build/plugins/librave_lmeds.so"
 [ -f "$library" ] || fail "no $library"
 exported=$(nm -D --defined-only "$library" | awk '{print $3}' | grep -v '^$' | sort -u)
 [ "$exported" = "rave_plugin_entry" ] || fail "the template exports more than rave_plugin_entry: $exported"
+
+step "the template's own tests run the conformance suite through the gtest adapter"
+ctest="$(dirname "$cmake")/ctest"
+[ -x "$work/template-build/lmeds_test" ] || fail "lmeds_test was not built (GoogleTest missing?)"
+"$ctest" --test-dir "$work/template-build" --output-on-failure > "$work/ctest.txt" 2>&1 ||
+  { cat "$work/ctest.txt"; fail "the template's tests"; }
+grep -q "LmedsConformance.lmeds_accuracy .*Passed" "$work/ctest.txt" ||
+  { cat "$work/ctest.txt"; fail "the adapter did not run lmeds' accuracy check"; }
+grep -q "100% tests passed, 0 tests failed out of 17" "$work/ctest.txt" ||
+  { cat "$work/ctest.txt"; fail "expected 17 conformance tests (4 library + 13 plugin checks)"; }
 
 step "RAVE_PLUGIN_PATH=... rave plugins lists it"
 RAVE_PLUGIN_PATH="$work/template-build/plugins" "$rave" plugins > "$work/plugins.txt"
