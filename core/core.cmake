@@ -15,7 +15,8 @@ target_compile_definitions(rave_plugin_client PRIVATE RAVE_BUILD_PLUGIN_DIR="${R
 rave_set_warnings(rave_plugin_client)
 
 # The conformance suite of the ABI (rave plugin-check, and plugin authors' gtests through
-# rave/conformance/gtest.hpp). toml++ is header-only and only read inside, hence BUILD_INTERFACE.
+# rave/conformance/gtest.hpp). toml++ reads the option defaults; Debian's is a compiled library,
+# so the installed package finds it too (raveConfig.cmake).
 add_library(rave_conformance STATIC
   src/conformance/answers.cpp
   src/conformance/isolation.cpp
@@ -27,7 +28,7 @@ add_library(rave::conformance ALIAS rave_conformance)
 set_target_properties(rave_conformance PROPERTIES EXPORT_NAME conformance
                       POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(rave_conformance PUBLIC rave::plugin_client rave::synthetic Threads::Threads
-                      PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+                      PRIVATE tomlplusplus::tomlplusplus)
 rave_set_warnings(rave_conformance)
 
 # The host library: I/O, configuration, the pipeline stages and scoring.
