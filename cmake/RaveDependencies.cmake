@@ -13,6 +13,12 @@ rave_require(Eigen3_FOUND libeigen3-dev "Eigen3 (>= 3.3)")
 find_package(tomlplusplus 3 QUIET)
 rave_require(tomlplusplus_FOUND libtomlplusplus-dev "toml++ (>= 3)")
 
+find_package(HDF5 QUIET COMPONENTS C)
+rave_require(HDF5_FOUND libhdf5-dev "HDF5 (the C library, for RadarScenes)")
+
+find_package(nlohmann_json 3 QUIET)
+rave_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann::json (>= 3, for nuScenes and RadarScenes JSON)")
+
 find_package(Ceres QUIET)
 rave_require(Ceres_FOUND libceres-dev "Ceres Solver")
 

@@ -6,8 +6,14 @@ add_library(rave_core STATIC
   src/io/bin_source.cpp
   src/io/csv.cpp
   src/io/estimates_csv.cpp
+  src/io/json_fields.cpp
+  src/io/nuscenes.cpp
+  src/io/pcd.cpp
+  src/io/radarscenes.cpp
+  src/io/rig.cpp
   src/io/scan_source.cpp
   src/io/scans_csv.cpp
+  src/io/sequence_pattern.cpp
   src/io/synthetic_source.cpp
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp
@@ -19,6 +25,9 @@ target_link_libraries(rave_core PUBLIC rave::sdk rave::synthetic tomlplusplus::t
 target_compile_features(rave_core PUBLIC cxx_std_20)
 target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 rave_set_warnings(rave_core)
+# The data set readers: RadarScenes' HDF5 through the HDF5 C library, nuScenes' JSON tables
+# through nlohmann::json (header-only, private: no JSON type crosses rave's headers).
+target_link_libraries(rave_core PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json)
 
 # The ROS 1 bag reader (optional). The ROS message headers do not compile as C++20
 # (cmake/FindRosbag.cmake), so the reader is a C++17 library of its own.
@@ -50,7 +59,7 @@ else()
 endif()
 
 # The command-line tool.
-add_executable(rave cli/main.cpp cli/estimate.cpp cli/eval.cpp cli/plugins.cpp cli/plugin_check.cpp)
+add_executable(rave cli/main.cpp cli/convert.cpp cli/estimate.cpp cli/eval.cpp cli/plugins.cpp cli/plugin_check.cpp)
 target_sources(rave PRIVATE cli/experiment.cpp)
 target_link_libraries(rave PRIVATE rave::core rave::synthetic)
 rave_set_warnings(rave)

@@ -8,6 +8,8 @@ packages=(
   cmake g++ make pkg-config
   # core and plugins
   libeigen3-dev libtomlplusplus-dev libceres-dev libnlopt-cxx-dev
+  # data set readers (RadarScenes HDF5, nuScenes JSON)
+  libhdf5-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # ROS 1 bag reader (rave::io bag source)

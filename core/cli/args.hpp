@@ -60,6 +60,7 @@ class Args {
 
 // Subcommands: each returns the process exit code.
 int run_estimate(int argc, char** argv);
+int run_convert(int argc, char** argv);
 int run_plugins(int argc, char** argv);
 int run_eval(int argc, char** argv);
 int run_experiment(int argc, char** argv);

@@ -14,6 +14,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  estimate      estimate the radar's velocity for every scan of a sequence\n"
+    "  convert       write any source (RadarScenes, nuScenes, bag, ...) as canonical CSV\n"
     "  eval          score estimates against ground truth (RMSE, MAE, coverage)\n"
     "  experiment    run pipelines x sequences and write result tables (and plots)\n"
     "  plugins       list the plugins found on the plugin path\n"
@@ -29,6 +30,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"estimate", &rave::cli::run_estimate},
     {"eval", &rave::cli::run_eval},
+    {"convert", &rave::cli::run_convert},
     {"plugins", &rave::cli::run_plugins},
     {"experiment", &rave::cli::run_experiment},
     {"plugin-check", &rave::cli::run_plugin_check},

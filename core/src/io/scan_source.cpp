@@ -5,6 +5,8 @@
 
 #include "rave/error.hpp"
 #include "rave/io/bin_source.hpp"
+#include "rave/io/nuscenes.hpp"
+#include "rave/io/radarscenes.hpp"
 #include "rave/io/synthetic_source.hpp"
 #ifdef RAVE_WITH_ROSBAG
 #include "rave/io/bag_source.hpp"
@@ -47,6 +49,8 @@ std::string known_extensions() {
 std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
                                         const SourceOptions& options) {
   if (is_synthetic_spec(path.string())) return open_synthetic(path.string(), options);
+  if (is_radarscenes_spec(path.string())) return open_radarscenes(path.string(), options);
+  if (is_nuscenes_spec(path.string())) return open_nuscenes(path.string(), options);
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
     if (std::filesystem::exists(path / "scans.csv")) return open_scans_csv(path / "scans.csv", options);
@@ -59,7 +63,7 @@ std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
     if (extension == known) return opener(path, options);
   }
   throw InputError(path.string() + ": unknown scan format '" + extension + "', expected one of " +
-                   known_extensions() + ", a folder holding scans.csv or .bin files, or synthetic:NAME");
+                   known_extensions() + ", a folder holding scans.csv or .bin files, synthetic:NAME, radarscenes:... or nuscenes:...");
 }
 
 std::vector<Scan> read_all(ScanSource& source) {

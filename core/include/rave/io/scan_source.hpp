@@ -8,7 +8,9 @@
 //   - a View-of-Delft / KITTI-style radar `.bin` file, or a folder of them
 //     (rave/io/bin_source.hpp);
 //   - `synthetic:NAME[:key=value,...]`, a named, seeded synthetic scenario
-//     (rave/io/synthetic_source.hpp).
+//     (rave/io/synthetic_source.hpp);
+//   - `radarscenes:SEQUENCE_DIR:radarN` and `nuscenes:DATAROOT:SCENE:RADAR_FRONT`, one radar of
+//     the data sets as distributed (rave/io/radarscenes.hpp, rave/io/nuscenes.hpp).
 // Readers for further formats register in the table in scan_source.cpp; every `rave` subcommand
 // that reads scans goes through open_source().
 #pragma once

@@ -1,0 +1,181 @@
+// Rigs and the canonical layout they are written in (rave/io/rig.hpp).
+#include "rave/io/rig.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "rave/error.hpp"
+#include "rave/io/atomic_file.hpp"
+#include "rave/io/nuscenes.hpp"
+#include "rave/io/radarscenes.hpp"
+
+namespace rave::io {
+
+namespace {
+
+// The shortest text that reads back to the same double.
+void append_number(std::string& text, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  text.append(buffer, result.ptr);
+}
+
+void append_row(std::string& text, std::initializer_list<double> values) {
+  bool first = true;
+  for (double v : values) {
+    if (!first) text += ',';
+    append_number(text, v);
+    first = false;
+  }
+  text += '\n';
+}
+
+class RigRadarSource final : public InMemoryScanSource {
+ public:
+  RigRadarSource(std::string name, RigRadar radar) : InMemoryScanSource(std::move(name)) {
+    scans_ = std::move(radar.scans);
+    truth_ = std::move(radar.truth);
+  }
+};
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
+  AtomicFile out(file);
+  out.write(text);
+  out.commit();
+}
+
+void make_folder(const std::filesystem::path& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw InputError(dir.string() + ": cannot create the output folder: " + error.message());
+}
+
+}  // namespace
+
+Eigen::Vector3d radar_velocity(const RadarMounting& m, double v, double yaw_rate) {
+  const double vx = v - yaw_rate * m.y, vy = yaw_rate * m.x;
+  const double c = std::cos(m.yaw), s = std::sin(m.yaw);
+  return {c * vx + s * vy, -s * vx + c * vy, 0.0};
+}
+
+void interpolate_vehicle(const std::vector<VehicleSample>& vehicle, double stamp, double& v,
+                         double& yaw_rate) {
+  const auto after = std::lower_bound(vehicle.begin(), vehicle.end(), stamp,
+                                      [](const VehicleSample& s, double t) { return s.stamp < t; });
+  if (after == vehicle.begin() || after == vehicle.end()) {
+    const VehicleSample& end = after == vehicle.begin() ? vehicle.front() : vehicle.back();
+    v = end.v;
+    yaw_rate = end.yaw_rate;
+    return;
+  }
+  const VehicleSample& a = *(after - 1);
+  const VehicleSample& b = *after;
+  const double f = (stamp - a.stamp) / (b.stamp - a.stamp);
+  v = a.v + f * (b.v - a.v);
+  yaw_rate = a.yaw_rate + f * (b.yaw_rate - a.yaw_rate);
+}
+
+const RigRadar& find_radar(const Rig& rig, std::string_view name) {
+  std::string names;
+  for (const RigRadar& r : rig.radars) {
+    if (r.mounting.name == name) return r;
+    names += (names.empty() ? "" : ", ") + r.mounting.name;
+  }
+  throw InputError(rig.name + ": expected one of the radars " + names + ", found '" +
+                   std::string(name) + "'");
+}
+
+std::unique_ptr<ScanSource> make_rig_radar_source(std::string name, RigRadar radar) {
+  return std::make_unique<RigRadarSource>(std::move(name), std::move(radar));
+}
+
+std::string format_scans_csv(const std::vector<Scan>& scans) {
+  const bool snr = std::any_of(scans.begin(), scans.end(), [](const Scan& s) { return s.has_snr(); });
+  const bool labels =
+      std::any_of(scans.begin(), scans.end(), [](const Scan& s) { return s.has_labels(); });
+  std::string text = "stamp,x,y,z,doppler";
+  text += snr ? ",snr" : "";
+  text += labels ? ",label\n" : "\n";
+  for (const Scan& s : scans) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      append_row(text, {s.stamp, s.x[i], s.y[i], s.z[i], s.doppler[i]});
+      text.pop_back();
+      if (snr) {
+        text += ',';
+        append_number(text, s.has_snr() ? s.snr[i] : 0.0);
+      }
+      if (labels) {
+        text += ',';
+        // A detection without an annotation (label -1 in memory) is written as moving.
+        text += s.has_labels() && s.label[i] == 1 ? '1' : '0';
+      }
+      text += '\n';
+    }
+  }
+  return text;
+}
+
+std::string format_vehicle_csv(const std::vector<VehicleSample>& vehicle) {
+  std::string text = "stamp,x,y,yaw,v,yaw_rate\n";
+  for (const VehicleSample& s : vehicle) append_row(text, {s.stamp, s.x, s.y, s.yaw, s.v, s.yaw_rate});
+  return text;
+}
+
+std::string format_imu_csv(const std::vector<ImuSample>& imu) {
+  std::string text = "stamp,gyro_z,ax,ay\n";
+  for (const ImuSample& s : imu) append_row(text, {s.stamp, s.gyro_z, s.ax, s.ay});
+  return text;
+}
+
+std::string format_radars_toml(const Rig& rig, std::string_view comment) {
+  std::string text = "# " + std::string(comment) +
+                     "\n# Radar mounting poses in the car frame (x forward, y left, z up; yaw in rad).\n";
+  for (const RigRadar& r : rig.radars) {
+    const RadarMounting& m = r.mounting;
+    text += "\n[[radar]]\nname = \"" + m.name + "\"\nfolder = \"" + m.name + "\"\n";
+    for (const auto& [key, value] : {std::pair{"x", m.x}, {"y", m.y}, {"z", m.z}, {"yaw", m.yaw}}) {
+      text += std::string(key) + " = ";
+      const std::size_t start = text.size();
+      append_number(text, value);
+      // TOML floats need a fraction or an exponent: "3" would be an integer.
+      if (text.find_first_of(".e", start) == std::string::npos) text += ".0";
+      text += '\n';
+    }
+  }
+  return text;
+}
+
+void write_sequence(const std::vector<Scan>& scans, const std::vector<TruthSample>& truth,
+                    const std::filesystem::path& dir) {
+  make_folder(dir);
+  write_text(dir / "scans.csv", format_scans_csv(scans));
+  if (!truth.empty()) write_text(dir / "truth.csv", format_truth_csv(truth));
+}
+
+void write_rig(const Rig& rig, const std::filesystem::path& dir, std::string_view comment) {
+  make_folder(dir);
+  for (const RigRadar& r : rig.radars) write_sequence(r.scans, r.truth, dir / r.mounting.name);
+  if (!rig.vehicle.empty()) write_text(dir / "vehicle.csv", format_vehicle_csv(rig.vehicle));
+  if (!rig.imu.empty()) write_text(dir / "imu.csv", format_imu_csv(rig.imu));
+  // radars.toml last: a rig folder with it is complete.
+  write_text(dir / "radars.toml", format_radars_toml(rig, comment));
+}
+
+bool is_rig_spec(std::string_view spec) {
+  if (is_radarscenes_spec(spec)) return parse_radarscenes_spec(spec).radar.empty();
+  if (is_nuscenes_spec(spec)) return parse_nuscenes_spec(spec).channel.empty();
+  return false;
+}
+
+Rig read_rig(std::string_view spec) {
+  if (is_radarscenes_spec(spec)) return read_radarscenes_sequence(parse_radarscenes_spec(spec).sequence);
+  if (is_nuscenes_spec(spec)) {
+    const NuScenesSpec parsed = parse_nuscenes_spec(spec);
+    return read_nuscenes_scene(parsed.dataroot, parsed.scene);
+  }
+  throw InputError(std::string(spec) + ": expected a rig (radarscenes:SEQUENCE_DIR or "
+                   "nuscenes:DATAROOT:SCENE), found another source");
+}
+
+}  // namespace rave::io
