@@ -1,7 +1,7 @@
 # The data set readers (RadarScenes, nuScenes, PCD), rigs and patterns, on small files written in
 # the data sets' own layouts by dataset_files.cpp.
 add_library(rave_test_dataset_files STATIC dataset_files.cpp)
-target_link_libraries(rave_test_dataset_files PUBLIC rave::core PRIVATE HDF5::HDF5)
+target_link_libraries(rave_test_dataset_files PUBLIC rave::core PRIVATE HDF5::HDF5 tomlplusplus::tomlplusplus)
 target_compile_features(rave_test_dataset_files PUBLIC cxx_std_20)
 rave_set_warnings(rave_test_dataset_files)
 
@@ -10,3 +10,9 @@ rave_add_test(nuscenes_test SOURCES nuscenes_test.cpp LIBRARIES rave_test_datase
 rave_add_test(pcd_test SOURCES pcd_test.cpp LIBRARIES rave_test_dataset_files)
 rave_add_test(rig_test SOURCES rig_test.cpp LIBRARIES rave_test_dataset_files tomlplusplus::tomlplusplus)
 rave_add_test(sequence_pattern_test SOURCES sequence_pattern_test.cpp LIBRARIES rave_test_dataset_files)
+
+# The readers against the shared recorded sequences (or the committed excerpts), through the CLI.
+rave_add_test(shared_sequences_test SOURCES shared_sequences_test.cpp LIBRARIES rave_test_dataset_files)
+target_compile_definitions(shared_sequences_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>"
+                           RAVE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+add_dependencies(shared_sequences_test rave)

@@ -288,3 +288,111 @@ void write_nuscenes(const NuScenesFiles& f, const fs::path& dataroot) {
 }
 
 }  // namespace rave::test
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <map>
+
+#include "rave/io/nuscenes.hpp"
+
+namespace rave::test {
+
+CanonicalRig read_canonical_rig(const fs::path& radars_toml) {
+  CanonicalRig out;
+  const toml::table table = toml::parse_file(radars_toml.string());
+  for (const toml::node& node : *table["radar"].as_array()) {
+    const toml::table& r = *node.as_table();
+    io::RigRadar radar;
+    radar.mounting = {*r["name"].value<std::string>(), *r["x"].value<double>(), *r["y"].value<double>(),
+                      *r["z"].value<double>(), *r["yaw"].value<double>()};
+    const fs::path folder = radars_toml.parent_path() / *r["folder"].value<std::string>();
+    const auto source = io::open_source(folder);
+    radar.scans = io::read_all(*source);
+    radar.truth = *source->truth();
+    out.rig.radars.push_back(std::move(radar));
+  }
+  std::ifstream in(radars_toml.parent_path() / "vehicle.csv");
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    io::VehicleSample s;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &s.stamp, &s.x, &s.y, &s.yaw, &s.v, &s.yaw_rate) == 6) {
+      out.rig.vehicle.push_back(s);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+int64_t micros(double stamp, int64_t start) { return start + std::llround(stamp * 1e6); }
+
+// The scan of `radar` at `stamp`, or nullptr when that scan had no detections.
+const Scan* scan_at(const io::RigRadar& radar, double stamp) {
+  const auto it = std::find_if(radar.scans.begin(), radar.scans.end(), [&](const Scan& s) { return s.stamp == stamp; });
+  return it == radar.scans.end() ? nullptr : &*it;
+}
+
+}  // namespace
+
+RadarScenesFiles radarscenes_from(const io::Rig& rig, int64_t start, bool float32) {
+  RadarScenesFiles f;
+  f.sequence_name = "sequence_108";
+  f.first_timestamp = start;
+  f.float32 = float32;
+  std::multimap<int64_t, std::pair<int, const Scan*>> scenes;
+  for (const io::RigRadar& radar : rig.radars) {
+    const int id = std::stoi(radar.mounting.name.substr(5));  // radarN
+    f.sensors.push_back({id, radar.mounting.x, radar.mounting.y, radar.mounting.yaw});
+    for (const TruthSample& t : radar.truth) scenes.insert({micros(t.stamp, start), {id, scan_at(radar, t.stamp)}});
+  }
+  for (const auto& [timestamp, scene] : scenes) {
+    std::vector<RsDetection> detections;
+    if (scene.second != nullptr) {
+      const Scan& s = *scene.second;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        detections.push_back({0, scene.first, std::hypot(s.x[i], s.y[i]), std::atan2(s.y[i], s.x[i]), 0.0,
+                              s.doppler[i], s.label[i] == 1 ? 11 : 0});
+      }
+    }
+    add_scene(f, timestamp, scene.first, detections);
+  }
+  for (const io::VehicleSample& v : rig.vehicle) {
+    f.odometry.push_back({micros(v.stamp, start), v.x, v.y, v.yaw, v.v, v.yaw_rate});
+  }
+  return f;
+}
+
+NuScenesFiles nuscenes_from(const io::Rig& rig, int64_t start, bool float64_pcd) {
+  const std::map<std::string, std::string> channels = {{"front", "RADAR_FRONT"}, {"left", "RADAR_FRONT_LEFT"},
+                                                       {"right", "RADAR_FRONT_RIGHT"}, {"rear_left", "RADAR_BACK_LEFT"},
+                                                       {"rear_right", "RADAR_BACK_RIGHT"}};
+  NuScenesFiles f;
+  f.scene = "scene-0061";
+  f.first_sample_timestamp = start;
+  f.float64_pcd = float64_pcd;
+  for (const io::RigRadar& radar : rig.radars) {
+    const std::string channel = channels.at(radar.mounting.name);
+    f.mountings.push_back({channel, radar.mounting});
+    for (const TruthSample& t : radar.truth) {
+      NsSweep sweep;
+      sweep.channel = channel;
+      sweep.timestamp = micros(t.stamp, start);
+      if (const Scan* s = scan_at(radar, t.stamp)) {
+        for (std::size_t i = 0; i < s->size(); ++i) {
+          const double r = std::hypot(s->x[i], s->y[i]);
+          sweep.points.push_back({s->x[i], s->y[i], s->doppler[i] * s->x[i] / r, s->doppler[i] * s->y[i] / r, 0.0,
+                                  s->label[i] == 1 ? 1 : 0});
+        }
+      }
+      f.sweeps.push_back(sweep);
+    }
+  }
+  for (const io::VehicleSample& v : rig.vehicle) {
+    f.can_pose.push_back({micros(v.stamp, start), v.x, v.y, v.yaw, v.v, v.yaw_rate});
+  }
+  return f;
+}
+
+}  // namespace rave::test

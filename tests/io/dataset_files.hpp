@@ -88,3 +88,20 @@ void write_nuscenes(const NuScenesFiles& files, const fs::path& dataroot);
 std::string pcd_bytes(const std::vector<NsPoint>& points, bool float64);
 
 }  // namespace rave::test
+
+namespace rave::test {
+
+// A rig in the canonical layout (radars.toml, its folders, vehicle.csv), read back.
+struct CanonicalRig {
+  io::Rig rig;  // scans from scans.csv, truth from truth.csv, vehicle from vehicle.csv
+};
+CanonicalRig read_canonical_rig(const fs::path& radars_toml);
+
+// The data sets' own files holding a canonical rig: the same scans (every truth stamp a scene or
+// sweep, empty ones too), the vehicle as RadarScenes odometry or as the nuScenes CAN bus pose,
+// stamps as integer microseconds after `start`. Positions are stored as range/azimuth
+// (RadarScenes) or x, y with vx, vy = doppler * (x, y) / r (nuScenes).
+RadarScenesFiles radarscenes_from(const io::Rig& rig, int64_t start, bool float32);
+NuScenesFiles nuscenes_from(const io::Rig& rig, int64_t start, bool float64_pcd);
+
+}  // namespace rave::test
