@@ -13,6 +13,9 @@ namespace rave::bench {
 void register_plugin_benchmarks();
 void register_pipeline_benchmarks();
 void register_throughput_benchmarks();
+#ifdef RAVE_BENCH_IO
+void register_io_benchmarks();
+#endif
 }  // namespace rave::bench
 
 int main(int argc, char** argv) {
@@ -21,6 +24,9 @@ int main(int argc, char** argv) {
     rave::bench::register_plugin_benchmarks();
     rave::bench::register_pipeline_benchmarks();
     rave::bench::register_throughput_benchmarks();
+#ifdef RAVE_BENCH_IO
+    rave::bench::register_io_benchmarks();
+#endif
   } catch (const rave::InputError& e) {
     std::fprintf(stderr, "rave_bench: error: %s\n", e.what());
     return 1;

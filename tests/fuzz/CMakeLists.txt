@@ -26,6 +26,8 @@ rave_add_fuzzer(fuzz_config SOURCES fuzz_config.cpp LIBRARIES rave::core)
 rave_add_fuzzer(fuzz_pipeline SOURCES fuzz_pipeline.cpp LIBRARIES rave::core)
 target_compile_definitions(fuzz_pipeline PRIVATE RAVE_FUZZ_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 add_dependencies(fuzz_pipeline rave_plugin_ransac rave_plugin_ls)
+rave_add_fuzzer(fuzz_radarscenes SOURCES fuzz_radarscenes.cpp LIBRARIES rave::core)
+rave_add_fuzzer(fuzz_nuscenes SOURCES fuzz_nuscenes.cpp LIBRARIES rave::core rave_test_dataset_files)
 
 if(RAVE_WITH_ROSBAG)
   rave_add_fuzzer(fuzz_bag SOURCES fuzz_bag.cpp LIBRARIES rave::core)

@@ -5,7 +5,7 @@
 # <repo>/build-sanitize, shared with tests/sanitize.sh) and runs each for SECONDS (default 60)
 # on the committed seeds in tests/fuzz/corpus/<target>/. New inputs go to a working corpus in
 # the build directory (the committed seeds stay small); a crash leaves its input there as
-# crash-* and makes this script fail. Targets: csv config pipeline, and bag when the bag
+# crash-* and makes this script fail. Targets: csv config pipeline radarscenes nuscenes, and bag when the bag
 # reader is built (default: all of them).
 set -eu
 seconds="${1:-60}"
@@ -16,7 +16,7 @@ build="${RAVE_SANITIZE_BUILD_DIR:-$src/build-sanitize}"
 jobs="${RAVE_SANITIZE_JOBS:-2}"
 "$here/../configure_sanitized.sh" "$build"
 # fuzz_bag exists only with the bag reader (RAVE_WITH_ROSBAG: librosbag-storage-dev found).
-all="csv config pipeline"
+all="csv config pipeline radarscenes nuscenes"
 if grep -q '^RAVE_WITH_ROSBAG:BOOL=ON$' "$build/CMakeCache.txt"; then
   all="$all bag"
 fi
