@@ -9,9 +9,9 @@
 // As rave reads it (docs/formats.md):
 //   - a scan per RADAR_* sample_data of the scene's samples, in time order; stamps are seconds
 //     since the scene's first sample; points in the radar frame (z = 0: the ARS408 is 2-D);
-//   - doppler: nuScenes stores no range rate. Its vx, vy are the radial velocity split into the
-//     radar's x and y axes, so the range rate is their projection on the line of sight,
-//     doppler = (x vx + y vy) / sqrt(x^2 + y^2) (positive when receding);
+//   - doppler: nuScenes stores no range rate. Its vx, vy are the detection's velocity relative to
+//     the radar in the radar frame, so the range rate is their projection on the line of sight,
+//     doppler = (x vx + y vy) / sqrt(x^2 + y^2) (positive when receding; docs/formats.md);
 //   - label 1 when dyn_prop is stationary (1), stationary candidate (3) or crossing stationary
 //     (5), else 0;
 //   - the vehicle: the CAN bus pose (x, y, yaw, v = vel[0], yaw_rate = rotation_rate[2]) when
