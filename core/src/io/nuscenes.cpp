@@ -37,13 +37,16 @@ struct Table {
   }
 };
 
-Table load_table(const std::filesystem::path& version, const char* name) {
-  const std::filesystem::path file = version / (std::string(name) + ".json");
+Table load_array(const std::filesystem::path& file) {
   Table table{file.string(), json::load(file)};
   if (!table.rows.is_array()) {
     throw InputError(table.file + ": expected an array of records, found " + json::describe(table.rows));
   }
   return table;
+}
+
+Table load_table(const std::filesystem::path& version, const char* name) {
+  return load_array(version / (std::string(name) + ".json"));
 }
 
 // Yaw of a (w, x, y, z) quaternion.
@@ -100,8 +103,7 @@ std::map<std::string, RadarMounting> radar_mountings(const std::filesystem::path
 }
 
 std::vector<VehicleSample> vehicle_from_can_bus(const std::filesystem::path& file, int64_t t0) {
-  const Table pose{file.string(), json::load(file)};
-  if (!pose.rows.is_array()) throw InputError(pose.file + ": expected an array of poses, found " + json::describe(pose.rows));
+  const Table pose = load_array(file);
   std::vector<VehicleSample> vehicle;
   for (std::size_t i = 0; i < pose.rows.size(); ++i) {
     const Record r = pose.record(i);
@@ -119,8 +121,7 @@ std::vector<VehicleSample> vehicle_from_can_bus(const std::filesystem::path& fil
 }
 
 std::vector<ImuSample> imu_from_can_bus(const std::filesystem::path& file, int64_t t0) {
-  const Table imu{file.string(), json::load(file)};
-  if (!imu.rows.is_array()) throw InputError(imu.file + ": expected an array of records, found " + json::describe(imu.rows));
+  const Table imu = load_array(file);
   std::vector<ImuSample> samples;
   for (std::size_t i = 0; i < imu.rows.size(); ++i) {
     const Record r = imu.record(i);

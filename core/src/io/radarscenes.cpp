@@ -321,6 +321,11 @@ std::filesystem::path find_radarscenes_sensors(const std::filesystem::path& sequ
 }
 
 Rig read_radarscenes_sequence(const std::filesystem::path& sequence_dir) {
+  std::error_code error;
+  if (!std::filesystem::is_directory(sequence_dir, error)) {
+    throw InputError(sequence_dir.string() + ": expected a RadarScenes sequence folder (radar_data.h5, "
+                     "scenes.json), found none");
+  }
   const std::filesystem::path scenes_file = sequence_dir / "scenes.json";
   const std::filesystem::path sensors_file = find_radarscenes_sensors(sequence_dir);
   const RadarScenesIndex index =

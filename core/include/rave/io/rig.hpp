@@ -75,7 +75,8 @@ std::string format_vehicle_csv(const std::vector<VehicleSample>& vehicle);
 std::string format_imu_csv(const std::vector<ImuSample>& imu);
 std::string format_radars_toml(const Rig& rig, std::string_view comment);
 
-// `dir`/scans.csv and truth.csv (when there is truth), each written atomically.
+// `dir`/scans.csv and truth.csv (when there is truth; format_truth_csv, 6 decimals), each
+// written atomically.
 void write_sequence(const std::vector<Scan>& scans, const std::vector<TruthSample>& truth,
                     const std::filesystem::path& dir);
 // `dir`/<radar>/{scans,truth}.csv, radars.toml, vehicle.csv and imu.csv (when there is an IMU).
