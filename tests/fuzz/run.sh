@@ -5,7 +5,7 @@
 # <repo>/build-sanitize, shared with tests/sanitize.sh) and runs each for SECONDS (default 60)
 # on the committed seeds in tests/fuzz/corpus/<target>/. New inputs go to a working corpus in
 # the build directory (the committed seeds stay small); a crash leaves its input there as
-# crash-* and makes this script fail. Targets: csv config pipeline, and bag when the bag
+# crash-* and makes this script fail. Targets: csv config pipeline radarscenes nuscenes, and bag when the bag
 # reader is built (default: all of them). RAVE_FUZZ_JOBS (default 1) fuzzers run at once, each
 # for SECONDS with one thread of its own: on a machine with that many cores every target still
 # gets its full time, in 1/RAVE_FUZZ_JOBS of the wall time (CI runs 2 on its 2 cores).
@@ -18,7 +18,7 @@ build="${RAVE_SANITIZE_BUILD_DIR:-$src/build-sanitize}"
 jobs="${RAVE_SANITIZE_JOBS:-2}"
 "$here/../configure_sanitized.sh" "$build"
 # fuzz_bag exists only with the bag reader (RAVE_WITH_ROSBAG: librosbag-storage-dev found).
-all="csv config pipeline"
+all="csv config pipeline radarscenes nuscenes"
 if grep -q '^RAVE_WITH_ROSBAG:BOOL=ON$' "$build/CMakeCache.txt"; then
   all="$all bag"
 fi
