@@ -12,6 +12,7 @@ add_library(rave_core STATIC
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp
   src/pipeline/pipeline.cpp
+  src/pipeline/scan_stream.cpp
   src/pipeline/zero_velocity.cpp
   src/plugins/loader.cpp)
 add_library(rave::core ALIAS rave_core)
@@ -34,7 +35,8 @@ elseif(RAVE_WITH_ROSBAG)
   # bag_check.cpp checks a bag's structure before librosbag reads it and decompresses its chunks
   # itself (libbz2, and roslz4 from Rosbag::Rosbag).
   find_package(BZip2 REQUIRED)
-  add_library(rave_bag_source STATIC src/io/bag_source.cpp src/io/bag_source_truth.cpp src/io/bag_check.cpp)
+  add_library(rave_bag_source STATIC src/io/bag_source.cpp src/io/bag_source_truth.cpp src/io/bag_check.cpp
+              src/io/pointcloud2.cpp)
   target_include_directories(rave_bag_source PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(rave_bag_source PUBLIC Eigen3::Eigen PRIVATE Rosbag::Rosbag BZip2::BZip2)

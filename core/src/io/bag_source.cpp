@@ -22,6 +22,7 @@
 
 #include "bag_check.hpp"
 #include "rave/error.hpp"
+#include "rave/io/pointcloud2.hpp"
 
 namespace rave::io {
 
@@ -39,46 +40,6 @@ namespace {
 std::string preset_names() {
   std::string names;
   for (const auto& p : bag_field_presets()) names += (names.empty() ? "" : ", ") + p.name;
-  return names;
-}
-
-// One field of a PointCloud2, ready to read a double from a point.
-struct FieldReader {
-  uint32_t offset = 0;
-  uint8_t datatype = 0;
-
-  double read(const uint8_t* point) const {
-    const uint8_t* p = point + offset;
-    switch (datatype) {
-      case sensor_msgs::PointField::INT8: { int8_t v; std::memcpy(&v, p, 1); return v; }
-      case sensor_msgs::PointField::UINT8: return *p;
-      case sensor_msgs::PointField::INT16: { int16_t v; std::memcpy(&v, p, 2); return v; }
-      case sensor_msgs::PointField::UINT16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
-      case sensor_msgs::PointField::INT32: { int32_t v; std::memcpy(&v, p, 4); return v; }
-      case sensor_msgs::PointField::UINT32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
-      case sensor_msgs::PointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-      default: { double v; std::memcpy(&v, p, 8); return v; }
-    }
-  }
-};
-
-uint32_t datatype_size(uint8_t datatype) {
-  switch (datatype) {
-    case sensor_msgs::PointField::INT8:
-    case sensor_msgs::PointField::UINT8: return 1;
-    case sensor_msgs::PointField::INT16:
-    case sensor_msgs::PointField::UINT16: return 2;
-    case sensor_msgs::PointField::INT32:
-    case sensor_msgs::PointField::UINT32:
-    case sensor_msgs::PointField::FLOAT32: return 4;
-    case sensor_msgs::PointField::FLOAT64: return 8;
-    default: return 0;
-  }
-}
-
-std::string field_names(const sensor_msgs::PointCloud2& cloud) {
-  std::string names;
-  for (const auto& f : cloud.fields) names += (names.empty() ? "" : ",") + f.name;
   return names;
 }
 
@@ -190,31 +151,22 @@ class BagScanSource final : public InMemoryScanSource {
                            [&](const sensor_msgs::PointField& f) { return f.name == name; });
       });
       if (all) {
-        notes_.push_back(name_ + ": topic " + topic_ + ": fields " + field_names(cloud) +
+        notes_.push_back(name_ + ": topic " + topic_ + ": fields " + cloud_field_names(cloud) +
                          " match the preset '" + p.name + "'");
         return p;
       }
     }
     throw InputError(name_ + ": topic " + topic_ + ": expected --fields (one of " + preset_names() +
-                     "); no preset matches the message's fields " + field_names(cloud));
+                     "); no preset matches the message's fields " + cloud_field_names(cloud));
   }
 
-  FieldReader field(const sensor_msgs::PointCloud2& cloud, const std::string& wanted,
-                    const BagFieldPreset& preset, std::size_t message) const {
-    for (const auto& f : cloud.fields) {
-      if (f.name != wanted) continue;
-      const uint32_t size = datatype_size(f.datatype);
-      if (size == 0 || static_cast<uint64_t>(f.offset) + size > cloud.point_step) {
-        throw InputError(name_ + ": topic " + topic_ + ", message " + std::to_string(message) +
-                         ": field '" + wanted + "': expected a numeric PointField inside point_step " +
-                         std::to_string(cloud.point_step) + ", found datatype " +
-                         std::to_string(f.datatype) + " at offset " + std::to_string(f.offset));
-      }
-      return {f.offset, f.datatype};
+  static CloudDecoder checked_decoder(const sensor_msgs::PointCloud2& cloud, const CloudFieldMap& fields,
+                                      const std::string& where) {
+    try {
+      return CloudDecoder(cloud, fields);
+    } catch (const CloudLayoutError& e) {
+      throw InputError(where + ": " + e.what());
     }
-    throw InputError(name_ + ": topic " + topic_ + ", message " + std::to_string(message) +
-                     ": expected the field '" + wanted + "' of the preset '" + preset.name +
-                     "', found fields " + field_names(cloud));
   }
 
   void read_scans(const rosbag::Bag& bag, const SourceOptions& options) {
@@ -229,32 +181,9 @@ class BagScanSource final : public InMemoryScanSource {
       if (!cloud) continue;
       const std::string where = name_ + ": topic " + topic_ + ", message " + std::to_string(message);
       if (preset == nullptr) preset = &choose_preset(*cloud, options.fields);
-      if (cloud->is_bigendian) {
-        throw InputError(where + ": expected a little-endian PointCloud2, found is_bigendian = true");
-      }
-      const std::size_t points = static_cast<std::size_t>(cloud->width) * cloud->height;
-      if (cloud->data.size() < points * cloud->point_step && cloud->height <= 1) {
-        throw InputError(where + ": expected " + std::to_string(points * cloud->point_step) +
-                         " bytes of point data (width x height x point_step), found " +
-                         std::to_string(cloud->data.size()));
-      }
-      const std::size_t row_bytes = static_cast<std::size_t>(cloud->width) * cloud->point_step;
-      if (cloud->height > 1 && cloud->row_step < row_bytes) {
-        throw InputError(where + ": expected row_step >= width x point_step = " +
-                         std::to_string(row_bytes) + " (rows that do not overlap), found " +
-                         std::to_string(cloud->row_step));
-      }
-      const std::size_t rows_bytes = static_cast<std::size_t>(cloud->row_step) * cloud->height;
-      if (cloud->height > 1 && cloud->data.size() < rows_bytes) {
-        throw InputError(where + ": expected " + std::to_string(rows_bytes) +
-                         " bytes of point data (row_step x height), found " +
-                         std::to_string(cloud->data.size()));
-      }
-      const FieldReader fx = field(*cloud, "x", *preset, message);
-      const FieldReader fy = field(*cloud, "y", *preset, message);
-      const FieldReader fz = field(*cloud, "z", *preset, message);
-      const FieldReader fd = field(*cloud, preset->doppler, *preset, message);
-      const FieldReader fs = field(*cloud, preset->snr, *preset, message);
+      // The layout first (as before the decoder was shared): a broken message is an error even
+      // when its stamp would drop it.
+      const CloudDecoder decoder = checked_decoder(*cloud, field_map(*preset), where);
       bool fell_back = false;
       const double stamp = stamp_or_record_time(cloud->header.stamp, m, fell_back);
       if (fell_back) ++record_time_stamps;
@@ -270,26 +199,7 @@ class BagScanSource final : public InMemoryScanSource {
       last_stamp = stamp;
       Scan scan;
       scan.stamp = stamp;
-      scan.reserve(points);
-      scan.snr.reserve(points);
-      for (uint32_t row = 0; row < cloud->height; ++row) {
-        for (uint32_t column = 0; column < cloud->width; ++column) {
-          const uint8_t* point = cloud->data.data() + static_cast<std::size_t>(row) * cloud->row_step +
-                                 static_cast<std::size_t>(column) * cloud->point_step;
-          const double x = fx.read(point), y = fy.read(point), z = fz.read(point);
-          const double doppler = fd.read(point), snr = fs.read(point);
-          if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || !std::isfinite(doppler) ||
-              !std::isfinite(snr) || (x == 0.0 && y == 0.0 && z == 0.0)) {
-            ++dropped_points;
-            continue;
-          }
-          scan.x.push_back(x);
-          scan.y.push_back(y);
-          scan.z.push_back(z);
-          scan.doppler.push_back(doppler);
-          scan.snr.push_back(snr);
-        }
-      }
+      dropped_points += decoder.decode(scan).total();
       scans_.push_back(std::move(scan));
     }
     if (message == 0) {
