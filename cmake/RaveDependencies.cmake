@@ -31,3 +31,22 @@ if(RAVE_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   rave_require(benchmark_FOUND libbenchmark-dev "Google Benchmark")
 endif()
+
+# The ROS 1 node (core/ros/, optional): roscpp and diagnostic_updater through their pkg-config
+# files (Debian ships no CMake configs for them), plus rosmaster for the tests that run it.
+# RAVE_WITH_ROS defaults to ON when they are found; ON without them is an error naming the packages.
+set(RAVE_ROS_PACKAGES "libroscpp-dev libdiagnostic-updater-dev libsensor-msgs-dev libgeometry-msgs-dev python3-rosmaster ros-core-dev")
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(RaveRos QUIET IMPORTED_TARGET roscpp diagnostic_updater)
+endif()
+find_program(RAVE_ROSMASTER rosmaster)
+set(_rave_ros_found OFF)
+if(RaveRos_FOUND AND RAVE_ROSMASTER)
+  set(_rave_ros_found ON)
+endif()
+option(RAVE_WITH_ROS "Build rave_ros_node (needs the ROS 1 packages, see tools/install-dependencies.sh)" ${_rave_ros_found})
+if(RAVE_WITH_ROS AND NOT _rave_ros_found)
+  message(FATAL_ERROR "rave: RAVE_WITH_ROS=ON but roscpp, diagnostic_updater or rosmaster was not found. "
+          "Install the Debian packages: apt-get install ${RAVE_ROS_PACKAGES}, or configure with -DRAVE_WITH_ROS=OFF")
+endif()

@@ -58,3 +58,12 @@ target_link_libraries(rave PRIVATE rave::core rave::synthetic)
 rave_set_warnings(rave)
 set_target_properties(rave PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 install(TARGETS rave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The ROS 1 node (cmake/RaveDependencies.cmake finds roscpp); it decodes clouds with the bag
+# reader's decoder, so it needs that library too.
+if(RAVE_WITH_ROS AND RAVE_WITH_ROSBAG)
+  add_subdirectory(ros)
+  message(STATUS "rave: rave_ros_node enabled")
+elseif(RAVE_WITH_ROS)
+  message(FATAL_ERROR "rave: RAVE_WITH_ROS=ON needs the bag reader (RAVE_WITH_ROSBAG): its PointCloud2 decoder")
+endif()

@@ -1,0 +1,236 @@
+#include "estimator_node.hpp"
+
+#include <geometry_msgs/TwistWithCovarianceStamped.h>
+
+#include <cmath>
+#include <utility>
+
+#include "messages.hpp"
+
+namespace rave::ros_node {
+
+namespace {
+
+constexpr const char* kMalformedNames[kMalformedKinds] = {
+    "big_endian", "short_data", "bad_row_step", "missing_field", "bad_field", "non_finite", "empty"};
+
+const PluginRegistry& load_plugins(PluginRegistry& registry, const Config& config) {
+  registry.load_path(PluginRegistry::search_path(&config));
+  return registry;
+}
+
+std::optional<Eigen::Matrix3d> imu_rate_covariance(const sensor_msgs::Imu& imu) {
+  const auto& c = imu.angular_velocity_covariance;
+  bool all_zero = true;
+  for (double v : c) all_zero = all_zero && v == 0.0;
+  if (c[0] == -1.0 || all_zero) return std::nullopt;  // "unknown" in sensor_msgs/Imu
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) m(r, k) = c[static_cast<std::size_t>(3 * r + k)];
+  }
+  return m;
+}
+
+}  // namespace
+
+EstimatorNode::EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node)
+    : options_(read_node_options(private_node)),
+      config_(load_config(options_.config)),
+      stream_(config_, load_plugins(registry_, config_)),
+      updater_(node, private_node) {
+  // The transport queue only has to absorb what the spinner has not taken yet: the policy is
+  // the node's own queue (enqueue), where drops are counted.
+  cloud_sub_ = node.subscribe("scan", 100, &EstimatorNode::on_cloud, this, ros::TransportHints().tcpNoDelay());
+  if (options_.use_imu) {
+    imu_sub_ = node.subscribe("imu", 200, &EstimatorNode::on_imu, this, ros::TransportHints().tcpNoDelay());
+  }
+  twist_pub_ = node.advertise<geometry_msgs::TwistWithCovarianceStamped>("twist", 100);
+  if (!options_.body_frame_id.empty()) {
+    body_twist_pub_ = node.advertise<geometry_msgs::TwistWithCovarianceStamped>("body_twist", 100);
+  }
+  if (options_.publish_clouds) {
+    inliers_pub_ = node.advertise<sensor_msgs::PointCloud2>("inliers", 10);
+    outliers_pub_ = node.advertise<sensor_msgs::PointCloud2>("outliers", 10);
+  }
+  updater_.setHardwareID("rave");
+  updater_.add("estimator", this, &EstimatorNode::report);
+  diagnostics_timer_ = node.createWallTimer(ros::WallDuration(options_.diagnostics_period),
+                                            [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  estimator_ = std::thread(&EstimatorNode::estimate_loop, this);
+  ROS_INFO("rave_ros_node: pipeline %s, fields from %s, queue of %d", options_.config.c_str(),
+           options_.fields.origin.c_str(), options_.queue_size);
+}
+
+EstimatorNode::~EstimatorNode() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  estimator_.join();
+}
+
+void EstimatorNode::count_malformed(std::size_t kind, const std::string& why) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_.malformed[kind];
+  }
+  ROS_WARN_THROTTLE(5.0, "rave_ros_node: malformed cloud on %s (%s): %s; no estimate",
+                    cloud_sub_.getTopic().c_str(), kMalformedNames[kind], why.c_str());
+}
+
+// The scan of a cloud, or false (counted) when it is malformed.
+bool EstimatorNode::decode(const sensor_msgs::PointCloud2& cloud, Scan& scan) {
+  try {
+    const io::CloudDecoder decoder(cloud, options_.fields);
+    const io::SkippedPoints skipped = decoder.decode(scan);
+    if (skipped.non_finite > 0 && !options_.drop_invalid_points) {
+      count_malformed(kNonFinite, std::to_string(skipped.non_finite) + " point(s) with a NaN or infinite value "
+                                  "(~drop_invalid_points drops them instead)");
+      return false;
+    }
+  } catch (const io::CloudLayoutError& e) {
+    count_malformed(static_cast<std::size_t>(e.defect()), e.what());
+    return false;
+  }
+  // Counted, but kept: offline an empty scan is a `failed` row that takes its scan index.
+  if (static_cast<uint64_t>(cloud.width) * cloud.height == 0) count_malformed(kEmpty, "no points");
+  return true;
+}
+
+void EstimatorNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
+  Pending pending;
+  pending.received = ros::WallTime::now();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_.received;
+  }
+  if (!decode(*cloud, pending.scan)) return;
+  pending.header = cloud->header;
+  if (pending.header.frame_id.empty()) pending.header.frame_id = options_.frame_id;
+  if (pending.header.stamp.isZero()) {
+    // Drivers that never stamp their clouds: the receipt time, as rosbag record's record time.
+    pending.header.stamp = ros::Time::now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_.zero_stamps;
+  }
+  pending.scan.stamp = pending.header.stamp.toSec();
+  enqueue(std::move(pending));
+}
+
+void EstimatorNode::enqueue(Pending&& pending) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    while (queue_.size() >= static_cast<std::size_t>(options_.queue_size)) {
+      queue_.pop_front();
+      ++counts_.queue_dropped;
+    }
+    queue_.push_back(std::move(pending));
+  }
+  wake_.notify_one();
+}
+
+void EstimatorNode::on_imu(const sensor_msgs::Imu::ConstPtr& imu) {
+  AngularRate sample;
+  sample.stamp = imu->header.stamp.toSec();
+  sample.rate = {imu->angular_velocity.x, imu->angular_velocity.y, imu->angular_velocity.z};
+  sample.covariance = imu_rate_covariance(*imu);
+  if (!sample.rate.allFinite()) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  rates_.add(sample);
+}
+
+void EstimatorNode::estimate_loop() {
+  for (;;) {
+    Pending pending;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      pending = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    const StreamResult& result = stream_.push(pending.scan);
+    publish(pending, result);
+    const double latency_us = (ros::WallTime::now() - pending.received).toSec() * 1e6;
+    std::lock_guard<std::mutex> lock(mutex_);
+    counts_.stream = stream_.statistics();
+    if (result.estimated()) {
+      ++counts_.window_scans;
+      counts_.window_latency_sum_us += latency_us;
+      counts_.window_latency_max_us = std::max(counts_.window_latency_max_us, latency_us);
+    }
+  }
+}
+
+void EstimatorNode::publish(const Pending& pending, const StreamResult& result) {
+  if (!result.estimated()) {
+    ROS_WARN_THROTTLE(5.0, "rave_ros_node: scan at %.9f %s", pending.scan.stamp, result.estimate.failure.c_str());
+    return;
+  }
+  const ScanEstimate& e = result.estimate;
+  // Only what the pipeline vouches for: a rejected or failed scan has no twist (diagnostics count it).
+  if (e.emitted()) {
+    twist_pub_.publish(twist_message(pending.header, e.velocity, e.covariance));
+    if (!options_.body_frame_id.empty()) publish_body_twist(pending, e);
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_.twists;
+  }
+  if (options_.publish_clouds) {
+    inliers_pub_.publish(detections_cloud(pending.header, pending.scan, e.inlier_mask, 1));
+    outliers_pub_.publish(detections_cloud(pending.header, pending.scan, e.inlier_mask, 0));
+  }
+}
+
+void EstimatorNode::publish_body_twist(const Pending& pending, const ScanEstimate& estimate) {
+  AngularRate rate;  // w_b = 0 without an IMU
+  if (options_.use_imu) {
+    std::optional<AngularRate> nearest;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      nearest = rates_.nearest(pending.scan.stamp, options_.imu_max_age);
+      if (!nearest) ++counts_.imu_missing;
+    }
+    if (!nearest) return;
+    rate = *nearest;
+  }
+  // Unknown entries (vz in 2-D) stay unknown through the rotation: NaN spreads to what it touches.
+  const BodyVelocity body = to_body_frame(estimate.velocity, estimate.covariance, options_.extrinsics, rate);
+  std_msgs::Header header = pending.header;
+  header.frame_id = options_.body_frame_id;
+  body_twist_pub_.publish(twist_message(header, body.velocity, body.covariance,
+                                        options_.use_imu ? std::optional<Eigen::Vector3d>(rate.rate) : std::nullopt,
+                                        rate.covariance));
+}
+
+void EstimatorNode::report(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  NodeCounts c;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    c = counts_;
+    counts_.window_scans = 0;
+    counts_.window_latency_sum_us = counts_.window_latency_max_us = 0.0;
+  }
+  uint64_t malformed = 0;
+  for (uint64_t m : c.malformed) malformed += m;
+  const uint64_t dropped_stamps = c.stream.dropped();
+  status.summary(malformed + dropped_stamps + c.queue_dropped == 0 ? diagnostic_msgs::DiagnosticStatus::OK
+                                                                    : diagnostic_msgs::DiagnosticStatus::WARN,
+                 malformed + dropped_stamps + c.queue_dropped == 0 ? "estimating"
+                                                                   : "estimating; some clouds dropped (see counts)");
+  status.add("received", c.received);
+  status.add("estimated", c.stream.estimated());
+  status.add("twists", c.twists);
+  for (int s = 0; s < 4; ++s) status.add(std::string("status ") + status_name(static_cast<EstimateStatus>(s)), c.stream.statuses[static_cast<std::size_t>(s)]);
+  status.add("malformed", malformed);
+  for (std::size_t k = 0; k < kMalformedKinds; ++k) status.add(std::string("malformed ") + kMalformedNames[k], c.malformed[k]);
+  for (int v = 1; v < 4; ++v) status.add(std::string("dropped ") + verdict_name(static_cast<StreamVerdict>(v)), c.stream.verdicts[static_cast<std::size_t>(v)]);
+  status.add("dropped queue_full", c.queue_dropped);
+  status.add("zero stamps (receipt time used)", c.zero_stamps);
+  status.add("imu missing", c.imu_missing);
+  status.add("rate_hz", static_cast<double>(c.window_scans) / options_.diagnostics_period);
+  status.add("latency_mean_us", c.window_scans > 0 ? c.window_latency_sum_us / static_cast<double>(c.window_scans) : 0.0);
+  status.add("latency_max_us", c.window_latency_max_us);
+}
+
+}  // namespace rave::ros_node

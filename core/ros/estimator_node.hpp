@@ -1,0 +1,98 @@
+// core/ros/estimator_node.hpp - rave_ros_node: a ROS 1 adapter over rave::ScanStream.
+//
+//   scan (PointCloud2) -> decode (io/pointcloud2) -> bounded queue -> ScanStream -> twist, ...
+//   imu (Imu, optional) -> angular rate buffer ------------------------------------^ body_twist
+//
+// Threads: the ROS spinner (one thread) receives clouds, decodes and checks them and puts the scan
+// on the queue; one estimator thread takes scans off the queue, runs the stream and publishes.
+// Queue policy: at most ~queue_size scans wait; when a scan arrives at a full queue the OLDEST
+// waiting scan is dropped (counted as queue_dropped): under a burst the estimator skips ahead to
+// the newest data instead of falling behind, and the scans it does estimate stay in time order.
+// Malformed clouds (a layout defect, a NaN value, no points) are counted by kind, logged at most
+// every 5 s, and get no output; an empty cloud still takes its place in the sequence (as offline,
+// where it is a `failed` row) so the scans after it use the same random streams as offline.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <array>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "body_frame.hpp"
+#include "node_options.hpp"
+#include "rave/config.hpp"
+#include "rave/loader.hpp"
+#include "rave/pipeline/scan_stream.hpp"
+
+namespace rave::ros_node {
+
+// Malformed kinds: the layout defects of io::CloudDefect, then these two.
+inline constexpr std::size_t kNonFinite = io::kCloudDefects, kEmpty = io::kCloudDefects + 1;
+inline constexpr std::size_t kMalformedKinds = io::kCloudDefects + 2;
+
+// Everything /diagnostics reports, since the start.
+struct NodeCounts {
+  uint64_t received = 0;
+  std::array<uint64_t, kMalformedKinds> malformed{};
+  uint64_t zero_stamps = 0;      // header stamp 0: the receipt time was used
+  uint64_t queue_dropped = 0;
+  uint64_t twists = 0;
+  uint64_t imu_missing = 0;      // body twist not published: no IMU sample near the scan
+  StreamStatistics stream;
+  // Since the last report: estimated scans and their latency (receipt to twist published).
+  uint64_t window_scans = 0;
+  double window_latency_sum_us = 0.0, window_latency_max_us = 0.0;
+};
+
+class EstimatorNode {
+ public:
+  // Reads the parameters, loads the pipeline, subscribes and starts the estimator thread.
+  // Throws InputError on a bad parameter or config.
+  EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node);
+  ~EstimatorNode();
+  EstimatorNode(const EstimatorNode&) = delete;
+  EstimatorNode& operator=(const EstimatorNode&) = delete;
+
+ private:
+  struct Pending {
+    Scan scan;
+    std_msgs::Header header;
+    ros::WallTime received;
+  };
+
+  void on_cloud(const sensor_msgs::PointCloud2::ConstPtr& cloud);
+  void on_imu(const sensor_msgs::Imu::ConstPtr& imu);
+  bool decode(const sensor_msgs::PointCloud2& cloud, Scan& scan);
+  void count_malformed(std::size_t kind, const std::string& why);
+  void enqueue(Pending&& pending);
+  void estimate_loop();
+  void publish(const Pending& pending, const StreamResult& result);
+  void publish_body_twist(const Pending& pending, const ScanEstimate& estimate);
+  void report(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  NodeOptions options_;
+  Config config_;
+  PluginRegistry registry_;
+  ScanStream stream_;            // estimator thread only
+  ros::Subscriber cloud_sub_, imu_sub_;
+  ros::Publisher twist_pub_, body_twist_pub_, inliers_pub_, outliers_pub_;
+  diagnostic_updater::Updater updater_;
+  ros::WallTimer diagnostics_timer_;
+
+  std::mutex mutex_;             // guards everything below
+  std::condition_variable wake_;
+  std::deque<Pending> queue_;
+  bool stopping_ = false;
+  NodeCounts counts_;
+  AngularRateBuffer rates_;
+  std::thread estimator_;        // last: started when everything else exists
+};
+
+}  // namespace rave::ros_node
