@@ -8,3 +8,15 @@ target_compile_features(rave_bench PRIVATE cxx_std_20)
 target_compile_definitions(rave_bench PRIVATE RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rave_set_warnings(rave_bench)
 set_target_properties(rave_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# rave_ros_latency: rave_ros_node's publish -> twist latency over the loopback, with its own
+# rosmaster (docs/benchmarking.md). C++17 with ROS headers, like the node.
+if(TARGET rave_ros_harness)
+  add_executable(rave_ros_latency ros_latency.cpp)
+  target_link_libraries(rave_ros_latency PRIVATE rave_ros_harness rave_ros_adapter)
+  set_target_properties(rave_ros_latency PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                        CXX_EXTENSIONS OFF RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+  target_compile_definitions(rave_ros_latency PRIVATE RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(rave_ros_latency rave_ros_node rave_plugin_ransac rave_plugin_ls)
+  rave_set_warnings(rave_ros_latency)
+endif()

@@ -35,7 +35,7 @@ endif()
 # The ROS 1 node (core/ros/, optional): roscpp and diagnostic_updater through their pkg-config
 # files (Debian ships no CMake configs for them), plus rosmaster for the tests that run it.
 # RAVE_WITH_ROS defaults to ON when they are found; ON without them is an error naming the packages.
-set(RAVE_ROS_PACKAGES "libroscpp-dev libdiagnostic-updater-dev libsensor-msgs-dev libgeometry-msgs-dev python3-rosmaster ros-core-dev")
+set(RAVE_ROS_PACKAGES "libroscpp-dev libdiagnostic-updater-dev libsensor-msgs-dev libgeometry-msgs-dev python3-rosmaster")
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(RaveRos QUIET IMPORTED_TARGET roscpp diagnostic_updater)

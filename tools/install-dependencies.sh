@@ -14,7 +14,7 @@ packages=(
   librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev pluginlib-dev
   librcpputils-dev libclass-loader-dev libament-index-cpp-dev
   # ROS 1 node (core/ros) and its tests against a real master (tests/ros)
-  libroscpp-dev libdiagnostic-updater-dev libtf2-ros-dev python3-rosmaster ros-core-dev rosbash
+  libroscpp-dev libdiagnostic-updater-dev python3-rosmaster python3-roslaunch
   # plots of `rave experiment --plots`
   python3 python3-matplotlib
   # fuzzers and sanitizers (tests/fuzz, tests/sanitize.sh)
