@@ -1,6 +1,6 @@
 // rave_ros_latency: publish -> twist received latency of rave_ros_node over the loopback.
 //
-//   rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE]
+//   rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE] [--queue Q]
 //
 // Starts its own rosmaster on a free port and rave_ros_node (tests/ros/ros_harness.hpp), then
 // for each rate publishes synthetic clouds of N detections (a moving radar, 10 % outliers: every
@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "messages.hpp"
 #include "ros_harness.hpp"
 #include "rave/synthetic.hpp"
 
@@ -37,14 +38,7 @@ sensor_msgs::PointCloud2 synthetic_cloud(std::size_t detections, uint64_t seed) 
   const rave::Scan scan = rave::synthetic::make_scan(spec).scan;
   sensor_msgs::PointCloud2 cloud;
   const char* names[] = {"x", "y", "z", "intensity", "velocity"};
-  for (uint32_t k = 0; k < 5; ++k) {
-    sensor_msgs::PointField f;
-    f.name = names[k];
-    f.offset = 4 * k;
-    f.datatype = sensor_msgs::PointField::FLOAT32;
-    f.count = 1;
-    cloud.fields.push_back(f);
-  }
+  for (uint32_t k = 0; k < 5; ++k) cloud.fields.push_back(rave::ros_node::float32_field(names[k], 4 * k));
   cloud.header.frame_id = "radar";
   cloud.height = 1;
   cloud.width = static_cast<uint32_t>(scan.size());
@@ -117,6 +111,7 @@ std::vector<double> parse_rates(const std::string& text) {
 
 int main(int argc, char** argv) {
   std::string rates_text = "10,100,200,500,1000,2000", config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+  std::string queue = "1";  // the node's ~queue_size
   double seconds = 10.0;
   std::size_t detections = 300;
   for (int k = 1; k + 1 < argc; k += 2) {
@@ -125,6 +120,7 @@ int main(int argc, char** argv) {
     else if (key == "--seconds") seconds = std::stod(value);
     else if (key == "--detections") detections = std::stoul(value);
     else if (key == "--config") config = value;
+    else if (key == "--queue") queue = value;
     else { std::fprintf(stderr, "rave_ros_latency: unknown option %s\n", key.c_str()); return 2; }
   }
   const std::vector<double> rates = parse_rates(rates_text);
@@ -145,7 +141,7 @@ int main(int argc, char** argv) {
       },
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>("/radar", 1000);
-  world.start_node({{"config", config}, {"fields", "ti_mmwave"}, {"diagnostics_period", "0.5"}}, {"scan:=/radar"});
+  world.start_node({{"config", config}, {"fields", "ti_mmwave"}, {"diagnostics_period", "0.5"}, {"queue_size", queue}}, {"scan:=/radar"});
   if (!rave::test::spin_until([&] { return pub.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; },
                               std::chrono::seconds(30))) {
     std::fprintf(stderr, "rave_ros_latency: the node did not connect\n");

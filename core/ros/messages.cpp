@@ -40,19 +40,21 @@ geometry_msgs::TwistWithCovarianceStamped twist_message(const std_msgs::Header& 
   return msg;
 }
 
+sensor_msgs::PointField float32_field(const std::string& name, uint32_t offset) {
+  sensor_msgs::PointField f;
+  f.name = name;
+  f.offset = offset;
+  f.datatype = sensor_msgs::PointField::FLOAT32;
+  f.count = 1;
+  return f;
+}
+
 sensor_msgs::PointCloud2 detections_cloud(const std_msgs::Header& header, const Scan& scan,
                                           const std::vector<uint8_t>& mask, uint8_t keep) {
   sensor_msgs::PointCloud2 cloud;
   cloud.header = header;
   const char* names[] = {"x", "y", "z", "doppler"};
-  for (uint32_t k = 0; k < 4; ++k) {
-    sensor_msgs::PointField f;
-    f.name = names[k];
-    f.offset = 4 * k;
-    f.datatype = sensor_msgs::PointField::FLOAT32;
-    f.count = 1;
-    cloud.fields.push_back(f);
-  }
+  for (uint32_t k = 0; k < 4; ++k) cloud.fields.push_back(float32_field(names[k], 4 * k));
   cloud.point_step = 16;
   cloud.height = 1;
   cloud.is_dense = true;

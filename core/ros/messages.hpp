@@ -27,6 +27,10 @@ geometry_msgs::TwistWithCovarianceStamped twist_message(
     const std::optional<Eigen::Vector3d>& angular = std::nullopt,
     const std::optional<Eigen::Matrix3d>& angular_covariance = std::nullopt);
 
+// A float32 PointField of one value (what detections_cloud writes; tests and tools build clouds
+// with it too).
+sensor_msgs::PointField float32_field(const std::string& name, uint32_t offset);
+
 // The detections of `scan` whose mask entry equals `keep` (1 inliers, 0 outliers), as a cloud
 // with float32 fields x, y, z, doppler.
 sensor_msgs::PointCloud2 detections_cloud(const std_msgs::Header& header, const Scan& scan,

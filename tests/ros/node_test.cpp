@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 
+#include "messages.hpp"
 #include "ros_harness.hpp"
 #include "rave/config.hpp"
 #include "rave/io/scan_source.hpp"
@@ -126,14 +127,7 @@ sensor_msgs::PointCloud2 cloud_of(const Scan& scan, double stamp) {
   cloud.header.stamp = ros::Time(stamp);
   cloud.header.frame_id = "radar";
   const std::pair<const char*, uint32_t> fields[] = {{"x", 0}, {"y", 4}, {"z", 8}, {"intensity", 16}, {"velocity", 20}};
-  for (const auto& [name, offset] : fields) {
-    sensor_msgs::PointField f;
-    f.name = name;
-    f.offset = offset;
-    f.datatype = sensor_msgs::PointField::FLOAT32;
-    f.count = 1;
-    cloud.fields.push_back(f);
-  }
+  for (const auto& [name, offset] : fields) cloud.fields.push_back(ros_node::float32_field(name, offset));
   cloud.height = 1;
   cloud.width = static_cast<uint32_t>(scan.size());
   cloud.point_step = 32;
