@@ -59,6 +59,7 @@ add_library(rave_core STATIC
   src/pipeline/gate.cpp
   src/pipeline/mode_selection.cpp
   src/pipeline/pipeline.cpp
+  src/pipeline/scan_stream.cpp
   src/pipeline/zero_velocity.cpp)
 add_library(rave::core ALIAS rave_core)
 target_link_libraries(rave_core PUBLIC rave::plugin_client rave::sdk rave::synthetic tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
@@ -86,7 +87,8 @@ elseif(RAVE_WITH_ROSBAG)
   # bag_check.cpp checks a bag's structure before librosbag reads it and decompresses its chunks
   # itself (libbz2, and roslz4 from Rosbag::Rosbag).
   find_package(BZip2 REQUIRED)
-  add_library(rave_bag_source STATIC src/io/bag_source.cpp src/io/bag_source_truth.cpp src/io/bag_check.cpp)
+  add_library(rave_bag_source STATIC src/io/bag_source.cpp src/io/bag_source_truth.cpp src/io/bag_check.cpp
+              src/io/pointcloud2.cpp)
   target_include_directories(rave_bag_source PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(rave_bag_source PUBLIC Eigen3::Eigen PRIVATE Rosbag::Rosbag BZip2::BZip2)
@@ -108,3 +110,12 @@ target_link_libraries(rave PRIVATE rave::core rave::conformance rave::synthetic)
 rave_set_warnings(rave)
 set_target_properties(rave PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 install(TARGETS rave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The ROS 1 node (cmake/RaveDependencies.cmake finds roscpp); it decodes clouds with the bag
+# reader's decoder, so it needs that library too.
+if(RAVE_WITH_ROS AND RAVE_WITH_ROSBAG)
+  add_subdirectory(ros)
+  message(STATUS "rave: rave_ros_node enabled")
+elseif(RAVE_WITH_ROS)
+  message(FATAL_ERROR "rave: RAVE_WITH_ROS=ON needs the bag reader (RAVE_WITH_ROSBAG): its PointCloud2 decoder")
+endif()
