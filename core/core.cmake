@@ -2,6 +2,7 @@
 add_library(rave_core STATIC
   src/config/config.cpp
   src/eval/eval.cpp
+  src/eval/trajectory.cpp
   src/io/atomic_file.cpp
   src/io/bin_source.cpp
   src/io/csv.cpp
@@ -9,6 +10,13 @@ add_library(rave_core STATIC
   src/io/scan_source.cpp
   src/io/scans_csv.cpp
   src/io/synthetic_source.cpp
+  src/motion/body_csv.cpp
+  src/motion/dead_reckoning.cpp
+  src/motion/fusion.cpp
+  src/motion/kinematics.cpp
+  src/motion/rig.cpp
+  src/motion/rig_estimator.cpp
+  src/motion/trajectory_io.cpp
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp
   src/pipeline/pipeline.cpp
@@ -52,6 +60,7 @@ endif()
 # The command-line tool.
 add_executable(rave cli/main.cpp cli/estimate.cpp cli/eval.cpp cli/plugins.cpp cli/plugin_check.cpp)
 target_sources(rave PRIVATE cli/experiment.cpp)
+target_sources(rave PRIVATE cli/odometry.cpp cli/rig_estimate.cpp)
 target_link_libraries(rave PRIVATE rave::core rave::synthetic)
 rave_set_warnings(rave)
 set_target_properties(rave PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -37,10 +37,13 @@ constexpr const char* kUsage =
     "                     the bag's only such topic, 'none' for none)\n"
     "  --truth-out FILE   write the sequence's ground truth in the radar frame\n"
     "                     (stamp,vx,vy,vz, what rave eval --truth reads)\n"
-    "  --quiet            no summary on stderr\n";
+    "  --quiet            no summary on stderr\n"
+    "With --rig RIG.toml instead of --scans: the vehicle's motion from all its radars\n"
+    "(rave estimate --rig x --help).\n";
 }
 
 int run_estimate(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) if (std::string_view(argv[i]) == "--rig") return run_rig_estimate(argc, argv);
   const Args args(argc, argv, 2,
                   {"--config", "--scans", "--out", "--inliers", "--topic", "--fields",
                    "--truth-topic", "--truth-out"},

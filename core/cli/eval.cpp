@@ -18,16 +18,23 @@ constexpr const char* kUsage =
     "\n"
     "  --estimates FILE  the output of rave estimate\n"
     "  --truth FILE      stamp,vx,vy[,vz] (the data set's truth.csv)\n"
-    "  --json            print JSON instead of a table\n";
+    "  --json            print JSON instead of a table\n"
+    "\n"
+    "usage: rave eval (--trajectory TRAJ.tum | --estimates BODY.csv) --truth-vehicle vehicle.csv\n"
+    "Scores a trajectory (ATE, RPE over 10/20/50/100 m, drift) or a body-motion file (speed,\n"
+    "lateral-velocity and yaw-rate RMSE, coverage) against the car's truth\n"
+    "(docs/vehicle-motion.md).\n";
 }
 
 int run_eval(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--estimates", "--truth"}, {"--json"});
+  const Args args(argc, argv, 2, {"--estimates", "--truth", "--trajectory", "--truth-vehicle"},
+                  {"--json"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
     return 0;
   }
   if (!args.positional().empty()) throw UsageError("unexpected argument " + args.positional()[0]);
+  if (args.has("--truth-vehicle")) return run_vehicle_eval(args);
   const auto rows = io::read_estimates_csv(args.require("--estimates"));
   const auto truth = io::read_truth_csv(args.require("--truth"));
   std::vector<EstimateForEval> estimates;

@@ -15,6 +15,7 @@ constexpr const char* kUsage =
     "commands:\n"
     "  estimate      estimate the radar's velocity for every scan of a sequence\n"
     "  eval          score estimates against ground truth (RMSE, MAE, coverage)\n"
+    "  odometry      integrate the vehicle's motion into a trajectory (TUM)\n"
     "  experiment    run pipelines x sequences and write result tables (and plots)\n"
     "  plugins       list the plugins found on the plugin path\n"
     "  plugin-check  run the plugin ABI conformance suite over a plugin library\n"
@@ -31,6 +32,7 @@ constexpr Command kCommands[] = {
     {"eval", &rave::cli::run_eval},
     {"plugins", &rave::cli::run_plugins},
     {"experiment", &rave::cli::run_experiment},
+    {"odometry", &rave::cli::run_odometry},
     {"plugin-check", &rave::cli::run_plugin_check},
 };
 

@@ -1,0 +1,82 @@
+// rave/eval/trajectory.hpp - scoring a vehicle's trajectory and body motion against its truth.
+//
+// The truth is `vehicle.csv` (trajectory_io.hpp): planar poses, forward speed and yaw rate. The
+// estimated poses are paired with the truth pose interpolated at their stamps (x, y linearly,
+// yaw along the shorter arc); poses outside the truth's time span are not scored.
+//
+// - ATE: RMSE of the position errors after the rigid SE(2) alignment (rotation + translation,
+//   no scale) that minimises it (Horn / Umeyama in closed form).
+// - RPE over distance segments (KITTI protocol, the RAVE paper's Table 3): for each start pose
+//   i, j = the first pose whose path length from i along the truth reaches L; the error is
+//   E = (T_i^-1 T_j)_truth^-1 (T_i^-1 T_j)_estimate; t_rel = mean over i of |trans(E)| / L in %,
+//   r_rel = mean over i of |angle(E)| / L in deg/m. Invariant to the estimate's start pose.
+// - Drift: the estimate started at the truth's first paired pose; the end-point position error
+//   in % of the truth's path length.
+// - Body motion: the usable rows (ok, predicted) against the truth interpolated at their stamps:
+//   speed |(vx, vy)| vs v, lateral velocity vy vs 0 (the car origin does not slide sideways),
+//   yaw rate wz vs yaw_rate; coverage = usable rows / rows.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rave/motion/body_csv.hpp"
+#include "rave/motion/trajectory_io.hpp"
+
+namespace rave {
+
+inline constexpr double kSegmentLengths[4] = {10.0, 20.0, 50.0, 100.0};
+
+struct SegmentError {
+  double length = 0.0;        // L [m]
+  std::size_t segments = 0;   // start poses i with a j (0: the trajectory is shorter than L)
+  double t_rel = NAN;         // [%]
+  double r_rel = NAN;         // [deg/m]
+};
+
+struct TrajectoryScore {
+  std::size_t poses = 0;        // in the estimate
+  std::size_t scored = 0;       // inside the truth's time span
+  double truth_length = 0.0;    // path length of the truth over the scored poses [m]
+  double ate_rmse = NAN;        // [m]
+  double end_error = NAN;       // [m]
+  double drift = NAN;           // end_error / truth_length [%]
+  std::vector<SegmentError> rpe;
+};
+
+// The truth pose at `stamp`, or false outside its time span.
+bool interpolate_vehicle_pose(std::span<const motion::VehicleSample> truth, double stamp,
+                              motion::Pose2& pose);
+
+// Rotation angle and translation of the SE(2) alignment a -> b minimising sum |R a + t - b|^2.
+struct Se2 {
+  double angle = 0.0, x = 0.0, y = 0.0;
+};
+Se2 align_se2(std::span<const motion::Pose2> from, std::span<const motion::Pose2> to);
+
+// Scores `estimate` against paired truth poses (same size, same stamps).
+double ate_rmse(std::span<const motion::Pose2> estimate, std::span<const motion::Pose2> truth);
+SegmentError relative_pose_error(std::span<const motion::Pose2> estimate,
+                                 std::span<const motion::Pose2> truth, double length);
+
+TrajectoryScore score_trajectory(std::span<const motion::Pose2> estimate,
+                                 std::span<const motion::VehicleSample> truth,
+                                 std::span<const double> lengths = kSegmentLengths);
+
+struct BodyMotionScore {
+  std::size_t rows = 0, usable = 0, scored = 0;
+  double coverage = 0.0;  // usable / rows
+  double speed_rmse = NAN, lateral_rmse = NAN, yaw_rate_rmse = NAN;
+};
+
+BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
+                                  std::span<const motion::VehicleSample> truth);
+
+std::string format_trajectory_table(const TrajectoryScore& score);
+std::string format_trajectory_json(const TrajectoryScore& score);
+std::string format_body_motion_table(const BodyMotionScore& score);
+std::string format_body_motion_json(const BodyMotionScore& score);
+
+}  // namespace rave

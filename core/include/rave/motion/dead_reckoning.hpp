@@ -1,0 +1,47 @@
+// rave/motion/dead_reckoning.hpp - the vehicle's trajectory from its motion over time.
+//
+// integrate() starts at the origin (x = y = yaw = 0 at the first usable estimate) and steps from
+// one usable estimate k to the next, m (failed steps in between add no pose and are bridged):
+//
+//   euler (default):  p += R(yaw) (vx, vy)_k dt,             yaw += dyaw,  dyaw = wz_k dt
+//   midpoint:         p += R(yaw + dyaw/2) mean_km(vx, vy) dt, yaw += dyaw, dyaw = mean_km(wz) dt
+//
+// With a gyro, dyaw is the integral of its yaw rate over [t_k, t_m] in both. Euler is the
+// protocol of issue 14's reference numbers (it reproduces their truth-integration floor 0.38 /
+// 0.82 / 2.61 % over 20 m); midpoint is second order (docs/vehicle-motion.md compares them).
+// One pose per usable estimate.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "rave/io/estimates_csv.hpp"
+#include "rave/motion/body_csv.hpp"
+#include "rave/motion/rig.hpp"
+#include "rave/motion/trajectory_io.hpp"
+
+namespace rave::motion {
+
+enum class Integration { euler, midpoint };
+
+// `gyro` may be empty: the yaw then comes from the estimates' wz.
+std::vector<Pose2> integrate(std::span<const BodyEstimate> body, std::span<const GyroSample> gyro = {},
+                             Integration rule = Integration::euler);
+
+// The gyro's yaw rate linearly interpolated at `stamp` (held at its ends).
+double gyro_rate_at(std::span<const GyroSample> gyro, double stamp);
+// The integral of the (linearly interpolated) gyro over [from, to].
+double integrate_gyro(std::span<const GyroSample> gyro, double from, double to);
+
+// A single radar's per-scan estimates (its own frame) as body motion: with a gyro, wz from it and
+// v = R v_r - w x t; without, assuming no sideways slip at the car origin (vy = 0,
+// kinematics.hpp). Rows that are not emitted (rejected, failed) stay failed.
+std::vector<BodyEstimate> body_from_radar_estimates(const RadarMount& mount,
+                                                    std::span<const io::EstimateRow> rows,
+                                                    std::span<const GyroSample> gyro = {});
+
+// The truth's own speed and yaw rate as body motion (vy = 0): integrating it is the floor of
+// any dead reckoning scored against the truth's poses.
+std::vector<BodyEstimate> body_from_vehicle(std::span<const VehicleSample> vehicle);
+
+}  // namespace rave::motion

@@ -1,0 +1,74 @@
+// rave/motion/fusion.hpp - the vehicle's planar motion from its radars' per-scan velocities.
+//
+// Each radar's pipeline gives one velocity per scan in its own frame, (vx, vy) with a 2x2
+// covariance. By kinematics.hpp each is a linear measurement of the body motion x = (vx, vy, wz):
+//
+//     v_r = J_r x,   J_r = planar_radar_velocity_jacobian(mount_r)   (2x3)
+//
+// The radars are asynchronous. Output steps are the distinct scan stamps of all radars, in time
+// order (output_steps()), so every step has at least one radar scan. Two fusions:
+//
+// - fuse_naive(): the issue-14 baseline. At each step, every usable estimate within +-window
+//   (40 ms) is taken as if it were at the step's time, and (vx, vy, wz) solved by unweighted
+//   least squares over their rows. Needs two radars' worth of rank (3); one radar alone fails
+//   the step.
+// - fuse_filter(): a Kalman filter with a constant-velocity, constant-yaw-rate motion model
+//   (random-walk process noise on vx, vy, wz), each radar estimate an update at its own stamp
+//   weighted by its covariance (plus a floor), updates further than `gate` (chi^2, 2 dof) from
+//   the prediction refused (a side radar's failure), then a Rauch-Tung-Striebel smoother (the
+//   run is offline: the whole sequence is known). Asynchronous radars thus need no common time:
+//   the motion model carries the state between their stamps.
+// Both are causal in nothing but the filter's forward pass; the smoother uses the future too.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "rave/motion/body_csv.hpp"
+#include "rave/motion/rig.hpp"
+#include "rave/pipeline/pipeline.hpp"
+
+namespace rave::motion {
+
+// One radar's per-scan velocity estimate as the fusion consumes it.
+struct RadarVelocity {
+  double stamp = 0.0;
+  std::size_t radar = 0;       // index into Rig::radars
+  bool usable = false;         // the pipeline emitted it (ok or zero_velocity)
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();      // radar frame [m/s]
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();  // [m^2/s^2]
+};
+
+RadarVelocity radar_velocity_from_estimate(const ScanEstimate& estimate, std::size_t radar);
+
+// Every radar's estimates in one list in time order (ties in radar order).
+std::vector<RadarVelocity> merge_in_time(const std::vector<std::vector<RadarVelocity>>& per_radar);
+// The distinct stamps of a time-ordered list: the output steps.
+std::vector<double> output_steps(std::span<const RadarVelocity> merged);
+
+struct NaiveFusionOptions {
+  double window = 0.040;  // [s]: estimates within +-window of a step are fused at that step
+};
+
+std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVelocity> merged,
+                                     const NaiveFusionOptions& options = {});
+
+struct FilterFusionOptions {
+  // Process noise: white accelerations, spectral densities [m/s^2/sqrt(Hz)] and
+  // [rad/s^2/sqrt(Hz)]. Chosen on the three recorded rigs (docs/vehicle-motion.md).
+  double acceleration_sigma = 0.5;
+  double yaw_acceleration_sigma = 0.1;
+  // Added in quadrature to each radar estimate's own sigma [m/s]: the per-scan covariance of
+  // a least-squares fit does not know about the model errors (multipath, mounting, timing).
+  double measurement_floor_sigma = 0.1;
+  double gate = 16.0;            // chi^2 with 2 dof (16 = 99.97 %): refuse updates beyond it
+  double max_gap = 0.5;          // [s]: steps further than this from an accepted update fail
+  bool smooth = true;            // run the RTS smoother after the forward filter
+};
+
+std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
+                                      const FilterFusionOptions& options = {});
+
+}  // namespace rave::motion

@@ -1,0 +1,55 @@
+// rave/motion/rig.hpp - the radars mounted on one vehicle, read from a `radars.toml`.
+//
+// The format: one `[[radar]]` table per radar,
+//
+//   [[radar]]
+//   name = "front"        # unique, used by --radar and in messages
+//   folder = "front"      # the radar's sequence (any path rave reads), relative to the file
+//   x = 3.412             # mounting position of the radar's origin in the car frame [m]
+//   y = 0.0               #   (x forward, y left, z up; the origin is the car's reference
+//   z = 0.5               #   point, on the rear axle for RadarScenes and nuScenes)
+//   yaw = 0.003491        # [rad], rotation about z from the car frame to the radar frame
+//   roll = 0.0            # optional [rad], for 3-D rigs; default 0
+//   pitch = 0.0           # optional [rad]; default 0
+//
+// The radar-to-car rotation is R = Rz(yaw) Ry(pitch) Rx(roll): a vector u in the radar frame is
+// R u in the car frame. Every error names the file, the line, the key, what was expected and
+// what was found.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rave::motion {
+
+struct RadarMount {
+  std::string name;
+  std::filesystem::path folder;  // resolved against the rig file's folder
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t: the radar origin in the car frame
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;                // [rad]
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R: radar frame -> car frame
+
+  // True when the radar's boresight plane is the car's ground plane (roll = pitch = 0): a 2-D
+  // radar then constrains the planar motion (vx, vy, wz) only.
+  bool planar() const { return roll == 0.0 && pitch == 0.0; }
+};
+
+struct Rig {
+  std::filesystem::path file;  // where it was read from
+  std::vector<RadarMount> radars;
+
+  // The radar called `name`; throws InputError naming the rig file and the radars it has.
+  const RadarMount& radar(const std::string& name) const;
+  std::size_t index_of(const std::string& name) const;
+};
+
+// R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Matrix3d mount_rotation(double roll, double pitch, double yaw);
+
+Rig load_rig(const std::filesystem::path& file);
+// The same from text; `name` stands in for the file (messages, relative folders).
+Rig parse_rig(const std::string& text, const std::filesystem::path& name);
+
+}  // namespace rave::motion

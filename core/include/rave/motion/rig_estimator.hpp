@@ -1,0 +1,51 @@
+// rave/motion/rig_estimator.hpp - a whole rig, from its radars' scans to the body motion.
+//
+//   per radar: scans -> Pipeline (the configured rejector + solver) -> RadarVelocity
+//   all radars: merge_in_time -> fuse (naive or filter, fusion.hpp) -> BodyEstimate per step
+//
+// fuse_rig() is the one place the fusion step is chosen: a multi-radar estimator that solves all
+// radars' detections in one robust problem (rows from kinematics.hpp's doppler_row) becomes one
+// more FusionMethod there, fed with the same RigScans.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rave/config.hpp"
+#include "rave/io/scan_source.hpp"
+#include "rave/loader.hpp"
+#include "rave/motion/fusion.hpp"
+#include "rave/motion/rig.hpp"
+
+namespace rave::motion {
+
+enum class FusionMethod { naive, filter };
+
+// "naive" or "filter"; throws InputError naming `where` otherwise.
+FusionMethod parse_fusion_method(const std::string& text, const std::string& where);
+
+struct RigEstimateOptions {
+  FusionMethod fusion = FusionMethod::filter;
+  NaiveFusionOptions naive;
+  FilterFusionOptions filter;
+};
+
+// Every radar's scans, radar by radar in rig order (scans[r] belongs to rig.radars[r]).
+struct RigScans {
+  std::vector<std::vector<Scan>> scans;
+  std::vector<std::string> notes;  // the readers' notes, prefixed with the radar's name
+};
+
+RigScans read_rig_scans(const Rig& rig, const io::SourceOptions& options = {});
+
+// Each radar's scans through its own Pipeline (same config, fresh filter and warm start per
+// radar): estimates[r][k] is scan k of radar r.
+std::vector<std::vector<ScanEstimate>> estimate_radars(const Config& config,
+                                                       const PluginRegistry& registry,
+                                                       const RigScans& scans);
+
+std::vector<BodyEstimate> fuse_rig(const Rig& rig,
+                                   const std::vector<std::vector<ScanEstimate>>& estimates,
+                                   const RigEstimateOptions& options);
+
+}  // namespace rave::motion

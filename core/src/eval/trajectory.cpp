@@ -1,0 +1,236 @@
+#include "rave/eval/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace rave {
+
+namespace {
+
+using motion::Pose2;
+using motion::VehicleSample;
+using motion::wrap_angle;
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+// The truth samples around `stamp` and the fraction between them; false outside the span.
+bool bracket(std::span<const VehicleSample> truth, double stamp, std::size_t& before, double& a) {
+  if (truth.empty() || stamp < truth.front().pose.stamp || stamp > truth.back().pose.stamp) {
+    return false;
+  }
+  const auto after = std::lower_bound(truth.begin(), truth.end(), stamp,
+                                      [](const VehicleSample& s, double t) { return s.pose.stamp < t; });
+  if (after == truth.begin()) {
+    before = 0;
+    a = 0.0;
+    return true;
+  }
+  before = static_cast<std::size_t>(after - truth.begin()) - 1;
+  a = (stamp - truth[before].pose.stamp) / (after->pose.stamp - truth[before].pose.stamp);
+  return true;
+}
+
+// T_i^-1 T_j.
+Pose2 relative(const Pose2& i, const Pose2& j) {
+  const double dx = j.x - i.x, dy = j.y - i.y, c = std::cos(i.yaw), s = std::sin(i.yaw);
+  return {j.stamp - i.stamp, c * dx + s * dy, -s * dx + c * dy, wrap_angle(j.yaw - i.yaw)};
+}
+
+}  // namespace
+
+bool interpolate_vehicle_pose(std::span<const VehicleSample> truth, double stamp, Pose2& pose) {
+  std::size_t k = 0;
+  double a = 0.0;
+  if (!bracket(truth, stamp, k, a)) return false;
+  const Pose2& p0 = truth[k].pose;
+  const Pose2& p1 = truth[std::min(k + 1, truth.size() - 1)].pose;
+  pose = {stamp, p0.x + a * (p1.x - p0.x), p0.y + a * (p1.y - p0.y),
+          wrap_angle(p0.yaw + a * wrap_angle(p1.yaw - p0.yaw))};
+  return true;
+}
+
+Se2 align_se2(std::span<const Pose2> from, std::span<const Pose2> to) {
+  const double n = static_cast<double>(from.size());
+  double fx = 0.0, fy = 0.0, tx = 0.0, ty = 0.0;
+  for (std::size_t k = 0; k < from.size(); ++k) {
+    fx += from[k].x / n, fy += from[k].y / n, tx += to[k].x / n, ty += to[k].y / n;
+  }
+  double dot = 0.0, cross = 0.0;
+  for (std::size_t k = 0; k < from.size(); ++k) {
+    const double ax = from[k].x - fx, ay = from[k].y - fy, bx = to[k].x - tx, by = to[k].y - ty;
+    dot += ax * bx + ay * by;
+    cross += ax * by - ay * bx;
+  }
+  Se2 t;
+  t.angle = std::atan2(cross, dot);
+  const double c = std::cos(t.angle), s = std::sin(t.angle);
+  t.x = tx - (c * fx - s * fy);
+  t.y = ty - (s * fx + c * fy);
+  return t;
+}
+
+double ate_rmse(std::span<const Pose2> estimate, std::span<const Pose2> truth) {
+  if (estimate.empty()) return NAN;
+  const Se2 t = align_se2(estimate, truth);
+  const double c = std::cos(t.angle), s = std::sin(t.angle);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < estimate.size(); ++k) {
+    const double ex = c * estimate[k].x - s * estimate[k].y + t.x - truth[k].x;
+    const double ey = s * estimate[k].x + c * estimate[k].y + t.y - truth[k].y;
+    sum += ex * ex + ey * ey;
+  }
+  return std::sqrt(sum / static_cast<double>(estimate.size()));
+}
+
+SegmentError relative_pose_error(std::span<const Pose2> estimate, std::span<const Pose2> truth,
+                                 double length) {
+  std::vector<double> distance(truth.size(), 0.0);
+  for (std::size_t k = 1; k < truth.size(); ++k) {
+    distance[k] = distance[k - 1] + std::hypot(truth[k].x - truth[k - 1].x, truth[k].y - truth[k - 1].y);
+  }
+  SegmentError error;
+  error.length = length;
+  double translation = 0.0, rotation = 0.0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    j = std::max(j, i);
+    while (j < truth.size() && distance[j] - distance[i] < length) ++j;
+    if (j == truth.size()) break;
+    const Pose2 gt = relative(truth[i], truth[j]), est = relative(estimate[i], estimate[j]);
+    // E = gt^-1 est: its translation is R(-gt.yaw) (est.t - gt.t).
+    const double c = std::cos(gt.yaw), s = std::sin(gt.yaw);
+    const double dx = est.x - gt.x, dy = est.y - gt.y;
+    translation += std::hypot(c * dx + s * dy, -s * dx + c * dy);
+    rotation += std::abs(wrap_angle(est.yaw - gt.yaw));
+    ++error.segments;
+  }
+  if (error.segments > 0) {
+    const double n = static_cast<double>(error.segments);
+    error.t_rel = 100.0 * translation / n / length;
+    error.r_rel = kDegrees * rotation / n / length;
+  }
+  return error;
+}
+
+TrajectoryScore score_trajectory(std::span<const Pose2> estimate, std::span<const VehicleSample> truth,
+                                 std::span<const double> lengths) {
+  TrajectoryScore score;
+  score.poses = estimate.size();
+  std::vector<Pose2> paired_estimate, paired_truth;
+  for (const Pose2& p : estimate) {
+    Pose2 t;
+    if (!interpolate_vehicle_pose(truth, p.stamp, t)) continue;
+    paired_estimate.push_back(p);
+    paired_truth.push_back(t);
+  }
+  score.scored = paired_truth.size();
+  for (std::size_t k = 1; k < paired_truth.size(); ++k) {
+    score.truth_length += std::hypot(paired_truth[k].x - paired_truth[k - 1].x,
+                                     paired_truth[k].y - paired_truth[k - 1].y);
+  }
+  for (const double length : lengths) {
+    score.rpe.push_back(relative_pose_error(paired_estimate, paired_truth, length));
+  }
+  if (paired_truth.size() < 2) return score;
+  score.ate_rmse = ate_rmse(paired_estimate, paired_truth);
+  // Start the estimate at the truth's first pose: the end is then off by the drift.
+  const Pose2 end = relative(paired_estimate.front(), paired_estimate.back());
+  const Pose2& start = paired_truth.front();
+  const double c = std::cos(start.yaw), s = std::sin(start.yaw);
+  score.end_error = std::hypot(start.x + c * end.x - s * end.y - paired_truth.back().x,
+                               start.y + s * end.x + c * end.y - paired_truth.back().y);
+  score.drift = score.truth_length > 0.0 ? 100.0 * score.end_error / score.truth_length : NAN;
+  return score;
+}
+
+BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
+                                  std::span<const VehicleSample> truth) {
+  BodyMotionScore score;
+  score.rows = body.size();
+  double speed = 0.0, lateral = 0.0, yaw_rate = 0.0;
+  for (const motion::BodyEstimate& e : body) {
+    if (!e.usable()) continue;
+    ++score.usable;
+    std::size_t k = 0;
+    double a = 0.0;
+    if (!bracket(truth, e.stamp, k, a)) continue;
+    const VehicleSample& s0 = truth[k];
+    const VehicleSample& s1 = truth[std::min(k + 1, truth.size() - 1)];
+    const double true_speed = s0.speed + a * (s1.speed - s0.speed);
+    const double true_yaw_rate = s0.yaw_rate + a * (s1.yaw_rate - s0.yaw_rate);
+    speed += std::pow(std::hypot(e.motion.linear.x(), e.motion.linear.y()) - true_speed, 2);
+    lateral += std::pow(e.motion.linear.y(), 2);
+    yaw_rate += std::pow(e.motion.angular.z() - true_yaw_rate, 2);
+    ++score.scored;
+  }
+  score.coverage = score.rows > 0 ? static_cast<double>(score.usable) / static_cast<double>(score.rows) : 0.0;
+  if (score.scored > 0) {
+    const double n = static_cast<double>(score.scored);
+    score.speed_rmse = std::sqrt(speed / n);
+    score.lateral_rmse = std::sqrt(lateral / n);
+    score.yaw_rate_rmse = std::sqrt(yaw_rate / n);
+  }
+  return score;
+}
+
+namespace {
+
+std::string number(double v, const char* format) {
+  char buffer[48];
+  if (!std::isfinite(v)) return "n/a";
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+std::string json_number(double v) { return std::isfinite(v) ? number(v, "%.6g") : "null"; }
+
+}  // namespace
+
+std::string format_trajectory_table(const TrajectoryScore& s) {
+  std::string text = "poses " + std::to_string(s.scored) + " of " + std::to_string(s.poses) +
+                     " scored, truth path " + number(s.truth_length, "%.1f") + " m\n";
+  text += "ATE rmse   " + number(s.ate_rmse, "%.3f") + " m\n";
+  text += "drift      " + number(s.drift, "%.2f") + " % (end error " + number(s.end_error, "%.2f") + " m)\n";
+  text += "RPE  L [m]  segments  t_rel [%]  r_rel [deg/m]\n";
+  for (const SegmentError& e : s.rpe) {
+    char line[96];
+    std::snprintf(line, sizeof line, "     %5.0f  %8zu  %9s  %13s\n", e.length, e.segments,
+                  number(e.t_rel, "%.3f").c_str(), number(e.r_rel, "%.4f").c_str());
+    text += line;
+  }
+  return text;
+}
+
+std::string format_trajectory_json(const TrajectoryScore& s) {
+  std::string text = "{\"poses\": " + std::to_string(s.poses) + ", \"scored\": " +
+                     std::to_string(s.scored) + ", \"truth_length_m\": " + json_number(s.truth_length) +
+                     ", \"ate_rmse_m\": " + json_number(s.ate_rmse) + ", \"end_error_m\": " +
+                     json_number(s.end_error) + ", \"drift_percent\": " + json_number(s.drift) +
+                     ", \"rpe\": [";
+  for (std::size_t k = 0; k < s.rpe.size(); ++k) {
+    const SegmentError& e = s.rpe[k];
+    text += std::string(k ? ", " : "") + "{\"length_m\": " + json_number(e.length) +
+            ", \"segments\": " + std::to_string(e.segments) + ", \"t_rel_percent\": " +
+            json_number(e.t_rel) + ", \"r_rel_deg_per_m\": " + json_number(e.r_rel) + "}";
+  }
+  return text + "]}\n";
+}
+
+std::string format_body_motion_table(const BodyMotionScore& s) {
+  return "rows " + std::to_string(s.rows) + ", usable " + std::to_string(s.usable) + ", scored " +
+         std::to_string(s.scored) + ", coverage " + number(100.0 * s.coverage, "%.1f") + " %\n" +
+         "speed rmse      " + number(s.speed_rmse, "%.4f") + " m/s\n" +
+         "lateral rmse    " + number(s.lateral_rmse, "%.4f") + " m/s\n" +
+         "yaw rate rmse   " + number(s.yaw_rate_rmse, "%.4f") + " rad/s\n";
+}
+
+std::string format_body_motion_json(const BodyMotionScore& s) {
+  return "{\"rows\": " + std::to_string(s.rows) + ", \"usable\": " + std::to_string(s.usable) +
+         ", \"scored\": " + std::to_string(s.scored) + ", \"coverage\": " + json_number(s.coverage) +
+         ", \"speed_rmse\": " + json_number(s.speed_rmse) + ", \"lateral_rmse\": " +
+         json_number(s.lateral_rmse) + ", \"yaw_rate_rmse\": " + json_number(s.yaw_rate_rmse) + "}\n";
+}
+
+}  // namespace rave

@@ -1,0 +1,77 @@
+#include "rave/motion/kinematics.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <cassert>
+#include <cmath>
+
+namespace rave::motion {
+
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d s;
+  s << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  return s;
+}
+
+}  // namespace
+
+Eigen::Vector3d radar_velocity(const RadarMount& mount, const BodyMotion& body) {
+  return mount.rotation.transpose() * (body.linear + body.angular.cross(mount.translation));
+}
+
+Eigen::Matrix<double, 3, 6> radar_velocity_jacobian(const RadarMount& mount) {
+  Eigen::Matrix<double, 3, 6> m;
+  // w x t = -t x w = -[t]x w.
+  m.leftCols<3>() = mount.rotation.transpose();
+  m.rightCols<3>() = -mount.rotation.transpose() * skew(mount.translation);
+  return m;
+}
+
+Eigen::Matrix<double, 2, 3> planar_radar_velocity_jacobian(const RadarMount& mount) {
+  assert(mount.planar());
+  const Eigen::Matrix<double, 3, 6> full = radar_velocity_jacobian(mount);
+  Eigen::Matrix<double, 2, 3> planar;
+  planar << full.block<2, 2>(0, 0), full.block<2, 1>(0, 5);
+  return planar;
+}
+
+Eigen::Matrix<double, 1, 6> doppler_row(const RadarMount& mount, const Eigen::Vector3d& direction) {
+  assert(direction.norm() > 0.0);
+  const Eigen::Vector3d u_car = mount.rotation * direction.normalized();
+  Eigen::Matrix<double, 1, 6> row;
+  row.leftCols<3>() = -u_car.transpose();
+  row.rightCols<3>() = -mount.translation.cross(u_car).transpose();
+  return row;
+}
+
+Eigen::Matrix<double, 1, 3> planar_doppler_row(const RadarMount& mount,
+                                               const Eigen::Vector2d& direction) {
+  assert(mount.planar());
+  const Eigen::Matrix<double, 1, 6> full = doppler_row(mount, {direction.x(), direction.y(), 0.0});
+  return {full(0), full(1), full(5)};
+}
+
+Eigen::Vector3d planar_body_from_radar(const RadarMount& mount, const Eigen::Vector2d& radar_velocity,
+                                       double yaw_rate) {
+  const Eigen::Vector3d v_car = mount.rotation * Eigen::Vector3d(radar_velocity.x(), radar_velocity.y(), 0.0);
+  const Eigen::Vector3d lever = Eigen::Vector3d(0.0, 0.0, yaw_rate).cross(mount.translation);
+  return {v_car.x() - lever.x(), v_car.y() - lever.y(), yaw_rate};
+}
+
+Eigen::Vector3d planar_body_from_radar_nonholonomic(const RadarMount& mount,
+                                                    const Eigen::Vector2d& radar_velocity) {
+  // v_r = J [vx, vy, wz] with vy = 0: two equations in (vx, wz).
+  const Eigen::Matrix<double, 2, 3> j = planar_radar_velocity_jacobian(mount);
+  Eigen::Matrix2d a;
+  a << j.col(0), j.col(2);
+  const double det = a.determinant();
+  // det = t_x: the yaw rate shows only through the sideways velocity w t_x of a radar ahead of
+  // or behind the origin; within 1 cm of x = 0 it is not observable from this radar.
+  if (std::abs(det) < 1e-2) return Eigen::Vector3d::Constant(NAN);
+  const Eigen::Vector2d solution = a.inverse() * radar_velocity;
+  return {solution(0), 0.0, solution(1)};
+}
+
+}  // namespace rave::motion

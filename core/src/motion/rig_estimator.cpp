@@ -1,0 +1,52 @@
+#include "rave/motion/rig_estimator.hpp"
+
+#include "rave/error.hpp"
+#include "rave/pipeline/pipeline.hpp"
+
+namespace rave::motion {
+
+FusionMethod parse_fusion_method(const std::string& text, const std::string& where) {
+  if (text == "naive") return FusionMethod::naive;
+  if (text == "filter") return FusionMethod::filter;
+  throw InputError(where + ": expected naive or filter, found '" + text + "'");
+}
+
+RigScans read_rig_scans(const Rig& rig, const io::SourceOptions& options) {
+  RigScans out;
+  for (const RadarMount& mount : rig.radars) {
+    const auto source = io::open_source(mount.folder, options);
+    out.scans.push_back(io::read_all(*source));
+    for (const std::string& note : source->notes()) out.notes.push_back(mount.name + ": " + note);
+  }
+  return out;
+}
+
+std::vector<std::vector<ScanEstimate>> estimate_radars(const Config& config,
+                                                       const PluginRegistry& registry,
+                                                       const RigScans& scans) {
+  std::vector<std::vector<ScanEstimate>> estimates;
+  for (const std::vector<Scan>& radar : scans.scans) {
+    // A fresh pipeline per radar: each radar's estimates are exactly what `rave estimate` gives.
+    Pipeline pipeline(config, registry);
+    std::vector<ScanEstimate>& out = estimates.emplace_back();
+    out.reserve(radar.size());
+    for (std::size_t k = 0; k < radar.size(); ++k) out.push_back(pipeline.process(radar[k], k));
+  }
+  return estimates;
+}
+
+std::vector<BodyEstimate> fuse_rig(const Rig& rig,
+                                   const std::vector<std::vector<ScanEstimate>>& estimates,
+                                   const RigEstimateOptions& options) {
+  std::vector<std::vector<RadarVelocity>> per_radar(estimates.size());
+  for (std::size_t r = 0; r < estimates.size(); ++r) {
+    for (const ScanEstimate& e : estimates[r]) per_radar[r].push_back(radar_velocity_from_estimate(e, r));
+  }
+  const std::vector<RadarVelocity> merged = merge_in_time(per_radar);
+  switch (options.fusion) {
+    case FusionMethod::naive: return fuse_naive(rig, merged, options.naive);
+    default: return fuse_filter(rig, merged, options.filter);
+  }
+}
+
+}  // namespace rave::motion

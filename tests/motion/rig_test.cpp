@@ -1,0 +1,99 @@
+#include "rave/motion/rig.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "rave/error.hpp"
+
+namespace rave::motion {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_rig(text, "/rigs/car.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+constexpr const char* kTwoRadars = R"([[radar]]
+name = "front"
+folder = "front"
+x = 3.4
+y = 0
+z = 0.5
+yaw = 0.0
+
+[[radar]]
+name = "left"
+folder = "sub/left"
+x = 2
+y = 0.8
+z = 0.7
+yaw = 1.5707963267948966
+pitch = 0.1
+)";
+
+TEST(Rig, ReadsMountingsAndResolvesFoldersAgainstTheFile) {
+  const Rig rig = parse_rig(kTwoRadars, "/rigs/car.toml");
+  ASSERT_EQ(rig.radars.size(), 2u);
+  EXPECT_EQ(rig.radars[0].name, "front");
+  EXPECT_EQ(rig.radars[1].folder, std::filesystem::path("/rigs/sub/left"));
+  EXPECT_DOUBLE_EQ(rig.radars[0].translation.x(), 3.4);
+  EXPECT_DOUBLE_EQ(rig.radars[1].translation.z(), 0.7);
+  EXPECT_TRUE(rig.radars[0].planar());
+  EXPECT_FALSE(rig.radars[1].planar());
+  EXPECT_EQ(rig.index_of("left"), 1u);
+}
+
+TEST(Rig, RotationTakesTheBoresightIntoTheCarFrame) {
+  // Yaw 90 deg: the radar's x (boresight) points along the car's y (left).
+  const Eigen::Vector3d boresight =
+      mount_rotation(0.0, 0.0, std::numbers::pi / 2) * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(boresight.x(), 0.0, 1e-12);
+  EXPECT_NEAR(boresight.y(), 1.0, 1e-12);
+  // Pitch about y then yaw: R = Rz Ry Rx.
+  const Eigen::Matrix3d r = mount_rotation(0.2, 0.1, 0.3);
+  EXPECT_NEAR((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(std::asin(-r(2, 0)), 0.1, 1e-12);
+}
+
+TEST(Rig, ErrorsNameFileLineKeyExpectedAndFound) {
+  std::string text = kTwoRadars;
+  text.replace(text.find("x = 2"), 5, "x = \"2\"");
+  EXPECT_THAT(error_of(text), HasSubstr("/rigs/car.toml:12: key 'radar[1].x': expected a finite number, found the string \"2\""));
+  EXPECT_THAT(error_of("[[radar]]\nname = \"a\"\nfolder = \"a\"\nx = 1\ny = 0\nz = 0\n"),
+              HasSubstr("/rigs/car.toml:1: key 'radar[0].yaw': expected a number, found nothing"));
+  EXPECT_THAT(error_of(std::string(kTwoRadars) + "colour = 1\n"), HasSubstr(":17: unknown key 'radar[1].colour'"));
+  EXPECT_THAT(error_of("answer = 42\n"), HasSubstr(":1: unknown key 'answer'"));
+  EXPECT_THAT(error_of("# nothing\n"), HasSubstr("expected at least one [[radar]] table, found none"));
+  EXPECT_THAT(error_of("[[radar]\n"), HasSubstr("/rigs/car.toml:1: invalid TOML"));
+  std::string twice = kTwoRadars;
+  twice.replace(twice.find("\"left\""), 6, "\"front\"");
+  EXPECT_THAT(error_of(twice), HasSubstr("expected a unique name, found \"front\" a second time"));
+  EXPECT_THAT(error_of(std::string(kTwoRadars).replace(std::string(kTwoRadars).find("yaw = 0.0"), 9, "yaw = nan")),
+              HasSubstr("key 'radar[0].yaw': expected a finite number, found the number nan"));
+}
+
+TEST(Rig, UnknownRadarNameListsTheRigsRadars) {
+  const Rig rig = parse_rig(kTwoRadars, "/rigs/car.toml");
+  try {
+    rig.radar("rear");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/rigs/car.toml: expected a radar named 'rear', found only front, left"));
+  }
+}
+
+TEST(Rig, MissingFileIsAnInputError) {
+  EXPECT_THROW(load_rig("/nonexistent/radars.toml"), InputError);
+}
+
+}  // namespace
+}  // namespace rave::motion

@@ -1,0 +1,146 @@
+#include "rave/eval/trajectory.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "rave/error.hpp"
+
+namespace rave {
+namespace {
+
+using motion::Pose2;
+using motion::VehicleSample;
+
+// A straight drive along x at 10 m/s for 30 s, sampled at 10 Hz.
+std::vector<VehicleSample> straight_truth() {
+  std::vector<VehicleSample> truth;
+  for (int k = 0; k <= 300; ++k) truth.push_back({{0.1 * k, 1.0 * k, 0.0, 0.0}, 10.0, 0.0});
+  return truth;
+}
+
+std::vector<Pose2> poses_of(const std::vector<VehicleSample>& truth) {
+  std::vector<Pose2> poses;
+  for (const VehicleSample& s : truth) poses.push_back(s.pose);
+  return poses;
+}
+
+const SegmentError& segment(const TrajectoryScore& s, double length) {
+  for (const SegmentError& e : s.rpe) {
+    if (e.length == length) return e;
+  }
+  throw std::logic_error("no segment");
+}
+
+TEST(TrajectoryScore, ARigidlyMovedCopyHasNoError) {
+  const auto truth = straight_truth();
+  auto estimate = poses_of(truth);
+  // Rotated by 30 deg and shifted: a different start pose, the same trajectory.
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  for (Pose2& p : estimate) p = {p.stamp, c * p.x - s * p.y + 5.0, s * p.x + c * p.y - 2.0, p.yaw + 0.5};
+  const TrajectoryScore score = score_trajectory(estimate, truth);
+  EXPECT_EQ(score.scored, 301u);
+  EXPECT_NEAR(score.truth_length, 300.0, 1e-9);
+  EXPECT_NEAR(score.ate_rmse, 0.0, 1e-9);
+  EXPECT_NEAR(score.drift, 0.0, 1e-9);
+  for (const SegmentError& e : score.rpe) {
+    EXPECT_NEAR(e.t_rel, 0.0, 1e-9);
+    EXPECT_NEAR(e.r_rel, 0.0, 1e-9);
+  }
+  EXPECT_EQ(segment(score, 100.0).segments, 201u);  // starts 0..200 m reach 100 m
+}
+
+TEST(TrajectoryScore, AConstantOffsetIsAlignedAwayButNotAConstantLateralShift) {
+  const auto truth = straight_truth();
+  auto estimate = poses_of(truth);
+  for (Pose2& p : estimate) p.y += 3.0;  // constant offset: a translation, aligned away
+  EXPECT_NEAR(score_trajectory(estimate, truth).ate_rmse, 0.0, 1e-9);
+  EXPECT_NEAR(segment(score_trajectory(estimate, truth), 20.0).t_rel, 0.0, 1e-9);
+}
+
+TEST(TrajectoryScore, AScaleErrorOnAStraightLineIsItsTRelAndDrift) {
+  const auto truth = straight_truth();
+  auto estimate = poses_of(truth);
+  for (Pose2& p : estimate) p.x *= 1.02;  // 2 % too fast
+  const TrajectoryScore score = score_trajectory(estimate, truth);
+  for (const SegmentError& e : score.rpe) {
+    // Segments end at the first pose >= L, exactly L here (1 m spacing).
+    EXPECT_NEAR(e.t_rel, 2.0, 1e-9) << e.length;
+    EXPECT_NEAR(e.r_rel, 0.0, 1e-12);
+  }
+  EXPECT_NEAR(score.drift, 2.0, 1e-9);
+  // ATE after alignment: the errors 0.02 (x - 150) about the centre; RMSE = 0.02 * std(x).
+  double sum = 0.0;
+  for (int k = 0; k <= 300; ++k) sum += std::pow(0.02 * (k - 150.0), 2);
+  EXPECT_NEAR(score.ate_rmse, std::sqrt(sum / 301.0), 1e-9);
+}
+
+TEST(TrajectoryScore, AYawDriftGivesItsRRelAndTheLateralError) {
+  const auto truth = straight_truth();
+  // The estimate turns at 0.001 rad/m while the truth goes straight.
+  const double rate = 0.001;
+  std::vector<Pose2> estimate;
+  for (int k = 0; k <= 300; ++k) {
+    const double s = 1.0 * k, yaw = rate * s;
+    estimate.push_back({0.1 * k, std::sin(yaw) / rate, (1.0 - std::cos(yaw)) / rate, yaw});
+  }
+  const TrajectoryScore score = score_trajectory(estimate, truth);
+  for (const SegmentError& e : score.rpe) {
+    const double l = e.length;
+    EXPECT_NEAR(e.r_rel, rate * 180.0 / std::numbers::pi, 1e-9) << l;
+    // Over L the arc's chord is off the straight segment by |(sin(aL)/a - L, (1 - cos(aL))/a)|.
+    const double expected = std::hypot(std::sin(rate * l) / rate - l, (1.0 - std::cos(rate * l)) / rate);
+    EXPECT_NEAR(e.t_rel, 100.0 * expected / l, 1e-9) << l;
+  }
+}
+
+TEST(TrajectoryScore, PosesOutsideTheTruthAreNotScoredAndShortTrajectoriesHaveNoLongSegments) {
+  auto truth = straight_truth();
+  truth.resize(31);  // 30 m
+  auto estimate = poses_of(straight_truth());
+  const TrajectoryScore score = score_trajectory(estimate, truth);
+  EXPECT_EQ(score.scored, 31u);
+  EXPECT_EQ(segment(score, 50.0).segments, 0u);
+  EXPECT_TRUE(std::isnan(segment(score, 50.0).t_rel));
+  EXPECT_EQ(segment(score, 20.0).segments, 11u);
+}
+
+TEST(BodyMotionScore, ErrorsAgainstTheVehicleTruth) {
+  const auto truth = straight_truth();
+  std::vector<motion::BodyEstimate> body;
+  for (int k = 0; k < 10; ++k) {
+    body.push_back(motion::planar_body_estimate(1.0 + 0.1 * k, motion::BodyStatus::ok,
+                                                {10.3, 0.4, 0.05}, Eigen::Matrix3d::Constant(NAN)));
+  }
+  body.push_back(motion::BodyEstimate{});
+  body.back().stamp = 3.0;
+  const BodyMotionScore s = score_body_motion(body, truth);
+  EXPECT_EQ(s.rows, 11u);
+  EXPECT_EQ(s.scored, 10u);
+  EXPECT_NEAR(s.coverage, 10.0 / 11.0, 1e-12);
+  EXPECT_NEAR(s.speed_rmse, std::hypot(10.3, 0.4) - 10.0, 1e-12);
+  EXPECT_NEAR(s.lateral_rmse, 0.4, 1e-12);
+  EXPECT_NEAR(s.yaw_rate_rmse, 0.05, 1e-12);
+}
+
+TEST(Tum, RoundTripAndErrors) {
+  const std::vector<Pose2> poses = {{1.0, 2.0, 3.0, 0.5}, {1.1, 2.5, 3.1, -3.0}};
+  const auto back = motion::parse_tum(motion::format_tum(poses), "t.tum");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_NEAR(back[1].yaw, -3.0, 1e-8);
+  EXPECT_NEAR(back[1].x, 2.5, 1e-9);
+  try {
+    motion::parse_tum("# header\n1 2 3 0 0 0 0 1\n2 2 x 0 0 0 0 1\n", "t.tum");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("t.tum:3: field 3 of 'stamp x y z qx qy qz qw': expected a finite number, found 'x'"));
+  }
+  EXPECT_THROW(motion::parse_tum("1 2 3 0 0 0 0 2\n", "t.tum"), InputError);
+  EXPECT_THROW(motion::parse_tum("2 2 3 0 0 0 0 1\n1 2 3 0 0 0 0 1\n", "t.tum"), InputError);
+  EXPECT_THROW(motion::parse_tum("", "t.tum"), InputError);
+}
+
+}  // namespace
+}  // namespace rave
