@@ -41,6 +41,7 @@ add_library(rave_core STATIC
   src/experiment/runner.cpp
   src/experiment/schema.cpp
   src/eval/oracle.cpp
+  src/eval/trajectory.cpp
   src/io/atomic_file.cpp
   src/io/bin_source.cpp
   src/io/csv.cpp
@@ -55,6 +56,13 @@ add_library(rave_core STATIC
   src/io/scans_csv.cpp
   src/io/sequence_pattern.cpp
   src/io/synthetic_source.cpp
+  src/motion/body_csv.cpp
+  src/motion/dead_reckoning.cpp
+  src/motion/fusion.cpp
+  src/motion/kinematics.cpp
+  src/motion/rig.cpp
+  src/motion/rig_estimator.cpp
+  src/motion/trajectory_io.cpp
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp
   src/pipeline/mode_selection.cpp
@@ -106,6 +114,7 @@ endif()
 # The command-line tool.
 add_executable(rave cli/main.cpp cli/convert.cpp cli/estimate.cpp cli/eval.cpp cli/plugins.cpp cli/plugin_check.cpp)
 target_sources(rave PRIVATE cli/experiment.cpp)
+target_sources(rave PRIVATE cli/odometry.cpp cli/rig_estimate.cpp)
 target_link_libraries(rave PRIVATE rave::core rave::conformance rave::synthetic)
 rave_set_warnings(rave)
 set_target_properties(rave PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -42,7 +42,9 @@ constexpr const char* kUsage =
     "                     (stamp,vx,vy,vz, what rave eval --truth reads)\n"
     "  --oracle-out FILE  write the oracle (LS on the truly static detections, needs labels:\n"
     "                     synthetic: sequences) as estimates, what rave eval --oracle reads\n"
-    "  --quiet            no summary on stderr\n";
+    "  --quiet            no summary on stderr\n"
+    "With --rig RIG.toml instead of --scans: the vehicle's motion from all its radars\n"
+    "(rave estimate --rig x --help).\n";
 
 // --inliers: stamp,detection,inlier[,label] per detection, the header chosen by the first scan.
 class InlierWriter {
@@ -123,6 +125,7 @@ void print_summary(const SequenceRun& run, const io::ScanSource& source, double 
 }  // namespace
 
 int run_estimate(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) if (std::string_view(argv[i]) == "--rig") return run_rig_estimate(argc, argv);
   const Args args(argc, argv, 2,
                   {"--config", "--scans", "--out", "--inliers", "--topic", "--fields",
                    "--truth-topic", "--truth-out", "--oracle-out"},

@@ -16,6 +16,7 @@ constexpr const char* kUsage =
     "  estimate      estimate the radar's velocity for every scan of a sequence\n"
     "  convert       write any source (RadarScenes, nuScenes, bag, ...) as canonical CSV\n"
     "  eval          score estimates against ground truth (RMSE, MAE, coverage)\n"
+    "  odometry      integrate the vehicle's motion into a trajectory (TUM)\n"
     "  experiment    run pipelines x sequences and write result tables (and plots)\n"
     "  plugins       list the plugins found on the plugin path\n"
     "  plugin-check  run the plugin ABI conformance suite over a plugin library\n"
@@ -33,6 +34,7 @@ constexpr Command kCommands[] = {
     {"convert", &rave::cli::run_convert},
     {"plugins", &rave::cli::run_plugins},
     {"experiment", &rave::cli::run_experiment},
+    {"odometry", &rave::cli::run_odometry},
     {"plugin-check", &rave::cli::run_plugin_check},
 };
 
