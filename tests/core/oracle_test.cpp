@@ -72,7 +72,7 @@ io::EstimateRow row(double stamp, double vx, double vy, double vz, const char* s
                     double sigma = NAN) {
   io::EstimateRow r;
   r.stamp = stamp;
-  r.status = status;
+  r.status = *io::parse_status(status);
   r.velocity = {vx, vy, vz};
   r.sigma.setConstant(sigma);
   return r;

@@ -8,7 +8,7 @@ rave_set_warnings(rave_test_dataset_files)
 rave_add_test(radarscenes_test SOURCES radarscenes_test.cpp LIBRARIES rave_test_dataset_files)
 rave_add_test(nuscenes_test SOURCES nuscenes_test.cpp LIBRARIES rave_test_dataset_files)
 rave_add_test(pcd_test SOURCES pcd_test.cpp LIBRARIES rave_test_dataset_files)
-rave_add_test(rig_test SOURCES rig_test.cpp LIBRARIES rave_test_dataset_files tomlplusplus::tomlplusplus)
+rave_add_test(rig_layout_test SOURCES rig_layout_test.cpp LIBRARIES rave_test_dataset_files tomlplusplus::tomlplusplus)
 rave_add_test(sequence_pattern_test SOURCES sequence_pattern_test.cpp LIBRARIES rave_test_dataset_files)
 
 # The readers against the shared recorded sequences (or the committed excerpts), through the CLI.

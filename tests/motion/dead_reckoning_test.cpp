@@ -72,10 +72,10 @@ TEST(DeadReckoning, SingleRadarMovesToTheCarOrigin) {
   const Eigen::Vector2d vr = planar_radar_velocity_jacobian(m) * truth;
   std::vector<io::EstimateRow> rows(2);
   rows[0].stamp = 0.0;
-  rows[0].status = "ok";
+  rows[0].status = EstimateStatus::ok;
   rows[0].velocity = {vr.x(), vr.y(), 0.0};
   rows[1].stamp = 0.1;
-  rows[1].status = "failed";
+  rows[1].status = EstimateStatus::failed;
   const auto without_gyro = body_from_radar_estimates(m, rows);
   ASSERT_EQ(without_gyro.size(), 2u);
   EXPECT_NEAR((planar_motion(without_gyro[0]) - truth).norm(), 0.0, 1e-12);

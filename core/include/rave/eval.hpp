@@ -45,9 +45,7 @@ struct EstimateForEval {
   Eigen::Vector3d velocity;
   bool vz_observable;
 
-  bool emitted() const {
-    return status == EstimateStatus::ok || status == EstimateStatus::zero_velocity;
-  }
+  bool emitted() const { return is_emitted(status); }
 };
 
 EstimateForEval for_eval(const ScanEstimate& estimate);

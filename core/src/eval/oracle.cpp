@@ -83,9 +83,7 @@ void validate(const OracleOptions& options) {
 
 namespace {
 
-bool emitted(const io::EstimateRow& row) {
-  return row.status == EstimateStatus::ok || row.status == EstimateStatus::zero_velocity;
-}
+bool emitted(const io::EstimateRow& row) { return is_emitted(row.status); }
 
 const io::EstimateRow* oracle_at(std::span<const io::EstimateRow> oracle, double stamp) {
   const auto it = std::lower_bound(oracle.begin(), oracle.end(), stamp - 1e-7,

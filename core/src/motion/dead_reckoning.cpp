@@ -66,7 +66,7 @@ std::vector<BodyEstimate> body_from_radar_estimates(const RadarMount& mount,
   for (const io::EstimateRow& row : rows) {
     BodyEstimate e;
     e.stamp = row.stamp;
-    const bool emitted = row.status == "ok" || row.status == "zero_velocity";
+    const bool emitted = is_emitted(row.status);
     if (emitted) {
       const Eigen::Vector2d v_r = row.velocity.head<2>();
       const Eigen::Vector3d motion =

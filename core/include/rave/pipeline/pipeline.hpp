@@ -26,6 +26,11 @@ enum class EstimateStatus { ok, zero_velocity, rejected, failed };
 
 const char* status_name(EstimateStatus status);
 
+// Whether a scan's estimate is given out (and scored): ok, or a detected standstill.
+constexpr bool is_emitted(EstimateStatus status) {
+  return status == EstimateStatus::ok || status == EstimateStatus::zero_velocity;
+}
+
 struct ScanEstimate {
   double stamp = 0.0;
   EstimateStatus status = EstimateStatus::failed;

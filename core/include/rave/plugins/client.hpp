@@ -21,7 +21,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -104,13 +103,29 @@ struct RejectResult {
   bool ok() const { return status == RAVE_STATUS_OK; }
 };
 
+// A borrowed array: pointer and length, for one call. Not std::span because rave_ros_node
+// includes this header from C++17 (the ROS 1 message headers do not compile as C++20).
+template <class T>
+class BorrowedArray {
+ public:
+  BorrowedArray() = default;
+  BorrowedArray(const std::vector<T>& values) : data_(values.data()), size_(values.size()) {}
+  const T* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+
+ private:
+  const T* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 // The inputs of one solve call, borrowed for the call.
 // NEXT (ABI 1.1): per-detection noise scale (sigma_i), linear-model rows.
 struct SolveRequest {
   const Scan* scan = nullptr;           // required
   int dimensions = 3;                   // 2 or 3, passed on as is
-  std::span<const uint8_t> inlier_mask;  // one flag per detection, or empty: every detection
-  std::span<const double> weights;       // one weight per detection, or empty: the solver's own
+  BorrowedArray<uint8_t> inlier_mask;    // one flag per detection, or empty: every detection
+  BorrowedArray<double> weights;         // one weight per detection, or empty: the solver's own
   Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
 };
 
