@@ -18,7 +18,7 @@ set(RAVE_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/rave")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/core/include/rave" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 
 set_target_properties(rave_synthetic PROPERTIES EXPORT_NAME synthetic)
-install(TARGETS rave_abi rave_sdk rave_synthetic rave_plugin_client rave_conformance
+install(TARGETS rave_abi rave_sdk rave_synthetic rave_plugin_client rave_toml rave_conformance
         EXPORT raveTargets ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 install(EXPORT raveTargets NAMESPACE rave:: DESTINATION "${RAVE_INSTALL_CMAKEDIR}")
 

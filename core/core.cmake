@@ -14,6 +14,18 @@ target_compile_features(rave_plugin_client PUBLIC cxx_std_20)
 target_compile_definitions(rave_plugin_client PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 rave_set_warnings(rave_plugin_client)
 
+# The one TOML reading layer (rave/config/toml_table.hpp): the host's config and experiment
+# readers and the conformance suite's option defaults all read through it.
+add_library(rave_toml STATIC src/config/toml_table.cpp)
+add_library(rave::toml ALIAS rave_toml)
+set_target_properties(rave_toml PROPERTIES EXPORT_NAME toml POSITION_INDEPENDENT_CODE ON)
+target_include_directories(rave_toml PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(rave_toml PUBLIC rave::abi tomlplusplus::tomlplusplus)
+target_compile_features(rave_toml PUBLIC cxx_std_20)
+rave_set_warnings(rave_toml)
+
 # The conformance suite of the ABI (rave plugin-check, and plugin authors' gtests through
 # rave/conformance/gtest.hpp). toml++ reads the option defaults; Debian's is a compiled library,
 # so the installed package finds it too (raveConfig.cmake).
@@ -28,13 +40,12 @@ add_library(rave::conformance ALIAS rave_conformance)
 set_target_properties(rave_conformance PROPERTIES EXPORT_NAME conformance
                       POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(rave_conformance PUBLIC rave::plugin_client rave::synthetic Threads::Threads
-                      PRIVATE tomlplusplus::tomlplusplus)
+                      PRIVATE rave::toml)
 rave_set_warnings(rave_conformance)
 
 # The host library: I/O, configuration, the pipeline stages and scoring.
 add_library(rave_core STATIC
   src/config/config.cpp
-  src/config/toml_table.cpp
   src/eval/eval.cpp
   src/experiment/reports.cpp
   src/experiment/run_sequence.cpp
@@ -70,7 +81,7 @@ add_library(rave_core STATIC
   src/pipeline/scan_stream.cpp
   src/pipeline/zero_velocity.cpp)
 add_library(rave::core ALIAS rave_core)
-target_link_libraries(rave_core PUBLIC rave::plugin_client rave::sdk rave::synthetic tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(rave_core PUBLIC rave::toml rave::plugin_client rave::sdk rave::synthetic tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_features(rave_core PUBLIC cxx_std_20)
 target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 rave_set_warnings(rave_core)

@@ -120,6 +120,10 @@ void print_summary(const SequenceRun& run, const io::ScanSource& source, double 
                "%zu rejected, %zu failed -> %s\n",
                run.scans, run.detections, seconds, s.ok, s.zero_velocity, s.rejected, s.failed,
                out_path.c_str());
+  if (run.dropped_scans > 0) {
+    std::fprintf(stderr, "rave estimate: %zu scans dropped for a stamp not after the last one\n",
+                 run.dropped_scans);
+  }
 }
 
 }  // namespace

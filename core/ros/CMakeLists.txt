@@ -8,10 +8,10 @@ add_library(rave_ros_adapter STATIC body_frame.cpp estimator_node.cpp messages.c
 target_include_directories(rave_ros_adapter PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
                            "${PROJECT_SOURCE_DIR}/core/include")
 target_link_libraries(rave_ros_adapter PUBLIC PkgConfig::RaveRos Eigen3::Eigen
-                      "$<TARGET_FILE:rave_core>" "$<TARGET_FILE:rave_plugin_client>"
+                      "$<TARGET_FILE:rave_core>" "$<TARGET_FILE:rave_toml>" "$<TARGET_FILE:rave_plugin_client>"
                       "$<TARGET_FILE:rave_synthetic>" rave_bag_source HDF5::HDF5
                       tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
-add_dependencies(rave_ros_adapter rave_core rave_plugin_client rave_synthetic)
+add_dependencies(rave_ros_adapter rave_core rave_toml rave_plugin_client rave_synthetic)
 set_target_properties(rave_ros_adapter PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 rave_set_warnings(rave_ros_adapter)
 

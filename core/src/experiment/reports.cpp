@@ -1,5 +1,7 @@
 #include "rave/experiment/reports.hpp"
 
+#include "rave/loader.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -230,16 +232,10 @@ void write_reports(const std::filesystem::path& dir, const ReportInput& input) {
   write_file(dir / "results.md", results_markdown(input));
 }
 
-std::filesystem::path executable_dir() {
-  std::error_code error;
-  const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
-  return error ? std::filesystem::path() : self.parent_path();
-}
-
 std::filesystem::path find_plot_script(const std::filesystem::path& experiment_file) {
   const char* env = std::getenv("RAVE_PLOT_SCRIPT");
   if (env != nullptr && *env != '\0') return env;
-  const std::filesystem::path exe = executable_dir();
+  const std::filesystem::path exe = rave::executable_dir();
   for (const auto& candidate :
        {exe / "../../tools/plot_experiment.py", exe / "../share/rave/tools/plot_experiment.py",
         experiment_file.parent_path() / "../../tools/plot_experiment.py"}) {

@@ -1,5 +1,7 @@
 #include "rave/experiment/run_sequence.hpp"
 
+#include "rave/pipeline/scan_stream.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -32,9 +34,16 @@ namespace {
 template <class NextScan>
 SequenceRun run_scans(Pipeline& pipeline, NextScan next, const ScanObserver& observe) {
   SequenceRun run;
-  pipeline.reset();
+  // The same loop body as rave_ros_node: scan index and stamp policy from one ScanStream.
+  ScanStream stream(pipeline);
+  stream.reset();
   for (const Scan* scan = next(); scan != nullptr; scan = next()) {
-    const ScanEstimate e = pipeline.process(*scan, run.scans);
+    const StreamResult& result = stream.push(*scan);
+    if (!result.estimated()) {
+      ++run.dropped_scans;
+      continue;
+    }
+    const ScanEstimate& e = result.estimate;
     run.estimates.push_back(for_eval(e));
     run.runtimes_us.push_back(e.runtime_us);
     run.inliers.add(*scan, e.inlier_mask);

@@ -15,7 +15,11 @@ const char* verdict_name(StreamVerdict verdict) {
 }
 
 ScanStream::ScanStream(const Config& config, const PluginRegistry& registry)
-    : pipeline_(config, registry), last_stamp_(NAN) {}
+    : owned_pipeline_(std::in_place, config, registry),
+      pipeline_(&*owned_pipeline_),
+      last_stamp_(NAN) {}
+
+ScanStream::ScanStream(Pipeline& pipeline) : pipeline_(&pipeline), last_stamp_(NAN) {}
 
 StreamVerdict ScanStream::admit(double stamp) const {
   if (!std::isfinite(stamp)) return StreamVerdict::invalid_stamp;
@@ -37,7 +41,7 @@ const StreamResult& ScanStream::push(const Scan& scan) {
     return result_;
   }
   result_.scan_index = statistics_.estimated() - 1;
-  result_.estimate = pipeline_.process(scan, result_.scan_index);
+  result_.estimate = pipeline_->process(scan, result_.scan_index);
   last_stamp_ = scan.stamp;
   ++statistics_.statuses[static_cast<std::size_t>(result_.estimate.status)];
   statistics_.detections += scan.size();
@@ -46,7 +50,7 @@ const StreamResult& ScanStream::push(const Scan& scan) {
 }
 
 void ScanStream::reset() {
-  pipeline_.reset();
+  pipeline_->reset();
   last_stamp_ = NAN;
   statistics_ = StreamStatistics{};
 }

@@ -37,8 +37,6 @@ void write_file(const std::filesystem::path& file, const std::string& text);
 // results.{csv,json,md} under `dir`.
 void write_reports(const std::filesystem::path& dir, const ReportInput& input);
 
-// The folder of the running executable (empty when /proc/self/exe cannot be read).
-std::filesystem::path executable_dir();
 // tools/plot_experiment.py: $RAVE_PLOT_SCRIPT, beside a build tree (build/bin/rave -> tools/),
 // in an install (bin/rave -> share/rave/tools/), or relative to the experiment file
 // (configs/experiments/); empty when none exists.

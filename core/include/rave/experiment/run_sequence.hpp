@@ -29,7 +29,10 @@ double quantile(std::vector<double> values, double q);
 TimingSummary summarize_times(const std::vector<double>& runtimes_us);
 
 struct SequenceRun {
-  std::size_t scans = 0, detections = 0;
+  std::size_t scans = 0, detections = 0;  // the scans estimated
+  // Scans the stream's stamp policy dropped (a stamp equal to or before the last one, or not
+  // finite: rave/pipeline/scan_stream.hpp); they get no estimate.
+  std::size_t dropped_scans = 0;
   std::vector<EstimateForEval> estimates;  // one per scan, in order
   std::vector<double> runtimes_us;         // one per scan
   InlierScore inliers;                     // against the scans' labels, where they have some

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <cstdint>
 
 #include "rave/pipeline/pipeline.hpp"
@@ -67,6 +68,9 @@ class ScanStream {
  public:
   // Makes the pipeline named by the config (throws InputError as Pipeline does).
   ScanStream(const Config& config, const PluginRegistry& registry);
+  // Streams through a pipeline the caller owns and keeps alive (run_sequence's offline loop,
+  // whose callers hold their Pipeline).
+  explicit ScanStream(Pipeline& pipeline);
 
   // Estimates `scan` or drops it by the stamp policy. The result is valid until the next push.
   const StreamResult& push(const Scan& scan);
@@ -78,12 +82,13 @@ class ScanStream {
   const StreamStatistics& statistics() const { return statistics_; }
   // Stamp of the last scan estimated; NaN before the first.
   double last_stamp() const { return last_stamp_; }
-  const Pipeline& pipeline() const { return pipeline_; }
+  const Pipeline& pipeline() const { return *pipeline_; }
 
  private:
   StreamVerdict admit(double stamp) const;
 
-  Pipeline pipeline_;
+  std::optional<Pipeline> owned_pipeline_;  // empty when the caller's pipeline is borrowed
+  Pipeline* pipeline_;
   double last_stamp_;
   StreamResult result_;
   StreamStatistics statistics_;
