@@ -24,7 +24,8 @@ const PluginRegistry& registry() { return *g_registry; }
 const std::vector<NamedConfig>& pipelines() {
   static const std::vector<NamedConfig> list = [] {
     std::vector<NamedConfig> out;
-    const std::filesystem::path dir = std::filesystem::path(RAVE_SOURCE_DIR) / "configs/experiments/pipelines";
+    const std::filesystem::path dir =
+        std::filesystem::path(RAVE_SOURCE_DIR) / "configs/experiments/pipelines";
     for (const char* name : {"ransac_ls", "ransac_tls", "ransac_bfgs_cauchy", "ransac_ceres_cauchy",
                              "ransac_nlopt_cauchy", "mlesac_ls", "gnc_ls", "none_bfgs_cauchy"}) {
       out.push_back({name, load_config(dir / (std::string(name) + ".toml"))});
@@ -38,7 +39,8 @@ success_probability = 0.99999
 outlier_ratio = 0.5
 [solver]
 plugin = "ls"
-)", "ransac_ls_fixed87")});
+)",
+                                                     "ransac_ls_fixed87")});
     return out;
   }();
   return list;
@@ -50,8 +52,8 @@ const Sequence& sequence(const std::string& scenario, uint32_t detections) {
   const std::lock_guard lock(mutex);
   auto [it, inserted] = cache.try_emplace({scenario, detections});
   if (inserted) {
-    const io::SyntheticSequence spec =
-        io::parse_synthetic_spec("synthetic:" + scenario + ":detections=" + std::to_string(detections));
+    const io::SyntheticSequence spec = io::parse_synthetic_spec(
+        "synthetic:" + scenario + ":detections=" + std::to_string(detections));
     for (uint32_t k = 0; k < kScansPerSequence; ++k) {
       double stamp = 0.0;
       synthetic::LabeledScan s = synthetic::make_scan(io::synthetic_scan_spec(spec, k, stamp));

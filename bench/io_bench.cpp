@@ -24,21 +24,31 @@ const fs::path& sequence_dir() {
     const fs::path root = test::fresh_folder("io_bench");
     test::RadarScenesFiles f;
     f.first_timestamp = 1'000'000'000'000;
-    f.sensors = {{1, 3.663, -0.873, -1.484}, {2, 3.86, -0.70, -0.436}, {3, 3.86, 0.70, 0.436}, {4, 3.663, 0.873, 1.484}};
+    f.sensors = {{1, 3.663, -0.873, -1.484},
+                 {2, 3.86, -0.70, -0.436},
+                 {3, 3.86, 0.70, 0.436},
+                 {4, 3.663, 0.873, 1.484}};
     for (int k = 0; k < 850; ++k) {
-      f.odometry.push_back({f.first_timestamp + 23'800 * k, 0.3 * k, 0.01 * k, 0.001 * k, 12.0, 0.05});
+      f.odometry.push_back(
+          {f.first_timestamp + 23'800 * k, 0.3 * k, 0.01 * k, 0.001 * k, 12.0, 0.05});
     }
     for (int s = 0; s < kScenes; ++s) {
       std::vector<test::RsDetection> detections(kDetections);
       for (int i = 0; i < kDetections; ++i) {
-        detections[static_cast<std::size_t>(i)] = {0, 0, 5.0 + 0.7 * i, -1.0 + 0.027 * i, 3.0, -10.0 * std::cos(0.1 * i),
+        detections[static_cast<std::size_t>(i)] = {0,
+                                                   0,
+                                                   5.0 + 0.7 * i,
+                                                   -1.0 + 0.027 * i,
+                                                   3.0,
+                                                   -10.0 * std::cos(0.1 * i),
                                                    i % 5 == 0 ? 0 : 11};
       }
       test::add_scene(f, f.first_timestamp + 25'000 * s, 1 + s % 4, detections);
     }
     test::write_radarscenes(f, root / "sequence_1");
-    io::write_sequence(io::find_radar(io::read_radarscenes_sequence(root / "sequence_1"), "radar1").scans, {},
-                       root / "radar1_csv");
+    io::write_sequence(
+        io::find_radar(io::read_radarscenes_sequence(root / "sequence_1"), "radar1").scans, {},
+        root / "radar1_csv");
     return root / "sequence_1";
   }();
   return dir;
@@ -72,10 +82,13 @@ void read_source(benchmark::State& state, std::string spec) {
 
 void register_io_benchmarks() {
   const fs::path dir = sequence_dir();
-  benchmark::RegisterBenchmark("io/radarscenes/rig/detections=60000", read_rig)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("io/radarscenes/radar1", read_source, "radarscenes:" + dir.string() + ":radar1")
+  benchmark::RegisterBenchmark("io/radarscenes/rig/detections=60000", read_rig)
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("io/canonical_csv/radar1", read_source, (dir.parent_path() / "radar1_csv").string())
+  benchmark::RegisterBenchmark("io/radarscenes/radar1", read_source,
+                               "radarscenes:" + dir.string() + ":radar1")
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("io/canonical_csv/radar1", read_source,
+                               (dir.parent_path() / "radar1_csv").string())
       ->Unit(benchmark::kMillisecond);
 }
 

@@ -56,7 +56,8 @@ void register_pipeline_benchmarks() {
   for (const NamedConfig& config : pipelines()) {
     for (const std::string& scenario : io::synthetic_scenario_names()) {
       for (const uint32_t n : kDetections) {
-        const std::string name = "pipeline/" + config.name + "/" + scenario + "/n=" + std::to_string(n);
+        const std::string name =
+            "pipeline/" + config.name + "/" + scenario + "/n=" + std::to_string(n);
         benchmark::RegisterBenchmark(name.c_str(), pipeline_benchmark, &config, scenario, n)
             ->Unit(benchmark::kMicrosecond);
       }

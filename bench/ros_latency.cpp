@@ -1,6 +1,7 @@
 // rave_ros_latency: publish -> twist received latency of rave_ros_node over the loopback.
 //
-//   rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE] [--queue Q]
+//   rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE] [--queue
+//   Q]
 //
 // Starts its own rosmaster on a free port and rave_ros_node (tests/ros/ros_harness.hpp), then
 // for each rate publishes synthetic clouds of N detections (a moving radar, 10 % outliers: every
@@ -22,8 +23,8 @@
 #include <vector>
 
 #include "messages.hpp"
-#include "ros_harness.hpp"
 #include "rave/synthetic.hpp"
+#include "ros_harness.hpp"
 
 namespace {
 
@@ -38,7 +39,8 @@ sensor_msgs::PointCloud2 synthetic_cloud(std::size_t detections, uint64_t seed) 
   const rave::Scan scan = rave::synthetic::make_scan(spec).scan;
   sensor_msgs::PointCloud2 cloud;
   const char* names[] = {"x", "y", "z", "intensity", "velocity"};
-  for (uint32_t k = 0; k < 5; ++k) cloud.fields.push_back(rave::ros_node::float32_field(names[k], 4 * k));
+  for (uint32_t k = 0; k < 5; ++k)
+    cloud.fields.push_back(rave::ros_node::float32_field(names[k], 4 * k));
   cloud.header.frame_id = "radar";
   cloud.height = 1;
   cloud.width = static_cast<uint32_t>(scan.size());
@@ -47,7 +49,8 @@ sensor_msgs::PointCloud2 synthetic_cloud(std::size_t detections, uint64_t seed) 
   cloud.is_dense = true;
   cloud.data.resize(cloud.row_step);
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    const float v[] = {float(scan.x[i]), float(scan.y[i]), float(scan.z[i]), 10.0f, float(scan.doppler[i])};
+    const float v[] = {float(scan.x[i]), float(scan.y[i]), float(scan.z[i]), 10.0f,
+                       float(scan.doppler[i])};
     std::memcpy(cloud.data.data() + 20 * i, v, sizeof v);
   }
   return cloud;
@@ -60,17 +63,20 @@ struct Run {
 
 // Publishes at `rate` for `seconds`; the stamp (1000 s + id x 0.1 s) identifies each cloud.
 Run run_rate(ros::Publisher& pub, std::mutex& mutex, std::vector<Clock::time_point>& sent_at,
-             std::vector<Clock::time_point>& received_at, const std::vector<sensor_msgs::PointCloud2>& clouds,
-             double rate, double seconds, uint32_t& next_id) {
+             std::vector<Clock::time_point>& received_at,
+             const std::vector<sensor_msgs::PointCloud2>& clouds, double rate, double seconds,
+             uint32_t& next_id) {
   const std::size_t count = static_cast<std::size_t>(rate * seconds);
   const uint32_t first = next_id;
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate));
   auto next = Clock::now();
   for (std::size_t k = 0; k < count; ++k, ++next_id) {
     std::this_thread::sleep_until(next);
     next += period;
     sensor_msgs::PointCloud2 cloud = clouds[k % clouds.size()];
-    // 0.1 s apart whatever the rate: the feasibility filter's acceleration test sees a radar at 10 Hz.
+    // 0.1 s apart whatever the rate: the feasibility filter's acceleration test sees a radar at 10
+    // Hz.
     cloud.header.stamp = ros::Time(1000 + next_id / 10, (next_id % 10) * 100000000);
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -85,7 +91,8 @@ Run run_rate(ros::Publisher& pub, std::mutex& mutex, std::vector<Clock::time_poi
   for (uint32_t id = first; id < next_id; ++id) {
     if (received_at[id] == Clock::time_point{}) continue;
     ++run.received;
-    run.latency_us.push_back(std::chrono::duration<double, std::micro>(received_at[id] - sent_at[id]).count());
+    run.latency_us.push_back(
+        std::chrono::duration<double, std::micro>(received_at[id] - sent_at[id]).count());
   }
   return run;
 }
@@ -93,7 +100,8 @@ Run run_rate(ros::Publisher& pub, std::mutex& mutex, std::vector<Clock::time_poi
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
+  return v[std::min(v.size() - 1,
+                    static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
 }
 
 std::vector<double> parse_rates(const std::string& text) {
@@ -110,18 +118,27 @@ std::vector<double> parse_rates(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string rates_text = "10,100,200,500,1000,2000", config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+  std::string rates_text = "10,100,200,500,1000,2000",
+              config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
   std::string queue = "1";  // the node's ~queue_size
   double seconds = 10.0;
   std::size_t detections = 300;
   for (int k = 1; k + 1 < argc; k += 2) {
     const std::string key = argv[k], value = argv[k + 1];
-    if (key == "--rates") rates_text = value;
-    else if (key == "--seconds") seconds = std::stod(value);
-    else if (key == "--detections") detections = std::stoul(value);
-    else if (key == "--config") config = value;
-    else if (key == "--queue") queue = value;
-    else { std::fprintf(stderr, "rave_ros_latency: unknown option %s\n", key.c_str()); return 2; }
+    if (key == "--rates")
+      rates_text = value;
+    else if (key == "--seconds")
+      seconds = std::stod(value);
+    else if (key == "--detections")
+      detections = std::stoul(value);
+    else if (key == "--config")
+      config = value;
+    else if (key == "--queue")
+      queue = value;
+    else {
+      std::fprintf(stderr, "rave_ros_latency: unknown option %s\n", key.c_str());
+      return 2;
+    }
   }
   const std::vector<double> rates = parse_rates(rates_text);
   rave::test::RosWorld world("rave_latency");
@@ -141,9 +158,14 @@ int main(int argc, char** argv) {
       },
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>("/radar", 1000);
-  world.start_node({{"config", config}, {"fields", "ti_mmwave"}, {"diagnostics_period", "0.5"}, {"queue_size", queue}}, {"scan:=/radar"});
-  if (!rave::test::spin_until([&] { return pub.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; },
-                              std::chrono::seconds(30))) {
+  world.start_node({{"config", config},
+                    {"fields", "ti_mmwave"},
+                    {"diagnostics_period", "0.5"},
+                    {"queue_size", queue}},
+                   {"scan:=/radar"});
+  if (!rave::test::spin_until(
+          [&] { return pub.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; },
+          std::chrono::seconds(30))) {
     std::fprintf(stderr, "rave_ros_latency: the node did not connect\n");
     return 1;
   }
@@ -152,14 +174,16 @@ int main(int argc, char** argv) {
   std::vector<sensor_msgs::PointCloud2> clouds;
   for (uint64_t s = 0; s < 50; ++s) clouds.push_back(synthetic_cloud(detections, 100 + s));
   uint32_t next_id = 1;
-  std::printf("rate_hz,seconds,detections,sent,received,lost,median_us,p99_us,node_queue_dropped\n");
+  std::printf(
+      "rate_hz,seconds,detections,sent,received,lost,median_us,p99_us,node_queue_dropped\n");
   for (double rate : rates) {
     std::this_thread::sleep_for(std::chrono::milliseconds(600));  // a fresh diagnostics report
     const double dropped_before = std::max(0.0, diagnostics.value("dropped queue_full"));
     const Run run = run_rate(pub, mutex, sent_at, received_at, clouds, rate, seconds, next_id);
     std::this_thread::sleep_for(std::chrono::milliseconds(600));
-    std::printf("%g,%g,%zu,%zu,%zu,%zu,%.1f,%.1f,%.0f\n", rate, seconds, detections, run.sent, run.received,
-                run.sent - run.received, percentile(run.latency_us, 0.5), percentile(run.latency_us, 0.99),
+    std::printf("%g,%g,%zu,%zu,%zu,%zu,%.1f,%.1f,%.0f\n", rate, seconds, detections, run.sent,
+                run.received, run.sent - run.received, percentile(run.latency_us, 0.5),
+                percentile(run.latency_us, 0.99),
                 diagnostics.value("dropped queue_full") - dropped_before);
     std::fflush(stdout);
   }

@@ -67,6 +67,6 @@ int run_experiment(int argc, char** argv);
 int run_plugin_check(int argc, char** argv);
 int run_rig_estimate(int argc, char** argv);  // rave estimate --rig
 int run_odometry(int argc, char** argv);
-int run_vehicle_eval(const Args& args);       // rave eval --truth-vehicle
+int run_vehicle_eval(const Args& args);  // rave eval --truth-vehicle
 
 }  // namespace rave::cli

@@ -41,7 +41,8 @@ std::size_t convert_radar(const std::string& spec, const io::SourceOptions& opti
   const std::vector<TruthSample>& truth = source->truth() ? *source->truth() : none;
   io::write_sequence(scans, truth, out);
   if (!quiet) {
-    for (const std::string& note : source->notes()) std::fprintf(stderr, "rave convert: %s\n", note.c_str());
+    for (const std::string& note : source->notes())
+      std::fprintf(stderr, "rave convert: %s\n", note.c_str());
   }
   std::size_t detections = 0;
   for (const Scan& s : scans) detections += s.size();
@@ -63,7 +64,8 @@ void convert_rig(const std::string& spec, const std::string& out, bool quiet) {
                  r.mounting.name.c_str(), r.scans.size(), detections, r.truth.size());
   }
   std::fprintf(stderr, "rave convert: %s: %zu radars, %zu vehicle rows, %zu IMU rows -> %s\n",
-               rig.name.c_str(), rig.radars.size(), rig.vehicle.size(), rig.imu.size(), out.c_str());
+               rig.name.c_str(), rig.radars.size(), rig.vehicle.size(), rig.imu.size(),
+               out.c_str());
 }
 
 }  // namespace

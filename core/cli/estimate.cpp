@@ -6,8 +6,8 @@
 
 #include "args.hpp"
 #include "rave/config.hpp"
-#include "rave/experiment/run_sequence.hpp"
 #include "rave/eval/oracle.hpp"
+#include "rave/experiment/run_sequence.hpp"
 #include "rave/io/atomic_file.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
@@ -89,11 +89,12 @@ io::SourceOptions source_options(const Args& args) {
 }
 
 // --truth-out: written before the scans are read, committed with the estimates.
-void open_truth_file(const Args& args, const io::ScanSource& source,
-                     const std::string& scans_path, std::optional<io::AtomicFile>& out) {
+void open_truth_file(const Args& args, const io::ScanSource& source, const std::string& scans_path,
+                     std::optional<io::AtomicFile>& out) {
   if (!args.has("--truth-out")) return;
   if (source.truth() == nullptr) {
-    throw InputError(scans_path + ": --truth-out: expected ground truth (a truth file beside the "
+    throw InputError(scans_path +
+                     ": --truth-out: expected ground truth (a truth file beside the "
                      "scans, or a bag's truth topic), found none");
   }
   out.emplace(args.value("--truth-out"));
@@ -103,7 +104,8 @@ void open_truth_file(const Args& args, const io::ScanSource& source,
 // --oracle-out: least squares on the truly static detections, which needs the scans' labels.
 void write_oracle(const Scan& scan, const std::string& scans_path, io::AtomicFile& out) {
   if (!scan.has_labels()) {
-    throw InputError(scans_path + ": --oracle-out: expected static/moving labels in the scans "
+    throw InputError(scans_path +
+                     ": --oracle-out: expected static/moving labels in the scans "
                      "(synthetic: sequences have them), found none");
   }
   out.write(io::format_estimate(oracle_estimate(scan), {}));
@@ -129,7 +131,8 @@ void print_summary(const SequenceRun& run, const io::ScanSource& source, double 
 }  // namespace
 
 int run_estimate(int argc, char** argv) {
-  for (int i = 2; i < argc; ++i) if (std::string_view(argv[i]) == "--rig") return run_rig_estimate(argc, argv);
+  for (int i = 2; i < argc; ++i)
+    if (std::string_view(argv[i]) == "--rig") return run_rig_estimate(argc, argv);
   const Args args(argc, argv, 2,
                   {"--config", "--scans", "--out", "--inliers", "--topic", "--fields",
                    "--truth-topic", "--truth-out", "--oracle-out"},

@@ -1,8 +1,9 @@
 // rave eval: accuracy of an estimates file against ground truth.
+#include "rave/eval.hpp"
+
 #include <cstdio>
 
 #include "args.hpp"
-#include "rave/eval.hpp"
 #include "rave/eval/oracle.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
@@ -31,7 +32,8 @@ constexpr const char* kUsage =
 }
 
 int run_eval(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--estimates", "--truth", "--oracle", "--trajectory", "--truth-vehicle"},
+  const Args args(argc, argv, 2,
+                  {"--estimates", "--truth", "--oracle", "--trajectory", "--truth-vehicle"},
                   {"--json"});
   if (args.help()) {
     std::fputs(kUsage, stdout);

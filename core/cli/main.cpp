@@ -29,12 +29,9 @@ struct Command {
 };
 
 constexpr Command kCommands[] = {
-    {"estimate", &rave::cli::run_estimate},
-    {"eval", &rave::cli::run_eval},
-    {"convert", &rave::cli::run_convert},
-    {"plugins", &rave::cli::run_plugins},
-    {"experiment", &rave::cli::run_experiment},
-    {"odometry", &rave::cli::run_odometry},
+    {"estimate", &rave::cli::run_estimate},         {"eval", &rave::cli::run_eval},
+    {"convert", &rave::cli::run_convert},           {"plugins", &rave::cli::run_plugins},
+    {"experiment", &rave::cli::run_experiment},     {"odometry", &rave::cli::run_odometry},
     {"plugin-check", &rave::cli::run_plugin_check},
 };
 

@@ -34,7 +34,8 @@ constexpr const char* kUsage =
 
 std::vector<motion::BodyEstimate> read_body_motion(const Args& args,
                                                    const std::vector<motion::GyroSample>& gyro) {
-  const int inputs = args.has("--estimates") + args.has("--radar-estimates") + args.has("--truth-vehicle");
+  const int inputs =
+      args.has("--estimates") + args.has("--radar-estimates") + args.has("--truth-vehicle");
   if (inputs != 1) {
     throw UsageError("give exactly one of --estimates, --radar-estimates, --truth-vehicle");
   }
@@ -95,10 +96,12 @@ int run_vehicle_eval(const Args& args) {
   }
   std::string text;
   if (args.has("--trajectory")) {
-    const TrajectoryScore score = score_trajectory(motion::read_tum(args.value("--trajectory")), truth);
+    const TrajectoryScore score =
+        score_trajectory(motion::read_tum(args.value("--trajectory")), truth);
     text = json ? format_trajectory_json(score) : format_trajectory_table(score);
   } else {
-    const BodyMotionScore score = score_body_motion(motion::read_body_csv(args.value("--estimates")), truth);
+    const BodyMotionScore score =
+        score_body_motion(motion::read_body_csv(args.value("--estimates")), truth);
     text = json ? format_body_motion_json(score) : format_body_motion_table(score);
   }
   std::fputs(text.c_str(), stdout);

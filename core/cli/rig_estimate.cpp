@@ -62,10 +62,12 @@ int run_rig_estimate(int argc, char** argv) {
     for (const motion::BodyEstimate& e : body) ++counts[static_cast<int>(e.status)];
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (const std::string& note : scans.notes) std::fprintf(stderr, "rave estimate: %s\n", note.c_str());
-    std::fprintf(stderr, "rave estimate: %zu radars, %zu steps in %.3f s: %zu ok, %zu predicted, %zu failed -> %s\n",
-                 rig.radars.size(), body.size(), seconds, counts[0], counts[1], counts[2],
-                 out_path.c_str());
+    for (const std::string& note : scans.notes)
+      std::fprintf(stderr, "rave estimate: %s\n", note.c_str());
+    std::fprintf(
+        stderr,
+        "rave estimate: %zu radars, %zu steps in %.3f s: %zu ok, %zu predicted, %zu failed -> %s\n",
+        rig.radars.size(), body.size(), seconds, counts[0], counts[1], counts[2], out_path.c_str());
   }
   return 0;
 }

@@ -12,8 +12,9 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 }
 }  // namespace
 
-BodyVelocity to_body_frame(const Eigen::Vector3d& radar_velocity, const Eigen::Matrix3d& radar_covariance,
-                           const Extrinsics& extrinsics, const AngularRate& angular) {
+BodyVelocity to_body_frame(const Eigen::Vector3d& radar_velocity,
+                           const Eigen::Matrix3d& radar_covariance, const Extrinsics& extrinsics,
+                           const AngularRate& angular) {
   const Eigen::Matrix3d r = extrinsics.rotation.normalized().toRotationMatrix();
   BodyVelocity body;
   body.velocity = r * radar_velocity - angular.rate.cross(extrinsics.lever_arm);
@@ -34,7 +35,8 @@ void AngularRateBuffer::add(const AngularRate& sample) {
 std::optional<AngularRate> AngularRateBuffer::nearest(double stamp, double max_age) const {
   std::optional<AngularRate> best;
   for (const AngularRate& s : samples_) {
-    if (std::abs(s.stamp - stamp) <= max_age && (!best || std::abs(s.stamp - stamp) < std::abs(best->stamp - stamp))) {
+    if (std::abs(s.stamp - stamp) <= max_age &&
+        (!best || std::abs(s.stamp - stamp) < std::abs(best->stamp - stamp))) {
       best = s;
     }
   }

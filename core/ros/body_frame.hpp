@@ -20,13 +20,13 @@
 namespace rave::ros_node {
 
 struct Extrinsics {
-  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();                 // l [m]
-  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();        // R: radar -> body
+  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();           // l [m]
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R: radar -> body
 };
 
 struct AngularRate {
   double stamp = 0.0;
-  Eigen::Vector3d rate = Eigen::Vector3d::Zero();                      // w_b [rad/s]
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();  // w_b [rad/s]
   // Unknown (sensor_msgs/Imu: element 0 = -1, or all zeros): no term in cov(v_b).
   std::optional<Eigen::Matrix3d> covariance;
 };
@@ -36,8 +36,9 @@ struct BodyVelocity {
   Eigen::Matrix3d covariance;
 };
 
-BodyVelocity to_body_frame(const Eigen::Vector3d& radar_velocity, const Eigen::Matrix3d& radar_covariance,
-                           const Extrinsics& extrinsics, const AngularRate& angular);
+BodyVelocity to_body_frame(const Eigen::Vector3d& radar_velocity,
+                           const Eigen::Matrix3d& radar_covariance, const Extrinsics& extrinsics,
+                           const AngularRate& angular);
 
 // The latest IMU samples, and the one nearest a scan's stamp.
 class AngularRateBuffer {

@@ -12,7 +12,8 @@ namespace rave::ros_node {
 namespace {
 
 constexpr const char* kMalformedNames[kMalformedKinds] = {
-    "big_endian", "short_data", "bad_row_step", "missing_field", "bad_field", "non_finite", "empty"};
+    "big_endian", "short_data", "bad_row_step", "missing_field",
+    "bad_field",  "non_finite", "empty"};
 
 const PluginRegistry& load_plugins(PluginRegistry& registry, const Config& config) {
   registry.load_path(PluginRegistry::search_path(&config));
@@ -40,9 +41,11 @@ EstimatorNode::EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node)
       updater_(node, private_node) {
   // The transport queue only has to absorb what the spinner has not taken yet: the policy is
   // the node's own queue (enqueue), where drops are counted.
-  cloud_sub_ = node.subscribe("scan", 100, &EstimatorNode::on_cloud, this, ros::TransportHints().tcpNoDelay());
+  cloud_sub_ = node.subscribe("scan", 100, &EstimatorNode::on_cloud, this,
+                              ros::TransportHints().tcpNoDelay());
   if (options_.use_imu) {
-    imu_sub_ = node.subscribe("imu", 200, &EstimatorNode::on_imu, this, ros::TransportHints().tcpNoDelay());
+    imu_sub_ = node.subscribe("imu", 200, &EstimatorNode::on_imu, this,
+                              ros::TransportHints().tcpNoDelay());
   }
   twist_pub_ = node.advertise<geometry_msgs::TwistWithCovarianceStamped>("twist", 100);
   if (!options_.body_frame_id.empty()) {
@@ -54,8 +57,9 @@ EstimatorNode::EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node)
   }
   updater_.setHardwareID("rave");
   updater_.add("estimator", this, &EstimatorNode::report);
-  diagnostics_timer_ = node.createWallTimer(ros::WallDuration(options_.diagnostics_period),
-                                            [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diagnostics_timer_ =
+      node.createWallTimer(ros::WallDuration(options_.diagnostics_period),
+                           [this](const ros::WallTimerEvent&) { updater_.force_update(); });
   estimator_ = std::thread(&EstimatorNode::estimate_loop, this);
   ROS_INFO("rave_ros_node: pipeline %s, fields from %s, queue of %d", options_.config.c_str(),
            options_.fields.origin.c_str(), options_.queue_size);
@@ -85,8 +89,9 @@ bool EstimatorNode::decode(const sensor_msgs::PointCloud2& cloud, Scan& scan) {
     const io::CloudDecoder decoder(cloud, options_.fields);
     const io::SkippedPoints skipped = decoder.decode(scan);
     if (skipped.non_finite > 0 && !options_.drop_invalid_points) {
-      count_malformed(kNonFinite, std::to_string(skipped.non_finite) + " point(s) with a NaN or infinite value "
-                                  "(~drop_invalid_points drops them instead)");
+      count_malformed(kNonFinite, std::to_string(skipped.non_finite) +
+                                      " point(s) with a NaN or infinite value "
+                                      "(~drop_invalid_points drops them instead)");
       return false;
     }
   } catch (const io::CloudLayoutError& e) {
@@ -165,11 +170,13 @@ void EstimatorNode::estimate_loop() {
 
 void EstimatorNode::publish(const Pending& pending, const StreamResult& result) {
   if (!result.estimated()) {
-    ROS_WARN_THROTTLE(5.0, "rave_ros_node: scan at %.9f %s", pending.scan.stamp, result.estimate.failure.c_str());
+    ROS_WARN_THROTTLE(5.0, "rave_ros_node: scan at %.9f %s", pending.scan.stamp,
+                      result.estimate.failure.c_str());
     return;
   }
   const ScanEstimate& e = result.estimate;
-  // Only what the pipeline vouches for: a rejected or failed scan has no twist (diagnostics count it).
+  // Only what the pipeline vouches for: a rejected or failed scan has no twist (diagnostics count
+  // it).
   if (e.emitted()) {
     twist_pub_.publish(twist_message(pending.header, e.velocity, e.covariance));
     if (!options_.body_frame_id.empty()) publish_body_twist(pending, e);
@@ -195,12 +202,14 @@ void EstimatorNode::publish_body_twist(const Pending& pending, const ScanEstimat
     rate = *nearest;
   }
   // Unknown entries (vz in 2-D) stay unknown through the rotation: NaN spreads to what it touches.
-  const BodyVelocity body = to_body_frame(estimate.velocity, estimate.covariance, options_.extrinsics, rate);
+  const BodyVelocity body =
+      to_body_frame(estimate.velocity, estimate.covariance, options_.extrinsics, rate);
   std_msgs::Header header = pending.header;
   header.frame_id = options_.body_frame_id;
-  body_twist_pub_.publish(twist_message(header, body.velocity, body.covariance,
-                                        options_.use_imu ? std::optional<Eigen::Vector3d>(rate.rate) : std::nullopt,
-                                        rate.covariance));
+  body_twist_pub_.publish(
+      twist_message(header, body.velocity, body.covariance,
+                    options_.use_imu ? std::optional<Eigen::Vector3d>(rate.rate) : std::nullopt,
+                    rate.covariance));
 }
 
 void EstimatorNode::report(diagnostic_updater::DiagnosticStatusWrapper& status) {
@@ -214,22 +223,31 @@ void EstimatorNode::report(diagnostic_updater::DiagnosticStatusWrapper& status) 
   uint64_t malformed = 0;
   for (uint64_t m : c.malformed) malformed += m;
   const uint64_t dropped_stamps = c.stream.dropped();
-  status.summary(malformed + dropped_stamps + c.queue_dropped == 0 ? diagnostic_msgs::DiagnosticStatus::OK
-                                                                    : diagnostic_msgs::DiagnosticStatus::WARN,
-                 malformed + dropped_stamps + c.queue_dropped == 0 ? "estimating"
-                                                                   : "estimating; some clouds dropped (see counts)");
+  status.summary(malformed + dropped_stamps + c.queue_dropped == 0
+                     ? diagnostic_msgs::DiagnosticStatus::OK
+                     : diagnostic_msgs::DiagnosticStatus::WARN,
+                 malformed + dropped_stamps + c.queue_dropped == 0
+                     ? "estimating"
+                     : "estimating; some clouds dropped (see counts)");
   status.add("received", c.received);
   status.add("estimated", c.stream.estimated());
   status.add("twists", c.twists);
-  for (int s = 0; s < 4; ++s) status.add(std::string("status ") + status_name(static_cast<EstimateStatus>(s)), c.stream.statuses[static_cast<std::size_t>(s)]);
+  for (int s = 0; s < 4; ++s)
+    status.add(std::string("status ") + status_name(static_cast<EstimateStatus>(s)),
+               c.stream.statuses[static_cast<std::size_t>(s)]);
   status.add("malformed", malformed);
-  for (std::size_t k = 0; k < kMalformedKinds; ++k) status.add(std::string("malformed ") + kMalformedNames[k], c.malformed[k]);
-  for (int v = 1; v < 4; ++v) status.add(std::string("dropped ") + verdict_name(static_cast<StreamVerdict>(v)), c.stream.verdicts[static_cast<std::size_t>(v)]);
+  for (std::size_t k = 0; k < kMalformedKinds; ++k)
+    status.add(std::string("malformed ") + kMalformedNames[k], c.malformed[k]);
+  for (int v = 1; v < 4; ++v)
+    status.add(std::string("dropped ") + verdict_name(static_cast<StreamVerdict>(v)),
+               c.stream.verdicts[static_cast<std::size_t>(v)]);
   status.add("dropped queue_full", c.queue_dropped);
   status.add("zero stamps (receipt time used)", c.zero_stamps);
   status.add("imu missing", c.imu_missing);
   status.add("rate_hz", static_cast<double>(c.window_scans) / options_.diagnostics_period);
-  status.add("latency_mean_us", c.window_scans > 0 ? c.window_latency_sum_us / static_cast<double>(c.window_scans) : 0.0);
+  status.add("latency_mean_us", c.window_scans > 0
+                                    ? c.window_latency_sum_us / static_cast<double>(c.window_scans)
+                                    : 0.0);
   status.add("latency_max_us", c.window_latency_max_us);
 }
 

@@ -41,10 +41,10 @@ inline constexpr std::size_t kMalformedKinds = io::kCloudDefects + 2;
 struct NodeCounts {
   uint64_t received = 0;
   std::array<uint64_t, kMalformedKinds> malformed{};
-  uint64_t zero_stamps = 0;      // header stamp 0: the receipt time was used
+  uint64_t zero_stamps = 0;  // header stamp 0: the receipt time was used
   uint64_t queue_dropped = 0;
   uint64_t twists = 0;
-  uint64_t imu_missing = 0;      // body twist not published: no IMU sample near the scan
+  uint64_t imu_missing = 0;  // body twist not published: no IMU sample near the scan
   StreamStatistics stream;
   // Since the last report: estimated scans and their latency (receipt to twist published).
   uint64_t window_scans = 0;
@@ -80,19 +80,19 @@ class EstimatorNode {
   NodeOptions options_;
   Config config_;
   PluginRegistry registry_;
-  ScanStream stream_;            // estimator thread only
+  ScanStream stream_;  // estimator thread only
   ros::Subscriber cloud_sub_, imu_sub_;
   ros::Publisher twist_pub_, body_twist_pub_, inliers_pub_, outliers_pub_;
   diagnostic_updater::Updater updater_;
   ros::WallTimer diagnostics_timer_;
 
-  std::mutex mutex_;             // guards everything below
+  std::mutex mutex_;  // guards everything below
   std::condition_variable wake_;
   std::deque<Pending> queue_;
   bool stopping_ = false;
   NodeCounts counts_;
   AngularRateBuffer rates_;
-  std::thread estimator_;        // last: started when everything else exists
+  std::thread estimator_;  // last: started when everything else exists
 };
 
 }  // namespace rave::ros_node

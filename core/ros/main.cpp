@@ -1,4 +1,5 @@
-// rave_ros_node: radar ego-velocity from each PointCloud2 as it arrives (core/ros/estimator_node.hpp).
+// rave_ros_node: radar ego-velocity from each PointCloud2 as it arrives
+// (core/ros/estimator_node.hpp).
 #include <ros/ros.h>
 
 #include <exception>

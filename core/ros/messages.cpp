@@ -11,18 +11,19 @@ void put_block(boost::array<double, 36>& out, int offset, const Eigen::Matrix3d&
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
       const double v = block(r, c);
-      const bool unknown = !std::isfinite(block(r, r)) || !std::isfinite(block(c, c)) || !std::isfinite(v);
-      out[static_cast<std::size_t>(6 * (offset + r) + offset + c)] = unknown ? (r == c ? kUnknownVariance : 0.0) : v;
+      const bool unknown =
+          !std::isfinite(block(r, r)) || !std::isfinite(block(c, c)) || !std::isfinite(v);
+      out[static_cast<std::size_t>(6 * (offset + r) + offset + c)] =
+          unknown ? (r == c ? kUnknownVariance : 0.0) : v;
     }
   }
 }
 }  // namespace
 
-geometry_msgs::TwistWithCovarianceStamped twist_message(const std_msgs::Header& header,
-                                                        const Eigen::Vector3d& linear,
-                                                        const Eigen::Matrix3d& covariance,
-                                                        const std::optional<Eigen::Vector3d>& angular,
-                                                        const std::optional<Eigen::Matrix3d>& angular_covariance) {
+geometry_msgs::TwistWithCovarianceStamped twist_message(
+    const std_msgs::Header& header, const Eigen::Vector3d& linear,
+    const Eigen::Matrix3d& covariance, const std::optional<Eigen::Vector3d>& angular,
+    const std::optional<Eigen::Matrix3d>& angular_covariance) {
   geometry_msgs::TwistWithCovarianceStamped msg;
   msg.header = header;
   msg.twist.twist.linear.x = linear.x();

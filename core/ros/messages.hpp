@@ -23,8 +23,8 @@ inline constexpr double kUnknownVariance = 1e9;
 
 // `covariance` entries that are NaN become unknown; `angular` with its covariance when given.
 geometry_msgs::TwistWithCovarianceStamped twist_message(
-    const std_msgs::Header& header, const Eigen::Vector3d& linear, const Eigen::Matrix3d& covariance,
-    const std::optional<Eigen::Vector3d>& angular = std::nullopt,
+    const std_msgs::Header& header, const Eigen::Vector3d& linear,
+    const Eigen::Matrix3d& covariance, const std::optional<Eigen::Vector3d>& angular = std::nullopt,
     const std::optional<Eigen::Matrix3d>& angular_covariance = std::nullopt);
 
 // A float32 PointField of one value (what detections_cloud writes; tests and tools build clouds

@@ -23,7 +23,8 @@ io::CloudFieldMap read_fields(const ros::NodeHandle& node) {
       names += (names.empty() ? "" : ", ") + preset.name;
     }
     if (map.doppler.empty()) {
-      throw InputError(where(node, "fields") + ": expected one of " + names + ", found '" + preset_name + "'");
+      throw InputError(where(node, "fields") + ": expected one of " + names + ", found '" +
+                       preset_name + "'");
     }
   }
   // An explicit map overrides the preset's names one by one.
@@ -33,23 +34,30 @@ io::CloudFieldMap read_fields(const ros::NodeHandle& node) {
   node.param<std::string>("field_doppler", map.doppler, map.doppler);
   node.param<std::string>("field_snr", map.snr, map.snr);
   if (map.doppler.empty()) {
-    throw InputError(where(node, "fields") + ": expected a preset (irs, coloradar, ti_mmwave) or ~field_doppler, found neither");
+    throw InputError(
+        where(node, "fields") +
+        ": expected a preset (irs, coloradar, ti_mmwave) or ~field_doppler, found neither");
   }
   int sign = 1;
   node.param("doppler_sign", sign, 1);
   if (sign != 1 && sign != -1) {
-    throw InputError(where(node, "doppler_sign") + ": expected 1 (range rate, positive receding) or -1, found " + std::to_string(sign));
+    throw InputError(where(node, "doppler_sign") +
+                     ": expected 1 (range rate, positive receding) or -1, found " +
+                     std::to_string(sign));
   }
   map.negate_doppler = sign == -1;
-  if (map.origin.empty() || node.hasParam("field_doppler")) map.origin = "the node's ~field_* parameters";
+  if (map.origin.empty() || node.hasParam("field_doppler"))
+    map.origin = "the node's ~field_* parameters";
   return map;
 }
 
-std::vector<double> read_vector(const ros::NodeHandle& node, const std::string& name, std::vector<double> fallback) {
+std::vector<double> read_vector(const ros::NodeHandle& node, const std::string& name,
+                                std::vector<double> fallback) {
   if (!node.hasParam(name)) return fallback;
   std::vector<double> values;
   if (!node.getParam(name, values) || values.size() != fallback.size()) {
-    throw InputError(where(node, name) + ": expected a list of " + std::to_string(fallback.size()) + " numbers");
+    throw InputError(where(node, name) + ": expected a list of " + std::to_string(fallback.size()) +
+                     " numbers");
   }
   return values;
 }
@@ -61,7 +69,8 @@ Extrinsics read_extrinsics(const ros::NodeHandle& node) {
   e.lever_arm = Eigen::Vector3d(t[0], t[1], t[2]);
   e.rotation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
   if (!e.lever_arm.allFinite() || !(e.rotation.norm() > 1e-9)) {
-    throw InputError(where(node, "radar_rotation") + ": expected a finite translation and a non-zero quaternion [qx,qy,qz,qw]");
+    throw InputError(where(node, "radar_rotation") +
+                     ": expected a finite translation and a non-zero quaternion [qx,qy,qz,qw]");
   }
   e.rotation.normalize();
   return e;
@@ -72,19 +81,22 @@ Extrinsics read_extrinsics(const ros::NodeHandle& node) {
 NodeOptions read_node_options(const ros::NodeHandle& node) {
   NodeOptions o;
   if (!node.getParam("config", o.config) || o.config.empty()) {
-    throw InputError(where(node, "config") + ": expected the pipeline's TOML file (e.g. configs/default.toml), found none");
+    throw InputError(where(node, "config") +
+                     ": expected the pipeline's TOML file (e.g. configs/default.toml), found none");
   }
   o.fields = read_fields(node);
   node.param<std::string>("frame_id", o.frame_id, "");
   node.param("queue_size", o.queue_size, o.queue_size);
   if (o.queue_size < 1) {
-    throw InputError(where(node, "queue_size") + ": expected >= 1, found " + std::to_string(o.queue_size));
+    throw InputError(where(node, "queue_size") + ": expected >= 1, found " +
+                     std::to_string(o.queue_size));
   }
   node.param("publish_clouds", o.publish_clouds, false);
   node.param("drop_invalid_points", o.drop_invalid_points, false);
   node.param("diagnostics_period", o.diagnostics_period, o.diagnostics_period);
   if (!(o.diagnostics_period > 0.0)) {
-    throw InputError(where(node, "diagnostics_period") + ": expected > 0 s, found " + std::to_string(o.diagnostics_period));
+    throw InputError(where(node, "diagnostics_period") + ": expected > 0 s, found " +
+                     std::to_string(o.diagnostics_period));
   }
   node.param<std::string>("body_frame_id", o.body_frame_id, "");
   o.extrinsics = read_extrinsics(node);

@@ -11,17 +11,18 @@
 namespace rave::ros_node {
 
 struct NodeOptions {
-  std::string config;               // ~config: the pipeline's TOML file (as for rave estimate)
-  io::CloudFieldMap fields;         // ~fields preset, or ~field_x ... ~field_snr, ~doppler_sign
-  std::string frame_id;             // ~frame_id: the twist's frame when a cloud has none
-  int queue_size = 1;               // ~queue_size: scans waiting for the estimator (oldest dropped)
-  bool publish_clouds = false;      // ~publish_clouds: the `inliers` and `outliers` clouds
-  bool drop_invalid_points = false; // ~drop_invalid_points: NaN points dropped, as the bag reader does
+  std::string config;           // ~config: the pipeline's TOML file (as for rave estimate)
+  io::CloudFieldMap fields;     // ~fields preset, or ~field_x ... ~field_snr, ~doppler_sign
+  std::string frame_id;         // ~frame_id: the twist's frame when a cloud has none
+  int queue_size = 1;           // ~queue_size: scans waiting for the estimator (oldest dropped)
+  bool publish_clouds = false;  // ~publish_clouds: the `inliers` and `outliers` clouds
+  bool drop_invalid_points =
+      false;  // ~drop_invalid_points: NaN points dropped, as the bag reader does
   double diagnostics_period = 1.0;  // ~diagnostics_period [s]
   std::string body_frame_id;        // ~body_frame_id: non-empty publishes `body_twist`
   Extrinsics extrinsics;            // ~radar_translation [x,y,z], ~radar_rotation [qx,qy,qz,qw]
   bool use_imu = false;             // ~use_imu: angular rate from the `imu` topic
-  double imu_max_age = 0.05;        // ~imu_max_age [s]: the IMU sample must be this close to the scan
+  double imu_max_age = 0.05;  // ~imu_max_age [s]: the IMU sample must be this close to the scan
 };
 
 // Reads and checks every parameter; throws InputError naming the parameter, what was expected

@@ -104,9 +104,12 @@ rave_termination termination_of(rave::bfgs::BfgsStop stop) {
   switch (stop) {
     case rave::bfgs::BfgsStop::gradient:
     case rave::bfgs::BfgsStop::function:
-    case rave::bfgs::BfgsStop::parameter: return RAVE_TERMINATION_CONVERGED;
-    case rave::bfgs::BfgsStop::max_iterations: return RAVE_TERMINATION_MAX_ITERATIONS;
-    case rave::bfgs::BfgsStop::line_search_failed: return RAVE_TERMINATION_NO_PROGRESS;
+    case rave::bfgs::BfgsStop::parameter:
+      return RAVE_TERMINATION_CONVERGED;
+    case rave::bfgs::BfgsStop::max_iterations:
+      return RAVE_TERMINATION_MAX_ITERATIONS;
+    case rave::bfgs::BfgsStop::line_search_failed:
+      return RAVE_TERMINATION_NO_PROGRESS;
   }
   return RAVE_TERMINATION_UNKNOWN;
 }

@@ -91,7 +91,8 @@ class CeresSolver final : public rave::sdk::Solver {
     ceres::Problem::Options problem_options;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(problem_options);
-    const std::unique_ptr<ceres::LossFunction> base = rave::ceres_solver::make_ceres_loss(options_.loss);
+    const std::unique_ptr<ceres::LossFunction> base =
+        rave::ceres_solver::make_ceres_loss(options_.loss);
     std::vector<std::unique_ptr<ceres::LossFunction>> scaled;
     double v[3] = {call.initial_velocity.x(), call.initial_velocity.y(), call.initial_velocity.z()};
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -129,11 +130,10 @@ class CeresSolver final : public rave::sdk::Solver {
     result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
     result.iterations =
         static_cast<uint32_t>(summary.num_successful_steps + summary.num_unsuccessful_steps);
-    result.termination = summary.termination_type == ceres::CONVERGENCE
-                             ? RAVE_TERMINATION_CONVERGED
-                             : summary.termination_type == ceres::NO_CONVERGENCE
-                                   ? RAVE_TERMINATION_MAX_ITERATIONS
-                                   : RAVE_TERMINATION_UNKNOWN;
+    result.termination = summary.termination_type == ceres::CONVERGENCE ? RAVE_TERMINATION_CONVERGED
+                         : summary.termination_type == ceres::NO_CONVERGENCE
+                             ? RAVE_TERMINATION_MAX_ITERATIONS
+                             : RAVE_TERMINATION_UNKNOWN;
   }
 
  private:

@@ -9,13 +9,14 @@ namespace rave::plugins::gnc {
 
 void validate(const GncOptions& o) {
   auto fail = [](const char* key, const std::string& what, double found) {
-    throw std::invalid_argument(std::string("key '") + key + "': expected " + what +
-                                ", found " + std::to_string(found));
+    throw std::invalid_argument(std::string("key '") + key + "': expected " + what + ", found " +
+                                std::to_string(found));
   };
   if (!(o.noise_bound > 0.0) || std::isinf(o.noise_bound)) {
     fail("noise_bound", "a finite value > 0", o.noise_bound);
   }
-  if (!(o.mu_factor > 1.0) || std::isinf(o.mu_factor)) fail("mu_factor", "a value > 1", o.mu_factor);
+  if (!(o.mu_factor > 1.0) || std::isinf(o.mu_factor))
+    fail("mu_factor", "a value > 1", o.mu_factor);
   if (o.max_iterations < 1) fail("max_iterations", "at least 1", o.max_iterations);
   if (!(o.cost_tolerance > 0.0)) fail("cost_tolerance", "a value > 0", o.cost_tolerance);
   sdk::validate(o.prior);
@@ -114,9 +115,9 @@ GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::V
       e2[i] = e * e;
     }
     const bool settled = o.surrogate == Surrogate::tls || mu <= 1.0;
-    const bool small_change = std::isfinite(previous_cost) &&
-                              std::abs(cost - previous_cost) <=
-                                  o.cost_tolerance * std::max(previous_cost, 1e-300);
+    const bool small_change =
+        std::isfinite(previous_cost) &&
+        std::abs(cost - previous_cost) <= o.cost_tolerance * std::max(previous_cost, 1e-300);
     if ((o.surrogate == Surrogate::tls && binary) || (settled && small_change)) {
       return finish(mu, RAVE_TERMINATION_CONVERGED);
     }

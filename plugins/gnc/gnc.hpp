@@ -21,8 +21,9 @@
 //
 // Prior rescue (sdk::PriorOptions semantics): GNC has one answer per starting point, so when
 // the answer from the LS start is farther than prior_max_deviation from the prior, GNC is run
-// again from the prior (mu_0 from e_max = min(largest prior residual, 3 cbar)); that run is returned when it stays
-// within prior_max_deviation and keeps at least prior_min_support of the first run's inliers.
+// again from the prior (mu_0 from e_max = min(largest prior residual, 3 cbar)); that run is
+// returned when it stays within prior_max_deviation and keeps at least prior_min_support of the
+// first run's inliers.
 #pragma once
 
 #include <limits>

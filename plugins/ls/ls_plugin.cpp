@@ -45,8 +45,8 @@ class LeastSquaresSolver final : public rave::sdk::Solver {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (w[i] > 0.0) ne.add(p, i, w[i]);
     }
-    const auto v = rave::sdk::solve_normal_equations(ne, call.dimensions,
-                                                     options_.max_condition_number);
+    const auto v =
+        rave::sdk::solve_normal_equations(ne, call.dimensions, options_.max_condition_number);
     if (!v) {
       throw rave::sdk::Error(RAVE_STATUS_DEGENERATE,
                              "ls: the normal matrix H^T W H is singular or its condition number "

@@ -25,7 +25,7 @@ namespace rave::plugins::mlesac {
 // hypothesis count when adaptive = false, the cap when true) and turned into the sampling loop's
 // options by sampling().
 struct MlesacOptions {
-  double sigma = 0.075;  // [m/s] inlier Doppler noise
+  double sigma = 0.075;       // [m/s] inlier Doppler noise
   uint32_t iterations = 300;  // the RAVE paper's code draws 300 hypotheses exactly
   bool adaptive = false;
   double success_probability = 0.99999;

@@ -95,7 +95,8 @@ class NloptSolver final : public rave::sdk::Solver {
     ObjectiveContext context{&objective, dims};
 
     const NloptHandle handle(options_.algorithm, static_cast<unsigned>(dims));
-    if (handle.opt == nullptr) throw rave::sdk::Error(RAVE_STATUS_INTERNAL_ERROR, "nlopt_create failed");
+    if (handle.opt == nullptr)
+      throw rave::sdk::Error(RAVE_STATUS_INTERNAL_ERROR, "nlopt_create failed");
     nlopt_set_min_objective(handle.opt, &nlopt_objective, &context);
     nlopt_set_ftol_rel(handle.opt, options_.function_tolerance);
     nlopt_set_xtol_rel(handle.opt, options_.parameter_tolerance);
@@ -120,7 +121,7 @@ class NloptSolver final : public rave::sdk::Solver {
     result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.velocity);
     result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
     result.iterations = static_cast<uint32_t>(nlopt_get_numevals(handle.opt));
-    result.termination = code == NLOPT_MAXEVAL_REACHED ? RAVE_TERMINATION_MAX_ITERATIONS
+    result.termination = code == NLOPT_MAXEVAL_REACHED    ? RAVE_TERMINATION_MAX_ITERATIONS
                          : code == NLOPT_ROUNDOFF_LIMITED ? RAVE_TERMINATION_NO_PROGRESS
                                                           : RAVE_TERMINATION_CONVERGED;
   }

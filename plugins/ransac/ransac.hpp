@@ -22,9 +22,9 @@ namespace rave::plugins::ransac {
 enum class ScoreKind { count, msac };
 
 struct RansacOptions {
-  double inlier_threshold = 0.15;         // [m/s] on |doppler + r . v|
+  double inlier_threshold = 0.15;  // [m/s] on |doppler + r . v|
   ScoreKind score = ScoreKind::count;
-  double min_sample_determinant = 1e-3;   // |det| of the sample's direction matrix
+  double min_sample_determinant = 1e-3;  // |det| of the sample's direction matrix
   sdk::SamplingOptions sampling;
 
   bool operator==(const RansacOptions&) const = default;

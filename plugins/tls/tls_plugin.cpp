@@ -91,7 +91,8 @@ class TotalLeastSquaresSolver final : public rave::sdk::Solver {
     // squares the singular values, so the null vector's error grows from eps * sigma_max /
     // (sigma_d-1 - sigma_d) to eps * sigma_max^2 / (sigma_d-1^2 - sigma_d^2): for unit
     // directions and speeds of tens of m/s about 1e-12 of the velocity, far below the noise.
-    const Eigen::Vector4d null_vector = dims == 3 ? null_vector_of<4>(p, w) : null_vector_of<3>(p, w);
+    const Eigen::Vector4d null_vector =
+        dims == 3 ? null_vector_of<4>(p, w) : null_vector_of<3>(p, w);
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     v.head(dims) = -null_vector.head(dims) / null_vector(3);
 

@@ -31,8 +31,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kRelativeTolerance = 0.10;  // 10 % of the baseline RMSE
-constexpr double kAbsoluteTolerance = 0.002; // + 2 mm/s: RMSEs near 0 do not fail on noise
+constexpr double kRelativeTolerance = 0.10;   // 10 % of the baseline RMSE
+constexpr double kAbsoluteTolerance = 0.002;  // + 2 mm/s: RMSEs near 0 do not fail on noise
 constexpr double kCoverageTolerance = 0.02;
 
 const fs::path kBaseline = fs::path(RAVE_SOURCE_DIR) / "tests/accuracy/baseline.csv";
@@ -49,8 +49,10 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.pipeline << " on " << c
 
 std::vector<Case> cases() {
   std::vector<Case> out;
-  for (const char* pipeline : {"ransac_ls", "ransac_bfgs_cauchy", "mlesac_ls", "gnc_ls", "plain_ransac_ls"}) {
-    for (const char* scenario : {"handheld_indoor_3d", "vehicle_urban_3d", "crowd_mover_3d", "automotive_2d"}) {
+  for (const char* pipeline :
+       {"ransac_ls", "ransac_bfgs_cauchy", "mlesac_ls", "gnc_ls", "plain_ransac_ls"}) {
+    for (const char* scenario :
+         {"handheld_indoor_3d", "vehicle_urban_3d", "crowd_mover_3d", "automotive_2d"}) {
       out.push_back({pipeline, std::string(scenario) + "_seed11",
                      std::string("synthetic:") + scenario + ":scans=120,seed=11"});
     }
@@ -75,8 +77,8 @@ const PluginRegistry& registry() {
 }
 
 Measured measure(const Case& c) {
-  const Config config =
-      load_config(fs::path(RAVE_SOURCE_DIR) / "configs/experiments/pipelines" / (c.pipeline + ".toml"));
+  const Config config = load_config(fs::path(RAVE_SOURCE_DIR) / "configs/experiments/pipelines" /
+                                    (c.pipeline + ".toml"));
   Pipeline pipeline(config, registry());
   const auto source = io::open_source(c.path);
   const SequenceRun run = run_sequence(pipeline, *source);
@@ -116,11 +118,13 @@ TEST_P(Accuracy, RmseWithinToleranceOfBaseline) {
     // Baseline update mode (tools/update_accuracy_baseline.sh): append this case's row.
     static std::mutex mutex;
     const std::lock_guard lock(mutex);
-    std::ofstream(update, std::ios::app) << key << ',' << format(m.rmse.x()) << ',' << format(m.rmse.y()) << ','
-                                         << format(m.rmse.z()) << ',' << format(m.coverage) << '\n';
+    std::ofstream(update, std::ios::app)
+        << key << ',' << format(m.rmse.x()) << ',' << format(m.rmse.y()) << ','
+        << format(m.rmse.z()) << ',' << format(m.coverage) << '\n';
     return;
   }
-  ASSERT_TRUE(fs::exists(kBaseline)) << "missing " << kBaseline << "; create it with tools/update_accuracy_baseline.sh";
+  ASSERT_TRUE(fs::exists(kBaseline))
+      << "missing " << kBaseline << "; create it with tools/update_accuracy_baseline.sh";
   const auto baseline = read_baseline();
   const auto it = baseline.find(key);
   ASSERT_NE(it, baseline.end()) << "no baseline row for " << key << " in " << kBaseline
@@ -133,8 +137,8 @@ TEST_P(Accuracy, RmseWithinToleranceOfBaseline) {
       continue;
     }
     const double limit = b.rmse(k) * (1.0 + kRelativeTolerance) + kAbsoluteTolerance;
-    EXPECT_LE(m.rmse(k), limit) << key << ": RMSE " << axes[k] << " " << m.rmse(k) << " m/s, baseline "
-                                << b.rmse(k) << " (limit " << limit << ")";
+    EXPECT_LE(m.rmse(k), limit) << key << ": RMSE " << axes[k] << " " << m.rmse(k)
+                                << " m/s, baseline " << b.rmse(k) << " (limit " << limit << ")";
   }
   EXPECT_GE(m.coverage, b.coverage - kCoverageTolerance)
       << key << ": coverage " << m.coverage << ", baseline " << b.coverage;

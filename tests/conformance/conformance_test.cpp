@@ -16,8 +16,8 @@
 
 namespace {
 
-using ::testing::HasSubstr;
 using rave::conformance::CheckResult;
+using ::testing::HasSubstr;
 
 std::filesystem::path broken(const std::string& name) {
   return std::filesystem::path(RAVE_BROKEN_PLUGIN_DIR) / ("librave_broken_" + name + ".so");
@@ -78,15 +78,20 @@ rave_status miscounting_create(const rave_config* config, rave_plugin_instance**
     return RAVE_STATUS_INVALID_CONFIG;
   }
   auto* self = new MiscountingRejector;
-  self->table = {sizeof(rave_plugin_instance), self, no_error, destroy_miscounting,
-                 miscounting_reject, nullptr};
+  self->table = {sizeof(rave_plugin_instance), self,   no_error, destroy_miscounting,
+                 miscounting_reject,           nullptr};
   *out = &self->table;
   return RAVE_STATUS_OK;
 }
 
-const rave_plugin_descriptor kMiscounting = {
-    sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, "miscounting", "0.0.1",
-    "flags every detection, reports one fewer", 0, nullptr, miscounting_create};
+const rave_plugin_descriptor kMiscounting = {sizeof(rave_plugin_descriptor),
+                                             RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
+                                             "miscounting",
+                                             "0.0.1",
+                                             "flags every detection, reports one fewer",
+                                             0,
+                                             nullptr,
+                                             miscounting_create};
 
 rave_status aborting_create(const rave_config*, rave_plugin_instance**, rave_create_error*) {
   std::abort();
@@ -131,10 +136,9 @@ TEST(Conformance, SeedIgnoringRejectorFailsTheRepeatabilityChecks) {
   // Seeded from a call counter and without a refit: different bits on every call (determinism,
   // thread-safety) and an exact fit of a noisy sample (accuracy, 0.15 m/s > 0.1 m/s).
   const auto results = rave::conformance::check_library(broken("ignores_seed"), {});
-  EXPECT_EQ(failed_names(results),
-            (std::set<std::string>{"broken_ignores_seed: determinism",
-                                   "broken_ignores_seed: thread-safety",
-                                   "broken_ignores_seed: accuracy"}));
+  EXPECT_EQ(failed_names(results), (std::set<std::string>{"broken_ignores_seed: determinism",
+                                                          "broken_ignores_seed: thread-safety",
+                                                          "broken_ignores_seed: accuracy"}));
   EXPECT_THAT(find(results, "broken_ignores_seed: determinism")->detail,
               HasSubstr("two calls on one instance with seed 1007 differ"));
 }

@@ -6,10 +6,10 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <string>
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <string>
 
 using ::testing::HasSubstr;
 
@@ -68,13 +68,15 @@ std::string without_runtime(const std::string& csv) {
 TEST(Cli, EstimateAndEvalOnTheRecordedExcerpt) {
   const auto out = scratch("excerpt.csv");
   std::filesystem::remove(out);
-  const CommandResult estimate = run("estimate --config " + kDefault + " --scans " + kExcerpt + " --out " + out.string());
+  const CommandResult estimate =
+      run("estimate --config " + kDefault + " --scans " + kExcerpt + " --out " + out.string());
   ASSERT_EQ(estimate.exit_code, 0) << estimate.output;
   EXPECT_THAT(estimate.output, HasSubstr("80 scans"));
   const std::string csv = read_file(out);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "stamp,vx,vy,vz,status,points,inliers,sigma_vx,sigma_vy,sigma_vz,runtime_us");
-  const CommandResult eval = run("eval --json --estimates " + out.string() + " --truth " + kExcerpt + "/truth.csv");
+  const CommandResult eval =
+      run("eval --json --estimates " + out.string() + " --truth " + kExcerpt + "/truth.csv");
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
   // default.toml gives RMSE 0.053 / 0.030 m/s on this excerpt (0.078 / 0.097 on all of radar3).
   // The bounds leave ~30 % for legitimate algorithm changes while still catching a broken
@@ -87,17 +89,25 @@ TEST(Cli, EstimateAndEvalOnTheRecordedExcerpt) {
 
 TEST(Cli, SameSeedSameOutputExceptRuntime) {
   const auto a = scratch("a.csv"), b = scratch("b.csv");
-  ASSERT_EQ(run("estimate --quiet --config " + kDefault + " --scans " + kExcerpt + " --out " + a.string()).exit_code, 0);
-  ASSERT_EQ(run("estimate --quiet --config " + kDefault + " --scans " + kExcerpt + " --out " + b.string()).exit_code, 0);
+  ASSERT_EQ(
+      run("estimate --quiet --config " + kDefault + " --scans " + kExcerpt + " --out " + a.string())
+          .exit_code,
+      0);
+  ASSERT_EQ(
+      run("estimate --quiet --config " + kDefault + " --scans " + kExcerpt + " --out " + b.string())
+          .exit_code,
+      0);
   EXPECT_EQ(without_runtime(read_file(a)), without_runtime(read_file(b)));
 }
 
 TEST(Cli, BadConfigKeyFailsWithLineAndLeavesNoOutput) {
   const auto config = scratch("bad.toml");
-  std::ofstream(config) << "[rejector]\nplugin = \"ransac\"\n[solver]\nplugin = \"ls\"\n[filter]\nwindow = 0\n";
+  std::ofstream(config)
+      << "[rejector]\nplugin = \"ransac\"\n[solver]\nplugin = \"ls\"\n[filter]\nwindow = 0\n";
   const auto out = scratch("never.csv");
   std::filesystem::remove(out);
-  const CommandResult r = run("estimate --config " + config.string() + " --scans " + kExcerpt + " --out " + out.string());
+  const CommandResult r = run("estimate --config " + config.string() + " --scans " + kExcerpt +
+                              " --out " + out.string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("bad.toml:6: key 'filter.window': expected an integer from 1"));
   EXPECT_FALSE(std::filesystem::exists(out));
@@ -109,22 +119,24 @@ TEST(Cli, BadScanFileFailsWithLineAndLeavesNoOutput) {
                           "2,1,0,0,-1\n2,1,x,0,-1\n";
   const auto out = scratch("never2.csv");
   std::filesystem::remove(out);
-  const CommandResult r = run("estimate --config " + kDefault + " --scans " + scans.string() + " --out " + out.string());
+  const CommandResult r = run("estimate --config " + kDefault + " --scans " + scans.string() +
+                              " --out " + out.string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("bad_scans.csv:7: column 'y': expected a number, found 'x'"));
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_TRUE(std::filesystem::is_empty(out.parent_path()) ||
               !std::filesystem::exists(out.string() + ".tmp"));
-  const CommandResult skipped = run("estimate --skip-bad-rows --config " + kDefault + " --scans " + scans.string() +
-                          " --out " + out.string());
+  const CommandResult skipped = run("estimate --skip-bad-rows --config " + kDefault + " --scans " +
+                                    scans.string() + " --out " + out.string());
   EXPECT_EQ(skipped.exit_code, 0) << skipped.output;
   EXPECT_THAT(skipped.output, HasSubstr("skipped 1 bad row(s)"));
 }
 
 TEST(Cli, StatsAndInliersFiles) {
   const auto out = scratch("stats.csv"), inliers = scratch("inliers.csv");
-  const CommandResult r = run("estimate --quiet --stats --inliers " + inliers.string() + " --config " + kDefault +
-                    " --scans " + kExcerpt + " --out " + out.string());
+  const CommandResult r =
+      run("estimate --quiet --stats --inliers " + inliers.string() + " --config " + kDefault +
+          " --scans " + kExcerpt + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string csv = read_file(out);
   EXPECT_THAT(csv.substr(0, csv.find('\n')), HasSubstr("rejector_iterations,rejector_score"));

@@ -1,7 +1,8 @@
+#include "rave/config.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "rave/config.hpp"
 #include "rave/error.hpp"
 
 using ::testing::HasSubstr;
@@ -65,8 +66,10 @@ TEST(Config, UnknownKeyNamesKeyLineAndAllowedKeys) {
 }
 
 TEST(Config, WrongTypeNamesExpectedAndFound) {
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[filter]\nwindow = \"five\"\n"),
-              HasSubstr("test.toml:6: key 'filter.window': expected an integer, found the string \"five\""));
+  EXPECT_THAT(
+      error_of(std::string(kMinimal) + "[filter]\nwindow = \"five\"\n"),
+      HasSubstr(
+          "test.toml:6: key 'filter.window': expected an integer, found the string \"five\""));
   EXPECT_THAT(error_of(std::string(kMinimal) + "[zero_velocity]\nenabled = 1\n"),
               HasSubstr("key 'zero_velocity.enabled': expected true or false"));
 }
@@ -85,11 +88,13 @@ TEST(Config, MissingPluginAndUnknownTableAreErrors) {
   EXPECT_THAT(error_of("[solver]\nplugin = \"ls\"\n"), HasSubstr("missing table [rejector]"));
   EXPECT_THAT(error_of("[rejector]\nthreshold = 1\n[solver]\nplugin = \"ls\"\n"),
               HasSubstr("key 'rejector.plugin': expected the plugin id as a string"));
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[filtre]\n"), HasSubstr(":5: unknown table 'filtre'"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + "[filtre]\n"),
+              HasSubstr(":5: unknown table 'filtre'"));
 }
 
 TEST(Config, InvalidTomlNamesTheLine) {
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[filter\n"), HasSubstr("test.toml:5: invalid TOML"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + "[filter\n"),
+              HasSubstr("test.toml:5: invalid TOML"));
 }
 
 TEST(Config, PluginPathIsRelativeToTheConfigFile) {

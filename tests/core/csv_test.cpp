@@ -1,12 +1,13 @@
+#include "rave/io/csv.hpp"
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
-#include <gmock/gmock.h>
 
 #include <filesystem>
-#include <string>
 #include <fstream>
+#include <string>
 
-#include "rave/io/csv.hpp"
 #include "rave/io/scan_source.hpp"
 
 using ::testing::HasSubstr;
@@ -55,7 +56,8 @@ TEST(CsvScans, GroupsRowsByStamp) {
 }
 
 TEST(CsvScans, AcceptsAnyColumnOrderAndIgnoresUnknownColumns) {
-  const auto scans = read("label,doppler,colour,z,y,x,snr,stamp,rcs\n1,-1.5,red,0,2,3,12.5,7,3.1\n");
+  const auto scans =
+      read("label,doppler,colour,z,y,x,snr,stamp,rcs\n1,-1.5,red,0,2,3,12.5,7,3.1\n");
   ASSERT_EQ(scans.size(), 1u);
   EXPECT_DOUBLE_EQ(scans[0].x[0], 3.0);
   EXPECT_DOUBLE_EQ(scans[0].y[0], 2.0);
@@ -90,7 +92,8 @@ TEST(CsvScans, StampGoingBackwardsIsAnError) {
 TEST(CsvScans, WrongFieldCountAndOriginAreErrors) {
   EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,1,0,0\n"),
               HasSubstr(":2: expected 5 fields as in the header, found 4"));
-  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,0,0,0,1\n"), HasSubstr(":2: expected a detection away"));
+  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,0,0,0,1\n"),
+              HasSubstr(":2: expected a detection away"));
 }
 
 TEST(CsvScans, EmptyFileIsAnError) {
@@ -99,8 +102,9 @@ TEST(CsvScans, EmptyFileIsAnError) {
 
 TEST(CsvScans, SkipBadRowsDropsAndCountsThem) {
   std::vector<std::string> notes;
-  const auto scans = read("stamp,x,y,z,doppler\n1,1,0,0,-1\n1,nan,0,0,-1\n1,0,1,0,x\n2,1,1,0,0\n0.5,1,0,0,1\n",
-                          true, &notes);
+  const auto scans =
+      read("stamp,x,y,z,doppler\n1,1,0,0,-1\n1,nan,0,0,-1\n1,0,1,0,x\n2,1,1,0,0\n0.5,1,0,0,1\n",
+           true, &notes);
   ASSERT_EQ(scans.size(), 2u);
   EXPECT_EQ(scans[0].size(), 1u);
   ASSERT_EQ(notes.size(), 1u);
@@ -108,13 +112,11 @@ TEST(CsvScans, SkipBadRowsDropsAndCountsThem) {
   EXPECT_THAT(notes[0], HasSubstr(":3:"));
 }
 
-TEST(CsvScans, HeaderOnlyGivesNoScans) {
-  EXPECT_TRUE(read("stamp,x,y,z,doppler\n").empty());
-}
+TEST(CsvScans, HeaderOnlyGivesNoScans) { EXPECT_TRUE(read("stamp,x,y,z,doppler\n").empty()); }
 
 TEST(CsvTruth, ReadsSiblingTruthAndChecksOrder) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("rave_csv_truth_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("rave_csv_truth_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "scans.csv") << "stamp,x,y,z,doppler\n1,1,0,0,-1\n";
   std::ofstream(dir / "truth.csv") << "stamp,vx,vy,vz\n0.5,1,0,0\n1.5,2,0,0\n";

@@ -1,8 +1,8 @@
+#include "rave/eval.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "rave/eval.hpp"
 
 TEST(Eval, InterpolatesTruthLinearly) {
   const std::vector<rave::TruthSample> truth = {{0.0, {0, 0, 0}}, {1.0, {2, -2, 0}}};

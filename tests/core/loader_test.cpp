@@ -1,15 +1,16 @@
 // Loader failures, each with its own message naming the library. (The wrong-major and
 // missing-symbol libraries are exercised with the broken test plugins in tests/plugin_check.)
+#include "rave/loader.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
-#include <string>
 #include <fstream>
+#include <string>
 
 #include "rave/config.hpp"
-#include "rave/loader.hpp"
 
 using ::testing::HasSubstr;
 
@@ -83,7 +84,8 @@ TEST(Loader, SameLibraryTwiceIsLoadedOnce) {
 TEST(Loader, UnknownIdListsWhatIsAvailable) {
   rave::PluginRegistry registry;
   registry.load_path({kPlugins});
-  const std::string e = error_of([&] { registry.find("ransack", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR); });
+  const std::string e =
+      error_of([&] { registry.find("ransack", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR); });
   EXPECT_THAT(e, HasSubstr("unknown rejector plugin 'ransack'; available:"));
   EXPECT_THAT(e, HasSubstr("ransac"));
   EXPECT_THAT(error_of([&] { registry.find("ls", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR); }),
@@ -98,7 +100,8 @@ TEST(Loader, BadPluginOptionNamesConfigFileAndLine) {
       "colour = \"red\"\n",
       "my.toml");
   const std::string bad_value = error_of([&] {
-    rave::PluginInstance(registry, config.pipeline.rejector, RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, config.file);
+    rave::PluginInstance(registry, config.pipeline.rejector, RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
+                         config.file);
   });
   EXPECT_THAT(bad_value, HasSubstr("my.toml:3: [rejector] plugin 'ransac'"));
   EXPECT_THAT(bad_value, HasSubstr("inlier_threshold"));

@@ -1,4 +1,6 @@
 // The whole pipeline with the built ransac and ls plugins on synthetic scans.
+#include "rave/pipeline/pipeline.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -6,7 +8,6 @@
 #include <filesystem>
 
 #include "rave/config.hpp"
-#include "rave/pipeline/pipeline.hpp"
 #include "rave/synthetic.hpp"
 
 namespace {
@@ -16,8 +17,8 @@ class PipelineTest : public ::testing::Test {
   void SetUp() override { registry_.load_path({RAVE_BUILD_PLUGIN_DIR}); }
 
   rave::Config config(const std::string& extra = "") const {
-    return rave::parse_config("[rejector]\nplugin = \"ransac\"\n[solver]\nplugin = \"ls\"\n" + extra,
-                              "test.toml");
+    return rave::parse_config(
+        "[rejector]\nplugin = \"ransac\"\n[solver]\nplugin = \"ls\"\n" + extra, "test.toml");
   }
 
   rave::PluginRegistry registry_;
@@ -137,8 +138,10 @@ TEST_F(PipelineTest, NanDetectionFailsTheScanNamingTheRejector) {
 
 TEST_F(PipelineTest, EveryShippedConfigMakesAPipeline) {
   // Catches a config that names a missing plugin or an option a plugin no longer accepts.
-  std::vector<std::filesystem::path> configs = {std::string(RAVE_SOURCE_DIR) + "/configs/default.toml"};
-  for (const auto& f : std::filesystem::directory_iterator(std::string(RAVE_SOURCE_DIR) + "/configs/paper")) {
+  std::vector<std::filesystem::path> configs = {std::string(RAVE_SOURCE_DIR) +
+                                                "/configs/default.toml"};
+  for (const auto& f :
+       std::filesystem::directory_iterator(std::string(RAVE_SOURCE_DIR) + "/configs/paper")) {
     configs.push_back(f.path());
   }
   ASSERT_GE(configs.size(), 10u);

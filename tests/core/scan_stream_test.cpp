@@ -58,7 +58,8 @@ void expect_stream_matches_pipeline(const Config& config, const PluginRegistry& 
 }
 
 TEST_F(ScanStreamTest, SameBitsAsPipelineProcessOnTheRecordedExcerpt) {
-  const auto source = io::open_source(std::string(RAVE_TEST_DATA_DIR) + "/radarscenes_108_radar3_excerpt");
+  const auto source =
+      io::open_source(std::string(RAVE_TEST_DATA_DIR) + "/radarscenes_108_radar3_excerpt");
   const std::vector<Scan> scans = io::read_all(*source);
   ASSERT_GT(scans.size(), 20u);
   expect_stream_matches_pipeline(default_config(), registry_, scans);
@@ -87,7 +88,8 @@ Scan scan_at(double stamp, const std::vector<Scan>& pool, std::size_t k) {
 }
 
 TEST_F(ScanStreamTest, DuplicateEarlierAndNanStampsAreDroppedCountedAndLeaveNoTrace) {
-  const std::vector<Scan> pool = io::read_all(*io::open_source("synthetic:handheld_indoor_3d:scans=6"));
+  const std::vector<Scan> pool =
+      io::read_all(*io::open_source("synthetic:handheld_indoor_3d:scans=6"));
   ScanStream stream(default_config(), registry_);
   EXPECT_EQ(stream.push(scan_at(1.0, pool, 0)).verdict, StreamVerdict::estimated);
   const StreamResult& duplicate = stream.push(scan_at(1.0, pool, 1));
@@ -119,7 +121,8 @@ TEST_F(ScanStreamTest, DuplicateEarlierAndNanStampsAreDroppedCountedAndLeaveNoTr
 }
 
 TEST_F(ScanStreamTest, ResetStartsANewSequence) {
-  const std::vector<Scan> pool = io::read_all(*io::open_source("synthetic:vehicle_urban_3d:scans=4"));
+  const std::vector<Scan> pool =
+      io::read_all(*io::open_source("synthetic:vehicle_urban_3d:scans=4"));
   ScanStream stream(default_config(), registry_);
   for (const Scan& s : pool) stream.push(s);
   stream.reset();

@@ -24,12 +24,12 @@ rave::Scan scan_of(std::vector<std::array<double, 5>> rows) {
 }  // namespace
 
 TEST(Gate, KeepsDetectionsInsideEveryLimit) {
-  const rave::Scan s = scan_of({{10, 0, 0, 1, 20},     // kept
-                                {0.5, 0, 0, 1, 20},    // too close
-                                {200, 0, 0, 1, 20},    // too far
-                                {-10, 1, 0, 1, 20},    // behind: azimuth ~174 deg
-                                {10, 0, 10, 1, 20},    // elevation 45 deg
-                                {10, 1, 0, 1, 3}});    // SNR too low
+  const rave::Scan s = scan_of({{10, 0, 0, 1, 20},   // kept
+                                {0.5, 0, 0, 1, 20},  // too close
+                                {200, 0, 0, 1, 20},  // too far
+                                {-10, 1, 0, 1, 20},  // behind: azimuth ~174 deg
+                                {10, 0, 10, 1, 20},  // elevation 45 deg
+                                {10, 1, 0, 1, 3}});  // SNR too low
   rave::GateOptions o;
   o.min_range = 1.0;
   o.max_range = 100.0;

@@ -39,8 +39,8 @@ void read_every_field(const std::string& text) {
 
 // The scans reader takes a file: the input goes through one per-process temporary file.
 const std::filesystem::path& scratch_file() {
-  static const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("rave_fuzz_csv_" + std::to_string(getpid()) + ".csv");
+  static const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                            ("rave_fuzz_csv_" + std::to_string(getpid()) + ".csv");
   return path;
 }
 

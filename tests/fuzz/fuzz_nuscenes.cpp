@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <string>
 
+#include "../io/dataset_files.hpp"
 #include "rave/error.hpp"
 #include "rave/io/nuscenes.hpp"
-#include "../io/dataset_files.hpp"
 
 namespace {
 
@@ -20,10 +20,12 @@ namespace fs = std::filesystem;
 // A small valid scene (two radars, four sweeps each, a CAN bus pose), written once per process.
 const fs::path& dataroot() {
   static const fs::path root = [] {
-    const fs::path dir = fs::temp_directory_path() / ("rave_fuzz_nuscenes_" + std::to_string(getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("rave_fuzz_nuscenes_" + std::to_string(getpid()));
     rave::test::NuScenesFiles f;
     f.first_sample_timestamp = 1'000'000;
-    f.mountings = {{"RADAR_FRONT", {"front", 3.4, 0.0, 0.5, 0.0}}, {"RADAR_BACK_LEFT", {"rear_left", -0.5, 0.6, 0.5, 3.0}}};
+    f.mountings = {{"RADAR_FRONT", {"front", 3.4, 0.0, 0.5, 0.0}},
+                   {"RADAR_BACK_LEFT", {"rear_left", -0.5, 0.6, 0.5, 3.0}}};
     for (int k = 0; k < 8; ++k) {
       rave::test::NsSweep s;
       s.channel = k % 2 ? "RADAR_FRONT" : "RADAR_BACK_LEFT";
@@ -32,16 +34,21 @@ const fs::path& dataroot() {
       s.points = {{10.0, 1.0, -5.0, -0.5, 2.0, 1}, {20.0, -4.0, -4.0, 0.8, 1.0, 0}};
       f.sweeps.push_back(s);
     }
-    for (int k = 0; k < 20; ++k) f.can_pose.push_back({1'000'000 + 20'000 * k, 0.1 * k, 0.0, 0.0, 5.0, 0.01});
+    for (int k = 0; k < 20; ++k)
+      f.can_pose.push_back({1'000'000 + 20'000 * k, 0.1 * k, 0.0, 0.0, 5.0, 0.01});
     rave::test::write_nuscenes(f, dir);
     return dir;
   }();
   return root;
 }
 
-const char* const kTables[] = {"v1.0-mini/scene.json", "v1.0-mini/sample.json", "v1.0-mini/sample_data.json",
-                               "v1.0-mini/sensor.json", "v1.0-mini/calibrated_sensor.json",
-                               "v1.0-mini/ego_pose.json", "can_bus/scene-0001_pose.json"};
+const char* const kTables[] = {"v1.0-mini/scene.json",
+                               "v1.0-mini/sample.json",
+                               "v1.0-mini/sample_data.json",
+                               "v1.0-mini/sensor.json",
+                               "v1.0-mini/calibrated_sensor.json",
+                               "v1.0-mini/ego_pose.json",
+                               "can_bus/scene-0001_pose.json"};
 
 void read_table(unsigned which, const std::string& text) {
   const fs::path file = dataroot() / kTables[which % 7];

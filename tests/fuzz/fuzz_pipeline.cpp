@@ -38,8 +38,10 @@ double value(FuzzedDataProvider& in) {
       std::memcpy(&d, &bits, sizeof d);
       return d;
     }
-    case 1: return 0.0;
-    default: return in.ConsumeIntegral<int16_t>() / 256.0;  // [-128, 128) in 1/256 steps
+    case 1:
+      return 0.0;
+    default:
+      return in.ConsumeIntegral<int16_t>() / 256.0;  // [-128, 128) in 1/256 steps
   }
 }
 

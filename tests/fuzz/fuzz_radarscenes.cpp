@@ -34,15 +34,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);
   const std::size_t split = input.find('\0');
   const std::string scenes = input.substr(0, split);
-  const std::string sensors = split == std::string::npos ? "{\"radar_1\": {\"id\": 1, \"x\": 3.6, \"y\": -0.8, \"yaw\": -1.4}}"
-                                                         : input.substr(split + 1);
+  const std::string sensors =
+      split == std::string::npos
+          ? "{\"radar_1\": {\"id\": 1, \"x\": 3.6, \"y\": -0.8, \"yaw\": -1.4}}"
+          : input.substr(split + 1);
   static rave::io::RadarScenesDetections detections;
   static rave::io::RadarScenesOdometry odometry;
   if (detections.timestamp.empty()) fixed_tables(detections, odometry);
   try {
     const auto index = rave::io::parse_radarscenes_scenes(scenes, "scenes.json");
     const auto mounting = rave::io::parse_radarscenes_sensors(sensors, "sensors.json");
-    const rave::io::Rig rig = rave::io::assemble_radarscenes(index, detections, odometry, mounting, "radar_data.h5");
+    const rave::io::Rig rig =
+        rave::io::assemble_radarscenes(index, detections, odometry, mounting, "radar_data.h5");
     for (const auto& radar : rig.radars) {
       for (const auto& scan : radar.scans) {
         if (scan.x.size() != scan.size() || scan.label.size() != scan.size()) __builtin_trap();

@@ -45,7 +45,8 @@ TEST(BagSource, TiMmwavePresetMapsVelocityAndIntensityAndFallsBackToRecordTime) 
     // ti_mmwave layout: x, y, z, (pad), intensity, velocity, point_step 32 as in the real bag.
     bag.cloud("/ti/pcl", 0.0, 50.0, {"x", "y", "z", "pad", "intensity", "velocity"},
               {{1, 0, 0, 0, 12, -0.5f}, {0, 2, 0, 0, 20, 0.25f}, {0, 0, 0, 0, 5, 1.0f}}, 32);
-    bag.cloud("/ti/pcl", 0.0, 50.1, {"x", "y", "z", "pad", "intensity", "velocity"}, {{3, 1, 1, 0, 9, 0.0f}}, 32);
+    bag.cloud("/ti/pcl", 0.0, 50.1, {"x", "y", "z", "pad", "intensity", "velocity"},
+              {{3, 1, 1, 0, 9, 0.0f}}, 32);
     bag.twist_stamped("/other", 50.0, {1, 0, 0}, {0, 0, 0});
   }
   SourceOptions options;
@@ -65,8 +66,9 @@ TEST(BagSource, TiMmwavePresetMapsVelocityAndIntensityAndFallsBackToRecordTime) 
   // No truth topic given: the bag's only twist topic is the truth, and a note says so; "none"
   // reads none.
   EXPECT_NE(source->truth(), nullptr);
-  EXPECT_TRUE(has_note(*source, "ground truth from the only twist/odometry/pose topic, /other "
-                                "(geometry_msgs/TwistStamped)"));
+  EXPECT_TRUE(has_note(*source,
+                       "ground truth from the only twist/odometry/pose topic, /other "
+                       "(geometry_msgs/TwistStamped)"));
   options.truth_topic = kNoTruthTopic;
   EXPECT_EQ(open_source(file, options)->truth(), nullptr);
   fs::remove(file);
@@ -76,8 +78,10 @@ TEST(BagSource, IrsAndColoradarPresetsAndAutoDetection) {
   const fs::path file = temp_file("irs.bag");
   {
     test::BagWriter bag(file.string());
-    bag.cloud("/irs", 7.0, 9.0, {"x", "y", "z", "snr_db", "noise_db", "v_doppler_mps"}, {{1, 1, 0, 30, 3, 0.7f}});
-    bag.cloud("/coloradar", 7.0, 9.0, {"x", "y", "z", "intensity", "range", "doppler"}, {{1, 1, 0, 4, 1.4f, -0.3f}});
+    bag.cloud("/irs", 7.0, 9.0, {"x", "y", "z", "snr_db", "noise_db", "v_doppler_mps"},
+              {{1, 1, 0, 30, 3, 0.7f}});
+    bag.cloud("/coloradar", 7.0, 9.0, {"x", "y", "z", "intensity", "range", "doppler"},
+              {{1, 1, 0, 4, 1.4f, -0.3f}});
   }
   SourceOptions irs;
   irs.topic = "/irs";  // no --fields: detected from the field names
@@ -106,8 +110,9 @@ TEST(BagSource, UserErrorsNameTopicFieldAndWhatWasFound) {
     bag.twist_stamped("/twist", 1.0, {1, 0, 0}, {0, 0, 0});
   }
   SourceOptions o;
-  EXPECT_NE(error_of(file, o).find("expected --topic (the bag has 2 sensor_msgs/PointCloud2 topics)"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(file, o).find("expected --topic (the bag has 2 sensor_msgs/PointCloud2 topics)"),
+      std::string::npos);
   o.topic = "/twist";
   const std::string wrong_type = error_of(file, o);
   EXPECT_NE(wrong_type.find("topic '/twist': expected a sensor_msgs/PointCloud2 topic, found "
@@ -118,15 +123,18 @@ TEST(BagSource, UserErrorsNameTopicFieldAndWhatWasFound) {
   o.topic = "/radar";
   o.fields = "irs";
   const std::string missing = error_of(file, o);
-  EXPECT_NE(missing.find("expected the field 'v_doppler_mps' of the preset 'irs', found fields x,y,z,intensity,velocity"),
+  EXPECT_NE(missing.find("expected the field 'v_doppler_mps' of the preset 'irs', found fields "
+                         "x,y,z,intensity,velocity"),
             std::string::npos)
       << missing;
   o.fields = "velodyne";
-  EXPECT_NE(error_of(file, o).find("--fields: expected one of irs, coloradar, ti_mmwave, found 'velodyne'"),
+  EXPECT_NE(error_of(file, o).find(
+                "--fields: expected one of irs, coloradar, ti_mmwave, found 'velodyne'"),
             std::string::npos);
   o.fields = "";
   o.truth_topic = "/radar2";
-  EXPECT_NE(error_of(file, o).find("truth topic '/radar2': expected geometry_msgs/TwistStamped"), std::string::npos);
+  EXPECT_NE(error_of(file, o).find("truth topic '/radar2': expected geometry_msgs/TwistStamped"),
+            std::string::npos);
   const fs::path not_a_bag = temp_file("text.bag");
   std::ofstream(not_a_bag) << "hello";
   EXPECT_NE(error_of(not_a_bag, {}).find("expected a ROS 1 bag"), std::string::npos);
@@ -138,7 +146,8 @@ TEST(BagSource, UserErrorsNameTopicFieldAndWhatWasFound) {
 void write_truth_bag(const fs::path& file, const std::string& kind) {
   test::BagWriter bag(file.string());
   for (int k = 0; k < 10; ++k) {
-    bag.cloud("/radar", 100.0 + 0.05 * k, 100.0 + 0.05 * k, {"x", "y", "z", "intensity", "velocity"},
+    bag.cloud("/radar", 100.0 + 0.05 * k, 100.0 + 0.05 * k,
+              {"x", "y", "z", "intensity", "velocity"},
               {{1, 0, 0, 1, 1}, {0, 1, 0, 1, 1}, {0, 0, 1, 1, 1}});
   }
   for (int k = 0; k < 6; ++k) {
@@ -152,8 +161,9 @@ void write_truth_bag(const fs::path& file, const std::string& kind) {
     // Straight line along world y at 2 m/s, body yawed 90 degrees: forward (body x) 2 m/s.
     for (int k = 0; k < 6; ++k) {
       const double t = 100.0 + 0.1 * k;
-      bag.pose("/truth", t, {0.0, 2.0 * (t - 100.0), 0.0},
-               Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())));
+      bag.pose(
+          "/truth", t, {0.0, 2.0 * (t - 100.0), 0.0},
+          Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())));
     }
   }
 }
@@ -216,7 +226,8 @@ TEST(BagSource, NonFiniteTruthIsAnErrorNamingTopicAndMessage) {
   fs::remove(file);
 }
 
-const fs::path kTiBag = fs::path(RAVE_SHARED_DATA_DIR) / "ti_mmwave_rosbag/ti_mmwave_rospkg_demo.bag";
+const fs::path kTiBag =
+    fs::path(RAVE_SHARED_DATA_DIR) / "ti_mmwave_rosbag/ti_mmwave_rospkg_demo.bag";
 
 TEST(BagSource, RecordedTiMmwaveBagLoadsEveryScanAndPoint) {
   if (!fs::exists(kTiBag)) GTEST_SKIP() << "missing " << kTiBag;
@@ -236,9 +247,10 @@ TEST(BagSource, RecordedTiMmwaveBagLoadsEveryScanAndPoint) {
 TEST(BagSource, RaveEstimateRunsOnTheRecordedTiMmwaveBag) {
   if (!fs::exists(kTiBag)) GTEST_SKIP() << "missing " << kTiBag;
   const fs::path out = temp_file("est.csv");
-  const std::string command = std::string(RAVE_EXECUTABLE) + " estimate --config " + RAVE_SOURCE_DIR +
-                              "/configs/default.toml --scans " + kTiBag.string() +
-                              " --topic /ti_mmwave/radar_scan_pcl --fields ti_mmwave --quiet --out " + out.string();
+  const std::string command =
+      std::string(RAVE_EXECUTABLE) + " estimate --config " + RAVE_SOURCE_DIR +
+      "/configs/default.toml --scans " + kTiBag.string() +
+      " --topic /ti_mmwave/radar_scan_pcl --fields ti_mmwave --quiet --out " + out.string();
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   std::ifstream in(out);
   std::string line;
@@ -247,7 +259,8 @@ TEST(BagSource, RaveEstimateRunsOnTheRecordedTiMmwaveBag) {
   EXPECT_EQ(line.rfind("stamp,vx,vy,vz,status", 0), 0u);
   while (std::getline(in, line)) {
     ++rows;
-    ok += line.find(",ok,") != std::string::npos || line.find(",zero_velocity,") != std::string::npos;
+    ok +=
+        line.find(",ok,") != std::string::npos || line.find(",zero_velocity,") != std::string::npos;
   }
   EXPECT_EQ(rows, 412u);
   EXPECT_GT(ok, 300u);  // a handheld rig: most scans give an estimate

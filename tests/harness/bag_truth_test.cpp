@@ -24,7 +24,8 @@ TEST(BagTruth, LeverArmAndRotationIntoTheRadarFrame) {
 }
 
 TEST(BagTruth, InterpolatesLinearlyAndDropsStampsOutsideTheSpan) {
-  const std::vector<BodyTwist> twists = {{0.0, {0.0, 0.0, 0.0}, {0, 0, 0}}, {1.0, {2.0, 4.0, 0.0}, {0, 0, 0}}};
+  const std::vector<BodyTwist> twists = {{0.0, {0.0, 0.0, 0.0}, {0, 0, 0}},
+                                         {1.0, {2.0, 4.0, 0.0}, {0, 0, 0}}};
   const auto truth = radar_truth_at(twists, SourceOptions{}, {-0.5, 0.25, 1.0, 1.5});
   ASSERT_EQ(truth.size(), 2u);
   EXPECT_DOUBLE_EQ(truth[0].stamp, 0.25);
@@ -39,8 +40,10 @@ TEST(BagTruth, PosesGiveBodyFrameVelocitiesByCentralDifferences) {
   std::vector<BodyPose> poses;
   for (int k = 0; k <= 20; ++k) {
     const double t = 0.05 * k, a = 0.5 * t;
-    poses.push_back({t, {2.0 * std::cos(a), 2.0 * std::sin(a), 0.0},
-                     Eigen::Quaterniond(Eigen::AngleAxisd(a + std::numbers::pi / 2, Eigen::Vector3d::UnitZ()))});
+    poses.push_back({t,
+                     {2.0 * std::cos(a), 2.0 * std::sin(a), 0.0},
+                     Eigen::Quaterniond(
+                         Eigen::AngleAxisd(a + std::numbers::pi / 2, Eigen::Vector3d::UnitZ()))});
   }
   const auto twists = twists_from_poses(poses, "test");
   ASSERT_EQ(twists.size(), poses.size());

@@ -1,12 +1,11 @@
 // C++17: see bag_writer.hpp.
 #include "bag_writer.hpp"
 
-#include <rosbag/bag.h>
-
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include <cstring>
@@ -33,12 +32,19 @@ ros::Time record_of(double stamp) { return ros::Time(stamp == 0.0 ? 1.0 : stamp)
 
 }  // namespace
 
-BagWriter::BagWriter(const std::string& file, Compression compression) : impl_(std::make_unique<Impl>()) {
+BagWriter::BagWriter(const std::string& file, Compression compression)
+    : impl_(std::make_unique<Impl>()) {
   impl_->bag.open(file, rosbag::bagmode::Write);
   switch (compression) {
-    case Compression::none: impl_->bag.setCompression(rosbag::compression::Uncompressed); break;
-    case Compression::bz2: impl_->bag.setCompression(rosbag::compression::BZ2); break;
-    case Compression::lz4: impl_->bag.setCompression(rosbag::compression::LZ4); break;
+    case Compression::none:
+      impl_->bag.setCompression(rosbag::compression::Uncompressed);
+      break;
+    case Compression::bz2:
+      impl_->bag.setCompression(rosbag::compression::BZ2);
+      break;
+    case Compression::lz4:
+      impl_->bag.setCompression(rosbag::compression::LZ4);
+      break;
   }
 }
 
@@ -49,8 +55,8 @@ void BagWriter::close() {
 }
 
 void BagWriter::cloud(const std::string& topic, double header_stamp, double record_time,
-                      const std::vector<std::string>& fields, const std::vector<std::vector<float>>& points,
-                      unsigned point_step) {
+                      const std::vector<std::string>& fields,
+                      const std::vector<std::vector<float>>& points, unsigned point_step) {
   sensor_msgs::PointCloud2 msg;
   msg.header.stamp = time_of(header_stamp);
   msg.header.frame_id = "radar";
@@ -70,7 +76,8 @@ void BagWriter::cloud(const std::string& topic, double header_stamp, double reco
   msg.is_dense = true;
   msg.data.assign(static_cast<std::size_t>(msg.row_step), 0);
   for (std::size_t p = 0; p < points.size(); ++p) {
-    std::memcpy(msg.data.data() + p * msg.point_step, points[p].data(), 4 * std::min(points[p].size(), fields.size()));
+    std::memcpy(msg.data.data() + p * msg.point_step, points[p].data(),
+                4 * std::min(points[p].size(), fields.size()));
   }
   impl_->bag.write(topic, ros::Time(record_time), msg);
 }
@@ -83,8 +90,8 @@ void BagWriter::twist_stamped(const std::string& topic, double stamp, const Eige
   impl_->bag.write(topic, record_of(stamp), msg);
 }
 
-void BagWriter::twist_with_covariance(const std::string& topic, double stamp, const Eigen::Vector3d& v,
-                                      const Eigen::Vector3d& w) {
+void BagWriter::twist_with_covariance(const std::string& topic, double stamp,
+                                      const Eigen::Vector3d& v, const Eigen::Vector3d& w) {
   geometry_msgs::TwistWithCovarianceStamped msg;
   msg.header.stamp = time_of(stamp);
   msg.twist.twist = twist_of(v, w);

@@ -28,11 +28,14 @@ class BagWriter {
   void cloud(const std::string& topic, double header_stamp, double record_time,
              const std::vector<std::string>& fields, const std::vector<std::vector<float>>& points,
              unsigned point_step = 0);
-  void twist_stamped(const std::string& topic, double stamp, const Eigen::Vector3d& v, const Eigen::Vector3d& w);
+  void twist_stamped(const std::string& topic, double stamp, const Eigen::Vector3d& v,
+                     const Eigen::Vector3d& w);
   void twist_with_covariance(const std::string& topic, double stamp, const Eigen::Vector3d& v,
                              const Eigen::Vector3d& w);
-  void odometry(const std::string& topic, double stamp, const Eigen::Vector3d& v, const Eigen::Vector3d& w);
-  void pose(const std::string& topic, double stamp, const Eigen::Vector3d& p, const Eigen::Quaterniond& q);
+  void odometry(const std::string& topic, double stamp, const Eigen::Vector3d& v,
+                const Eigen::Vector3d& w);
+  void pose(const std::string& topic, double stamp, const Eigen::Vector3d& p,
+            const Eigen::Quaterniond& q);
   void close();
 
  private:

@@ -14,7 +14,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_folder(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rave_bin_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("rave_bin_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -26,12 +27,18 @@ void write_scan(const fs::path& file, const Eigen::Vector3d& v, int points, bool
   std::ofstream out(file, std::ios::binary);
   for (int i = 0; i < points; ++i) {
     const double az = -0.8 + 1.6 * i / (points - 1), el = planar ? 0.0 : 0.3 * std::sin(3.0 * i);
-    const Eigen::Vector3d p = (5.0 + i) * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                                          std::sin(el));
+    const Eigen::Vector3d p =
+        (5.0 + i) *
+        Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     const double ego = -p.normalized().dot(v);
     const double moving = i % 4 == 0 ? 2.5 : 0.0;  // every 4th point is on a moving object
-    const float row[7] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), 3.0f,
-                          static_cast<float>(ego + moving), static_cast<float>(moving), 0.01f * i};
+    const float row[7] = {static_cast<float>(p.x()),
+                          static_cast<float>(p.y()),
+                          static_cast<float>(p.z()),
+                          3.0f,
+                          static_cast<float>(ego + moving),
+                          static_cast<float>(moving),
+                          0.01f * i};
     out.write(reinterpret_cast<const char*>(row), sizeof row);
   }
 }
@@ -55,21 +62,25 @@ TEST(BinSource, FolderIsASequenceInFileNameOrderWithTimestampsFile) {
   EXPECT_NEAR((*source->truth())[1].velocity.x(), 2.0, 1e-4);
   EXPECT_NEAR((*source->truth())[1].velocity.y(), 0.1, 1e-4);
   EXPECT_NEAR((*source->truth())[1].velocity.z(), 0.0, 1e-4);
-  EXPECT_NEAR(scans[1].doppler[1], -Eigen::Vector3d(scans[1].x[1], scans[1].y[1], scans[1].z[1]).normalized().dot(
-                                       Eigen::Vector3d(2.0, 0.1, 0.0)),
+  EXPECT_NEAR(scans[1].doppler[1],
+              -Eigen::Vector3d(scans[1].x[1], scans[1].y[1], scans[1].z[1])
+                   .normalized()
+                   .dot(Eigen::Vector3d(2.0, 0.1, 0.0)),
               1e-4);
   fs::remove_all(dir);
 }
 
 TEST(BinSource, WithoutTimestampsScansAreTenHertzAndSayingSo) {
   const fs::path dir = fresh_folder("rate");
-  for (int k = 0; k < 3; ++k) write_scan(dir / ("00000" + std::to_string(k) + ".bin"), {1.0, 0.0, 0.0}, 8);
+  for (int k = 0; k < 3; ++k)
+    write_scan(dir / ("00000" + std::to_string(k) + ".bin"), {1.0, 0.0, 0.0}, 8);
   const auto source = open_source(dir);
   const auto scans = read_all(*source);
   ASSERT_EQ(scans.size(), 3u);
   EXPECT_DOUBLE_EQ(scans[2].stamp, 0.2);
   bool said = false;
-  for (const auto& note : source->notes()) said = said || note.find("k / 10 Hz") != std::string::npos;
+  for (const auto& note : source->notes())
+    said = said || note.find("k / 10 Hz") != std::string::npos;
   EXPECT_TRUE(said);
   fs::remove_all(dir);
 }
@@ -105,7 +116,8 @@ TEST(BinSource, ErrorsNameTheFileAndWhatWasExpected) {
     open_source(dir);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected one stamp per .bin file (2), found 1"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("expected one stamp per .bin file (2), found 1"),
+              std::string::npos)
         << e.what();
   }
   fs::remove_all(dir);

@@ -19,7 +19,8 @@ std::string read(const fs::path& file) {
 }
 
 fs::path setup(const std::string& name, const std::string& experiment) {
-  const fs::path dir = fs::temp_directory_path() / ("rave_experiment_test_" + name + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("rave_experiment_test_" + name + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "exp.toml") << experiment;
@@ -32,7 +33,8 @@ threads = 2
 
 [[pipeline]]
 name = "ransac_ls"
-config = ")") + RAVE_SOURCE_DIR + R"(/configs/default.toml"
+config = ")") + RAVE_SOURCE_DIR +
+                                R"(/configs/default.toml"
 
 [[pipeline]]
 name = "ransac_ls_nofilter"
@@ -55,8 +57,9 @@ title = "Filter on / off"
 
 TEST(ExperimentCli, WritesResultsTablesAndEstimatesPerRun) {
   const fs::path dir = setup("ok", kExperiment);
-  const std::string command = std::string(RAVE_EXECUTABLE) + " experiment " + (dir / "exp.toml").string() +
-                              " --out " + (dir / "out").string() + " 2> " + (dir / "stderr.txt").string();
+  const std::string command = std::string(RAVE_EXECUTABLE) + " experiment " +
+                              (dir / "exp.toml").string() + " --out " + (dir / "out").string() +
+                              " 2> " + (dir / "stderr.txt").string();
   ASSERT_EQ(std::system(command.c_str()), 0) << read(dir / "stderr.txt");
   const std::string csv = read(dir / "out/results.csv");
   std::size_t lines = 0;
@@ -79,8 +82,9 @@ TEST(ExperimentCli, WritesResultsTablesAndEstimatesPerRun) {
 TEST(ExperimentCli, ThreadCountDoesNotChangeResults) {
   const fs::path dir = setup("threads", kExperiment);
   for (const char* threads : {"1", "2"}) {
-    const std::string command = std::string(RAVE_EXECUTABLE) + " experiment " + (dir / "exp.toml").string() +
-                                " --threads " + threads + " --out " + (dir / threads).string() + " 2> /dev/null";
+    const std::string command = std::string(RAVE_EXECUTABLE) + " experiment " +
+                                (dir / "exp.toml").string() + " --threads " + threads + " --out " +
+                                (dir / threads).string() + " 2> /dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0);
   }
   EXPECT_EQ(read(dir / "1/estimates/ransac_ls__urban.csv").substr(0, 200).size(), 200u);
@@ -97,12 +101,15 @@ TEST(ExperimentCli, ThreadCountDoesNotChangeResults) {
 }
 
 TEST(ExperimentCli, BadExperimentFileNamesLineAndKey) {
-  const fs::path dir = setup("bad", "[[pipeline]]\nname = \"a\"\nconfig = \"x.toml\"\ncolour = 3\n");
-  const std::string command = std::string(RAVE_EXECUTABLE) + " experiment " + (dir / "exp.toml").string() +
-                              " --out " + (dir / "out").string() + " 2> " + (dir / "stderr.txt").string();
+  const fs::path dir =
+      setup("bad", "[[pipeline]]\nname = \"a\"\nconfig = \"x.toml\"\ncolour = 3\n");
+  const std::string command = std::string(RAVE_EXECUTABLE) + " experiment " +
+                              (dir / "exp.toml").string() + " --out " + (dir / "out").string() +
+                              " 2> " + (dir / "stderr.txt").string();
   EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 1);
   const std::string message = read(dir / "stderr.txt");
-  EXPECT_NE(message.find("exp.toml:4: [[pipeline]] 1: unknown key 'colour'"), std::string::npos) << message;
+  EXPECT_NE(message.find("exp.toml:4: [[pipeline]] 1: unknown key 'colour'"), std::string::npos)
+      << message;
   fs::remove_all(dir);
 }
 

@@ -37,7 +37,8 @@ TEST(SyntheticSource, InliersFitTheTruthWithinTheNoise) {
     const Eigen::Vector3d v = (*source->truth())[k].velocity;
     for (std::size_t i = 0; i < scans[k].size(); ++i) {
       if (scans[k].label[i] != 1) continue;
-      const Eigen::Vector3d r = Eigen::Vector3d(scans[k].x[i], scans[k].y[i], scans[k].z[i]).normalized();
+      const Eigen::Vector3d r =
+          Eigen::Vector3d(scans[k].x[i], scans[k].y[i], scans[k].z[i]).normalized();
       EXPECT_NEAR(scans[k].doppler[i], -r.dot(v), 0.08 * 6);  // 6 sigma of the scenario's noise
     }
   }
@@ -75,7 +76,8 @@ TEST(SyntheticSource, CrowdMoverDominatesTheLastQuarterOfEachHundredScans) {
 }
 
 TEST(SyntheticSource, KeysOverrideTheScenario) {
-  const auto scans = read_all(*open_source("synthetic:vehicle_urban_3d:scans=2,detections=50,outliers=0"));
+  const auto scans =
+      read_all(*open_source("synthetic:vehicle_urban_3d:scans=2,detections=50,outliers=0"));
   ASSERT_EQ(scans.size(), 2u);
   EXPECT_EQ(scans[0].size(), 50u);
   for (int8_t l : scans[0].label) EXPECT_EQ(l, 1);
@@ -90,12 +92,15 @@ TEST(SyntheticSource, BadSpecsNameTheProblem) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message("synthetic:mars_rover").find("unknown synthetic scenario 'mars_rover', expected one of "
-                                                 "handheld_indoor_3d"),
+  EXPECT_NE(message("synthetic:mars_rover")
+                .find("unknown synthetic scenario 'mars_rover', expected one of "
+                      "handheld_indoor_3d"),
             std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:speed=3").find("unknown key 'speed'"), std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:scans=x").find("key 'scans': expected a number, found 'x'"),
+  EXPECT_NE(message("synthetic:automotive_2d:speed=3").find("unknown key 'speed'"),
             std::string::npos);
+  EXPECT_NE(
+      message("synthetic:automotive_2d:scans=x").find("key 'scans': expected a number, found 'x'"),
+      std::string::npos);
   EXPECT_NE(message("synthetic:automotive_2d:outliers=1.5").find("expected a fraction in [0, 1)"),
             std::string::npos);
   EXPECT_NE(message("synthetic:automotive_2d:scans").find("expected key=value"), std::string::npos);

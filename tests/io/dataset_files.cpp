@@ -12,7 +12,8 @@
 namespace rave::test {
 
 fs::path fresh_folder(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rave_io_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("rave_io_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -76,7 +77,8 @@ class PackedTable {
     }
     const hsize_t rows[1] = {row_ == 0 ? 0 : data_.size() / row_};
     const hid_t space = H5Screate_simple(1, rows, nullptr);
-    const hid_t dataset = H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t dataset =
+        H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (dataset < 0) throw std::runtime_error("test HDF5: cannot create " + std::string(name));
     if (rows[0] > 0) H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data_.data());
     H5Dclose(dataset);
@@ -98,12 +100,15 @@ hid_t string_type(std::size_t size) {
 
 PackedTable::Member float_member(const std::string& name, const RadarScenesFiles& f) {
   if (name == f.string_member) return {name, string_type(8), 8};
-  return f.float32 ? PackedTable::Member{name, H5T_IEEE_F32LE, 4} : PackedTable::Member{name, H5T_IEEE_F64LE, 8};
+  return f.float32 ? PackedTable::Member{name, H5T_IEEE_F32LE, 4}
+                   : PackedTable::Member{name, H5T_IEEE_F64LE, 8};
 }
 
 PackedTable detection_table(const RadarScenesFiles& f) {
-  std::vector<PackedTable::Member> members = {{"timestamp", H5T_STD_U64LE, 8}, {"sensor_id", H5T_STD_U8LE, 1}};
-  for (const char* name : {"range_sc", "azimuth_sc", "rcs", "vr", "vr_compensated", "x_cc", "y_cc", "x_seq", "y_seq"}) {
+  std::vector<PackedTable::Member> members = {{"timestamp", H5T_STD_U64LE, 8},
+                                              {"sensor_id", H5T_STD_U8LE, 1}};
+  for (const char* name : {"range_sc", "azimuth_sc", "rcs", "vr", "vr_compensated", "x_cc", "y_cc",
+                           "x_seq", "y_seq"}) {
     members.push_back(float_member(name, f));
   }
   members.push_back({"uuid", string_type(16), 16});
@@ -111,8 +116,20 @@ PackedTable detection_table(const RadarScenesFiles& f) {
   members.push_back({"label_id", H5T_STD_U8LE, 1});
   PackedTable table(members);
   for (const RsDetection& d : f.detections) {
-    const double values[] = {static_cast<double>(d.timestamp), static_cast<double>(d.sensor), d.range, d.azimuth,
-                             d.rcs, d.vr, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, static_cast<double>(d.label_id)};
+    const double values[] = {static_cast<double>(d.timestamp),
+                             static_cast<double>(d.sensor),
+                             d.range,
+                             d.azimuth,
+                             d.rcs,
+                             d.vr,
+                             0.0,
+                             0.0,
+                             0.0,
+                             0.0,
+                             0.0,
+                             0.0,
+                             0.0,
+                             static_cast<double>(d.label_id)};
     for (std::size_t k = 0; k < table.members().size(); ++k) {
       const auto& m = table.members()[k];
       if (m.name == "timestamp") {
@@ -129,7 +146,8 @@ PackedTable detection_table(const RadarScenesFiles& f) {
 
 PackedTable odometry_table(const RadarScenesFiles& f) {
   std::vector<PackedTable::Member> members = {{"timestamp", H5T_STD_U64LE, 8}};
-  for (const char* name : {"x_seq", "y_seq", "yaw_seq", "vx", "yaw_rate"}) members.push_back(float_member(name, f));
+  for (const char* name : {"x_seq", "y_seq", "yaw_seq", "vx", "yaw_rate"})
+    members.push_back(float_member(name, f));
   PackedTable table(members);
   for (const RsOdometry& o : f.odometry) {
     table.put(static_cast<uint64_t>(o.timestamp));
@@ -153,7 +171,8 @@ std::string quaternion_of_yaw(double yaw) {
 
 void add_scene(RadarScenesFiles& files, int64_t timestamp, int sensor,
                const std::vector<RsDetection>& detections) {
-  RsScene scene{timestamp, sensor, files.detections.size(), files.detections.size() + detections.size()};
+  RsScene scene{timestamp, sensor, files.detections.size(),
+                files.detections.size() + detections.size()};
   for (RsDetection d : detections) {
     d.timestamp = timestamp;
     d.sensor = sensor;
@@ -164,27 +183,31 @@ void add_scene(RadarScenesFiles& files, int64_t timestamp, int sensor,
 
 void write_radarscenes(const RadarScenesFiles& f, const fs::path& sequence_dir) {
   fs::create_directories(sequence_dir);
-  const hid_t file = H5Fcreate((sequence_dir / "radar_data.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t file =
+      H5Fcreate((sequence_dir / "radar_data.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f.omit_table != "radar_data") detection_table(f).write(file, "radar_data");
   if (f.omit_table != "odometry") odometry_table(f).write(file, "odometry");
   H5Fclose(file);
-  std::string scenes = "{\"sequence_name\": \"" + f.sequence_name + "\", \"category\": \"train\", " +
-                       "\"first_timestamp\": " + std::to_string(f.first_timestamp) + ", \"last_timestamp\": " +
-                       std::to_string(f.scenes.empty() ? 0 : f.scenes.back().timestamp) + ", \"scenes\": {";
+  std::string scenes =
+      "{\"sequence_name\": \"" + f.sequence_name + "\", \"category\": \"train\", " +
+      "\"first_timestamp\": " + std::to_string(f.first_timestamp) +
+      ", \"last_timestamp\": " + std::to_string(f.scenes.empty() ? 0 : f.scenes.back().timestamp) +
+      ", \"scenes\": {";
   for (std::size_t k = 0; k < f.scenes.size(); ++k) {
     const RsScene& s = f.scenes[k];
-    scenes += std::string(k ? ", " : "") + "\"" + std::to_string(s.timestamp) + "\": {\"sensor_id\": " +
-              std::to_string(s.sensor) + ", \"timestamp\": " + std::to_string(s.timestamp) +
-              ", \"radar_indices\": [" + std::to_string(s.begin) + ", " + std::to_string(s.end) +
+    scenes += std::string(k ? ", " : "") + "\"" + std::to_string(s.timestamp) +
+              "\": {\"sensor_id\": " + std::to_string(s.sensor) +
+              ", \"timestamp\": " + std::to_string(s.timestamp) + ", \"radar_indices\": [" +
+              std::to_string(s.begin) + ", " + std::to_string(s.end) +
               "], \"odometry_index\": 0, \"image_name\": \"x.jpg\"}";
   }
   write_file(sequence_dir / "scenes.json", scenes + "}}\n");
   std::string sensors = "{";
   for (std::size_t k = 0; k < f.sensors.size(); ++k) {
     const RsSensor& s = f.sensors[k];
-    sensors += std::string(k ? ", " : "") + "\"radar_" + std::to_string(s.id) + "\": {\"id\": " +
-               std::to_string(s.id) + ", \"x\": " + number(s.x) + ", \"y\": " + number(s.y) +
-               ", \"yaw\": " + number(s.yaw) + "}";
+    sensors += std::string(k ? ", " : "") + "\"radar_" + std::to_string(s.id) +
+               "\": {\"id\": " + std::to_string(s.id) + ", \"x\": " + number(s.x) +
+               ", \"y\": " + number(s.y) + ", \"yaw\": " + number(s.yaw) + "}";
   }
   write_file(sequence_dir.parent_path() / "sensors.json", sensors + "}\n");
 }
@@ -192,10 +215,11 @@ void write_radarscenes(const RadarScenesFiles& f, const fs::path& sequence_dir) 
 std::string pcd_bytes(const std::vector<NsPoint>& points, bool float64) {
   const char* f = float64 ? "8" : "4";
   std::string text = std::string("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n") +
-                     "FIELDS x y z dyn_prop id rcs vx vy vx_comp vy_comp\n" +
-                     "SIZE " + f + " " + f + " " + f + " 1 2 " + f + " " + f + " " + f + " " + f + " " + f + "\n" +
+                     "FIELDS x y z dyn_prop id rcs vx vy vx_comp vy_comp\n" + "SIZE " + f + " " +
+                     f + " " + f + " 1 2 " + f + " " + f + " " + f + " " + f + " " + f + "\n" +
                      "TYPE F F F I I F F F F F\nCOUNT 1 1 1 1 1 1 1 1 1 1\nWIDTH " +
-                     std::to_string(points.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+                     std::to_string(points.size()) +
+                     "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
                      std::to_string(points.size()) + "\nDATA binary\n";
   const auto put_float = [&](double v) {
     if (float64) {
@@ -225,25 +249,34 @@ std::string pcd_bytes(const std::vector<NsPoint>& points, bool float64) {
 void write_nuscenes(const NuScenesFiles& f, const fs::path& dataroot) {
   const fs::path version = dataroot / "v1.0-mini";
   fs::create_directories(version);
-  write_file(version / "scene.json", "[{\"token\": \"scene0\", \"log_token\": \"log0\", \"nbr_samples\": 2, "
-             "\"first_sample_token\": \"sample0\", \"last_sample_token\": \"sample1\", \"name\": \"" +
-             f.scene + "\", \"description\": \"test\"}, {\"token\": \"other\", \"name\": \"scene-9999\", "
-             "\"first_sample_token\": \"sampleX\", \"last_sample_token\": \"sampleX\"}]\n");
-  write_file(version / "sample.json", "[{\"token\": \"sample0\", \"timestamp\": " +
-             std::to_string(f.first_sample_timestamp) + ", \"prev\": \"\", \"next\": \"sample1\", "
-             "\"scene_token\": \"scene0\"}, {\"token\": \"sample1\", \"timestamp\": " +
-             std::to_string(f.first_sample_timestamp + 500000) + ", \"prev\": \"sample0\", \"next\": \"\", "
-             "\"scene_token\": \"scene0\"}, {\"token\": \"sampleX\", \"timestamp\": 1, \"scene_token\": \"other\"}]\n");
+  write_file(
+      version / "scene.json",
+      "[{\"token\": \"scene0\", \"log_token\": \"log0\", \"nbr_samples\": 2, "
+      "\"first_sample_token\": \"sample0\", \"last_sample_token\": \"sample1\", \"name\": \"" +
+          f.scene +
+          "\", \"description\": \"test\"}, {\"token\": \"other\", \"name\": \"scene-9999\", "
+          "\"first_sample_token\": \"sampleX\", \"last_sample_token\": \"sampleX\"}]\n");
+  write_file(
+      version / "sample.json",
+      "[{\"token\": \"sample0\", \"timestamp\": " + std::to_string(f.first_sample_timestamp) +
+          ", \"prev\": \"\", \"next\": \"sample1\", "
+          "\"scene_token\": \"scene0\"}, {\"token\": \"sample1\", \"timestamp\": " +
+          std::to_string(f.first_sample_timestamp + 500000) +
+          ", \"prev\": \"sample0\", \"next\": \"\", "
+          "\"scene_token\": \"scene0\"}, {\"token\": \"sampleX\", \"timestamp\": 1, "
+          "\"scene_token\": \"other\"}]\n");
   std::string sensors = "[", calibrated = "[";
   for (std::size_t k = 0; k < f.mountings.size(); ++k) {
     const auto& [channel, m] = f.mountings[k];
-    sensors += std::string(k ? ", " : "") + "{\"token\": \"sensor_" + channel + "\", \"channel\": \"" + channel +
-               "\", \"modality\": \"radar\"}";
-    calibrated += std::string(k ? ", " : "") + "{\"token\": \"calib_" + channel + "\", \"sensor_token\": \"sensor_" +
-                  channel + "\", \"translation\": [" + number(m.x) + ", " + number(m.y) + ", " + number(m.z) +
+    sensors += std::string(k ? ", " : "") + "{\"token\": \"sensor_" + channel +
+               "\", \"channel\": \"" + channel + "\", \"modality\": \"radar\"}";
+    calibrated += std::string(k ? ", " : "") + "{\"token\": \"calib_" + channel +
+                  "\", \"sensor_token\": \"sensor_" + channel + "\", \"translation\": [" +
+                  number(m.x) + ", " + number(m.y) + ", " + number(m.z) +
                   "], \"rotation\": " + quaternion_of_yaw(m.yaw) + ", \"camera_intrinsic\": []}";
   }
-  sensors += ", {\"token\": \"sensor_lidar\", \"channel\": \"LIDAR_TOP\", \"modality\": \"lidar\"}]\n";
+  sensors +=
+      ", {\"token\": \"sensor_lidar\", \"channel\": \"LIDAR_TOP\", \"modality\": \"lidar\"}]\n";
   write_file(version / "sensor.json", sensors);
   write_file(version / "calibrated_sensor.json", calibrated + "]\n");
   std::string data = "[", ego = "[";
@@ -253,12 +286,15 @@ void write_nuscenes(const NuScenesFiles& f, const fs::path& dataroot) {
     const std::string filename = "sweeps/" + s.channel + "/" + token + ".pcd";
     const bool second_half = s.timestamp >= f.first_sample_timestamp + 250000;
     data += std::string(k ? ", " : "") + "{\"token\": \"" + token + "\", \"sample_token\": \"" +
-            (second_half ? "sample1" : "sample0") + "\", \"ego_pose_token\": \"ego" + std::to_string(k) +
-            "\", \"calibrated_sensor_token\": \"calib_" + s.channel + "\", \"timestamp\": " +
-            std::to_string(s.timestamp) + ", \"fileformat\": \"pcd\", \"is_key_frame\": false, \"height\": 0, "
-            "\"width\": 0, \"filename\": \"" + filename + "\", \"prev\": \"\", \"next\": \"\"}";
-    ego += std::string(k ? ", " : "") + "{\"token\": \"ego" + std::to_string(k) + "\", \"timestamp\": " +
-           std::to_string(s.timestamp) + ", \"rotation\": " + quaternion_of_yaw(s.ego_yaw) + ", \"translation\": [" +
+            (second_half ? "sample1" : "sample0") + "\", \"ego_pose_token\": \"ego" +
+            std::to_string(k) + "\", \"calibrated_sensor_token\": \"calib_" + s.channel +
+            "\", \"timestamp\": " + std::to_string(s.timestamp) +
+            ", \"fileformat\": \"pcd\", \"is_key_frame\": false, \"height\": 0, "
+            "\"width\": 0, \"filename\": \"" +
+            filename + "\", \"prev\": \"\", \"next\": \"\"}";
+    ego += std::string(k ? ", " : "") + "{\"token\": \"ego" + std::to_string(k) +
+           "\", \"timestamp\": " + std::to_string(s.timestamp) +
+           ", \"rotation\": " + quaternion_of_yaw(s.ego_yaw) + ", \"translation\": [" +
            number(s.ego_x) + ", " + number(s.ego_y) + ", 0.0]}";
     write_file(dataroot / filename, pcd_bytes(s.points, f.float64_pcd));
   }
@@ -268,9 +304,11 @@ void write_nuscenes(const NuScenesFiles& f, const fs::path& dataroot) {
     std::string pose = "[";
     for (std::size_t k = 0; k < f.can_pose.size(); ++k) {
       const NsCanPose& p = f.can_pose[k];
-      pose += std::string(k ? ", " : "") + "{\"utime\": " + std::to_string(p.utime) + ", \"pos\": [" + number(p.x) +
-              ", " + number(p.y) + ", 0.0], \"orientation\": " + quaternion_of_yaw(p.yaw) + ", \"vel\": [" +
-              number(p.v) + ", 0.0, 0.0], \"accel\": [0.0, 0.0, 9.8], \"rotation_rate\": [0.0, 0.0, " +
+      pose += std::string(k ? ", " : "") + "{\"utime\": " + std::to_string(p.utime) +
+              ", \"pos\": [" + number(p.x) + ", " + number(p.y) +
+              ", 0.0], \"orientation\": " + quaternion_of_yaw(p.yaw) + ", \"vel\": [" +
+              number(p.v) +
+              ", 0.0, 0.0], \"accel\": [0.0, 0.0, 9.8], \"rotation_rate\": [0.0, 0.0, " +
               number(p.yaw_rate) + "]}";
     }
     write_file(dataroot / "can_bus" / (f.scene + "_pose.json"), pose + "]\n");
@@ -279,8 +317,9 @@ void write_nuscenes(const NuScenesFiles& f, const fs::path& dataroot) {
     std::string imu = "[";
     for (std::size_t k = 0; k < f.imu.size(); ++k) {
       const NsImu& s = f.imu[k];
-      imu += std::string(k ? ", " : "") + "{\"utime\": " + std::to_string(s.utime) + ", \"linear_accel\": [" +
-             number(s.ax) + ", " + number(s.ay) + ", 9.8], \"q\": [1.0, 0.0, 0.0, 0.0], \"rotation_rate\": [0.0, 0.0, " +
+      imu += std::string(k ? ", " : "") + "{\"utime\": " + std::to_string(s.utime) +
+             ", \"linear_accel\": [" + number(s.ax) + ", " + number(s.ay) +
+             ", 9.8], \"q\": [1.0, 0.0, 0.0, 0.0], \"rotation_rate\": [0.0, 0.0, " +
              number(s.gyro_z) + "]}";
     }
     write_file(dataroot / "can_bus" / (f.scene + "_ms_imu.json"), imu + "]\n");
@@ -304,8 +343,8 @@ CanonicalRig read_canonical_rig(const fs::path& radars_toml) {
   for (const toml::node& node : *table["radar"].as_array()) {
     const toml::table& r = *node.as_table();
     io::RigRadar radar;
-    radar.mounting = {*r["name"].value<std::string>(), *r["x"].value<double>(), *r["y"].value<double>(),
-                      *r["z"].value<double>(), *r["yaw"].value<double>()};
+    radar.mounting = {*r["name"].value<std::string>(), *r["x"].value<double>(),
+                      *r["y"].value<double>(), *r["z"].value<double>(), *r["yaw"].value<double>()};
     const fs::path folder = radars_toml.parent_path() / *r["folder"].value<std::string>();
     const auto source = io::open_source(folder);
     radar.scans = io::read_all(*source);
@@ -317,7 +356,8 @@ CanonicalRig read_canonical_rig(const fs::path& radars_toml) {
   std::getline(in, line);
   while (std::getline(in, line)) {
     io::VehicleSample s;
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &s.stamp, &s.x, &s.y, &s.yaw, &s.v, &s.yaw_rate) == 6) {
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &s.stamp, &s.x, &s.y, &s.yaw, &s.v,
+                    &s.yaw_rate) == 6) {
       out.rig.vehicle.push_back(s);
     }
   }
@@ -330,7 +370,8 @@ int64_t micros(double stamp, int64_t start) { return start + std::llround(stamp 
 
 // The scan of `radar` at `stamp`, or nullptr when that scan had no detections.
 const Scan* scan_at(const io::RigRadar& radar, double stamp) {
-  const auto it = std::find_if(radar.scans.begin(), radar.scans.end(), [&](const Scan& s) { return s.stamp == stamp; });
+  const auto it = std::find_if(radar.scans.begin(), radar.scans.end(),
+                               [&](const Scan& s) { return s.stamp == stamp; });
   return it == radar.scans.end() ? nullptr : &*it;
 }
 
@@ -345,15 +386,17 @@ RadarScenesFiles radarscenes_from(const io::Rig& rig, int64_t start, bool float3
   for (const io::RigRadar& radar : rig.radars) {
     const int id = std::stoi(radar.mounting.name.substr(5));  // radarN
     f.sensors.push_back({id, radar.mounting.x, radar.mounting.y, radar.mounting.yaw});
-    for (const TruthSample& t : radar.truth) scenes.insert({micros(t.stamp, start), {id, scan_at(radar, t.stamp)}});
+    for (const TruthSample& t : radar.truth)
+      scenes.insert({micros(t.stamp, start), {id, scan_at(radar, t.stamp)}});
   }
   for (const auto& [timestamp, scene] : scenes) {
     std::vector<RsDetection> detections;
     if (scene.second != nullptr) {
       const Scan& s = *scene.second;
       for (std::size_t i = 0; i < s.size(); ++i) {
-        detections.push_back({0, scene.first, std::hypot(s.x[i], s.y[i]), std::atan2(s.y[i], s.x[i]), 0.0,
-                              s.doppler[i], s.label[i] == 1 ? 11 : 0});
+        detections.push_back({0, scene.first, std::hypot(s.x[i], s.y[i]),
+                              std::atan2(s.y[i], s.x[i]), 0.0, s.doppler[i],
+                              s.label[i] == 1 ? 11 : 0});
       }
     }
     add_scene(f, timestamp, scene.first, detections);
@@ -365,8 +408,10 @@ RadarScenesFiles radarscenes_from(const io::Rig& rig, int64_t start, bool float3
 }
 
 NuScenesFiles nuscenes_from(const io::Rig& rig, int64_t start, bool float64_pcd) {
-  const std::map<std::string, std::string> channels = {{"front", "RADAR_FRONT"}, {"left", "RADAR_FRONT_LEFT"},
-                                                       {"right", "RADAR_FRONT_RIGHT"}, {"rear_left", "RADAR_BACK_LEFT"},
+  const std::map<std::string, std::string> channels = {{"front", "RADAR_FRONT"},
+                                                       {"left", "RADAR_FRONT_LEFT"},
+                                                       {"right", "RADAR_FRONT_RIGHT"},
+                                                       {"rear_left", "RADAR_BACK_LEFT"},
                                                        {"rear_right", "RADAR_BACK_RIGHT"}};
   NuScenesFiles f;
   f.scene = "scene-0061";
@@ -382,8 +427,8 @@ NuScenesFiles nuscenes_from(const io::Rig& rig, int64_t start, bool float64_pcd)
       if (const Scan* s = scan_at(radar, t.stamp)) {
         for (std::size_t i = 0; i < s->size(); ++i) {
           const double r = std::hypot(s->x[i], s->y[i]);
-          sweep.points.push_back({s->x[i], s->y[i], s->doppler[i] * s->x[i] / r, s->doppler[i] * s->y[i] / r, 0.0,
-                                  s->label[i] == 1 ? 1 : 0});
+          sweep.points.push_back({s->x[i], s->y[i], s->doppler[i] * s->x[i] / r,
+                                  s->doppler[i] * s->y[i] / r, 0.0, s->label[i] == 1 ? 1 : 0});
         }
       }
       f.sweeps.push_back(sweep);

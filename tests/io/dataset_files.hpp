@@ -44,9 +44,9 @@ struct RadarScenesFiles {
   std::vector<RsOdometry> odometry;
   std::vector<RsScene> scenes;
   std::vector<RsSensor> sensors;
-  bool float32 = true;            // the distribution's float members; false: float64
-  std::string omit_table;         // "radar_data" or "odometry": leave that table out
-  std::string string_member;      // write this radar_data member as a string
+  bool float32 = true;        // the distribution's float members; false: float64
+  std::string omit_table;     // "radar_data" or "odometry": leave that table out
+  std::string string_member;  // write this radar_data member as a string
 };
 // Appends a scene (its detections at `timestamp`) to `files`.
 void add_scene(RadarScenesFiles& files, int64_t timestamp, int sensor,
@@ -78,7 +78,7 @@ struct NuScenesFiles {
   int64_t first_sample_timestamp = 0;
   std::vector<NsSweep> sweeps;
   std::vector<std::pair<std::string, io::RadarMounting>> mountings;  // channel -> mounting
-  std::vector<NsCanPose> can_pose;  // empty: no CAN bus expansion
+  std::vector<NsCanPose> can_pose;                                   // empty: no CAN bus expansion
   std::vector<NsImu> imu;
   bool float64_pcd = false;  // the data set's PCDs are float32
 };

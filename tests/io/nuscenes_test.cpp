@@ -48,7 +48,8 @@ NuScenesFiles small_scene() {
       s.channel = channel;
       s.timestamp = kStart + 75'000 * k + (channel == "RADAR_FRONT" ? 10'000 : 40'000);
       pose_at(static_cast<double>(s.timestamp - kStart) / 1e6, s.ego_x, s.ego_y, s.ego_yaw);
-      s.points = (k == 5 && channel == "RADAR_FRONT_LEFT") ? std::vector<NsPoint>{} : static_points(m, 6);
+      s.points =
+          (k == 5 && channel == "RADAR_FRONT_LEFT") ? std::vector<NsPoint>{} : static_points(m, 6);
       f.sweeps.push_back(s);
     }
   }
@@ -122,7 +123,8 @@ TEST(NuScenes, AMissingTableNamesTheFile) {
   const fs::path root = fresh_folder("ns_no_table");
   write_nuscenes(small_scene(), root);
   fs::remove(root / "v1.0-mini" / "sample_data.json");
-  EXPECT_NE(error_of(root).find("sample_data.json: cannot open the file"), std::string::npos) << error_of(root);
+  EXPECT_NE(error_of(root).find("sample_data.json: cannot open the file"), std::string::npos)
+      << error_of(root);
   fs::remove_all(root);
 }
 
@@ -156,9 +158,10 @@ TEST(NuScenes, ASampleDataRowPointingAtAMissingFileNamesTheRowAndTheFile) {
   const fs::path root = fresh_folder("ns_missing_pcd");
   write_nuscenes(small_scene(), root);
   fs::remove(root / "sweeps" / "RADAR_FRONT" / "sd6.pcd");
-  EXPECT_NE(error_of(root).find("sample_data.json: record 6 (token 'sd6'): key 'filename': expected an "
-                                "existing PCD file, found"),
-            std::string::npos)
+  EXPECT_NE(
+      error_of(root).find("sample_data.json: record 6 (token 'sd6'): key 'filename': expected an "
+                          "existing PCD file, found"),
+      std::string::npos)
       << error_of(root);
   fs::remove_all(root);
 }
@@ -170,8 +173,9 @@ TEST(NuScenes, AnUnknownSceneOrChannelIsRefusedWithTheChoices) {
     io::open_source("nuscenes:" + root.string() + ":scene-0042:front");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected a scene named 'scene-0042' in scene.json, found none (e.g. "
-                                         "scene-0001, scene-9999)"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "expected a scene named 'scene-0042' in scene.json, found none (e.g. "
+                  "scene-0001, scene-9999)"),
               std::string::npos)
         << e.what();
   }

@@ -24,9 +24,13 @@ RadarScenesFiles small_sequence(bool float32) {
   }
   for (int k = 0; k < 4; ++k) {
     const int64_t t = kStart + 75'000 * k + 5'000;
-    add_scene(f, t, 1, {{0, 1, 10.0 + k, 0.1, 5.0, -9.0, 11}, {0, 1, 20.0, -0.3, 3.0, -8.5, 11},
-                         {0, 1, 15.0, 0.5, 10.0, 2.0, 0}});
-    add_scene(f, t + 30'000, 2, k == 1 ? std::vector<RsDetection>{} : std::vector<RsDetection>{{0, 2, 8.0, 0.2, 1.0, -7.0, 11}});
+    add_scene(f, t, 1,
+              {{0, 1, 10.0 + k, 0.1, 5.0, -9.0, 11},
+               {0, 1, 20.0, -0.3, 3.0, -8.5, 11},
+               {0, 1, 15.0, 0.5, 10.0, 2.0, 0}});
+    add_scene(f, t + 30'000, 2,
+              k == 1 ? std::vector<RsDetection>{}
+                     : std::vector<RsDetection>{{0, 2, 8.0, 0.2, 1.0, -7.0, 11}});
   }
   return f;
 }
@@ -47,10 +51,12 @@ TEST(RadarScenes, ScansAreInTheSensorFrameWithDopplerLabelsAndTruthFromTheOdomet
   ASSERT_NE(source->truth(), nullptr);
   ASSERT_EQ(source->truth()->size(), 4u);
   // Scan 1 at 80 ms: the nearest odometry row is k = 4 (80 ms): v = 10.4, w = 0.2.
-  const Eigen::Vector3d expected = io::radar_velocity({"radar1", 3.663, -0.873, 0.0, -1.484}, 10.4, 0.2);
+  const Eigen::Vector3d expected =
+      io::radar_velocity({"radar1", 3.663, -0.873, 0.0, -1.484}, 10.4, 0.2);
   EXPECT_NEAR(((*source->truth())[1].velocity - expected).norm(), 0.0, 1e-12);
   // v_radar = R(-yaw)(v - w y, w x): radar 1 looks right, so it moves mostly along its +y.
-  EXPECT_NEAR(expected.y(), std::sin(1.484) * (10.4 + 0.2 * 0.873) + std::cos(1.484) * 0.2 * 3.663, 1e-12);
+  EXPECT_NEAR(expected.y(), std::sin(1.484) * (10.4 + 0.2 * 0.873) + std::cos(1.484) * 0.2 * 3.663,
+              1e-12);
   fs::remove_all(dir.parent_path());
 }
 
@@ -95,7 +101,8 @@ TEST(RadarScenes, AMissingTableNamesTheFileAndTheTable) {
   f.omit_table = "odometry";
   write_radarscenes(f, dir);
   const std::string message = error_of(dir);
-  EXPECT_NE(message.find("radar_data.h5: table 'odometry': expected this dataset, found none"), std::string::npos)
+  EXPECT_NE(message.find("radar_data.h5: table 'odometry': expected this dataset, found none"),
+            std::string::npos)
       << message;
   fs::remove_all(dir.parent_path());
 }
@@ -106,8 +113,9 @@ TEST(RadarScenes, AMemberOfTheWrongTypeNamesTheMember) {
   f.string_member = "vr";
   write_radarscenes(f, dir);
   const std::string message = error_of(dir);
-  EXPECT_NE(message.find("table 'radar_data': member 'vr': expected an integer or float, found a string"),
-            std::string::npos)
+  EXPECT_NE(
+      message.find("table 'radar_data': member 'vr': expected an integer or float, found a string"),
+      std::string::npos)
       << message;
   fs::remove_all(dir.parent_path());
 }
@@ -118,7 +126,8 @@ TEST(RadarScenes, SceneRowsOutsideTheTableAreRefusedNamingTheKey) {
   f.scenes.back().end = 1000;
   write_radarscenes(f, dir);
   const std::string message = error_of(dir);
-  EXPECT_NE(message.find("key 'radar_indices': expected rows within the"), std::string::npos) << message;
+  EXPECT_NE(message.find("key 'radar_indices': expected rows within the"), std::string::npos)
+      << message;
   fs::remove_all(dir.parent_path());
 }
 
@@ -131,8 +140,9 @@ TEST(RadarScenes, SceneRowsOfAnotherSensorAreRefused) {
     io::read_radarscenes_sequence(dir);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("table 'radar_data': row 0: expected a detection of the scene"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("table 'radar_data': row 0: expected a detection of the scene"),
+        std::string::npos)
         << e.what();
   }
   fs::remove_all(dir.parent_path());
@@ -142,14 +152,17 @@ TEST(RadarScenes, DamagedJsonAndHdf5FilesGetClearErrors) {
   const fs::path dir = fresh_folder("rs_damaged") / "sequence_1";
   write_radarscenes(small_sequence(true), dir);
   write_file(dir / "scenes.json", "{\"first_timestamp\": \"soon\", \"scenes\": {}}");
-  EXPECT_NE(error_of(dir).find("scenes.json: key 'first_timestamp': expected an integer, found the string"),
+  EXPECT_NE(error_of(dir).find(
+                "scenes.json: key 'first_timestamp': expected an integer, found the string"),
             std::string::npos)
       << error_of(dir);
   write_file(dir / "scenes.json", "{\"first_timestamp\": 1, \"scenes\": {");
-  EXPECT_NE(error_of(dir).find("scenes.json: expected JSON, found a parse error"), std::string::npos);
+  EXPECT_NE(error_of(dir).find("scenes.json: expected JSON, found a parse error"),
+            std::string::npos);
   write_radarscenes(small_sequence(true), dir);
   write_file(dir / "radar_data.h5", "not an HDF5 file at all");
-  EXPECT_NE(error_of(dir).find("radar_data.h5: expected an HDF5 file"), std::string::npos) << error_of(dir);
+  EXPECT_NE(error_of(dir).find("radar_data.h5: expected an HDF5 file"), std::string::npos)
+      << error_of(dir);
   fs::remove(dir.parent_path() / "sensors.json");
   EXPECT_NE(error_of(dir).find("expected sensors.json"), std::string::npos) << error_of(dir);
   fs::remove_all(dir.parent_path());
@@ -161,15 +174,17 @@ TEST(RadarScenes, SpecsNameOneRadarOrTheRig) {
   EXPECT_EQ(io::parse_radarscenes_spec("radarscenes:/d/sequence_1").sequence, "/d/sequence_1");
   EXPECT_TRUE(io::is_rig_spec("radarscenes:/d/sequence_1"));
   EXPECT_FALSE(io::is_rig_spec("radarscenes:/d/sequence_1:radar1"));
-  EXPECT_THROW(io::open_source("radarscenes:/d/sequence_1"), InputError);  // a rig is no scan source
+  EXPECT_THROW(io::open_source("radarscenes:/d/sequence_1"),
+               InputError);  // a rig is no scan source
   const fs::path dir = fresh_folder("rs_radar") / "sequence_1";
   write_radarscenes(small_sequence(true), dir);
   try {
     io::open_source("radarscenes:" + dir.string() + ":radar7");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected one of the radars radar1, radar2, found 'radar7'"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("expected one of the radars radar1, radar2, found 'radar7'"),
+        std::string::npos)
         << e.what();
   }
   fs::remove_all(dir.parent_path());

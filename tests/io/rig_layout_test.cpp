@@ -1,12 +1,11 @@
-#include "rave/io/rig.hpp"
-
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <cmath>
-#include <toml++/toml.h>
 
 #include "dataset_files.hpp"
 #include "rave/error.hpp"
+#include "rave/io/rig.hpp"
 
 namespace rave::test {
 namespace {
@@ -21,7 +20,8 @@ TEST(Rig, RadarVelocityIsTheLeverArmRotatedIntoTheRadar) {
 }
 
 TEST(Rig, VehicleIsInterpolatedAndHeldAtTheEnds) {
-  const std::vector<io::VehicleSample> vehicle = {{1.0, 0, 0, 0, 2.0, 0.1}, {2.0, 0, 0, 0, 4.0, 0.3}};
+  const std::vector<io::VehicleSample> vehicle = {{1.0, 0, 0, 0, 2.0, 0.1},
+                                                  {2.0, 0, 0, 0, 4.0, 0.3}};
   double v = 0, w = 0;
   io::interpolate_vehicle(vehicle, 1.25, v, w);
   EXPECT_NEAR(v, 2.5, 1e-12);

@@ -25,9 +25,11 @@ void write_minimal_sequence(const fs::path& dir) {
 
 TEST(SequencePattern, EveryRadarScenesSequenceAndRadarInAStableOrder) {
   const fs::path root = fresh_folder("pattern_rs");
-  for (const char* name : {"sequence_10", "sequence_2", "sequence_1"}) write_minimal_sequence(root / name);
+  for (const char* name : {"sequence_10", "sequence_2", "sequence_1"})
+    write_minimal_sequence(root / name);
   fs::create_directories(root / "sequence_3");  // no radar_data.h5: not a sequence
-  const auto all = io::expand_sequence_pattern("radarscenes:" + (root / "sequence_*").string() + ":radar[13]");
+  const auto all =
+      io::expand_sequence_pattern("radarscenes:" + (root / "sequence_*").string() + ":radar[13]");
   ASSERT_EQ(all.size(), 6u);
   EXPECT_EQ(all[0].name, "sequence_1/radar1");
   EXPECT_EQ(all[1].name, "sequence_1/radar3");
@@ -37,7 +39,8 @@ TEST(SequencePattern, EveryRadarScenesSequenceAndRadarInAStableOrder) {
   const auto rigs = io::expand_sequence_pattern("radarscenes:" + (root / "sequence_*").string());
   ASSERT_EQ(rigs.size(), 3u);
   EXPECT_EQ(rigs[2].source, "radarscenes:" + (root / "sequence_10").string());
-  EXPECT_THROW(io::expand_sequence_pattern("radarscenes:" + (root / "nothing_*").string()), InputError);
+  EXPECT_THROW(io::expand_sequence_pattern("radarscenes:" + (root / "nothing_*").string()),
+               InputError);
   fs::remove_all(root);
 }
 
@@ -46,7 +49,8 @@ TEST(SequencePattern, EveryNuScenesSceneAndChannel) {
   NuScenesFiles f;
   f.scene = "scene-0061";
   write_nuscenes(f, root);  // the writer adds a second scene, scene-9999
-  const auto all = io::expand_sequence_pattern("nuscenes:" + root.string() + ":scene-*:RADAR_BACK_*");
+  const auto all =
+      io::expand_sequence_pattern("nuscenes:" + root.string() + ":scene-*:RADAR_BACK_*");
   ASSERT_EQ(all.size(), 4u);
   EXPECT_EQ(all[0].name, "scene-0061/rear_left");
   EXPECT_EQ(all[0].source, "nuscenes:" + root.string() + ":scene-0061:RADAR_BACK_LEFT");

@@ -31,7 +31,8 @@ std::vector<Recording> recordings() {
       {"nuscenes", fs::path(RAVE_TEST_DATA_DIR) / "nuscenes_0061_rig_excerpt" / "radars.toml"}};
   // ../shared/data beside the source tree, or $RAVE_SHARED_DATA (e.g. from a git worktree).
   const char* override_dir = std::getenv("RAVE_SHARED_DATA");
-  const fs::path shared = override_dir != nullptr ? fs::path(override_dir) : fs::path(RAVE_SHARED_DATA_DIR);
+  const fs::path shared =
+      override_dir != nullptr ? fs::path(override_dir) : fs::path(RAVE_SHARED_DATA_DIR);
   if (fs::exists(shared / "radarscenes_108" / "radars.toml")) {
     list.push_back({"radarscenes", shared / "radarscenes_108" / "radars.toml"});
     list.push_back({"nuscenes", shared / "nuscenes_0061" / "radars.toml"});
@@ -56,7 +57,8 @@ std::string printed(double value) {
   return buffer;
 }
 
-void expect_same_sequence(const io::RigRadar& csv, io::ScanSource& native, const std::string& what) {
+void expect_same_sequence(const io::RigRadar& csv, io::ScanSource& native,
+                          const std::string& what) {
   const std::vector<Scan> scans = io::read_all(native);
   ASSERT_EQ(scans.size(), csv.scans.size()) << what;
   for (std::size_t k = 0; k < scans.size(); ++k) {
@@ -67,7 +69,8 @@ void expect_same_sequence(const io::RigRadar& csv, io::ScanSource& native, const
     for (std::size_t i = 0; i < a.size(); ++i) {
       ASSERT_EQ(printed(a.x[i]), printed(b.x[i])) << what << " scan " << k << " detection " << i;
       ASSERT_EQ(printed(a.y[i]), printed(b.y[i])) << what << " scan " << k << " detection " << i;
-      ASSERT_EQ(printed(a.doppler[i]), printed(b.doppler[i])) << what << " scan " << k << " detection " << i;
+      ASSERT_EQ(printed(a.doppler[i]), printed(b.doppler[i]))
+          << what << " scan " << k << " detection " << i;
       ASSERT_EQ(a.z[i], 0.0);
       ASSERT_EQ(a.label[i], b.label[i]) << what << " scan " << k << " detection " << i;
     }
@@ -77,7 +80,8 @@ void expect_same_sequence(const io::RigRadar& csv, io::ScanSource& native, const
   double worst = 0.0;
   for (std::size_t k = 0; k < csv.truth.size(); ++k) {
     ASSERT_EQ((*native.truth())[k].stamp, csv.truth[k].stamp) << what;
-    worst = std::max(worst, ((*native.truth())[k].velocity - csv.truth[k].velocity).cwiseAbs().maxCoeff());
+    worst = std::max(worst,
+                     ((*native.truth())[k].velocity - csv.truth[k].velocity).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 1e-4) << what;
 }
@@ -118,22 +122,27 @@ TEST(SharedSequences, EstimateGivesTheSameEstimatesOnNativeFilesAndOnTheCsv) {
     const fs::path dir = fresh_folder("estimate_" + r.kind);
     const std::string prefix = write_native(r, rig, dir / "native", true);
     for (const io::RigRadar& radar : rig.radars) {
-      const fs::path folder = r.radars_toml.parent_path() /
-                              (r.radars_toml.parent_path().filename() == "radarscenes_108_rig_excerpt"
-                                   ? "../radarscenes_108_radar3_excerpt"
-                                   : radar.mounting.name);
+      const fs::path folder =
+          r.radars_toml.parent_path() /
+          (r.radars_toml.parent_path().filename() == "radarscenes_108_rig_excerpt"
+               ? "../radarscenes_108_radar3_excerpt"
+               : radar.mounting.name);
       const fs::path csv_out = dir / (radar.mounting.name + "_csv.csv");
       const fs::path native_out = dir / (radar.mounting.name + "_native.csv");
-      ASSERT_EQ(run(rave + " estimate --quiet --config " + config + " --scans " + folder.string() + " --out " +
-                    csv_out.string()), "");
-      ASSERT_EQ(run(rave + " estimate --quiet --config " + config + " --scans '" + prefix + radar.mounting.name +
-                    "' --out " + native_out.string()), "");
+      ASSERT_EQ(run(rave + " estimate --quiet --config " + config + " --scans " + folder.string() +
+                    " --out " + csv_out.string()),
+                "");
+      ASSERT_EQ(run(rave + " estimate --quiet --config " + config + " --scans '" + prefix +
+                    radar.mounting.name + "' --out " + native_out.string()),
+                "");
       EXPECT_EQ(estimates_without_runtime(native_out), estimates_without_runtime(csv_out))
           << r.radars_toml << " " << radar.mounting.name;
     }
     // rave convert writes the rig back in the canonical layout; its scans read to the same doubles.
     const std::string rig_spec = prefix.substr(0, prefix.size() - 1);
-    ASSERT_EQ(run(rave + " convert --quiet '" + rig_spec + "' --out " + (dir / "converted").string()), "");
+    ASSERT_EQ(
+        run(rave + " convert --quiet '" + rig_spec + "' --out " + (dir / "converted").string()),
+        "");
     EXPECT_TRUE(fs::exists(dir / "converted" / "vehicle.csv"));
     EXPECT_TRUE(fs::exists(dir / "converted" / "radars.toml"));
     const CanonicalRig converted = read_canonical_rig(dir / "converted" / "radars.toml");

@@ -68,12 +68,14 @@ TEST(BodyCsv, FullRowsKeepTheSixBySixCovariance) {
 
 TEST(BodyCsv, BadRowsNameTheFileLineAndColumn) {
   const auto path = temp("bad.csv");
-  std::ofstream(path) << body_header() << "1.0,1,0,0,0,0,0,maybe,1,1" << std::string(21, ',') << "\n";
+  std::ofstream(path) << body_header() << "1.0,1,0,0,0,0,0,maybe,1,1" << std::string(21, ',')
+                      << "\n";
   try {
     read_body_csv(path);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(":2: column 'status': expected ok, predicted or failed, found 'maybe'"));
+    EXPECT_THAT(e.what(),
+                HasSubstr(":2: column 'status': expected ok, predicted or failed, found 'maybe'"));
   }
   std::ofstream(path) << body_header() << "2.0,1,0,0,0,0,0,ok,1,1" << std::string(21, ',') << "\n"
                       << "1.0,1,0,0,0,0,0,ok,1,1" << std::string(21, ',') << "\n";

@@ -30,7 +30,8 @@ x = -0.56
 y = -0.62
 z = 0
 yaw = -3.07
-)", "rig.toml");
+)",
+                   "rig.toml");
 }
 
 // Radar r's exact velocity for the planar motion x, at `stamp`.
@@ -48,7 +49,8 @@ RadarVelocity measure(const Rig& rig, std::size_t r, double stamp, const Eigen::
 std::vector<RadarVelocity> constant_motion(const Rig& rig, const Eigen::Vector3d& x, int scans) {
   std::vector<std::vector<RadarVelocity>> per_radar(3);
   for (std::size_t r = 0; r < 3; ++r) {
-    for (int k = 0; k < scans; ++k) per_radar[r].push_back(measure(rig, r, 0.077 * k + 0.02 * r, x));
+    for (int k = 0; k < scans; ++k)
+      per_radar[r].push_back(measure(rig, r, 0.077 * k + 0.02 * r, x));
   }
   return merge_in_time(per_radar);
 }

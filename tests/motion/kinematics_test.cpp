@@ -38,8 +38,8 @@ TEST(Kinematics, JacobianAndDopplerRowsAgreeWithTheRadarVelocity) {
   x << body.linear, body.angular;
   const Eigen::Vector3d vr = radar_velocity(m, body);
   EXPECT_NEAR((radar_velocity_jacobian(m) * x - vr).norm(), 0.0, 1e-12);
-  for (const Eigen::Vector3d direction : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(3, -2, 0.5),
-                                          Eigen::Vector3d(-0.2, 4, -1)}) {
+  for (const Eigen::Vector3d direction :
+       {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(3, -2, 0.5), Eigen::Vector3d(-0.2, 4, -1)}) {
     // doppler = -u . v_r for a static target in direction u.
     EXPECT_NEAR(doppler_row(m, direction) * x, -direction.normalized().dot(vr), 1e-12);
   }
@@ -90,8 +90,9 @@ void expect_truth_follows_from_vehicle(const std::filesystem::path& rig_file) {
     std::size_t checked = 0;
     double worst_interpolated = 0.0, worst_nearest = 0.0;
     for (const TruthSample& t : truth) {
-      auto after = std::lower_bound(vehicle.begin(), vehicle.end(), t.stamp,
-                                    [](const VehicleSample& s, double x) { return s.pose.stamp < x; });
+      auto after =
+          std::lower_bound(vehicle.begin(), vehicle.end(), t.stamp,
+                           [](const VehicleSample& s, double x) { return s.pose.stamp < x; });
       if (after == vehicle.begin() || after == vehicle.end()) continue;
       const auto before = after - 1;
       const double a = (t.stamp - before->pose.stamp) / (after->pose.stamp - before->pose.stamp);
@@ -99,8 +100,11 @@ void expect_truth_follows_from_vehicle(const std::filesystem::path& rig_file) {
       const double w = before->yaw_rate + a * (after->yaw_rate - before->yaw_rate);
       const VehicleSample& nearest = a < 0.5 ? *before : *after;
       const Eigen::Vector2d measured = t.velocity.head<2>();
-      worst_interpolated = std::max(worst_interpolated, (radar_truth(m, v, w) - measured).cwiseAbs().maxCoeff());
-      worst_nearest = std::max(worst_nearest, (radar_truth(m, nearest.speed, nearest.yaw_rate) - measured).cwiseAbs().maxCoeff());
+      worst_interpolated =
+          std::max(worst_interpolated, (radar_truth(m, v, w) - measured).cwiseAbs().maxCoeff());
+      worst_nearest = std::max(
+          worst_nearest,
+          (radar_truth(m, nearest.speed, nearest.yaw_rate) - measured).cwiseAbs().maxCoeff());
       ++checked;
     }
     EXPECT_GT(checked, 10u) << m.name;

@@ -67,17 +67,23 @@ TEST(Rig, RotationTakesTheBoresightIntoTheCarFrame) {
 TEST(Rig, ErrorsNameFileLineKeyExpectedAndFound) {
   std::string text = kTwoRadars;
   text.replace(text.find("x = 2"), 5, "x = \"2\"");
-  EXPECT_THAT(error_of(text), HasSubstr("/rigs/car.toml:12: key 'radar[1].x': expected a finite number, found the string \"2\""));
+  EXPECT_THAT(
+      error_of(text),
+      HasSubstr(
+          "/rigs/car.toml:12: key 'radar[1].x': expected a finite number, found the string \"2\""));
   EXPECT_THAT(error_of("[[radar]]\nname = \"a\"\nfolder = \"a\"\nx = 1\ny = 0\nz = 0\n"),
               HasSubstr("/rigs/car.toml:1: key 'radar[0].yaw': expected a number, found nothing"));
-  EXPECT_THAT(error_of(std::string(kTwoRadars) + "colour = 1\n"), HasSubstr(":17: unknown key 'radar[1].colour'"));
+  EXPECT_THAT(error_of(std::string(kTwoRadars) + "colour = 1\n"),
+              HasSubstr(":17: unknown key 'radar[1].colour'"));
   EXPECT_THAT(error_of("answer = 42\n"), HasSubstr(":1: unknown key 'answer'"));
-  EXPECT_THAT(error_of("# nothing\n"), HasSubstr("expected at least one [[radar]] table, found none"));
+  EXPECT_THAT(error_of("# nothing\n"),
+              HasSubstr("expected at least one [[radar]] table, found none"));
   EXPECT_THAT(error_of("[[radar]\n"), HasSubstr("/rigs/car.toml:1: invalid TOML"));
   std::string twice = kTwoRadars;
   twice.replace(twice.find("\"left\""), 6, "\"front\"");
   EXPECT_THAT(error_of(twice), HasSubstr("expected a unique name, found \"front\" a second time"));
-  EXPECT_THAT(error_of(std::string(kTwoRadars).replace(std::string(kTwoRadars).find("yaw = 0.0"), 9, "yaw = nan")),
+  EXPECT_THAT(error_of(std::string(kTwoRadars)
+                           .replace(std::string(kTwoRadars).find("yaw = 0.0"), 9, "yaw = nan")),
               HasSubstr("key 'radar[0].yaw': expected a finite number, found the number nan"));
 }
 
@@ -87,7 +93,8 @@ TEST(Rig, UnknownRadarNameListsTheRigsRadars) {
     rig.radar("rear");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/rigs/car.toml: expected a radar named 'rear', found only front, left"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("/rigs/car.toml: expected a radar named 'rear', found only front, left"));
   }
 }
 

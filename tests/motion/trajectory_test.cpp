@@ -39,7 +39,8 @@ TEST(TrajectoryScore, ARigidlyMovedCopyHasNoError) {
   auto estimate = poses_of(truth);
   // Rotated by 30 deg and shifted: a different start pose, the same trajectory.
   const double c = std::cos(0.5), s = std::sin(0.5);
-  for (Pose2& p : estimate) p = {p.stamp, c * p.x - s * p.y + 5.0, s * p.x + c * p.y - 2.0, p.yaw + 0.5};
+  for (Pose2& p : estimate)
+    p = {p.stamp, c * p.x - s * p.y + 5.0, s * p.x + c * p.y - 2.0, p.yaw + 0.5};
   const TrajectoryScore score = score_trajectory(estimate, truth);
   EXPECT_EQ(score.scored, 301u);
   EXPECT_NEAR(score.truth_length, 300.0, 1e-9);
@@ -91,7 +92,8 @@ TEST(TrajectoryScore, AYawDriftGivesItsRRelAndTheLateralError) {
     const double l = e.length;
     EXPECT_NEAR(e.r_rel, rate * 180.0 / std::numbers::pi, 1e-9) << l;
     // Over L the arc's chord is off the straight segment by |(sin(aL)/a - L, (1 - cos(aL))/a)|.
-    const double expected = std::hypot(std::sin(rate * l) / rate - l, (1.0 - std::cos(rate * l)) / rate);
+    const double expected =
+        std::hypot(std::sin(rate * l) / rate - l, (1.0 - std::cos(rate * l)) / rate);
     EXPECT_NEAR(e.t_rel, 100.0 * expected / l, 1e-9) << l;
   }
 }
@@ -135,7 +137,10 @@ TEST(Tum, RoundTripAndErrors) {
     motion::parse_tum("# header\n1 2 3 0 0 0 0 1\n2 2 x 0 0 0 0 1\n", "t.tum");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("t.tum:3: field 3 of 'stamp x y z qx qy qz qw': expected a finite number, found 'x'"));
+    EXPECT_THAT(
+        e.what(),
+        ::testing::HasSubstr(
+            "t.tum:3: field 3 of 'stamp x y z qx qy qz qw': expected a finite number, found 'x'"));
   }
   EXPECT_THROW(motion::parse_tum("1 2 3 0 0 0 0 2\n", "t.tum"), InputError);
   EXPECT_THROW(motion::parse_tum("2 2 3 0 0 0 0 1\n1 2 3 0 0 0 0 1\n", "t.tum"), InputError);

@@ -1,5 +1,7 @@
 // The host's typed client (rave/plugins/client.hpp): config entries that stay valid, create
 // results, the calls with their statuses, the guard byte behind the mask, and host bugs refused.
+#include "rave/plugins/client.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -7,7 +9,6 @@
 #include <stdexcept>
 
 #include "rave/loader.hpp"
-#include "rave/plugins/client.hpp"
 #include "rave/synthetic.hpp"
 
 namespace {
@@ -46,13 +47,19 @@ rave_status overflowing_reject(rave_plugin_instance*, const rave_rejector_input*
   return RAVE_STATUS_OK;
 }
 rave_status overflowing_create(const rave_config*, rave_plugin_instance** out, rave_create_error*) {
-  *out = new rave_plugin_instance{sizeof(rave_plugin_instance), nullptr, empty_error,
-                                  destroy_overflowing, overflowing_reject, nullptr};
+  *out = new rave_plugin_instance{
+      sizeof(rave_plugin_instance), nullptr, empty_error, destroy_overflowing,
+      overflowing_reject,           nullptr};
   return RAVE_STATUS_OK;
 }
-const rave_plugin_descriptor kOverflowing = {
-    sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, "overflowing", "0",
-    "writes past its mask", 0, nullptr, overflowing_create};
+const rave_plugin_descriptor kOverflowing = {sizeof(rave_plugin_descriptor),
+                                             RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
+                                             "overflowing",
+                                             "0",
+                                             "writes past its mask",
+                                             0,
+                                             nullptr,
+                                             overflowing_create};
 
 TEST(PluginConfig, EntriesPointIntoTheirOwnStringsAfterGrowthCopiesAndMoves) {
   rave::PluginConfig config;
@@ -93,7 +100,8 @@ TEST(PluginClient, ARefusedCreateGivesStatusMessageAndTheEntryToBlame) {
     rave::PluginInstance instance(plugin("ransac", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR), config);
     ADD_FAILURE() << "created";
   } catch (const rave::PluginError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("plugin 'ransac' could not be created (invalid configuration)"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("plugin 'ransac' could not be created (invalid configuration)"));
   }
 }
 

@@ -1,11 +1,11 @@
 // validate_rejector_output / validate_solver_output: the one rule for an ok answer (see
 // rave/plugins/validate.hpp), each clause refused alone, and what today's plugins give accepted.
+#include "rave/plugins/validate.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "rave/plugins/validate.hpp"
 
 namespace {
 

@@ -21,8 +21,14 @@ using Config = rave::PluginConfig;
 
 // A descriptor around a compiled-in create entry, for the client.
 inline rave_plugin_descriptor rejector_descriptor(CreateFn create) {
-  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, "under_test", "0",
-          "a rejector under test", 0, nullptr, create};
+  return {sizeof(rave_plugin_descriptor),
+          RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
+          "under_test",
+          "0",
+          "a rejector under test",
+          0,
+          nullptr,
+          create};
 }
 
 struct CreateOutcome {

@@ -81,8 +81,8 @@ TEST_P(RejectorAccuracy, VersusOracle) {
     const syn::LabeledScan s = syn::make_scan(spec);
     oracle.add(rave::test::least_squares(s.scan, 3, s.is_inlier) - s.velocity);
     const uint64_t seed = 77 + static_cast<uint64_t>(k);
-    for (auto [create, rmse] : {std::pair{ransac, &r_ransac}, std::pair{mlesac, &r_mlesac},
-                                std::pair{gnc, &r_gnc}}) {
+    for (auto [create, rmse] :
+         {std::pair{ransac, &r_ransac}, std::pair{mlesac, &r_mlesac}, std::pair{gnc, &r_gnc}}) {
       const Eigen::Vector3d stale_prior = s.velocity + Eigen::Vector3d(0.2, 0.0, 0.0);
       const auto out = rave::test::reject(create, s.scan, 3, seed, config,
                                           tie ? std::optional(stale_prior) : std::nullopt);
@@ -91,11 +91,12 @@ TEST_P(RejectorAccuracy, VersusOracle) {
     }
   }
   const double o = oracle.value();
-  std::printf("[accuracy] %-14s %2d%%%s  oracle %.4f  ransac %.4f (%.2fx)  mlesac %.4f (%.2fx)  "
-              "gnc-tls %.4f (%.2fx)\n",
-              c.model == syn::OutlierModel::random_doppler ? "random_doppler" : "coherent_mover",
-              c.percent, tie ? " (prior rescue on)" : "", o, r_ransac.value(), r_ransac.value() / o, r_mlesac.value(),
-              r_mlesac.value() / o, r_gnc.value(), r_gnc.value() / o);
+  std::printf(
+      "[accuracy] %-14s %2d%%%s  oracle %.4f  ransac %.4f (%.2fx)  mlesac %.4f (%.2fx)  "
+      "gnc-tls %.4f (%.2fx)\n",
+      c.model == syn::OutlierModel::random_doppler ? "random_doppler" : "coherent_mover", c.percent,
+      tie ? " (prior rescue on)" : "", o, r_ransac.value(), r_ransac.value() / o, r_mlesac.value(),
+      r_mlesac.value() / o, r_gnc.value(), r_gnc.value() / o);
   RecordProperty("oracle_rmse", std::to_string(o));
   RecordProperty("ransac_ratio", std::to_string(r_ransac.value() / o));
   RecordProperty("mlesac_ratio", std::to_string(r_mlesac.value() / o));
@@ -145,16 +146,15 @@ TEST(RejectorAccuracyCoherentMoverAtHalf, EveryLostScanIsATie) {
               lost, kScans);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Synthetic3D, RejectorAccuracy,
-    testing::Values(Case{syn::OutlierModel::random_doppler, 10},
-                    Case{syn::OutlierModel::random_doppler, 30},
-                    Case{syn::OutlierModel::random_doppler, 50},
-                    Case{syn::OutlierModel::random_doppler, 70},
-                    Case{syn::OutlierModel::coherent_mover, 10},
-                    Case{syn::OutlierModel::coherent_mover, 30},
-                    Case{syn::OutlierModel::coherent_mover, 50},
-                    Case{syn::OutlierModel::coherent_mover, 70}),
-    name_of);
+INSTANTIATE_TEST_SUITE_P(Synthetic3D, RejectorAccuracy,
+                         testing::Values(Case{syn::OutlierModel::random_doppler, 10},
+                                         Case{syn::OutlierModel::random_doppler, 30},
+                                         Case{syn::OutlierModel::random_doppler, 50},
+                                         Case{syn::OutlierModel::random_doppler, 70},
+                                         Case{syn::OutlierModel::coherent_mover, 10},
+                                         Case{syn::OutlierModel::coherent_mover, 30},
+                                         Case{syn::OutlierModel::coherent_mover, 50},
+                                         Case{syn::OutlierModel::coherent_mover, 70}),
+                         name_of);
 
 }  // namespace

@@ -262,11 +262,20 @@ Config from_defaults(std::span<const rave_option_info> options) {
   for (const rave_option_info& o : options) {
     const std::string text = o.default_value;
     switch (o.type) {
-      case RAVE_VALUE_BOOL: c.set(o.key, text == "true"); break;
-      case RAVE_VALUE_INT: c.set(o.key, std::stoi(text)); break;
-      case RAVE_VALUE_DOUBLE: c.set(o.key, std::stod(text)); break;
-      case RAVE_VALUE_STRING: c.set(o.key, text.substr(1, text.size() - 2).c_str()); break;
-      default: ADD_FAILURE() << o.key;
+      case RAVE_VALUE_BOOL:
+        c.set(o.key, text == "true");
+        break;
+      case RAVE_VALUE_INT:
+        c.set(o.key, std::stoi(text));
+        break;
+      case RAVE_VALUE_DOUBLE:
+        c.set(o.key, std::stod(text));
+        break;
+      case RAVE_VALUE_STRING:
+        c.set(o.key, text.substr(1, text.size() - 2).c_str());
+        break;
+      default:
+        ADD_FAILURE() << o.key;
     }
   }
   return c;
@@ -323,7 +332,8 @@ TEST(RejectorConfig, UnknownKeyWrongTypeAndOutOfRangeNameTheKey) {
   EXPECT_NE(out.message.find("score"), std::string::npos) << out.message;
   out = rave::test::try_create(kRansac, Config().set("success_probability", 1.0));
   EXPECT_NE(out.message.find("success_probability"), std::string::npos) << out.message;
-  out = rave::test::try_create(kRansac, Config().set("min_iterations", 50).set("max_iterations", 10));
+  out =
+      rave::test::try_create(kRansac, Config().set("min_iterations", 50).set("max_iterations", 10));
   EXPECT_EQ(out.status, RAVE_STATUS_INVALID_CONFIG);
   EXPECT_NE(out.message.find("min_iterations"), std::string::npos) << out.message;
   out = rave::test::try_create(kGnc, Config().set("surrogate", "huber"));

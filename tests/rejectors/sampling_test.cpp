@@ -73,7 +73,8 @@ TEST(SamplingLoop, FixedCountIsCappedByMaxIterations) {
 TEST(SamplingLoop, AdaptiveStopsFromTheBestSupport) {
   MockEstimator est;
   est.supported = 210;  // w = 0.7 -> ceil(log(1e-5) / log(1 - 0.343)) = 28
-  const auto r = rave::sdk::run_sampling(est, rave::sdk::InlierCountScore{0.15}, SamplingOptions{}, 1);
+  const auto r =
+      rave::sdk::run_sampling(est, rave::sdk::InlierCountScore{0.15}, SamplingOptions{}, 1);
   EXPECT_EQ(r.stats.iterations, 28u);
   EXPECT_EQ(r.stats.termination, RAVE_TERMINATION_CONFIDENCE_REACHED);
   EXPECT_EQ(r.stats.best_score.support, 210u);

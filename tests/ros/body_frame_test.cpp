@@ -13,11 +13,12 @@ namespace {
 TEST(BodyFrame, RemovesTheLeverArmTermOfARigidRotation) {
   Extrinsics e;
   e.lever_arm = Eigen::Vector3d(1.0, 0.0, 0.0);
-  e.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));  // radar x = body y
+  e.rotation = Eigen::Quaterniond(
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));  // radar x = body y
   const Eigen::Vector3d v_body(2.0, 0.0, 0.0), w(0.0, 0.0, 0.5);
-  const Eigen::Vector3d radar_in_body = v_body + w.cross(e.lever_arm);  // (2, 0.5, 0)
+  const Eigen::Vector3d radar_in_body = v_body + w.cross(e.lever_arm);     // (2, 0.5, 0)
   const Eigen::Vector3d v_radar = e.rotation.conjugate() * radar_in_body;  // in radar axes
-  EXPECT_NEAR(v_radar.x(), 0.5, 1e-12);   // sideways for the body is forward for the radar
+  EXPECT_NEAR(v_radar.x(), 0.5, 1e-12);  // sideways for the body is forward for the radar
   EXPECT_NEAR(v_radar.y(), -2.0, 1e-12);
   AngularRate rate;
   rate.rate = w;
@@ -26,7 +27,8 @@ TEST(BodyFrame, RemovesTheLeverArmTermOfARigidRotation) {
   // The covariance rotates with the vector (isotropic here: unchanged), no gyro term when unknown.
   EXPECT_NEAR((b.covariance - Eigen::Matrix3d::Identity() * 0.01).norm(), 0.0, 1e-15);
   rate.covariance = Eigen::Matrix3d::Identity() * 1e-4;
-  const BodyVelocity with_gyro = to_body_frame(v_radar, Eigen::Matrix3d::Identity() * 0.01, e, rate);
+  const BodyVelocity with_gyro =
+      to_body_frame(v_radar, Eigen::Matrix3d::Identity() * 0.01, e, rate);
   // w x l with l along x: the z rate's noise reaches vy, the y rate's reaches vz; none reaches vx.
   EXPECT_NEAR(with_gyro.covariance(0, 0), 0.01, 1e-15);
   EXPECT_NEAR(with_gyro.covariance(1, 1), 0.01 + 1e-4, 1e-15);
@@ -35,7 +37,8 @@ TEST(BodyFrame, RemovesTheLeverArmTermOfARigidRotation) {
 
 TEST(BodyFrame, NearestRateWithinTheAgeOrNone) {
   AngularRateBuffer buffer(3);
-  for (int k = 0; k < 5; ++k) buffer.add({1.0 + 0.01 * k, Eigen::Vector3d::Constant(k), std::nullopt});
+  for (int k = 0; k < 5; ++k)
+    buffer.add({1.0 + 0.01 * k, Eigen::Vector3d::Constant(k), std::nullopt});
   EXPECT_EQ(buffer.nearest(1.031, 0.005)->stamp, 1.03);
   EXPECT_FALSE(buffer.nearest(1.00, 0.005));  // dropped: the buffer keeps the newest 3
   EXPECT_FALSE(buffer.nearest(2.0, 0.05));

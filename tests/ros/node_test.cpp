@@ -15,11 +15,11 @@
 #include <limits>
 
 #include "messages.hpp"
-#include "ros_harness.hpp"
 #include "rave/config.hpp"
 #include "rave/io/scan_source.hpp"
 #include "rave/pipeline/pipeline.hpp"
 #include "rave/synthetic.hpp"
+#include "ros_harness.hpp"
 
 namespace rave::test {
 namespace {
@@ -32,9 +32,12 @@ constexpr const char* kTiTopic = "/ti_mmwave/radar_scan_pcl";
 // excerpt in tests/data.
 fs::path ti_bag() {
   const char* env = std::getenv("RAVE_SHARED_DATA_DIR");
-  const fs::path shared = env != nullptr ? fs::path(env) : fs::path(RAVE_SOURCE_DIR) / "../shared/data";
+  const fs::path shared =
+      env != nullptr ? fs::path(env) : fs::path(RAVE_SOURCE_DIR) / "../shared/data";
   const fs::path full = shared / "ti_mmwave_rosbag/ti_mmwave_rospkg_demo.bag";
-  return fs::exists(full) ? full : fs::path(RAVE_TEST_DATA_DIR) / "ti_mmwave_excerpt/ti_mmwave_excerpt.bag";
+  return fs::exists(full)
+             ? full
+             : fs::path(RAVE_TEST_DATA_DIR) / "ti_mmwave_excerpt/ti_mmwave_excerpt.bag";
 }
 
 std::string default_config() { return std::string(RAVE_SOURCE_DIR) + "/configs/default.toml"; }
@@ -43,8 +46,9 @@ struct TwistLog {
   std::vector<Twist> twists;
   ros::Subscriber sub;
   TwistLog(ros::NodeHandle& node, const std::string& topic) {
-    sub = node.subscribe<Twist>(topic, 10000, [this](const Twist::ConstPtr& t) { twists.push_back(*t); },
-                                ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    sub = node.subscribe<Twist>(
+        topic, 10000, [this](const Twist::ConstPtr& t) { twists.push_back(*t); },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   }
 };
 
@@ -78,8 +82,10 @@ TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit
   TwistLog log(node, "/twist");
   DiagnosticsProbe diagnostics(node);
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>(kTiTopic, 1000);
-  ChildProcess& rave = world.start_node({{"config", default_config()}, {"fields", "ti_mmwave"},
-                                         {"queue_size", "1000"}, {"diagnostics_period", "0.1"}},
+  ChildProcess& rave = world.start_node({{"config", default_config()},
+                                         {"fields", "ti_mmwave"},
+                                         {"queue_size", "1000"},
+                                         {"diagnostics_period", "0.1"}},
                                         {std::string("scan:=") + kTiTopic});
   ASSERT_TRUE(spin_until([&] { return connected(pub, log); }, std::chrono::seconds(30)));
 
@@ -94,11 +100,13 @@ TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit
     ++published;
     spin_until([] { return false; }, std::chrono::milliseconds(1));
   }
-  ASSERT_TRUE(spin_until([&] { return diagnostics.value("estimated") == static_cast<double>(published); },
-                         std::chrono::seconds(60)))
+  ASSERT_TRUE(
+      spin_until([&] { return diagnostics.value("estimated") == static_cast<double>(published); },
+                 std::chrono::seconds(60)))
       << "estimated " << diagnostics.value("estimated") << " of " << published;
   const std::vector<ScanEstimate> offline = offline_estimates(bag_file);
-  ASSERT_TRUE(spin_until([&] { return log.twists.size() >= offline.size(); }, std::chrono::seconds(10)));
+  ASSERT_TRUE(
+      spin_until([&] { return log.twists.size() >= offline.size(); }, std::chrono::seconds(10)));
   if (bag_file.filename() == "ti_mmwave_rospkg_demo.bag") {
     EXPECT_EQ(published, 412u);
   }
@@ -111,7 +119,8 @@ TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit
     EXPECT_EQ(t.twist.twist.linear.y, e.velocity.y()) << k;
     EXPECT_EQ(t.twist.twist.linear.z, e.velocity.z()) << k;
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) EXPECT_EQ(t.twist.covariance[static_cast<std::size_t>(6 * r + c)], e.covariance(r, c)) << k;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(t.twist.covariance[static_cast<std::size_t>(6 * r + c)], e.covariance(r, c)) << k;
     }
     EXPECT_EQ(t.twist.covariance[21], 1e9);  // angular block unknown
     EXPECT_EQ(t.twist.covariance[3], 0.0);
@@ -126,8 +135,10 @@ sensor_msgs::PointCloud2 cloud_of(const Scan& scan, double stamp) {
   sensor_msgs::PointCloud2 cloud;
   cloud.header.stamp = ros::Time(stamp);
   cloud.header.frame_id = "radar";
-  const std::pair<const char*, uint32_t> fields[] = {{"x", 0}, {"y", 4}, {"z", 8}, {"intensity", 16}, {"velocity", 20}};
-  for (const auto& [name, offset] : fields) cloud.fields.push_back(ros_node::float32_field(name, offset));
+  const std::pair<const char*, uint32_t> fields[] = {
+      {"x", 0}, {"y", 4}, {"z", 8}, {"intensity", 16}, {"velocity", 20}};
+  for (const auto& [name, offset] : fields)
+    cloud.fields.push_back(ros_node::float32_field(name, offset));
   cloud.height = 1;
   cloud.width = static_cast<uint32_t>(scan.size());
   cloud.point_step = 32;
@@ -135,7 +146,8 @@ sensor_msgs::PointCloud2 cloud_of(const Scan& scan, double stamp) {
   cloud.is_dense = true;
   cloud.data.assign(cloud.row_step, 0);
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    const float v[] = {float(scan.x[i]), float(scan.y[i]), float(scan.z[i]), 0.0f, 10.0f, float(scan.doppler[i])};
+    const float v[] = {float(scan.x[i]),      float(scan.y[i]), float(scan.z[i]), 0.0f, 10.0f,
+                       float(scan.doppler[i])};
     std::memcpy(cloud.data.data() + 32 * i, v, sizeof v);
   }
   return cloud;
@@ -156,8 +168,10 @@ TEST(RosNode, MalformedCloudsAndBadStampsAreCountedAndGetNoOutput) {
   TwistLog log(node, "/twist");
   DiagnosticsProbe diagnostics(node);
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>("/radar", 100);
-  ChildProcess& rave = world.start_node({{"config", default_config()}, {"fields", "ti_mmwave"},
-                                         {"queue_size", "100"}, {"diagnostics_period", "0.1"}},
+  ChildProcess& rave = world.start_node({{"config", default_config()},
+                                         {"fields", "ti_mmwave"},
+                                         {"queue_size", "100"},
+                                         {"diagnostics_period", "0.1"}},
                                         {"scan:=/radar"});
   ASSERT_TRUE(spin_until([&] { return connected(pub, log); }, std::chrono::seconds(30)));
 
@@ -165,9 +179,9 @@ TEST(RosNode, MalformedCloudsAndBadStampsAreCountedAndGetNoOutput) {
   const auto good = [&](double stamp) { return cloud_of(moving_scan(60, 7), stamp); };
   clouds.push_back(good(1.0));
   auto missing = good(1.1);
-  missing.fields.pop_back();                                     // no velocity
+  missing.fields.pop_back();  // no velocity
   auto bad_type = good(1.2);
-  bad_type.fields[4].datatype = 0;                               // not a PointField type
+  bad_type.fields[4].datatype = 0;  // not a PointField type
   auto bad_rows = good(1.3);
   bad_rows.height = 2, bad_rows.width = 30, bad_rows.row_step = 100;  // rows overlap
   auto short_data = good(1.4);
@@ -179,17 +193,21 @@ TEST(RosNode, MalformedCloudsAndBadStampsAreCountedAndGetNoOutput) {
   std::memcpy(nan.data.data() + 32 * 5 + 4, &not_a_number, 4);
   auto empty = good(1.7);
   empty.width = 0, empty.row_step = 0, empty.data.clear();
-  for (auto* c : {&missing, &bad_type, &bad_rows, &short_data, &big_endian, &nan, &empty}) clouds.push_back(*c);
+  for (auto* c : {&missing, &bad_type, &bad_rows, &short_data, &big_endian, &nan, &empty})
+    clouds.push_back(*c);
   clouds.push_back(good(2.0));
-  clouds.push_back(good(2.0));   // duplicate stamp
-  clouds.push_back(good(1.9));   // out of order
+  clouds.push_back(good(2.0));  // duplicate stamp
+  clouds.push_back(good(1.9));  // out of order
   clouds.push_back(good(3.0));
   for (const auto& c : clouds) {
     pub.publish(c);
     spin_until([] { return false; }, std::chrono::milliseconds(2));
   }
-  ASSERT_TRUE(spin_until([&] { return diagnostics.value("received") == 12.0 && diagnostics.value("estimated") == 4.0; },
-                         std::chrono::seconds(20)))
+  ASSERT_TRUE(spin_until(
+      [&] {
+        return diagnostics.value("received") == 12.0 && diagnostics.value("estimated") == 4.0;
+      },
+      std::chrono::seconds(20)))
       << diagnostics.value("received") << " " << diagnostics.value("estimated");
   spin_until([] { return false; }, std::chrono::milliseconds(200));
   ASSERT_EQ(log.twists.size(), 3u);  // 1.0, 2.0, 3.0: only the good, in-order clouds
@@ -198,7 +216,8 @@ TEST(RosNode, MalformedCloudsAndBadStampsAreCountedAndGetNoOutput) {
   EXPECT_EQ(log.twists[2].header.stamp, ros::Time(3.0));
   EXPECT_EQ(log.twists[0].header.frame_id, "radar");
   EXPECT_NEAR(log.twists[0].twist.twist.linear.x, 1.2, 0.1);
-  for (const char* kind : {"missing_field", "bad_field", "bad_row_step", "short_data", "big_endian", "non_finite", "empty"}) {
+  for (const char* kind : {"missing_field", "bad_field", "bad_row_step", "short_data", "big_endian",
+                           "non_finite", "empty"}) {
     EXPECT_EQ(diagnostics.value(std::string("malformed ") + kind), 1.0) << kind;
   }
   EXPECT_EQ(diagnostics.value("malformed"), 7.0);
@@ -211,16 +230,20 @@ TEST(RosNode, MalformedCloudsAndBadStampsAreCountedAndGetNoOutput) {
 
 TEST(RosNode, BurstFasterThanTheEstimatorDropsTheOldestAndEstimatesTheNewest) {
   // MLESAC with 20000 hypotheses: several ms a scan, far slower than the burst arrives.
-  const fs::path config = fs::temp_directory_path() / ("rave_ros_burst_" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(config) << "[rejector]\nplugin = \"mlesac\"\niterations = 20000\n[solver]\nplugin = \"ls\"\n"
-                        << "[pipeline]\nplugin_path = [\"" << RAVE_BUILD_PLUGIN_DIR << "\"]\n";
+  const fs::path config =
+      fs::temp_directory_path() / ("rave_ros_burst_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(config)
+      << "[rejector]\nplugin = \"mlesac\"\niterations = 20000\n[solver]\nplugin = \"ls\"\n"
+      << "[pipeline]\nplugin_path = [\"" << RAVE_BUILD_PLUGIN_DIR << "\"]\n";
   RosWorld world("rave_test_burst");
   ros::NodeHandle node;
   TwistLog log(node, "/twist");
   DiagnosticsProbe diagnostics(node);
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>("/radar", 1000);
-  ChildProcess& rave = world.start_node({{"config", config.string()}, {"fields", "ti_mmwave"},
-                                         {"queue_size", "2"}, {"diagnostics_period", "0.1"}},
+  ChildProcess& rave = world.start_node({{"config", config.string()},
+                                         {"fields", "ti_mmwave"},
+                                         {"queue_size", "2"},
+                                         {"diagnostics_period", "0.1"}},
                                         {"scan:=/radar"});
   ASSERT_TRUE(spin_until([&] { return connected(pub, log); }, std::chrono::seconds(30)));
   constexpr int kBurst = 60;
@@ -230,10 +253,13 @@ TEST(RosNode, BurstFasterThanTheEstimatorDropsTheOldestAndEstimatesTheNewest) {
     c.header.stamp = ros::Time(10.0 + 0.01 * k);
     pub.publish(c);
   }
-  ASSERT_TRUE(spin_until([&] {
-    return diagnostics.value("received") == kBurst &&
-           diagnostics.value("estimated") + diagnostics.value("dropped queue_full") == kBurst;
-  }, std::chrono::seconds(60))) << diagnostics.value("received") << " " << diagnostics.value("estimated");
+  ASSERT_TRUE(spin_until(
+      [&] {
+        return diagnostics.value("received") == kBurst &&
+               diagnostics.value("estimated") + diagnostics.value("dropped queue_full") == kBurst;
+      },
+      std::chrono::seconds(60)))
+      << diagnostics.value("received") << " " << diagnostics.value("estimated");
   spin_until([] { return false; }, std::chrono::milliseconds(200));
   const double dropped = diagnostics.value("dropped queue_full");
   EXPECT_GT(dropped, 0.0);
@@ -241,7 +267,8 @@ TEST(RosNode, BurstFasterThanTheEstimatorDropsTheOldestAndEstimatesTheNewest) {
   ASSERT_FALSE(log.twists.empty());
   // The newest scan is never the one dropped, and what is estimated stays in time order.
   EXPECT_EQ(log.twists.back().header.stamp, ros::Time(10.0 + 0.01 * (kBurst - 1)));
-  for (std::size_t k = 1; k < log.twists.size(); ++k) EXPECT_LT(log.twists[k - 1].header.stamp, log.twists[k].header.stamp);
+  for (std::size_t k = 1; k < log.twists.size(); ++k)
+    EXPECT_LT(log.twists[k - 1].header.stamp, log.twists[k].header.stamp);
   EXPECT_TRUE(rave.running());
   fs::remove(config);
 }

@@ -80,7 +80,9 @@ void ChildProcess::stop() {
 
 RosWorld::RosWorld(const std::string& name) {
   if (ros::isInitialized()) {
-    throw std::logic_error("one RosWorld per process (roscpp keeps its first master): run one test per process, as ctest does");
+    throw std::logic_error(
+        "one RosWorld per process (roscpp keeps its first master): run one test per process, as "
+        "ctest does");
   }
   const int port = free_port();
   master_uri_ = "http://127.0.0.1:" + std::to_string(port) + "/";
@@ -91,9 +93,11 @@ RosWorld::RosWorld(const std::string& name) {
   children_.push_back(std::make_unique<ChildProcess>(
       std::vector<std::string>{"rosmaster", "--core", "-p", std::to_string(port)}, log));
   int argc = 0;
-  ros::init(argc, nullptr, name, ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
+  ros::init(argc, nullptr, name,
+            ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
   const bool up = spin_until([] { return ros::master::check(); }, std::chrono::seconds(20));
-  if (!up) throw std::runtime_error("rosmaster did not come up on " + master_uri_ + " (log " + log + ")");
+  if (!up)
+    throw std::runtime_error("rosmaster did not come up on " + master_uri_ + " (log " + log + ")");
   ros::start();
 }
 
@@ -127,7 +131,10 @@ ChildProcess& RosWorld::start_node(const std::map<std::string, std::string>& par
         value = static_cast<int>(integer);
       } else {
         const double real = std::strtod(yaml.c_str(), &end);
-        if (!yaml.empty() && *end == '\0') value = real; else value = yaml;
+        if (!yaml.empty() && *end == '\0')
+          value = real;
+        else
+          value = yaml;
       }
     }
     ros::param::set("/rave/" + key, value);

@@ -29,8 +29,8 @@ TEST(BfgsMinimizer, SolvesRosenbrockFromTheClassicStart) {
 TEST(BfgsMinimizer, LineSearchStepSatisfiesTheStrongWolfeConditions) {
   const Objective f = &rosenbrock;
   const rave::bfgs::LineSearchOptions options;
-  for (const Eigen::Vector2d& x : {Eigen::Vector2d(-1.2, 1.0), Eigen::Vector2d(0.5, -0.3),
-                                  Eigen::Vector2d(2.0, 2.0)}) {
+  for (const Eigen::Vector2d& x :
+       {Eigen::Vector2d(-1.2, 1.0), Eigen::Vector2d(0.5, -0.3), Eigen::Vector2d(2.0, 2.0)}) {
     rave::bfgs::LineSearchPoint start;
     start.gradient.resize(2);
     start.value = f(x, start.gradient);
@@ -43,7 +43,8 @@ TEST(BfgsMinimizer, LineSearchStepSatisfiesTheStrongWolfeConditions) {
       ASSERT_TRUE(rave::bfgs::strong_wolfe_line_search(f, x, direction, start, first, options,
                                                        accepted, evaluations))
           << x.transpose() << " first " << first;
-      EXPECT_LE(accepted.value, start.value + options.sufficient_decrease * accepted.step * start.slope);
+      EXPECT_LE(accepted.value,
+                start.value + options.sufficient_decrease * accepted.step * start.slope);
       EXPECT_LE(std::abs(accepted.slope), -options.curvature * start.slope);
       EXPECT_LT(evaluations, options.max_evaluations);
     }

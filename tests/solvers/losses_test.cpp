@@ -17,20 +17,29 @@ using rave::sdk::LossSpec;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const double kResiduals[] = {0.0, 1e-4, 0.03, -0.07, 0.1, 0.15, -0.3, 0.8, -2.5, 12.0};
 
-LossSpec spec(LossKind kind, double scale = 0.2, double alpha = 1.0) { return {kind, scale, alpha}; }
+LossSpec spec(LossKind kind, double scale = 0.2, double alpha = 1.0) {
+  return {kind, scale, alpha};
+}
 
 // rho(e) in closed form, written independently of losses.hpp's implementation.
 double closed_form_rho(const LossSpec& l, double e) {
   const double c = l.scale, c2 = c * c, x2 = e * e / c2;
   switch (l.kind) {
-    case LossKind::l2: return 0.5 * e * e;
-    case LossKind::truncated_l2: return 0.5 * std::min(e * e, c2);
-    case LossKind::cauchy: return 0.5 * c2 * std::log(1.0 + x2);
-    case LossKind::huber: return std::abs(e) <= c ? 0.5 * e * e : c * std::abs(e) - 0.5 * c2;
-    case LossKind::geman_mcclure: return c2 * 2.0 * x2 / (x2 + 4.0);
-    case LossKind::welsch: return c2 * (1.0 - std::exp(-0.5 * x2));
+    case LossKind::l2:
+      return 0.5 * e * e;
+    case LossKind::truncated_l2:
+      return 0.5 * std::min(e * e, c2);
+    case LossKind::cauchy:
+      return 0.5 * c2 * std::log(1.0 + x2);
+    case LossKind::huber:
+      return std::abs(e) <= c ? 0.5 * e * e : c * std::abs(e) - 0.5 * c2;
+    case LossKind::geman_mcclure:
+      return c2 * 2.0 * x2 / (x2 + 4.0);
+    case LossKind::welsch:
+      return c2 * (1.0 - std::exp(-0.5 * x2));
     case LossKind::l1_l2:
-    case LossKind::charbonnier: return c2 * (std::sqrt(x2 + 1.0) - 1.0);
+    case LossKind::charbonnier:
+      return c2 * (std::sqrt(x2 + 1.0) - 1.0);
     case LossKind::barron: {
       const double a = l.alpha, b = std::abs(a - 2.0);
       return c2 * b / a * (std::pow(x2 / b + 1.0, a / 2.0) - 1.0);  // Barron eq. 1, times c^2
@@ -43,14 +52,21 @@ double closed_form_rho(const LossSpec& l, double e) {
 double closed_form_psi(const LossSpec& l, double e) {
   const double c = l.scale, c2 = c * c, x2 = e * e / c2;
   switch (l.kind) {
-    case LossKind::l2: return e;
-    case LossKind::truncated_l2: return std::abs(e) < c ? e : 0.0;
-    case LossKind::cauchy: return e / (1.0 + x2);
-    case LossKind::huber: return std::abs(e) <= c ? e : c * std::copysign(1.0, e);
-    case LossKind::geman_mcclure: return 16.0 * e / ((x2 + 4.0) * (x2 + 4.0));
-    case LossKind::welsch: return e * std::exp(-0.5 * x2);
+    case LossKind::l2:
+      return e;
+    case LossKind::truncated_l2:
+      return std::abs(e) < c ? e : 0.0;
+    case LossKind::cauchy:
+      return e / (1.0 + x2);
+    case LossKind::huber:
+      return std::abs(e) <= c ? e : c * std::copysign(1.0, e);
+    case LossKind::geman_mcclure:
+      return 16.0 * e / ((x2 + 4.0) * (x2 + 4.0));
+    case LossKind::welsch:
+      return e * std::exp(-0.5 * x2);
     case LossKind::l1_l2:
-    case LossKind::charbonnier: return e / std::sqrt(x2 + 1.0);
+    case LossKind::charbonnier:
+      return e / std::sqrt(x2 + 1.0);
     case LossKind::barron: {  // Barron eq. 13 (derivative), times c^2
       const double a = l.alpha, b = std::abs(a - 2.0);
       return e * std::pow(x2 / b + 1.0, a / 2.0 - 1.0);
@@ -60,21 +76,30 @@ double closed_form_psi(const LossSpec& l, double e) {
 }
 
 std::vector<LossSpec> every_loss() {
-  return {spec(LossKind::l2),           spec(LossKind::truncated_l2),
-          spec(LossKind::cauchy),       spec(LossKind::huber),
-          spec(LossKind::geman_mcclure), spec(LossKind::welsch),
-          spec(LossKind::l1_l2),        spec(LossKind::charbonnier),
-          spec(LossKind::barron, 0.2, 1.5), spec(LossKind::barron, 0.2, 0.5),
-          spec(LossKind::barron, 0.2, -0.7), spec(LossKind::barron, 0.2, -6.0),
-          spec(LossKind::barron, 0.2, 3.0), spec(LossKind::barron, 0.3, 1.0)};
+  return {spec(LossKind::l2),
+          spec(LossKind::truncated_l2),
+          spec(LossKind::cauchy),
+          spec(LossKind::huber),
+          spec(LossKind::geman_mcclure),
+          spec(LossKind::welsch),
+          spec(LossKind::l1_l2),
+          spec(LossKind::charbonnier),
+          spec(LossKind::barron, 0.2, 1.5),
+          spec(LossKind::barron, 0.2, 0.5),
+          spec(LossKind::barron, 0.2, -0.7),
+          spec(LossKind::barron, 0.2, -6.0),
+          spec(LossKind::barron, 0.2, 3.0),
+          spec(LossKind::barron, 0.3, 1.0)};
 }
 
 TEST(Losses, ValueDerivativeAndWeightMatchTheClosedForms) {
   for (const LossSpec& l : every_loss()) {
     for (double e : kResiduals) {
       const double rho = closed_form_rho(l, e), psi = closed_form_psi(l, e);
-      EXPECT_NEAR(l.rho(e), rho, 1e-12 * std::max(1.0, std::abs(rho))) << loss_name(l.kind) << " e=" << e;
-      EXPECT_NEAR(l.psi(e), psi, 1e-12 * std::max(1.0, std::abs(psi))) << loss_name(l.kind) << " e=" << e;
+      EXPECT_NEAR(l.rho(e), rho, 1e-12 * std::max(1.0, std::abs(rho)))
+          << loss_name(l.kind) << " e=" << e;
+      EXPECT_NEAR(l.psi(e), psi, 1e-12 * std::max(1.0, std::abs(psi)))
+          << loss_name(l.kind) << " e=" << e;
       if (e != 0.0) {
         EXPECT_NEAR(l.irls_weight(e), psi / e, 1e-10 * std::max(1.0, std::abs(psi / e)))
             << loss_name(l.kind) << " e=" << e;
@@ -93,7 +118,8 @@ TEST(Losses, DerivativesMatchFiniteDifferences) {
       if (std::abs(std::abs(e) - l.scale) < 1e-3) continue;
       const double h = 1e-6 * std::max(1.0, std::abs(e));
       const double psi_fd = (l.rho(e + h) - l.rho(e - h)) / (2 * h);
-      EXPECT_NEAR(l.psi(e), psi_fd, 1e-6 * std::max(1.0, std::abs(psi_fd))) << loss_name(l.kind) << " e=" << e;
+      EXPECT_NEAR(l.psi(e), psi_fd, 1e-6 * std::max(1.0, std::abs(psi_fd)))
+          << loss_name(l.kind) << " e=" << e;
       // Steps relative to the loss's own scale c^2 keep the rounding noise (eps / step) small;
       // below 2 steps from 0 the difference is one-sided.
       const double hs = 1e-6 * l.scale * l.scale;
@@ -103,7 +129,8 @@ TEST(Losses, DerivativesMatchFiniteDifferences) {
       const double second_fd =
           (l.evaluate_squared(hi).first - l.evaluate_squared(lo).first) / (hi - lo);
       const auto d = l.evaluate_squared(s);
-      EXPECT_NEAR(d.first, first_fd, 1e-6 * std::max(1.0, std::abs(first_fd))) << loss_name(l.kind) << " s=" << s;
+      EXPECT_NEAR(d.first, first_fd, 1e-6 * std::max(1.0, std::abs(first_fd)))
+          << loss_name(l.kind) << " s=" << s;
       EXPECT_NEAR(d.second, second_fd, 1e-5 * std::max(1.0, std::abs(second_fd)))
           << loss_name(l.kind) << " s=" << s;
     }
@@ -123,13 +150,15 @@ TEST(Losses, BarronLimitsAreContinuousWithTheExactCases) {
       for (double e : kResiduals) {
         const auto a = exact.evaluate_squared(e * e), b = general.evaluate_squared(e * e);
         // |alpha - limit| = 1e-7 moves the value by ~1e-7 log((e/c)^2 / 1e-7): 1e-5 relative.
-        EXPECT_NEAR(a.value, b.value, 1e-5 * std::max(1e-3, a.value)) << "alpha " << near << " e=" << e;
+        EXPECT_NEAR(a.value, b.value, 1e-5 * std::max(1e-3, a.value))
+            << "alpha " << near << " e=" << e;
         EXPECT_NEAR(a.first, b.first, 1e-5) << "alpha " << near << " e=" << e;
         // f'' converges only pointwise at alpha -> 2: f''(0) = sign(alpha - 2) / (4 c^2) for
         // every alpha != 2 (the curvature sits in a band s < |alpha - 2| c^2), so compare it
         // away from 0. No solver depends on f''(0) (ceres uses it only for s > 0 corrections).
         if (e * e >= 0.04) {
-          EXPECT_NEAR(a.second, b.second, 1e-5 * std::max(1.0, std::abs(a.second))) << "alpha " << near;
+          EXPECT_NEAR(a.second, b.second, 1e-5 * std::max(1.0, std::abs(a.second)))
+              << "alpha " << near;
         }
       }
     }
@@ -144,7 +173,8 @@ TEST(Losses, BarronLimitsAreContinuousWithTheExactCases) {
   // The exact limits are the named closed forms of Barron's eq. 2.
   for (double e : kResiduals) {
     const double x2 = e * e / 0.04;
-    EXPECT_NEAR(spec(LossKind::barron, 0.2, 0.0).rho(e), 0.04 * std::log(0.5 * x2 + 1.0), 1e-14 * std::max(1.0, x2));
+    EXPECT_NEAR(spec(LossKind::barron, 0.2, 0.0).rho(e), 0.04 * std::log(0.5 * x2 + 1.0),
+                1e-14 * std::max(1.0, x2));
     EXPECT_DOUBLE_EQ(spec(LossKind::barron, 0.2, 2.0).rho(e), 0.5 * e * e);
   }
 }
@@ -269,7 +299,8 @@ TEST(RobustCovariance, ReducesToLeastSquaresForL2) {
   EXPECT_LE((robust - expected).norm(), 1e-12 * expected.norm());
   // A robust loss down-weights the big residuals of outliers; with none, Huber at a scale far
   // above the noise is L2 again.
-  const Eigen::Matrix3d huber = rave::sdk::robust_covariance(p, 3, w, spec(LossKind::huber, 10.0), v);
+  const Eigen::Matrix3d huber =
+      rave::sdk::robust_covariance(p, 3, w, spec(LossKind::huber, 10.0), v);
   EXPECT_LE((huber - expected).norm(), 1e-12 * expected.norm());
 }
 

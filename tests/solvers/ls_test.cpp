@@ -100,8 +100,8 @@ TEST(LeastSquares, CovarianceMatchesMonteCarloSpread) {
 TEST(LeastSquares, SnrWeightsGiveTheWeightedSolution) {
   SolverPlugin ls("ls", "ls");
   const auto data = scan_of(3, 0.1, 0.0, 11);
-  const auto out = ls.solve({{"weights", std::string("snr")}}, data.scan, 3,
-                            Eigen::Vector3d::Zero());
+  const auto out =
+      ls.solve({{"weights", std::string("snr")}}, data.scan, 3, Eigen::Vector3d::Zero());
   ASSERT_EQ(out.status, RAVE_STATUS_OK) << out.error;
   // The same weights handed over by the host: SNR [dB] / its mean.
   double mean = 0;

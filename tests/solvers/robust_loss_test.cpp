@@ -90,8 +90,8 @@ TEST(RobustLoss, CauchyNeedsAGoodStartAndFailsFromABadOne) {
   EXPECT_GT((bad.velocity - data.velocity).norm(), 1.0);          // a wrong answer...
   EXPECT_GT(bad.stats.final_cost, good.stats.final_cost * 1.05);  // ...at a worse minimum
   // It is a genuine minimum, not an early stop: a fresh start next to it returns to it.
-  const auto again = bfgs.solve(plain, data.scan, 3,
-                                bad.velocity + Eigen::Vector3d(0.01, -0.01, 0.01));
+  const auto again =
+      bfgs.solve(plain, data.scan, 3, bad.velocity + Eigen::Vector3d(0.01, -0.01, 0.01));
   EXPECT_LT((again.velocity - bad.velocity).norm(), 1e-4);
 }
 

@@ -20,7 +20,7 @@ using rave::test::SolverPlugin;
 struct LossCase {
   const char* name;
   const char* loss;
-  double alpha;  // only read for "barron"
+  double alpha;         // only read for "barron"
   double scale = 0.15;  // c [m/s]: 3 sigma of the synthetic Doppler noise
 };
 

@@ -52,7 +52,8 @@ class SolverPlugin {
     for (uint32_t i = 0; i < table->plugin_count; ++i) {
       if (id == table->plugins[i].id) descriptor_ = &table->plugins[i];
     }
-    if (descriptor_ == nullptr) throw std::runtime_error(library_.file().string() + " has no plugin " + id);
+    if (descriptor_ == nullptr)
+      throw std::runtime_error(library_.file().string() + " has no plugin " + id);
   }
 
   const rave_plugin_descriptor& descriptor() const { return *descriptor_; }

@@ -20,10 +20,14 @@ const char* const kSolvers[] = {"ls", "tls", "bfgs", "ceres", "nlopt"};
 ConfigValue parse_default(const rave_option_info& o) {
   const std::string text = o.default_value;
   switch (o.type) {
-    case RAVE_VALUE_STRING: return text.substr(1, text.size() - 2);
-    case RAVE_VALUE_INT: return static_cast<int64_t>(std::stoll(text));
-    case RAVE_VALUE_BOOL: return text == "true";
-    default: return std::strtod(text.c_str(), nullptr);
+    case RAVE_VALUE_STRING:
+      return text.substr(1, text.size() - 2);
+    case RAVE_VALUE_INT:
+      return static_cast<int64_t>(std::stoll(text));
+    case RAVE_VALUE_BOOL:
+      return text == "true";
+    default:
+      return std::strtod(text.c_str(), nullptr);
   }
 }
 
@@ -69,10 +73,10 @@ TEST(SolverOptions, UnknownKeysAndBadValuesNameTheKey) {
     EXPECT_NE(created.message.find("'weights'"), std::string::npos) << created.message;
   }
   const std::pair<const char*, rave::test::ConfigItem> bad[] = {
-      {"bfgs", {"max_iterations", int64_t{0}}},    {"bfgs", {"wolfe_curvature", 1.0}},
-      {"bfgs", {"loss_scale", -0.1}},              {"ceres", {"minimizer", std::string("dogleg")}},
-      {"ceres", {"function_tolerance", -1.0}},     {"nlopt", {"algorithm", std::string("GN_ISRES")}},
-      {"nlopt", {"initial_step", 0.0}},            {"nlopt", {"barron_alpha", INFINITY}}};
+      {"bfgs", {"max_iterations", int64_t{0}}}, {"bfgs", {"wolfe_curvature", 1.0}},
+      {"bfgs", {"loss_scale", -0.1}},           {"ceres", {"minimizer", std::string("dogleg")}},
+      {"ceres", {"function_tolerance", -1.0}},  {"nlopt", {"algorithm", std::string("GN_ISRES")}},
+      {"nlopt", {"initial_step", 0.0}},         {"nlopt", {"barron_alpha", INFINITY}}};
   for (const auto& [id, item] : bad) {
     SolverPlugin plugin(id, id);
     const auto created = plugin.try_create({item});
@@ -107,7 +111,8 @@ TEST(SolverOptions, SnrWeightsWithoutSnrAreRefused) {
   const auto data = rave::synthetic::make_scan(spec);
   for (const char* id : kSolvers) {
     SolverPlugin plugin(id, id);
-    const auto out = plugin.solve({{"weights", std::string("snr")}}, data.scan, 3, Eigen::Vector3d::Zero());
+    const auto out =
+        plugin.solve({{"weights", std::string("snr")}}, data.scan, 3, Eigen::Vector3d::Zero());
     EXPECT_EQ(out.status, RAVE_STATUS_INVALID_DATA) << id << ": " << out.error;
   }
 }
@@ -118,8 +123,10 @@ TEST(SolverOptions, EveryNloptAlgorithmReachesTheSameMinimum) {
   const auto data = test_scan(2);
   const Eigen::Vector3d start = data.velocity + Eigen::Vector3d(0.1, -0.1, 0.0);
   SolverPlugin nlopt("nlopt", "nlopt");
-  const Config common = {{"loss", std::string("huber")}, {"loss_scale", 0.15},
-                         {"function_tolerance", 1e-15}, {"parameter_tolerance", 1e-12},
+  const Config common = {{"loss", std::string("huber")},
+                         {"loss_scale", 0.15},
+                         {"function_tolerance", 1e-15},
+                         {"parameter_tolerance", 1e-12},
                          {"max_evaluations", int64_t{20000}}};
   const auto reference = nlopt.solve(common, data.scan, 2, start);
   ASSERT_EQ(reference.status, RAVE_STATUS_OK) << reference.error;

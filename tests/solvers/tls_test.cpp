@@ -24,8 +24,8 @@ TEST(TotalLeastSquares, NoiseFreeScanGivesTheTruth) {
   for (int dims : {2, 3}) {
     const auto data = scan_of(dims, 0.0, 21);
     for (const char* weights : {"none", "snr"}) {
-      const auto out = tls.solve({{"weights", std::string(weights)}}, data.scan, dims,
-                                 Eigen::Vector3d::Zero());
+      const auto out =
+          tls.solve({{"weights", std::string(weights)}}, data.scan, dims, Eigen::Vector3d::Zero());
       ASSERT_EQ(out.status, RAVE_STATUS_OK) << out.error;
       EXPECT_NEAR((out.velocity - data.velocity).norm(), 0.0, 1e-10) << dims << "-D " << weights;
     }

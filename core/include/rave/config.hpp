@@ -21,11 +21,11 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // Which detections enter the estimation at all.
 struct GateOptions {
-  double min_range = 0.0;            // [m]
-  double max_range = kInfinity;      // [m]
-  double max_azimuth_deg = 180.0;    // |atan2(y, x)| limit
-  double max_elevation_deg = 90.0;   // |atan2(z, hypot(x, y))| limit
-  double min_snr = -kInfinity;       // [dB]; ignored when the scan carries no SNR
+  double min_range = 0.0;           // [m]
+  double max_range = kInfinity;     // [m]
+  double max_azimuth_deg = 180.0;   // |atan2(y, x)| limit
+  double max_elevation_deg = 90.0;  // |atan2(z, hypot(x, y))| limit
+  double min_snr = -kInfinity;      // [dB]; ignored when the scan carries no SNR
 };
 
 // Standing still: median |doppler| below max_median_doppler and at most max_moving_fraction of
@@ -34,7 +34,7 @@ struct ZeroVelocityOptions {
   bool enabled = true;
   double max_median_doppler = 0.05;  // [m/s]
   double max_moving_fraction = 0.25;
-  double sigma = 0.01;               // [m/s], reported covariance sigma^2 I of a standstill
+  double sigma = 0.01;  // [m/s], reported covariance sigma^2 I of a standstill
   // Beyond the paper: a scan is not declared standing still while the last accepted speed is
   // above this (a side radar on a fast car that sees mostly its own car). Infinity = off.
   double max_prior_speed = kInfinity;  // [m/s]
@@ -43,9 +43,9 @@ struct ZeroVelocityOptions {
 // The sliding-window feasibility filter of the paper's Algorithm 1.
 struct FilterOptions {
   bool enabled = true;
-  int window = 5;                    // N: accepted norms kept
-  double max_norm_deviation = 7.5;   // T1 [m/s]: |mean window norm - |v_k|| must be below
-  double max_acceleration = 10.0;    // a_max [m/s^2]: |v_k - v_k-1| / dt must be below
+  int window = 5;                   // N: accepted norms kept
+  double max_norm_deviation = 7.5;  // T1 [m/s]: |mean window norm - |v_k|| must be below
+  double max_acceleration = 10.0;   // a_max [m/s^2]: |v_k - v_k-1| / dt must be below
 };
 
 // One plugin key/value, owned, with the line it came from for error messages.
@@ -70,7 +70,7 @@ struct PipelineOptions {
   // A scan whose inlier directions give a normal matrix H^T H with a larger 2-norm condition
   // number is degenerate (status failed).
   double max_condition_number = 1e4;
-  uint64_t seed = 1;   // scan k's rejector gets derive_seed(seed, k)
+  uint64_t seed = 1;  // scan k's rejector gets derive_seed(seed, k)
   GateOptions gate;
   ZeroVelocityOptions zero_velocity;
   PluginSelection rejector{"rejector", "ransac", 0, {}};

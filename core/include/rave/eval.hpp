@@ -27,12 +27,12 @@ struct AxisErrors {
 struct EvalSummary {
   std::size_t truth_rows = 0;
   std::size_t estimates = 0;
-  std::size_t emitted = 0;          // ok + zero_velocity
+  std::size_t emitted = 0;  // ok + zero_velocity
   std::size_t ok = 0, zero_velocity = 0, rejected = 0, failed = 0;
-  std::size_t scored = 0;           // emitted and inside the truth's time span
-  double coverage = 0.0;            // emitted / truth_rows
+  std::size_t scored = 0;  // emitted and inside the truth's time span
+  double coverage = 0.0;   // emitted / truth_rows
   AxisErrors errors;
-  double speed_rmse = NAN;          // RMSE of |v| (observable axes)
+  double speed_rmse = NAN;  // RMSE of |v| (observable axes)
 };
 
 // Linear interpolation of the truth at `stamp`; nullopt outside [first, last] stamp.
@@ -50,7 +50,8 @@ struct EstimateForEval {
 
 EstimateForEval for_eval(const ScanEstimate& estimate);
 
-EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const TruthSample> truth);
+EvalSummary evaluate(std::span<const EstimateForEval> estimates,
+                     std::span<const TruthSample> truth);
 
 // Inlier precision and recall against a scan's labels (1 static, 0 moving, < 0 unknown): an
 // inlier is a positive, a static detection the truth. Detections without a label are skipped.

@@ -123,12 +123,13 @@ typedef uint32_t rave_plugin_kind;
  * itself (failures are reported through rave_status). */
 typedef uint32_t rave_termination;
 #define RAVE_TERMINATION_UNKNOWN 0u
-#define RAVE_TERMINATION_CLOSED_FORM 1u        /* solved directly, no iteration */
-#define RAVE_TERMINATION_CONVERGED 2u          /* a tolerance on cost, gradient or step was met */
-#define RAVE_TERMINATION_CONFIDENCE_REACHED 3u /* sampling: enough hypotheses for the confidence */
-#define RAVE_TERMINATION_MAX_ITERATIONS 4u     /* the iteration cap was hit */
-#define RAVE_TERMINATION_NO_PROGRESS 5u        /* e.g. the line search could not decrease the cost */
-#define RAVE_TERMINATION_ALL_INLIERS 6u        /* a rejector that keeps every detection */
+#define RAVE_TERMINATION_CLOSED_FORM 1u /* solved directly, no iteration */
+#define RAVE_TERMINATION_CONVERGED 2u   /* a tolerance on cost, gradient or step was met */
+/* sampling: enough hypotheses for the confidence */
+#define RAVE_TERMINATION_CONFIDENCE_REACHED 3u
+#define RAVE_TERMINATION_MAX_ITERATIONS 4u /* the iteration cap was hit */
+#define RAVE_TERMINATION_NO_PROGRESS 5u    /* e.g. the line search could not decrease the cost */
+#define RAVE_TERMINATION_ALL_INLIERS 6u    /* a rejector that keeps every detection */
 
 typedef uint32_t rave_value_type;
 #define RAVE_VALUE_BOOL 1u
@@ -188,12 +189,12 @@ typedef struct rave_create_error {
  * ------------------------------------------------------------------------------------------- */
 typedef struct rave_detections {
   uint32_t struct_size;
-  uint32_t count;         /* number of detections; may be 0 */
-  const double* x;        /* count positions [m], radar frame, x = boresight */
-  const double* y;        /* count values */
-  const double* z;        /* count values; all 0 for a 2-D radar */
-  const double* doppler;  /* count range rates [m/s], positive when receding */
-  const double* snr;      /* count signal-to-noise ratios [dB], or NULL when the data has none */
+  uint32_t count;        /* number of detections; may be 0 */
+  const double* x;       /* count positions [m], radar frame, x = boresight */
+  const double* y;       /* count values */
+  const double* z;       /* count values; all 0 for a 2-D radar */
+  const double* doppler; /* count range rates [m/s], positive when receding */
+  const double* snr;     /* count signal-to-noise ratios [dB], or NULL when the data has none */
 } rave_detections;
 
 /* ---------------------------------------------------------------------------------------------
@@ -201,11 +202,11 @@ typedef struct rave_detections {
  * ------------------------------------------------------------------------------------------- */
 typedef struct rave_rejector_input {
   uint32_t struct_size;
-  uint32_t dimensions;           /* 2 (solve vx, vy) or 3 */
-  rave_detections detections;    /* borrowed for the call */
-  uint32_t has_prior;            /* 1 when prior_velocity holds a prediction, else 0 */
-  double prior_velocity[3];      /* the last accepted estimate (warm start), vz = 0 in 2-D */
-  uint64_t seed;                 /* the only source of randomness for this call */
+  uint32_t dimensions;        /* 2 (solve vx, vy) or 3 */
+  rave_detections detections; /* borrowed for the call */
+  uint32_t has_prior;         /* 1 when prior_velocity holds a prediction, else 0 */
+  double prior_velocity[3];   /* the last accepted estimate (warm start), vz = 0 in 2-D */
+  uint64_t seed;              /* the only source of randomness for this call */
 } rave_rejector_input;
 
 typedef struct rave_rejector_output {
@@ -221,8 +222,8 @@ typedef struct rave_rejector_stats {
   uint32_t inliers;            /* number of 1s written to the mask */
   uint32_t degenerate_samples; /* minimal samples skipped as degenerate */
   rave_termination termination;
-  uint32_t prior_used;         /* 1 when the prior changed the result (see issue "prior") */
-  double score;                /* the best score, in the plugin's own units (documented) */
+  uint32_t prior_used; /* 1 when the prior changed the result (see issue "prior") */
+  double score;        /* the best score, in the plugin's own units (documented) */
 } rave_rejector_stats;
 
 /* ---------------------------------------------------------------------------------------------
@@ -230,26 +231,26 @@ typedef struct rave_rejector_stats {
  * ------------------------------------------------------------------------------------------- */
 typedef struct rave_solver_input {
   uint32_t struct_size;
-  uint32_t dimensions;          /* 2 or 3 */
-  rave_detections detections;   /* borrowed for the call */
-  const uint8_t* inlier_mask;   /* count flags, or NULL = every detection is used */
-  const double* weights;        /* count non-negative weights, or NULL = the solver's own (1, or
-                                   from SNR when configured so) */
-  double initial_velocity[3];   /* starting point for iterative solvers */
+  uint32_t dimensions;        /* 2 or 3 */
+  rave_detections detections; /* borrowed for the call */
+  const uint8_t* inlier_mask; /* count flags, or NULL = every detection is used */
+  const double* weights;      /* count non-negative weights, or NULL = the solver's own (1, or
+                                 from SNR when configured so) */
+  double initial_velocity[3]; /* starting point for iterative solvers */
 } rave_solver_input;
 
 typedef struct rave_solver_output {
   uint32_t struct_size;
-  double velocity[3];           /* output; vz = 0 in 2-D */
-  double covariance[9];         /* output, row-major 3x3 [m^2/s^2]; NaN where z is involved in
-                                   2-D */
+  double velocity[3];   /* output; vz = 0 in 2-D */
+  double covariance[9]; /* output, row-major 3x3 [m^2/s^2]; NaN where z is involved in
+                           2-D */
 } rave_solver_output;
 
 typedef struct rave_solver_stats {
   uint32_t struct_size;
   uint32_t iterations;
   rave_termination termination;
-  double final_cost;            /* the objective at the solution: sum_i w_i rho(r_i) */
+  double final_cost; /* the objective at the solution: sum_i w_i rho(r_i) */
 } rave_solver_stats;
 
 /* ---------------------------------------------------------------------------------------------

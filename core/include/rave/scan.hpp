@@ -14,20 +14,28 @@ namespace rave {
 struct Scan {
   double stamp = 0.0;  // seconds
   std::vector<double> x, y, z, doppler;
-  std::vector<double> snr;     // empty when the source has no SNR
-  std::vector<int8_t> label;   // data set annotation (1 static, 0 moving), empty when none;
-                               // for scoring only, never lent to an estimator
+  std::vector<double> snr;    // empty when the source has no SNR
+  std::vector<int8_t> label;  // data set annotation (1 static, 0 moving), empty when none;
+                              // for scoring only, never lent to an estimator
 
   std::size_t size() const { return doppler.size(); }
   bool has_snr() const { return !snr.empty(); }
   bool has_labels() const { return !label.empty(); }
 
   void clear() {
-    x.clear(); y.clear(); z.clear(); doppler.clear(); snr.clear(); label.clear();
+    x.clear();
+    y.clear();
+    z.clear();
+    doppler.clear();
+    snr.clear();
+    label.clear();
   }
 
   void reserve(std::size_t n) {
-    x.reserve(n); y.reserve(n); z.reserve(n); doppler.reserve(n);
+    x.reserve(n);
+    y.reserve(n);
+    z.reserve(n);
+    doppler.reserve(n);
   }
 
   // Borrowed view for the plugin ABI; valid while the scan is alive and unchanged.

@@ -35,8 +35,8 @@ struct ScanSpec {
 };
 
 struct LabeledScan {
-  Scan scan;                     // scan.label holds 1 for inliers, 0 for outliers
-  Eigen::Vector3d velocity;      // the truth (vz = 0 in 2-D)
+  Scan scan;                 // scan.label holds 1 for inliers, 0 for outliers
+  Eigen::Vector3d velocity;  // the truth (vz = 0 in 2-D)
   std::vector<uint8_t> is_inlier;
 };
 

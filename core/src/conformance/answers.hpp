@@ -17,7 +17,9 @@ struct Answer {
 
   rave_status status() const { return is_rejector() ? rejection.status : solution.status; }
   const std::string& error() const { return is_rejector() ? rejection.error : solution.error; }
-  Eigen::Vector3d velocity() const { return is_rejector() ? rejection.velocity : solution.velocity; }
+  Eigen::Vector3d velocity() const {
+    return is_rejector() ? rejection.velocity : solution.velocity;
+  }
   bool is_rejector() const { return kind == RAVE_PLUGIN_KIND_OUTLIER_REJECTOR; }
   // Same status and the same bits in every output and statistic.
   bool same_bits(const Answer& other) const;

@@ -76,8 +76,8 @@ CheckResult run_isolated(const std::function<CheckResult()>& body, const Options
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || message.empty()) {
     return failed("the child process exited with status " +
-                std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                " without a result (did the plugin call exit()?)");
+                  std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                  " without a result (did the plugin call exit()?)");
   }
   return {{}, message[0] == 'P', message.substr(1)};
 }

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+
 #include "rave/config/toml_table.hpp"
 #include "rave/error.hpp"
 
@@ -20,7 +21,8 @@ PluginOption option_default(const rave_option_info& o) {
   e.int_value = value.int_value;
   e.double_value = value.double_value;
   e.string_value = value.string_value;
-  const bool matches = e.type == o.type || (o.type == RAVE_VALUE_DOUBLE && e.type == RAVE_VALUE_INT);
+  const bool matches =
+      e.type == o.type || (o.type == RAVE_VALUE_DOUBLE && e.type == RAVE_VALUE_INT);
   if (!matches) {
     throw std::runtime_error("option '" + e.key + "': default " + o.default_value +
                              " does not have the declared type " + std::to_string(o.type));

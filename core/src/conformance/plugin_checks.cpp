@@ -46,7 +46,8 @@ std::string options_problem(const rave_plugin_descriptor& d) {
     if (o.struct_size < sizeof(rave_option_info)) return at + ": struct_size too small";
     if (!non_empty(o.key)) return at + ": no key";
     if (!keys.insert(o.key).second) return at + ": duplicate key '" + o.key + "'";
-    if (o.type < RAVE_VALUE_BOOL || o.type > RAVE_VALUE_STRING) return at + " '" + o.key + "': unknown type";
+    if (o.type < RAVE_VALUE_BOOL || o.type > RAVE_VALUE_STRING)
+      return at + " '" + o.key + "': unknown type";
     if (o.default_value == nullptr) return at + " '" + o.key + "': no default_value";
     if (!non_empty(o.help)) return at + " '" + o.key + "': no help text";
     try {
@@ -73,8 +74,8 @@ CheckResult check_create_destroy(const rave_plugin_descriptor& d) {
   for (int i = 0; i < kRounds; ++i) {
     const CreateResult created = try_create(d, i % 2 == 0 ? nullptr : &empty.view());
     if (!created.ok()) {
-      return fail("create() #" + std::to_string(i) + " with the defaults: " +
-                  status_text(created.status) + ": " + created.message);
+      return fail("create() #" + std::to_string(i) +
+                  " with the defaults: " + status_text(created.status) + ": " + created.message);
     }
   }
   return pass(std::to_string(kRounds) + " instances");
@@ -92,7 +93,8 @@ CheckResult check_unknown_key(const rave_plugin_descriptor& d) {
     return fail("the message does not name the key: \"" + c.message + "\"");
   }
   if (c.entry_index != 0) {
-    return fail("entry_index " + std::to_string(c.entry_index) + ", expected 0 (the entry to blame)");
+    return fail("entry_index " + std::to_string(c.entry_index) +
+                ", expected 0 (the entry to blame)");
   }
   return pass("\"" + c.message + "\"");
 }
@@ -149,7 +151,8 @@ CheckResult check_bad_arguments(const rave_plugin_descriptor& d) {
   PluginInstance instance = default_instance(d);
   Problem p = synthetic_problem(3, 0.0, 5, false);
   p.name = "dimensions = 4";
-  if (std::string problem = answered(p, call(instance, p, std::nullopt, 4), true); !problem.empty()) {
+  if (std::string problem = answered(p, call(instance, p, std::nullopt, 4), true);
+      !problem.empty()) {
     return fail(problem);
   }
   if (d.kind == RAVE_PLUGIN_KIND_OUTLIER_REJECTOR) {
@@ -322,9 +325,10 @@ CheckResult run_named(const rave_plugin_descriptor& d, const std::string& check,
 
 const std::vector<std::string>& plugin_check_names() {
   static const std::vector<std::string> names = {
-      "descriptor",      "create-destroy", "unknown-key",         "option-defaults",
-      "bad-arguments",   "empty-scan",     "nan-detections",      "too-few-detections",
-      "degenerate-geometry", "finite-output", "determinism",     "thread-safety",
+      "descriptor",      "create-destroy",     "unknown-key",
+      "option-defaults", "bad-arguments",      "empty-scan",
+      "nan-detections",  "too-few-detections", "degenerate-geometry",
+      "finite-output",   "determinism",        "thread-safety",
       "accuracy"};
   return names;
 }

@@ -87,7 +87,8 @@ std::vector<Problem> degenerate_scans() {
   plane.dimensions = 3;
   for (int i = 0; i < 60; ++i) {
     const double a = -1.0 + 2.0 * i / 59.0;
-    push(plane.scan, 10 * std::cos(a), 10 * std::sin(a), 0.0, -(1.5 * std::cos(a) - 0.4 * std::sin(a)));
+    push(plane.scan, 10 * std::cos(a), 10 * std::sin(a), 0.0,
+         -(1.5 * std::cos(a) - 0.4 * std::sin(a)));
   }
   plane.name = "3-D scan in one plane";
   out.push_back(plane);

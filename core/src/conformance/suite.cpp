@@ -1,9 +1,10 @@
 // The library checks and the order of the whole run (rave/conformance/suite.hpp).
+#include "rave/conformance/suite.hpp"
+
 #include <optional>
 #include <set>
 
 #include "isolation.hpp"
-#include "rave/conformance/suite.hpp"
 #include "rave/loader.hpp"
 
 namespace rave::conformance {
@@ -60,7 +61,8 @@ CheckResult library_table_check(rave_plugin_entry_fn entry, const Options& optio
           if (!is_valid_plugin_id(id)) {
             return failed({}, "plugin " + std::to_string(i) + " has no valid id");
           }
-          if (!ids.insert(id).second) return failed({}, "duplicate plugin id '" + std::string(id) + "'");
+          if (!ids.insert(id).second)
+            return failed({}, "duplicate plugin id '" + std::string(id) + "'");
         }
         return passed({}, std::to_string(table->plugin_count) + " plugin(s)");
       },
@@ -129,7 +131,8 @@ std::vector<CheckResult> check_library(const std::filesystem::path& library, con
   CheckedLibrary checked = check_library_table(library, options, on_result);
   std::vector<CheckResult> results = std::move(checked.results);
   for (const rave_plugin_descriptor* plugin : checked.plugins) {
-    for (CheckResult& r : check_plugin(*plugin, options, on_result)) results.push_back(std::move(r));
+    for (CheckResult& r : check_plugin(*plugin, options, on_result))
+      results.push_back(std::move(r));
   }
   return results;
 }

@@ -20,7 +20,8 @@ std::optional<Eigen::Vector3d> interpolate_truth(std::span<const TruthSample> tr
   return Eigen::Vector3d((1.0 - a) * before->velocity + a * after->velocity);
 }
 
-EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const TruthSample> truth) {
+EvalSummary evaluate(std::span<const EstimateForEval> estimates,
+                     std::span<const TruthSample> truth) {
   EvalSummary s;
   s.truth_rows = truth.size();
   s.estimates = estimates.size();
@@ -29,10 +30,18 @@ EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const
   bool any_3d = false;
   for (const EstimateForEval& e : estimates) {
     switch (e.status) {
-      case EstimateStatus::ok: ++s.ok; break;
-      case EstimateStatus::zero_velocity: ++s.zero_velocity; break;
-      case EstimateStatus::rejected: ++s.rejected; break;
-      case EstimateStatus::failed: ++s.failed; break;
+      case EstimateStatus::ok:
+        ++s.ok;
+        break;
+      case EstimateStatus::zero_velocity:
+        ++s.zero_velocity;
+        break;
+      case EstimateStatus::rejected:
+        ++s.rejected;
+        break;
+      case EstimateStatus::failed:
+        ++s.failed;
+        break;
     }
     if (!e.emitted()) continue;
     ++s.emitted;
@@ -47,7 +56,8 @@ EvalSummary evaluate(std::span<const EstimateForEval> estimates, std::span<const
                                                : e.velocity.head<2>().norm() - t->head<2>().norm();
     speed_sq += speed_error * speed_error;
   }
-  s.coverage = s.truth_rows > 0 ? static_cast<double>(s.emitted) / static_cast<double>(s.truth_rows) : 0.0;
+  s.coverage =
+      s.truth_rows > 0 ? static_cast<double>(s.emitted) / static_cast<double>(s.truth_rows) : 0.0;
   if (s.scored > 0) {
     const double n = static_cast<double>(s.scored);
     s.errors.rmse = (sum_sq / n).cwiseSqrt();
@@ -104,13 +114,14 @@ std::string format_summary_table(const EvalSummary& s) {
                   number(v.y()).c_str(), number(v.z()).c_str());
     return std::string(line);
   };
-  std::string out = "           vx       vy       vz\n" + row("RMSE", s.errors.rmse) + row("MAE", s.errors.mae);
+  std::string out =
+      "           vx       vy       vz\n" + row("RMSE", s.errors.rmse) + row("MAE", s.errors.mae);
   char line[256];
   std::snprintf(line, sizeof line,
                 "speed RMSE %s m/s\ncoverage %.1f %% (%zu emitted of %zu truth rows; %zu scored)\n"
                 "status: %zu ok, %zu zero_velocity, %zu rejected, %zu failed\n",
-                number(s.speed_rmse).c_str(), 100.0 * s.coverage, s.emitted, s.truth_rows,
-                s.scored, s.ok, s.zero_velocity, s.rejected, s.failed);
+                number(s.speed_rmse).c_str(), 100.0 * s.coverage, s.emitted, s.truth_rows, s.scored,
+                s.ok, s.zero_velocity, s.rejected, s.failed);
   out += line;
   if (!s.errors.vz_observable) out += "vz: not observable (2-D estimates), not scored\n";
   return out;

@@ -200,9 +200,8 @@ std::string append_oracle_json(std::string summary_json, const OracleComparison&
   const Eigen::Vector3d& r = c.axis_ratio;
   const std::string oracle =
       ", \"oracle\": {\"paired\": " + std::to_string(c.paired) +
-      ", \"ratio\": {\"vx\": " + json_number(r.x()) +
-      ", \"vy\": " + json_number(r.y()) + ", \"vz\": " + json_number(r.z()) +
-      ", \"norm\": " + json_number(c.norm_ratio) +
+      ", \"ratio\": {\"vx\": " + json_number(r.x()) + ", \"vy\": " + json_number(r.y()) +
+      ", \"vz\": " + json_number(r.z()) + ", \"norm\": " + json_number(c.norm_ratio) +
       "}, \"norm_rmse\": " + json_number(c.norm_rmse) +
       ", \"oracle_norm_rmse\": " + json_number(c.oracle_norm_rmse) +
       ", \"catastrophic\": " + std::to_string(c.catastrophic) +

@@ -20,8 +20,9 @@ bool bracket(std::span<const VehicleSample> truth, double stamp, std::size_t& be
   if (truth.empty() || stamp < truth.front().pose.stamp || stamp > truth.back().pose.stamp) {
     return false;
   }
-  const auto after = std::lower_bound(truth.begin(), truth.end(), stamp,
-                                      [](const VehicleSample& s, double t) { return s.pose.stamp < t; });
+  const auto after =
+      std::lower_bound(truth.begin(), truth.end(), stamp,
+                       [](const VehicleSample& s, double t) { return s.pose.stamp < t; });
   if (after == truth.begin()) {
     before = 0;
     a = 0.0;
@@ -88,7 +89,8 @@ SegmentError relative_pose_error(std::span<const Pose2> estimate, std::span<cons
                                  double length) {
   std::vector<double> distance(truth.size(), 0.0);
   for (std::size_t k = 1; k < truth.size(); ++k) {
-    distance[k] = distance[k - 1] + std::hypot(truth[k].x - truth[k - 1].x, truth[k].y - truth[k - 1].y);
+    distance[k] =
+        distance[k - 1] + std::hypot(truth[k].x - truth[k - 1].x, truth[k].y - truth[k - 1].y);
   }
   SegmentError error;
   error.length = length;
@@ -114,7 +116,8 @@ SegmentError relative_pose_error(std::span<const Pose2> estimate, std::span<cons
   return error;
 }
 
-TrajectoryScore score_trajectory(std::span<const Pose2> estimate, std::span<const VehicleSample> truth,
+TrajectoryScore score_trajectory(std::span<const Pose2> estimate,
+                                 std::span<const VehicleSample> truth,
                                  std::span<const double> lengths) {
   TrajectoryScore score;
   score.poses = estimate.size();
@@ -165,7 +168,8 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
     yaw_rate += std::pow(e.motion.angular.z() - true_yaw_rate, 2);
     ++score.scored;
   }
-  score.coverage = score.rows > 0 ? static_cast<double>(score.usable) / static_cast<double>(score.rows) : 0.0;
+  score.coverage =
+      score.rows > 0 ? static_cast<double>(score.usable) / static_cast<double>(score.rows) : 0.0;
   if (score.scored > 0) {
     const double n = static_cast<double>(score.scored);
     score.speed_rmse = std::sqrt(speed / n);
@@ -192,7 +196,8 @@ std::string format_trajectory_table(const TrajectoryScore& s) {
   std::string text = "poses " + std::to_string(s.scored) + " of " + std::to_string(s.poses) +
                      " scored, truth path " + number(s.truth_length, "%.1f") + " m\n";
   text += "ATE rmse   " + number(s.ate_rmse, "%.3f") + " m\n";
-  text += "drift      " + number(s.drift, "%.2f") + " % (end error " + number(s.end_error, "%.2f") + " m)\n";
+  text += "drift      " + number(s.drift, "%.2f") + " % (end error " + number(s.end_error, "%.2f") +
+          " m)\n";
   text += "RPE  L [m]  segments  t_rel [%]  r_rel [deg/m]\n";
   for (const SegmentError& e : s.rpe) {
     char line[96];
@@ -204,16 +209,18 @@ std::string format_trajectory_table(const TrajectoryScore& s) {
 }
 
 std::string format_trajectory_json(const TrajectoryScore& s) {
-  std::string text = "{\"poses\": " + std::to_string(s.poses) + ", \"scored\": " +
-                     std::to_string(s.scored) + ", \"truth_length_m\": " + json_number(s.truth_length) +
-                     ", \"ate_rmse_m\": " + json_number(s.ate_rmse) + ", \"end_error_m\": " +
-                     json_number(s.end_error) + ", \"drift_percent\": " + json_number(s.drift) +
-                     ", \"rpe\": [";
+  std::string text = "{\"poses\": " + std::to_string(s.poses) +
+                     ", \"scored\": " + std::to_string(s.scored) +
+                     ", \"truth_length_m\": " + json_number(s.truth_length) +
+                     ", \"ate_rmse_m\": " + json_number(s.ate_rmse) +
+                     ", \"end_error_m\": " + json_number(s.end_error) +
+                     ", \"drift_percent\": " + json_number(s.drift) + ", \"rpe\": [";
   for (std::size_t k = 0; k < s.rpe.size(); ++k) {
     const SegmentError& e = s.rpe[k];
     text += std::string(k ? ", " : "") + "{\"length_m\": " + json_number(e.length) +
-            ", \"segments\": " + std::to_string(e.segments) + ", \"t_rel_percent\": " +
-            json_number(e.t_rel) + ", \"r_rel_deg_per_m\": " + json_number(e.r_rel) + "}";
+            ", \"segments\": " + std::to_string(e.segments) +
+            ", \"t_rel_percent\": " + json_number(e.t_rel) +
+            ", \"r_rel_deg_per_m\": " + json_number(e.r_rel) + "}";
   }
   return text + "]}\n";
 }
@@ -221,16 +228,18 @@ std::string format_trajectory_json(const TrajectoryScore& s) {
 std::string format_body_motion_table(const BodyMotionScore& s) {
   return "rows " + std::to_string(s.rows) + ", usable " + std::to_string(s.usable) + ", scored " +
          std::to_string(s.scored) + ", coverage " + number(100.0 * s.coverage, "%.1f") + " %\n" +
-         "speed rmse      " + number(s.speed_rmse, "%.4f") + " m/s\n" +
-         "lateral rmse    " + number(s.lateral_rmse, "%.4f") + " m/s\n" +
-         "yaw rate rmse   " + number(s.yaw_rate_rmse, "%.4f") + " rad/s\n";
+         "speed rmse      " + number(s.speed_rmse, "%.4f") + " m/s\n" + "lateral rmse    " +
+         number(s.lateral_rmse, "%.4f") + " m/s\n" + "yaw rate rmse   " +
+         number(s.yaw_rate_rmse, "%.4f") + " rad/s\n";
 }
 
 std::string format_body_motion_json(const BodyMotionScore& s) {
   return "{\"rows\": " + std::to_string(s.rows) + ", \"usable\": " + std::to_string(s.usable) +
-         ", \"scored\": " + std::to_string(s.scored) + ", \"coverage\": " + json_number(s.coverage) +
-         ", \"speed_rmse\": " + json_number(s.speed_rmse) + ", \"lateral_rmse\": " +
-         json_number(s.lateral_rmse) + ", \"yaw_rate_rmse\": " + json_number(s.yaw_rate_rmse) + "}\n";
+         ", \"scored\": " + std::to_string(s.scored) +
+         ", \"coverage\": " + json_number(s.coverage) +
+         ", \"speed_rmse\": " + json_number(s.speed_rmse) +
+         ", \"lateral_rmse\": " + json_number(s.lateral_rmse) +
+         ", \"yaw_rate_rmse\": " + json_number(s.yaw_rate_rmse) + "}\n";
 }
 
 }  // namespace rave

@@ -1,7 +1,5 @@
 #include "rave/experiment/reports.hpp"
 
-#include "rave/loader.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include "rave/error.hpp"
 #include "rave/io/atomic_file.hpp"
 #include "rave/io/number_format.hpp"
+#include "rave/loader.hpp"
 
 namespace rave::experiment {
 

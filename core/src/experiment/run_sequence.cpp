@@ -1,9 +1,9 @@
 #include "rave/experiment/run_sequence.hpp"
 
-#include "rave/pipeline/scan_stream.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "rave/pipeline/scan_stream.hpp"
 
 namespace rave {
 

@@ -46,8 +46,8 @@ void AtomicFile::commit() {
   std::filesystem::rename(temporary_, target_, error);
   if (error) {
     std::filesystem::remove(temporary_, error);
-    throw InputError(target_.string() + ": cannot rename the finished output into place: " +
-                     error.message());
+    throw InputError(target_.string() +
+                     ": cannot rename the finished output into place: " + error.message());
   }
 }
 

@@ -51,7 +51,8 @@ std::string topics_of_type(const rosbag::Bag& bag, const std::string& datatype) 
   rosbag::View all(bag);
   std::set<std::string> topics;
   for (const rosbag::ConnectionInfo* c : all.getConnections()) {
-    if (datatype.empty() || c->datatype == datatype) topics.insert(c->topic + " (" + c->datatype + ")");
+    if (datatype.empty() || c->datatype == datatype)
+      topics.insert(c->topic + " (" + c->datatype + ")");
   }
   std::string list;
   for (const auto& t : topics) list += (list.empty() ? "" : ", ") + t;
@@ -65,7 +66,8 @@ std::string topic_datatype(const rosbag::Bag& bag, const std::string& topic) {
   return "";
 }
 
-double stamp_or_record_time(const ros::Time& header, const rosbag::MessageInstance& m, bool& fell_back) {
+double stamp_or_record_time(const ros::Time& header, const rosbag::MessageInstance& m,
+                            bool& fell_back) {
   if (header.isZero()) {
     fell_back = true;
     return m.getTime().toSec();
@@ -83,7 +85,8 @@ class BagScanSource final : public InMemoryScanSource {
     try {
       bag.open(file.string(), rosbag::bagmode::Read);
     } catch (const rosbag::BagException& e) {
-      throw InputError(name_ + ": expected a ROS 1 bag (format 2.0), could not open it: " + e.what());
+      throw InputError(name_ +
+                       ": expected a ROS 1 bag (format 2.0), could not open it: " + e.what());
     }
     try {
       topic_ = choose_topic(bag, options.topic);
@@ -129,14 +132,16 @@ class BagScanSource final : public InMemoryScanSource {
       if (c->datatype == pointcloud) candidates.insert(c->topic);
     }
     if (candidates.size() != 1) {
-      throw InputError(name_ + ": expected --topic (the bag has " + std::to_string(candidates.size()) +
-                       " " + pointcloud + " topics); topics in the bag: " + topics_of_type(bag, ""));
+      throw InputError(name_ + ": expected --topic (the bag has " +
+                       std::to_string(candidates.size()) + " " + pointcloud +
+                       " topics); topics in the bag: " + topics_of_type(bag, ""));
     }
     notes_.push_back(name_ + ": reading the only PointCloud2 topic, " + *candidates.begin());
     return *candidates.begin();
   }
 
-  const BagFieldPreset& choose_preset(const sensor_msgs::PointCloud2& cloud, const std::string& requested) {
+  const BagFieldPreset& choose_preset(const sensor_msgs::PointCloud2& cloud,
+                                      const std::string& requested) {
     if (!requested.empty()) {
       for (const auto& p : bag_field_presets()) {
         if (p.name == requested) return p;
@@ -159,8 +164,8 @@ class BagScanSource final : public InMemoryScanSource {
                      "); no preset matches the message's fields " + cloud_field_names(cloud));
   }
 
-  static CloudDecoder checked_decoder(const sensor_msgs::PointCloud2& cloud, const CloudFieldMap& fields,
-                                      const std::string& where) {
+  static CloudDecoder checked_decoder(const sensor_msgs::PointCloud2& cloud,
+                                      const CloudFieldMap& fields, const std::string& where) {
     try {
       return CloudDecoder(cloud, fields);
     } catch (const CloudLayoutError& e) {
@@ -178,7 +183,8 @@ class BagScanSource final : public InMemoryScanSource {
       if (m.getDataType() != "sensor_msgs/PointCloud2") continue;
       const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
       if (!cloud) continue;
-      const std::string where = name_ + ": topic " + topic_ + ", message " + std::to_string(message);
+      const std::string where =
+          name_ + ": topic " + topic_ + ", message " + std::to_string(message);
       if (preset == nullptr) preset = &choose_preset(*cloud, options.fields);
       // The layout first (as before the decoder was shared): a broken message is an error even
       // when its stamp would drop it.
@@ -202,11 +208,12 @@ class BagScanSource final : public InMemoryScanSource {
       scans_.push_back(std::move(scan));
     }
     if (message == 0) {
-      throw InputError(name_ + ": topic " + topic_ + ": expected sensor_msgs/PointCloud2 messages, found none");
+      throw InputError(name_ + ": topic " + topic_ +
+                       ": expected sensor_msgs/PointCloud2 messages, found none");
     }
     if (record_time_stamps > 0) {
-      notes_.push_back(name_ + ": topic " + topic_ + ": " + std::to_string(record_time_stamps) + " of " +
-                       std::to_string(message) +
+      notes_.push_back(name_ + ": topic " + topic_ + ": " + std::to_string(record_time_stamps) +
+                       " of " + std::to_string(message) +
                        " scans have header stamp 0; their stamp is the bag's record time");
     }
     if (dropped_points > 0) {
@@ -230,7 +237,8 @@ class BagScanSource final : public InMemoryScanSource {
       }
     }
     std::string list;
-    for (const auto& [topic, type] : candidates) list += (list.empty() ? "" : ", ") + topic + " (" + type + ")";
+    for (const auto& [topic, type] : candidates)
+      list += (list.empty() ? "" : ", ") + topic + " (" + type + ")";
     if (candidates.size() > 1) {
       notes_.push_back(name_ + ": no ground truth read: several candidate truth topics (" + list +
                        "); choose one with --truth-topic / truth_topic");
@@ -242,7 +250,8 @@ class BagScanSource final : public InMemoryScanSource {
     return candidates.begin()->first;
   }
 
-  void read_truth_topic(const rosbag::Bag& bag, const SourceOptions& options, const std::string& topic) {
+  void read_truth_topic(const rosbag::Bag& bag, const SourceOptions& options,
+                        const std::string& topic) {
     const std::string datatype = topic_datatype(bag, topic);
     const std::string where = name_ + ": truth topic '" + topic + "'";
     rosbag::View view(bag, rosbag::TopicQuery(topic));
@@ -259,13 +268,19 @@ class BagScanSource final : public InMemoryScanSource {
     for (const rosbag::MessageInstance& m : view) {
       if (datatype == "geometry_msgs/TwistStamped") {
         const auto msg = m.instantiate<geometry_msgs::TwistStamped>();
-        if (msg) twists.push_back(twist_of(msg->twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
+        if (msg)
+          twists.push_back(
+              twist_of(msg->twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
       } else if (datatype == "geometry_msgs/TwistWithCovarianceStamped") {
         const auto msg = m.instantiate<geometry_msgs::TwistWithCovarianceStamped>();
-        if (msg) twists.push_back(twist_of(msg->twist.twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
+        if (msg)
+          twists.push_back(
+              twist_of(msg->twist.twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
       } else if (datatype == "nav_msgs/Odometry") {
         const auto msg = m.instantiate<nav_msgs::Odometry>();
-        if (msg) twists.push_back(twist_of(msg->twist.twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
+        if (msg)
+          twists.push_back(
+              twist_of(msg->twist.twist, stamp_or_record_time(msg->header.stamp, m, fell_back)));
       } else if (datatype == "geometry_msgs/PoseStamped") {
         const auto msg = m.instantiate<geometry_msgs::PoseStamped>();
         if (!msg) continue;
@@ -279,24 +294,28 @@ class BagScanSource final : public InMemoryScanSource {
         }
         poses.push_back(p);
       } else {
-        throw InputError(where + ": expected geometry_msgs/TwistStamped, "
+        throw InputError(where +
+                         ": expected geometry_msgs/TwistStamped, "
                          "geometry_msgs/TwistWithCovarianceStamped, nav_msgs/Odometry or "
                          "geometry_msgs/PoseStamped, found " +
-                         (datatype.empty() ? "no such topic; topics in the bag: " + topics_of_type(bag, "")
-                                           : datatype));
+                         (datatype.empty()
+                              ? "no such topic; topics in the bag: " + topics_of_type(bag, "")
+                              : datatype));
       }
     }
     // A NaN in the truth would turn into NaN errors in every score: refused, as in a truth CSV.
     for (std::size_t k = 0; k < poses.size(); ++k) {
       if (!poses[k].position.allFinite() || !poses[k].orientation.coeffs().allFinite()) {
         throw InputError(where + ": message " + std::to_string(k) + " (stamp " +
-                         std::to_string(poses[k].stamp) + "): expected a finite pose, found NaN or Inf");
+                         std::to_string(poses[k].stamp) +
+                         "): expected a finite pose, found NaN or Inf");
       }
     }
     for (std::size_t k = 0; k < twists.size(); ++k) {
       if (!twists[k].linear.allFinite() || !twists[k].angular.allFinite()) {
         throw InputError(where + ": message " + std::to_string(k) + " (stamp " +
-                         std::to_string(twists[k].stamp) + "): expected a finite twist, found NaN or Inf");
+                         std::to_string(twists[k].stamp) +
+                         "): expected a finite twist, found NaN or Inf");
       }
     }
     if (!poses.empty()) twists = twists_from_poses(poses, where);
@@ -304,17 +323,20 @@ class BagScanSource final : public InMemoryScanSource {
     for (std::size_t k = 1; k < twists.size(); ++k) {
       if (!(twists[k].stamp > twists[k - 1].stamp)) {
         throw InputError(where + ": expected strictly increasing stamps, found " +
-                         std::to_string(twists[k].stamp) + " after " + std::to_string(twists[k - 1].stamp));
+                         std::to_string(twists[k].stamp) + " after " +
+                         std::to_string(twists[k - 1].stamp));
       }
     }
     std::vector<double> stamps;
     stamps.reserve(scans_.size());
     for (const Scan& s : scans_) stamps.push_back(s.stamp);
     truth_ = radar_truth_at(twists, options, stamps);
-    if (fell_back) notes_.push_back(where + ": header stamps of 0 replaced by the bag's record time");
+    if (fell_back)
+      notes_.push_back(where + ": header stamps of 0 replaced by the bag's record time");
     if (truth_.empty()) {
-      throw InputError(where + ": expected its time span [" + std::to_string(twists.front().stamp) + ", " +
-                       std::to_string(twists.back().stamp) + "] to overlap the scans', found no scan inside it");
+      throw InputError(where + ": expected its time span [" + std::to_string(twists.front().stamp) +
+                       ", " + std::to_string(twists.back().stamp) +
+                       "] to overlap the scans', found no scan inside it");
     }
     notes_.push_back(where + ": " + datatype + " -> " + std::to_string(truth_.size()) +
                      " truth rows in the radar frame");
@@ -325,7 +347,8 @@ class BagScanSource final : public InMemoryScanSource {
 
 }  // namespace
 
-std::unique_ptr<ScanSource> open_bag(const std::filesystem::path& file, const SourceOptions& options) {
+std::unique_ptr<ScanSource> open_bag(const std::filesystem::path& file,
+                                     const SourceOptions& options) {
   return std::make_unique<BagScanSource>(file, options);
 }
 

@@ -10,7 +10,8 @@
 
 namespace rave::io {
 
-std::vector<BodyTwist> twists_from_poses(const std::vector<BodyPose>& poses, const std::string& what) {
+std::vector<BodyTwist> twists_from_poses(const std::vector<BodyPose>& poses,
+                                         const std::string& what) {
   if (poses.size() < 2) {
     throw InputError(what + ": expected at least 2 poses to differentiate, found " +
                      std::to_string(poses.size()));
@@ -18,7 +19,8 @@ std::vector<BodyTwist> twists_from_poses(const std::vector<BodyPose>& poses, con
   for (std::size_t k = 1; k < poses.size(); ++k) {
     if (!(poses[k].stamp > poses[k - 1].stamp)) {
       throw InputError(what + ": expected strictly increasing pose stamps, found " +
-                       std::to_string(poses[k].stamp) + " after " + std::to_string(poses[k - 1].stamp));
+                       std::to_string(poses[k].stamp) + " after " +
+                       std::to_string(poses[k - 1].stamp));
     }
   }
   std::vector<BodyTwist> twists(poses.size());

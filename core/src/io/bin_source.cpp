@@ -30,12 +30,16 @@ std::vector<float> read_floats(const std::filesystem::path& file) {
   const auto bytes = static_cast<std::size_t>(in.tellg());
   in.seekg(0);
   if (bytes % kRowBytes != 0) {
-    throw InputError(file.string() + ": expected N x 7 float32 (x, y, z, RCS, v_r, v_r_compensated, "
-                     "time), a multiple of 28 bytes, found " + std::to_string(bytes) + " bytes");
+    throw InputError(file.string() +
+                     ": expected N x 7 float32 (x, y, z, RCS, v_r, v_r_compensated, "
+                     "time), a multiple of 28 bytes, found " +
+                     std::to_string(bytes) + " bytes");
   }
   std::vector<float> values(bytes / sizeof(float));
   in.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(bytes));
-  if (!in) throw InputError(file.string() + ": read failed after " + std::to_string(in.gcount()) + " bytes");
+  if (!in)
+    throw InputError(file.string() + ": read failed after " + std::to_string(in.gcount()) +
+                     " bytes");
   return values;
 }
 
@@ -50,8 +54,8 @@ std::vector<double> read_timestamps(const std::filesystem::path& file, std::size
     std::istringstream parse(line);
     double t = 0.0;
     if (!(parse >> t) || !std::isfinite(t)) {
-      throw InputError(file.string() + ":" + std::to_string(number) + ": expected a stamp in seconds, found '" +
-                       line + "'");
+      throw InputError(file.string() + ":" + std::to_string(number) +
+                       ": expected a stamp in seconds, found '" + line + "'");
     }
     if (!stamps.empty() && !(t > stamps.back())) {
       throw InputError(file.string() + ":" + std::to_string(number) + ": expected a stamp after " +
@@ -60,8 +64,8 @@ std::vector<double> read_timestamps(const std::filesystem::path& file, std::size
     stamps.push_back(t);
   }
   if (stamps.size() != expected) {
-    throw InputError(file.string() + ": expected one stamp per .bin file (" + std::to_string(expected) +
-                     "), found " + std::to_string(stamps.size()));
+    throw InputError(file.string() + ": expected one stamp per .bin file (" +
+                     std::to_string(expected) + "), found " + std::to_string(stamps.size()));
   }
   return stamps;
 }
@@ -74,16 +78,20 @@ class BinScanSource final : public InMemoryScanSource {
     std::error_code error;
     if (std::filesystem::is_directory(path, error)) {
       for (const auto& entry : std::filesystem::directory_iterator(path)) {
-        if (entry.is_regular_file() && entry.path().extension() == ".bin") files.push_back(entry.path());
+        if (entry.is_regular_file() && entry.path().extension() == ".bin")
+          files.push_back(entry.path());
       }
       std::sort(files.begin(), files.end());
-      if (files.empty()) throw InputError(name_ + ": expected .bin files in the folder, found none");
+      if (files.empty())
+        throw InputError(name_ + ": expected .bin files in the folder, found none");
     } else {
       files.push_back(path);
     }
     std::vector<double> stamps;
-    const std::filesystem::path folder = std::filesystem::is_directory(path, error) ? path : path.parent_path();
-    for (const auto& candidate : {folder / "timestamps.txt", folder.parent_path() / "timestamps.txt"}) {
+    const std::filesystem::path folder =
+        std::filesystem::is_directory(path, error) ? path : path.parent_path();
+    for (const auto& candidate :
+         {folder / "timestamps.txt", folder.parent_path() / "timestamps.txt"}) {
       if (files.size() > 1 && std::filesystem::exists(candidate, error)) {
         stamps = read_timestamps(candidate, files.size());
         notes_.push_back(name_ + ": stamps from " + candidate.string());
@@ -91,7 +99,8 @@ class BinScanSource final : public InMemoryScanSource {
       }
     }
     if (stamps.empty()) {
-      for (std::size_t k = 0; k < files.size(); ++k) stamps.push_back(static_cast<double>(k) / kDefaultRateHz);
+      for (std::size_t k = 0; k < files.size(); ++k)
+        stamps.push_back(static_cast<double>(k) / kDefaultRateHz);
       if (files.size() > 1) {
         notes_.push_back(name_ + ": no timestamps.txt; scan k has stamp k / 10 Hz");
       }
@@ -112,8 +121,8 @@ class BinScanSource final : public InMemoryScanSource {
           if (!options.skip_bad_rows) {
             throw InputError(files[k].string() + ": point " + std::to_string(i) +
                              ": expected finite x, y, z, v_r away from the origin, found (" +
-                             std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(z) +
-                             ", " + std::to_string(v_r) + ")");
+                             std::to_string(x) + ", " + std::to_string(y) + ", " +
+                             std::to_string(z) + ", " + std::to_string(v_r) + ")");
           }
           ++dropped;
           continue;
@@ -136,8 +145,9 @@ class BinScanSource final : public InMemoryScanSource {
     if (!options.truth.empty()) {
       truth_ = read_truth_csv(options.truth);
     } else {
-      notes_.push_back(name_ + ": ground truth from v_r - v_r_compensated (least squares per scan)" +
-                       (no_truth > 0 ? "; " + std::to_string(no_truth) + " scan(s) without enough points" : ""));
+      notes_.push_back(
+          name_ + ": ground truth from v_r - v_r_compensated (least squares per scan)" +
+          (no_truth > 0 ? "; " + std::to_string(no_truth) + " scan(s) without enough points" : ""));
     }
     if (dropped > 0) {
       notes_.push_back(name_ + ": skipped " + std::to_string(dropped) + " bad point(s)");
@@ -146,8 +156,10 @@ class BinScanSource final : public InMemoryScanSource {
 
  private:
   // Least squares of ego_i = -(p_i/|p_i|) . v over the scan's points.
-  static std::optional<Eigen::Vector3d> fit_ego_velocity(const Scan& scan, const std::vector<double>& ego) {
-    const bool planar = std::all_of(scan.z.begin(), scan.z.end(), [](double z) { return z == 0.0; });
+  static std::optional<Eigen::Vector3d> fit_ego_velocity(const Scan& scan,
+                                                         const std::vector<double>& ego) {
+    const bool planar =
+        std::all_of(scan.z.begin(), scan.z.end(), [](double z) { return z == 0.0; });
     const int dims = planar ? 2 : 3;
     Eigen::Matrix3d hth = Eigen::Matrix3d::Zero();
     Eigen::Vector3d hte = Eigen::Vector3d::Zero();
@@ -165,7 +177,6 @@ class BinScanSource final : public InMemoryScanSource {
     if (!(range.min > 0.0) || range.max / range.min > 1e4) return std::nullopt;
     return sdk::solve_positive_definite(hth, hte, dims);
   }
-
 };
 
 }  // namespace
@@ -178,7 +189,8 @@ bool is_radar_bin_folder(const std::filesystem::path& folder) {
   return false;
 }
 
-std::unique_ptr<ScanSource> open_radar_bin(const std::filesystem::path& path, const SourceOptions& options) {
+std::unique_ptr<ScanSource> open_radar_bin(const std::filesystem::path& path,
+                                           const SourceOptions& options) {
   return std::make_unique<BinScanSource>(path, options);
 }
 

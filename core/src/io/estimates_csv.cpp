@@ -17,13 +17,20 @@ void append(std::string& line, const char* format, double value) {
 
 const char* termination_name(rave_termination t) {
   switch (t) {
-    case RAVE_TERMINATION_CLOSED_FORM: return "closed_form";
-    case RAVE_TERMINATION_CONVERGED: return "converged";
-    case RAVE_TERMINATION_CONFIDENCE_REACHED: return "confidence_reached";
-    case RAVE_TERMINATION_MAX_ITERATIONS: return "max_iterations";
-    case RAVE_TERMINATION_NO_PROGRESS: return "no_progress";
-    case RAVE_TERMINATION_ALL_INLIERS: return "all_inliers";
-    default: return "unknown";
+    case RAVE_TERMINATION_CLOSED_FORM:
+      return "closed_form";
+    case RAVE_TERMINATION_CONVERGED:
+      return "converged";
+    case RAVE_TERMINATION_CONFIDENCE_REACHED:
+      return "confidence_reached";
+    case RAVE_TERMINATION_MAX_ITERATIONS:
+      return "max_iterations";
+    case RAVE_TERMINATION_NO_PROGRESS:
+      return "no_progress";
+    case RAVE_TERMINATION_ALL_INLIERS:
+      return "all_inliers";
+    default:
+      return "unknown";
   }
 }
 
@@ -32,9 +39,10 @@ const char* termination_name(rave_termination t) {
 std::string estimates_header(const EstimateColumns& columns) {
   std::string header = "stamp,vx,vy,vz,status,points,inliers,sigma_vx,sigma_vy,sigma_vz,runtime_us";
   if (columns.stats) {
-    header += ",gated,rejector_iterations,rejector_score,rejector_termination,"
-              "rejector_degenerate_samples,prior_used,solver_iterations,solver_cost,"
-              "solver_termination,failure";
+    header +=
+        ",gated,rejector_iterations,rejector_score,rejector_termination,"
+        "rejector_degenerate_samples,prior_used,solver_iterations,solver_cost,"
+        "solver_termination,failure";
   }
   return header + "\n";
 }
@@ -104,8 +112,10 @@ std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file) {
     row.stamp = csv.finite_number(c_stamp);
     const auto status = parse_status(csv.field(c_status));
     if (!status) {
-      throw InputError(csv.where() + "column 'status': expected ok, zero_velocity, rejected or "
-                       "failed, found '" + std::string(csv.field(c_status)) + "'");
+      throw InputError(csv.where() +
+                       "column 'status': expected ok, zero_velocity, rejected or "
+                       "failed, found '" +
+                       std::string(csv.field(c_status)) + "'");
     }
     row.status = *status;
     if (row.status == EstimateStatus::ok || row.status == EstimateStatus::zero_velocity) {

@@ -28,15 +28,23 @@ Json load(const std::filesystem::path& file) { return parse(read_bytes(file), fi
 
 std::string describe(const Json& value) {
   switch (value.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::object: return "an object";
-    case Json::value_t::array: return "an array of " + std::to_string(value.size());
-    case Json::value_t::string: return "the string \"" + value.get<std::string>().substr(0, 40) + "\"";
-    case Json::value_t::boolean: return value.get<bool>() ? "true" : "false";
-    case Json::value_t::number_float: return "the number " + value.dump();
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::object:
+      return "an object";
+    case Json::value_t::array:
+      return "an array of " + std::to_string(value.size());
+    case Json::value_t::string:
+      return "the string \"" + value.get<std::string>().substr(0, 40) + "\"";
+    case Json::value_t::boolean:
+      return value.get<bool>() ? "true" : "false";
+    case Json::value_t::number_float:
+      return "the number " + value.dump();
     case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned: return "the integer " + value.dump();
-    default: return "a value of another type";
+    case Json::value_t::number_unsigned:
+      return "the integer " + value.dump();
+    default:
+      return "a value of another type";
   }
 }
 
@@ -81,7 +89,8 @@ int64_t Record::integer(std::string_view key) const {
   // Integral floats (1.5e15 written as 1500000000000000.0) are accepted.
   if (v.is_number_float()) {
     const double d = v.get<double>();
-    if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 9.0e15) return static_cast<int64_t>(d);
+    if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 9.0e15)
+      return static_cast<int64_t>(d);
   }
   wrong(key, "an integer", v);
 }

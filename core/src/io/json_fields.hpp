@@ -4,10 +4,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 namespace rave::io::json {
 
@@ -29,8 +28,8 @@ class Record {
   const Json& member(std::string_view key) const;  // required, any type
   bool has(std::string_view key) const;
   std::string string(std::string_view key) const;
-  double number(std::string_view key) const;        // finite
-  int64_t integer(std::string_view key) const;      // integral, in range
+  double number(std::string_view key) const;    // finite
+  int64_t integer(std::string_view key) const;  // integral, in range
   // A numeric array of exactly `size` entries (size 0: any length), finite.
   std::vector<double> numbers(std::string_view key, std::size_t size) const;
   const std::string& where() const { return where_; }

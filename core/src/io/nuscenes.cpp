@@ -20,8 +20,10 @@ using json::Json;
 using json::Record;
 
 constexpr std::pair<std::string_view, std::string_view> kRadarNames[] = {
-    {"RADAR_FRONT", "front"},         {"RADAR_FRONT_LEFT", "left"},
-    {"RADAR_FRONT_RIGHT", "right"},   {"RADAR_BACK_LEFT", "rear_left"},
+    {"RADAR_FRONT", "front"},
+    {"RADAR_FRONT_LEFT", "left"},
+    {"RADAR_FRONT_RIGHT", "right"},
+    {"RADAR_BACK_LEFT", "rear_left"},
     {"RADAR_BACK_RIGHT", "rear_right"}};
 
 // A JSON table: an array of records.
@@ -40,7 +42,8 @@ struct Table {
 Table load_array(const std::filesystem::path& file) {
   Table table{file.string(), json::load(file)};
   if (!table.rows.is_array()) {
-    throw InputError(table.file + ": expected an array of records, found " + json::describe(table.rows));
+    throw InputError(table.file + ": expected an array of records, found " +
+                     json::describe(table.rows));
   }
   return table;
 }
@@ -72,12 +75,15 @@ SceneRecord find_scene(const std::filesystem::path& dataroot, const std::string&
     const Table scenes = load_table(version, "scene");
     for (std::size_t i = 0; i < scenes.rows.size(); ++i) {
       const Record r = scenes.record(i);
-      if (r.string("name") == name) return {version, r.string("token"), r.string("first_sample_token")};
+      if (r.string("name") == name)
+        return {version, r.string("token"), r.string("first_sample_token")};
       if (i < 3) some += (some.empty() ? "" : ", ") + r.string("name");
     }
   }
-  throw InputError(dataroot.string() + ": expected a scene named '" + name + "' in scene.json, found "
-                   "none (e.g. " + some + ")");
+  throw InputError(dataroot.string() + ": expected a scene named '" + name +
+                   "' in scene.json, found "
+                   "none (e.g. " +
+                   some + ")");
 }
 
 // Radar calibrated_sensor token -> its mounting (named by the short radar name).
@@ -111,10 +117,12 @@ std::vector<VehicleSample> vehicle_from_can_bus(const std::filesystem::path& fil
                               rate = r.numbers("rotation_rate", 3);
     const double stamp = static_cast<double>(r.integer("utime") - t0) / 1e6;
     if (!vehicle.empty() && !(stamp > vehicle.back().stamp)) {
-      throw InputError(r.where() + ": key 'utime': expected a time after the previous record's, found " +
+      throw InputError(r.where() +
+                       ": key 'utime': expected a time after the previous record's, found " +
                        std::to_string(stamp) + " s");
     }
-    vehicle.push_back({stamp, pos[0], pos[1], yaw_of(r.numbers("orientation", 4)), vel[0], rate[2]});
+    vehicle.push_back(
+        {stamp, pos[0], pos[1], yaw_of(r.numbers("orientation", 4)), vel[0], rate[2]});
   }
   if (vehicle.empty()) throw InputError(pose.file + ": expected CAN bus poses, found none");
   return vehicle;
@@ -125,18 +133,26 @@ std::vector<ImuSample> imu_from_can_bus(const std::filesystem::path& file, int64
   std::vector<ImuSample> samples;
   for (std::size_t i = 0; i < imu.rows.size(); ++i) {
     const Record r = imu.record(i);
-    const std::vector<double> rate = r.numbers("rotation_rate", 3), accel = r.numbers("linear_accel", 3);
-    samples.push_back({static_cast<double>(r.integer("utime") - t0) / 1e6, rate[2], accel[0], accel[1]});
+    const std::vector<double> rate = r.numbers("rotation_rate", 3),
+                              accel = r.numbers("linear_accel", 3);
+    samples.push_back(
+        {static_cast<double>(r.integer("utime") - t0) / 1e6, rate[2], accel[0], accel[1]});
   }
   return samples;
 }
 
 // Vehicle motion from ego poses: forward speed and yaw rate by central differences.
-std::vector<VehicleSample> vehicle_from_ego_poses(std::vector<VehicleSample> poses, const std::string& where) {
-  std::sort(poses.begin(), poses.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
-  poses.erase(std::unique(poses.begin(), poses.end(), [](const auto& a, const auto& b) { return a.stamp == b.stamp; }),
+std::vector<VehicleSample> vehicle_from_ego_poses(std::vector<VehicleSample> poses,
+                                                  const std::string& where) {
+  std::sort(poses.begin(), poses.end(),
+            [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
+  poses.erase(std::unique(poses.begin(), poses.end(),
+                          [](const auto& a, const auto& b) { return a.stamp == b.stamp; }),
               poses.end());
-  if (poses.size() < 2) throw InputError(where + ": expected at least two ego poses of the scene's radar sweeps, found " + std::to_string(poses.size()));
+  if (poses.size() < 2)
+    throw InputError(where +
+                     ": expected at least two ego poses of the scene's radar sweeps, found " +
+                     std::to_string(poses.size()));
   std::vector<VehicleSample> vehicle = poses;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const VehicleSample& a = poses[i == 0 ? 0 : i - 1];
@@ -150,9 +166,9 @@ std::vector<VehicleSample> vehicle_from_ego_poses(std::vector<VehicleSample> pos
 }
 
 // The radar sweeps of the scene's samples, by calibrated_sensor token.
-std::map<std::string, std::vector<Sweep>> scene_sweeps(const std::filesystem::path& version,
-                                                      const std::unordered_set<std::string>& samples,
-                                                      const std::map<std::string, RadarMounting>& radars) {
+std::map<std::string, std::vector<Sweep>> scene_sweeps(
+    const std::filesystem::path& version, const std::unordered_set<std::string>& samples,
+    const std::map<std::string, RadarMounting>& radars) {
   const Table data = load_table(version, "sample_data");
   std::map<std::string, std::vector<Sweep>> sweeps;
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
@@ -160,17 +176,20 @@ std::map<std::string, std::vector<Sweep>> scene_sweeps(const std::filesystem::pa
     if (samples.count(r.string("sample_token")) == 0) continue;
     const std::string sensor = r.string("calibrated_sensor_token");
     if (radars.count(sensor) == 0) continue;
-    sweeps[sensor].push_back({r.integer("timestamp"), r.string("filename"), r.string("ego_pose_token"), r.where()});
+    sweeps[sensor].push_back(
+        {r.integer("timestamp"), r.string("filename"), r.string("ego_pose_token"), r.where()});
   }
   for (auto& [sensor, list] : sweeps) {
-    std::stable_sort(list.begin(), list.end(), [](const Sweep& a, const Sweep& b) { return a.timestamp < b.timestamp; });
+    std::stable_sort(list.begin(), list.end(),
+                     [](const Sweep& a, const Sweep& b) { return a.timestamp < b.timestamp; });
   }
   return sweeps;
 }
 
 // The ego poses named by the sweeps, as planar poses.
 std::vector<VehicleSample> sweep_ego_poses(const std::filesystem::path& version,
-                                           const std::map<std::string, std::vector<Sweep>>& sweeps, int64_t t0) {
+                                           const std::map<std::string, std::vector<Sweep>>& sweeps,
+                                           int64_t t0) {
   std::unordered_set<std::string> wanted;
   for (const auto& [sensor, list] : sweeps) {
     for (const Sweep& s : list) wanted.insert(s.ego_pose);
@@ -181,13 +200,15 @@ std::vector<VehicleSample> sweep_ego_poses(const std::filesystem::path& version,
     const Record r = poses.record(i);
     if (wanted.count(r.string("token")) == 0) continue;
     const std::vector<double> t = r.numbers("translation", 3);
-    out.push_back({static_cast<double>(r.integer("timestamp") - t0) / 1e6, t[0], t[1], yaw_of(r.numbers("rotation", 4)), 0.0, 0.0});
+    out.push_back({static_cast<double>(r.integer("timestamp") - t0) / 1e6, t[0], t[1],
+                   yaw_of(r.numbers("rotation", 4)), 0.0, 0.0});
   }
   return out;
 }
 
 RigRadar read_radar(const std::filesystem::path& dataroot, const RadarMounting& mounting,
-                    const std::vector<Sweep>& sweeps, const std::vector<VehicleSample>& vehicle, int64_t t0) {
+                    const std::vector<Sweep>& sweeps, const std::vector<VehicleSample>& vehicle,
+                    int64_t t0) {
   RigRadar radar{mounting, {}, {}};
   for (const Sweep& sweep : sweeps) {
     const std::filesystem::path file = dataroot / sweep.filename;
@@ -198,7 +219,9 @@ RigRadar read_radar(const std::filesystem::path& dataroot, const RadarMounting& 
     }
     const double stamp = static_cast<double>(sweep.timestamp - t0) / 1e6;
     if (!radar.truth.empty() && !(stamp > radar.truth.back().stamp)) {
-      throw InputError(sweep.where + ": key 'timestamp': expected one sweep per time, found two at " + std::to_string(stamp) + " s");
+      throw InputError(sweep.where +
+                       ": key 'timestamp': expected one sweep per time, found two at " +
+                       std::to_string(stamp) + " s");
     }
     double v = 0.0, yaw_rate = 0.0;
     interpolate_vehicle(vehicle, stamp, v, yaw_rate);
@@ -220,13 +243,15 @@ NuScenesSpec parse_nuscenes_spec(std::string_view spec) {
   std::size_t start = 0;
   while (true) {
     const std::size_t colon = rest.find(':', start);
-    parts.push_back(rest.substr(start, colon == std::string_view::npos ? std::string_view::npos : colon - start));
+    parts.push_back(rest.substr(
+        start, colon == std::string_view::npos ? std::string_view::npos : colon - start));
     if (colon == std::string_view::npos) break;
     start = colon + 1;
   }
   if (parts.size() < 2 || parts.size() > 3 || parts[0].empty() || parts[1].empty() ||
       (parts.size() == 3 && parts[2].empty())) {
-    throw InputError(std::string(spec) + ": expected nuscenes:DATAROOT:SCENE[:RADAR_CHANNEL], e.g. "
+    throw InputError(std::string(spec) +
+                     ": expected nuscenes:DATAROOT:SCENE[:RADAR_CHANNEL], e.g. "
                      "nuscenes:/data/nuscenes:scene-0061:RADAR_FRONT");
   }
   NuScenesSpec parsed{std::string(parts[0]), std::string(parts[1]), ""};
@@ -240,8 +265,10 @@ std::string nuscenes_radar_name(std::string_view channel) {
     if (channel == full || channel == short_name) return std::string(short_name);
     names += (names.empty() ? "" : ", ") + std::string(full);
   }
-  throw InputError("nuScenes radar channel: expected one of " + names + " (or front, left, right, "
-                   "rear_left, rear_right), found '" + std::string(channel) + "'");
+  throw InputError("nuScenes radar channel: expected one of " + names +
+                   " (or front, left, right, "
+                   "rear_left, rear_right), found '" +
+                   std::string(channel) + "'");
 }
 
 Scan nuscenes_scan(const PcdCloud& cloud, const std::string& file) {
@@ -255,12 +282,14 @@ Scan nuscenes_scan(const PcdCloud& cloud, const std::string& file) {
   scan.reserve(cloud.points);
   for (std::size_t i = 0; i < cloud.points; ++i) {
     const double range = std::hypot(x[i], y[i]);
-    if (!std::isfinite(range) || !std::isfinite(z[i]) || !std::isfinite(vx[i]) || !std::isfinite(vy[i]) ||
-        !(range > 0.0)) {
-      throw InputError(file + ": point " + std::to_string(i) + ": fields 'x', 'y', 'z', 'vx', 'vy': "
-                       "expected finite numbers away from the radar, found " + std::to_string(x[i]) +
-                       ", " + std::to_string(y[i]) + ", " + std::to_string(z[i]) + ", " +
-                       std::to_string(vx[i]) + ", " + std::to_string(vy[i]));
+    if (!std::isfinite(range) || !std::isfinite(z[i]) || !std::isfinite(vx[i]) ||
+        !std::isfinite(vy[i]) || !(range > 0.0)) {
+      throw InputError(file + ": point " + std::to_string(i) +
+                       ": fields 'x', 'y', 'z', 'vx', 'vy': "
+                       "expected finite numbers away from the radar, found " +
+                       std::to_string(x[i]) + ", " + std::to_string(y[i]) + ", " +
+                       std::to_string(z[i]) + ", " + std::to_string(vx[i]) + ", " +
+                       std::to_string(vy[i]));
     }
     scan.x.push_back(x[i]);
     scan.y.push_back(y[i]);
@@ -281,7 +310,8 @@ std::vector<std::filesystem::path> nuscenes_versions(const std::filesystem::path
     }
   }
   if (error || versions.empty()) {
-    throw InputError(dataroot.string() + ": expected a nuScenes data root with a version folder "
+    throw InputError(dataroot.string() +
+                     ": expected a nuScenes data root with a version folder "
                      "(v1.0-mini, v1.0-trainval, ...) holding scene.json, found none");
   }
   std::sort(versions.begin(), versions.end());
@@ -292,7 +322,8 @@ std::vector<std::string> nuscenes_scene_names(const std::filesystem::path& datar
   std::vector<std::string> names;
   for (const auto& version : nuscenes_versions(dataroot)) {
     const Table scenes = load_table(version, "scene");
-    for (std::size_t i = 0; i < scenes.rows.size(); ++i) names.push_back(scenes.record(i).string("name"));
+    for (std::size_t i = 0; i < scenes.rows.size(); ++i)
+      names.push_back(scenes.record(i).string("name"));
   }
   return names;
 }
@@ -309,12 +340,14 @@ Rig read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string
     if (r.string("token") == record.first_sample) t0 = r.integer("timestamp");
   }
   if (t0 < 0) {
-    throw InputError(samples.file + ": expected the first sample '" + record.first_sample + "' of " +
-                     scene + ", found none");
+    throw InputError(samples.file + ": expected the first sample '" + record.first_sample +
+                     "' of " + scene + ", found none");
   }
   const auto mountings = radar_mountings(record.version);
   const auto sweeps = scene_sweeps(record.version, scene_samples, mountings);
-  if (sweeps.empty()) throw InputError(record.version.string() + ": sample_data.json: expected RADAR_* sweeps of " + scene + ", found none");
+  if (sweeps.empty())
+    throw InputError(record.version.string() + ": sample_data.json: expected RADAR_* sweeps of " +
+                     scene + ", found none");
   Rig rig;
   rig.name = scene;
   const std::filesystem::path can_bus = dataroot / "can_bus";
@@ -330,7 +363,8 @@ Rig read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string
   for (const auto& [full, short_name] : kRadarNames) {
     for (const auto& [sensor, list] : sweeps) {
       const RadarMounting& mounting = mountings.at(sensor);
-      if (mounting.name == short_name) rig.radars.push_back(read_radar(dataroot, mounting, list, rig.vehicle, t0));
+      if (mounting.name == short_name)
+        rig.radars.push_back(read_radar(dataroot, mounting, list, rig.vehicle, t0));
     }
   }
   return rig;
@@ -339,7 +373,8 @@ Rig read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string
 std::unique_ptr<ScanSource> open_nuscenes(std::string_view spec, const SourceOptions& options) {
   const NuScenesSpec parsed = parse_nuscenes_spec(spec);
   if (parsed.channel.empty()) {
-    throw InputError(std::string(spec) + ": expected one radar (nuscenes:DATAROOT:SCENE:RADAR_FRONT) "
+    throw InputError(std::string(spec) +
+                     ": expected one radar (nuscenes:DATAROOT:SCENE:RADAR_FRONT) "
                      "for a scan source, found the whole scene (a rig: rave convert reads it)");
   }
   Rig rig = read_nuscenes_scene(parsed.dataroot, parsed.scene);

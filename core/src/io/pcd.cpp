@@ -46,11 +46,18 @@ double read_value(const char* at, const FieldLayout& f) {
     return static_cast<double>(value);
   };
   switch (f.type) {
-    case 'F': return f.size == 4 ? load(float{}) : load(double{});
+    case 'F':
+      return f.size == 4 ? load(float{}) : load(double{});
     case 'I':
-      return f.size == 1 ? load(int8_t{}) : f.size == 2 ? load(int16_t{}) : f.size == 4 ? load(int32_t{}) : load(int64_t{});
+      return f.size == 1   ? load(int8_t{})
+             : f.size == 2 ? load(int16_t{})
+             : f.size == 4 ? load(int32_t{})
+                           : load(int64_t{});
     default:
-      return f.size == 1 ? load(uint8_t{}) : f.size == 2 ? load(uint16_t{}) : f.size == 4 ? load(uint32_t{}) : load(uint64_t{});
+      return f.size == 1   ? load(uint8_t{})
+             : f.size == 2 ? load(uint16_t{})
+             : f.size == 4 ? load(uint32_t{})
+                           : load(uint64_t{});
   }
 }
 
@@ -67,8 +74,10 @@ void check_layout(const FieldLayout& f, const std::string& field, const std::str
                   ((f.type == 'I' || f.type == 'U') &&
                    (f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8));
   if (!ok) {
-    throw InputError(file + ": field '" + field + "': expected TYPE F with SIZE 4 or 8, or I/U with "
-                     "SIZE 1, 2, 4 or 8, found TYPE " + f.type + " SIZE " + std::to_string(f.size));
+    throw InputError(file + ": field '" + field +
+                     "': expected TYPE F with SIZE 4 or 8, or I/U with "
+                     "SIZE 1, 2, 4 or 8, found TYPE " +
+                     f.type + " SIZE " + std::to_string(f.size));
   }
 }
 
@@ -78,9 +87,12 @@ Header parse_header(std::string_view bytes, const std::string& file) {
   bool have_points = false, have_width = false;
   std::vector<std::string_view> sizes, types, counts;
   while (true) {
-    if (position >= bytes.size()) throw InputError(file + ": expected a PCD header ending in a DATA line, found the end of the file");
+    if (position >= bytes.size())
+      throw InputError(file +
+                       ": expected a PCD header ending in a DATA line, found the end of the file");
     const std::size_t end = bytes.find('\n', position);
-    const std::string_view line = bytes.substr(position, end == std::string_view::npos ? bytes.size() - position : end - position);
+    const std::string_view line = bytes.substr(
+        position, end == std::string_view::npos ? bytes.size() - position : end - position);
     position = end == std::string_view::npos ? bytes.size() : end + 1;
     ++line_number;
     const std::string where = file + ":" + std::to_string(line_number);
@@ -112,27 +124,34 @@ Header parse_header(std::string_view bytes, const std::string& file) {
       h.data_start = position;
       break;
     } else if (w[0] != "VERSION" && w[0] != "VIEWPOINT") {
-      throw InputError(where + ": expected a PCD header line (VERSION, FIELDS, SIZE, TYPE, COUNT, "
-                       "WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA), found '" + std::string(w[0]) + "'");
+      throw InputError(where +
+                       ": expected a PCD header line (VERSION, FIELDS, SIZE, TYPE, COUNT, "
+                       "WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA), found '" +
+                       std::string(w[0]) + "'");
     }
   }
   if (h.fields.empty() || sizes.size() != h.fields.size() || types.size() != h.fields.size() ||
       (!counts.empty() && counts.size() != h.fields.size())) {
-    throw InputError(file + ": header: expected FIELDS, SIZE, TYPE (and COUNT) with one entry per "
-                     "field, found " + std::to_string(h.fields.size()) + " fields, " +
-                     std::to_string(sizes.size()) + " sizes, " + std::to_string(types.size()) + " types");
+    throw InputError(file +
+                     ": header: expected FIELDS, SIZE, TYPE (and COUNT) with one entry per "
+                     "field, found " +
+                     std::to_string(h.fields.size()) + " fields, " + std::to_string(sizes.size()) +
+                     " sizes, " + std::to_string(types.size()) + " types");
   }
   if (!have_points) h.points = width * height;
   if (have_width && width * height != h.points) {
-    throw InputError(file + ": header: expected POINTS = WIDTH x HEIGHT, found " + std::to_string(h.points) +
-                     " and " + std::to_string(width) + " x " + std::to_string(height));
+    throw InputError(file + ": header: expected POINTS = WIDTH x HEIGHT, found " +
+                     std::to_string(h.points) + " and " + std::to_string(width) + " x " +
+                     std::to_string(height));
   }
   for (std::size_t k = 0; k < h.fields.size(); ++k) {
     FieldLayout f;
     f.type = types[k].size() == 1 ? types[k][0] : '?';
     f.size = count_value(sizes[k], file + ": SIZE of '" + h.fields[k] + "'");
-    f.count = counts.empty() ? 1 : count_value(counts[k], file + ": COUNT of '" + h.fields[k] + "'");
-    if (f.count == 0) throw InputError(file + ": field '" + h.fields[k] + "': expected COUNT >= 1, found 0");
+    f.count =
+        counts.empty() ? 1 : count_value(counts[k], file + ": COUNT of '" + h.fields[k] + "'");
+    if (f.count == 0)
+      throw InputError(file + ": field '" + h.fields[k] + "': expected COUNT >= 1, found 0");
     check_layout(f, h.fields[k], file);
     f.offset = h.row_bytes;
     h.row_bytes += f.size * f.count;
@@ -145,18 +164,21 @@ void parse_ascii(std::string_view data, const Header& h, PcdCloud& cloud, const 
   std::size_t position = 0;
   for (std::size_t p = 0; p < h.points; ++p) {
     const std::size_t end = data.find('\n', position);
-    const auto w = words(data.substr(position, end == std::string_view::npos ? data.size() - position : end - position));
+    const auto w = words(data.substr(
+        position, end == std::string_view::npos ? data.size() - position : end - position));
     std::size_t expected = 0;
     for (const FieldLayout& f : h.layout) expected += f.count;
     if (position >= data.size() || w.size() != expected) {
-      throw InputError(file + ": point " + std::to_string(p) + ": expected " + std::to_string(expected) +
-                       " values (POINTS " + std::to_string(h.points) + "), found " +
-                       (position >= data.size() ? "the end of the file" : std::to_string(w.size()) + " values"));
+      throw InputError(
+          file + ": point " + std::to_string(p) + ": expected " + std::to_string(expected) +
+          " values (POINTS " + std::to_string(h.points) + "), found " +
+          (position >= data.size() ? "the end of the file" : std::to_string(w.size()) + " values"));
     }
     std::size_t word = 0;
     for (std::size_t k = 0; k < h.layout.size(); ++k) {
       double value = 0.0;
-      const auto [ptr, error] = std::from_chars(w[word].data(), w[word].data() + w[word].size(), value);
+      const auto [ptr, error] =
+          std::from_chars(w[word].data(), w[word].data() + w[word].size(), value);
       if (error != std::errc() || ptr != w[word].data() + w[word].size()) {
         throw InputError(file + ": point " + std::to_string(p) + ": field '" + h.fields[k] +
                          "': expected a number, found '" + std::string(w[word]) + "'");
@@ -176,7 +198,8 @@ const std::vector<double>& PcdCloud::column(std::string_view field, const std::s
   }
   std::string list;
   for (const std::string& f : fields) list += (list.empty() ? "" : " ") + f;
-  throw InputError(file + ": expected a field '" + std::string(field) + "', found the fields " + list);
+  throw InputError(file + ": expected a field '" + std::string(field) + "', found the fields " +
+                   list);
 }
 
 PcdCloud parse_pcd(std::string_view bytes, const std::string& file) {
@@ -198,7 +221,8 @@ PcdCloud parse_pcd(std::string_view bytes, const std::string& file) {
   for (std::size_t k = 0; k < h.layout.size(); ++k) {
     cloud.columns[k].resize(h.points);
     for (std::size_t p = 0; p < h.points; ++p) {
-      cloud.columns[k][p] = read_value(data.data() + p * h.row_bytes + h.layout[k].offset, h.layout[k]);
+      cloud.columns[k][p] =
+          read_value(data.data() + p * h.row_bytes + h.layout[k].offset, h.layout[k]);
     }
   }
   return cloud;

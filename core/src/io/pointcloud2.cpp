@@ -11,14 +11,19 @@ namespace {
 uint32_t datatype_size(uint8_t datatype) {
   switch (datatype) {
     case sensor_msgs::PointField::INT8:
-    case sensor_msgs::PointField::UINT8: return 1;
+    case sensor_msgs::PointField::UINT8:
+      return 1;
     case sensor_msgs::PointField::INT16:
-    case sensor_msgs::PointField::UINT16: return 2;
+    case sensor_msgs::PointField::UINT16:
+      return 2;
     case sensor_msgs::PointField::INT32:
     case sensor_msgs::PointField::UINT32:
-    case sensor_msgs::PointField::FLOAT32: return 4;
-    case sensor_msgs::PointField::FLOAT64: return 8;
-    default: return 0;
+    case sensor_msgs::PointField::FLOAT32:
+      return 4;
+    case sensor_msgs::PointField::FLOAT64:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -33,9 +38,10 @@ void check_extent(const sensor_msgs::PointCloud2& cloud) {
   }
   const std::size_t row_bytes = static_cast<std::size_t>(cloud.width) * cloud.point_step;
   if (cloud.height > 1 && cloud.row_step < row_bytes) {
-    throw CloudLayoutError(CloudDefect::bad_row_step,
-                           "expected row_step >= width x point_step = " + std::to_string(row_bytes) +
-                               " (rows that do not overlap), found " + std::to_string(cloud.row_step));
+    throw CloudLayoutError(
+        CloudDefect::bad_row_step,
+        "expected row_step >= width x point_step = " + std::to_string(row_bytes) +
+            " (rows that do not overlap), found " + std::to_string(cloud.row_step));
   }
   const std::size_t rows_bytes = static_cast<std::size_t>(cloud.row_step) * cloud.height;
   if (cloud.height > 1 && cloud.data.size() < rows_bytes) {
@@ -64,11 +70,16 @@ CloudFieldMap field_map(const BagFieldPreset& preset) {
 
 const char* defect_name(CloudDefect defect) {
   switch (defect) {
-    case CloudDefect::big_endian: return "big_endian";
-    case CloudDefect::short_data: return "short_data";
-    case CloudDefect::bad_row_step: return "bad_row_step";
-    case CloudDefect::missing_field: return "missing_field";
-    case CloudDefect::bad_field: return "bad_field";
+    case CloudDefect::big_endian:
+      return "big_endian";
+    case CloudDefect::short_data:
+      return "short_data";
+    case CloudDefect::bad_row_step:
+      return "bad_row_step";
+    case CloudDefect::missing_field:
+      return "missing_field";
+    case CloudDefect::bad_field:
+      return "bad_field";
   }
   return "bad_field";
 }
@@ -76,26 +87,57 @@ const char* defect_name(CloudDefect defect) {
 double CloudDecoder::Field::read(const uint8_t* point) const {
   const uint8_t* p = point + offset;
   switch (datatype) {
-    case sensor_msgs::PointField::INT8: { int8_t v; std::memcpy(&v, p, 1); return v; }
-    case sensor_msgs::PointField::UINT8: return *p;
-    case sensor_msgs::PointField::INT16: { int16_t v; std::memcpy(&v, p, 2); return v; }
-    case sensor_msgs::PointField::UINT16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case sensor_msgs::PointField::INT32: { int32_t v; std::memcpy(&v, p, 4); return v; }
-    case sensor_msgs::PointField::UINT32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case sensor_msgs::PointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-    default: { double v; std::memcpy(&v, p, 8); return v; }
+    case sensor_msgs::PointField::INT8: {
+      int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case sensor_msgs::PointField::UINT8:
+      return *p;
+    case sensor_msgs::PointField::INT16: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case sensor_msgs::PointField::UINT16: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case sensor_msgs::PointField::INT32: {
+      int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case sensor_msgs::PointField::UINT32: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case sensor_msgs::PointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    default: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
   }
 }
 
-CloudDecoder::Field CloudDecoder::field(const std::string& name, const CloudFieldMap& fields) const {
+CloudDecoder::Field CloudDecoder::field(const std::string& name,
+                                        const CloudFieldMap& fields) const {
   for (const auto& f : cloud_.fields) {
     if (f.name != name) continue;
     const uint32_t size = datatype_size(f.datatype);
     if (size == 0 || static_cast<uint64_t>(f.offset) + size > cloud_.point_step) {
-      throw CloudLayoutError(CloudDefect::bad_field,
-                             "field '" + name + "': expected a numeric PointField inside point_step " +
-                                 std::to_string(cloud_.point_step) + ", found datatype " +
-                                 std::to_string(f.datatype) + " at offset " + std::to_string(f.offset));
+      throw CloudLayoutError(
+          CloudDefect::bad_field,
+          "field '" + name + "': expected a numeric PointField inside point_step " +
+              std::to_string(cloud_.point_step) + ", found datatype " + std::to_string(f.datatype) +
+              " at offset " + std::to_string(f.offset));
     }
     return {f.offset, f.datatype};
   }

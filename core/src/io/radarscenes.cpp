@@ -48,7 +48,8 @@ class Table {
         type_(dataset_.ok() ? H5Dget_type(dataset_.get()) : -1, &H5Tclose) {
     if (!dataset_.ok()) throw InputError(where_ + ": expected this dataset, found none");
     if (!type_.ok() || H5Tget_class(type_.get()) != H5T_COMPOUND) {
-      throw InputError(where_ + ": expected a compound table (one member per column), found another type");
+      throw InputError(where_ +
+                       ": expected a compound table (one member per column), found another type");
     }
     Handle space(H5Dget_space(dataset_.get()), &H5Sclose);
     hsize_t dims[1] = {0};
@@ -75,8 +76,8 @@ class Table {
     Handle memory(H5Tcreate(H5T_COMPOUND, sizeof(T)), &H5Tclose);
     std::vector<T> values(rows_);
     if (!memory.ok() || H5Tinsert(memory.get(), name, 0, native) < 0 ||
-        (rows_ > 0 && H5Dread(dataset_.get(), memory.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                              values.data()) < 0)) {
+        (rows_ > 0 &&
+         H5Dread(dataset_.get(), memory.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)) {
       throw InputError(where_ + ": member '" + name + "': cannot read it (damaged file?)");
     }
     return values;
@@ -85,11 +86,16 @@ class Table {
  private:
   static std::string class_name(H5T_class_t kind) {
     switch (kind) {
-      case H5T_STRING: return "a string";
-      case H5T_COMPOUND: return "a compound";
-      case H5T_ARRAY: return "an array";
-      case H5T_ENUM: return "an enum";
-      default: return "another type";
+      case H5T_STRING:
+        return "a string";
+      case H5T_COMPOUND:
+        return "a compound";
+      case H5T_ARRAY:
+        return "an array";
+      case H5T_ENUM:
+        return "an enum";
+      default:
+        return "another type";
     }
   }
 
@@ -120,9 +126,11 @@ void check_odometry(const RadarScenesOdometry& odometry, const std::string& h5_n
                        std::to_string(odometry.timestamp[i - 1]) + ", found " +
                        std::to_string(odometry.timestamp[i]));
     }
-    for (const auto& [member, column] :
-         {std::pair{"x_seq", &odometry.x}, {"y_seq", &odometry.y}, {"yaw_seq", &odometry.yaw},
-          {"vx", &odometry.vx}, {"yaw_rate", &odometry.yaw_rate}}) {
+    for (const auto& [member, column] : {std::pair{"x_seq", &odometry.x},
+                                         {"y_seq", &odometry.y},
+                                         {"yaw_seq", &odometry.yaw},
+                                         {"vx", &odometry.vx},
+                                         {"yaw_rate", &odometry.yaw_rate}}) {
       if (!std::isfinite((*column)[i])) {
         throw InputError(where + ": row " + std::to_string(i) + ": member '" + member +
                          "': expected a finite number, found " + std::to_string((*column)[i]));
@@ -140,16 +148,18 @@ Scan scene_scan(const RadarScenesScene& scene, const RadarScenesDetections& d, d
   for (std::size_t i = scene.begin; i < scene.end; ++i) {
     const std::string where = h5_name + ": table 'radar_data': row " + std::to_string(i);
     if (d.timestamp[i] != scene.timestamp || d.sensor_id[i] != scene.sensor_id) {
-      throw InputError(where + ": expected a detection of the scene at " +
-                       std::to_string(scene.timestamp) + " of sensor " +
-                       std::to_string(scene.sensor_id) + " (scenes.json radar_indices), found " +
-                       std::to_string(d.timestamp[i]) + " of sensor " + std::to_string(d.sensor_id[i]));
+      throw InputError(
+          where + ": expected a detection of the scene at " + std::to_string(scene.timestamp) +
+          " of sensor " + std::to_string(scene.sensor_id) + " (scenes.json radar_indices), found " +
+          std::to_string(d.timestamp[i]) + " of sensor " + std::to_string(d.sensor_id[i]));
     }
     if (!std::isfinite(d.range[i]) || !(d.range[i] > 0.0) || !std::isfinite(d.azimuth[i]) ||
         !std::isfinite(d.vr[i])) {
-      throw InputError(where + ": members 'range_sc', 'azimuth_sc', 'vr': expected finite numbers "
-                       "and a range > 0, found " + std::to_string(d.range[i]) + ", " +
-                       std::to_string(d.azimuth[i]) + ", " + std::to_string(d.vr[i]));
+      throw InputError(where +
+                       ": members 'range_sc', 'azimuth_sc', 'vr': expected finite numbers "
+                       "and a range > 0, found " +
+                       std::to_string(d.range[i]) + ", " + std::to_string(d.azimuth[i]) + ", " +
+                       std::to_string(d.vr[i]));
     }
     scan.x.push_back(d.range[i] * std::cos(d.azimuth[i]));
     scan.y.push_back(d.range[i] * std::sin(d.azimuth[i]));
@@ -173,7 +183,8 @@ RadarScenesSpec parse_radarscenes_spec(std::string_view spec) {
     rest = rest.substr(0, colon);
   }
   if (rest.empty()) {
-    throw InputError(std::string(spec) + ": expected radarscenes:SEQUENCE_DIR[:radarN], found no folder");
+    throw InputError(std::string(spec) +
+                     ": expected radarscenes:SEQUENCE_DIR[:radarN], found no folder");
   }
   parsed.sequence = std::string(rest);
   return parsed;
@@ -188,7 +199,9 @@ void read_radarscenes_tables(const std::filesystem::path& h5_file, RadarScenesDe
     throw InputError(name + ": expected the sequence's HDF5 file, found none");
   }
   Handle file(H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), &H5Fclose);
-  if (!file.ok()) throw InputError(name + ": expected an HDF5 file, found one HDF5 cannot open (damaged or another format)");
+  if (!file.ok())
+    throw InputError(
+        name + ": expected an HDF5 file, found one HDF5 cannot open (damaged or another format)");
   const Table radar(file.get(), name, "radar_data");
   d.timestamp = radar.column<int64_t>("timestamp", H5T_NATIVE_INT64);
   d.sensor_id = radar.column<double>("sensor_id", H5T_NATIVE_DOUBLE);
@@ -223,15 +236,17 @@ RadarScenesIndex parse_radarscenes_scenes(std::string_view text, const std::stri
     s.timestamp = scene.integer("timestamp");
     const int64_t sensor = scene.integer("sensor_id");
     if (sensor < 0 || sensor > 255) {
-      throw InputError(scene.where() + ": key 'sensor_id': expected 0-255, found " + std::to_string(sensor));
+      throw InputError(scene.where() + ": key 'sensor_id': expected 0-255, found " +
+                       std::to_string(sensor));
     }
     s.sensor_id = static_cast<int>(sensor);
     const std::vector<double> rows = scene.numbers("radar_indices", 2);
     if (rows[0] < 0 || rows[1] < rows[0] || rows[0] != std::floor(rows[0]) ||
         rows[1] != std::floor(rows[1]) || rows[1] > 9e15) {
-      throw InputError(scene.where() + ": key 'radar_indices': expected [begin, end] rows with "
-                       "0 <= begin <= end, found [" + std::to_string(rows[0]) + ", " +
-                       std::to_string(rows[1]) + "]");
+      throw InputError(scene.where() +
+                       ": key 'radar_indices': expected [begin, end] rows with "
+                       "0 <= begin <= end, found [" +
+                       std::to_string(rows[0]) + ", " + std::to_string(rows[1]) + "]");
     }
     s.begin = static_cast<std::size_t>(rows[0]);
     s.end = static_cast<std::size_t>(rows[1]);
@@ -248,7 +263,8 @@ std::vector<RadarScenesSensor> parse_radarscenes_sensors(std::string_view text,
                                                          const std::string& file) {
   const json::Json root = json::parse(text, file);
   if (!root.is_object()) {
-    throw InputError(file + ": expected an object of radar_N records, found " + json::describe(root));
+    throw InputError(file + ": expected an object of radar_N records, found " +
+                     json::describe(root));
   }
   std::vector<RadarScenesSensor> sensors;
   for (const auto& [key, value] : root.items()) {
@@ -259,7 +275,8 @@ std::vector<RadarScenesSensor> parse_radarscenes_sensors(std::string_view text,
       throw InputError(record.where() + ": key 'id': expected 0-255, found " + std::to_string(id));
     }
     s.id = static_cast<int>(id);
-    s.mounting = {sensor_name(s.id), record.number("x"), record.number("y"), 0.0, record.number("yaw")};
+    s.mounting = {sensor_name(s.id), record.number("x"), record.number("y"), 0.0,
+                  record.number("yaw")};
     sensors.push_back(s);
   }
   std::sort(sensors.begin(), sensors.end(),
@@ -269,19 +286,23 @@ std::vector<RadarScenesSensor> parse_radarscenes_sensors(std::string_view text,
 
 Rig assemble_radarscenes(const RadarScenesIndex& index, const RadarScenesDetections& d,
                          const RadarScenesOdometry& odometry,
-                         const std::vector<RadarScenesSensor>& sensors, const std::string& h5_name) {
+                         const std::vector<RadarScenesSensor>& sensors,
+                         const std::string& h5_name) {
   check_odometry(odometry, h5_name);
   Rig rig;
   rig.name = index.sequence_name;
-  const auto seconds = [&](int64_t t) { return static_cast<double>(t - index.first_timestamp) / 1e6; };
+  const auto seconds = [&](int64_t t) {
+    return static_cast<double>(t - index.first_timestamp) / 1e6;
+  };
   for (std::size_t i = 0; i < odometry.timestamp.size(); ++i) {
     rig.vehicle.push_back({seconds(odometry.timestamp[i]), odometry.x[i], odometry.y[i],
                            odometry.yaw[i], odometry.vx[i], odometry.yaw_rate[i]});
   }
   for (const RadarScenesSensor& sensor : sensors) rig.radars.push_back({sensor.mounting, {}, {}});
   for (const RadarScenesScene& scene : index.scenes) {
-    const auto radar = std::find_if(sensors.begin(), sensors.end(),
-                                    [&](const RadarScenesSensor& s) { return s.id == scene.sensor_id; });
+    const auto radar =
+        std::find_if(sensors.begin(), sensors.end(),
+                     [&](const RadarScenesSensor& s) { return s.id == scene.sensor_id; });
     if (radar == sensors.end()) {
       throw InputError(h5_name + ": scenes.json: scene at " + std::to_string(scene.timestamp) +
                        ": key 'sensor_id': expected a sensor of sensors.json, found " +
@@ -290,13 +311,14 @@ Rig assemble_radarscenes(const RadarScenesIndex& index, const RadarScenesDetecti
     if (scene.end > d.timestamp.size()) {
       throw InputError(h5_name + ": scenes.json: scene at " + std::to_string(scene.timestamp) +
                        ": key 'radar_indices': expected rows within the " +
-                       std::to_string(d.timestamp.size()) + " rows of table 'radar_data', found end " +
-                       std::to_string(scene.end));
+                       std::to_string(d.timestamp.size()) +
+                       " rows of table 'radar_data', found end " + std::to_string(scene.end));
     }
     RigRadar& target = rig.radars[static_cast<std::size_t>(radar - sensors.begin())];
     const double stamp = seconds(scene.timestamp);
     const std::size_t k = nearest_odometry(odometry, scene.timestamp);
-    target.truth.push_back({stamp, radar_velocity(target.mounting, odometry.vx[k], odometry.yaw_rate[k])});
+    target.truth.push_back(
+        {stamp, radar_velocity(target.mounting, odometry.vx[k], odometry.yaw_rate[k])});
     if (scene.end > scene.begin) target.scans.push_back(scene_scan(scene, d, stamp, h5_name));
   }
   std::erase_if(rig.radars, [](const RigRadar& r) { return r.truth.empty(); });
@@ -304,7 +326,8 @@ Rig assemble_radarscenes(const RadarScenesIndex& index, const RadarScenesDetecti
     for (std::size_t k = 1; k < r.truth.size(); ++k) {
       if (r.truth[k].stamp == r.truth[k - 1].stamp) {
         throw InputError(h5_name + ": scenes.json: expected one scene per timestamp of " +
-                         r.mounting.name + ", found two at " + std::to_string(r.truth[k].stamp) + " s");
+                         r.mounting.name + ", found two at " + std::to_string(r.truth[k].stamp) +
+                         " s");
       }
     }
   }
@@ -313,24 +336,28 @@ Rig assemble_radarscenes(const RadarScenesIndex& index, const RadarScenesDetecti
 
 std::filesystem::path find_radarscenes_sensors(const std::filesystem::path& sequence_dir) {
   std::error_code error;
-  for (const auto& candidate : {sequence_dir / "sensors.json", sequence_dir.parent_path() / "sensors.json"}) {
+  for (const auto& candidate :
+       {sequence_dir / "sensors.json", sequence_dir.parent_path() / "sensors.json"}) {
     if (std::filesystem::is_regular_file(candidate, error)) return candidate;
   }
-  throw InputError(sequence_dir.string() + ": expected sensors.json (the radars' mounting) in the "
+  throw InputError(sequence_dir.string() +
+                   ": expected sensors.json (the radars' mounting) in the "
                    "sequence folder or its parent, found none");
 }
 
 Rig read_radarscenes_sequence(const std::filesystem::path& sequence_dir) {
   std::error_code error;
   if (!std::filesystem::is_directory(sequence_dir, error)) {
-    throw InputError(sequence_dir.string() + ": expected a RadarScenes sequence folder (radar_data.h5, "
+    throw InputError(sequence_dir.string() +
+                     ": expected a RadarScenes sequence folder (radar_data.h5, "
                      "scenes.json), found none");
   }
   const std::filesystem::path scenes_file = sequence_dir / "scenes.json";
   const std::filesystem::path sensors_file = find_radarscenes_sensors(sequence_dir);
   const RadarScenesIndex index =
       parse_radarscenes_scenes(json::read_bytes(scenes_file), scenes_file.string());
-  const auto sensors = parse_radarscenes_sensors(json::read_bytes(sensors_file), sensors_file.string());
+  const auto sensors =
+      parse_radarscenes_sensors(json::read_bytes(sensors_file), sensors_file.string());
   RadarScenesDetections detections;
   RadarScenesOdometry odometry;
   const std::filesystem::path h5 = sequence_dir / "radar_data.h5";
@@ -343,7 +370,8 @@ Rig read_radarscenes_sequence(const std::filesystem::path& sequence_dir) {
 std::unique_ptr<ScanSource> open_radarscenes(std::string_view spec, const SourceOptions& options) {
   const RadarScenesSpec parsed = parse_radarscenes_spec(spec);
   if (parsed.radar.empty()) {
-    throw InputError(std::string(spec) + ": expected one radar (radarscenes:SEQUENCE_DIR:radarN) "
+    throw InputError(std::string(spec) +
+                     ": expected one radar (radarscenes:SEQUENCE_DIR:radarN) "
                      "for a scan source, found the whole sequence (a rig: rave convert reads it)");
   }
   Rig rig = read_radarscenes_sequence(parsed.sequence);

@@ -48,7 +48,8 @@ void write_text(const std::filesystem::path& file, const std::string& text) {
 void make_folder(const std::filesystem::path& dir) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  if (error) throw InputError(dir.string() + ": cannot create the output folder: " + error.message());
+  if (error)
+    throw InputError(dir.string() + ": cannot create the output folder: " + error.message());
 }
 
 }  // namespace
@@ -91,7 +92,8 @@ std::unique_ptr<ScanSource> make_rig_radar_source(std::string name, RigRadar rad
 }
 
 std::string format_scans_csv(const std::vector<Scan>& scans) {
-  const bool snr = std::any_of(scans.begin(), scans.end(), [](const Scan& s) { return s.has_snr(); });
+  const bool snr =
+      std::any_of(scans.begin(), scans.end(), [](const Scan& s) { return s.has_snr(); });
   const bool labels =
       std::any_of(scans.begin(), scans.end(), [](const Scan& s) { return s.has_labels(); });
   std::string text = "stamp,x,y,z,doppler";
@@ -118,7 +120,8 @@ std::string format_scans_csv(const std::vector<Scan>& scans) {
 
 std::string format_vehicle_csv(const std::vector<VehicleSample>& vehicle) {
   std::string text = "stamp,x,y,yaw,v,yaw_rate\n";
-  for (const VehicleSample& s : vehicle) append_row(text, {s.stamp, s.x, s.y, s.yaw, s.v, s.yaw_rate});
+  for (const VehicleSample& s : vehicle)
+    append_row(text, {s.stamp, s.x, s.y, s.yaw, s.v, s.yaw_rate});
   return text;
 }
 
@@ -129,8 +132,9 @@ std::string format_imu_csv(const std::vector<ImuSample>& imu) {
 }
 
 std::string format_radars_toml(const Rig& rig, std::string_view comment) {
-  std::string text = "# " + std::string(comment) +
-                     "\n# Radar mounting poses in the car frame (x forward, y left, z up; yaw in rad).\n";
+  std::string text =
+      "# " + std::string(comment) +
+      "\n# Radar mounting poses in the car frame (x forward, y left, z up; yaw in rad).\n";
   for (const RigRadar& r : rig.radars) {
     const RadarMounting& m = r.mounting;
     text += "\n[[radar]]\nname = \"" + m.name + "\"\nfolder = \"" + m.name + "\"\n";
@@ -169,12 +173,14 @@ bool is_rig_spec(std::string_view spec) {
 }
 
 Rig read_rig(std::string_view spec) {
-  if (is_radarscenes_spec(spec)) return read_radarscenes_sequence(parse_radarscenes_spec(spec).sequence);
+  if (is_radarscenes_spec(spec))
+    return read_radarscenes_sequence(parse_radarscenes_spec(spec).sequence);
   if (is_nuscenes_spec(spec)) {
     const NuScenesSpec parsed = parse_nuscenes_spec(spec);
     return read_nuscenes_scene(parsed.dataroot, parsed.scene);
   }
-  throw InputError(std::string(spec) + ": expected a rig (radarscenes:SEQUENCE_DIR or "
+  throw InputError(std::string(spec) +
+                   ": expected a rig (radarscenes:SEQUENCE_DIR or "
                    "nuscenes:DATAROOT:SCENE), found another source");
 }
 

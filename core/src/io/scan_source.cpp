@@ -16,8 +16,8 @@ namespace rave::io {
 
 namespace {
 
-using Opener = std::function<std::unique_ptr<ScanSource>(const std::filesystem::path&,
-                                                         const SourceOptions&)>;
+using Opener =
+    std::function<std::unique_ptr<ScanSource>(const std::filesystem::path&, const SourceOptions&)>;
 
 // File extension -> reader. A new format adds one line here.
 const std::vector<std::pair<std::string, Opener>>& readers() {
@@ -29,9 +29,11 @@ const std::vector<std::pair<std::string, Opener>>& readers() {
 #else
       {".bag",
        [](const std::filesystem::path& file, const SourceOptions&) -> std::unique_ptr<ScanSource> {
-         throw InputError(file.string() + ": expected a rave built with ROS bag support, found one "
-                          "configured with RAVE_WITH_ROSBAG=OFF (install librosbag-storage-dev "
-                          "libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev and reconfigure)");
+         throw InputError(
+             file.string() +
+             ": expected a rave built with ROS bag support, found one "
+             "configured with RAVE_WITH_ROSBAG=OFF (install librosbag-storage-dev "
+             "libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev and reconfigure)");
        }},
 #endif
   };
@@ -53,7 +55,8 @@ std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
   if (is_nuscenes_spec(path.string())) return open_nuscenes(path.string(), options);
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
-    if (std::filesystem::exists(path / "scans.csv")) return open_scans_csv(path / "scans.csv", options);
+    if (std::filesystem::exists(path / "scans.csv"))
+      return open_scans_csv(path / "scans.csv", options);
     if (is_radar_bin_folder(path)) return open_radar_bin(path, options);
     throw InputError(path.string() + ": a folder of scans must hold scans.csv or radar .bin files");
   }
@@ -63,7 +66,9 @@ std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
     if (extension == known) return opener(path, options);
   }
   throw InputError(path.string() + ": unknown scan format '" + extension + "', expected one of " +
-                   known_extensions() + ", a folder holding scans.csv or .bin files, synthetic:NAME, radarscenes:... or nuscenes:...");
+                   known_extensions() +
+                   ", a folder holding scans.csv or .bin files, synthetic:NAME, radarscenes:... or "
+                   "nuscenes:...");
 }
 
 std::vector<Scan> read_all(ScanSource& source) {

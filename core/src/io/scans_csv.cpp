@@ -42,9 +42,9 @@ class CsvScanSource final : public InMemoryScanSource {
         if (!csv.next_row()) break;
         const double stamp = csv.finite_number(c_stamp);
         if (stamp < last_stamp) {
-          throw CsvRowError(csv.where() + "column 'stamp': expected a time >= " +
-                            std::to_string(last_stamp) + " (scans in time order), found " +
-                            std::string(csv.field(c_stamp)));
+          throw CsvRowError(csv.where() +
+                            "column 'stamp': expected a time >= " + std::to_string(last_stamp) +
+                            " (scans in time order), found " + std::string(csv.field(c_stamp)));
         }
         const double x = csv.finite_number(c_x), y = csv.finite_number(c_y),
                      z = csv.finite_number(c_z), doppler = csv.finite_number(c_doppler);
@@ -60,7 +60,8 @@ class CsvScanSource final : public InMemoryScanSource {
         }
         // Every value is finite already (finite_number): only the origin can fail here.
         if (!usable_detection(x, y, z, doppler, snr)) {
-          throw CsvRowError(csv.where() + "expected a detection away from the radar, found one at "
+          throw CsvRowError(csv.where() +
+                            "expected a detection away from the radar, found one at "
                             "the origin (x = y = z = 0), which has no direction");
         }
         if (scans_.empty() || scans_.back().stamp != stamp) {
@@ -86,7 +87,6 @@ class CsvScanSource final : public InMemoryScanSource {
                        " bad row(s); the first: " + first_skip);
     }
   }
-
 };
 
 }  // namespace

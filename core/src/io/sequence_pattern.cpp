@@ -22,7 +22,8 @@ bool matches(const std::string& glob, const std::string& name) {
 }
 
 std::vector<std::filesystem::path> radarscenes_sequences(const std::filesystem::path& glob_path) {
-  const std::filesystem::path parent = glob_path.parent_path().empty() ? "." : glob_path.parent_path();
+  const std::filesystem::path parent =
+      glob_path.parent_path().empty() ? "." : glob_path.parent_path();
   const std::string glob = glob_path.filename().string();
   if (!has_wildcard(glob)) return {glob_path};
   std::vector<std::filesystem::path> found;
@@ -66,16 +67,19 @@ std::vector<ExpandedSequence> expand_nuscenes(std::string_view pattern) {
   const std::size_t first = rest.find(':');
   const std::size_t second = first == std::string_view::npos ? first : rest.find(':', first + 1);
   if (first == std::string_view::npos || first == 0) {
-    throw InputError(std::string(pattern) + ": expected nuscenes:DATAROOT:SCENE_GLOB[:CHANNEL_GLOB]");
+    throw InputError(std::string(pattern) +
+                     ": expected nuscenes:DATAROOT:SCENE_GLOB[:CHANNEL_GLOB]");
   }
   const std::filesystem::path dataroot = std::string(rest.substr(0, first));
-  const std::string scene_glob(rest.substr(first + 1, second == std::string_view::npos ? std::string_view::npos : second - first - 1));
-  const std::string channel_glob = second == std::string_view::npos ? "" : std::string(rest.substr(second + 1));
+  const std::string scene_glob(rest.substr(
+      first + 1, second == std::string_view::npos ? std::string_view::npos : second - first - 1));
+  const std::string channel_glob =
+      second == std::string_view::npos ? "" : std::string(rest.substr(second + 1));
   std::vector<std::string> scenes = nuscenes_scene_names(dataroot);
   std::sort(scenes.begin(), scenes.end());
   scenes.erase(std::unique(scenes.begin(), scenes.end()), scenes.end());
-  const char* channels[] = {"RADAR_FRONT", "RADAR_FRONT_LEFT", "RADAR_FRONT_RIGHT", "RADAR_BACK_LEFT",
-                            "RADAR_BACK_RIGHT"};
+  const char* channels[] = {"RADAR_FRONT", "RADAR_FRONT_LEFT", "RADAR_FRONT_RIGHT",
+                            "RADAR_BACK_LEFT", "RADAR_BACK_RIGHT"};
   std::vector<ExpandedSequence> out;
   for (const std::string& scene : scenes) {
     if (!matches(scene_glob, scene)) continue;
@@ -131,12 +135,16 @@ std::vector<ExpandedSequence> expand_sequence_pattern(std::string_view pattern) 
   } else if (is_nuscenes_spec(pattern)) {
     out = expand_nuscenes(pattern);
   } else if (has_wildcard(pattern)) {
-    throw InputError(std::string(pattern) + ": expected a radarscenes: or nuscenes: pattern, found "
+    throw InputError(std::string(pattern) +
+                     ": expected a radarscenes: or nuscenes: pattern, found "
                      "wildcards in another kind of source");
   } else {
-    out.push_back({std::filesystem::path(std::string(pattern)).filename().string(), std::string(pattern)});
+    out.push_back(
+        {std::filesystem::path(std::string(pattern)).filename().string(), std::string(pattern)});
   }
-  if (out.empty()) throw InputError(std::string(pattern) + ": expected the pattern to match sequences, found none");
+  if (out.empty())
+    throw InputError(std::string(pattern) +
+                     ": expected the pattern to match sequences, found none");
   return out;
 }
 

@@ -42,9 +42,11 @@ const std::vector<Scenario>& scenarios() {
     s[0].noise = 0.03;
     s[0].outliers = 0.2;
     s[0].max_outlier_doppler = 3.0;
-    s[0].min_range = 0.3, s[0].max_range = 12.0, s[0].max_azimuth_deg = 60.0, s[0].max_elevation_deg = 40.0;
+    s[0].min_range = 0.3, s[0].max_range = 12.0, s[0].max_azimuth_deg = 60.0,
+    s[0].max_elevation_deg = 40.0;
     s[0].velocity = [](double t) {
-      return Eigen::Vector3d(0.8 + 0.5 * sin(0.6 * t), 0.4 * sin(0.9 * t + 1.0), 0.15 * sin(1.7 * t));
+      return Eigen::Vector3d(0.8 + 0.5 * sin(0.6 * t), 0.4 * sin(0.9 * t + 1.0),
+                             0.15 * sin(1.7 * t));
     };
 
     s[1].name = "vehicle_urban_3d";
@@ -54,7 +56,8 @@ const std::vector<Scenario>& scenarios() {
     s[1].noise = 0.08;
     s[1].outliers = 0.3;
     s[1].max_outlier_doppler = 20.0;
-    s[1].min_range = 1.0, s[1].max_range = 80.0, s[1].max_azimuth_deg = 70.0, s[1].max_elevation_deg = 15.0;
+    s[1].min_range = 1.0, s[1].max_range = 80.0, s[1].max_azimuth_deg = 70.0,
+    s[1].max_elevation_deg = 15.0;
     s[1].velocity = [](double t) {
       return Eigen::Vector3d(9.0 + 4.0 * sin(0.15 * t), 0.6 * sin(0.4 * t), 0.1 * sin(1.1 * t));
     };
@@ -68,7 +71,8 @@ const std::vector<Scenario>& scenarios() {
     s[2].dominant_outliers = 0.6;
     s[2].model = synthetic::OutlierModel::coherent_mover;
     s[2].mover = {-1.8, 1.0, 0.0};
-    s[2].min_range = 0.5, s[2].max_range = 20.0, s[2].max_azimuth_deg = 60.0, s[2].max_elevation_deg = 25.0;
+    s[2].min_range = 0.5, s[2].max_range = 20.0, s[2].max_azimuth_deg = 60.0,
+    s[2].max_elevation_deg = 25.0;
     s[2].velocity = [](double t) {
       return Eigen::Vector3d(1.0 + 0.3 * sin(0.5 * t), 0.2 * sin(0.7 * t), 0.05 * sin(1.3 * t));
     };
@@ -81,7 +85,8 @@ const std::vector<Scenario>& scenarios() {
     s[3].noise = 0.1;
     s[3].outliers = 0.35;
     s[3].max_outlier_doppler = 25.0;
-    s[3].min_range = 1.0, s[3].max_range = 100.0, s[3].max_azimuth_deg = 75.0, s[3].max_elevation_deg = 0.0;
+    s[3].min_range = 1.0, s[3].max_range = 100.0, s[3].max_azimuth_deg = 75.0,
+    s[3].max_elevation_deg = 0.0;
     s[3].snr = false;
     s[3].velocity = [](double t) {
       return Eigen::Vector3d(12.0 + 5.0 * sin(0.1 * t), 1.2 * sin(0.3 * t), 0.0);
@@ -302,8 +307,8 @@ T parse_number(std::string_view spec, std::string_view key, std::string_view tex
   T value{};
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size()) {
-    throw InputError(std::string(spec) + ": key '" + std::string(key) + "': expected a number, found '" +
-                     std::string(text) + "'");
+    throw InputError(std::string(spec) + ": key '" + std::string(key) +
+                     "': expected a number, found '" + std::string(text) + "'");
   }
   return value;
 }
@@ -380,23 +385,27 @@ SyntheticSequence parse_synthetic_spec(std::string_view spec) {
     keys = comma == std::string_view::npos ? std::string_view() : keys.substr(comma + 1);
     const std::size_t equals = item.find('=');
     if (equals == std::string_view::npos) {
-      throw InputError(std::string(spec) + ": expected key=value, found '" + std::string(item) + "'");
+      throw InputError(std::string(spec) + ": expected key=value, found '" + std::string(item) +
+                       "'");
     }
     const std::string_view key = item.substr(0, equals), value = item.substr(equals + 1);
     if (key == "seed") {
       sequence.seed = parse_number<uint64_t>(spec, key, value);
     } else if (key == "scans") {
       sequence.scans = parse_number<uint32_t>(spec, key, value);
-      if (sequence.scans == 0) throw InputError(std::string(spec) + ": key 'scans': expected >= 1, found 0");
+      if (sequence.scans == 0)
+        throw InputError(std::string(spec) + ": key 'scans': expected >= 1, found 0");
     } else if (key == "detections") {
       sequence.detections = parse_number<uint32_t>(spec, key, value);
       if (sequence.detections < 4) {
-        throw InputError(std::string(spec) + ": key 'detections': expected >= 4, found " + std::string(value));
+        throw InputError(std::string(spec) + ": key 'detections': expected >= 4, found " +
+                         std::string(value));
       }
     } else if (key == "outliers") {
       sequence.outliers = parse_number<double>(spec, key, value);
       if (!(sequence.outliers >= 0.0 && sequence.outliers < 1.0)) {
-        throw InputError(std::string(spec) + ": key 'outliers': expected a fraction in [0, 1), found " +
+        throw InputError(std::string(spec) +
+                         ": key 'outliers': expected a fraction in [0, 1), found " +
                          std::string(value));
       }
     } else {
@@ -464,20 +473,25 @@ synthetic::LabeledScan synthetic_sequence_scan(const SyntheticSequence& sequence
   return synthetic::make_scan(synthetic_scan_spec(sequence, k, stamp));
 }
 
-synthetic::ScanSpec synthetic_scan_spec(const SyntheticSequence& sequence, uint32_t k, double& stamp) {
+synthetic::ScanSpec synthetic_scan_spec(const SyntheticSequence& sequence, uint32_t k,
+                                        double& stamp) {
   const Scenario& s = scenario(sequence.scenario, sequence.scenario);
   stamp = static_cast<double>(k) / s.rate_hz;
   synthetic::ScanSpec spec;
   spec.seed = sdk::derive_seed(sequence.seed, k);
   sdk::SplitMix64 rng(sdk::derive_seed(~sequence.seed, k));
-  spec.detections = sequence.detections != 0
-                        ? sequence.detections
-                        : s.min_detections + static_cast<uint32_t>(rng.uniform() * (s.max_detections - s.min_detections + 1));
+  spec.detections =
+      sequence.detections != 0
+          ? sequence.detections
+          : s.min_detections +
+                static_cast<uint32_t>(rng.uniform() * (s.max_detections - s.min_detections + 1));
   spec.dimensions = s.dimensions;
   spec.velocity = s.velocity(stamp);
   spec.doppler_noise = s.noise;
   const bool dominated = s.dominant_outliers >= 0.0 && k % 100 >= 75;
-  spec.outlier_fraction = sequence.outliers >= 0.0 ? sequence.outliers : dominated ? s.dominant_outliers : s.outliers;
+  spec.outlier_fraction = sequence.outliers >= 0.0 ? sequence.outliers
+                          : dominated              ? s.dominant_outliers
+                                                   : s.outliers;
   spec.outlier_model = s.model;
   spec.max_outlier_doppler = s.max_outlier_doppler;
   spec.mover_velocity = s.mover;
@@ -489,7 +503,8 @@ synthetic::ScanSpec synthetic_scan_spec(const SyntheticSequence& sequence, uint3
   return spec;
 }
 
-std::unique_ptr<ScanSource> open_synthetic(std::string_view spec, const SourceOptions& /*options*/) {
+std::unique_ptr<ScanSource> open_synthetic(std::string_view spec,
+                                           const SourceOptions& /*options*/) {
   return std::make_unique<SyntheticScanSource>(spec);
 }
 

@@ -39,9 +39,12 @@ BodyStatus parse_status(const io::CsvReader& csv, std::string_view text) {
 
 const char* body_status_name(BodyStatus status) {
   switch (status) {
-    case BodyStatus::ok: return "ok";
-    case BodyStatus::predicted: return "predicted";
-    default: return "failed";
+    case BodyStatus::ok:
+      return "ok";
+    case BodyStatus::predicted:
+      return "predicted";
+    default:
+      return "failed";
   }
 }
 
@@ -111,7 +114,8 @@ std::vector<BodyEstimate> read_body_csv(const std::filesystem::path& file) {
     e.stamp = csv.finite_number(c_stamp);
     if (!rows.empty() && e.stamp <= rows.back().stamp) {
       throw InputError(csv.where() + "column 'stamp': expected a stamp after " +
-                       std::to_string(rows.back().stamp) + ", found " + std::string(csv.field(c_stamp)));
+                       std::to_string(rows.back().stamp) + ", found " +
+                       std::string(csv.field(c_stamp)));
     }
     e.status = parse_status(csv, csv.field(c_status));
     if (c_radars >= 0) e.radars = static_cast<uint32_t>(csv.integer(c_radars));

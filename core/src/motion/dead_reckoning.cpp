@@ -43,9 +43,11 @@ std::vector<Pose2> integrate(std::span<const BodyEstimate> body, std::span<const
       continue;
     }
     const double dt = e.stamp - previous->stamp;
-    const Eigen::Vector3d mean = midpoint ? Eigen::Vector3d(0.5 * (planar_motion(*previous) + planar_motion(e)))
-                                          : planar_motion(*previous);
-    const double dyaw = gyro.empty() ? mean(2) * dt : integrate_gyro(gyro, previous->stamp, e.stamp);
+    const Eigen::Vector3d mean =
+        midpoint ? Eigen::Vector3d(0.5 * (planar_motion(*previous) + planar_motion(e)))
+                 : planar_motion(*previous);
+    const double dyaw =
+        gyro.empty() ? mean(2) * dt : integrate_gyro(gyro, previous->stamp, e.stamp);
     Pose2 pose = poses.back();
     const double heading = midpoint ? pose.yaw + 0.5 * dyaw : pose.yaw;
     pose.stamp = e.stamp;
@@ -73,8 +75,7 @@ std::vector<BodyEstimate> body_from_radar_estimates(const RadarMount& mount,
           gyro.empty() ? planar_body_from_radar_nonholonomic(mount, v_r)
                        : planar_body_from_radar(mount, v_r, gyro_rate_at(gyro, row.stamp));
       if (motion.allFinite()) {
-        e = planar_body_estimate(row.stamp, BodyStatus::ok, motion,
-                                 Eigen::Matrix3d::Constant(NAN));
+        e = planar_body_estimate(row.stamp, BodyStatus::ok, motion, Eigen::Matrix3d::Constant(NAN));
         e.radars = e.measurements = 1;
       }
     }

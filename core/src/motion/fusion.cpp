@@ -17,8 +17,8 @@ using Matrix23 = Eigen::Matrix<double, 2, 3>;
 
 // Below these (smoothed or filtered) standard deviations the state counts as estimated:
 // before that, one radar's two equations have not yet pinned down all three unknowns.
-constexpr double kMaxSpeedSigma = 1.0;     // [m/s]
-constexpr double kMaxYawRateSigma = 0.1;   // [rad/s]
+constexpr double kMaxSpeedSigma = 1.0;    // [m/s]
+constexpr double kMaxYawRateSigma = 0.1;  // [rad/s]
 // The state before any measurement: nothing known (std 100 m/s, 10 rad/s).
 const Eigen::Matrix3d kUnknown = Eigen::Vector3d(1e4, 1e4, 1e2).asDiagonal();
 
@@ -52,9 +52,10 @@ RadarVelocity radar_velocity_from_estimate(const ScanEstimate& estimate, std::si
 std::vector<RadarVelocity> merge_in_time(const std::vector<std::vector<RadarVelocity>>& per_radar) {
   std::vector<RadarVelocity> merged;
   for (const auto& radar : per_radar) merged.insert(merged.end(), radar.begin(), radar.end());
-  std::stable_sort(merged.begin(), merged.end(), [](const RadarVelocity& a, const RadarVelocity& b) {
-    return a.stamp < b.stamp || (a.stamp == b.stamp && a.radar < b.radar);
-  });
+  std::stable_sort(merged.begin(), merged.end(),
+                   [](const RadarVelocity& a, const RadarVelocity& b) {
+                     return a.stamp < b.stamp || (a.stamp == b.stamp && a.radar < b.radar);
+                   });
   return merged;
 }
 
@@ -77,7 +78,8 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
     std::set<std::size_t> radars;
     uint32_t used = 0;
-    for (std::size_t k = first; k < merged.size() && merged[k].stamp <= step + options.window; ++k) {
+    for (std::size_t k = first; k < merged.size() && merged[k].stamp <= step + options.window;
+         ++k) {
       const RadarVelocity& m = merged[k];
       if (!m.usable) continue;
       const Matrix23& jr = j[m.radar];
@@ -118,9 +120,9 @@ struct FilterStep {
 // Adds one radar estimate to the state; false when it is refused by the gate.
 bool update(const Matrix23& h, const RadarVelocity& m, const FilterFusionOptions& options,
             bool gating, Eigen::Vector3d& x, Eigen::Matrix3d& p) {
-  const Eigen::Matrix2d r =
-      m.covariance + options.measurement_floor_sigma * options.measurement_floor_sigma *
-                         Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d r = m.covariance + options.measurement_floor_sigma *
+                                               options.measurement_floor_sigma *
+                                               Eigen::Matrix2d::Identity();
   const Eigen::Matrix2d s = h * p * h.transpose() + r;
   const Eigen::Vector2d innovation = m.velocity - h * x;
   const Eigen::LDLT<Eigen::Matrix2d> s_solver(s);

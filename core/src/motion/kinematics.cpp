@@ -53,9 +53,10 @@ Eigen::Matrix<double, 1, 3> planar_doppler_row(const RadarMount& mount,
   return {full(0), full(1), full(5)};
 }
 
-Eigen::Vector3d planar_body_from_radar(const RadarMount& mount, const Eigen::Vector2d& radar_velocity,
-                                       double yaw_rate) {
-  const Eigen::Vector3d v_car = mount.rotation * Eigen::Vector3d(radar_velocity.x(), radar_velocity.y(), 0.0);
+Eigen::Vector3d planar_body_from_radar(const RadarMount& mount,
+                                       const Eigen::Vector2d& radar_velocity, double yaw_rate) {
+  const Eigen::Vector3d v_car =
+      mount.rotation * Eigen::Vector3d(radar_velocity.x(), radar_velocity.y(), 0.0);
   const Eigen::Vector3d lever = Eigen::Vector3d(0.0, 0.0, yaw_rate).cross(mount.translation);
   return {v_car.x() - lever.x(), v_car.y() - lever.y(), yaw_rate};
 }

@@ -1,11 +1,12 @@
 #include "rave/motion/rig.hpp"
 
+#include <toml++/toml.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "rave/error.hpp"
 
@@ -16,13 +17,21 @@ namespace {
 std::string describe(const toml::node& node) {
   std::ostringstream s;
   switch (node.type()) {
-    case toml::node_type::string: return "the string \"" + *node.value<std::string>() + "\"";
-    case toml::node_type::integer: return "the integer " + std::to_string(*node.value<int64_t>());
-    case toml::node_type::floating_point: s << "the number " << *node.value<double>(); return s.str();
-    case toml::node_type::boolean: return *node.value<bool>() ? "true" : "false";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
+    case toml::node_type::string:
+      return "the string \"" + *node.value<std::string>() + "\"";
+    case toml::node_type::integer:
+      return "the integer " + std::to_string(*node.value<int64_t>());
+    case toml::node_type::floating_point:
+      s << "the number " << *node.value<double>();
+      return s.str();
+    case toml::node_type::boolean:
+      return *node.value<bool>() ? "true" : "false";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
   }
 }
 
@@ -88,7 +97,8 @@ RadarMount read_radar(const toml::table& table, std::size_t index, const std::st
   RadarMount mount;
   mount.name = reader.text("name");
   mount.folder = base / reader.text("folder");
-  mount.translation = {reader.number("x", true), reader.number("y", true), reader.number("z", true)};
+  mount.translation = {reader.number("x", true), reader.number("y", true),
+                       reader.number("z", true)};
   mount.yaw = reader.number("yaw", true);
   mount.roll = reader.number("roll", false);
   mount.pitch = reader.number("pitch", false);
@@ -142,7 +152,8 @@ Rig parse_rig(const std::string& text, const std::filesystem::path& name) {
     const toml::node& node = *radars->get(i);
     if (!node.is_table()) {
       throw InputError(file + ":" + std::to_string(node.source().begin.line) + ": radar[" +
-                       std::to_string(i) + "]: expected a [[radar]] table, found " + describe(node));
+                       std::to_string(i) + "]: expected a [[radar]] table, found " +
+                       describe(node));
     }
     RadarMount mount = read_radar(*node.as_table(), i, file, name.parent_path());
     for (const RadarMount& other : rig.radars) {

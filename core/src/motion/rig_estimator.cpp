@@ -40,12 +40,15 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
                                    const RigEstimateOptions& options) {
   std::vector<std::vector<RadarVelocity>> per_radar(estimates.size());
   for (std::size_t r = 0; r < estimates.size(); ++r) {
-    for (const ScanEstimate& e : estimates[r]) per_radar[r].push_back(radar_velocity_from_estimate(e, r));
+    for (const ScanEstimate& e : estimates[r])
+      per_radar[r].push_back(radar_velocity_from_estimate(e, r));
   }
   const std::vector<RadarVelocity> merged = merge_in_time(per_radar);
   switch (options.fusion) {
-    case FusionMethod::naive: return fuse_naive(rig, merged, options.naive);
-    default: return fuse_filter(rig, merged, options.filter);
+    case FusionMethod::naive:
+      return fuse_naive(rig, merged, options.naive);
+    default:
+      return fuse_filter(rig, merged, options.filter);
   }
 }
 

@@ -39,7 +39,8 @@ void parse_tum_line(std::string_view line, const std::string& where, double (&va
     }
     position = end;
   }
-  while (position < line.size() && (line[position] == ' ' || line[position] == '\t' || line[position] == '\r')) {
+  while (position < line.size() &&
+         (line[position] == ' ' || line[position] == '\t' || line[position] == '\r')) {
     ++position;
   }
   if (position != line.size()) {
@@ -94,7 +95,8 @@ std::vector<Pose2> parse_tum(const std::string& text, const std::string& name) {
     const double yaw = std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
     poses.push_back({v[0], v[1], v[2], yaw});
   }
-  if (poses.empty()) throw InputError(name + ": expected TUM poses 'stamp x y z qx qy qz qw', found none");
+  if (poses.empty())
+    throw InputError(name + ": expected TUM poses 'stamp x y z qx qy qz qw', found none");
   return poses;
 }
 
@@ -121,7 +123,9 @@ std::vector<VehicleSample> read_vehicle_csv(const std::filesystem::path& file) {
     s.yaw_rate = csv.finite_number(c_w);
     samples.push_back(s);
   }
-  if (samples.size() < 2) throw InputError(file.string() + ": expected at least 2 rows, found " + std::to_string(samples.size()));
+  if (samples.size() < 2)
+    throw InputError(file.string() + ": expected at least 2 rows, found " +
+                     std::to_string(samples.size()));
   return samples;
 }
 
@@ -134,7 +138,9 @@ std::vector<GyroSample> read_gyro_csv(const std::filesystem::path& file) {
     require_increasing(csv, samples.empty() ? 0.0 : samples.back().stamp, s.stamp, samples.empty());
     samples.push_back(s);
   }
-  if (samples.size() < 2) throw InputError(file.string() + ": expected at least 2 rows, found " + std::to_string(samples.size()));
+  if (samples.size() < 2)
+    throw InputError(file.string() + ": expected at least 2 rows, found " +
+                     std::to_string(samples.size()));
   return samples;
 }
 

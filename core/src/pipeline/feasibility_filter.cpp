@@ -13,7 +13,8 @@ bool FeasibilityFilter::accept(double stamp, const Eigen::Vector3d& v) {
     if (dt > 0.0 && (v - *last_).norm() / dt >= options_.max_acceleration) feasible = false;
   }
   if (options_.enabled && feasible && norms_.size() >= static_cast<std::size_t>(options_.window)) {
-    const double mean = std::accumulate(norms_.begin(), norms_.end(), 0.0) / static_cast<double>(norms_.size());
+    const double mean =
+        std::accumulate(norms_.begin(), norms_.end(), 0.0) / static_cast<double>(norms_.size());
     if (std::abs(mean - norm) >= options_.max_norm_deviation) feasible = false;
   }
   if (!feasible) return false;

@@ -5,9 +5,9 @@
 #include <utility>
 
 #include "rave/pipeline/gate.hpp"
+#include "rave/pipeline/zero_velocity.hpp"
 #include "rave/plugins/abi_text.hpp"
 #include "rave/plugins/validate.hpp"
-#include "rave/pipeline/zero_velocity.hpp"
 #include "rave/sdk/doppler.hpp"
 #include "rave/sdk/random.hpp"
 
@@ -62,10 +62,14 @@ Eigen::Matrix3d direction_normal_matrix(const Scan& scan, const std::vector<uint
 
 const char* status_name(EstimateStatus status) {
   switch (status) {
-    case EstimateStatus::ok: return "ok";
-    case EstimateStatus::zero_velocity: return "zero_velocity";
-    case EstimateStatus::rejected: return "rejected";
-    case EstimateStatus::failed: return "failed";
+    case EstimateStatus::ok:
+      return "ok";
+    case EstimateStatus::zero_velocity:
+      return "zero_velocity";
+    case EstimateStatus::rejected:
+      return "rejected";
+    case EstimateStatus::failed:
+      return "failed";
   }
   return "failed";
 }
@@ -160,7 +164,8 @@ void Pipeline::reject_outliers(int dims, uint64_t scan_index,
 
 // Degenerate geometry: the inlier directions must span the velocity space well enough.
 void Pipeline::check_inlier_geometry(int dims) const {
-  const auto [lo, hi] = sdk::eigenvalue_range(direction_normal_matrix(gated_, rejection_.mask), dims);
+  const auto [lo, hi] =
+      sdk::eigenvalue_range(direction_normal_matrix(gated_, rejection_.mask), dims);
   if (!(lo > 0.0) || hi / lo > options_.max_condition_number) {
     throw ScanFailure{"degenerate geometry: condition number of the inliers' normal matrix " +
                       (lo > 0.0 ? std::to_string(hi / lo) : std::string("infinite")) +
@@ -199,7 +204,8 @@ void Pipeline::report_solution(const Scan& scan, int dims, ScanEstimate& out) {
   out.covariance.topLeftCorner(dims, dims) = solution_.covariance.topLeftCorner(dims, dims);
   out.inliers = rejection_.stats.inliers;
   for (uint32_t i = 0; i < out.gated; ++i) out.inlier_mask[gated_index_[i]] = rejection_.mask[i];
-  out.status = filter_.accept(scan.stamp, out.velocity) ? EstimateStatus::ok : EstimateStatus::rejected;
+  out.status =
+      filter_.accept(scan.stamp, out.velocity) ? EstimateStatus::ok : EstimateStatus::rejected;
 }
 
 }  // namespace rave

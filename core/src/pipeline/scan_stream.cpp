@@ -6,10 +6,14 @@ namespace rave {
 
 const char* verdict_name(StreamVerdict verdict) {
   switch (verdict) {
-    case StreamVerdict::estimated: return "estimated";
-    case StreamVerdict::duplicate_stamp: return "duplicate_stamp";
-    case StreamVerdict::out_of_order_stamp: return "out_of_order_stamp";
-    case StreamVerdict::invalid_stamp: return "invalid_stamp";
+    case StreamVerdict::estimated:
+      return "estimated";
+    case StreamVerdict::duplicate_stamp:
+      return "duplicate_stamp";
+    case StreamVerdict::out_of_order_stamp:
+      return "out_of_order_stamp";
+    case StreamVerdict::invalid_stamp:
+      return "invalid_stamp";
   }
   return "invalid_stamp";
 }

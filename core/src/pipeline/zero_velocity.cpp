@@ -15,15 +15,18 @@ bool is_standstill(std::span<const double> doppler, const ZeroVelocityOptions& o
     scratch[i] = std::abs(doppler[i]);
     if (scratch[i] > options.max_median_doppler) ++moving;
   }
-  if (static_cast<double>(moving) > options.max_moving_fraction * static_cast<double>(doppler.size())) {
+  if (static_cast<double>(moving) >
+      options.max_moving_fraction * static_cast<double>(doppler.size())) {
     return false;
   }
   // Median of |doppler|: the mean of the two middle values for an even count.
   const std::size_t mid = scratch.size() / 2;
-  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(mid), scratch.end());
+  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(mid),
+                   scratch.end());
   double median = scratch[mid];
   if (scratch.size() % 2 == 0) {
-    median = 0.5 * (median + *std::max_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(mid)));
+    median = 0.5 * (median + *std::max_element(scratch.begin(),
+                                               scratch.begin() + static_cast<std::ptrdiff_t>(mid)));
   }
   return median < options.max_median_doppler;
 }

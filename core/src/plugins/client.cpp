@@ -101,10 +101,12 @@ std::string instance_table_problem(const rave_plugin_instance& instance, rave_pl
       (instance.reject == nullptr || instance.solve != nullptr)) {
     return "a rejector must set reject and leave solve NULL";
   }
-  if (kind == RAVE_PLUGIN_KIND_SOLVER && (instance.solve == nullptr || instance.reject != nullptr)) {
+  if (kind == RAVE_PLUGIN_KIND_SOLVER &&
+      (instance.solve == nullptr || instance.reject != nullptr)) {
     return "a solver must set solve and leave reject NULL";
   }
-  if (instance.last_error(&instance) == nullptr) return "last_error() returned NULL (expected \"\")";
+  if (instance.last_error(&instance) == nullptr)
+    return "last_error() returned NULL (expected \"\")";
   return {};
 }
 
@@ -144,8 +146,8 @@ PluginInstance::PluginInstance(const rave_plugin_descriptor& descriptor, const P
   CreateResult created = try_create(descriptor, &config.view());
   if (!created.ok()) {
     throw PluginError("plugin '" + std::string(descriptor.id) + "' could not be created (" +
-                      plugin_status_name(created.status) + "): " +
-                      (created.message.empty() ? "no reason given" : created.message));
+                      plugin_status_name(created.status) +
+                      "): " + (created.message.empty() ? "no reason given" : created.message));
   }
   std::swap(instance_, created.instance->instance_);
 }

@@ -23,8 +23,8 @@ PluginLibrary::PluginLibrary(const std::filesystem::path& file) : file_(file) {
   handle_ = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle_ == nullptr) {
     const char* why = dlerror();
-    throw PluginError(file.string() + ": not a loadable shared library: " +
-                      (why ? why : "unknown reason"));
+    throw PluginError(file.string() +
+                      ": not a loadable shared library: " + (why ? why : "unknown reason"));
   }
 }
 
@@ -41,7 +41,8 @@ rave_plugin_entry_fn PluginLibrary::entry() const {
   dlerror();
   void* symbol = dlsym(handle_, RAVE_PLUGIN_ENTRY_SYMBOL);
   if (symbol == nullptr) {
-    throw PluginError(file_.string() + ": no entry symbol '" RAVE_PLUGIN_ENTRY_SYMBOL
+    throw PluginError(file_.string() +
+                      ": no entry symbol '" RAVE_PLUGIN_ENTRY_SYMBOL
                       "': not a rave plugin library (or built without exporting it)");
   }
   return reinterpret_cast<rave_plugin_entry_fn>(symbol);
@@ -129,7 +130,8 @@ void PluginRegistry::load_path(const std::vector<std::filesystem::path>& path) {
     } else if (std::filesystem::exists(entry, error)) {
       load_library(entry);
     } else {
-      throw PluginError(entry.string() + ": plugin path entry does not exist (expected a folder "
+      throw PluginError(entry.string() +
+                        ": plugin path entry does not exist (expected a folder "
                         "of plugin libraries or a library file)");
     }
   }
@@ -189,8 +191,9 @@ const PluginInfo& PluginRegistry::find(std::string_view id, rave_plugin_kind kin
                         kind_name(p.descriptor->kind) + ", expected a " + kind_name(kind));
     }
   }
-  throw PluginError("unknown " + std::string(kind_name(kind)) + " plugin '" + std::string(id) +
-                    "'; available: " + (available.empty() ? "none (check the plugin path)" : available));
+  throw PluginError(
+      "unknown " + std::string(kind_name(kind)) + " plugin '" + std::string(id) +
+      "'; available: " + (available.empty() ? "none (check the plugin path)" : available));
 }
 
 }  // namespace rave

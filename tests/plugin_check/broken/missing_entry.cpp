@@ -5,7 +5,9 @@
 namespace {
 const rave_library kLibrary = {
     {RAVE_ABI_VERSION_MAJOR, RAVE_ABI_VERSION_MINOR, RAVE_ABI_VERSION_PATCH},
-    sizeof(rave_library), 0, nullptr};
+    sizeof(rave_library),
+    0,
+    nullptr};
 }
 
 extern "C" RAVE_PLUGIN_EXPORT const rave_library* rave_plugin_entry_v2(void) { return &kLibrary; }

@@ -17,7 +17,8 @@ class SharedScratchSolver final : public rave::sdk::Solver {
   explicit SharedScratchSolver(rave::sdk::ConfigReader&) {}
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
-    if (p.size() > kCapacity) throw rave::sdk::Error(RAVE_STATUS_INVALID_ARGUMENT, "scan too large");
+    if (p.size() > kCapacity)
+      throw rave::sdk::Error(RAVE_STATUS_INVALID_ARGUMENT, "scan too large");
     for (std::size_t i = 0; i < p.size(); ++i) g_scratch[i] = p.doppler[i];
     rave::sdk::NormalEquations ne;
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -55,9 +55,8 @@ inline std::string test_name(const std::string& check_name) {
 inline void register_test(const std::string& suite, const std::string& name,
                           std::function<CheckResult()> check) {
   ::testing::RegisterTest(suite.c_str(), test_name(name).c_str(), nullptr, nullptr, __FILE__,
-                          __LINE__, [check]() -> ::testing::Test* {
-                            return new ConformanceTest(check);
-                          });
+                          __LINE__,
+                          [check]() -> ::testing::Test* { return new ConformanceTest(check); });
 }
 
 }  // namespace detail
@@ -67,8 +66,9 @@ inline void register_test(const std::string& suite, const std::string& name,
 inline void register_plugin_tests(const std::string& suite, const rave_plugin_descriptor& plugin,
                                   const Options& options = {}) {
   for (const std::string& check : plugin_check_names()) {
-    detail::register_test(suite, std::string(plugin.id) + "_" + check,
-                          [&plugin, check, options] { return run_plugin_check(plugin, check, options); });
+    detail::register_test(suite, std::string(plugin.id) + "_" + check, [&plugin, check, options] {
+      return run_plugin_check(plugin, check, options);
+    });
   }
 }
 
@@ -88,8 +88,8 @@ inline void register_library_tests(const std::string& suite, const std::filesyst
 }  // namespace rave::conformance
 
 // Registers the conformance tests of the plugin library at PATH under the gtest suite SUITE.
-#define RAVE_CONFORMANCE_TESTS(SUITE, PATH)                                      \
-  static const bool rave_conformance_registered_##SUITE = [] {                  \
-    ::rave::conformance::register_library_tests(#SUITE, PATH);                  \
-    return true;                                                                 \
+#define RAVE_CONFORMANCE_TESTS(SUITE, PATH)                    \
+  static const bool rave_conformance_registered_##SUITE = [] { \
+    ::rave::conformance::register_library_tests(#SUITE, PATH); \
+    return true;                                               \
   }()

@@ -33,7 +33,7 @@
 namespace rave::conformance {
 
 struct Options {
-  double tolerance = 0.1;   // largest accepted velocity error of the accuracy check [m/s]
+  double tolerance = 0.1;    // largest accepted velocity error of the accuracy check [m/s]
   unsigned timeout_s = 120;  // seconds a check may take before it fails as hung (isolated only)
   bool isolate = true;       // run each check in a forked child
 };

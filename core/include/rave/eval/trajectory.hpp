@@ -30,19 +30,19 @@ namespace rave {
 inline constexpr double kSegmentLengths[4] = {10.0, 20.0, 50.0, 100.0};
 
 struct SegmentError {
-  double length = 0.0;        // L [m]
-  std::size_t segments = 0;   // start poses i with a j (0: the trajectory is shorter than L)
-  double t_rel = NAN;         // [%]
-  double r_rel = NAN;         // [deg/m]
+  double length = 0.0;       // L [m]
+  std::size_t segments = 0;  // start poses i with a j (0: the trajectory is shorter than L)
+  double t_rel = NAN;        // [%]
+  double r_rel = NAN;        // [deg/m]
 };
 
 struct TrajectoryScore {
-  std::size_t poses = 0;        // in the estimate
-  std::size_t scored = 0;       // inside the truth's time span
-  double truth_length = 0.0;    // path length of the truth over the scored poses [m]
-  double ate_rmse = NAN;        // [m]
-  double end_error = NAN;       // [m]
-  double drift = NAN;           // end_error / truth_length [%]
+  std::size_t poses = 0;      // in the estimate
+  std::size_t scored = 0;     // inside the truth's time span
+  double truth_length = 0.0;  // path length of the truth over the scored poses [m]
+  double ate_rmse = NAN;      // [m]
+  double end_error = NAN;     // [m]
+  double drift = NAN;         // end_error / truth_length [%]
   std::vector<SegmentError> rpe;
 };
 

@@ -69,7 +69,8 @@ struct BodyPose {
 // body frame: v_b(k) = R_wb(k)^T (p(k+1) - p(k-1)) / (t(k+1) - t(k-1)) and
 // w_b(k) = log(R_wb(k-1)^T R_wb(k+1)) / (t(k+1) - t(k-1)). Needs two poses with increasing stamps;
 // `what` names the topic in the InputError otherwise.
-std::vector<BodyTwist> twists_from_poses(const std::vector<BodyPose>& poses, const std::string& what);
+std::vector<BodyTwist> twists_from_poses(const std::vector<BodyPose>& poses,
+                                         const std::string& what);
 
 // The radar's velocity in the radar frame at each of `stamps` (that lies inside the twists' time
 // span), with the lever arm: v_r = R_br^T (v_b + w_b x p_br), linearly interpolated in time.

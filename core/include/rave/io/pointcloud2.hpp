@@ -25,10 +25,10 @@ namespace rave::io {
 
 struct CloudFieldMap {
   std::string x = "x", y = "y", z = "z";
-  std::string doppler;     // range rate, m/s
-  std::string snr;         // fed to the SNR gate; empty: the scan has no SNR
+  std::string doppler;          // range rate, m/s
+  std::string snr;              // fed to the SNR gate; empty: the scan has no SNR
   bool negate_doppler = false;  // the field holds the range rate with the opposite sign
-  std::string origin;      // where the names come from, for messages: "the preset 'irs'"
+  std::string origin;           // where the names come from, for messages: "the preset 'irs'"
 };
 
 CloudFieldMap field_map(const BagFieldPreset& preset);

@@ -18,7 +18,8 @@
 // scene without detections has a truth row and no scan, as in the canonical CSV.
 //
 // Source specs: `radarscenes:SEQUENCE_DIR:radarN` (one radar, a ScanSource) and
-// `radarscenes:SEQUENCE_DIR` (the rig). sensors.json is looked for in SEQUENCE_DIR, then its parent.
+// `radarscenes:SEQUENCE_DIR` (the rig). sensors.json is looked for in SEQUENCE_DIR, then its
+// parent.
 #pragma once
 
 #include <cstdint>
@@ -68,8 +69,8 @@ struct RadarScenesSensor {
   RadarMounting mounting;  // named radarN
 };
 
-void read_radarscenes_tables(const std::filesystem::path& h5_file, RadarScenesDetections& detections,
-                             RadarScenesOdometry& odometry);
+void read_radarscenes_tables(const std::filesystem::path& h5_file,
+                             RadarScenesDetections& detections, RadarScenesOdometry& odometry);
 RadarScenesIndex parse_radarscenes_scenes(std::string_view json_text, const std::string& file);
 std::vector<RadarScenesSensor> parse_radarscenes_sensors(std::string_view json_text,
                                                          const std::string& file);

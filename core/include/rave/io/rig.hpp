@@ -8,13 +8,12 @@
 // DIR/<radar>` read back; write_sequence() stores one radar.
 #pragma once
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rave/io/scan_source.hpp"
 #include "rave/scan.hpp"
@@ -23,7 +22,7 @@ namespace rave::io {
 
 // A radar's pose in the car frame; 2-D radars are mounted with roll = pitch = 0.
 struct RadarMounting {
-  std::string name;  // also the folder of its sequence in the canonical layout
+  std::string name;                  // also the folder of its sequence in the canonical layout
   double x = 0.0, y = 0.0, z = 0.0;  // m
   double yaw = 0.0;                  // rad, boresight relative to the car's x axis
 };
@@ -42,8 +41,8 @@ struct ImuSample {
 
 struct RigRadar {
   RadarMounting mounting;
-  std::vector<Scan> scans;          // scans with at least one detection, in time order
-  std::vector<TruthSample> truth;   // one row per recorded scan, empty ones included
+  std::vector<Scan> scans;         // scans with at least one detection, in time order
+  std::vector<TruthSample> truth;  // one row per recorded scan, empty ones included
 };
 
 struct Rig {

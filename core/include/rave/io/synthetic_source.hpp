@@ -46,9 +46,9 @@ namespace rave::io {
 struct SyntheticSequence {
   std::string scenario;
   uint64_t seed = 1;
-  uint32_t scans = 0;         // 0: the scenario's default
-  uint32_t detections = 0;    // 0: the scenario's per-scan range
-  double outliers = -1.0;     // < 0: the scenario's
+  uint32_t scans = 0;       // 0: the scenario's default
+  uint32_t detections = 0;  // 0: the scenario's per-scan range
+  double outliers = -1.0;   // < 0: the scenario's
 };
 
 const std::vector<std::string>& synthetic_scenario_names();
@@ -62,7 +62,8 @@ SyntheticSequence parse_synthetic_spec(std::string_view spec);
 // The number of scans of the sequence.
 uint32_t synthetic_scan_count(const SyntheticSequence& sequence);
 // Scan k of the sequence: the make_scan spec and its stamp. Deterministic in (sequence, k).
-synthetic::ScanSpec synthetic_scan_spec(const SyntheticSequence& sequence, uint32_t k, double& stamp);
+synthetic::ScanSpec synthetic_scan_spec(const SyntheticSequence& sequence, uint32_t k,
+                                        double& stamp);
 
 // True for the hard scenarios, made by synthetic::make_scene_scan (synthetic_scene_spec);
 // the others by synthetic::make_scan (synthetic_scan_spec, which refuses a scene scenario).

@@ -25,7 +25,8 @@ namespace rave::motion {
 enum class Integration { euler, midpoint };
 
 // `gyro` may be empty: the yaw then comes from the estimates' wz.
-std::vector<Pose2> integrate(std::span<const BodyEstimate> body, std::span<const GyroSample> gyro = {},
+std::vector<Pose2> integrate(std::span<const BodyEstimate> body,
+                             std::span<const GyroSample> gyro = {},
                              Integration rule = Integration::euler);
 
 // The gyro's yaw rate linearly interpolated at `stamp` (held at its ends).

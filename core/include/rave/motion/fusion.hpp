@@ -35,9 +35,9 @@ namespace rave::motion {
 // One radar's per-scan velocity estimate as the fusion consumes it.
 struct RadarVelocity {
   double stamp = 0.0;
-  std::size_t radar = 0;       // index into Rig::radars
-  bool usable = false;         // the pipeline emitted it (ok or zero_velocity)
-  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();      // radar frame [m/s]
+  std::size_t radar = 0;  // index into Rig::radars
+  bool usable = false;    // the pipeline emitted it (ok or zero_velocity)
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();        // radar frame [m/s]
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();  // [m^2/s^2]
 };
 
@@ -63,9 +63,9 @@ struct FilterFusionOptions {
   // Added in quadrature to each radar estimate's own sigma [m/s]: the per-scan covariance of
   // a least-squares fit does not know about the model errors (multipath, mounting, timing).
   double measurement_floor_sigma = 0.1;
-  double gate = 16.0;            // chi^2 with 2 dof (16 = 99.97 %): refuse updates beyond it
-  double max_gap = 0.5;          // [s]: steps further than this from an accepted update fail
-  bool smooth = true;            // run the RTS smoother after the forward filter
+  double gate = 16.0;    // chi^2 with 2 dof (16 = 99.97 %): refuse updates beyond it
+  double max_gap = 0.5;  // [s]: steps further than this from an accepted update fail
+  bool smooth = true;    // run the RTS smoother after the forward filter
 };
 
 std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,

@@ -45,8 +45,8 @@ Eigen::Matrix<double, 1, 3> planar_doppler_row(const RadarMount& mount,
 
 // The car's planar motion (vx, vy, wz) from one planar radar's velocity (vx, vy in its frame)
 // and a known yaw rate wz (a gyro): v = R v_r - w x t.
-Eigen::Vector3d planar_body_from_radar(const RadarMount& mount, const Eigen::Vector2d& radar_velocity,
-                                       double yaw_rate);
+Eigen::Vector3d planar_body_from_radar(const RadarMount& mount,
+                                       const Eigen::Vector2d& radar_velocity, double yaw_rate);
 // The same without a gyro, assuming the car does not slide sideways at its origin (vy = 0, true
 // of a car on the rear axle): solves the radar's two equations for (vx, wz). All NaN when the
 // radar sits within 1 cm of the car's y axis (t_x = 0), where wz is not observable.

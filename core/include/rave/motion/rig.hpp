@@ -26,9 +26,9 @@ namespace rave::motion {
 
 struct RadarMount {
   std::string name;
-  std::filesystem::path folder;  // resolved against the rig file's folder
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t: the radar origin in the car frame
-  double roll = 0.0, pitch = 0.0, yaw = 0.0;                // [rad]
+  std::filesystem::path folder;                            // resolved against the rig file's folder
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();   // t: the radar origin in the car frame
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;               // [rad]
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R: radar frame -> car frame
 
   // True when the radar's boresight plane is the car's ground plane (roll = pitch = 0): a 2-D

@@ -43,7 +43,7 @@ struct ScanEstimate {
   uint32_t gated = 0;    // detections that passed the gate
   uint32_t inliers = 0;  // detections the solver used
   double runtime_us = 0.0;
-  std::string failure;   // why, when failed
+  std::string failure;  // why, when failed
 
   bool has_rejector_stats = false;
   rave_rejector_stats rejector{};

@@ -27,15 +27,20 @@
 #pragma once
 
 #include <array>
-#include <optional>
 #include <cstdint>
+#include <optional>
 
 #include "rave/pipeline/pipeline.hpp"
 
 namespace rave {
 
 // What the stream did with one scan.
-enum class StreamVerdict : uint8_t { estimated, duplicate_stamp, out_of_order_stamp, invalid_stamp };
+enum class StreamVerdict : uint8_t {
+  estimated,
+  duplicate_stamp,
+  out_of_order_stamp,
+  invalid_stamp
+};
 
 const char* verdict_name(StreamVerdict verdict);
 
@@ -52,11 +57,11 @@ struct StreamResult {
 
 // Counts since construction (or reset()).
 struct StreamStatistics {
-  uint64_t scans = 0;                       // every scan pushed
-  std::array<uint64_t, 4> verdicts{};       // by StreamVerdict
-  std::array<uint64_t, 4> statuses{};       // estimated scans by EstimateStatus
-  uint64_t detections = 0;                  // in the estimated scans
-  double runtime_us = 0.0;                  // Pipeline::process, summed over the estimated scans
+  uint64_t scans = 0;                  // every scan pushed
+  std::array<uint64_t, 4> verdicts{};  // by StreamVerdict
+  std::array<uint64_t, 4> statuses{};  // estimated scans by EstimateStatus
+  uint64_t detections = 0;             // in the estimated scans
+  double runtime_us = 0.0;             // Pipeline::process, summed over the estimated scans
 
   uint64_t count(StreamVerdict v) const { return verdicts[static_cast<std::size_t>(v)]; }
   uint64_t count(EstimateStatus s) const { return statuses[static_cast<std::size_t>(s)]; }

@@ -58,7 +58,9 @@ class PluginConfig {
   PluginConfig& set(const std::string& key, int64_t value);
   PluginConfig& set(const std::string& key, double value);
   PluginConfig& set(const std::string& key, const std::string& value);
-  PluginConfig& set(const std::string& key, const char* value) { return set(key, std::string(value)); }
+  PluginConfig& set(const std::string& key, const char* value) {
+    return set(key, std::string(value));
+  }
   PluginConfig& add(const PluginOption& option);
 
   // The config to pass to create, valid while this object lives and is not changed.
@@ -79,8 +81,8 @@ struct CreateResult;
 // NEXT (ABI 1.1): per-detection noise scale (sigma_i), linear-model rows (a_i, b_i) beside the
 // detections, the number of hypotheses wanted.
 struct RejectRequest {
-  const Scan* scan = nullptr;  // required
-  int dimensions = 3;          // 2 or 3, passed on as is (a plugin refuses anything else)
+  const Scan* scan = nullptr;            // required
+  int dimensions = 3;                    // 2 or 3, passed on as is (a plugin refuses anything else)
   std::optional<Eigen::Vector3d> prior;  // the last accepted estimate (vz = 0 in 2-D)
   uint64_t seed = 0;                     // the call's only source of randomness
   // The capacity announced for the mask; default the detection count. Smaller only to test that
@@ -122,10 +124,10 @@ class BorrowedArray {
 // The inputs of one solve call, borrowed for the call.
 // NEXT (ABI 1.1): per-detection noise scale (sigma_i), linear-model rows.
 struct SolveRequest {
-  const Scan* scan = nullptr;           // required
-  int dimensions = 3;                   // 2 or 3, passed on as is
-  BorrowedArray<uint8_t> inlier_mask;    // one flag per detection, or empty: every detection
-  BorrowedArray<double> weights;         // one weight per detection, or empty: the solver's own
+  const Scan* scan = nullptr;          // required
+  int dimensions = 3;                  // 2 or 3, passed on as is
+  BorrowedArray<uint8_t> inlier_mask;  // one flag per detection, or empty: every detection
+  BorrowedArray<double> weights;       // one weight per detection, or empty: the solver's own
   Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
 };
 
@@ -147,7 +149,8 @@ class PluginInstance {
  public:
   // Creates `descriptor`'s plugin with `config`; throws PluginError naming the plugin, the
   // status and the plugin's message.
-  explicit PluginInstance(const rave_plugin_descriptor& descriptor, const PluginConfig& config = {});
+  explicit PluginInstance(const rave_plugin_descriptor& descriptor,
+                          const PluginConfig& config = {});
   // Creates the plugin a config's [rejector] or [solver] table selects. Messages name
   // `config_file` and the line of the offending key. Throws InputError / PluginError.
   PluginInstance(const PluginRegistry& registry, const PluginSelection& selection,

@@ -107,7 +107,8 @@ struct CountWithin {
 };
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-[[gnu::target("avx2")]] inline uint32_t count_within_avx2(const CountWithin& c, uint32_t must_exceed) {
+[[gnu::target("avx2")]] inline uint32_t count_within_avx2(const CountWithin& c,
+                                                          uint32_t must_exceed) {
   return c.run(must_exceed);
 }
 inline bool cpu_has_avx2() {
@@ -144,8 +145,8 @@ inline void fill_problem(DopplerProblem& p, const rave_detections& d, int dimens
   // Local pointers (the caller's arrays never overlap the problem's own) so that the loop
   // vectorises; 2-D: z is not observable, a zero rz removes it from every residual and normal
   // matrix, but |p| still includes z, as the range does.
-  const double *__restrict x = d.x, *__restrict y = d.y, *__restrict z = d.z;
-  double *__restrict rx = p.rx.data(), *__restrict ry = p.ry.data(), *__restrict rz = p.rz.data();
+  const double* __restrict x = d.x, * __restrict y = d.y, * __restrict z = d.z;
+  double* __restrict rx = p.rx.data(), * __restrict ry = p.ry.data(), * __restrict rz = p.rz.data();
   RAVE_SDK_OMP_SIMD()
   for (std::size_t i = 0; i < n; ++i) {
     const double inv = 1.0 / std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
@@ -171,8 +172,8 @@ inline DopplerProblem make_problem(const rave_detections& d, int dimensions) {
 // degenerate: |det| of the unit-direction matrix below `min_abs_determinant` (the volume, or
 // area in 2-D, spanned by the directions; collinear or coplanar samples give ~0).
 inline std::optional<Eigen::Vector3d> solve_minimal(const DopplerProblem& p,
-                                                     std::span<const uint32_t> sample,
-                                                     double min_abs_determinant = 1e-3) {
+                                                    std::span<const uint32_t> sample,
+                                                    double min_abs_determinant = 1e-3) {
   if (p.dimensions == 2) {
     const uint32_t a = sample[0], b = sample[1];
     const double det = p.rx[a] * p.ry[b] - p.ry[a] * p.rx[b];

@@ -9,7 +9,8 @@
 // Convention (read this before mapping a loss onto another library)
 // -----------------------------------------------------------------
 // A loss is a function of the SQUARED residual s = e^2, like Ceres' ceres::LossFunction:
-//     rho(e) = f(s),   psi(e) = d rho / d e = 2 e f'(s),   IRLS weight omega(e) = psi(e)/e = 2 f'(s).
+//     rho(e) = f(s),   psi(e) = d rho / d e = 2 e f'(s),   IRLS weight omega(e) = psi(e)/e = 2
+//     f'(s).
 // Every loss is normalised to f(s) = s/2 + O(s^2) near zero: all of them agree with the L2 loss
 // e^2/2 on small residuals, the IRLS weight is 1 at e = 0, and the scale c (`loss_scale`, m/s) is
 // where the loss starts to down-weight a residual. Ceres' cost is (1/2) sum rho_ceres(s), so a
@@ -71,10 +72,12 @@ enum class LossKind {
 };
 
 inline constexpr std::array<std::string_view, 9> kLossNames = {
-    "l2", "truncated_l2", "cauchy", "huber", "barron", "geman_mcclure", "welsch", "l1_l2",
-    "charbonnier"};
+    "l2",     "truncated_l2", "cauchy",     "huber", "barron", "geman_mcclure",
+    "welsch", "l1_l2",        "charbonnier"};
 
-inline std::string_view loss_name(LossKind kind) { return kLossNames[static_cast<std::size_t>(kind)]; }
+inline std::string_view loss_name(LossKind kind) {
+  return kLossNames[static_cast<std::size_t>(kind)];
+}
 
 // The value of a loss and its first two derivatives with respect to s = e^2 (Ceres' layout,
 // but of f = rho_ceres / 2: see the convention above).
@@ -87,19 +90,25 @@ struct LossDerivatives {
 // A loss with its parameters; an aggregate, read from the config by loss_options().
 struct LossSpec {
   LossKind kind = LossKind::l2;
-  double scale = 0.1;   // c [m/s], > 0; unused by l2
-  double alpha = 1.0;   // Barron's shape, any value in [-inf, +inf); used by `barron` only
+  double scale = 0.1;  // c [m/s], > 0; unused by l2
+  double alpha = 1.0;  // Barron's shape, any value in [-inf, +inf); used by `barron` only
 
   // Barron's shape of the special cases (NaN for the losses outside Barron's family).
   double barron_shape() const {
     switch (kind) {
-      case LossKind::l2: return 2.0;
-      case LossKind::barron: return alpha;
-      case LossKind::geman_mcclure: return -2.0;
-      case LossKind::welsch: return -std::numeric_limits<double>::infinity();
+      case LossKind::l2:
+        return 2.0;
+      case LossKind::barron:
+        return alpha;
+      case LossKind::geman_mcclure:
+        return -2.0;
+      case LossKind::welsch:
+        return -std::numeric_limits<double>::infinity();
       case LossKind::l1_l2:
-      case LossKind::charbonnier: return 1.0;
-      default: return std::numeric_limits<double>::quiet_NaN();
+      case LossKind::charbonnier:
+        return 1.0;
+      default:
+        return std::numeric_limits<double>::quiet_NaN();
     }
   }
 
@@ -110,15 +119,24 @@ struct LossSpec {
   decltype(auto) with_kind(Fn&& fn) const {
     using K = LossKind;
     switch (kind) {
-      case K::l2: return fn(std::integral_constant<K, K::l2>{});
-      case K::truncated_l2: return fn(std::integral_constant<K, K::truncated_l2>{});
-      case K::cauchy: return fn(std::integral_constant<K, K::cauchy>{});
-      case K::huber: return fn(std::integral_constant<K, K::huber>{});
-      case K::barron: return fn(std::integral_constant<K, K::barron>{});
-      case K::geman_mcclure: return fn(std::integral_constant<K, K::geman_mcclure>{});
-      case K::welsch: return fn(std::integral_constant<K, K::welsch>{});
-      case K::l1_l2: return fn(std::integral_constant<K, K::l1_l2>{});
-      case K::charbonnier: break;
+      case K::l2:
+        return fn(std::integral_constant<K, K::l2>{});
+      case K::truncated_l2:
+        return fn(std::integral_constant<K, K::truncated_l2>{});
+      case K::cauchy:
+        return fn(std::integral_constant<K, K::cauchy>{});
+      case K::huber:
+        return fn(std::integral_constant<K, K::huber>{});
+      case K::barron:
+        return fn(std::integral_constant<K, K::barron>{});
+      case K::geman_mcclure:
+        return fn(std::integral_constant<K, K::geman_mcclure>{});
+      case K::welsch:
+        return fn(std::integral_constant<K, K::welsch>{});
+      case K::l1_l2:
+        return fn(std::integral_constant<K, K::l1_l2>{});
+      case K::charbonnier:
+        break;
     }
     return fn(std::integral_constant<K, K::charbonnier>{});
   }
@@ -173,9 +191,9 @@ struct LossSpec {
     const double log_u = std::log1p(x2 / b);  // log(u), u = (x/c)^2/|alpha-2| + 1
     const double value = c2 * (b / alpha) * std::expm1(0.5 * alpha * log_u);
     const double first = 0.5 * std::exp((0.5 * alpha - 1.0) * log_u);
-    // f'' = (alpha/2 - 1) / (c^2 b) * (1/2) u^(alpha/2 - 2) = sign(alpha - 2) u^(alpha/2-2) / (4 c^2)
-    const double second =
-        (alpha > 2.0 ? 0.25 : -0.25) * std::exp((0.5 * alpha - 2.0) * log_u) / c2;
+    // f'' = (alpha/2 - 1) / (c^2 b) * (1/2) u^(alpha/2 - 2) = sign(alpha - 2) u^(alpha/2-2) / (4
+    // c^2)
+    const double second = (alpha > 2.0 ? 0.25 : -0.25) * std::exp((0.5 * alpha - 2.0) * log_u) / c2;
     return {value, first, second};
   }
 };

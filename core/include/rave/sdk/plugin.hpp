@@ -134,7 +134,8 @@ struct Instance {
 
 inline void copy_message(rave_create_error* error, const char* message, int32_t entry_index) {
   if (error == nullptr) return;
-  if (RAVE_STRUCT_HAS_FIELD(error, rave_create_error, entry_index)) error->entry_index = entry_index;
+  if (RAVE_STRUCT_HAS_FIELD(error, rave_create_error, entry_index))
+    error->entry_index = entry_index;
   if (error->message != nullptr && error->message_capacity > 0) {
     std::strncpy(error->message, message, error->message_capacity - 1);
     error->message[error->message_capacity - 1] = '\0';
@@ -163,7 +164,8 @@ inline void check_detections(const rave_detections& d) {
   if (bad == 0.0) return;
   for (uint32_t i = 0; i < d.count; ++i) {
     const bool finite = std::isfinite(d.x[i]) && std::isfinite(d.y[i]) && std::isfinite(d.z[i]) &&
-                        std::isfinite(d.doppler[i]) && (d.snr == nullptr || std::isfinite(d.snr[i]));
+                        std::isfinite(d.doppler[i]) &&
+                        (d.snr == nullptr || std::isfinite(d.snr[i]));
     if (!finite) {
       throw Error(RAVE_STATUS_INVALID_DATA,
                   "detection " + std::to_string(i) + " has a NaN or infinite value");
@@ -219,10 +221,9 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
     check_detections(input->detections);
     const uint32_t n = input->detections.count;
     if (output->mask_capacity < n || (n > 0 && output->inlier_mask == nullptr)) {
-      throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: the inlier mask holds " +
-                                                    std::to_string(output->mask_capacity) +
-                                                    " flags for " + std::to_string(n) +
-                                                    " detections");
+      throw Error(RAVE_STATUS_INVALID_ARGUMENT,
+                  "reject: the inlier mask holds " + std::to_string(output->mask_capacity) +
+                      " flags for " + std::to_string(n) + " detections");
     }
     const int dims = static_cast<int>(input->dimensions);
     DopplerProblem& problem = self.problem;
@@ -241,9 +242,8 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
     if (dims == 2) result.velocity.z() = 0.0;
     for (int k = 0; k < 3; ++k) output->velocity[k] = result.velocity(k);
     stats->iterations = result.iterations;
-    stats->inliers = static_cast<uint32_t>(
-        std::count_if(result.inlier_mask.begin(), result.inlier_mask.end(),
-                      [](uint8_t f) { return f != 0; }));
+    stats->inliers = static_cast<uint32_t>(std::count_if(
+        result.inlier_mask.begin(), result.inlier_mask.end(), [](uint8_t f) { return f != 0; }));
     stats->degenerate_samples = result.degenerate_samples;
     stats->termination = result.termination;
     stats->prior_used = result.prior_used ? 1u : 0u;
@@ -388,27 +388,35 @@ template <class Impl>
 constexpr rave_plugin_descriptor describe_rejector(const char* id, const char* version,
                                                    const char* description) {
   static_assert(std::is_base_of_v<OutlierRejector, Impl>);
-  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, id, version,
-          description, 0, nullptr, &detail::create_entry<Impl>};
+  return {sizeof(rave_plugin_descriptor),
+          RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
+          id,
+          version,
+          description,
+          0,
+          nullptr,
+          &detail::create_entry<Impl>};
 }
 
 template <class Impl>
 constexpr rave_plugin_descriptor describe_solver(const char* id, const char* version,
                                                  const char* description) {
   static_assert(std::is_base_of_v<Solver, Impl>);
-  return {sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description, 0,
-          nullptr, &detail::create_entry<Impl>};
+  return {
+      sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description, 0, nullptr,
+      &detail::create_entry<Impl>};
 }
 
 }  // namespace rave::sdk
 
 // Defines the library's one exported entry, listing the given descriptors.
-#define RAVE_PLUGIN_LIBRARY(...)                                                           \
-  extern "C" RAVE_PLUGIN_EXPORT const rave_library* rave_plugin_entry(void) {             \
-    static const rave_plugin_descriptor descriptors[] = {__VA_ARGS__};                    \
-    static const rave_library library = {                                                 \
-        {RAVE_ABI_VERSION_MAJOR, RAVE_ABI_VERSION_MINOR, RAVE_ABI_VERSION_PATCH},         \
-        sizeof(rave_library), static_cast<uint32_t>(sizeof(descriptors) / sizeof(descriptors[0])), \
-        descriptors};                                                                     \
-    return &library;                                                                      \
+#define RAVE_PLUGIN_LIBRARY(...)                                                  \
+  extern "C" RAVE_PLUGIN_EXPORT const rave_library* rave_plugin_entry(void) {     \
+    static const rave_plugin_descriptor descriptors[] = {__VA_ARGS__};            \
+    static const rave_library library = {                                         \
+        {RAVE_ABI_VERSION_MAJOR, RAVE_ABI_VERSION_MINOR, RAVE_ABI_VERSION_PATCH}, \
+        sizeof(rave_library),                                                     \
+        static_cast<uint32_t>(sizeof(descriptors) / sizeof(descriptors[0])),      \
+        descriptors};                                                             \
+    return &library;                                                              \
   }

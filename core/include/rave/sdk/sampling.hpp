@@ -19,11 +19,11 @@
 //   using Model = ...;
 //   uint32_t sample_size() const;                 // s
 //   uint32_t num_data() const;                    // N
-//   std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const;  // nullopt: degenerate
-//   double residual(uint32_t i, const Model&) const;
-//   std::optional<Model> refine(std::span<const uint32_t> inliers) const;  // non-minimal fit
-//   double distance(const Model&, const Model&) const;  // for the prior gate
-//   optional: uint32_t count_within(const Model&, double threshold, uint32_t must_exceed) const;
+//   std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const;  // nullopt:
+//   degenerate double residual(uint32_t i, const Model&) const; std::optional<Model>
+//   refine(std::span<const uint32_t> inliers) const;  // non-minimal fit double distance(const
+//   Model&, const Model&) const;  // for the prior gate optional: uint32_t count_within(const
+//   Model&, double threshold, uint32_t must_exceed) const;
 //             // a fast loop for InlierCountScore (see DopplerProblem::count_within)
 // A scoring policy provides
 //   template <class E> Score operator()(const E&, const typename E::Model&
@@ -62,7 +62,7 @@ namespace rave::sdk {
 
 struct StoppingOptions {
   double success_probability = 0.99999;  // p: chance that at least one sample is all inliers
-  double outlier_ratio = 0.5;  // assumed e; sets the count when `adaptive` is false
+  double outlier_ratio = 0.5;            // assumed e; sets the count when `adaptive` is false
   uint32_t min_iterations = 0;
   uint32_t max_iterations = 1000;
   // true: the needed count is recomputed from the best support so far (w = support / N), so a
@@ -161,7 +161,7 @@ inline double required_iterations(double inlier_ratio, uint32_t sample_size,
 
 struct Score {
   double cost = std::numeric_limits<double>::infinity();  // the policy's objective, lower wins
-  uint32_t support = 0;          // inliers of the hypothesis (drives adaptive stopping)
+  uint32_t support = 0;           // inliers of the hypothesis (drives adaptive stopping)
   double inlier_threshold = 0.0;  // |residual| < this is an inlier of the hypothesis
 };
 
@@ -177,12 +177,12 @@ struct InlierCountScore {
     if constexpr (requires { estimator.count_within(model, threshold, 0u); }) {
       // The estimator's vectorised loop; it may stop once the support cannot exceed the support
       // to beat (-cost_to_beat), returning a count that is not above it.
-      const uint32_t must_exceed =
-          cost_to_beat < 0.0 ? static_cast<uint32_t>(-cost_to_beat) : 0u;
+      const uint32_t must_exceed = cost_to_beat < 0.0 ? static_cast<uint32_t>(-cost_to_beat) : 0u;
       support = estimator.count_within(model, threshold, must_exceed);
     } else {
       const uint32_t n = estimator.num_data();
-      for (uint32_t i = 0; i < n; ++i) support += std::abs(estimator.residual(i, model)) < threshold;
+      for (uint32_t i = 0; i < n; ++i)
+        support += std::abs(estimator.residual(i, model)) < threshold;
     }
     return {-static_cast<double>(support), support, threshold};
   }
@@ -225,7 +225,8 @@ struct MsacScore {
 //     cost = -sum_i log(gamma N(e_i; 0, sigma^2) + (1 - gamma) / w),
 // with the inlier fraction gamma estimated per hypothesis by `em_iterations` EM steps from 0.5.
 // Inliers are the detections whose posterior inlier probability exceeds 0.5, i.e.
-//     gamma N(e) > (1 - gamma) / w  <=>  e^2 < 2 sigma^2 log(gamma w / ((1 - gamma) sigma sqrt(2 pi)))
+//     gamma N(e) > (1 - gamma) / w  <=>  e^2 < 2 sigma^2 log(gamma w / ((1 - gamma) sigma sqrt(2
+//     pi)))
 // so the inlier threshold adapts to the hypothesis (reported in Score::inlier_threshold).
 struct MlesacScore {
   double sigma = 0.075;
@@ -316,8 +317,8 @@ class DopplerEstimator {
 // ---------------------------------------------------------------------------------------------
 
 struct SamplingStats {
-  uint32_t iterations = 0;          // minimal samples drawn (degenerate ones included)
-  uint32_t degenerate_samples = 0;  // samples the minimal solver refused
+  uint32_t iterations = 0;           // minimal samples drawn (degenerate ones included)
+  uint32_t degenerate_samples = 0;   // samples the minimal solver refused
   uint32_t local_optimizations = 0;  // refits accepted by local optimisation
   rave_termination termination = RAVE_TERMINATION_UNKNOWN;
   bool prior_used = false;  // the result is the prior-near hypothesis, not the best-supported
@@ -429,9 +430,9 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
     return required_iterations(static_cast<double>(best.score.support) / n, s,
                                stop.success_probability);
   };
-  double required = stop.adaptive
-                        ? needed_for_best()
-                        : required_iterations(1.0 - stop.outlier_ratio, s, stop.success_probability);
+  double required =
+      stop.adaptive ? needed_for_best()
+                    : required_iterations(1.0 - stop.outlier_ratio, s, stop.success_probability);
   auto clamp_count = [&](double r) {
     return static_cast<uint32_t>(std::clamp(r, static_cast<double>(stop.min_iterations),
                                             static_cast<double>(stop.max_iterations)));
