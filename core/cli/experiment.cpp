@@ -46,6 +46,8 @@ constexpr const char* kUsage =
     "  --threads N    worker threads (default: [experiment] threads, else 2)\n"
     "  --plots        then draw the figures with tools/plot_experiment.py (python3-matplotlib;\n"
     "                 interpreter: $RAVE_PYTHON, else /usr/bin/python3, else python3)\n"
+    "  --data-root DIR  replaces {data_root} in the file's sequence paths and patterns\n"
+    "                 (default: [experiment] data_root, relative to the file)\n"
     "  --scans PATH   run on this one sequence instead of the file's [[sequence]] tables (every\n"
     "                 table then has this one column), e.g. a bag of the IRS or ColoRadar data\n"
     "                 set: rave experiment configs/experiments/methods.toml --scans run.bag\n"
@@ -152,7 +154,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 int run_experiment(int argc, char** argv) {
   const Args args(argc, argv, 2,
                   {"--out", "--threads", "--scans", "--name", "--topic", "--fields", "--truth",
-                   "--truth-topic"},
+                   "--truth-topic", "--data-root"},
                   {"--plots"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
@@ -161,7 +163,7 @@ int run_experiment(int argc, char** argv) {
   const Options o = parse_options(args);
   const auto start = std::chrono::steady_clock::now();
   const auto sequences = o.one_sequence ? ex::Sequences::optional : ex::Sequences::required;
-  ex::Experiment experiment = ex::load_experiment(o.file, sequences);
+  ex::Experiment experiment = ex::load_experiment(o.file, sequences, args.value("--data-root"));
   if (o.one_sequence) ex::use_only_sequence(experiment, *o.one_sequence);
   const int threads = o.threads.value_or(experiment.threads);
   create_output_folders(o.out_dir);

@@ -5,6 +5,7 @@
 
 #include <functional>
 
+#include "../io/dataset_files.hpp"
 #include "rave/error.hpp"
 
 using ::testing::HasSubstr;
@@ -110,4 +111,40 @@ TEST(Schema, SequencesMayComeFromTheCommandLine) {
 TEST(Schema, FileNamesKeepOnlySafeCharacters) {
   EXPECT_EQ(ex::file_name("radar 3/front:x.csv"), "radar_3_front_x.csv");
   EXPECT_EQ(ex::file_name("ok-name_1.2"), "ok-name_1.2");
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kOnePipeline = "[[pipeline]]\nname = \"a\"\nconfig = \"" + kConfig + "\"\n";
+
+}  // namespace
+
+TEST(Schema, ASequencePatternExpandsInTheDataSetsOrderUnderTheDataRoot) {
+  const fs::path root = rave::test::fresh_folder("schema_pattern");
+  for (const char* name : {"sequence_10", "sequence_2"}) {
+    rave::test::RadarScenesFiles files;
+    files.sensors = {{1, 3.6, -0.8, -1.4}, {2, 3.8, -0.7, -0.4}};
+    files.odometry = {{0, 0, 0, 0, 1, 0}};
+    rave::test::write_radarscenes(files, root / name);
+  }
+  const std::string text = kOnePipeline +
+                           "[[sequence]]\nname = \"rs\"\n"
+                           "pattern = \"radarscenes:{data_root}/sequence_*:radar*\"\n";
+  const ex::Experiment e =
+      ex::parse_experiment(text, "/x/exp.toml", ex::Sequences::required, root);
+  ASSERT_EQ(e.sequences.size(), 4u);
+  EXPECT_EQ(e.sequences[0].name, "rs/sequence_2/radar1");
+  EXPECT_EQ(e.sequences[3].name, "rs/sequence_10/radar2");
+  EXPECT_EQ(e.sequences[3].path.string(),
+            "radarscenes:" + (root / "sequence_10").string() + ":radar2");
+}
+
+TEST(Schema, APatternNeedingADataRootWithoutOneNamesTheKey) {
+  const std::string text =
+      kOnePipeline + "[[sequence]]\npattern = \"radarscenes:{data_root}/sequence_*:radar*\"\n";
+  const std::string message = error_of(text);
+  EXPECT_THAT(message, HasSubstr("pattern"));
+  EXPECT_THAT(message, HasSubstr("data root"));
 }

@@ -1,5 +1,7 @@
 #include "rave/experiment/schema.hpp"
 
+#include "rave/io/sequence_pattern.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
@@ -13,8 +15,14 @@ namespace rave::experiment {
 
 namespace {
 
+// A data set spec (radarscenes:..., nuscenes:...) or synthetic:NAME names no file of its own.
+bool is_source_spec(const std::string& path) {
+  return io::is_synthetic_spec(path) || path.starts_with("radarscenes:") ||
+         path.starts_with("nuscenes:");
+}
+
 std::filesystem::path relative_to(const std::filesystem::path& base, const std::string& path) {
-  if (io::is_synthetic_spec(path)) return path;
+  if (is_source_spec(path)) return path;
   const std::filesystem::path p(path);
   return p.is_absolute() ? p : (base / p).lexically_normal();
 }
@@ -64,10 +72,20 @@ Eigen::Quaterniond rotation_from_rpy_deg(const std::vector<double>& rpy) {
                             Eigen::AngleAxisd(a.x(), Eigen::Vector3d::UnitX()));
 }
 
-SequenceSpec read_sequence(TomlTable& table, const std::filesystem::path& base) {
+std::string with_data_root(std::string text, const std::filesystem::path& data_root) {
+  static constexpr std::string_view kKey = "{data_root}";
+  for (std::size_t at = text.find(kKey); at != std::string::npos; at = text.find(kKey, at)) {
+    text.replace(at, kKey.size(), data_root.string());
+    at += data_root.string().size();
+  }
+  return text;
+}
+
+SequenceSpec read_sequence(TomlTable& table, const std::filesystem::path& base,
+                           const std::filesystem::path& data_root) {
   SequenceSpec s;
   s.name = table.require_string("name");
-  s.path = relative_to(base, table.require_string("path"));
+  s.path = relative_to(base, with_data_root(table.require_string("path"), data_root));
   if (auto truth = table.string("truth")) s.options.truth = relative_to(base, *truth);
   s.options.topic = table.string("topic").value_or("");
   s.options.fields = table.string("fields").value_or("");
@@ -80,6 +98,28 @@ SequenceSpec read_sequence(TomlTable& table, const std::filesystem::path& base) 
   }
   table.finish();
   return s;
+}
+
+// [[sequence]] pattern = "...": one SequenceSpec per match, named "<name>/<match>" (or the match's
+// own name without `name`).
+std::vector<SequenceSpec> read_sequence_pattern(TomlTable& table,
+                                                const std::filesystem::path& data_root) {
+  const std::string raw = table.require_string("pattern");
+  if (data_root.empty() && raw.find("{data_root}") != std::string::npos) {
+    table.fail("pattern", "a data root for {data_root} (--data-root or [experiment] data_root)",
+               "none");
+  }
+  const std::string pattern = with_data_root(raw, data_root);
+  const std::string prefix = table.string("name").value_or("");
+  std::vector<SequenceSpec> out;
+  for (const io::ExpandedSequence& match : io::expand_sequence_pattern(pattern)) {
+    SequenceSpec s;
+    s.name = prefix.empty() ? match.name : prefix + "/" + match.name;
+    s.path = match.source;
+    out.push_back(std::move(s));
+  }
+  table.finish();
+  return out;
 }
 
 std::vector<TableSpec> read_tables(TomlTable& root, const std::vector<std::string>& pipelines,
@@ -104,7 +144,7 @@ std::vector<TableSpec> read_tables(TomlTable& root, const std::vector<std::strin
 }
 
 Experiment from_document(const toml::table& document, const std::filesystem::path& file,
-                         Sequences sequences) {
+                         Sequences sequences, std::filesystem::path data_root) {
   TomlTable root(document, file.string());
   for (const char* table : {"experiment", "pipeline", "sequence", "table", "plots"}) {
     root.node(table);
@@ -115,6 +155,9 @@ Experiment from_document(const toml::table& document, const std::filesystem::pat
   const std::filesystem::path base = file.parent_path();
   TomlTable settings = root.table("experiment");
   settings.read("threads", ex.threads, 1, 256);
+  if (auto root_key = settings.string("data_root"); root_key && data_root.empty()) {
+    data_root = relative_to(base, *root_key);
+  }
   settings.finish();
 
   std::vector<std::string> pipeline_names, sequence_names;
@@ -124,9 +167,17 @@ Experiment from_document(const toml::table& document, const std::filesystem::pat
     pipeline_names.push_back(ex.pipelines.back().name);
   }
   for (TomlTable& table : root.tables("sequence", sequences == Sequences::required)) {
-    if (auto name = table.string("name")) require_unique(table, sequence_names, *name);
-    ex.sequences.push_back(read_sequence(table, base));
-    sequence_names.push_back(ex.sequences.back().name);
+    std::vector<SequenceSpec> specs;
+    if (table.node("pattern") != nullptr) {
+      specs = read_sequence_pattern(table, data_root);
+    } else {
+      specs.push_back(read_sequence(table, base, data_root));
+    }
+    for (SequenceSpec& spec : specs) {
+      require_unique(table, sequence_names, spec.name);
+      sequence_names.push_back(spec.name);
+      ex.sequences.push_back(std::move(spec));
+    }
   }
   ex.tables = read_tables(root, pipeline_names, sequence_names);
 
@@ -143,12 +194,13 @@ Experiment from_document(const toml::table& document, const std::filesystem::pat
 }  // namespace
 
 Experiment parse_experiment(const std::string& text, const std::filesystem::path& file,
-                            Sequences sequences) {
-  return from_document(parse_toml(text, file.string()), file, sequences);
+                            Sequences sequences, const std::filesystem::path& data_root) {
+  return from_document(parse_toml(text, file.string()), file, sequences, data_root);
 }
 
-Experiment load_experiment(const std::filesystem::path& file, Sequences sequences) {
-  return from_document(parse_toml_file(file), file, sequences);
+Experiment load_experiment(const std::filesystem::path& file, Sequences sequences,
+                           const std::filesystem::path& data_root) {
+  return from_document(parse_toml_file(file), file, sequences, data_root);
 }
 
 void use_only_sequence(Experiment& experiment, SequenceSpec sequence) {

@@ -53,10 +53,15 @@ struct Experiment {
 // Whether the file must list [[sequence]]s; `optional` when the command line gives the sequence.
 enum class Sequences { required, optional };
 
-Experiment load_experiment(const std::filesystem::path& file, Sequences sequences);
+// A [[sequence]] with `pattern` instead of `path` stands for every sequence the pattern matches
+// (rave/io/sequence_pattern.hpp), in its stable order; `{data_root}` in a pattern or path is
+// replaced by `data_root` when given (rave experiment --data-root), else by [experiment]
+// data_root, relative to the experiment file.
+Experiment load_experiment(const std::filesystem::path& file, Sequences sequences,
+                           const std::filesystem::path& data_root = {});
 // The same from text; `file` names it in messages and is the base of relative paths.
 Experiment parse_experiment(const std::string& text, const std::filesystem::path& file,
-                            Sequences sequences);
+                            Sequences sequences, const std::filesystem::path& data_root = {});
 
 // Replaces the file's sequences by one (rave experiment --scans): every table then has this one
 // column.
