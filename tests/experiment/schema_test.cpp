@@ -132,8 +132,7 @@ TEST(Schema, ASequencePatternExpandsInTheDataSetsOrderUnderTheDataRoot) {
   const std::string text = kOnePipeline +
                            "[[sequence]]\nname = \"rs\"\n"
                            "pattern = \"radarscenes:{data_root}/sequence_*:radar*\"\n";
-  const ex::Experiment e =
-      ex::parse_experiment(text, "/x/exp.toml", ex::Sequences::required, root);
+  const ex::Experiment e = ex::parse_experiment(text, "/x/exp.toml", ex::Sequences::required, root);
   ASSERT_EQ(e.sequences.size(), 4u);
   EXPECT_EQ(e.sequences[0].name, "rs/sequence_2/radar1");
   EXPECT_EQ(e.sequences[3].name, "rs/sequence_10/radar2");

@@ -70,11 +70,12 @@ TEST(Rig, ErrorsNameFileLineKeyExpectedAndFound) {
   EXPECT_THAT(
       error_of(text),
       HasSubstr(
-          "/rigs/car.toml:12: key 'radar[1].x': expected a finite number, found the string \"2\""));
-  EXPECT_THAT(error_of("[[radar]]\nname = \"a\"\nfolder = \"a\"\nx = 1\ny = 0\nz = 0\n"),
-              HasSubstr("/rigs/car.toml:1: key 'radar[0].yaw': expected a number, found nothing"));
+          "/rigs/car.toml:12: [[radar]] 2: key 'x': expected a number, found the string \"2\""));
+  EXPECT_THAT(
+      error_of("[[radar]]\nname = \"a\"\nfolder = \"a\"\nx = 1\ny = 0\nz = 0\n"),
+      HasSubstr("/rigs/car.toml:1: [[radar]] 1: key 'yaw': expected a number, found nothing"));
   EXPECT_THAT(error_of(std::string(kTwoRadars) + "colour = 1\n"),
-              HasSubstr(":17: unknown key 'radar[1].colour'"));
+              HasSubstr(":17: [[radar]] 2: unknown key 'colour'"));
   EXPECT_THAT(error_of("answer = 42\n"), HasSubstr(":1: unknown key 'answer'"));
   EXPECT_THAT(error_of("# nothing\n"),
               HasSubstr("expected at least one [[radar]] table, found none"));
@@ -84,7 +85,8 @@ TEST(Rig, ErrorsNameFileLineKeyExpectedAndFound) {
   EXPECT_THAT(error_of(twice), HasSubstr("expected a unique name, found \"front\" a second time"));
   EXPECT_THAT(error_of(std::string(kTwoRadars)
                            .replace(std::string(kTwoRadars).find("yaw = 0.0"), 9, "yaw = nan")),
-              HasSubstr("key 'radar[0].yaw': expected a finite number, found the number nan"));
+              AllOf(HasSubstr("[[radar]] 1: key 'yaw': expected a number"),
+                    HasSubstr("found the number nan")));
 }
 
 TEST(Rig, UnknownRadarNameListsTheRigsRadars) {

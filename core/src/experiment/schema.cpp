@@ -1,7 +1,5 @@
 #include "rave/experiment/schema.hpp"
 
-#include "rave/io/sequence_pattern.hpp"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
@@ -9,6 +7,7 @@
 
 #include "rave/config/toml_table.hpp"
 #include "rave/error.hpp"
+#include "rave/io/sequence_pattern.hpp"
 #include "rave/io/synthetic_source.hpp"
 
 namespace rave::experiment {

@@ -8,101 +8,36 @@
 #include <set>
 #include <sstream>
 
+#include "rave/config/toml_table.hpp"
 #include "rave/error.hpp"
 
 namespace rave::motion {
 
 namespace {
 
-std::string describe(const toml::node& node) {
-  std::ostringstream s;
-  switch (node.type()) {
-    case toml::node_type::string:
-      return "the string \"" + *node.value<std::string>() + "\"";
-    case toml::node_type::integer:
-      return "the integer " + std::to_string(*node.value<int64_t>());
-    case toml::node_type::floating_point:
-      s << "the number " << *node.value<double>();
-      return s.str();
-    case toml::node_type::boolean:
-      return *node.value<bool>() ? "true" : "false";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::table:
-      return "a table";
-    default:
-      return "a date or time";
-  }
+// A mounting number, finite (the TOML layer refuses NaN; toml++ also reads "inf" as a number).
+std::optional<double> mounting_number(TomlTable& table, std::string_view key) {
+  const std::optional<double> value = table.number(key);
+  if (value && !std::isfinite(*value)) table.fail(key, "a finite number", "an infinite one");
+  return value;
 }
 
-// Reads the keys of one [[radar]] table, each once, and refuses the ones nobody asked for.
-class RadarTableReader {
- public:
-  RadarTableReader(const toml::table& table, std::size_t index, std::string file)
-      : table_(table), prefix_("radar[" + std::to_string(index) + "]"), file_(std::move(file)) {}
+double required_number(TomlTable& table, std::string_view key) {
+  const std::optional<double> value = mounting_number(table, key);
+  if (!value) table.fail(key, "a number", "nothing");
+  return *value;
+}
 
-  double number(const char* key, bool required) {
-    const toml::node* node = find(key, required, "a number");
-    if (node == nullptr) return 0.0;
-    std::optional<double> value;
-    if (node->is_floating_point()) value = *node->value<double>();
-    if (node->is_integer()) value = static_cast<double>(*node->value<int64_t>());
-    if (!value || !std::isfinite(*value)) fail(*node, key, "a finite number", describe(*node));
-    return *value;
-  }
-
-  std::string text(const char* key) {
-    const toml::node* node = find(key, true, "a non-empty string");
-    if (!node->is_string() || node->value<std::string>()->empty()) {
-      fail(*node, key, "a non-empty string", describe(*node));
-    }
-    return *node->value<std::string>();
-  }
-
-  void finish() const {
-    for (auto&& [key, node] : table_) {
-      if (read_.count(std::string(key.str())) != 0) continue;
-      throw InputError(file_ + ":" + std::to_string(key.source().begin.line) + ": unknown key '" +
-                       prefix_ + "." + std::string(key.str()) +
-                       "'; a [[radar]] has name, folder, x, y, z, yaw and optionally roll, pitch");
-    }
-  }
-
-  [[noreturn]] void fail(const toml::node& node, std::string_view key, const std::string& expected,
-                         const std::string& found) const {
-    throw InputError(file_ + ":" + std::to_string(node.source().begin.line) + ": key '" + prefix_ +
-                     "." + std::string(key) + "': expected " + expected + ", found " + found);
-  }
-
- private:
-  const toml::node* find(const char* key, bool required, const char* expected) {
-    read_.insert(key);
-    const toml::node* node = table_.get(key);
-    if (node == nullptr && required) {
-      throw InputError(file_ + ":" + std::to_string(table_.source().begin.line) + ": key '" +
-                       prefix_ + "." + key + "': expected " + expected + ", found nothing");
-    }
-    return node;
-  }
-
-  const toml::table& table_;
-  std::string prefix_;
-  std::string file_;
-  std::set<std::string> read_;
-};
-
-RadarMount read_radar(const toml::table& table, std::size_t index, const std::string& file,
-                      const std::filesystem::path& base) {
-  RadarTableReader reader(table, index, file);
+RadarMount read_radar(TomlTable& table, const std::filesystem::path& base) {
   RadarMount mount;
-  mount.name = reader.text("name");
-  mount.folder = base / reader.text("folder");
-  mount.translation = {reader.number("x", true), reader.number("y", true),
-                       reader.number("z", true)};
-  mount.yaw = reader.number("yaw", true);
-  mount.roll = reader.number("roll", false);
-  mount.pitch = reader.number("pitch", false);
-  reader.finish();
+  mount.name = table.require_string("name");
+  mount.folder = base / table.require_string("folder");
+  mount.translation = {required_number(table, "x"), required_number(table, "y"),
+                       required_number(table, "z")};
+  mount.yaw = required_number(table, "yaw");
+  mount.roll = mounting_number(table, "roll").value_or(0.0);
+  mount.pitch = mounting_number(table, "pitch").value_or(0.0);
+  table.finish();
   mount.rotation = mount_rotation(mount.roll, mount.pitch, mount.yaw);
   return mount;
 }
@@ -128,39 +63,17 @@ std::size_t Rig::index_of(const std::string& name) const {
 }
 
 Rig parse_rig(const std::string& text, const std::filesystem::path& name) {
-  const std::string file = name.string();
-  toml::table root;
-  try {
-    root = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(file + ":" + std::to_string(e.source().begin.line) +
-                     ": invalid TOML: " + std::string(e.description()));
-  }
-  for (auto&& [key, node] : root) {
-    if (key.str() == "radar") continue;
-    throw InputError(file + ":" + std::to_string(key.source().begin.line) + ": unknown key '" +
-                     std::string(key.str()) + "'; a rig file holds only [[radar]] tables");
-  }
-  const toml::array* radars = root.get("radar") ? root.get("radar")->as_array() : nullptr;
-  if (radars == nullptr || radars->empty()) {
-    throw InputError(file + ": expected at least one [[radar]] table, found " +
-                     (root.get("radar") ? describe(*root.get("radar")) : std::string("none")));
-  }
+  const toml::table document = parse_toml(text, name.string());
+  TomlTable root(document, name.string());
+  root.node("radar");
+  root.finish("key");  // a rig file holds only [[radar]] tables
   Rig rig;
   rig.file = name;
-  for (std::size_t i = 0; i < radars->size(); ++i) {
-    const toml::node& node = *radars->get(i);
-    if (!node.is_table()) {
-      throw InputError(file + ":" + std::to_string(node.source().begin.line) + ": radar[" +
-                       std::to_string(i) + "]: expected a [[radar]] table, found " +
-                       describe(node));
-    }
-    RadarMount mount = read_radar(*node.as_table(), i, file, name.parent_path());
+  for (TomlTable& table : root.tables("radar", true)) {
+    RadarMount mount = read_radar(table, name.parent_path());
     for (const RadarMount& other : rig.radars) {
       if (other.name == mount.name) {
-        throw InputError(file + ":" + std::to_string(node.source().begin.line) + ": key 'radar[" +
-                         std::to_string(i) + "].name': expected a unique name, found \"" +
-                         mount.name + "\" a second time");
+        table.fail("name", "a unique name", "\"" + mount.name + "\" a second time");
       }
     }
     rig.radars.push_back(std::move(mount));
