@@ -341,161 +341,200 @@ bool pointcloud2_fits(const char* p, uint64_t size) {
 
 }  // namespace
 
-void check_bag_structure(const std::filesystem::path& path) {
-  const Checker check(path.string());
-  FileBytes file(path);
+namespace {
 
-  const std::string magic = "#ROSBAG V2.0\n";
+// What the file header says about the index section.
+struct BagLayout {
+  uint64_t index_pos = 0;
+  uint32_t connection_count = 0, chunk_count = 0;
+};
+
+using ConnectionTypes = std::map<uint32_t, std::string>;          // connection id -> message type
+using ChunkInfo = std::pair<uint64_t, std::set<uint32_t>>;        // chunk_pos, its connections
+using IndexEntries = std::vector<std::pair<uint32_t, uint32_t>>;  // connection, offset in chunk
+
+void check_magic(const std::filesystem::path& path, FileBytes& file, const std::string& magic) {
   const std::string start = file.read(0, std::min<uint64_t>(file.size(), magic.size()));
-  if (start != magic) {
-    std::string line = start.substr(0, start.find('\n'));
-    for (char& c : line) {
-      if (c < 0x20 || c > 0x7e) c = '?';
-    }
-    throw InputError(path.string() +
-                     ": expected a ROS 1 bag, format 2.0 (first line '#ROSBAG V2.0'), found '" +
-                     line + "'");
+  if (start == magic) return;
+  std::string line = start.substr(0, start.find('\n'));
+  for (char& c : line) {
+    if (c < 0x20 || c > 0x7e) c = '?';
   }
+  throw InputError(path.string() +
+                   ": expected a ROS 1 bag, format 2.0 (first line '#ROSBAG V2.0'), found '" +
+                   line + "'");
+}
 
-  const Record header = check.record(file, magic.size());
+BagLayout read_file_header(const Checker& check, FileBytes& file, uint64_t pos) {
+  const Record header = check.record(file, pos);
   check.op(file, header, kOpFileHeader, "the bag's file header record");
   if (header.fields.count("encryptor") > 0) {
     check.fail(file, header.pos,
                "expected an unencrypted bag, found one encrypted with '" +
                    header.fields.at("encryptor") + "' (decrypt it with `rosbag decrypt`)");
   }
-  const uint64_t index_pos = check.number<uint64_t>(file, header, "index_pos");
-  const uint32_t connection_count = check.number<uint32_t>(file, header, "conn_count");
-  const uint32_t chunk_count = check.number<uint32_t>(file, header, "chunk_count");
-  if (index_pos == 0) {
+  BagLayout layout;
+  layout.index_pos = check.number<uint64_t>(file, header, "index_pos");
+  layout.connection_count = check.number<uint32_t>(file, header, "conn_count");
+  layout.chunk_count = check.number<uint32_t>(file, header, "chunk_count");
+  if (layout.index_pos == 0) {
     check.fail(file, header.pos,
                "expected an indexed bag, found index_pos 0 (a recording that was not closed; "
                "`rosbag reindex` rebuilds the index)");
   }
   // A bag without messages ends with its file header, and its index_pos is the file's size.
-  if (index_pos < header.end() || index_pos > file.size()) {
+  if (layout.index_pos < header.end() || layout.index_pos > file.size()) {
     check.fail(file, header.pos,
                "expected index_pos between the file header's end (" + std::to_string(header.end()) +
                    ") and the file's end (" + std::to_string(file.size()) + "), found " +
-                   std::to_string(index_pos));
+                   std::to_string(layout.index_pos));
   }
+  return layout;
+}
 
-  // The index section: connections, then chunk infos, back to back.
-  uint64_t pos = index_pos;
-  std::map<uint32_t, std::string> connection_types;
-  for (uint32_t i = 0; i < connection_count; ++i) {
+// The index section's connection records, from `pos`; returns the position after them.
+uint64_t read_connections(const Checker& check, FileBytes& file, uint64_t pos, uint32_t count,
+                          ConnectionTypes& types) {
+  for (uint32_t i = 0; i < count; ++i) {
     const Record r = check.record(file, pos);
-    check.op(
-        file, r, kOpConnection,
-        "connection record " + std::to_string(i + 1) + " of " + std::to_string(connection_count));
+    check.op(file, r, kOpConnection,
+             "connection record " + std::to_string(i + 1) + " of " + std::to_string(count));
     const uint32_t id = check.number<uint32_t>(file, r, "conn");
     check.field(file, r, "topic");
     const auto connection_header = check.fields(file, r.pos, file.read(r.data_pos, r.data_size));
     const auto type = connection_header.find("type");
-    connection_types.emplace(id, type == connection_header.end() ? std::string() : type->second);
+    types.emplace(id, type == connection_header.end() ? std::string() : type->second);
     pos = r.end();
   }
-  std::vector<std::pair<uint64_t, std::set<uint32_t>>> chunks;  // chunk_pos, its connections
-  for (uint32_t i = 0; i < chunk_count; ++i) {
+  return pos;
+}
+
+// The chunk info records that follow the connections.
+std::vector<ChunkInfo> read_chunk_infos(const Checker& check, FileBytes& file, uint64_t pos,
+                                        uint32_t count) {
+  std::vector<ChunkInfo> chunks;
+  for (uint32_t i = 0; i < count; ++i) {
     const Record r = check.record(file, pos);
     check.op(file, r, kOpChunkInfo,
-             "chunk info record " + std::to_string(i + 1) + " of " + std::to_string(chunk_count));
+             "chunk info record " + std::to_string(i + 1) + " of " + std::to_string(count));
     check.version(file, r);
     const uint64_t chunk_pos = check.number<uint64_t>(file, r, "chunk_pos");
     check.time_field(file, r, "start_time");
     check.time_field(file, r, "end_time");
-    const uint32_t count = check.number<uint32_t>(file, r, "count");
-    check.entries(file, r, count, 8, "connection counts");
+    const uint32_t connection_count = check.number<uint32_t>(file, r, "count");
+    check.entries(file, r, connection_count, 8, "connection counts");
     const std::string data = file.read(r.data_pos, r.data_size);
     std::set<uint32_t> connections;
-    for (uint32_t k = 0; k < count; ++k) connections.insert(u32_at(data.data() + 8 * k));
+    for (uint32_t k = 0; k < connection_count; ++k) connections.insert(u32_at(data.data() + 8 * k));
     chunks.emplace_back(chunk_pos, std::move(connections));
     pos = r.end();
   }
+  return chunks;
+}
 
-  for (const auto& [chunk_pos, connections] : chunks) {
-    const Record chunk = check.record(file, chunk_pos);
-    check.op(file, chunk, kOpChunk, "the chunk record that a chunk info points to");
-    const std::string compression = check.field(file, chunk, "compression");
-    const uint32_t size = check.number<uint32_t>(file, chunk, "size");
-
-    // The index records after the chunk: one per connection of its chunk info.
-    std::vector<std::pair<uint32_t, uint32_t>> entries;  // connection, offset in the chunk's data
-    uint64_t at = chunk.end();
-    for (std::size_t k = 0; k < connections.size(); ++k) {
-      const Record r = check.record(file, at);
-      check.op(file, r, kOpIndexData,
-               "index record " + std::to_string(k + 1) + " of " +
-                   std::to_string(connections.size()) + " after the chunk at byte " +
-                   std::to_string(chunk_pos));
-      check.version(file, r);
-      const uint32_t connection = check.number<uint32_t>(file, r, "conn");
-      const uint32_t count = check.number<uint32_t>(file, r, "count");
-      if (connection_types.count(connection) == 0) {
-        check.fail(file, r.pos,
-                   "expected an index of a connection the bag declares, found connection " +
-                       std::to_string(connection));
-      }
-      check.entries(file, r, count, 12, "index entries");
-      const std::string data = file.read(r.data_pos, r.data_size);
-      for (uint32_t e = 0; e < count; ++e) {
-        const char* entry = data.data() + 12 * static_cast<std::size_t>(e);
-        check.time(file, r.pos, u32_at(entry), u32_at(entry + 4),
-                   "index entry " + std::to_string(e + 1) + "'s time");
-        entries.emplace_back(connection, u32_at(entry + 8));
-      }
-      at = r.end();
+// The index records after a chunk: one per connection of its chunk info.
+IndexEntries read_chunk_index(const Checker& check, FileBytes& file, const Record& chunk,
+                              const ChunkInfo& info, const ConnectionTypes& types) {
+  IndexEntries entries;
+  uint64_t at = chunk.end();
+  for (std::size_t k = 0; k < info.second.size(); ++k) {
+    const Record r = check.record(file, at);
+    check.op(file, r, kOpIndexData,
+             "index record " + std::to_string(k + 1) + " of " + std::to_string(info.second.size()) +
+                 " after the chunk at byte " + std::to_string(info.first));
+    check.version(file, r);
+    const uint32_t connection = check.number<uint32_t>(file, r, "conn");
+    const uint32_t count = check.number<uint32_t>(file, r, "count");
+    if (types.count(connection) == 0) {
+      check.fail(file, r.pos,
+                 "expected an index of a connection the bag declares, found connection " +
+                     std::to_string(connection));
     }
+    check.entries(file, r, count, 12, "index entries");
+    const std::string data = file.read(r.data_pos, r.data_size);
+    for (uint32_t e = 0; e < count; ++e) {
+      const char* entry = data.data() + 12 * static_cast<std::size_t>(e);
+      check.time(file, r.pos, u32_at(entry), u32_at(entry + 4),
+                 "index entry " + std::to_string(e + 1) + "'s time");
+      entries.emplace_back(connection, u32_at(entry + 8));
+    }
+    at = r.end();
+  }
+  return entries;
+}
 
-    std::string stored = file.read(chunk.data_pos, chunk.data_size);
-    std::string data;
-    if (compression == "none") {
-      if (size != chunk.data_size) {
-        check.fail(file, chunk.pos,
-                   "expected an uncompressed chunk's 'size' to be its data's " +
-                       std::to_string(chunk.data_size) + " bytes, found " + std::to_string(size));
-      }
-      data = std::move(stored);
-    } else if (compression == "bz2") {
-      data = bunzip2(check, file, chunk.pos, stored, size);
-    } else if (compression == "lz4") {
-      data = unlz4(check, file, chunk.pos, stored, size);
-    } else {
+// The chunk's records as stored, decompressed.
+std::string chunk_data(const Checker& check, FileBytes& file, const Record& chunk) {
+  const std::string compression = check.field(file, chunk, "compression");
+  const uint32_t size = check.number<uint32_t>(file, chunk, "size");
+  std::string stored = file.read(chunk.data_pos, chunk.data_size);
+  if (compression == "none") {
+    if (size != chunk.data_size) {
       check.fail(file, chunk.pos,
-                 "expected the chunk's compression none, bz2 or lz4, found '" + compression + "'");
+                 "expected an uncompressed chunk's 'size' to be its data's " +
+                     std::to_string(chunk.data_size) + " bytes, found " + std::to_string(size));
     }
+    return stored;
+  }
+  if (compression == "bz2") return bunzip2(check, file, chunk.pos, stored, size);
+  if (compression == "lz4") return unlz4(check, file, chunk.pos, stored, size);
+  check.fail(file, chunk.pos,
+             "expected the chunk's compression none, bz2 or lz4, found '" + compression + "'");
+}
 
-    // Every record inside the chunk, and where the message records start.
-    ChunkBytes inside(std::move(data), chunk_pos);
-    std::map<uint64_t, std::pair<uint64_t, uint32_t>> messages;  // record start -> its data
-    for (uint64_t p = 0; p < inside.size();) {
-      Record r = check.record(inside, p);
-      const uint8_t op = check.number<uint8_t>(inside, r, "op");
-      if (op == kOpMessageData) {
-        check.number<uint32_t>(inside, r, "conn");
-      } else if (op != kOpConnection) {
-        check.fail(inside, p,
-                   "expected a message or connection record inside a chunk, found op " +
-                       std::to_string(op));
-      }
-      if (op == kOpMessageData) messages.emplace(p, std::make_pair(r.data_pos, r.data_size));
-      p = r.end();
+// Every record inside the chunk, and that each index entry points at a message record (whose
+// PointCloud2 lengths, for a cloud, fit in it).
+void check_chunk_records(const Checker& check, ChunkBytes& inside, const IndexEntries& entries,
+                         const ConnectionTypes& types) {
+  std::map<uint64_t, std::pair<uint64_t, uint32_t>> messages;  // record start -> its data
+  for (uint64_t p = 0; p < inside.size();) {
+    Record r = check.record(inside, p);
+    const uint8_t op = check.number<uint8_t>(inside, r, "op");
+    if (op == kOpMessageData) {
+      check.number<uint32_t>(inside, r, "conn");
+    } else if (op != kOpConnection) {
+      check.fail(
+          inside, p,
+          "expected a message or connection record inside a chunk, found op " + std::to_string(op));
     }
-    for (const auto& [connection, offset] : entries) {
-      const auto message = messages.find(offset);
-      if (message == messages.end()) {
-        check.fail(inside, offset,
-                   "expected the start of a message record, where an index entry of connection " +
-                       std::to_string(connection) + " points, found none");
-      }
-      const auto [data_pos, data_size] = message->second;
-      if (connection_types.at(connection) == kPointCloud2 &&
-          !pointcloud2_fits(inside.data().data() + data_pos, data_size)) {
-        check.fail(inside, offset,
-                   "expected a " + std::string(kPointCloud2) + " whose lengths fit in its " +
-                       std::to_string(data_size) + " bytes, found lengths beyond them");
-      }
+    if (op == kOpMessageData) messages.emplace(p, std::make_pair(r.data_pos, r.data_size));
+    p = r.end();
+  }
+  for (const auto& [connection, offset] : entries) {
+    const auto message = messages.find(offset);
+    if (message == messages.end()) {
+      check.fail(inside, offset,
+                 "expected the start of a message record, where an index entry of connection " +
+                     std::to_string(connection) + " points, found none");
     }
+    const auto [data_pos, data_size] = message->second;
+    if (types.at(connection) == kPointCloud2 &&
+        !pointcloud2_fits(inside.data().data() + data_pos, data_size)) {
+      check.fail(inside, offset,
+                 "expected a " + std::string(kPointCloud2) + " whose lengths fit in its " +
+                     std::to_string(data_size) + " bytes, found lengths beyond them");
+    }
+  }
+}
+
+}  // namespace
+
+void check_bag_structure(const std::filesystem::path& path) {
+  const Checker check(path.string());
+  FileBytes file(path);
+  const std::string magic = "#ROSBAG V2.0\n";
+  check_magic(path, file, magic);
+  const BagLayout layout = read_file_header(check, file, magic.size());
+  // The index section: connections, then chunk infos, back to back.
+  ConnectionTypes types;
+  const uint64_t infos_pos =
+      read_connections(check, file, layout.index_pos, layout.connection_count, types);
+  for (const ChunkInfo& info : read_chunk_infos(check, file, infos_pos, layout.chunk_count)) {
+    const Record chunk = check.record(file, info.first);
+    check.op(file, chunk, kOpChunk, "the chunk record that a chunk info points to");
+    const IndexEntries entries = read_chunk_index(check, file, chunk, info, types);
+    ChunkBytes inside(chunk_data(check, file, chunk), info.first);
+    check_chunk_records(check, inside, entries, types);
   }
 }
 
