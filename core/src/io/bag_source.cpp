@@ -75,6 +75,38 @@ double stamp_or_record_time(const ros::Time& header, const rosbag::MessageInstan
   return header.toSec();
 }
 
+// A truth topic's messages must be finite: a NaN would turn into NaN errors in every score
+// (refused, as in a truth CSV).
+void check_truth_finite(const std::string& where, const std::vector<BodyPose>& poses,
+                        const std::vector<BodyTwist>& twists) {
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    if (!poses[k].position.allFinite() || !poses[k].orientation.coeffs().allFinite()) {
+      throw InputError(where + ": message " + std::to_string(k) + " (stamp " +
+                       std::to_string(poses[k].stamp) +
+                       "): expected a finite pose, found NaN or Inf");
+    }
+  }
+  for (std::size_t k = 0; k < twists.size(); ++k) {
+    if (!twists[k].linear.allFinite() || !twists[k].angular.allFinite()) {
+      throw InputError(where + ": message " + std::to_string(k) + " (stamp " +
+                       std::to_string(twists[k].stamp) +
+                       "): expected a finite twist, found NaN or Inf");
+    }
+  }
+}
+
+// The truth's twists (from the topic's twists or its poses): some, in strictly increasing time.
+void check_truth_twists(const std::string& where, const std::vector<BodyTwist>& twists) {
+  if (twists.empty()) throw InputError(where + ": expected messages, found none");
+  for (std::size_t k = 1; k < twists.size(); ++k) {
+    if (!(twists[k].stamp > twists[k - 1].stamp)) {
+      throw InputError(where + ": expected strictly increasing stamps, found " +
+                       std::to_string(twists[k].stamp) + " after " +
+                       std::to_string(twists[k - 1].stamp));
+    }
+  }
+}
+
 class BagScanSource final : public InMemoryScanSource {
  public:
   BagScanSource(const std::filesystem::path& file, const SourceOptions& options)
@@ -303,30 +335,9 @@ class BagScanSource final : public InMemoryScanSource {
                               : datatype));
       }
     }
-    // A NaN in the truth would turn into NaN errors in every score: refused, as in a truth CSV.
-    for (std::size_t k = 0; k < poses.size(); ++k) {
-      if (!poses[k].position.allFinite() || !poses[k].orientation.coeffs().allFinite()) {
-        throw InputError(where + ": message " + std::to_string(k) + " (stamp " +
-                         std::to_string(poses[k].stamp) +
-                         "): expected a finite pose, found NaN or Inf");
-      }
-    }
-    for (std::size_t k = 0; k < twists.size(); ++k) {
-      if (!twists[k].linear.allFinite() || !twists[k].angular.allFinite()) {
-        throw InputError(where + ": message " + std::to_string(k) + " (stamp " +
-                         std::to_string(twists[k].stamp) +
-                         "): expected a finite twist, found NaN or Inf");
-      }
-    }
+    check_truth_finite(where, poses, twists);
     if (!poses.empty()) twists = twists_from_poses(poses, where);
-    if (twists.empty()) throw InputError(where + ": expected messages, found none");
-    for (std::size_t k = 1; k < twists.size(); ++k) {
-      if (!(twists[k].stamp > twists[k - 1].stamp)) {
-        throw InputError(where + ": expected strictly increasing stamps, found " +
-                         std::to_string(twists[k].stamp) + " after " +
-                         std::to_string(twists[k - 1].stamp));
-      }
-    }
+    check_truth_twists(where, twists);
     std::vector<double> stamps;
     stamps.reserve(scans_.size());
     for (const Scan& s : scans_) stamps.push_back(s.stamp);
