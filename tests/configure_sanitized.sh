@@ -18,7 +18,9 @@ build="$1"
 src=$(cd "$(dirname "$0")/.." && pwd)
 cc="${CC:-clang-14}" cxx="${CXX:-clang++-14}"
 runtime_dir=$(dirname "$("$cxx" -print-file-name=libclang_rt.asan-x86_64.so)")
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link -shared-libsan -fno-omit-frame-pointer -gline-tables-only"
+# -Wno-pass-failed: the instrumentation keeps some `omp simd` loops from vectorising, which clang
+# reports as a warning; vectorisation is the release build's concern, not this build's.
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link -shared-libsan -fno-omit-frame-pointer -gline-tables-only -Wno-pass-failed"
 link="-Wl,-rpath,$runtime_dir"
 if command -v ld.lld > /dev/null 2>&1; then
   link="$link -fuse-ld=lld"

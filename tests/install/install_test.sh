@@ -1,9 +1,10 @@
 #!/bin/sh
-# install_test.sh CMAKE SOURCE_DIR BUILD_DIR
+# install_test.sh CMAKE SOURCE_DIR BUILD_DIR [-DVAR=VALUE...]
 # Installs BUILD_DIR to a temporary prefix, builds SOURCE_DIR/plugins/template against the
 # installed package only, and runs the installed rave with it. Fails on the first problem.
 set -eu
 cmake="$1" src="$2" build="$3"
+shift 3  # the rest: the tree's compilers and flags, for the template's configure
 work=$(mktemp -d "${TMPDIR:-/tmp}/rave-install-test.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 prefix="$work/prefix"
@@ -31,7 +32,7 @@ grep -q "^ransac .*$prefix/lib/rave/plugins/librave_ransac.so" "$work/plugins.tx
 step "build plugins/template out of tree against the package (a copy: the tree stays clean)"
 cp -r "$src/plugins/template" "$work/template-src"
 "$cmake" -S "$work/template-src" -B "$work/template-build" -DCMAKE_PREFIX_PATH="$prefix" \
-  -DCMAKE_INSTALL_PREFIX="$prefix" > "$work/configure.log" ||
+  -DCMAKE_INSTALL_PREFIX="$prefix" "$@" > "$work/configure.log" ||
   { cat "$work/configure.log"; fail "configuring the template against the package"; }
 "$cmake" --build "$work/template-build" > "$work/build.log" 2>&1 ||
   { cat "$work/build.log"; fail "building the template"; }
