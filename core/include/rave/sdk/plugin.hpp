@@ -349,6 +349,25 @@ rave_status create_entry(const rave_config* config, rave_plugin_instance** out,
 
 }  // namespace detail
 
+namespace detail {
+
+// The descriptor of a plugin of `kind` implemented by Impl, listing the options of `options`.
+template <class Impl, class Options>
+rave_plugin_descriptor describe(rave_plugin_kind kind, const char* id, const char* version,
+                                const char* description, const OptionTable<Options>& options) {
+  const std::span<const rave_option_info> info = options.info();
+  return {sizeof(rave_plugin_descriptor),
+          kind,
+          id,
+          version,
+          description,
+          static_cast<uint32_t>(info.size()),
+          info.data(),
+          &create_entry<Impl>};
+}
+
+}  // namespace detail
+
 // Descriptor of an outlier rejector implemented by Impl (constructible from ConfigReader&),
 // listing the options of `options` (which must outlive the library: a namespace-scope table).
 template <class Impl, class Options>
@@ -356,15 +375,8 @@ rave_plugin_descriptor describe_rejector(const char* id, const char* version,
                                          const char* description,
                                          const OptionTable<Options>& options) {
   static_assert(std::is_base_of_v<OutlierRejector, Impl>);
-  const std::span<const rave_option_info> info = options.info();
-  return {sizeof(rave_plugin_descriptor),
-          RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
-          id,
-          version,
-          description,
-          static_cast<uint32_t>(info.size()),
-          info.data(),
-          &detail::create_entry<Impl>};
+  return detail::describe<Impl>(RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, id, version, description,
+                                options);
 }
 
 // Descriptor of a solver implemented by Impl (constructible from ConfigReader&).
@@ -372,15 +384,7 @@ template <class Impl, class Options>
 rave_plugin_descriptor describe_solver(const char* id, const char* version, const char* description,
                                        const OptionTable<Options>& options) {
   static_assert(std::is_base_of_v<Solver, Impl>);
-  const std::span<const rave_option_info> info = options.info();
-  return {sizeof(rave_plugin_descriptor),
-          RAVE_PLUGIN_KIND_SOLVER,
-          id,
-          version,
-          description,
-          static_cast<uint32_t>(info.size()),
-          info.data(),
-          &detail::create_entry<Impl>};
+  return detail::describe<Impl>(RAVE_PLUGIN_KIND_SOLVER, id, version, description, options);
 }
 
 // Descriptors of plugins without options.
