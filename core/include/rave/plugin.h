@@ -57,6 +57,30 @@
  *  - Determinism: a plugin that draws random numbers takes them only from the `seed` it is given
  *    per call, so that the same input and seed give the same bits on every run and thread.
  *
+ * ABI 1.1: linear models, per-row noise scales, several hypotheses
+ * -----------------------------------------------------------------
+ * Three additions, all appended to size-prefixed structs, so every 1.0 plugin keeps working for
+ * the problems it serves today. A descriptor announces which of them it understands in
+ * `capabilities` (a 1.0 descriptor's struct_size does not cover the field: it reads as 0).
+ *  - RAVE_CAPABILITY_LINEAR_MODEL: the plugin reads `rave_linear_model` rows instead of the
+ *    Doppler model of the detections. The model has n unknowns x (1..6) and one row per
+ *    detection, residual r_i = b_i + a_i . x. A single radar is the special case n = dimensions,
+ *    a_i = p_i / |p_i|, b_i = doppler_i; a rig of radars on one vehicle solving for the body's
+ *    motion (vx, vy, wz) or (v, w) gives each row the lever-arm terms of its radar's mounting.
+ *    The detections are still passed (same count) so that SNR weighting keeps working. The host
+ *    never hands a model to a plugin without this capability (it refuses with a message naming
+ *    the plugin, its ABI version and the capability). Results are then in `solution` (n values)
+ *    and `solution_covariance` (n x n); the 1.0 velocity fields are unspecified.
+ *  - RAVE_CAPABILITY_ROW_SCALE: the plugin uses `row_scale`, one noise scale s_i > 0 per row
+ *    [m/s], e.g. s_i^2 = sigma_d^2 + v^T J_i Sigma_theta J_i^T v (Doppler noise plus the effect
+ *    of angular noise at the current speed): thresholds and weights in units of s_i. A plugin
+ *    without it ignores the field; the host refuses a config that needs it for such a plugin.
+ *  - RAVE_CAPABILITY_HYPOTHESES: a rejector may return up to `hypothesis_capacity` distinct
+ *    modes of the consensus (e.g. the static scene and a coherent mover), best first, each with
+ *    its solution, covariance, inlier count, score and log-likelihood, and optionally its own
+ *    inlier mask, so that a later stage can choose among them with a motion model. The 1.0
+ *    fields (velocity, inlier_mask, stats) always describe the best mode.
+ *
  * What the host checks of an answer
  * ---------------------------------
  * The host does not trust a plugin. An answer with RAVE_STATUS_OK must satisfy the following,
@@ -65,6 +89,10 @@
  *  - velocity: the observable components (vx, vy, and vz in 3-D) finite; vz exactly 0 in 2-D;
  *  - rejector: every one of the `count` mask flags written, each 0 or 1, nothing written past
  *    mask_capacity, and stats.inliers equal to the number of 1 flags;
+ *  - hypotheses (1.1): hypothesis_count <= hypothesis_capacity; each written hypothesis finite
+ *    in its observable solution, inliers <= count, covariance as for a solver (or all NaN), and
+ *    hypothesis 0 equal to the 1.0 fields (velocity or solution, stats.inliers); a written mask
+ *    as the inlier mask;
  *  - solver covariance: the observable block (3x3 in 3-D, the top-left 2x2 in 2-D) is either
  *    entirely NaN, meaning unknown (no redundancy to estimate the noise from, e.g. as many
  *    inliers as unknowns), or finite, symmetric and positive semi-definite, both to 1e-9 of its
@@ -130,6 +158,12 @@ typedef uint32_t rave_termination;
 #define RAVE_TERMINATION_MAX_ITERATIONS 4u /* the iteration cap was hit */
 #define RAVE_TERMINATION_NO_PROGRESS 5u    /* e.g. the line search could not decrease the cost */
 #define RAVE_TERMINATION_ALL_INLIERS 6u    /* a rejector that keeps every detection */
+
+/* What a descriptor understands beyond ABI 1.0 (bit flags; see "ABI 1.1" above). */
+typedef uint32_t rave_capabilities;
+#define RAVE_CAPABILITY_LINEAR_MODEL 1u /* reads rave_linear_model rows (ABI 1.1) */
+#define RAVE_CAPABILITY_ROW_SCALE 2u    /* uses the per-row noise scale row_scale (ABI 1.1) */
+#define RAVE_CAPABILITY_HYPOTHESES 4u   /* a rejector that may write several hypotheses (1.1) */
 
 typedef uint32_t rave_value_type;
 #define RAVE_VALUE_BOOL 1u
@@ -198,22 +232,66 @@ typedef struct rave_detections {
 } rave_detections;
 
 /* ---------------------------------------------------------------------------------------------
+ * A linear measurement model (ABI 1.1, RAVE_CAPABILITY_LINEAR_MODEL), borrowed for one call
+ *
+ * n unknowns x and one row per detection: residual r_i = b_i + a_i . x. For a single radar the
+ * host does not pass a model (NULL): the detections' Doppler model is meant, exactly as in 1.0.
+ * ------------------------------------------------------------------------------------------- */
+#define RAVE_MAX_UNKNOWNS 6
+
+typedef struct rave_linear_model {
+  uint32_t struct_size;
+  uint32_t unknowns;          /* n, 1..RAVE_MAX_UNKNOWNS */
+  uint32_t count;             /* rows; equals the detection count of the call */
+  const double* rows;         /* count x n, row-major: a_i */
+  const double* measurements; /* count values b_i [m/s] */
+} rave_linear_model;
+
+/* ---------------------------------------------------------------------------------------------
  * Outlier rejector
  * ------------------------------------------------------------------------------------------- */
 typedef struct rave_rejector_input {
   uint32_t struct_size;
   uint32_t dimensions;        /* 2 (solve vx, vy) or 3 */
   rave_detections detections; /* borrowed for the call */
-  uint32_t has_prior;         /* 1 when prior_velocity holds a prediction, else 0 */
+  uint32_t has_prior;         /* 1 when prior_velocity (or prior_solution) holds a prediction */
   double prior_velocity[3];   /* the last accepted estimate (warm start), vz = 0 in 2-D */
   uint64_t seed;              /* the only source of randomness for this call */
+  /* ABI 1.1 */
+  const rave_linear_model* model; /* NULL: the Doppler model of the detections (as in 1.0) */
+  const double* row_scale;        /* count noise scales s_i > 0 [m/s], or NULL: none given */
+  double prior_solution[RAVE_MAX_UNKNOWNS]; /* with a model and has_prior: the prior's n values */
 } rave_rejector_input;
+
+/* One mode of the consensus (ABI 1.1). Host-owned array, written by the plugin. Its layout is
+ * fixed and never grows (it is indexed as an array, so its size is part of the contract); a
+ * later minor that needs more per mode adds a parallel array instead. */
+typedef struct rave_hypothesis {
+  uint32_t inliers; /* detections consistent with this mode */
+  uint32_t reserved; /* 0 */
+  double solution[RAVE_MAX_UNKNOWNS]; /* the mode's unknowns: the velocity (vz = 0 in 2-D), or
+                                         the model's n values */
+  double covariance[RAVE_MAX_UNKNOWNS * RAVE_MAX_UNKNOWNS]; /* row-major n x n (n = 3 without a
+                                         model, NaN where z is involved in 2-D); all NaN when
+                                         unknown */
+  double score;          /* in the plugin's own units, as rave_rejector_stats.score */
+  double log_likelihood; /* of the detections under this mode, comparable between the modes
+                            of one call (differences are log-likelihood ratios); NaN: unknown */
+} rave_hypothesis;
 
 typedef struct rave_rejector_output {
   uint32_t struct_size;
   uint32_t mask_capacity; /* input: size of inlier_mask, >= detections.count */
   uint8_t* inlier_mask;   /* output, host-owned: 1 = inlier, 0 = outlier, for each detection */
   double velocity[3];     /* output: first estimate from the inliers (vz = 0 in 2-D) */
+  /* ABI 1.1 */
+  double solution[RAVE_MAX_UNKNOWNS]; /* output with a model: the best mode's n values */
+  uint32_t hypothesis_capacity;       /* input: entries of `hypotheses` (0: the host wants none) */
+  uint32_t hypothesis_count;          /* output: modes written, best first; 0 = none written,
+                                         the 1.0 fields are then the only mode */
+  rave_hypothesis* hypotheses;        /* host-owned, hypothesis_capacity entries, or NULL */
+  uint8_t* hypothesis_masks; /* host-owned, hypothesis_capacity x mask_capacity flags (mode k's
+                                mask at k * mask_capacity), or NULL: masks not wanted */
 } rave_rejector_output;
 
 typedef struct rave_rejector_stats {
@@ -237,6 +315,10 @@ typedef struct rave_solver_input {
   const double* weights;      /* count non-negative weights, or NULL = the solver's own (1, or
                                  from SNR when configured so) */
   double initial_velocity[3]; /* starting point for iterative solvers */
+  /* ABI 1.1 */
+  const rave_linear_model* model; /* NULL: the Doppler model of the detections (as in 1.0) */
+  const double* row_scale;        /* count noise scales s_i > 0 [m/s], or NULL: none given */
+  double initial_solution[RAVE_MAX_UNKNOWNS]; /* with a model: the starting point's n values */
 } rave_solver_input;
 
 typedef struct rave_solver_output {
@@ -244,6 +326,9 @@ typedef struct rave_solver_output {
   double velocity[3];   /* output; vz = 0 in 2-D */
   double covariance[9]; /* output, row-major 3x3 [m^2/s^2]; NaN where z is involved in
                            2-D */
+  /* ABI 1.1, written only when the input has a model */
+  double solution[RAVE_MAX_UNKNOWNS];                                /* the n values */
+  double solution_covariance[RAVE_MAX_UNKNOWNS * RAVE_MAX_UNKNOWNS]; /* row-major n x n */
 } rave_solver_output;
 
 typedef struct rave_solver_stats {
@@ -293,6 +378,8 @@ typedef struct rave_plugin_descriptor {
    * leaves *out NULL. Thread-safe. */
   rave_status (*create)(const rave_config* config, rave_plugin_instance** out,
                         rave_create_error* error);
+  /* ABI 1.1 */
+  rave_capabilities capabilities; /* RAVE_CAPABILITY_* bits; 0 for a 1.0 descriptor */
 } rave_plugin_descriptor;
 
 typedef struct rave_library {

@@ -21,7 +21,7 @@
 #include <stdint.h>
 
 #define RAVE_ABI_VERSION_MAJOR 1
-#define RAVE_ABI_VERSION_MINOR 0
+#define RAVE_ABI_VERSION_MINOR 1
 #define RAVE_ABI_VERSION_PATCH 0
 
 #ifdef __cplusplus

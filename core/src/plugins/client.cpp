@@ -1,5 +1,7 @@
 #include "rave/plugins/client.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -224,12 +226,107 @@ std::string PluginInstance::last_error() const {
 // The calls
 // ---------------------------------------------------------------------------------------------
 
+rave_capabilities descriptor_capabilities(const rave_plugin_descriptor& descriptor) {
+  return RAVE_STRUCT_HAS_FIELD(&descriptor, rave_plugin_descriptor, capabilities)
+             ? descriptor.capabilities
+             : 0u;
+}
+
+void PluginInstance::check_model_inputs(const LinearModelView* model,
+                                        const BorrowedArray<double>& row_scale, std::size_t count,
+                                        const char* call) const {
+  if (!row_scale.empty() && row_scale.size() != count) {
+    throw std::invalid_argument(std::string(call) + ": " + std::to_string(row_scale.size()) +
+                                " row scales for " + std::to_string(count) + " detections");
+  }
+  if (model == nullptr) return;
+  const auto n = static_cast<std::size_t>(model->unknowns);
+  if (model->unknowns < 1 || model->unknowns > RAVE_MAX_UNKNOWNS ||
+      model->rows.size() != count * n || model->measurements.size() != count) {
+    throw std::invalid_argument(std::string(call) + ": a linear model of " +
+                                std::to_string(model->unknowns) + " unknowns with " +
+                                std::to_string(model->rows.size()) + " row values and " +
+                                std::to_string(model->measurements.size()) +
+                                " measurements for " + std::to_string(count) + " detections");
+  }
+  if (!has_capability(RAVE_CAPABILITY_LINEAR_MODEL)) {
+    throw PluginError("plugin '" + id() + "' cannot solve a linear model of " +
+                      std::to_string(n) +
+                      " unknowns: it does not announce RAVE_CAPABILITY_LINEAR_MODEL (ABI 1.1; "
+                      "a plugin built for ABI 1.0 serves the single-radar Doppler model only)");
+  }
+}
+
+namespace {
+
+rave_linear_model abi_model(const LinearModelView& model, std::size_t count) {
+  rave_linear_model m{};
+  m.struct_size = sizeof m;
+  m.unknowns = static_cast<uint32_t>(model.unknowns);
+  m.count = static_cast<uint32_t>(count);
+  m.rows = model.rows.data();
+  m.measurements = model.measurements.data();
+  return m;
+}
+
+Solution solution_from(const double* values, int n) {
+  Solution x(n);
+  for (int k = 0; k < n; ++k) x(k) = values[k];
+  return x;
+}
+
+SolutionCovariance covariance_from(const double* values, int n) {
+  SolutionCovariance c(n, n);
+  for (int r = 0; r < n; ++r) {
+    for (int k = 0; k < n; ++k) c(r, k) = values[n * r + k];
+  }
+  return c;
+}
+
+// The hypotheses a reject call wrote, or the one its 1.0 fields describe.
+void read_hypotheses(const rave_rejector_output& output, std::size_t count, int n,
+                     RejectResult& result) {
+  const std::vector<rave_hypothesis>& written = result.hypothesis_buffer;
+  result.hypotheses.clear();
+  result.wrote_too_many_hypotheses = output.hypothesis_count > output.hypothesis_capacity;
+  const uint32_t modes = std::min(output.hypothesis_count, output.hypothesis_capacity);
+  const bool masks = output.hypothesis_masks != nullptr;
+  if (modes == 0) {
+    Hypothesis only;
+    only.inliers = result.stats.inliers;
+    only.solution = result.solution.size() > 0
+                        ? result.solution
+                        : Solution(Eigen::Vector3d(result.velocity));
+    only.covariance = SolutionCovariance::Constant(n, n, NAN);
+    only.score = result.stats.score;
+    only.mask = BorrowedArray<uint8_t>(result.mask.data(), masks ? count : 0);
+    result.hypotheses.push_back(only);
+    return;
+  }
+  for (uint32_t k = 0; k < modes; ++k) {
+    const rave_hypothesis& h = written[k];
+    Hypothesis mode;
+    mode.inliers = h.inliers;
+    mode.solution = solution_from(h.solution, n);
+    mode.covariance = covariance_from(h.covariance, n);
+    mode.score = h.score;
+    mode.log_likelihood = h.log_likelihood;
+    if (masks) {
+      mode.mask = BorrowedArray<uint8_t>(result.hypothesis_mask_buffer.data() + k * count, count);
+    }
+    result.hypotheses.push_back(mode);
+  }
+}
+
+}  // namespace
+
 void PluginInstance::reject(const RejectRequest& request, RejectResult& result) {
   if (request.scan == nullptr) throw std::invalid_argument("reject: no scan");
   if (kind() != RAVE_PLUGIN_KIND_OUTLIER_REJECTOR) {
     throw std::invalid_argument("reject called on the solver '" + id() + "'");
   }
   const auto count = static_cast<uint32_t>(request.scan->size());
+  check_model_inputs(request.model, request.row_scale, count, "reject");
   rave_rejector_input input{};
   input.struct_size = sizeof input;
   input.dimensions = static_cast<uint32_t>(request.dimensions);
@@ -239,6 +336,17 @@ void PluginInstance::reject(const RejectRequest& request, RejectResult& result) 
     for (int k = 0; k < 3; ++k) input.prior_velocity[k] = (*request.prior)(k);
   }
   input.seed = request.seed;
+  rave_linear_model model{};
+  const int n = request.model != nullptr ? request.model->unknowns : 3;
+  if (request.model != nullptr) {
+    model = abi_model(*request.model, count);
+    input.model = &model;
+    input.has_prior = request.prior_solution ? 1 : 0;
+    if (request.prior_solution) {
+      for (int k = 0; k < n; ++k) input.prior_solution[k] = (*request.prior_solution)(k);
+    }
+  }
+  input.row_scale = request.row_scale.empty() ? nullptr : request.row_scale.data();
   // One guard byte behind the announced capacity: a plugin that writes past it changes the
   // guard (inside our buffer, so no memory is damaged) and the validator says so.
   result.mask.assign(count + 1, kUnwrittenFlag);
@@ -246,14 +354,31 @@ void PluginInstance::reject(const RejectRequest& request, RejectResult& result) 
   output.struct_size = sizeof output;
   output.mask_capacity = request.mask_capacity.value_or(count);
   output.inlier_mask = result.mask.data();
+  std::fill(std::begin(output.solution), std::end(output.solution), NAN);
+  // The host-owned hypothesis arrays, only when asked for (1.0 callers pay nothing).
+  if (request.max_hypotheses > 0) {
+    result.hypothesis_buffer.assign(request.max_hypotheses, rave_hypothesis{});
+    output.hypothesis_capacity = request.max_hypotheses;
+    output.hypotheses = result.hypothesis_buffer.data();
+    if (request.hypothesis_masks) {
+      result.hypothesis_mask_buffer.assign(std::size_t{request.max_hypotheses} * count + 1,
+                                           kUnwrittenFlag);
+      output.hypothesis_masks = result.hypothesis_mask_buffer.data();
+    }
+  }
   result.stats = {};
   result.stats.struct_size = sizeof result.stats;
   result.status = instance_->reject(instance_, &input, &output, &result.stats);
-  result.wrote_past_mask = result.mask[count] != kUnwrittenFlag;
+  result.wrote_past_mask = result.mask[count] != kUnwrittenFlag ||
+                           (output.hypothesis_masks != nullptr &&
+                            result.hypothesis_mask_buffer.back() != kUnwrittenFlag);
   result.mask.resize(count);  // keeps the capacity: the next call allocates nothing
   result.velocity = Eigen::Vector3d(output.velocity[0], output.velocity[1], output.velocity[2]);
+  result.solution = request.model != nullptr ? solution_from(output.solution, n) : Solution();
+  result.hypotheses.clear();
   if (result.ok()) {
     result.error.clear();
+    if (request.max_hypotheses > 0) read_hypotheses(output, count, n, result);
   } else {
     result.error = last_error();
   }
@@ -280,6 +405,7 @@ void PluginInstance::solve(const SolveRequest& request, SolveResult& result) {
     throw std::invalid_argument("solve: " + std::to_string(request.weights.size()) +
                                 " weights for " + std::to_string(count) + " detections");
   }
+  check_model_inputs(request.model, request.row_scale, count, "solve");
   rave_solver_input input{};
   input.struct_size = sizeof input;
   input.dimensions = static_cast<uint32_t>(request.dimensions);
@@ -287,8 +413,20 @@ void PluginInstance::solve(const SolveRequest& request, SolveResult& result) {
   input.inlier_mask = request.inlier_mask.empty() ? nullptr : request.inlier_mask.data();
   input.weights = request.weights.empty() ? nullptr : request.weights.data();
   for (int k = 0; k < 3; ++k) input.initial_velocity[k] = request.initial_velocity(k);
+  rave_linear_model model{};
+  const int n = request.model != nullptr ? request.model->unknowns : 0;
+  if (request.model != nullptr) {
+    model = abi_model(*request.model, count);
+    input.model = &model;
+    for (int k = 0; k < n && k < request.initial_solution.size(); ++k) {
+      input.initial_solution[k] = request.initial_solution(k);
+    }
+  }
+  input.row_scale = request.row_scale.empty() ? nullptr : request.row_scale.data();
   rave_solver_output output{};
   output.struct_size = sizeof output;
+  std::fill(std::begin(output.solution), std::end(output.solution), NAN);
+  std::fill(std::begin(output.solution_covariance), std::end(output.solution_covariance), NAN);
   result.stats = {};
   result.stats.struct_size = sizeof result.stats;
   result.status = instance_->solve(instance_, &input, &output, &result.stats);
@@ -296,6 +434,9 @@ void PluginInstance::solve(const SolveRequest& request, SolveResult& result) {
     result.velocity(r) = output.velocity[r];
     for (int c = 0; c < 3; ++c) result.covariance(r, c) = output.covariance[3 * r + c];
   }
+  result.solution = n > 0 ? solution_from(output.solution, n) : Solution();
+  result.solution_covariance =
+      n > 0 ? covariance_from(output.solution_covariance, n) : SolutionCovariance();
   if (result.ok()) {
     result.error.clear();
   } else {

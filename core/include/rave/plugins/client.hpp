@@ -12,9 +12,10 @@
 //
 // Where the ABI grows: a field added in a minor version is added to the request or result types
 // here (RejectRequest, RejectResult, SolveRequest, SolveResult), filled or read only when the
-// plugin's struct_size covers it; callers keep their code. The next minor (1.1) is expected to
-// add a per-detection noise scale and linear-model rows to the requests, several hypotheses to
-// RejectResult and capability flags to the descriptor (see the NEXT notes below).
+// plugin's struct_size covers it; callers keep their code. ABI 1.1 added linear-model rows and
+// per-row noise scales to the requests, several hypotheses to RejectResult and capability flags
+// to the descriptor: the client refuses to hand a model to a plugin without LINEAR_MODEL, and
+// turns a 1.0 rejector's single answer into one hypothesis, so callers see one shape.
 #pragma once
 
 #include <Eigen/Core>
@@ -77,9 +78,43 @@ class PluginConfig {
 
 struct CreateResult;
 
+// A borrowed array: pointer and length, for one call. Not std::span because rave_ros_node
+// includes this header from C++17 (the ROS 1 message headers do not compile as C++20).
+template <class T>
+class BorrowedArray {
+ public:
+  BorrowedArray() = default;
+  BorrowedArray(const std::vector<T>& values) : data_(values.data()), size_(values.size()) {}
+  BorrowedArray(const T* data, std::size_t size) : data_(data), size_(size) {}
+  const T* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+
+ private:
+  const T* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+// The unknowns of a problem: the velocity (3 values, vz = 0 in 2-D) or a linear model's n
+// values, and their covariance. Fixed capacity (RAVE_MAX_UNKNOWNS): never allocates.
+using Solution = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, RAVE_MAX_UNKNOWNS, 1>;
+using SolutionCovariance =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, RAVE_MAX_UNKNOWNS, RAVE_MAX_UNKNOWNS>;
+
+// A linear measurement model (ABI 1.1): n unknowns, one row a_i and one measurement b_i per
+// detection of the scan it is passed with, residual r_i = b_i + a_i . x. Borrowed for one call.
+struct LinearModelView {
+  int unknowns = 0;                    // n, 1..RAVE_MAX_UNKNOWNS
+  BorrowedArray<double> rows;          // count x n, row-major
+  BorrowedArray<double> measurements;  // count values
+};
+
+// The capabilities a descriptor announces (0 for a 1.0 descriptor, whose struct_size does not
+// cover the field).
+rave_capabilities descriptor_capabilities(const rave_plugin_descriptor& descriptor);
+
 // The inputs of one reject call. The scan is borrowed for the call.
-// NEXT (ABI 1.1): per-detection noise scale (sigma_i), linear-model rows (a_i, b_i) beside the
-// detections, the number of hypotheses wanted.
 struct RejectRequest {
   const Scan* scan = nullptr;            // required
   int dimensions = 3;                    // 2 or 3, passed on as is (a plugin refuses anything else)
@@ -88,11 +123,28 @@ struct RejectRequest {
   // The capacity announced for the mask; default the detection count. Smaller only to test that
   // a plugin refuses it (the conformance suite).
   std::optional<uint32_t> mask_capacity;
+  // ABI 1.1. A model goes only to a plugin with RAVE_CAPABILITY_LINEAR_MODEL (else PluginError);
+  // with a model, the prior is `prior_solution` (n values) and `prior` is not used.
+  const LinearModelView* model = nullptr;
+  std::optional<Solution> prior_solution;
+  BorrowedArray<double> row_scale;  // one s_i > 0 per detection, or empty
+  // Up to this many modes are asked for (0: none, only the 1.0 fields); with `hypothesis_masks`
+  // each mode's inlier mask too. A plugin without RAVE_CAPABILITY_HYPOTHESES gives one.
+  uint32_t max_hypotheses = 0;
+  bool hypothesis_masks = false;
+};
+
+// One mode of a rejector's consensus, best first in RejectResult::hypotheses.
+struct Hypothesis {
+  uint32_t inliers = 0;
+  Solution solution;               // 3 values (the velocity) without a model, else n
+  SolutionCovariance covariance;   // as solution; all NaN when the plugin gave none
+  double score = NAN;              // the plugin's units (as rave_rejector_stats.score)
+  double log_likelihood = NAN;     // comparable between the modes of one call; NaN: unknown
+  BorrowedArray<uint8_t> mask;     // into RejectResult's buffers; empty when not asked for
 };
 
 // What one reject call gave. Reused across calls, its buffers keep their capacity.
-// NEXT (ABI 1.1): a vector of hypotheses (velocity, covariance, score, inlier count, mask), the
-// first of which is the fields below.
 struct RejectResult {
   rave_status status = RAVE_STATUS_INTERNAL_ERROR;
   std::string error;  // last_error when status is not OK
@@ -102,33 +154,30 @@ struct RejectResult {
   std::vector<uint8_t> mask;
   bool wrote_past_mask = false;  // the plugin wrote behind mask_capacity (into the guard byte)
   rave_rejector_stats stats{};
+  // ABI 1.1. With a model: the best mode's n values (else empty).
+  Solution solution;
+  // When the request asked for hypotheses (max_hypotheses > 0): at least one when ok(), the
+  // first being the fields above (for a 1.0 plugin, or one that wrote none, it is made from
+  // them: covariance and log-likelihood NaN).
+  std::vector<Hypothesis> hypotheses;
+  bool wrote_too_many_hypotheses = false;  // hypothesis_count > the capacity given
+  std::vector<rave_hypothesis> hypothesis_buffer;  // what the plugin wrote (capacity entries)
+  std::vector<uint8_t> hypothesis_mask_buffer;     // capacity x count flags (+ a guard byte)
   bool ok() const { return status == RAVE_STATUS_OK; }
 };
 
-// A borrowed array: pointer and length, for one call. Not std::span because rave_ros_node
-// includes this header from C++17 (the ROS 1 message headers do not compile as C++20).
-template <class T>
-class BorrowedArray {
- public:
-  BorrowedArray() = default;
-  BorrowedArray(const std::vector<T>& values) : data_(values.data()), size_(values.size()) {}
-  const T* data() const { return data_; }
-  std::size_t size() const { return size_; }
-  bool empty() const { return size_ == 0; }
-
- private:
-  const T* data_ = nullptr;
-  std::size_t size_ = 0;
-};
-
 // The inputs of one solve call, borrowed for the call.
-// NEXT (ABI 1.1): per-detection noise scale (sigma_i), linear-model rows.
 struct SolveRequest {
   const Scan* scan = nullptr;          // required
   int dimensions = 3;                  // 2 or 3, passed on as is
   BorrowedArray<uint8_t> inlier_mask;  // one flag per detection, or empty: every detection
   BorrowedArray<double> weights;       // one weight per detection, or empty: the solver's own
   Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
+  // ABI 1.1, as in RejectRequest: a model only for LINEAR_MODEL plugins; then the start is
+  // `initial_solution` (n values; zero when empty).
+  const LinearModelView* model = nullptr;
+  Solution initial_solution;
+  BorrowedArray<double> row_scale;  // one s_i > 0 per detection, or empty
 };
 
 struct SolveResult {
@@ -137,6 +186,9 @@ struct SolveResult {
   Eigen::Vector3d velocity = Eigen::Vector3d::Constant(NAN);
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(NAN);  // as the plugin wrote it
   rave_solver_stats stats{};
+  // ABI 1.1, with a model only (else empty): the n values and their n x n covariance.
+  Solution solution;
+  SolutionCovariance solution_covariance;
   bool ok() const { return status == RAVE_STATUS_OK; }
 };
 
@@ -164,16 +216,20 @@ class PluginInstance {
   const rave_plugin_descriptor& descriptor() const { return *descriptor_; }
   std::string id() const { return descriptor_->id; }
   rave_plugin_kind kind() const { return descriptor_->kind; }
+  rave_capabilities capabilities() const { return descriptor_capabilities(*descriptor_); }
+  bool has_capability(rave_capabilities bits) const { return (capabilities() & bits) == bits; }
   // The instance's message for its last failed call ("" when none).
   std::string last_error() const;
 
   // One reject call (a rejector instance only). `result` keeps its buffers across calls, so the
   // pipeline's steady state allocates nothing. Throws std::invalid_argument for a host bug (no
-  // scan, not a rejector).
+  // scan, not a rejector, a model or row scales of the wrong length) and PluginError for a
+  // model given to a plugin without RAVE_CAPABILITY_LINEAR_MODEL.
   void reject(const RejectRequest& request, RejectResult& result);
   RejectResult reject(const RejectRequest& request);
   // One solve call (a solver instance only); throws std::invalid_argument for a host bug (no
-  // scan, not a solver, a mask or weights of the wrong length).
+  // scan, not a solver, a mask, weights, model or row scales of the wrong length) and
+  // PluginError for a model given to a plugin without RAVE_CAPABILITY_LINEAR_MODEL.
   void solve(const SolveRequest& request, SolveResult& result);
   SolveResult solve(const SolveRequest& request);
 
@@ -181,6 +237,9 @@ class PluginInstance {
   friend CreateResult try_create(const rave_plugin_descriptor&, const rave_config*);
   PluginInstance(const rave_plugin_descriptor& descriptor, rave_plugin_instance* adopted) noexcept
       : descriptor_(&descriptor), instance_(adopted) {}
+  // The checks and the refusal shared by reject and solve for the 1.1 inputs.
+  void check_model_inputs(const LinearModelView* model, const BorrowedArray<double>& row_scale,
+                          std::size_t count, const char* call) const;
 
   const rave_plugin_descriptor* descriptor_ = nullptr;
   rave_plugin_instance* instance_ = nullptr;
