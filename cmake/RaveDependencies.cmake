@@ -19,6 +19,9 @@ rave_require(HDF5_FOUND libhdf5-dev "HDF5 (the C library, for RadarScenes)")
 find_package(nlohmann_json 3 QUIET)
 rave_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann::json (>= 3, for nuScenes and RadarScenes JSON)")
 
+find_package(Boost 1.74 QUIET CONFIG)
+rave_require(Boost_FOUND libboost-dev "Boost (>= 1.74; Boost.Math, header-only, for the experiment statistics)")
+
 find_package(Ceres QUIET)
 rave_require(Ceres_FOUND libceres-dev "Ceres Solver")
 

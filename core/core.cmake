@@ -52,6 +52,7 @@ add_library(rave_core STATIC
   src/experiment/runner.cpp
   src/experiment/schema.cpp
   src/eval/oracle.cpp
+  src/eval/statistics.cpp
   src/eval/trajectory.cpp
   src/io/atomic_file.cpp
   src/io/bin_source.cpp
@@ -91,6 +92,9 @@ target_compile_options(rave_core PRIVATE -fopenmp-simd)
 # The data set readers: RadarScenes' HDF5 through the HDF5 C library, nuScenes' JSON tables
 # through nlohmann::json (header-only, private: no JSON type crosses rave's headers).
 target_link_libraries(rave_core PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json)
+# Student's t quantiles of the experiment statistics (src/eval/statistics.cpp): Boost.Math,
+# header-only and private (no Boost type crosses rave's headers).
+target_link_libraries(rave_core PRIVATE Boost::headers)
 
 # The ROS 1 bag reader (optional). The ROS message headers do not compile as C++20
 # (cmake/FindRosbag.cmake), so the reader is a C++17 library of its own.

@@ -8,6 +8,8 @@ packages=(
   cmake g++ make pkg-config
   # core and plugins
   libeigen3-dev libtomlplusplus-dev libceres-dev libnlopt-cxx-dev
+  # Student's t quantiles of rave experiment's statistics (Boost.Math, header-only)
+  libboost-dev
   # data set readers (RadarScenes HDF5, nuScenes JSON)
   libhdf5-dev nlohmann-json3-dev
   # tests and benchmarks

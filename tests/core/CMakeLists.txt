@@ -14,6 +14,7 @@ rave_add_test(config_test SOURCES config_test.cpp LIBRARIES rave::core)
 rave_add_test(toml_table_test SOURCES toml_table_test.cpp LIBRARIES rave::core)
 rave_add_test(stages_test SOURCES stages_test.cpp LIBRARIES rave::core)
 rave_add_test(eval_test SOURCES eval_test.cpp LIBRARIES rave::core)
+rave_add_test(statistics_test SOURCES statistics_test.cpp LIBRARIES rave::core)
 
 set(core_plugins rave_plugin_ransac rave_plugin_ls rave_plugin_none)
 rave_add_test(loader_test SOURCES loader_test.cpp LIBRARIES rave::core)
