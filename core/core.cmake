@@ -51,6 +51,8 @@ add_library(rave_core STATIC
   src/experiment/run_sequence.cpp
   src/experiment/runner.cpp
   src/experiment/schema.cpp
+  src/experiment/statistics.cpp
+  src/experiment/sweep.cpp
   src/eval/oracle.cpp
   src/eval/statistics.cpp
   src/eval/trajectory.cpp

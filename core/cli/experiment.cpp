@@ -64,6 +64,10 @@ constexpr const char* kUsage =
     "  [[sequence]]  name = \"radar3\", path = \"...\" (a .csv, folder, .bag, .bin or\n"
     "                synthetic:NAME), optional truth, topic, fields, truth_topic,\n"
     "                radar_translation = [x, y, z], radar_rpy_deg = [roll, pitch, yaw]\n"
+    "  [[sweep]]     name, config, mode = \"grid\"|\"zip\", [sweep.values] key = [values...]:\n"
+    "                one pipeline per combination (docs/experiments.md)\n"
+    "  seeds = N, baseline, catastrophic_bound ([experiment]; seeds also per pipeline): runs\n"
+    "                per seed, intervals and the baseline comparison (statistics.csv)\n"
     "  [[table]]     name, title, pipelines = [...], sequences = [...] (default: all)\n"
     "  [plots]       pipelines = [...] drawn against the truth over time\n";
 
@@ -171,7 +175,7 @@ int run_experiment(int argc, char** argv) {
   PluginRegistry registry;
   ex::load_plugins(experiment, registry);
   // Fail on a bad pipeline before loading any data.
-  for (const ex::PipelineSpec& p : experiment.pipelines) Pipeline check(p.config, registry);
+  ex::check_pipelines(experiment, registry);
   const auto loaded = load_sequences(experiment, threads, o.out_dir);
 
   const bool tty = isatty(fileno(stderr)) != 0;

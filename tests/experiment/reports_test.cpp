@@ -73,3 +73,75 @@ TEST(Reports, MarkdownBoldsTheBestPerAxisAndSaysNaForMissing) {
   const std::string no_truth = ex::results_markdown({e, cells, {true}, 1.0, 2});
   EXPECT_THAT(no_truth, HasSubstr("| B | n/a |\n"));
 }
+
+namespace {
+
+// Two pipelines x one sequence, two seeds each, compared with pipeline 0 (the baseline); per
+// scan |e| of 200 scans: the baseline 0.10 +- 0.02, pipeline 1 about half of it.
+struct SeededCase {
+  ex::Experiment experiment = two_by_one();
+  std::vector<ex::CellResult> cells;
+
+  SeededCase() {
+    experiment.seeded = experiment.statistics = true;
+    experiment.pipelines[0].seeds = experiment.pipelines[1].seeds = 2;
+    experiment.pipelines[1].sweep_values = {{"rejector.inlier_threshold", "0.1"}};
+    experiment.sweep_keys = {"rejector.inlier_threshold"};
+    experiment.tables[0].baseline = 0;
+    for (std::size_t p = 0; p < 2; ++p) {
+      for (std::size_t seed = 0; seed < 2; ++seed) {
+        ex::CellResult r = cell(p, 0.1, 0.2);
+        r.cell.seed_index = seed;
+        r.cell.seed = 100 + seed;
+        for (int k = 0; k < 200; ++k) {
+          const double base = 0.1 + 0.02 * std::sin(0.3 * k + static_cast<double>(seed));
+          r.error_norms.push_back(p == 0 ? base : 0.5 * base);
+        }
+        r.error_norms[5] = p == 0 ? 0.5 : NAN;  // one catastrophic scan of the baseline
+        cells.push_back(r);
+      }
+    }
+  }
+};
+
+}  // namespace
+
+TEST(Reports, SeedsAndSweepsAddColumnsOnlyWhenUsed) {
+  const SeededCase c;
+  const std::string csv = ex::results_csv({c.experiment, c.cells, {true}, 1.0, 2});
+  EXPECT_THAT(csv, HasSubstr(",estimates,seed_index,seed,rejector.inlier_threshold,"
+                             "error_norm_rmse,catastrophic_rate\n"));
+  EXPECT_THAT(csv, HasSubstr("estimates/x.csv,1,101,,"));  // the baseline sweeps nothing
+  EXPECT_THAT(csv, HasSubstr("estimates/x.csv,0,100,0.1,"));
+  // Catastrophic: 1 of 200 scans above 0.3 m/s for the baseline.
+  EXPECT_THAT(csv, HasSubstr(",0.005000\n"));
+  const std::string json = ex::results_json({c.experiment, c.cells, {true}, 1.0, 2});
+  EXPECT_THAT(json, HasSubstr("\"seed_index\": 1, \"seed\": 101"));
+  EXPECT_THAT(json, HasSubstr("\"sweep\": {\"rejector.inlier_threshold\": \"0.1\"}"));
+}
+
+TEST(Reports, StatisticsMarkASignificantlyBetterPipeline) {
+  const SeededCase c;
+  const std::string md = ex::results_markdown({c.experiment, c.cells, {true}, 1.0, 2});
+  EXPECT_THAT(md, HasSubstr("### Title: intervals"));
+  EXPECT_THAT(md, HasSubstr("lower / higher than the baseline A"));
+  EXPECT_THAT(md, HasSubstr("] ▼ |"));       // B's RMSE is about half the baseline's
+  EXPECT_THAT(md, HasSubstr("| A | baseline |"));
+  EXPECT_THAT(md, HasSubstr("| A | 0.50 |\n| B | 0.00 |\n"));  // catastrophic rates [%]
+  EXPECT_THAT(md, HasSubstr("| s (seed 1) |"));
+  const std::string stats = ex::results_statistics_csv({c.experiment, c.cells, {true}, 1.0, 2});
+  EXPECT_THAT(stats, HasSubstr("table,pipeline,sequence,rejector.inlier_threshold,seeds,"));
+  EXPECT_THAT(stats, HasSubstr("\nt,a,s,,2,"));
+  EXPECT_THAT(stats, HasSubstr(",baseline,,,,,,,\n"));
+  EXPECT_THAT(stats, HasSubstr("\nt,b,s,0.1,2,"));
+  EXPECT_THAT(stats, HasSubstr(",a,199,"));  // scan 5 is not scored by B
+  EXPECT_THAT(stats, HasSubstr(",-1\n"));    // significantly lower
+}
+
+TEST(Reports, TheMainTableShowsTheMeanOverSeeds) {
+  SeededCase c;
+  c.cells[0].score.errors.rmse = {0.1, 0.4, NAN};
+  c.cells[1].score.errors.rmse = {0.3, 0.2, NAN};
+  const std::string md = ex::results_markdown({c.experiment, c.cells, {true}, 1.0, 2});
+  EXPECT_THAT(md, HasSubstr("| A | 0.200 / 0.300 |"));
+}

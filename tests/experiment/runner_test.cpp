@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -90,4 +91,54 @@ TEST(Runner, ParallelForRunsEveryItemAndRethrowsTheFirstFailure) {
 
 TEST(Runner, MissingSequenceFileIsAnInputError) {
   EXPECT_THROW(ex::load_sequence({"gone", "/nonexistent/scans.csv", {}}), rave::InputError);
+}
+
+TEST(Runner, SeededCellsRunEachSeedWithItsDerivedSeed) {
+  const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+  const ex::Experiment e = ex::parse_experiment(
+      "[experiment]\nseeds = 2\nseed = 5\n"
+      "[[pipeline]]\nname = \"ransac\"\nconfig = \"" + config + "\"\n"
+      "[[pipeline]]\nname = \"once\"\nconfig = \"" + config + "\"\nseeds = 1\n"
+      "[[sequence]]\nname = \"s\"\npath = \"synthetic:vehicle_urban_3d:scans=20\"\n",
+      "/x/exp.toml", ex::Sequences::required);
+  const auto cells = ex::cells_of(e);
+  ASSERT_EQ(cells.size(), 3u);
+  EXPECT_EQ(cells[1].seed_index, 1u);
+  EXPECT_EQ(cells[1].seed, ex::run_seed(e, 1));
+  EXPECT_EQ(cells[2].pipeline, 1u);
+  EXPECT_EQ(ex::estimates_file_of(e, cells[1]), "estimates/ransac__s__seed1.csv");
+  rave::PluginRegistry registry;
+  ex::load_plugins(e, registry);
+  const ex::LoadedSequence sequence = ex::load_sequence(e.sequences[0]);
+  EXPECT_EQ(sequence.oracle.size(), 20u);  // synthetic scans carry labels: an oracle
+  const ex::CellResult first = ex::run_cell(cells[0], {e, sequence, registry});
+  const ex::CellResult second = ex::run_cell(cells[1], {e, sequence, registry});
+  EXPECT_NE(without_runtime(first.estimates_csv), without_runtime(second.estimates_csv));
+  ASSERT_EQ(first.error_norms.size(), 20u);
+  EXPECT_TRUE(std::isfinite(first.oracle_catastrophic_rate));
+  // The same cell twice gives the same bits.
+  const ex::CellResult again = ex::run_cell(cells[0], {e, sequence, registry});
+  EXPECT_EQ(without_runtime(first.estimates_csv), without_runtime(again.estimates_csv));
+}
+
+TEST(Runner, ASweptPluginOptionThePluginRefusesNamesTheSweep) {
+  const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+  const ex::Experiment e = ex::parse_experiment(
+      "[[sweep]]\nname = \"r\"\nconfig = \"" + config + "\"\n"
+      "values = { \"rejector.inlier_threshold\" = [0.1, -1] }\n"
+      "[[sequence]]\nname = \"s\"\npath = \"synthetic:vehicle_urban_3d:scans=20\"\n",
+      "/x/exp.toml", ex::Sequences::required);
+  rave::PluginRegistry registry;
+  ex::load_plugins(e, registry);
+  try {
+    ex::check_pipelines(e, registry);
+    FAIL() << "expected the ransac plugin to refuse inlier_threshold = -1";
+  } catch (const rave::InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("/x/exp.toml:4: [[sweep]] 1: pipeline 'r[inlier_threshold=-1]': "),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("inlier_threshold"), std::string::npos) << message;
+    EXPECT_EQ(message.find(":0:"), std::string::npos) << message;
+  }
 }

@@ -147,3 +147,146 @@ TEST(Schema, APatternNeedingADataRootWithoutOneNamesTheKey) {
   EXPECT_THAT(message, HasSubstr("pattern"));
   EXPECT_THAT(message, HasSubstr("data root"));
 }
+
+namespace {
+
+const std::string kSweep = kExperiment +
+                           "[[sweep]]\nname = \"r\"\nconfig = \"" + kConfig +
+                           "\"\nseeds = 2\n"
+                           "[sweep.values]\n"
+                           "rejector.inlier_threshold = [0.1, 0.2]\n"
+                           "filter.window = [3, 4, 5]\n";
+
+const rave::PluginOption* option(const ex::PipelineSpec& p, const std::string& key) {
+  for (const auto& o : p.config.pipeline.rejector.options) {
+    if (o.key == key) return &o;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(Schema, ASweepGridMakesOnePipelinePerCombinationInTheFilesOrder) {
+  const ex::Experiment e = ex::parse_experiment(kSweep, "/x/exp.toml", ex::Sequences::required);
+  ASSERT_EQ(e.pipelines.size(), 2u + 6u);
+  EXPECT_EQ(e.pipelines[2].name, "r[inlier_threshold=0.1,window=3]");
+  EXPECT_EQ(e.pipelines[3].name, "r[inlier_threshold=0.1,window=4]");  // the last key fastest
+  EXPECT_EQ(e.pipelines[7].name, "r[inlier_threshold=0.2,window=5]");
+  EXPECT_EQ(e.pipelines[7].label, "r [inlier_threshold=0.2, window=5]");
+  EXPECT_EQ(e.pipelines[7].config.pipeline.filter.window, 5);
+  ASSERT_NE(option(e.pipelines[7], "inlier_threshold"), nullptr);
+  EXPECT_DOUBLE_EQ(option(e.pipelines[7], "inlier_threshold")->double_value, 0.2);
+  EXPECT_EQ(e.pipelines[7].sweep, "r");
+  EXPECT_EQ(e.pipelines[7].sweep_values,
+            (std::vector<ex::SweepValue>{{"rejector.inlier_threshold", "0.2"},
+                                         {"filter.window", "5"}}));
+  EXPECT_EQ(e.sweep_keys,
+            (std::vector<std::string>{"rejector.inlier_threshold", "filter.window"}));
+  // A sweep's seeds make the experiment seeded; the others run once.
+  EXPECT_TRUE(e.seeded);
+  EXPECT_TRUE(e.statistics);
+  EXPECT_EQ(e.pipelines[0].seeds, 1);
+  EXPECT_EQ(e.pipelines[2].seeds, 2);
+  EXPECT_EQ(e.tables[0].pipelines.size(), 8u);
+}
+
+TEST(Schema, ATableNamesASweepForAllOfItsPipelines) {
+  const ex::Experiment e = ex::parse_experiment(
+      kSweep + "[[table]]\nname = \"t\"\npipelines = [\"a\", \"r\"]\nbaseline = \"a\"\n",
+      "/x/exp.toml", ex::Sequences::required);
+  EXPECT_EQ(e.tables[0].pipelines, (std::vector<std::size_t>{0, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(e.tables[0].baseline, 0u);
+}
+
+TEST(Schema, AZipSweepPairsTheValues) {
+  const std::string text = kExperiment + "[[sweep]]\nname = \"z\"\nconfig = \"" + kConfig +
+                           "\"\nmode = \"zip\"\n"
+                           "values = { \"rejector.min_iterations\" = [5, 50], "
+                           "\"rejector.max_iterations\" = [10, 100] }\n";
+  const ex::Experiment e = ex::parse_experiment(text, "/x/exp.toml", ex::Sequences::required);
+  ASSERT_EQ(e.pipelines.size(), 4u);
+  EXPECT_EQ(e.pipelines[2].name, "z[min_iterations=5,max_iterations=10]");
+  EXPECT_EQ(e.pipelines[3].name, "z[min_iterations=50,max_iterations=100]");
+  EXPECT_FALSE(e.seeded);
+  EXPECT_TRUE(e.statistics);
+}
+
+TEST(Schema, AKeyWithOneValueIsSetButLeftOutOfTheNames) {
+  const std::string text = kExperiment + "[[sweep]]\nname = \"f\"\nconfig = \"" + kConfig +
+                           "\"\n[sweep.values]\nrejector.adaptive = [false]\n"
+                           "rejector.max_iterations = [10, 100]\n";
+  const ex::Experiment e = ex::parse_experiment(text, "/x/exp.toml", ex::Sequences::required);
+  ASSERT_EQ(e.pipelines.size(), 4u);
+  EXPECT_EQ(e.pipelines[2].name, "f[max_iterations=10]");
+  EXPECT_EQ(e.pipelines[2].sweep_values.front(), (ex::SweepValue{"rejector.adaptive", "false"}));
+}
+
+TEST(Schema, BadSweepKeysAndValuesNameTheLineAndKey) {
+  const std::string head =
+      kExperiment + "[[sweep]]\nname = \"r\"\nconfig = \"" + kConfig + "\"\n[sweep.values]\n";
+  // kExperiment has 18 lines; the values start at line 23.
+  EXPECT_THAT(error_of(head + "rejectr.inlier_threshold = [0.1]\n"),
+              HasSubstr("exp.toml:23: [[sweep]] 1: key 'values.rejectr.inlier_threshold': "
+                        "expected a config key TABLE.KEY"));
+  EXPECT_THAT(error_of(head + "filter.window = [3, 0]\n"),
+              HasSubstr("exp.toml:23: [[sweep]] 1: key 'values.filter.window' = 0: "));
+  EXPECT_THAT(error_of(head + "filter.window = [3, 0]\n"),
+              HasSubstr("key 'filter.window': expected an integer from 1 to 1000, found the "
+                        "integer 0"));
+  EXPECT_THAT(error_of(head + "filter.windw = [3]\n"),
+              HasSubstr("exp.toml:23: [[sweep]] 1: key 'values.filter.windw' = 3: "));
+  EXPECT_THAT(error_of(head + "filter.window = 3\n"),
+              HasSubstr("key 'values.filter.window': expected a non-empty list of values"));
+  EXPECT_THAT(error_of(head + "filter.window = [[3]]\n"),
+              HasSubstr("expected a boolean, number or string"));
+  EXPECT_THAT(error_of(kExperiment + "[[sweep]]\nname = \"r\"\nconfig = \"" + kConfig +
+                       "\"\nmode = \"cross\"\nvalues = { \"filter.window\" = [3] }\n"),
+              HasSubstr("key 'mode': expected \"grid\" or \"zip\", found the string \"cross\""));
+  EXPECT_THAT(error_of(kExperiment + "[[sweep]]\nname = \"r\"\nconfig = \"" + kConfig +
+                       "\"\nmode = \"zip\"\n"
+                       "values = { \"filter.window\" = [3], "
+                       "\"rejector.max_iterations\" = [1, 2] }\n"),
+              HasSubstr("expected 1 values, as many as 'filter.window' (mode = \"zip\"), found 2"));
+  EXPECT_THAT(error_of(kExperiment + "[[sweep]]\nname = \"a\"\nconfig = \"" + kConfig +
+                       "\"\nvalues = { \"filter.window\" = [3] }\n"),
+              HasSubstr("[[sweep]] 1: key 'name': expected a unique name, found 'a' twice"));
+  EXPECT_THAT(error_of(kExperiment + "[[sweep]]\nname = \"r\"\nconfig = \"" + kConfig + "\"\n"),
+              HasSubstr("[[sweep]] 1: key 'values': expected a table of config keys"));
+}
+
+TEST(Schema, SeedsAreDerivedFromTheExperimentSeedAndTheBaselineIsNamed) {
+  std::string pipelines = kExperiment.substr(kExperiment.find("[[pipeline]]"));
+  pipelines.replace(pipelines.find("filter = false\n"), 15, "filter = false\nseeds = 1\n");
+  const ex::Experiment e = ex::parse_experiment(
+      "[experiment]\nseeds = 3\nseed = 7\nbaseline = \"a\"\ncatastrophic_bound = 0.5\n" +
+          pipelines,
+      "/x/exp.toml", ex::Sequences::required);
+  EXPECT_TRUE(e.seeded);
+  EXPECT_EQ(e.seed, 7u);
+  EXPECT_EQ(e.pipelines[0].seeds, 3);
+  EXPECT_EQ(e.pipelines[1].seeds, 1);  // declared deterministic: run once
+  EXPECT_DOUBLE_EQ(e.catastrophic_bound, 0.5);
+  EXPECT_EQ(e.tables[0].baseline, 0u);
+  EXPECT_NE(ex::run_seed(e, 0), ex::run_seed(e, 1));
+  ex::Experiment other = e;
+  other.seed = 8;
+  EXPECT_NE(ex::run_seed(e, 0), ex::run_seed(other, 0));
+  EXPECT_THAT(error_of("[experiment]\nbaseline = \"c\"\n" +
+                       kExperiment.substr(kExperiment.find("[[pipeline]]"))),
+              HasSubstr("key 'experiment.baseline': expected the name of a pipeline, found 'c'"));
+  EXPECT_THAT(error_of(kExperiment +
+                       "[[table]]\nname = \"t\"\npipelines = [\"a\"]\nbaseline = \"b\"\n"),
+              HasSubstr("[[table]] 1: key 'baseline': expected one of the table's pipelines"));
+  EXPECT_THAT(error_of("[experiment]\nseeds = 0\n" +
+                       kExperiment.substr(kExperiment.find("[[pipeline]]"))),
+              HasSubstr("key 'experiment.seeds': expected an integer from 1 to 10000"));
+}
+
+TEST(Schema, WithoutSeedsSweepsOrBaselineTheRunsAreTodays) {
+  const ex::Experiment e =
+      ex::parse_experiment(kExperiment, "/x/exp.toml", ex::Sequences::required);
+  EXPECT_FALSE(e.seeded);
+  EXPECT_FALSE(e.statistics);
+  EXPECT_TRUE(e.sweep_keys.empty());
+  EXPECT_FALSE(e.tables[0].baseline.has_value());
+}

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "config_document.hpp"
 #include "rave/config/toml_table.hpp"
 #include "rave/error.hpp"
 
@@ -68,7 +69,10 @@ std::vector<std::filesystem::path> read_plugin_path(TomlTable& pipeline,
 }  // namespace
 
 Config parse_config(const std::string& text, const std::filesystem::path& name) {
-  const toml::table document = parse_toml(text, name.string());
+  return config_from_toml(parse_toml(text, name.string()), name);
+}
+
+Config config_from_toml(const toml::table& document, const std::filesystem::path& name) {
   Config config;
   config.file = name;
   PipelineOptions& p = config.pipeline;

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "rave/error.hpp"
+#include "rave/experiment/statistics.hpp"
 #include "rave/io/atomic_file.hpp"
 #include "rave/io/number_format.hpp"
 #include "rave/loader.hpp"
@@ -72,7 +73,67 @@ std::string csv_row(const ReportInput& in, const CellResult& r) {
   text += csv_number(s.speed_rmse, "%.6f") + ',' + csv_number(r.timing.median_us, "%.2f") + ',' +
           csv_number(r.timing.p95_us, "%.2f") + ',' + csv_number(r.timing.mean_us, "%.2f") + ',' +
           csv_number(r.inliers.precision()) + ',' + csv_number(r.inliers.recall()) + ',' +
-          csv_number(r.wall_seconds, "%.3f") + ',' + r.estimates_file + '\n';
+          csv_number(r.wall_seconds, "%.3f") + ',' + r.estimates_file;
+  return text;
+}
+
+bool any_oracle(const ReportInput& in) {
+  return std::any_of(in.cells.begin(), in.cells.end(),
+                     [](const CellResult& r) { return std::isfinite(r.oracle_catastrophic_rate); });
+}
+
+// The value of swept `key` in the cell's pipeline; empty when its pipeline does not sweep it.
+std::string sweep_value(const ReportInput& in, const CellResult& r, const std::string& key) {
+  for (const SweepValue& v : in.experiment.pipelines[r.cell.pipeline].sweep_values) {
+    if (v.key == key) return v.text;
+  }
+  return "";
+}
+
+// The columns only experiments with seeds, sweeps or statistics have, after `estimates`.
+std::string csv_extra_header(const ReportInput& in) {
+  std::string text;
+  if (in.experiment.seeded) text += ",seed_index,seed";
+  for (const std::string& key : in.experiment.sweep_keys) text += "," + key;
+  if (in.experiment.statistics) text += ",error_norm_rmse,catastrophic_rate";
+  if (in.experiment.statistics && any_oracle(in)) text += ",oracle_catastrophic_rate";
+  return text;
+}
+
+std::string csv_extra(const ReportInput& in, const CellResult& r) {
+  std::string text;
+  if (in.experiment.seeded) {
+    text += "," + std::to_string(r.cell.seed_index) + "," +
+            (r.cell.seed ? std::to_string(*r.cell.seed) : "");
+  }
+  for (const std::string& key : in.experiment.sweep_keys) text += "," + sweep_value(in, r, key);
+  if (!in.experiment.statistics) return text;
+  text += "," + csv_number(rmse_of(r.error_norms), "%.6f") + "," +
+          csv_number(share_above(r.error_norms, in.experiment.catastrophic_bound), "%.6f");
+  if (any_oracle(in)) text += "," + csv_number(r.oracle_catastrophic_rate, "%.6f");
+  return text;
+}
+
+// The members only experiments with seeds, sweeps or statistics have.
+std::string json_extra(const ReportInput& in, const CellResult& r) {
+  std::string text;
+  if (in.experiment.seeded) {
+    text += ", \"seed_index\": " + std::to_string(r.cell.seed_index) +
+            ", \"seed\": " + (r.cell.seed ? std::to_string(*r.cell.seed) : "null");
+  }
+  const auto& values = in.experiment.pipelines[r.cell.pipeline].sweep_values;
+  if (!values.empty()) {
+    text += ", \"sweep\": {";
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      text += (i ? ", " : "") + json_string(values[i].key) + ": " + json_string(values[i].text);
+    }
+    text += "}";
+  }
+  if (!in.experiment.statistics) return text;
+  text += ", \"error_norm_rmse\": " + json_number(rmse_of(r.error_norms)) +
+          ", \"catastrophic_rate\": " +
+          json_number(share_above(r.error_norms, in.experiment.catastrophic_bound)) +
+          ", \"oracle_catastrophic_rate\": " + json_number(r.oracle_catastrophic_rate);
   return text;
 }
 
@@ -95,10 +156,27 @@ std::string json_cell(const ReportInput& in, const CellResult& r) {
          ", \"inlier_precision\": " + json_number(r.inliers.precision()) +
          ", \"inlier_recall\": " + json_number(r.inliers.recall()) +
          ", \"wall_s\": " + json_number(r.wall_seconds) +
-         ", \"estimates\": " + json_string(r.estimates_file) + "}";
+         ", \"estimates\": " + json_string(r.estimates_file) + json_extra(in, r) + "}";
 }
 
-using CellIndex = std::map<std::pair<std::size_t, std::size_t>, const CellResult*>;
+// Per (pipeline, sequence) with scored runs: the per-axis RMSE, the mean over its seeds (the one
+// run's own without seeds).
+using CellIndex = std::map<std::pair<std::size_t, std::size_t>, Eigen::Vector3d>;
+
+CellIndex scored_rmse(std::span<const CellResult> cells) {
+  std::map<std::pair<std::size_t, std::size_t>, std::pair<Eigen::Vector3d, int>> sums;
+  for (const CellResult& r : cells) {
+    if (!r.has_truth || r.score.scored == 0) continue;
+    auto& [sum, n] =
+        sums.try_emplace({r.cell.pipeline, r.cell.sequence}, Eigen::Vector3d::Zero(), 0)
+            .first->second;
+    sum += r.score.errors.rmse;
+    ++n;
+  }
+  CellIndex out;
+  for (const auto& [key, sum] : sums) out[key] = sum.first / static_cast<double>(sum.second);
+  return out;
+}
 
 // Per column and axis, the lowest finite RMSE of the table's pipelines.
 std::vector<Eigen::Vector3d> best_per_column(const TableSpec& t, const CellIndex& cells) {
@@ -108,7 +186,7 @@ std::vector<Eigen::Vector3d> best_per_column(const TableSpec& t, const CellIndex
       const auto it = cells.find({p, t.sequences[c]});
       if (it == cells.end()) continue;
       for (int k = 0; k < 3; ++k) {
-        const double v = it->second->score.errors.rmse(k);
+        const double v = it->second(k);
         if (std::isfinite(v)) best[c](k) = std::min(best[c](k), v);
       }
     }
@@ -117,10 +195,10 @@ std::vector<Eigen::Vector3d> best_per_column(const TableSpec& t, const CellIndex
 }
 
 // "0.012 / **0.010** / 0.020": the observable axes, the column's best in bold.
-std::string rmse_cell(const CellResult& r, const Eigen::Vector3d& best) {
+std::string rmse_cell(const Eigen::Vector3d& rmse, const Eigen::Vector3d& best) {
   std::string cell;
   for (int k = 0; k < 3; ++k) {
-    const double v = r.score.errors.rmse(k);
+    const double v = rmse(k);
     if (!std::isfinite(v)) continue;
     const std::string text = text_number(v, "%.3f");
     const bool is_best = text == text_number(best(k), "%.3f");
@@ -140,8 +218,7 @@ std::string markdown_table(const ReportInput& in, const TableSpec& t, const Cell
     md += "| " + in.experiment.pipelines[p].label + " |";
     for (std::size_t c = 0; c < t.sequences.size(); ++c) {
       const auto it = cells.find({p, t.sequences[c]});
-      const bool scored = it != cells.end() && it->second->has_truth && it->second->score.scored;
-      md += " " + (scored ? rmse_cell(*it->second, best[c]) : "n/a") + " |";
+      md += " " + (it != cells.end() ? rmse_cell(it->second, best[c]) : "n/a") + " |";
     }
     md += "\n";
   }
@@ -156,22 +233,145 @@ std::string markdown_cell_row(const ReportInput& in, const CellResult& r) {
       mae += (mae.empty() ? "" : " / ") + text_number(s.errors.mae(k), "%.3f");
     }
   }
+  const std::string seed =
+      in.experiment.seeded ? " (seed " + std::to_string(r.cell.seed_index) + ")" : "";
   return "| " + in.experiment.pipelines[r.cell.pipeline].label + " | " + sequence_name(in, r) +
-         " | " + std::to_string(r.scans) + " | " +
+         seed + " | " + std::to_string(r.scans) + " | " +
          (r.has_truth ? text_number(s.coverage, "%.3f") : "n/a") + " | " +
          (mae.empty() ? "n/a" : mae) + " | " + text_number(r.timing.median_us, "%.1f") + " | " +
          text_number(r.timing.p95_us, "%.1f") + " | " + text_number(r.inliers.precision(), "%.3f") +
          " | " + text_number(r.inliers.recall(), "%.3f") + " |\n";
 }
 
+// ▼ / ▲: RMSE significantly lower / higher than the baseline's (paired block bootstrap, 5 %).
+std::string significance_mark(const GroupStatistics& g) {
+  if (!g.versus_baseline) return "";
+  const int sign = g.versus_baseline->significance();
+  return sign < 0 ? " ▼" : sign > 0 ? " ▲" : "";
+}
+
+std::string rmse_statistics_cell(const GroupStatistics& g) {
+  return text_number(g.rmse.mean, "%.4f") + " ±" + text_number(g.rmse.half_width, "%.4f") +
+         " [" + text_number(g.bootstrap.low, "%.4f") + ", " +
+         text_number(g.bootstrap.high, "%.4f") + "]" + significance_mark(g);
+}
+
+std::string baseline_cell(const GroupStatistics& g) {
+  if (!g.versus_baseline) return "baseline";
+  const BaselineComparison& c = *g.versus_baseline;
+  return text_number(c.rmse_difference, "%+.4f") + " [" +
+         text_number(c.difference_interval.low, "%+.4f") + ", " +
+         text_number(c.difference_interval.high, "%+.4f") + "] p " +
+         text_number(c.wilcoxon.p_value, "%.2g") + significance_mark(g);
+}
+
+std::string catastrophic_cell(const GroupStatistics& g, bool oracle) {
+  std::string text = text_number(100.0 * g.catastrophic_rate, "%.2f");
+  if (oracle) text += " / " + text_number(100.0 * g.oracle_catastrophic_rate, "%.2f");
+  return text;
+}
+
+// One pipeline x sequence grid of the table's statistics, `cell` formatting each.
+template <class Format>
+std::string statistics_grid(const ReportInput& in, const TableSpec& t,
+                            const std::vector<GroupStatistics>& stats, Format cell) {
+  std::string md = "| pipeline |";
+  for (std::size_t s : t.sequences) md += " " + in.experiment.sequences[s].name + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < t.sequences.size(); ++i) md += "---|";
+  md += "\n";
+  for (std::size_t p : t.pipelines) {
+    md += "| " + in.experiment.pipelines[p].label + " |";
+    for (std::size_t s : t.sequences) {
+      const auto it = std::find_if(stats.begin(), stats.end(), [&](const GroupStatistics& g) {
+        return g.pipeline == p && g.sequence == s;
+      });
+      md += " " + (it != stats.end() ? cell(*it) : std::string("n/a")) + " |";
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+std::string markdown_statistics(const ReportInput& in, const TableSpec& t) {
+  const std::vector<GroupStatistics> stats = table_statistics(in.experiment, t, in.cells);
+  const std::string bound = text_number(in.experiment.catastrophic_bound, "%g");
+  std::string md =
+      "\n### " + t.title + ": intervals\n\nRMSE of the error norm |e| [m/s]: mean over seeds "
+      "±95 % t half-width over seeds (0: run once), [95 % moving-block bootstrap over scans]";
+  if (t.baseline) {
+    md += "; ▼ / ▲: significantly lower / higher than the baseline " +
+          in.experiment.pipelines[*t.baseline].label + " (paired block bootstrap, 5 %)";
+  }
+  md += ".\n\n" + statistics_grid(in, t, stats, rmse_statistics_cell);
+  if (t.baseline) {
+    md += "\nRMSE |e| minus the baseline's on the scans both score [m/s], [95 % paired "
+          "block bootstrap], p of Wilcoxon's signed-rank test on the per-scan |e|:\n\n" +
+          statistics_grid(in, t, stats, baseline_cell);
+  }
+  const bool oracle = std::any_of(stats.begin(), stats.end(), [](const GroupStatistics& g) {
+    return std::isfinite(g.oracle_catastrophic_rate);
+  });
+  md += "\nCatastrophic rate [%]: scans with |e| > " + bound + " m/s" +
+        (oracle ? " / with |e| > 0.3 m/s and > 5x the oracle's |e| (issue 10)" : "") +
+        ", mean over seeds:\n\n" +
+        statistics_grid(in, t, stats, [&](const GroupStatistics& g) {
+          return catastrophic_cell(g, oracle && std::isfinite(g.oracle_catastrophic_rate));
+        });
+  return md;
+}
+
+std::string statistics_row(const ReportInput& in, const TableSpec& t, const GroupStatistics& g) {
+  const Experiment& ex = in.experiment;
+  std::string text =
+      t.name + ',' + ex.pipelines[g.pipeline].name + ',' + ex.sequences[g.sequence].name;
+  for (const std::string& key : ex.sweep_keys) {
+    std::string value;
+    for (const SweepValue& v : ex.pipelines[g.pipeline].sweep_values) {
+      if (v.key == key) value = v.text;
+    }
+    text += ',' + value;
+  }
+  text += ',' + std::to_string(g.seeds) + ',' + csv_number(g.rmse.mean, "%.6f") + ',' +
+          csv_number(g.rmse.low(), "%.6f") + ',' + csv_number(g.rmse.high(), "%.6f") + ',' +
+          csv_number(g.bootstrap.low, "%.6f") + ',' + csv_number(g.bootstrap.high, "%.6f") + ',' +
+          std::to_string(g.bootstrap.block_length) + ',' +
+          csv_number(g.catastrophic_rate, "%.6f") + ',' +
+          csv_number(g.oracle_catastrophic_rate, "%.6f") + ',';
+  if (!g.versus_baseline) return text + (t.baseline ? "baseline" : "") + ",,,,,,,\n";
+  const BaselineComparison& c = *g.versus_baseline;
+  return text + ex.pipelines[c.baseline].name + ',' + std::to_string(c.paired_scans) + ',' +
+         csv_number(c.rmse_difference, "%.6f") + ',' +
+         csv_number(c.difference_interval.low, "%.6f") + ',' +
+         csv_number(c.difference_interval.high, "%.6f") + ',' + csv_number(c.wilcoxon.z, "%.4f") +
+         ',' + csv_number(c.wilcoxon.p_value, "%.6g") + ',' + std::to_string(c.significance()) +
+         '\n';
+}
+
 }  // namespace
 
+std::string results_statistics_csv(const ReportInput& in) {
+  std::string text = "table,pipeline,sequence";
+  for (const std::string& key : in.experiment.sweep_keys) text += "," + key;
+  text +=
+      ",seeds,rmse_mean,rmse_t_low,rmse_t_high,rmse_bootstrap_low,rmse_bootstrap_high,"
+      "block_length,catastrophic_rate,oracle_catastrophic_rate,baseline,paired_scans,"
+      "rmse_difference,difference_low,difference_high,wilcoxon_z,wilcoxon_p,significance\n";
+  for (const TableSpec& t : in.experiment.tables) {
+    for (const GroupStatistics& g : table_statistics(in.experiment, t, in.cells)) {
+      text += statistics_row(in, t, g);
+    }
+  }
+  return text;
+}
+
 std::string results_csv(const ReportInput& in) {
-  std::string text =
+  std::string text = std::string() +
       "pipeline,sequence,scans,detections,truth_rows,emitted,ok,zero_velocity,rejected,failed,"
       "scored,coverage,rmse_vx,rmse_vy,rmse_vz,mae_vx,mae_vy,mae_vz,speed_rmse,median_us,p95_us,"
-      "mean_us,inlier_precision,inlier_recall,wall_s,estimates\n";
-  for (const CellResult& r : in.cells) text += csv_row(in, r);
+      "mean_us,inlier_precision,inlier_recall,wall_s,estimates" +
+      csv_extra_header(in) + "\n";
+  for (const CellResult& r : in.cells) text += csv_row(in, r) + csv_extra(in, r) + "\n";
   return text;
 }
 
@@ -202,15 +402,17 @@ std::string results_json(const ReportInput& in) {
 }
 
 std::string results_markdown(const ReportInput& in) {
-  CellIndex cells;
-  for (const CellResult& r : in.cells) cells[{r.cell.pipeline, r.cell.sequence}] = &r;
+  const CellIndex cells = scored_rmse(in.cells);
   std::string md = "# Experiment " + in.experiment.file.filename().string() + "\n\n" +
                    std::to_string(in.cells.size()) + " runs on " + std::to_string(in.threads) +
                    " threads in " + text_number(in.wall_seconds, "%.1f") +
                    " s. RMSE in m/s as vx / vy / vz (vz omitted where the data is 2-D); bold: "
                    "the best of the column for that axis. Errors are over the emitted estimates; "
                    "a pipeline that fails or is filtered out on a scan loses coverage instead.\n";
-  for (const TableSpec& t : in.experiment.tables) md += markdown_table(in, t, cells);
+  for (const TableSpec& t : in.experiment.tables) {
+    md += markdown_table(in, t, cells);
+    if (in.experiment.statistics) md += markdown_statistics(in, t);
+  }
   md +=
       "\n## Per run\n\n"
       "| pipeline | sequence | scans | coverage | MAE vx / vy / vz [m/s] | median [µs] | "
@@ -229,6 +431,9 @@ void write_reports(const std::filesystem::path& dir, const ReportInput& input) {
   write_file(dir / "results.csv", results_csv(input));
   write_file(dir / "results.json", results_json(input));
   write_file(dir / "results.md", results_markdown(input));
+  if (input.experiment.statistics) {
+    write_file(dir / "statistics.csv", results_statistics_csv(input));
+  }
 }
 
 std::filesystem::path find_plot_script(const std::filesystem::path& experiment_file) {

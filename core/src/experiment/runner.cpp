@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "rave/experiment/statistics.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/pipeline/pipeline.hpp"
 
@@ -18,7 +19,14 @@ std::vector<Cell> cells_of(const Experiment& experiment) {
   std::set<Cell> wanted;
   for (const TableSpec& table : experiment.tables) {
     for (std::size_t p : table.pipelines) {
-      for (std::size_t s : table.sequences) wanted.insert({p, s});
+      for (std::size_t s : table.sequences) {
+        for (int i = 0; i < experiment.pipelines[p].seeds; ++i) {
+          const auto index = static_cast<std::size_t>(i);
+          const auto seed = experiment.seeded ? std::optional(run_seed(experiment, index))
+                                              : std::nullopt;
+          wanted.insert({p, s, index, seed});
+        }
+      }
     }
   }
   return {wanted.begin(), wanted.end()};
@@ -33,17 +41,21 @@ LoadedSequence load_sequence(const SequenceSpec& sequence) {
     loaded.has_truth = true;
   }
   loaded.notes = source->notes();
+  loaded.oracle = oracle_estimates(loaded.scans);
   return loaded;
 }
 
 std::string estimates_file_of(const Experiment& experiment, const Cell& cell) {
   return "estimates/" + file_name(experiment.pipelines[cell.pipeline].name) + "__" +
-         file_name(experiment.sequences[cell.sequence].name) + ".csv";
+         file_name(experiment.sequences[cell.sequence].name) +
+         (experiment.seeded ? "__seed" + std::to_string(cell.seed_index) : "") + ".csv";
 }
 
 CellResult run_cell(const Cell& cell, const CellInput& input) {
   const auto start = std::chrono::steady_clock::now();
-  Pipeline pipeline(input.experiment.pipelines[cell.pipeline].config, input.registry);
+  Config config = input.experiment.pipelines[cell.pipeline].config;
+  if (cell.seed) config.pipeline.seed = *cell.seed;
+  Pipeline pipeline(config, input.registry);
   const io::EstimateColumns columns{false};
   CellResult r;
   r.cell = cell;
@@ -60,6 +72,7 @@ CellResult run_cell(const Cell& cell, const CellInput& input) {
   r.timing = summarize_times(run.runtimes_us);
   r.inliers = run.inliers;
   r.estimates_file = estimates_file_of(input.experiment, cell);
+  score_scans(r, run, input.sequence);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

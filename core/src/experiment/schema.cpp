@@ -3,12 +3,17 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <numbers>
 
+#include "../config/config_document.hpp"
 #include "rave/config/toml_table.hpp"
 #include "rave/error.hpp"
 #include "rave/io/sequence_pattern.hpp"
 #include "rave/io/synthetic_source.hpp"
+#include "rave/pipeline/pipeline.hpp"
+#include "rave/sdk/random.hpp"
+#include "sweep.hpp"
 
 namespace rave::experiment {
 
@@ -33,33 +38,66 @@ void require_unique(TomlTable& table, const std::vector<std::string>& names,
   }
 }
 
-// Indices of `wanted` in `names`; a name not there is an error naming the key.
+using Groups = std::map<std::string, std::vector<std::size_t>>;  // a sweep's name -> its pipelines
+
+// Indices of `wanted` in `names`, a group's name standing for its members; a name not there is an
+// error naming the key.
 std::vector<std::size_t> indices_of(TomlTable& table, std::string_view key,
-                                    const std::vector<std::string>& names) {
+                                    const std::vector<std::string>& names,
+                                    const Groups& groups = {}) {
   std::vector<std::size_t> out;
   for (const std::string& name : table.strings(key).value_or(names)) {
     const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) {
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      table.fail(key, "names from " + list, "'" + name + "'");
+    if (it != names.end()) {
+      out.push_back(static_cast<std::size_t>(it - names.begin()));
+      continue;
     }
-    out.push_back(static_cast<std::size_t>(it - names.begin()));
+    if (const auto group = groups.find(name); group != groups.end()) {
+      out.insert(out.end(), group->second.begin(), group->second.end());
+      continue;
+    }
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    for (const auto& [n, members] : groups) list += (list.empty() ? "" : ", ") + n;
+    table.fail(key, "names from " + list, "'" + name + "'");
   }
   return out;
 }
 
+constexpr int kMaxSeeds = 10000;
+
+// The keys [[pipeline]] and [[sweep]] share.
+struct PipelineKeys {
+  std::string name, label, config;
+  std::optional<bool> filter, zero_velocity;
+  std::optional<int64_t> seeds;
+};
+
+PipelineKeys read_pipeline_keys(TomlTable& table) {
+  PipelineKeys k;
+  k.name = table.require_string("name");
+  k.label = table.string("label").value_or(k.name);
+  k.config = table.require_string("config");
+  k.filter = table.boolean("filter");
+  k.zero_velocity = table.boolean("zero_velocity");
+  k.seeds = table.integer("seeds", 1, kMaxSeeds);
+  return k;
+}
+
+void apply_switches(const PipelineKeys& keys, Config& config) {
+  if (keys.filter) config.pipeline.filter.enabled = *keys.filter;
+  if (keys.zero_velocity) config.pipeline.zero_velocity.enabled = *keys.zero_velocity;
+}
+
 PipelineSpec read_pipeline(TomlTable& table, const std::filesystem::path& base) {
-  PipelineSpec p;
-  p.name = table.require_string("name");
-  p.label = table.string("label").value_or(p.name);
-  const std::string config = table.require_string("config");
-  const auto filter = table.boolean("filter");
-  const auto zero_velocity = table.boolean("zero_velocity");
+  const PipelineKeys keys = read_pipeline_keys(table);
   table.finish();
-  p.config = load_config(relative_to(base, config));
-  if (filter) p.config.pipeline.filter.enabled = *filter;
-  if (zero_velocity) p.config.pipeline.zero_velocity.enabled = *zero_velocity;
+  PipelineSpec p;
+  p.name = keys.name;
+  p.label = keys.label;
+  p.config = load_config(relative_to(base, keys.config));
+  apply_switches(keys, p.config);
+  p.seeds = static_cast<int>(keys.seeds.value_or(0));  // 0: the experiment's, set later
   return p;
 }
 
@@ -121,20 +159,40 @@ std::vector<SequenceSpec> read_sequence_pattern(TomlTable& table,
   return out;
 }
 
+// A pipeline named by `key` (a single name, not a sweep's); nullopt when the key is absent.
+std::optional<std::size_t> pipeline_of(TomlTable& table, std::string_view key,
+                                       const std::vector<std::string>& names) {
+  const auto name = table.string(key);
+  if (!name) return std::nullopt;
+  const auto it = std::find(names.begin(), names.end(), *name);
+  if (it == names.end()) table.fail(key, "the name of a pipeline", "'" + *name + "'");
+  return static_cast<std::size_t>(it - names.begin());
+}
+
 std::vector<TableSpec> read_tables(TomlTable& root, const std::vector<std::string>& pipelines,
-                                   const std::vector<std::string>& sequences) {
+                                   const Groups& sweeps, const std::vector<std::string>& sequences,
+                                   std::optional<std::size_t> baseline) {
   std::vector<TableSpec> out;
   for (TomlTable& table : root.tables("table")) {
     TableSpec t;
     t.name = table.require_string("name");
     t.title = table.string("title").value_or(t.name);
-    t.pipelines = indices_of(table, "pipelines", pipelines);
+    t.pipelines = indices_of(table, "pipelines", pipelines, sweeps);
     t.sequences = indices_of(table, "sequences", sequences);
+    t.baseline = pipeline_of(table, "baseline", pipelines);
+    if (!t.baseline && baseline &&
+        std::find(t.pipelines.begin(), t.pipelines.end(), *baseline) != t.pipelines.end()) {
+      t.baseline = baseline;  // the experiment's, for the tables that show it
+    }
+    if (t.baseline &&
+        std::find(t.pipelines.begin(), t.pipelines.end(), *t.baseline) == t.pipelines.end()) {
+      table.fail("baseline", "one of the table's pipelines", "'" + pipelines[*t.baseline] + "'");
+    }
     table.finish();
     out.push_back(std::move(t));
   }
   if (out.empty()) {
-    TableSpec all{"all", "All pipelines", {}, {}};
+    TableSpec all{"all", "All pipelines", {}, {}, baseline};
     for (std::size_t i = 0; i < pipelines.size(); ++i) all.pipelines.push_back(i);
     for (std::size_t i = 0; i < sequences.size(); ++i) all.sequences.push_back(i);
     out.push_back(std::move(all));
@@ -142,29 +200,67 @@ std::vector<TableSpec> read_tables(TomlTable& root, const std::vector<std::strin
   return out;
 }
 
-Experiment from_document(const toml::table& document, const std::filesystem::path& file,
-                         Sequences sequences, std::filesystem::path data_root) {
-  TomlTable root(document, file.string());
-  for (const char* table : {"experiment", "pipeline", "sequence", "table", "plots"}) {
-    root.node(table);
-  }
-  root.finish("table");
-  Experiment ex;
-  ex.file = file;
-  const std::filesystem::path base = file.parent_path();
+// [experiment]; the baseline is resolved once the pipelines are known.
+struct Settings {
+  std::optional<int64_t> seeds;
+  std::optional<uint64_t> seed;
+  std::optional<double> catastrophic_bound;
+  std::filesystem::path data_root;
+};
+
+Settings read_settings(TomlTable& root, Experiment& ex, const std::filesystem::path& base,
+                       std::filesystem::path data_root, std::optional<std::string>& baseline) {
   TomlTable settings = root.table("experiment");
   settings.read("threads", ex.threads, 1, 256);
+  Settings s;
   if (auto root_key = settings.string("data_root"); root_key && data_root.empty()) {
     data_root = relative_to(base, *root_key);
   }
+  s.data_root = std::move(data_root);
+  s.seeds = settings.integer("seeds", 1, kMaxSeeds);
+  s.seed = settings.unsigned_integer("seed");
+  s.catastrophic_bound = settings.number("catastrophic_bound", {0.0, kInfinity, true});
+  baseline = settings.string("baseline");
   settings.finish();
+  return s;
+}
 
-  std::vector<std::string> pipeline_names, sequence_names;
-  for (TomlTable& table : root.tables("pipeline", true)) {
-    if (auto name = table.string("name")) require_unique(table, pipeline_names, *name);
+// [[pipeline]]s, then [[sweep]]s (each a group of pipelines under its name).
+void read_pipelines(TomlTable& root, Experiment& ex, const std::filesystem::path& base,
+                    std::vector<std::string>& names, Groups& sweeps) {
+  for (TomlTable& table : root.tables("pipeline", root.node("sweep") == nullptr)) {
+    if (auto name = table.string("name")) require_unique(table, names, *name);
     ex.pipelines.push_back(read_pipeline(table, base));
-    pipeline_names.push_back(ex.pipelines.back().name);
+    names.push_back(ex.pipelines.back().name);
   }
+  for (TomlTable& table : root.tables("sweep")) {
+    const PipelineKeys keys = read_pipeline_keys(table);
+    require_unique(table, names, keys.name);
+    if (sweeps.count(keys.name) != 0) require_unique(table, {keys.name}, keys.name);
+    PipelineSpec shared;
+    shared.name = keys.name;
+    shared.label = keys.label;
+    shared.seeds = static_cast<int>(keys.seeds.value_or(0));
+    std::vector<PipelineSpec> specs = expand_sweep(table, shared, relative_to(base, keys.config));
+    table.finish();
+    std::vector<std::size_t>& group = sweeps[keys.name];
+    for (PipelineSpec& p : specs) {
+      apply_switches(keys, p.config);
+      require_unique(table, names, p.name);
+      for (const SweepValue& v : p.sweep_values) {
+        const auto& all = ex.sweep_keys;
+        if (std::find(all.begin(), all.end(), v.key) == all.end()) ex.sweep_keys.push_back(v.key);
+      }
+      group.push_back(ex.pipelines.size());
+      names.push_back(p.name);
+      ex.pipelines.push_back(std::move(p));
+    }
+  }
+}
+
+void read_sequences(TomlTable& root, Experiment& ex, Sequences sequences,
+                    const std::filesystem::path& base, const std::filesystem::path& data_root,
+                    std::vector<std::string>& names) {
   for (TomlTable& table : root.tables("sequence", sequences == Sequences::required)) {
     std::vector<SequenceSpec> specs;
     if (table.node("pattern") != nullptr) {
@@ -173,16 +269,55 @@ Experiment from_document(const toml::table& document, const std::filesystem::pat
       specs.push_back(read_sequence(table, base, data_root));
     }
     for (SequenceSpec& spec : specs) {
-      require_unique(table, sequence_names, spec.name);
-      sequence_names.push_back(spec.name);
+      require_unique(table, names, spec.name);
+      names.push_back(spec.name);
       ex.sequences.push_back(std::move(spec));
     }
   }
-  ex.tables = read_tables(root, pipeline_names, sequence_names);
+}
+
+// Seeds: a pipeline's own `seeds`, else the experiment's, else 1.
+void resolve_seeds(Experiment& ex, const Settings& s, bool any_sweep, bool baseline) {
+  ex.seeded = s.seeds.has_value();
+  for (PipelineSpec& p : ex.pipelines) ex.seeded = ex.seeded || p.seeds > 0;
+  for (PipelineSpec& p : ex.pipelines) {
+    if (p.seeds == 0) p.seeds = static_cast<int>(s.seeds.value_or(1));
+  }
+  ex.seed = s.seed.value_or(1);
+  if (s.catastrophic_bound) ex.catastrophic_bound = *s.catastrophic_bound;
+  ex.statistics = ex.seeded || any_sweep || baseline || s.catastrophic_bound.has_value();
+}
+
+Experiment from_document(const toml::table& document, const std::filesystem::path& file,
+                         Sequences sequences, std::filesystem::path data_root) {
+  TomlTable root(document, file.string());
+  for (const char* table : {"experiment", "pipeline", "sweep", "sequence", "table", "plots"}) {
+    root.node(table);
+  }
+  root.finish("table");
+  Experiment ex;
+  ex.file = file;
+  const std::filesystem::path base = file.parent_path();
+  std::optional<std::string> baseline_name;
+  const Settings settings = read_settings(root, ex, base, std::move(data_root), baseline_name);
+
+  std::vector<std::string> pipeline_names, sequence_names;
+  Groups sweeps;
+  read_pipelines(root, ex, base, pipeline_names, sweeps);
+  read_sequences(root, ex, sequences, base, settings.data_root, sequence_names);
+  std::optional<std::size_t> baseline;
+  if (baseline_name) {
+    TomlTable experiment = root.table("experiment");
+    baseline = pipeline_of(experiment, "baseline", pipeline_names);
+  }
+  ex.tables = read_tables(root, pipeline_names, sweeps, sequence_names, baseline);
+  resolve_seeds(ex, settings, !sweeps.empty(), baseline.has_value() ||
+                std::any_of(ex.tables.begin(), ex.tables.end(),
+                            [](const TableSpec& t) { return t.baseline.has_value(); }));
 
   TomlTable plots = root.table("plots");
   if (plots.node("pipelines") != nullptr) {
-    for (std::size_t p : indices_of(plots, "pipelines", pipeline_names)) {
+    for (std::size_t p : indices_of(plots, "pipelines", pipeline_names, sweeps)) {
       ex.plot_pipelines.push_back(pipeline_names[p]);
     }
   }
@@ -205,6 +340,22 @@ Experiment load_experiment(const std::filesystem::path& file, Sequences sequence
 void use_only_sequence(Experiment& experiment, SequenceSpec sequence) {
   experiment.sequences.assign(1, std::move(sequence));
   for (TableSpec& table : experiment.tables) table.sequences.assign(1, 0);
+}
+
+uint64_t run_seed(const Experiment& experiment, std::size_t seed_index) {
+  return sdk::derive_seed(experiment.seed, seed_index);
+}
+
+void check_pipelines(const Experiment& experiment, const PluginRegistry& registry) {
+  for (const PipelineSpec& p : experiment.pipelines) {
+    try {
+      const Pipeline check(p.config, registry);
+    } catch (const InputError& e) {
+      if (p.origin.empty()) throw;
+      throw InputError(p.origin + "pipeline '" + p.name +
+                       "': " + without_line_zero(e.what(), p.config.file));
+    }
+  }
 }
 
 std::string file_name(std::string name) {

@@ -5,6 +5,11 @@
 //   results.md    per table: per-axis RMSE (rows = pipelines, columns = sequences, best per
 //                 column and axis in bold), then per cell coverage, MAE, median and p95 time per
 //                 scan, inlier precision / recall
+//   statistics.csv  with seeds, sweeps or a baseline (Experiment::statistics) only: per table,
+//                   pipeline and sequence the intervals over seeds and scans, the comparison
+//                   with the baseline and the catastrophic rates; results.md then shows them
+//                   under each table, and results.csv / .json get the seed, the swept values,
+//                   the RMSE of the error norm and the catastrophic rates per run
 // Missing values follow rave/io/number_format.hpp: empty in CSV, null in JSON, n/a in Markdown.
 // The writers are pure (text in, text out); write_reports() puts them under a folder
 // atomically, and plot_experiment() runs tools/plot_experiment.py over that folder.
@@ -22,7 +27,7 @@ namespace rave::experiment {
 
 struct ReportInput {
   const Experiment& experiment;
-  std::span<const CellResult> cells;     // in (pipeline, sequence) order
+  std::span<const CellResult> cells;     // in (pipeline, sequence, seed index) order
   std::vector<bool> sequence_has_truth;  // per Experiment::sequences entry
   double wall_seconds = 0.0;
   int threads = 1;
@@ -31,6 +36,9 @@ struct ReportInput {
 std::string results_csv(const ReportInput& input);
 std::string results_json(const ReportInput& input);
 std::string results_markdown(const ReportInput& input);
+// With Experiment::statistics: per table x pipeline x sequence, the intervals, the baseline
+// comparison and the catastrophic rates (rave/experiment/statistics.hpp), one row each.
+std::string results_statistics_csv(const ReportInput& input);
 
 // Writes text to file through a temporary file renamed on success (no half-written output).
 void write_file(const std::filesystem::path& file, const std::string& text);

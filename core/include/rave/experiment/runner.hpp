@@ -1,6 +1,7 @@
 // rave/experiment/runner.hpp - an experiment as a list of cells run on a thread pool.
 //
-// A cell is one pipeline on one sequence (later also a seed and a sweep's values). run_cell() is
+// A cell is one pipeline (a [[sweep]]'s combination among them) on one sequence with one seed.
+// run_cell() is
 // a pure function of its cell and its inputs: it writes nothing and its result depends neither
 // on the thread nor on the order cells run in (timing figures aside). Everything that outlives
 // a cell (the estimates file, the tables) is made from CellResults by the caller and by
@@ -9,7 +10,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,14 +24,20 @@
 namespace rave::experiment {
 
 struct Cell {
-  std::size_t pipeline = 0;  // index into Experiment::pipelines
-  std::size_t sequence = 0;  // index into Experiment::sequences
+  // Index into Experiment::pipelines; a swept pipeline's values are its PipelineSpec's
+  // sweep_values (and already in its config).
+  std::size_t pipeline = 0;
+  std::size_t sequence = 0;    // index into Experiment::sequences
+  std::size_t seed_index = 0;  // 0..PipelineSpec::seeds-1
+  // The [pipeline] seed this run uses instead of its config's: run_seed(experiment, seed_index)
+  // in a seeded experiment, nullopt (the config's own seed) otherwise.
+  std::optional<uint64_t> seed{};
 
   friend bool operator==(const Cell&, const Cell&) = default;
   friend auto operator<=>(const Cell&, const Cell&) = default;
 };
 
-// The cells some table needs, each once, in (pipeline, sequence) order.
+// The cells some table needs, each once, in (pipeline, sequence, seed index) order.
 std::vector<Cell> cells_of(const Experiment& experiment);
 
 // A sequence read into memory once, then shared read-only by the cells that run on it.
@@ -37,6 +46,9 @@ struct LoadedSequence {
   std::vector<TruthSample> truth;
   bool has_truth = false;
   std::vector<std::string> notes;  // the reader's (rows skipped, truth topic chosen, ...)
+  // The oracle's estimates (rave/eval/oracle.hpp), one per scan, when every scan carries
+  // static/moving labels (synthetic: sequences); empty otherwise.
+  std::vector<EstimateForEval> oracle;
 
   const std::vector<TruthSample>* truth_or_null() const { return has_truth ? &truth : nullptr; }
 };
@@ -53,9 +65,15 @@ struct CellResult {
   double wall_seconds = 0.0;
   std::string estimates_csv;   // the cell's estimates in rave estimate's format
   std::string estimates_file;  // where reports say it is: estimates/<pipeline>__<sequence>.csv
+  // For the statistics of rave/experiment/reports.hpp (kept by whatever stores a cell): per
+  // estimate, |v_est - v_true| where scored, else NaN (rave/eval/statistics.hpp), and the
+  // catastrophic rate against the sequence's oracle (NaN without one).
+  std::vector<double> error_norms;
+  double oracle_catastrophic_rate = NAN;
 };
 
-// estimates/<pipeline>__<sequence>.csv, relative to the output folder.
+// estimates/<pipeline>__<sequence>.csv, relative to the output folder; in a seeded experiment
+// estimates/<pipeline>__<sequence>__seed<i>.csv.
 std::string estimates_file_of(const Experiment& experiment, const Cell& cell);
 
 struct CellInput {

@@ -1,12 +1,16 @@
 // rave/experiment/schema.hpp - the experiment file: which pipelines run on which sequences, and
 // which tables show them.
 //
-//   [experiment]  threads = 2
-//   [[pipeline]]  name, config (a pipeline TOML), optional label, filter, zero_velocity
+//   [experiment]  threads = 2, optional seeds = N, seed, baseline, catastrophic_bound
+//   [[pipeline]]  name, config (a pipeline TOML), optional label, filter, zero_velocity, seeds
+//   [[sweep]]     name, config, optional label, filter, zero_velocity, seeds, mode = "grid" |
+//                 "zip", [sweep.values] with a list of values per config key
+//                 (rejector.inlier_threshold = [0.1, 0.15]): one pipeline per combination
 //   [[sequence]]  name, path (anything io::open_source reads, synthetic:NAME included),
 //                 optional truth, topic, fields, truth_topic, radar_translation = [x, y, z],
 //                 radar_rpy_deg = [roll, pitch, yaw]
-//   [[table]]     name, optional title, pipelines = [...], sequences = [...] (default: all)
+//   [[table]]     name, optional title, pipelines = [...] (a sweep's name: all of its
+//                 pipelines), sequences = [...] (default: all), baseline
 //   [plots]       pipelines = [...] drawn against the truth over time
 //
 // Paths are relative to the experiment file. Every error names the file, the line, the table
@@ -15,19 +19,36 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rave/config.hpp"
 #include "rave/io/scan_source.hpp"
+#include "rave/loader.hpp"
 
 namespace rave::experiment {
+
+// One config key's value in a pipeline made by a [[sweep]].
+struct SweepValue {
+  std::string key;   // the config key, e.g. "rejector.inlier_threshold"
+  std::string text;  // the value as names and tables print it: "0.1", "30", "true", "msac"
+
+  friend bool operator==(const SweepValue&, const SweepValue&) = default;
+};
 
 struct PipelineSpec {
   std::string name;   // unique; names output files
   std::string label;  // for tables (default: the name)
   Config config;      // with the experiment's filter / zero_velocity switches applied
+  // Runs per sequence when Experiment::seeded: seed indices 0..seeds-1 (1 for a method declared
+  // deterministic: it is run once and its interval over seeds has zero width).
+  int seeds = 1;
+  std::string sweep{};                   // the [[sweep]] it comes from; empty for a [[pipeline]]
+  std::vector<SweepValue> sweep_values{};  // its combination, in the sweep's order of keys
+  std::string origin{};                  // "exp.toml:12: [[sweep]] 1: " for messages
 };
 
 struct SequenceSpec {
@@ -39,16 +60,35 @@ struct SequenceSpec {
 struct TableSpec {
   std::string name, title;
   std::vector<std::size_t> pipelines, sequences;  // indices into Experiment's lists
+  // The pipeline the others are compared with, scan by scan ([[table]] baseline, else
+  // [experiment] baseline); it must be one of the table's pipelines.
+  std::optional<std::size_t> baseline{};
 };
 
 struct Experiment {
   std::filesystem::path file;
   int threads = 2;
-  std::vector<PipelineSpec> pipelines;
+  std::vector<PipelineSpec> pipelines;  // the [[pipeline]]s, then each [[sweep]]'s combinations
   std::vector<SequenceSpec> sequences;
   std::vector<TableSpec> tables;  // an "all" table of everything when the file has none
   std::vector<std::string> plot_pipelines;
+  // Some `seeds` key is set: cell (p, s, i) runs with [pipeline] seed = run_seed(*this, i)
+  // instead of its config's own seed. Without, every cell keeps its config's seed (today's runs).
+  bool seeded = false;
+  uint64_t seed = 1;                    // [experiment] seed, the root of the derived seeds
+  std::vector<std::string> sweep_keys;  // every swept key, in order of first appearance
+  // The tables show intervals, the baseline comparison and the catastrophic rate: set by seeds,
+  // a sweep, a baseline or catastrophic_bound. Without, the tables are as before.
+  bool statistics = false;
+  double catastrophic_bound = 0.3;  // [m/s] on the error norm |v_est - v_true|
 };
+
+// The seed of run `seed_index` (0-based) of every pipeline of a seeded experiment.
+uint64_t run_seed(const Experiment& experiment, std::size_t seed_index);
+
+// Makes every pipeline once with the registry's plugins, so that a bad plugin or option is
+// refused before any data is read; for a swept pipeline the message names its [[sweep]] too.
+void check_pipelines(const Experiment& experiment, const PluginRegistry& registry);
 
 // Whether the file must list [[sequence]]s; `optional` when the command line gives the sequence.
 enum class Sequences { required, optional };
