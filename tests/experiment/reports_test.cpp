@@ -113,6 +113,9 @@ TEST(Reports, SeedsAndSweepsAddColumnsOnlyWhenUsed) {
                              "error_norm_rmse,catastrophic_rate\n"));
   EXPECT_THAT(csv, HasSubstr("estimates/x.csv,1,101,,"));  // the baseline sweeps nothing
   EXPECT_THAT(csv, HasSubstr("estimates/x.csv,0,100,0.1,"));
+  ex::Experiment swept = c.experiment;
+  swept.pipelines[1].name = "b[x=1,y=2]";  // a sweep's name has commas: quoted
+  EXPECT_THAT(ex::results_csv({swept, c.cells, {true}, 1.0, 2}), HasSubstr("\n\"b[x=1,y=2]\",s,"));
   // Catastrophic: 1 of 200 scans above 0.3 m/s for the baseline.
   EXPECT_THAT(csv, HasSubstr(",0.005000\n"));
   const std::string json = ex::results_json({c.experiment, c.cells, {true}, 1.0, 2});
@@ -121,7 +124,8 @@ TEST(Reports, SeedsAndSweepsAddColumnsOnlyWhenUsed) {
 }
 
 TEST(Reports, StatisticsMarkASignificantlyBetterPipeline) {
-  const SeededCase c;
+  SeededCase c;
+  c.cells[2].error_norms[7] = NAN;  // B's seed 0 misses scan 7, seed 1 scores it: still paired
   const std::string md = ex::results_markdown({c.experiment, c.cells, {true}, 1.0, 2});
   EXPECT_THAT(md, HasSubstr("### Title: intervals"));
   EXPECT_THAT(md, HasSubstr("lower / higher than the baseline A"));
@@ -134,7 +138,7 @@ TEST(Reports, StatisticsMarkASignificantlyBetterPipeline) {
   EXPECT_THAT(stats, HasSubstr("\nt,a,s,,2,"));
   EXPECT_THAT(stats, HasSubstr(",baseline,,,,,,,\n"));
   EXPECT_THAT(stats, HasSubstr("\nt,b,s,0.1,2,"));
-  EXPECT_THAT(stats, HasSubstr(",a,199,"));  // scan 5 is not scored by B
+  EXPECT_THAT(stats, HasSubstr(",a,199,"));  // scan 5 is scored by no seed of B
   EXPECT_THAT(stats, HasSubstr(",-1\n"));    // significantly lower
 }
 

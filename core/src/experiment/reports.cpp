@@ -20,6 +20,15 @@ std::string csv_number(double value, const char* format = "%.4f") {
   return io::format_number(value, format, io::Medium::csv);
 }
 
+// A text field of a CSV row, quoted (RFC 4180) where it holds a comma, a quote or a line break:
+// a swept pipeline's name has commas ("ransac[inlier_threshold=0.1,max_iterations=10]").
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 std::string json_number(double value) { return io::format_number(value, "%.6g", io::Medium::json); }
 
 std::string text_number(double value, const char* format) {
@@ -62,7 +71,7 @@ const std::string& sequence_name(const ReportInput& in, const CellResult& r) {
 
 std::string csv_row(const ReportInput& in, const CellResult& r) {
   const EvalSummary& s = r.score;
-  std::string text = pipeline_name(in, r) + ',' + sequence_name(in, r);
+  std::string text = csv_field(pipeline_name(in, r)) + ',' + csv_field(sequence_name(in, r));
   for (std::size_t count : {r.scans, r.detections, s.truth_rows, s.emitted, s.ok, s.zero_velocity,
                             s.rejected, s.failed, s.scored}) {
     text += ',' + std::to_string(count);
@@ -106,7 +115,9 @@ std::string csv_extra(const ReportInput& in, const CellResult& r) {
     text += "," + std::to_string(r.cell.seed_index) + "," +
             (r.cell.seed ? std::to_string(*r.cell.seed) : "");
   }
-  for (const std::string& key : in.experiment.sweep_keys) text += "," + sweep_value(in, r, key);
+  for (const std::string& key : in.experiment.sweep_keys) {
+    text += "," + csv_field(sweep_value(in, r, key));
+  }
   if (!in.experiment.statistics) return text;
   text += "," + csv_number(rmse_of(r.error_norms), "%.6f") + "," +
           csv_number(share_above(r.error_norms, in.experiment.catastrophic_bound), "%.6f");
@@ -324,13 +335,14 @@ std::string markdown_statistics(const ReportInput& in, const TableSpec& t) {
 std::string statistics_row(const ReportInput& in, const TableSpec& t, const GroupStatistics& g) {
   const Experiment& ex = in.experiment;
   std::string text =
-      t.name + ',' + ex.pipelines[g.pipeline].name + ',' + ex.sequences[g.sequence].name;
+      csv_field(t.name) + ',' + csv_field(ex.pipelines[g.pipeline].name) + ',' +
+      csv_field(ex.sequences[g.sequence].name);
   for (const std::string& key : ex.sweep_keys) {
     std::string value;
     for (const SweepValue& v : ex.pipelines[g.pipeline].sweep_values) {
       if (v.key == key) value = v.text;
     }
-    text += ',' + value;
+    text += ',' + csv_field(value);
   }
   text += ',' + std::to_string(g.seeds) + ',' + csv_number(g.rmse.mean, "%.6f") + ',' +
           csv_number(g.rmse.low(), "%.6f") + ',' + csv_number(g.rmse.high(), "%.6f") + ',' +
@@ -340,7 +352,7 @@ std::string statistics_row(const ReportInput& in, const TableSpec& t, const Grou
           csv_number(g.oracle_catastrophic_rate, "%.6f") + ',';
   if (!g.versus_baseline) return text + (t.baseline ? "baseline" : "") + ",,,,,,,\n";
   const BaselineComparison& c = *g.versus_baseline;
-  return text + ex.pipelines[c.baseline].name + ',' + std::to_string(c.paired_scans) + ',' +
+  return text + csv_field(ex.pipelines[c.baseline].name) + ',' + std::to_string(c.paired_scans) + ',' +
          csv_number(c.rmse_difference, "%.6f") + ',' +
          csv_number(c.difference_interval.low, "%.6f") + ',' +
          csv_number(c.difference_interval.high, "%.6f") + ',' + csv_number(c.wilcoxon.z, "%.4f") +

@@ -70,7 +70,9 @@ double mean_of(const std::vector<double>& values) {
   return n > 0 ? sum / static_cast<double>(n) : NAN;
 }
 
-// The scans every run of both groups scored, and per scan the mean |e| over each group's seeds.
+// The scans both groups scored (in at least one seed each: a seed that loses track on a stretch
+// of scans, or whose filter refuses them, must not take that stretch out of the comparison), and
+// per scan the mean |e| over the seeds of each group that scored it.
 struct PairedScans {
   std::vector<std::size_t> scans;
   std::vector<double> difference;  // mean |e| of the pipeline minus the baseline's
@@ -82,11 +84,13 @@ PairedScans paired_scans(const std::vector<const CellResult*>& runs,
   const std::size_t n = std::min(common_length(runs), common_length(baseline));
   const auto mean_at = [](const std::vector<const CellResult*>& group, std::size_t k) -> double {
     double sum = 0.0;
+    std::size_t n = 0;
     for (const CellResult* r : group) {
-      if (std::isnan(r->error_norms[k])) return NAN;
+      if (std::isnan(r->error_norms[k])) continue;
       sum += r->error_norms[k];
+      ++n;
     }
-    return sum / static_cast<double>(group.size());
+    return n > 0 ? sum / static_cast<double>(n) : NAN;
   };
   for (std::size_t k = 0; k < n; ++k) {
     const double a = mean_at(runs, k), b = mean_at(baseline, k);

@@ -5,7 +5,8 @@
 //     (zero width for a pipeline run once, declared deterministic with seeds = 1);
 //   - the data's own uncertainty: a moving-block bootstrap over scans (blocks of ceil(sqrt(n))
 //     consecutive scans, 2000 resamples, fixed seed) of that mean, 95 % percentile interval;
-//   - against the table's baseline, on the scans both score in every seed: the RMSE difference
+//   - against the table's baseline, on the scans both score (each in at least one seed; each
+//     seed's RMSE over the ones it scored): the RMSE difference
 //     with a paired moving-block bootstrap interval (the same resampled scans for both; marked
 //     significant when the 95 % interval excludes 0) and Wilcoxon's signed-rank test of the
 //     per-scan differences of |e| (mean over seeds);
@@ -38,7 +39,7 @@ double share_above(std::span<const double> error_norms, double bound);
 
 struct BaselineComparison {
   std::size_t baseline = 0;      // index into Experiment::pipelines
-  std::size_t paired_scans = 0;  // scored by both pipelines in every seed
+  std::size_t paired_scans = 0;  // scored by both pipelines, each in at least one seed
   double rmse_difference =
       NAN;  // RMSE |e| of this pipeline minus the baseline's (means over seeds)
   BootstrapInterval difference_interval;  // paired moving-block bootstrap
