@@ -44,25 +44,26 @@ TEST(Statistics, OneRunHasAZeroWidthIntervalAndNoneIsNaN) {
   EXPECT_DOUBLE_EQ(rave::mean_interval(same).half_width, 0.0);
 }
 
-TEST(Statistics, WilcoxonWithoutTies) {
-  // Ranks 1..6; W+ = 1 + 3 + 4 + 6 = 14, E = 10.5, Var = 6 7 13 / 24 = 22.75.
-  const std::vector<double> d = {1, -2, 3, 4, -5, 6};
-  const rave::WilcoxonResult w = rave::wilcoxon_signed_rank(d);
-  EXPECT_EQ(w.n, 6u);
-  EXPECT_DOUBLE_EQ(w.w_plus, 14.0);
-  EXPECT_NEAR(w.z, 3.5 / std::sqrt(22.75), 1e-12);
-  EXPECT_NEAR(w.p_value, 0.4630710150145881, 1e-9);
-}
-
-TEST(Statistics, WilcoxonDropsZerosAndCorrectsForTies) {
-  // 0 dropped; |d| = 1, 1, 2, 2, 3 -> ranks 1.5, 1.5, 3.5, 3.5, 5; W+ = 1.5 + 3.5 + 3.5 = 8.5;
-  // Var = 5 6 11 / 24 - ((2^3 - 2) + (2^3 - 2)) / 48 = 13.5.
-  const std::vector<double> d = {0, 1, -1, 2, 2, -3};
-  const rave::WilcoxonResult w = rave::wilcoxon_signed_rank(d);
-  EXPECT_EQ(w.n, 5u);
-  EXPECT_DOUBLE_EQ(w.w_plus, 8.5);
-  EXPECT_NEAR(w.z, 1.0 / std::sqrt(13.5), 1e-12);
-  EXPECT_NEAR(w.p_value, 0.7854947471183542, 1e-9);
+TEST(Statistics, WilcoxonOnSmallCasesByHand) {
+  struct Case {
+    std::vector<double> differences;
+    std::size_t n;
+    double w_plus, z, p_value;
+  };
+  const std::vector<Case> cases = {
+      // No ties: ranks 1..6; W+ = 1 + 3 + 4 + 6 = 14, E = 10.5, Var = 6 7 13 / 24 = 22.75.
+      {{1, -2, 3, 4, -5, 6}, 6, 14.0, 3.5 / std::sqrt(22.75), 0.4630710150145881},
+      // 0 dropped; |d| = 1, 1, 2, 2, 3 -> ranks 1.5, 1.5, 3.5, 3.5, 5; W+ = 1.5 + 3.5 + 3.5 =
+      // 8.5; Var = 5 6 11 / 24 - ((2^3 - 2) + (2^3 - 2)) / 48 = 13.5 (the tie correction).
+      {{0, 1, -1, 2, 2, -3}, 5, 8.5, 1.0 / std::sqrt(13.5), 0.7854947471183542},
+  };
+  for (const Case& c : cases) {
+    const rave::WilcoxonResult w = rave::wilcoxon_signed_rank(c.differences);
+    EXPECT_EQ(w.n, c.n);
+    EXPECT_DOUBLE_EQ(w.w_plus, c.w_plus);
+    EXPECT_NEAR(w.z, c.z, 1e-12);
+    EXPECT_NEAR(w.p_value, c.p_value, 1e-9);  // 2 (1 - Phi(|z|))
+  }
 }
 
 TEST(Statistics, WilcoxonFindsAShiftAndNothingInNoDifference) {
