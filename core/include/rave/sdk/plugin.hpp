@@ -124,8 +124,10 @@ class Solver {
 // ---------------------------------------------------------------------------------------------
 namespace detail {
 
+// What one rave_plugin_instance handed to the host points at (its `self`): the function table,
+// the plugin's C++ object, the message of its last failure and its per-call scratch.
 template <class Impl>
-struct Instance {
+struct InstanceState {
   rave_plugin_instance table{};
   std::unique_ptr<Impl> impl;
   std::string last_error;
@@ -187,7 +189,7 @@ inline void check_dimensions(uint32_t dimensions) {
 
 template <class Impl, class Body>
 rave_status guarded(rave_plugin_instance* instance, Body&& body) {
-  auto* self = static_cast<Instance<Impl>*>(instance->self);
+  auto* self = static_cast<InstanceState<Impl>*>(instance->self);
   try {
     self->last_error.clear();
     body(*self);
@@ -207,7 +209,7 @@ rave_status guarded(rave_plugin_instance* instance, Body&& body) {
 template <class Impl>
 rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_input* input,
                          rave_rejector_output* output, rave_rejector_stats* stats) {
-  return guarded<Impl>(instance, [&](Instance<Impl>& self) {
+  return guarded<Impl>(instance, [&](InstanceState<Impl>& self) {
     Impl& impl = *self.impl;
     if (input == nullptr || output == nullptr || stats == nullptr) {
       throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: input, output and stats are required");
@@ -254,7 +256,7 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
 template <class Impl>
 rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input* input,
                         rave_solver_output* output, rave_solver_stats* stats) {
-  return guarded<Impl>(instance, [&](Instance<Impl>& self) {
+  return guarded<Impl>(instance, [&](InstanceState<Impl>& self) {
     Impl& impl = *self.impl;
     if (input == nullptr || output == nullptr || stats == nullptr) {
       throw Error(RAVE_STATUS_INVALID_ARGUMENT, "solve: input, output and stats are required");
@@ -305,12 +307,12 @@ rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input*
 
 template <class Impl>
 const char* last_error_entry(const rave_plugin_instance* instance) {
-  return static_cast<const Instance<Impl>*>(instance->self)->last_error.c_str();
+  return static_cast<const InstanceState<Impl>*>(instance->self)->last_error.c_str();
 }
 
 template <class Impl>
 void destroy_entry(rave_plugin_instance* instance) {
-  delete static_cast<Instance<Impl>*>(instance->self);
+  delete static_cast<InstanceState<Impl>*>(instance->self);
 }
 
 template <class Impl>
@@ -320,7 +322,7 @@ rave_status create_entry(const rave_config* config, rave_plugin_instance** out,
   *out = nullptr;
   try {
     ConfigReader reader(config);
-    auto instance = std::make_unique<Instance<Impl>>();
+    auto instance = std::make_unique<InstanceState<Impl>>();
     instance->impl = std::make_unique<Impl>(reader);
     reader.finish();
     rave_plugin_instance& t = instance->table;
