@@ -2,6 +2,8 @@
 // every unknown or incomplete one refused with the subcommand's usage.
 #pragma once
 
+#include <chrono>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -39,6 +41,16 @@ class Args {
   }
 
   bool help() const { return help_; }
+  // The start of every subcommand: on --help prints `usage` and returns true (the subcommand
+  // then exits 0 without running).
+  bool print_help(const char* usage) const {
+    if (help_) std::fputs(usage, stdout);
+    return help_;
+  }
+  // For the subcommands that take no positional argument.
+  void refuse_positional() const {
+    if (!positional_.empty()) throw UsageError("unexpected argument " + positional_[0]);
+  }
   bool flag(const std::string& name) const { return set_.count(name) != 0; }
   bool has(const std::string& name) const { return values_.count(name) != 0; }
   std::string value(const std::string& name, const std::string& fallback = "") const {
@@ -57,6 +69,11 @@ class Args {
   std::vector<std::string> positional_;
   bool help_ = false;
 };
+
+// The seconds a subcommand's summary reports.
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 // Subcommands: each returns the process exit code.
 int run_estimate(int argc, char** argv);

@@ -137,11 +137,8 @@ int run_estimate(int argc, char** argv) {
                   {"--config", "--scans", "--out", "--inliers", "--topic", "--fields",
                    "--truth-topic", "--truth-out", "--oracle-out"},
                   {"--stats", "--skip-bad-rows", "--quiet"});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.positional().empty()) throw UsageError("unexpected argument " + args.positional()[0]);
+  if (args.print_help(kUsage)) return 0;
+  args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
   const Config config = load_config(args.require("--config"));
   const std::string scans_path = args.require("--scans");
@@ -174,8 +171,7 @@ int run_estimate(int argc, char** argv) {
   if (truth_out) truth_out->commit();
   if (oracle_out) oracle_out->commit();
   if (inliers) inliers->commit();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = seconds_since(start);
   if (!args.flag("--quiet")) print_summary(run, *source, seconds, out_path);
   return 0;
 }

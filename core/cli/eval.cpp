@@ -35,11 +35,8 @@ int run_eval(int argc, char** argv) {
   const Args args(argc, argv, 2,
                   {"--estimates", "--truth", "--oracle", "--trajectory", "--truth-vehicle"},
                   {"--json"});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.positional().empty()) throw UsageError("unexpected argument " + args.positional()[0]);
+  if (args.print_help(kUsage)) return 0;
+  args.refuse_positional();
   if (args.has("--truth-vehicle")) return run_vehicle_eval(args);
   const auto rows = io::read_estimates_csv(args.require("--estimates"));
   const auto truth = io::read_truth_csv(args.require("--truth"));

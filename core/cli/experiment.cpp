@@ -145,10 +145,6 @@ std::vector<ex::LoadedSequence> load_sequences(const ex::Experiment& experiment,
   return loaded;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace
 
 int run_experiment(int argc, char** argv) {

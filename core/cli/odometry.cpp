@@ -60,11 +60,8 @@ int run_odometry(int argc, char** argv) {
                   {"--estimates", "--radar-estimates", "--rig", "--radar", "--truth-vehicle",
                    "--gyro", "--out", "--integration"},
                   {"--quiet"});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.positional().empty()) throw UsageError("unexpected argument " + args.positional()[0]);
+  if (args.print_help(kUsage)) return 0;
+  args.refuse_positional();
   const std::string out_path = args.require("--out");
   std::vector<motion::GyroSample> gyro;
   if (args.has("--gyro")) gyro = motion::read_gyro_csv(args.value("--gyro"));

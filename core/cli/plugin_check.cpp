@@ -63,10 +63,7 @@ void print(const conformance::CheckResult& r) {
 
 int run_plugin_check(int argc, char** argv) {
   const Args args(argc, argv, 2, {"--tolerance", "--timeout"}, {});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (args.print_help(kUsage)) return 0;
   if (args.positional().size() != 1) throw UsageError("expected one plugin library");
   const conformance::Options options = parse_options(args);
   const std::string library = args.positional()[0];

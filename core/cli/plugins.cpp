@@ -21,11 +21,8 @@ constexpr const char* kUsage =
 
 int run_plugins(int argc, char** argv) {
   const Args args(argc, argv, 2, {"--config"}, {"--options"});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.positional().empty()) throw UsageError("unexpected argument " + args.positional()[0]);
+  if (args.print_help(kUsage)) return 0;
+  args.refuse_positional();
   Config config;
   const bool has_config = args.has("--config");
   if (has_config) config = load_config(args.value("--config"));

@@ -35,11 +35,8 @@ constexpr const char* kUsage =
 int run_rig_estimate(int argc, char** argv) {
   const Args args(argc, argv, 2, {"--config", "--rig", "--out", "--fusion"},
                   {"--no-smoother", "--skip-bad-rows", "--quiet"});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.positional().empty()) throw UsageError("unexpected argument " + args.positional()[0]);
+  if (args.print_help(kUsage)) return 0;
+  args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
   const Config config = load_config(args.require("--config"));
   const motion::Rig rig = motion::load_rig(args.require("--rig"));
@@ -60,8 +57,7 @@ int run_rig_estimate(int argc, char** argv) {
   if (!args.flag("--quiet")) {
     std::size_t counts[3] = {0, 0, 0};
     for (const motion::BodyEstimate& e : body) ++counts[static_cast<int>(e.status)];
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = seconds_since(start);
     for (const std::string& note : scans.notes)
       std::fprintf(stderr, "rave estimate: %s\n", note.c_str());
     std::fprintf(
