@@ -57,7 +57,7 @@ const fs::path& sequence_dir() {
 void read_rig(benchmark::State& state) {
   std::size_t detections = 0;
   for (auto _ : state) {
-    const io::Rig rig = io::read_radarscenes_sequence(sequence_dir());
+    const io::RigRecording rig = io::read_radarscenes_sequence(sequence_dir());
     detections = 0;
     for (const auto& radar : rig.radars) {
       for (const auto& scan : radar.scans) detections += scan.size();

@@ -71,7 +71,7 @@ add_library(rave_core STATIC
   src/motion/dead_reckoning.cpp
   src/motion/fusion.cpp
   src/motion/kinematics.cpp
-  src/motion/rig.cpp
+  src/rig.cpp
   src/motion/rig_estimator.cpp
   src/motion/trajectory_io.cpp
   src/pipeline/feasibility_filter.cpp

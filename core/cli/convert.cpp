@@ -54,10 +54,10 @@ std::size_t convert_radar(const std::string& spec, const io::SourceOptions& opti
 }
 
 void convert_rig(const std::string& spec, const std::string& out, bool quiet) {
-  const io::Rig rig = io::read_rig(spec);
+  const io::RigRecording rig = io::read_rig(spec);
   io::write_rig(rig, out, "Converted by rave convert from " + spec);
   if (quiet) return;
-  for (const io::RigRadar& r : rig.radars) {
+  for (const io::RadarRecording& r : rig.radars) {
     std::size_t detections = 0;
     for (const Scan& s : r.scans) detections += s.size();
     std::fprintf(stderr, "rave convert: %s: %zu scans, %zu detections, %zu truth rows\n",

@@ -6,8 +6,8 @@
 #include "rave/io/estimates_csv.hpp"
 #include "rave/motion/body_csv.hpp"
 #include "rave/motion/dead_reckoning.hpp"
-#include "rave/motion/rig.hpp"
 #include "rave/motion/trajectory_io.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::cli {
 
@@ -43,8 +43,8 @@ std::vector<motion::BodyEstimate> read_body_motion(const Args& args,
   if (args.has("--truth-vehicle")) {
     return motion::body_from_vehicle(motion::read_vehicle_csv(args.value("--truth-vehicle")));
   }
-  const motion::Rig rig = motion::load_rig(args.require("--rig"));
-  const motion::RadarMount& mount = rig.radar(args.require("--radar"));
+  const Rig rig = load_rig(args.require("--rig"));
+  const RadarMount& mount = rig.radar(args.require("--radar"));
   if (!mount.planar()) {
     throw InputError(rig.file.string() + ": radar '" + mount.name +
                      "': expected a planar mounting (roll = pitch = 0) for planar odometry");

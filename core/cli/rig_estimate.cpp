@@ -39,7 +39,7 @@ int run_rig_estimate(int argc, char** argv) {
   args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
   const Config config = load_config(args.require("--config"));
-  const motion::Rig rig = motion::load_rig(args.require("--rig"));
+  const Rig rig = load_rig(args.require("--rig"));
   const std::string out_path = args.require("--out");
   motion::RigEstimateOptions options;
   options.fusion = motion::parse_fusion_method(args.value("--fusion", "filter"), "--fusion");

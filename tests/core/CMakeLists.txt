@@ -12,6 +12,7 @@ target_compile_options(abi_test PRIVATE -Werror)
 rave_add_test(csv_test SOURCES csv_test.cpp LIBRARIES rave::core)
 rave_add_test(config_test SOURCES config_test.cpp LIBRARIES rave::core)
 rave_add_test(toml_table_test SOURCES toml_table_test.cpp LIBRARIES rave::core)
+rave_add_test(rig_test SOURCES rig_test.cpp LIBRARIES rave::core)
 rave_add_test(stages_test SOURCES stages_test.cpp LIBRARIES rave::core)
 rave_add_test(eval_test SOURCES eval_test.cpp LIBRARIES rave::core)
 

@@ -55,7 +55,7 @@ void read_table(unsigned which, const std::string& text) {
   const std::string original = rave::test::read_file(file);
   rave::test::write_file(file, text);
   try {
-    const rave::io::Rig rig = rave::io::read_nuscenes_scene(dataroot(), "scene-0001");
+    const rave::io::RigRecording rig = rave::io::read_nuscenes_scene(dataroot(), "scene-0001");
     for (const auto& radar : rig.radars) {
       if (radar.scans.size() > radar.truth.size()) __builtin_trap();
     }

@@ -44,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const auto index = rave::io::parse_radarscenes_scenes(scenes, "scenes.json");
     const auto mounting = rave::io::parse_radarscenes_sensors(sensors, "sensors.json");
-    const rave::io::Rig rig =
+    const rave::io::RigRecording rig =
         rave::io::assemble_radarscenes(index, detections, odometry, mounting, "radar_data.h5");
     for (const auto& radar : rig.radars) {
       for (const auto& scan : radar.scans) {

@@ -1,7 +1,7 @@
 # The data set readers (RadarScenes, nuScenes, PCD), rigs and patterns, on small files written in
 # the data sets' own layouts by dataset_files.cpp.
 add_library(rave_test_dataset_files STATIC dataset_files.cpp)
-target_link_libraries(rave_test_dataset_files PUBLIC rave::core PRIVATE HDF5::HDF5 tomlplusplus::tomlplusplus)
+target_link_libraries(rave_test_dataset_files PUBLIC rave::core PRIVATE HDF5::HDF5)
 target_compile_features(rave_test_dataset_files PUBLIC cxx_std_20)
 rave_set_warnings(rave_test_dataset_files)
 

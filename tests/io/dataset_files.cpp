@@ -272,8 +272,9 @@ void write_nuscenes(const NuScenesFiles& f, const fs::path& dataroot) {
                "\", \"channel\": \"" + channel + "\", \"modality\": \"radar\"}";
     calibrated += std::string(k ? ", " : "") + "{\"token\": \"calib_" + channel +
                   "\", \"sensor_token\": \"sensor_" + channel + "\", \"translation\": [" +
-                  number(m.x) + ", " + number(m.y) + ", " + number(m.z) +
-                  "], \"rotation\": " + quaternion_of_yaw(m.yaw) + ", \"camera_intrinsic\": []}";
+                  number(m.translation.x()) + ", " + number(m.translation.y()) + ", " +
+                  number(m.translation.z()) + "], \"rotation\": " + quaternion_of_yaw(m.yaw) +
+                  ", \"camera_intrinsic\": []}";
   }
   sensors +=
       ", {\"token\": \"sensor_lidar\", \"channel\": \"LIDAR_TOP\", \"modality\": \"lidar\"}]\n";
@@ -328,38 +329,29 @@ void write_nuscenes(const NuScenesFiles& f, const fs::path& dataroot) {
 
 }  // namespace rave::test
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <map>
 
 #include "rave/io/nuscenes.hpp"
+#include "rave/motion/trajectory_io.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::test {
 
 CanonicalRig read_canonical_rig(const fs::path& radars_toml) {
   CanonicalRig out;
-  const toml::table table = toml::parse_file(radars_toml.string());
-  for (const toml::node& node : *table["radar"].as_array()) {
-    const toml::table& r = *node.as_table();
-    io::RigRadar radar;
-    radar.mounting = {*r["name"].value<std::string>(), *r["x"].value<double>(),
-                      *r["y"].value<double>(), *r["z"].value<double>(), *r["yaw"].value<double>()};
-    const fs::path folder = radars_toml.parent_path() / *r["folder"].value<std::string>();
-    const auto source = io::open_source(folder);
+  for (const RadarMount& mount : load_rig(radars_toml).radars) {
+    if (!fs::exists(mount.folder / "scans.csv")) continue;  // a truth-only radar of an excerpt
+    io::RadarRecording radar;
+    radar.mounting = mount;
+    const auto source = io::open_source(mount.folder);
     radar.scans = io::read_all(*source);
     radar.truth = *source->truth();
     out.rig.radars.push_back(std::move(radar));
   }
-  std::ifstream in(radars_toml.parent_path() / "vehicle.csv");
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    io::VehicleSample s;
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &s.stamp, &s.x, &s.y, &s.yaw, &s.v,
-                    &s.yaw_rate) == 6) {
-      out.rig.vehicle.push_back(s);
-    }
+  for (const motion::VehicleSample& s :
+       motion::read_vehicle_csv(radars_toml.parent_path() / "vehicle.csv")) {
+    out.rig.vehicle.push_back({s.pose.stamp, s.pose.x, s.pose.y, s.pose.yaw, s.speed, s.yaw_rate});
   }
   return out;
 }
@@ -369,7 +361,7 @@ namespace {
 int64_t micros(double stamp, int64_t start) { return start + std::llround(stamp * 1e6); }
 
 // The scan of `radar` at `stamp`, or nullptr when that scan had no detections.
-const Scan* scan_at(const io::RigRadar& radar, double stamp) {
+const Scan* scan_at(const io::RadarRecording& radar, double stamp) {
   const auto it = std::find_if(radar.scans.begin(), radar.scans.end(),
                                [&](const Scan& s) { return s.stamp == stamp; });
   return it == radar.scans.end() ? nullptr : &*it;
@@ -377,15 +369,16 @@ const Scan* scan_at(const io::RigRadar& radar, double stamp) {
 
 }  // namespace
 
-RadarScenesFiles radarscenes_from(const io::Rig& rig, int64_t start, bool float32) {
+RadarScenesFiles radarscenes_from(const io::RigRecording& rig, int64_t start, bool float32) {
   RadarScenesFiles f;
   f.sequence_name = "sequence_108";
   f.first_timestamp = start;
   f.float32 = float32;
   std::multimap<int64_t, std::pair<int, const Scan*>> scenes;
-  for (const io::RigRadar& radar : rig.radars) {
+  for (const io::RadarRecording& radar : rig.radars) {
     const int id = std::stoi(radar.mounting.name.substr(5));  // radarN
-    f.sensors.push_back({id, radar.mounting.x, radar.mounting.y, radar.mounting.yaw});
+    f.sensors.push_back(
+        {id, radar.mounting.translation.x(), radar.mounting.translation.y(), radar.mounting.yaw});
     for (const TruthSample& t : radar.truth)
       scenes.insert({micros(t.stamp, start), {id, scan_at(radar, t.stamp)}});
   }
@@ -407,7 +400,7 @@ RadarScenesFiles radarscenes_from(const io::Rig& rig, int64_t start, bool float3
   return f;
 }
 
-NuScenesFiles nuscenes_from(const io::Rig& rig, int64_t start, bool float64_pcd) {
+NuScenesFiles nuscenes_from(const io::RigRecording& rig, int64_t start, bool float64_pcd) {
   const std::map<std::string, std::string> channels = {{"front", "RADAR_FRONT"},
                                                        {"left", "RADAR_FRONT_LEFT"},
                                                        {"right", "RADAR_FRONT_RIGHT"},
@@ -417,7 +410,7 @@ NuScenesFiles nuscenes_from(const io::Rig& rig, int64_t start, bool float64_pcd)
   f.scene = "scene-0061";
   f.first_sample_timestamp = start;
   f.float64_pcd = float64_pcd;
-  for (const io::RigRadar& radar : rig.radars) {
+  for (const io::RadarRecording& radar : rig.radars) {
     const std::string channel = channels.at(radar.mounting.name);
     f.mountings.push_back({channel, radar.mounting});
     for (const TruthSample& t : radar.truth) {

@@ -77,8 +77,8 @@ struct NuScenesFiles {
   std::string scene = "scene-0001";
   int64_t first_sample_timestamp = 0;
   std::vector<NsSweep> sweeps;
-  std::vector<std::pair<std::string, io::RadarMounting>> mountings;  // channel -> mounting
-  std::vector<NsCanPose> can_pose;                                   // empty: no CAN bus expansion
+  std::vector<std::pair<std::string, RadarMount>> mountings;  // channel -> mounting
+  std::vector<NsCanPose> can_pose;                            // empty: no CAN bus expansion
   std::vector<NsImu> imu;
   bool float64_pcd = false;  // the data set's PCDs are float32
 };
@@ -91,9 +91,11 @@ std::string pcd_bytes(const std::vector<NsPoint>& points, bool float64);
 
 namespace rave::test {
 
-// A rig in the canonical layout (radars.toml, its folders, vehicle.csv), read back.
+// A rig in the canonical layout (radars.toml, its folders, vehicle.csv), read back: the radars
+// with scans (an excerpt's truth-only radars are left out), their folders as load_rig resolves
+// them.
 struct CanonicalRig {
-  io::Rig rig;  // scans from scans.csv, truth from truth.csv, vehicle from vehicle.csv
+  io::RigRecording rig;  // scans from scans.csv, truth from truth.csv, vehicle from vehicle.csv
 };
 CanonicalRig read_canonical_rig(const fs::path& radars_toml);
 
@@ -101,7 +103,7 @@ CanonicalRig read_canonical_rig(const fs::path& radars_toml);
 // sweep, empty ones too), the vehicle as RadarScenes odometry or as the nuScenes CAN bus pose,
 // stamps as integer microseconds after `start`. Positions are stored as range/azimuth
 // (RadarScenes) or x, y with vx, vy = doppler * (x, y) / r (nuScenes).
-RadarScenesFiles radarscenes_from(const io::Rig& rig, int64_t start, bool float32);
-NuScenesFiles nuscenes_from(const io::Rig& rig, int64_t start, bool float64_pcd);
+RadarScenesFiles radarscenes_from(const io::RigRecording& rig, int64_t start, bool float32);
+NuScenesFiles nuscenes_from(const io::RigRecording& rig, int64_t start, bool float64_pcd);
 
 }  // namespace rave::test

@@ -21,13 +21,13 @@ void pose_at(double t, double& x, double& y, double& yaw) {
   y = 50.0 - radius * (std::cos(yaw) - std::cos(0.3));
 }
 
-const io::RadarMounting kFront{"front", 3.412, 0.0, 0.5, 0.0035};
-const io::RadarMounting kLeft{"left", 2.422, 0.8, 0.78, 1.542};
+const RadarMount kFront = make_mount("front", {3.412, 0.0, 0.5}, 0.0035);
+const RadarMount kLeft = make_mount("left", {2.422, 0.8, 0.78}, 1.542);
 
 // Static points seen by a radar of the car: vx, vy = the range rate split on the radar's axes,
 // range rate = -(p/|p|) . v_radar (true motion, not the reader's).
-std::vector<NsPoint> static_points(const io::RadarMounting& m, int count) {
-  const Eigen::Vector3d v = io::radar_velocity(m, kSpeed, kYawRate);
+std::vector<NsPoint> static_points(const RadarMount& m, int count) {
+  const Eigen::Vector3d v = radar_velocity_on_vehicle(m, kSpeed, kYawRate);
   std::vector<NsPoint> points;
   for (int i = 0; i < count; ++i) {
     const double az = -0.6 + 1.2 * i / std::max(1, count - 1), r = 10.0 + 3.0 * i;
@@ -67,7 +67,7 @@ TEST(NuScenes, DopplerFromVxVyAgreesWithTheEgoPoseVelocity) {
   EXPECT_DOUBLE_EQ(scans[2].stamp, 0.160);
   // Without the CAN bus the truth is the ego poses' central differences: on a circle sampled
   // every ~37 ms the chord error is v (w dt)^2 / 24 < 1e-5 m/s; float32 PCDs add ~1e-6.
-  const Eigen::Vector3d expected = io::radar_velocity(kFront, kSpeed, kYawRate);
+  const Eigen::Vector3d expected = radar_velocity_on_vehicle(kFront, kSpeed, kYawRate);
   for (std::size_t k = 1; k + 1 < scans.size(); ++k) {
     const Eigen::Vector3d truth = (*source->truth())[k].velocity;
     EXPECT_NEAR((truth - expected).norm(), 0.0, 1e-4) << k;
@@ -92,12 +92,12 @@ TEST(NuScenes, TheSceneIsARigWithTheCanBusWhenPresent) {
     f.imu.push_back({kStart + 20'000 * k, -0.1, 0.5, 0.01});
   }
   write_nuscenes(f, root);
-  const io::Rig rig = io::read_rig("nuscenes:" + root.string() + ":scene-0001");
+  const io::RigRecording rig = io::read_rig("nuscenes:" + root.string() + ":scene-0001");
   ASSERT_EQ(rig.radars.size(), 2u);
   EXPECT_EQ(rig.radars[0].mounting.name, "front");
   EXPECT_EQ(rig.radars[1].mounting.name, "left");
   EXPECT_NEAR(rig.radars[1].mounting.yaw, 1.542, 1e-12);
-  EXPECT_NEAR(rig.radars[1].mounting.z, 0.78, 1e-12);
+  EXPECT_NEAR(rig.radars[1].mounting.translation.z(), 0.78, 1e-12);
   EXPECT_EQ(rig.radars[1].scans.size(), 11u);  // one empty sweep: truth only
   EXPECT_EQ(rig.radars[1].truth.size(), 12u);
   ASSERT_EQ(rig.vehicle.size(), 60u);
@@ -105,7 +105,7 @@ TEST(NuScenes, TheSceneIsARigWithTheCanBusWhenPresent) {
   ASSERT_EQ(rig.imu.size(), 60u);
   EXPECT_EQ(rig.imu[3].gyro_z, -0.1);
   // Truth from the CAN speed interpolated at the sweep: front sweep 2 at 0.160 s, v = 5.16.
-  const Eigen::Vector3d expected = io::radar_velocity(kFront, 5.16, -0.1);
+  const Eigen::Vector3d expected = radar_velocity_on_vehicle(kFront, 5.16, -0.1);
   EXPECT_NEAR((rig.radars[0].truth[2].velocity - expected).norm(), 0.0, 1e-9);
   fs::remove_all(root);
 }

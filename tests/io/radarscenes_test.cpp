@@ -52,7 +52,7 @@ TEST(RadarScenes, ScansAreInTheSensorFrameWithDopplerLabelsAndTruthFromTheOdomet
   ASSERT_EQ(source->truth()->size(), 4u);
   // Scan 1 at 80 ms: the nearest odometry row is k = 4 (80 ms): v = 10.4, w = 0.2.
   const Eigen::Vector3d expected =
-      io::radar_velocity({"radar1", 3.663, -0.873, 0.0, -1.484}, 10.4, 0.2);
+      radar_velocity_on_vehicle(make_mount("radar1", {3.663, -0.873, 0.0}, -1.484), 10.4, 0.2);
   EXPECT_NEAR(((*source->truth())[1].velocity - expected).norm(), 0.0, 1e-12);
   // v_radar = R(-yaw)(v - w y, w x): radar 1 looks right, so it moves mostly along its +y.
   EXPECT_NEAR(expected.y(), std::sin(1.484) * (10.4 + 0.2 * 0.873) + std::cos(1.484) * 0.2 * 3.663,
@@ -73,7 +73,7 @@ TEST(RadarScenes, AnEmptySceneHasTruthButNoScan) {
 TEST(RadarScenes, Float32MembersAsDistributedReadToTheirPrecision) {
   const fs::path dir = fresh_folder("rs_f32") / "sequence_1";
   write_radarscenes(small_sequence(true), dir);
-  const io::Rig rig = io::read_radarscenes_sequence(dir);
+  const io::RigRecording rig = io::read_radarscenes_sequence(dir);
   ASSERT_EQ(rig.radars.size(), 2u);
   EXPECT_EQ(rig.radars[0].mounting.name, "radar1");
   EXPECT_NEAR(rig.radars[0].mounting.yaw, -1.484, 1e-12);  // sensors.json is text: exact

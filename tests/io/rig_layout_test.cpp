@@ -13,7 +13,8 @@ namespace {
 TEST(Rig, RadarVelocityIsTheLeverArmRotatedIntoTheRadar) {
   // A radar looking left (yaw = 90 deg) at (2, 1) on a car at 10 m/s turning at 0.5 rad/s:
   // in the car frame (10 - 0.5*1, 0.5*2) = (9.5, 1); the radar's x is the car's y.
-  const Eigen::Vector3d v = io::radar_velocity({"r", 2.0, 1.0, 0.0, M_PI / 2}, 10.0, 0.5);
+  const Eigen::Vector3d v =
+      radar_velocity_on_vehicle(make_mount("r", {2.0, 1.0, 0.0}, M_PI / 2), 10.0, 0.5);
   EXPECT_NEAR(v.x(), 1.0, 1e-12);
   EXPECT_NEAR(v.y(), -9.5, 1e-12);
   EXPECT_EQ(v.z(), 0.0);
@@ -32,8 +33,8 @@ TEST(Rig, VehicleIsInterpolatedAndHeldAtTheEnds) {
   EXPECT_EQ(w, 0.3);
 }
 
-io::Rig two_radar_rig() {
-  io::Rig rig;
+io::RigRecording two_radar_rig() {
+  io::RigRecording rig;
   rig.name = "test";
   Scan scan;
   scan.stamp = 40.074918;
@@ -42,11 +43,11 @@ io::Rig two_radar_rig() {
   scan.z = {0.0, 0.0};
   scan.doppler = {-3.813, 2.0};
   scan.label = {0, 1};
-  io::RigRadar first, second;
-  first.mounting = {"radar1", 3.663, -0.873, 0.0, -1.484186};
+  io::RadarRecording first, second;
+  first.mounting = make_mount("radar1", {3.663, -0.873, 0.0}, -1.484186);
   first.scans.push_back(scan);
   first.truth.push_back({40.074918, {10.37958, -4.9102, 0.0}});
-  second.mounting = {"radar2", 3.0, 1.0, 2.0, 0.0};
+  second.mounting = make_mount("radar2", {3.0, 1.0, 2.0}, 0.0);
   second.truth.push_back({1.0, {1.0, 2.0, 0.0}});
   rig.radars.push_back(first);
   rig.radars.push_back(second);
@@ -73,6 +74,11 @@ TEST(Rig, WrittenInTheCanonicalLayoutWithoutLosingDigits) {
   EXPECT_EQ(list[1].as_table()->at("x").value<double>(), 3.0);
   EXPECT_TRUE(list[1].as_table()->at("z").is_floating_point());
   EXPECT_EQ(list[0].as_table()->at("yaw").value<double>(), -1.484186);
+  // The one rig reader reads it back to the recording's mountings.
+  const Rig mounts = load_rig(dir / "radars.toml");
+  ASSERT_EQ(mounts.radars.size(), 2u);
+  EXPECT_EQ(mounts.radars[0].translation, Eigen::Vector3d(3.663, -0.873, 0.0));
+  EXPECT_EQ(mounts.radars[1].folder, dir / "radar2");
   // And the scans read back through the canonical reader to the same doubles.
   const auto back = io::read_all(*io::open_source(dir / "radar1"));
   ASSERT_EQ(back.size(), 1u);

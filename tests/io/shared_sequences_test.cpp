@@ -42,7 +42,8 @@ std::vector<Recording> recordings() {
 }
 
 // Writes the recording in its data set's layout; returns the spec prefix of its radars.
-std::string write_native(const Recording& r, const io::Rig& rig, const fs::path& dir, bool exact) {
+std::string write_native(const Recording& r, const io::RigRecording& rig, const fs::path& dir,
+                         bool exact) {
   if (r.kind == "radarscenes") {
     write_radarscenes(radarscenes_from(rig, kStart, !exact), dir / "sequence_108");
     return "radarscenes:" + (dir / "sequence_108").string() + ":";
@@ -57,7 +58,7 @@ std::string printed(double value) {
   return buffer;
 }
 
-void expect_same_sequence(const io::RigRadar& csv, io::ScanSource& native,
+void expect_same_sequence(const io::RadarRecording& csv, io::ScanSource& native,
                           const std::string& what) {
   const std::vector<Scan> scans = io::read_all(native);
   ASSERT_EQ(scans.size(), csv.scans.size()) << what;
@@ -88,11 +89,11 @@ void expect_same_sequence(const io::RigRadar& csv, io::ScanSource& native,
 
 TEST(SharedSequences, NativeFilesReproduceTheCanonicalCsv) {
   for (const Recording& r : recordings()) {
-    const io::Rig rig = read_canonical_rig(r.radars_toml).rig;
+    const io::RigRecording rig = read_canonical_rig(r.radars_toml).rig;
     for (bool exact : {false, true}) {  // float32 as distributed, and float64
       const fs::path dir = fresh_folder("shared_" + r.kind + (exact ? "_f64" : "_f32"));
       const std::string prefix = write_native(r, rig, dir, exact);
-      for (const io::RigRadar& radar : rig.radars) {
+      for (const io::RadarRecording& radar : rig.radars) {
         const auto native = io::open_source(prefix + radar.mounting.name);
         expect_same_sequence(radar, *native, r.radars_toml.string() + " " + radar.mounting.name);
       }
@@ -118,15 +119,11 @@ TEST(SharedSequences, EstimateGivesTheSameEstimatesOnNativeFilesAndOnTheCsv) {
   const std::string rave = RAVE_EXECUTABLE;
   const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
   for (const Recording& r : recordings()) {
-    const io::Rig rig = read_canonical_rig(r.radars_toml).rig;
+    const io::RigRecording rig = read_canonical_rig(r.radars_toml).rig;
     const fs::path dir = fresh_folder("estimate_" + r.kind);
     const std::string prefix = write_native(r, rig, dir / "native", true);
-    for (const io::RigRadar& radar : rig.radars) {
-      const fs::path folder =
-          r.radars_toml.parent_path() /
-          (r.radars_toml.parent_path().filename() == "radarscenes_108_rig_excerpt"
-               ? "../radarscenes_108_radar3_excerpt"
-               : radar.mounting.name);
+    for (const io::RadarRecording& radar : rig.radars) {
+      const fs::path& folder = radar.mounting.folder;
       const fs::path csv_out = dir / (radar.mounting.name + "_csv.csv");
       const fs::path native_out = dir / (radar.mounting.name + "_native.csv");
       ASSERT_EQ(run(rave + " estimate --quiet --config " + config + " --scans " + folder.string() +
@@ -146,7 +143,7 @@ TEST(SharedSequences, EstimateGivesTheSameEstimatesOnNativeFilesAndOnTheCsv) {
     EXPECT_TRUE(fs::exists(dir / "converted" / "vehicle.csv"));
     EXPECT_TRUE(fs::exists(dir / "converted" / "radars.toml"));
     const CanonicalRig converted = read_canonical_rig(dir / "converted" / "radars.toml");
-    const io::Rig native = io::read_rig(rig_spec);
+    const io::RigRecording native = io::read_rig(rig_spec);
     ASSERT_EQ(converted.rig.radars.size(), native.radars.size());
     for (std::size_t k = 0; k < native.radars.size(); ++k) {
       const auto& a = converted.rig.radars[k].scans;

@@ -12,11 +12,7 @@ namespace rave::motion {
 namespace {
 
 RadarMount mount_at(double x, double y, double z, double roll, double pitch, double yaw) {
-  RadarMount m;
-  m.translation = {x, y, z};
-  m.roll = roll, m.pitch = pitch, m.yaw = yaw;
-  m.rotation = mount_rotation(roll, pitch, yaw);
-  return m;
+  return make_mount("radar", {x, y, z}, yaw, pitch, roll);
 }
 
 TEST(Kinematics, PlanarLeverArmMatchesTheDataSetsFormula) {
@@ -29,6 +25,8 @@ TEST(Kinematics, PlanarLeverArmMatchesTheDataSetsFormula) {
   EXPECT_NEAR(vr.x(), c * ax - s * ay, 1e-12);
   EXPECT_NEAR(vr.y(), s * ax + c * ay, 1e-12);
   EXPECT_NEAR(vr.z(), 0.0, 1e-12);
+  // The data readers' closed form for the same motion agrees to rounding.
+  EXPECT_NEAR((radar_velocity_on_vehicle(m, v, w) - vr).norm(), 0.0, 1e-12);
 }
 
 TEST(Kinematics, JacobianAndDopplerRowsAgreeWithTheRadarVelocity) {
@@ -114,7 +112,7 @@ void expect_truth_follows_from_vehicle(const std::filesystem::path& rig_file) {
 
 TEST(Kinematics, CommittedExcerptTruthFollowsFromVehicleMotion) {
   expect_truth_follows_from_vehicle(std::filesystem::path(RAVE_TEST_DATA_DIR) /
-                                    "rig_radarscenes_108_excerpt/radars.toml");
+                                    "radarscenes_108_rig_excerpt/radars.toml");
 }
 
 TEST(Kinematics, SharedRigsTruthFollowsFromVehicleMotion) {

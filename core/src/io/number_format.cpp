@@ -1,5 +1,6 @@
 #include "rave/io/number_format.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -19,6 +20,12 @@ std::string format_number(double value, const char* format, Medium medium) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, format, value);
   return buffer;
+}
+
+void append_shortest(std::string& text, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  text.append(buffer, result.ptr);
 }
 
 }  // namespace rave::io

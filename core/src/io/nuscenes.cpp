@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -87,7 +88,7 @@ SceneRecord find_scene(const std::filesystem::path& dataroot, const std::string&
 }
 
 // Radar calibrated_sensor token -> its mounting (named by the short radar name).
-std::map<std::string, RadarMounting> radar_mountings(const std::filesystem::path& version) {
+std::map<std::string, RadarMount> radar_mountings(const std::filesystem::path& version) {
   const Table sensors = load_table(version, "sensor");
   std::unordered_map<std::string, std::string> channel_of;
   for (std::size_t i = 0; i < sensors.rows.size(); ++i) {
@@ -96,49 +97,56 @@ std::map<std::string, RadarMounting> radar_mountings(const std::filesystem::path
     if (channel.starts_with("RADAR_")) channel_of[r.string("token")] = channel;
   }
   const Table calibrated = load_table(version, "calibrated_sensor");
-  std::map<std::string, RadarMounting> mountings;
+  std::map<std::string, RadarMount> mountings;
   for (std::size_t i = 0; i < calibrated.rows.size(); ++i) {
     const Record r = calibrated.record(i);
     const auto channel = channel_of.find(r.string("sensor_token"));
     if (channel == channel_of.end()) continue;
     const std::vector<double> t = r.numbers("translation", 3);
-    mountings[r.string("token")] = {nuscenes_radar_name(channel->second), t[0], t[1], t[2],
-                                    yaw_of(r.numbers("rotation", 4))};
+    mountings[r.string("token")] = make_mount(nuscenes_radar_name(channel->second),
+                                              {t[0], t[1], t[2]}, yaw_of(r.numbers("rotation", 4)));
   }
   return mountings;
 }
 
-std::vector<VehicleSample> vehicle_from_can_bus(const std::filesystem::path& file, int64_t t0) {
-  const Table pose = load_array(file);
-  std::vector<VehicleSample> vehicle;
-  for (std::size_t i = 0; i < pose.rows.size(); ++i) {
-    const Record r = pose.record(i);
-    const std::vector<double> pos = r.numbers("pos", 3), vel = r.numbers("vel", 3),
-                              rate = r.numbers("rotation_rate", 3);
-    const double stamp = static_cast<double>(r.integer("utime") - t0) / 1e6;
-    if (!vehicle.empty() && !(stamp > vehicle.back().stamp)) {
-      throw InputError(r.where() +
-                       ": key 'utime': expected a time after the previous record's, found " +
-                       std::to_string(stamp) + " s");
-    }
-    vehicle.push_back(
-        {stamp, pos[0], pos[1], yaw_of(r.numbers("orientation", 4)), vel[0], rate[2]});
+// Each record of a CAN bus file (`<scene>_pose.json`, `<scene>_ms_imu.json`) as `sample(record,
+// stamp)`, the stamp its utime in seconds after t0, in file order.
+template <class Sample, class Convert>
+std::vector<Sample> read_can_bus(const std::filesystem::path& file, int64_t t0, Convert sample) {
+  const Table table = load_array(file);
+  std::vector<Sample> samples;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const Record r = table.record(i);
+    samples.push_back(sample(r, static_cast<double>(r.integer("utime") - t0) / 1e6));
   }
-  if (vehicle.empty()) throw InputError(pose.file + ": expected CAN bus poses, found none");
+  return samples;
+}
+
+std::vector<VehicleSample> vehicle_from_can_bus(const std::filesystem::path& file, int64_t t0) {
+  std::optional<double> previous;
+  std::vector<VehicleSample> vehicle =
+      read_can_bus<VehicleSample>(file, t0, [&](const Record& r, double stamp) {
+        if (previous && !(stamp > *previous)) {
+          throw InputError(r.where() +
+                           ": key 'utime': expected a time after the previous record's, found " +
+                           std::to_string(stamp) + " s");
+        }
+        previous = stamp;
+        const std::vector<double> pos = r.numbers("pos", 3), vel = r.numbers("vel", 3),
+                                  rate = r.numbers("rotation_rate", 3);
+        return VehicleSample{stamp,  pos[0], pos[1], yaw_of(r.numbers("orientation", 4)),
+                             vel[0], rate[2]};
+      });
+  if (vehicle.empty()) throw InputError(file.string() + ": expected CAN bus poses, found none");
   return vehicle;
 }
 
 std::vector<ImuSample> imu_from_can_bus(const std::filesystem::path& file, int64_t t0) {
-  const Table imu = load_array(file);
-  std::vector<ImuSample> samples;
-  for (std::size_t i = 0; i < imu.rows.size(); ++i) {
-    const Record r = imu.record(i);
+  return read_can_bus<ImuSample>(file, t0, [](const Record& r, double stamp) {
     const std::vector<double> rate = r.numbers("rotation_rate", 3),
                               accel = r.numbers("linear_accel", 3);
-    samples.push_back(
-        {static_cast<double>(r.integer("utime") - t0) / 1e6, rate[2], accel[0], accel[1]});
-  }
-  return samples;
+    return ImuSample{stamp, rate[2], accel[0], accel[1]};
+  });
 }
 
 // Vehicle motion from ego poses: forward speed and yaw rate by central differences.
@@ -168,7 +176,7 @@ std::vector<VehicleSample> vehicle_from_ego_poses(std::vector<VehicleSample> pos
 // The radar sweeps of the scene's samples, by calibrated_sensor token.
 std::map<std::string, std::vector<Sweep>> scene_sweeps(
     const std::filesystem::path& version, const std::unordered_set<std::string>& samples,
-    const std::map<std::string, RadarMounting>& radars) {
+    const std::map<std::string, RadarMount>& radars) {
   const Table data = load_table(version, "sample_data");
   std::map<std::string, std::vector<Sweep>> sweeps;
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
@@ -206,10 +214,10 @@ std::vector<VehicleSample> sweep_ego_poses(const std::filesystem::path& version,
   return out;
 }
 
-RigRadar read_radar(const std::filesystem::path& dataroot, const RadarMounting& mounting,
-                    const std::vector<Sweep>& sweeps, const std::vector<VehicleSample>& vehicle,
-                    int64_t t0) {
-  RigRadar radar{mounting, {}, {}};
+RadarRecording read_radar(const std::filesystem::path& dataroot, const RadarMount& mounting,
+                          const std::vector<Sweep>& sweeps,
+                          const std::vector<VehicleSample>& vehicle, int64_t t0) {
+  RadarRecording radar{mounting, {}, {}};
   for (const Sweep& sweep : sweeps) {
     const std::filesystem::path file = dataroot / sweep.filename;
     std::error_code error;
@@ -225,7 +233,7 @@ RigRadar read_radar(const std::filesystem::path& dataroot, const RadarMounting& 
     }
     double v = 0.0, yaw_rate = 0.0;
     interpolate_vehicle(vehicle, stamp, v, yaw_rate);
-    radar.truth.push_back({stamp, radar_velocity(mounting, v, yaw_rate)});
+    radar.truth.push_back({stamp, radar_velocity_on_vehicle(mounting, v, yaw_rate)});
     Scan scan = nuscenes_scan(parse_pcd(json::read_bytes(file), file.string()), file.string());
     scan.stamp = stamp;
     if (scan.size() > 0) radar.scans.push_back(std::move(scan));
@@ -328,7 +336,7 @@ std::vector<std::string> nuscenes_scene_names(const std::filesystem::path& datar
   return names;
 }
 
-Rig read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string& scene) {
+RigRecording read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string& scene) {
   const SceneRecord record = find_scene(dataroot, scene);
   const Table samples = load_table(record.version, "sample");
   std::unordered_set<std::string> scene_samples;
@@ -348,7 +356,7 @@ Rig read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string
   if (sweeps.empty())
     throw InputError(record.version.string() + ": sample_data.json: expected RADAR_* sweeps of " +
                      scene + ", found none");
-  Rig rig;
+  RigRecording rig;
   rig.name = scene;
   const std::filesystem::path can_bus = dataroot / "can_bus";
   if (std::filesystem::exists(can_bus / (scene + "_pose.json"))) {
@@ -362,7 +370,7 @@ Rig read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string
   }
   for (const auto& [full, short_name] : kRadarNames) {
     for (const auto& [sensor, list] : sweeps) {
-      const RadarMounting& mounting = mountings.at(sensor);
+      const RadarMount& mounting = mountings.at(sensor);
       if (mounting.name == short_name)
         rig.radars.push_back(read_radar(dataroot, mounting, list, rig.vehicle, t0));
     }
@@ -377,10 +385,8 @@ std::unique_ptr<ScanSource> open_nuscenes(std::string_view spec, const SourceOpt
                      ": expected one radar (nuscenes:DATAROOT:SCENE:RADAR_FRONT) "
                      "for a scan source, found the whole scene (a rig: rave convert reads it)");
   }
-  Rig rig = read_nuscenes_scene(parsed.dataroot, parsed.scene);
-  RigRadar radar = find_radar(rig, parsed.channel);
-  if (!options.truth.empty()) radar.truth = read_truth_csv(options.truth);
-  return make_rig_radar_source(std::string(spec), std::move(radar));
+  return make_rig_radar_source(spec, read_nuscenes_scene(parsed.dataroot, parsed.scene),
+                               parsed.channel, options);
 }
 
 }  // namespace rave::io

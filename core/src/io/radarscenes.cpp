@@ -190,6 +190,37 @@ RadarScenesSpec parse_radarscenes_spec(std::string_view spec) {
   return parsed;
 }
 
+namespace {
+
+// The float columns of radar_data.h5's two tables and the members they are read into (each table
+// also has an integer `timestamp`).
+template <class Tables>
+using DoubleColumn = std::pair<std::vector<double> Tables::*, const char*>;
+using Detections = RadarScenesDetections;
+using Odometry = RadarScenesOdometry;
+constexpr DoubleColumn<Detections> kDetectionColumns[] = {{&Detections::sensor_id, "sensor_id"},
+                                                          {&Detections::range, "range_sc"},
+                                                          {&Detections::azimuth, "azimuth_sc"},
+                                                          {&Detections::rcs, "rcs"},
+                                                          {&Detections::vr, "vr"},
+                                                          {&Detections::label_id, "label_id"}};
+constexpr DoubleColumn<Odometry> kOdometryColumns[] = {{&Odometry::x, "x_seq"},
+                                                       {&Odometry::y, "y_seq"},
+                                                       {&Odometry::yaw, "yaw_seq"},
+                                                       {&Odometry::vx, "vx"},
+                                                       {&Odometry::yaw_rate, "yaw_rate"}};
+
+template <class Tables, std::size_t N>
+void read_table(hid_t file, const std::string& file_name, const char* name,
+                const DoubleColumn<Tables> (&columns)[N], Tables& out) {
+  const Table table(file, file_name, name);
+  out.timestamp = table.column<int64_t>("timestamp", H5T_NATIVE_INT64);
+  for (const auto& [member, column] : columns)
+    out.*member = table.column<double>(column, H5T_NATIVE_DOUBLE);
+}
+
+}  // namespace
+
 void read_radarscenes_tables(const std::filesystem::path& h5_file, RadarScenesDetections& d,
                              RadarScenesOdometry& o) {
   silence_hdf5();
@@ -202,21 +233,8 @@ void read_radarscenes_tables(const std::filesystem::path& h5_file, RadarScenesDe
   if (!file.ok())
     throw InputError(
         name + ": expected an HDF5 file, found one HDF5 cannot open (damaged or another format)");
-  const Table radar(file.get(), name, "radar_data");
-  d.timestamp = radar.column<int64_t>("timestamp", H5T_NATIVE_INT64);
-  d.sensor_id = radar.column<double>("sensor_id", H5T_NATIVE_DOUBLE);
-  d.range = radar.column<double>("range_sc", H5T_NATIVE_DOUBLE);
-  d.azimuth = radar.column<double>("azimuth_sc", H5T_NATIVE_DOUBLE);
-  d.rcs = radar.column<double>("rcs", H5T_NATIVE_DOUBLE);
-  d.vr = radar.column<double>("vr", H5T_NATIVE_DOUBLE);
-  d.label_id = radar.column<double>("label_id", H5T_NATIVE_DOUBLE);
-  const Table odometry(file.get(), name, "odometry");
-  o.timestamp = odometry.column<int64_t>("timestamp", H5T_NATIVE_INT64);
-  o.x = odometry.column<double>("x_seq", H5T_NATIVE_DOUBLE);
-  o.y = odometry.column<double>("y_seq", H5T_NATIVE_DOUBLE);
-  o.yaw = odometry.column<double>("yaw_seq", H5T_NATIVE_DOUBLE);
-  o.vx = odometry.column<double>("vx", H5T_NATIVE_DOUBLE);
-  o.yaw_rate = odometry.column<double>("yaw_rate", H5T_NATIVE_DOUBLE);
+  read_table(file.get(), name, "radar_data", kDetectionColumns, d);
+  read_table(file.get(), name, "odometry", kOdometryColumns, o);
 }
 
 RadarScenesIndex parse_radarscenes_scenes(std::string_view text, const std::string& file) {
@@ -275,8 +293,8 @@ std::vector<RadarScenesSensor> parse_radarscenes_sensors(std::string_view text,
       throw InputError(record.where() + ": key 'id': expected 0-255, found " + std::to_string(id));
     }
     s.id = static_cast<int>(id);
-    s.mounting = {sensor_name(s.id), record.number("x"), record.number("y"), 0.0,
-                  record.number("yaw")};
+    s.mounting = make_mount(sensor_name(s.id), {record.number("x"), record.number("y"), 0.0},
+                            record.number("yaw"));
     sensors.push_back(s);
   }
   std::sort(sensors.begin(), sensors.end(),
@@ -284,12 +302,12 @@ std::vector<RadarScenesSensor> parse_radarscenes_sensors(std::string_view text,
   return sensors;
 }
 
-Rig assemble_radarscenes(const RadarScenesIndex& index, const RadarScenesDetections& d,
-                         const RadarScenesOdometry& odometry,
-                         const std::vector<RadarScenesSensor>& sensors,
-                         const std::string& h5_name) {
+RigRecording assemble_radarscenes(const RadarScenesIndex& index, const RadarScenesDetections& d,
+                                  const RadarScenesOdometry& odometry,
+                                  const std::vector<RadarScenesSensor>& sensors,
+                                  const std::string& h5_name) {
   check_odometry(odometry, h5_name);
-  Rig rig;
+  RigRecording rig;
   rig.name = index.sequence_name;
   const auto seconds = [&](int64_t t) {
     return static_cast<double>(t - index.first_timestamp) / 1e6;
@@ -314,15 +332,15 @@ Rig assemble_radarscenes(const RadarScenesIndex& index, const RadarScenesDetecti
                        std::to_string(d.timestamp.size()) +
                        " rows of table 'radar_data', found end " + std::to_string(scene.end));
     }
-    RigRadar& target = rig.radars[static_cast<std::size_t>(radar - sensors.begin())];
+    RadarRecording& target = rig.radars[static_cast<std::size_t>(radar - sensors.begin())];
     const double stamp = seconds(scene.timestamp);
     const std::size_t k = nearest_odometry(odometry, scene.timestamp);
     target.truth.push_back(
-        {stamp, radar_velocity(target.mounting, odometry.vx[k], odometry.yaw_rate[k])});
+        {stamp, radar_velocity_on_vehicle(target.mounting, odometry.vx[k], odometry.yaw_rate[k])});
     if (scene.end > scene.begin) target.scans.push_back(scene_scan(scene, d, stamp, h5_name));
   }
-  std::erase_if(rig.radars, [](const RigRadar& r) { return r.truth.empty(); });
-  for (const RigRadar& r : rig.radars) {
+  std::erase_if(rig.radars, [](const RadarRecording& r) { return r.truth.empty(); });
+  for (const RadarRecording& r : rig.radars) {
     for (std::size_t k = 1; k < r.truth.size(); ++k) {
       if (r.truth[k].stamp == r.truth[k - 1].stamp) {
         throw InputError(h5_name + ": scenes.json: expected one scene per timestamp of " +
@@ -345,7 +363,7 @@ std::filesystem::path find_radarscenes_sensors(const std::filesystem::path& sequ
                    "sequence folder or its parent, found none");
 }
 
-Rig read_radarscenes_sequence(const std::filesystem::path& sequence_dir) {
+RigRecording read_radarscenes_sequence(const std::filesystem::path& sequence_dir) {
   std::error_code error;
   if (!std::filesystem::is_directory(sequence_dir, error)) {
     throw InputError(sequence_dir.string() +
@@ -362,7 +380,7 @@ Rig read_radarscenes_sequence(const std::filesystem::path& sequence_dir) {
   RadarScenesOdometry odometry;
   const std::filesystem::path h5 = sequence_dir / "radar_data.h5";
   read_radarscenes_tables(h5, detections, odometry);
-  Rig rig = assemble_radarscenes(index, detections, odometry, sensors, h5.string());
+  RigRecording rig = assemble_radarscenes(index, detections, odometry, sensors, h5.string());
   if (rig.name.empty()) rig.name = sequence_dir.filename().string();
   return rig;
 }
@@ -374,10 +392,8 @@ std::unique_ptr<ScanSource> open_radarscenes(std::string_view spec, const Source
                      ": expected one radar (radarscenes:SEQUENCE_DIR:radarN) "
                      "for a scan source, found the whole sequence (a rig: rave convert reads it)");
   }
-  Rig rig = read_radarscenes_sequence(parsed.sequence);
-  RigRadar radar = find_radar(rig, parsed.radar);
-  if (!options.truth.empty()) radar.truth = read_truth_csv(options.truth);
-  return make_rig_radar_source(std::string(spec), std::move(radar));
+  return make_rig_radar_source(spec, read_radarscenes_sequence(parsed.sequence), parsed.radar,
+                               options);
 }
 
 }  // namespace rave::io

@@ -2,11 +2,11 @@
 #include "rave/io/rig.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "rave/error.hpp"
 #include "rave/io/atomic_file.hpp"
+#include "rave/io/number_format.hpp"
 #include "rave/io/nuscenes.hpp"
 #include "rave/io/radarscenes.hpp"
 
@@ -14,18 +14,11 @@ namespace rave::io {
 
 namespace {
 
-// The shortest text that reads back to the same double.
-void append_number(std::string& text, double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  text.append(buffer, result.ptr);
-}
-
 void append_row(std::string& text, std::initializer_list<double> values) {
   bool first = true;
   for (double v : values) {
     if (!first) text += ',';
-    append_number(text, v);
+    append_shortest(text, v);
     first = false;
   }
   text += '\n';
@@ -33,7 +26,7 @@ void append_row(std::string& text, std::initializer_list<double> values) {
 
 class RigRadarSource final : public InMemoryScanSource {
  public:
-  RigRadarSource(std::string name, RigRadar radar) : InMemoryScanSource(std::move(name)) {
+  RigRadarSource(std::string name, RadarRecording radar) : InMemoryScanSource(std::move(name)) {
     scans_ = std::move(radar.scans);
     truth_ = std::move(radar.truth);
   }
@@ -54,10 +47,11 @@ void make_folder(const std::filesystem::path& dir) {
 
 }  // namespace
 
-Eigen::Vector3d radar_velocity(const RadarMounting& m, double v, double yaw_rate) {
-  const double vx = v - yaw_rate * m.y, vy = yaw_rate * m.x;
-  const double c = std::cos(m.yaw), s = std::sin(m.yaw);
-  return {c * vx + s * vy, -s * vx + c * vy, 0.0};
+Rig RigRecording::rig() const {
+  Rig rig;
+  rig.file = name;
+  for (const RadarRecording& r : radars) rig.radars.push_back(r.mounting);
+  return rig;
 }
 
 void interpolate_vehicle(const std::vector<VehicleSample>& vehicle, double stamp, double& v,
@@ -77,9 +71,9 @@ void interpolate_vehicle(const std::vector<VehicleSample>& vehicle, double stamp
   yaw_rate = a.yaw_rate + f * (b.yaw_rate - a.yaw_rate);
 }
 
-const RigRadar& find_radar(const Rig& rig, std::string_view name) {
+const RadarRecording& find_radar(const RigRecording& rig, std::string_view name) {
   std::string names;
-  for (const RigRadar& r : rig.radars) {
+  for (const RadarRecording& r : rig.radars) {
     if (r.mounting.name == name) return r;
     names += (names.empty() ? "" : ", ") + r.mounting.name;
   }
@@ -87,8 +81,13 @@ const RigRadar& find_radar(const Rig& rig, std::string_view name) {
                    std::string(name) + "'");
 }
 
-std::unique_ptr<ScanSource> make_rig_radar_source(std::string name, RigRadar radar) {
-  return std::make_unique<RigRadarSource>(std::move(name), std::move(radar));
+std::unique_ptr<ScanSource> make_rig_radar_source(std::string_view spec, RigRecording rig,
+                                                  std::string_view radar,
+                                                  const SourceOptions& options) {
+  const auto index = static_cast<std::size_t>(&find_radar(rig, radar) - rig.radars.data());
+  RadarRecording recording = std::move(rig.radars[index]);
+  if (!options.truth.empty()) recording.truth = read_truth_csv(options.truth);
+  return std::make_unique<RigRadarSource>(std::string(spec), std::move(recording));
 }
 
 std::string format_scans_csv(const std::vector<Scan>& scans) {
@@ -105,7 +104,7 @@ std::string format_scans_csv(const std::vector<Scan>& scans) {
       text.pop_back();
       if (snr) {
         text += ',';
-        append_number(text, s.has_snr() ? s.snr[i] : 0.0);
+        append_shortest(text, s.has_snr() ? s.snr[i] : 0.0);
       }
       if (labels) {
         text += ',';
@@ -131,25 +130,6 @@ std::string format_imu_csv(const std::vector<ImuSample>& imu) {
   return text;
 }
 
-std::string format_radars_toml(const Rig& rig, std::string_view comment) {
-  std::string text =
-      "# " + std::string(comment) +
-      "\n# Radar mounting poses in the car frame (x forward, y left, z up; yaw in rad).\n";
-  for (const RigRadar& r : rig.radars) {
-    const RadarMounting& m = r.mounting;
-    text += "\n[[radar]]\nname = \"" + m.name + "\"\nfolder = \"" + m.name + "\"\n";
-    for (const auto& [key, value] : {std::pair{"x", m.x}, {"y", m.y}, {"z", m.z}, {"yaw", m.yaw}}) {
-      text += std::string(key) + " = ";
-      const std::size_t start = text.size();
-      append_number(text, value);
-      // TOML floats need a fraction or an exponent: "3" would be an integer.
-      if (text.find_first_of(".e", start) == std::string::npos) text += ".0";
-      text += '\n';
-    }
-  }
-  return text;
-}
-
 void write_sequence(const std::vector<Scan>& scans, const std::vector<TruthSample>& truth,
                     const std::filesystem::path& dir) {
   make_folder(dir);
@@ -157,13 +137,15 @@ void write_sequence(const std::vector<Scan>& scans, const std::vector<TruthSampl
   if (!truth.empty()) write_text(dir / "truth.csv", format_truth_csv(truth));
 }
 
-void write_rig(const Rig& rig, const std::filesystem::path& dir, std::string_view comment) {
+void write_rig(const RigRecording& rig, const std::filesystem::path& dir,
+               std::string_view comment) {
   make_folder(dir);
-  for (const RigRadar& r : rig.radars) write_sequence(r.scans, r.truth, dir / r.mounting.name);
+  for (const RadarRecording& r : rig.radars)
+    write_sequence(r.scans, r.truth, dir / r.mounting.name);
   if (!rig.vehicle.empty()) write_text(dir / "vehicle.csv", format_vehicle_csv(rig.vehicle));
   if (!rig.imu.empty()) write_text(dir / "imu.csv", format_imu_csv(rig.imu));
   // radars.toml last: a rig folder with it is complete.
-  write_text(dir / "radars.toml", format_radars_toml(rig, comment));
+  write_text(dir / "radars.toml", format_rig_toml(rig.rig(), comment));
 }
 
 bool is_rig_spec(std::string_view spec) {
@@ -172,7 +154,7 @@ bool is_rig_spec(std::string_view spec) {
   return false;
 }
 
-Rig read_rig(std::string_view spec) {
+RigRecording read_rig(std::string_view spec) {
   if (is_radarscenes_spec(spec))
     return read_radarscenes_sequence(parse_radarscenes_spec(spec).sequence);
   if (is_nuscenes_spec(spec)) {

@@ -5,7 +5,8 @@
 //   Medium::csv   the empty field      (estimates, results.csv; what CsvReader reads as absent)
 //   Medium::json  null                 (results.json, rave eval --json)
 //   Medium::text  n/a                  (tables for people: results.md, rave eval's table)
-// A finite value is printed with the printf `format` given (e.g. "%.6f").
+// A finite value is printed with the printf `format` given (e.g. "%.6f"), or, in the canonical
+// files rave converts data sets to, in the shortest form that reads back to the same double.
 #pragma once
 
 #include <string>
@@ -15,5 +16,9 @@ namespace rave::io {
 enum class Medium { csv, json, text };
 
 std::string format_number(double value, const char* format, Medium medium);
+
+// Appends the shortest text that reads back to the same double (std::to_chars): converting
+// loses nothing.
+void append_shortest(std::string& text, double value);
 
 }  // namespace rave::io

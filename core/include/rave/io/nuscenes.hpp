@@ -16,8 +16,8 @@
 //     (5), else 0;
 //   - the vehicle: the CAN bus pose (x, y, yaw, v = vel[0], yaw_rate = rotation_rate[2]) when
 //     present, else the scene's ego poses with v and yaw rate by central differences; truth per
-//     scan = radar_velocity() of the mounting (calibrated_sensor) at the vehicle's (v, yaw_rate)
-//     interpolated linearly at the scan's stamp;
+//     scan = radar_velocity_on_vehicle() of the mounting (calibrated_sensor) at the vehicle's (v,
+//     yaw_rate) interpolated linearly at the scan's stamp;
 //   - a sweep with no points has a truth row and no scan.
 // Source specs: `nuscenes:DATAROOT:SCENE:CHANNEL` (CHANNEL = RADAR_FRONT ... or the short names
 // front, left, right, rear_left, rear_right) and `nuscenes:DATAROOT:SCENE` (the rig).
@@ -60,7 +60,7 @@ std::vector<std::filesystem::path> nuscenes_versions(const std::filesystem::path
 // Every scene name of the data root, in the tables' order (version by version).
 std::vector<std::string> nuscenes_scene_names(const std::filesystem::path& dataroot);
 
-Rig read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string& scene);
+RigRecording read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string& scene);
 std::unique_ptr<ScanSource> open_nuscenes(std::string_view spec, const SourceOptions& options);
 
 }  // namespace rave::io

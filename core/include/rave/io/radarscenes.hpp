@@ -14,8 +14,9 @@
 // As rave reads it: stamps are seconds since scenes.json's first_timestamp; one scan per scene of
 // the chosen radar, in the sensor frame (x = range cos(azimuth), y = range sin(azimuth), z = 0),
 // doppler = vr, label 1 when label_id is the static class; truth per scene = the radar's velocity
-// from the odometry row nearest in time (vx, yaw_rate) and its mounting (radar_velocity()). A
-// scene without detections has a truth row and no scan, as in the canonical CSV.
+// from the odometry row nearest in time (vx, yaw_rate) and its mounting
+// (radar_velocity_on_vehicle()). A scene without detections has a truth row and no scan, as in the
+// canonical CSV.
 //
 // Source specs: `radarscenes:SEQUENCE_DIR:radarN` (one radar, a ScanSource) and
 // `radarscenes:SEQUENCE_DIR` (the rig). sensors.json is looked for in SEQUENCE_DIR, then its
@@ -66,7 +67,7 @@ struct RadarScenesIndex {
 };
 struct RadarScenesSensor {
   int id = 0;
-  RadarMounting mounting;  // named radarN
+  RadarMount mounting;  // named radarN
 };
 
 void read_radarscenes_tables(const std::filesystem::path& h5_file,
@@ -76,12 +77,14 @@ std::vector<RadarScenesSensor> parse_radarscenes_sensors(std::string_view json_t
                                                          const std::string& file);
 // Checks the tables against the index (row ranges, sensor ids, timestamps, finite numbers) and
 // builds the rig; `h5_name` names the table file in messages.
-Rig assemble_radarscenes(const RadarScenesIndex& index, const RadarScenesDetections& detections,
-                         const RadarScenesOdometry& odometry,
-                         const std::vector<RadarScenesSensor>& sensors, const std::string& h5_name);
+RigRecording assemble_radarscenes(const RadarScenesIndex& index,
+                                  const RadarScenesDetections& detections,
+                                  const RadarScenesOdometry& odometry,
+                                  const std::vector<RadarScenesSensor>& sensors,
+                                  const std::string& h5_name);
 
 std::filesystem::path find_radarscenes_sensors(const std::filesystem::path& sequence_dir);
-Rig read_radarscenes_sequence(const std::filesystem::path& sequence_dir);
+RigRecording read_radarscenes_sequence(const std::filesystem::path& sequence_dir);
 std::unique_ptr<ScanSource> open_radarscenes(std::string_view spec, const SourceOptions& options);
 
 }  // namespace rave::io

@@ -17,8 +17,8 @@
 
 #include "rave/io/estimates_csv.hpp"
 #include "rave/motion/body_csv.hpp"
-#include "rave/motion/rig.hpp"
 #include "rave/motion/trajectory_io.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::motion {
 

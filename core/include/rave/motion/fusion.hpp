@@ -27,8 +27,8 @@
 #include <vector>
 
 #include "rave/motion/body_csv.hpp"
-#include "rave/motion/rig.hpp"
 #include "rave/pipeline/pipeline.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::motion {
 

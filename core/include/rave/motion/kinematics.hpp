@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-#include "rave/motion/rig.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::motion {
 

@@ -15,7 +15,7 @@
 #include "rave/io/scan_source.hpp"
 #include "rave/loader.hpp"
 #include "rave/motion/fusion.hpp"
-#include "rave/motion/rig.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::motion {
 

@@ -1,4 +1,8 @@
-// rave/motion/rig.hpp - the radars mounted on one vehicle, read from a `radars.toml`.
+// rave/rig.hpp - the radars mounted on one vehicle and their `radars.toml`.
+//
+// The one rig type: the data set readers (rave/io/radarscenes.hpp, nuscenes.hpp) give each
+// radar's mounting as a RadarMount, `rave convert` writes a rig with format_rig_toml(), and
+// `rave estimate --rig`, `rave odometry`, the fusion and the kinematics read it with load_rig().
 //
 // The format: one `[[radar]]` table per radar,
 //
@@ -20,9 +24,10 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
-namespace rave::motion {
+namespace rave {
 
 struct RadarMount {
   std::string name;
@@ -48,8 +53,23 @@ struct Rig {
 // R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d mount_rotation(double roll, double pitch, double yaw);
 
+// A mounting with its rotation filled in; its folder is its name (the canonical layout).
+RadarMount make_mount(std::string name, const Eigen::Vector3d& translation, double yaw,
+                      double pitch = 0.0, double roll = 0.0);
+
+// The velocity of a planar-mounted radar (in its own frame) on a car moving forward with `speed`
+// and `yaw_rate` without side slip: R(-yaw) (speed - yaw_rate*y, yaw_rate*x, 0), the data sets'
+// ground truth. motion::radar_velocity() is the general form; this closed form is what the
+// shared data's truth files were written with, to the bit.
+Eigen::Vector3d radar_velocity_on_vehicle(const RadarMount& mount, double speed, double yaw_rate);
+
 Rig load_rig(const std::filesystem::path& file);
 // The same from text; `name` stands in for the file (messages, relative folders).
 Rig parse_rig(const std::string& text, const std::filesystem::path& name);
 
-}  // namespace rave::motion
+// The radars.toml of a rig in the canonical layout (each radar's folder named after it), with
+// `comment` as its first line. Numbers are the shortest text that reads back to the same double;
+// roll and pitch are written only when not 0.
+std::string format_rig_toml(const Rig& rig, std::string_view comment);
+
+}  // namespace rave

@@ -1,4 +1,4 @@
-#include "rave/motion/rig.hpp"
+#include "rave/rig.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 
 #include "rave/error.hpp"
 
-namespace rave::motion {
+namespace rave {
 namespace {
 
 using ::testing::HasSubstr;
@@ -100,9 +100,34 @@ TEST(Rig, UnknownRadarNameListsTheRigsRadars) {
   }
 }
 
+TEST(Rig, WrittenTomlReadsBackToTheSameMountings) {
+  Rig rig;
+  rig.radars = {make_mount("front", {3.412, 0.0, 0.5}, 0.0035),
+                make_mount("tilted", {1.0, -0.2, 1.5}, 1.5, 0.25, -0.125),
+                make_mount("integral", {3.0, 1.0, 2.0}, 0.0)};
+  EXPECT_EQ(rig.radars[0].folder, std::filesystem::path("front"));
+  const std::string text = format_rig_toml(rig, "three radars");
+  EXPECT_EQ(text.rfind("# three radars\n", 0), 0u);
+  EXPECT_NE(text.find("x = 3.0\n"), std::string::npos);  // a TOML float, not the integer 3
+  const Rig back = parse_rig(text, "/rigs/car.toml");
+  ASSERT_EQ(back.radars.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const RadarMount &a = rig.radars[k], &b = back.radars[k];
+    EXPECT_EQ(b.name, a.name);
+    EXPECT_EQ(b.folder, std::filesystem::path("/rigs") / a.name);
+    EXPECT_EQ(b.translation, a.translation);  // shortest round-trip text: exact
+    EXPECT_EQ(b.roll, a.roll);
+    EXPECT_EQ(b.pitch, a.pitch);
+    EXPECT_EQ(b.yaw, a.yaw);
+    EXPECT_TRUE(b.rotation.isApprox(a.rotation, 1e-15));
+  }
+  EXPECT_TRUE(back.radars[0].planar());
+  EXPECT_FALSE(back.radars[1].planar());
+}
+
 TEST(Rig, MissingFileIsAnInputError) {
   EXPECT_THROW(load_rig("/nonexistent/radars.toml"), InputError);
 }
 
 }  // namespace
-}  // namespace rave::motion
+}  // namespace rave

@@ -1,8 +1,10 @@
-#include "rave/motion/rig.hpp"
+// The rig and its radars.toml (rave/rig.hpp).
+#include "rave/rig.hpp"
 
 #include <toml++/toml.h>
 
 #include <Eigen/Geometry>
+#include <cassert>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -10,8 +12,9 @@
 
 #include "rave/config/toml_table.hpp"
 #include "rave/error.hpp"
+#include "rave/io/number_format.hpp"
 
-namespace rave::motion {
+namespace rave {
 
 namespace {
 
@@ -49,6 +52,27 @@ Eigen::Matrix3d mount_rotation(double roll, double pitch, double yaw) {
           Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+RadarMount make_mount(std::string name, const Eigen::Vector3d& translation, double yaw,
+                      double pitch, double roll) {
+  RadarMount mount;
+  mount.folder = name;
+  mount.name = std::move(name);
+  mount.translation = translation;
+  mount.roll = roll;
+  mount.pitch = pitch;
+  mount.yaw = yaw;
+  mount.rotation = mount_rotation(roll, pitch, yaw);
+  return mount;
+}
+
+Eigen::Vector3d radar_velocity_on_vehicle(const RadarMount& mount, double speed, double yaw_rate) {
+  assert(mount.planar());
+  const double vx = speed - yaw_rate * mount.translation.y();
+  const double vy = yaw_rate * mount.translation.x();
+  const double c = std::cos(mount.yaw), s = std::sin(mount.yaw);
+  return {c * vx + s * vy, -s * vx + c * vy, 0.0};
 }
 
 const RadarMount& Rig::radar(const std::string& name) const { return radars[index_of(name)]; }
@@ -89,4 +113,28 @@ Rig load_rig(const std::filesystem::path& file) {
   return parse_rig(text.str(), file);
 }
 
-}  // namespace rave::motion
+std::string format_rig_toml(const Rig& rig, std::string_view comment) {
+  std::string text =
+      "# " + std::string(comment) +
+      "\n# Radar mounting poses in the car frame (x forward, y left, z up; yaw in rad).\n";
+  for (const RadarMount& m : rig.radars) {
+    text += "\n[[radar]]\nname = \"" + m.name + "\"\nfolder = \"" + m.name + "\"\n";
+    std::vector<std::pair<const char*, double>> values = {{"x", m.translation.x()},
+                                                          {"y", m.translation.y()},
+                                                          {"z", m.translation.z()},
+                                                          {"yaw", m.yaw}};
+    if (m.roll != 0.0) values.emplace_back("roll", m.roll);
+    if (m.pitch != 0.0) values.emplace_back("pitch", m.pitch);
+    for (const auto& [key, value] : values) {
+      text += std::string(key) + " = ";
+      const std::size_t start = text.size();
+      io::append_shortest(text, value);
+      // TOML floats need a fraction or an exponent: "3" would be an integer.
+      if (text.find_first_of(".e", start) == std::string::npos) text += ".0";
+      text += '\n';
+    }
+  }
+  return text;
+}
+
+}  // namespace rave
