@@ -74,65 +74,12 @@ class BinScanSource final : public InMemoryScanSource {
  public:
   BinScanSource(const std::filesystem::path& path, const SourceOptions& options)
       : InMemoryScanSource(path.string()) {
-    std::vector<std::filesystem::path> files;
-    std::error_code error;
-    if (std::filesystem::is_directory(path, error)) {
-      for (const auto& entry : std::filesystem::directory_iterator(path)) {
-        if (entry.is_regular_file() && entry.path().extension() == ".bin")
-          files.push_back(entry.path());
-      }
-      std::sort(files.begin(), files.end());
-      if (files.empty())
-        throw InputError(name_ + ": expected .bin files in the folder, found none");
-    } else {
-      files.push_back(path);
-    }
-    std::vector<double> stamps;
-    const std::filesystem::path folder =
-        std::filesystem::is_directory(path, error) ? path : path.parent_path();
-    for (const auto& candidate :
-         {folder / "timestamps.txt", folder.parent_path() / "timestamps.txt"}) {
-      if (files.size() > 1 && std::filesystem::exists(candidate, error)) {
-        stamps = read_timestamps(candidate, files.size());
-        notes_.push_back(name_ + ": stamps from " + candidate.string());
-        break;
-      }
-    }
-    if (stamps.empty()) {
-      for (std::size_t k = 0; k < files.size(); ++k)
-        stamps.push_back(static_cast<double>(k) / kDefaultRateHz);
-      if (files.size() > 1) {
-        notes_.push_back(name_ + ": no timestamps.txt; scan k has stamp k / 10 Hz");
-      }
-    }
+    const std::vector<std::filesystem::path> files = bin_files(path);
+    const std::vector<double> stamps = scan_stamps(path, files);
     std::size_t dropped = 0, no_truth = 0;
     for (std::size_t k = 0; k < files.size(); ++k) {
-      const std::vector<float> v = read_floats(files[k]);
-      Scan scan;
-      scan.stamp = stamps[k];
-      const std::size_t n = v.size() / kColumns;
-      scan.reserve(n);
       std::vector<double> ego;  // v_r - v_r_compensated per kept point
-      ego.reserve(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const float* row = &v[i * kColumns];
-        const double x = row[0], y = row[1], z = row[2], v_r = row[4], v_comp = row[5];
-        if (!usable_detection(x, y, z, v_r)) {
-          if (!options.skip_bad_rows) {
-            throw InputError(files[k].string() + ": point " + std::to_string(i) +
-                             ": expected finite x, y, z, v_r away from the origin, found (" +
-                             std::to_string(x) + ", " + std::to_string(y) + ", " +
-                             std::to_string(z) + ", " + std::to_string(v_r) + ")");
-          }
-          ++dropped;
-          continue;
-        }
-        scan.x.push_back(x);
-        scan.y.push_back(y);
-        scan.z.push_back(z);
-        scan.doppler.push_back(v_r);
-        ego.push_back(std::isfinite(v_comp) ? v_r - v_comp : NAN);
-      }
+      Scan scan = read_scan(files[k], stamps[k], options, ego, dropped);
       if (options.truth.empty()) {
         if (auto t = fit_ego_velocity(scan, ego)) {
           truth_.push_back({scan.stamp, *t});
@@ -155,6 +102,82 @@ class BinScanSource final : public InMemoryScanSource {
   }
 
  private:
+  // The .bin files of a folder in name order, or the one file `path`.
+  std::vector<std::filesystem::path> bin_files(const std::filesystem::path& path) const {
+    std::vector<std::filesystem::path> files;
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error)) {
+      for (const auto& entry : std::filesystem::directory_iterator(path)) {
+        if (entry.is_regular_file() && entry.path().extension() == ".bin")
+          files.push_back(entry.path());
+      }
+      std::sort(files.begin(), files.end());
+      if (files.empty())
+        throw InputError(name_ + ": expected .bin files in the folder, found none");
+    } else {
+      files.push_back(path);
+    }
+    return files;
+  }
+
+  // One stamp per file: from a timestamps.txt in the folder or the one above, else k / 10 Hz.
+  std::vector<double> scan_stamps(const std::filesystem::path& path,
+                                  const std::vector<std::filesystem::path>& files) {
+    std::vector<double> stamps;
+    std::error_code error;
+    const std::filesystem::path folder =
+        std::filesystem::is_directory(path, error) ? path : path.parent_path();
+    for (const auto& candidate :
+         {folder / "timestamps.txt", folder.parent_path() / "timestamps.txt"}) {
+      if (files.size() > 1 && std::filesystem::exists(candidate, error)) {
+        stamps = read_timestamps(candidate, files.size());
+        notes_.push_back(name_ + ": stamps from " + candidate.string());
+        break;
+      }
+    }
+    if (stamps.empty()) {
+      for (std::size_t k = 0; k < files.size(); ++k)
+        stamps.push_back(static_cast<double>(k) / kDefaultRateHz);
+      if (files.size() > 1) {
+        notes_.push_back(name_ + ": no timestamps.txt; scan k has stamp k / 10 Hz");
+      }
+    }
+    return stamps;
+  }
+
+  // The usable points of one .bin file; `ego` gets v_r - v_r_compensated per kept point, bad
+  // points are refused or (skip_bad_rows) counted in `dropped`.
+  static Scan read_scan(const std::filesystem::path& file, double stamp,
+                        const SourceOptions& options, std::vector<double>& ego,
+                        std::size_t& dropped) {
+    const std::vector<float> v = read_floats(file);
+    Scan scan;
+    scan.stamp = stamp;
+    const std::size_t n = v.size() / kColumns;
+    scan.reserve(n);
+    ego.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float* row = &v[i * kColumns];
+      const double x = row[0], y = row[1], z = row[2], v_r = row[4], v_comp = row[5];
+      if (!usable_detection(x, y, z, v_r)) {
+        if (!options.skip_bad_rows) {
+          throw InputError(file.string() + ": point " + std::to_string(i) +
+                           ": expected finite x, y, z, v_r away from the origin, found (" +
+                           std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(z) +
+                           ", " + std::to_string(v_r) + ")");
+        }
+        ++dropped;
+        continue;
+      }
+      scan.x.push_back(x);
+      scan.y.push_back(y);
+      scan.z.push_back(z);
+      scan.doppler.push_back(v_r);
+      ego.push_back(std::isfinite(v_comp) ? v_r - v_comp : NAN);
+    }
+    return scan;
+  }
+
   // Least squares of ego_i = -(p_i/|p_i|) . v over the scan's points.
   static std::optional<Eigen::Vector3d> fit_ego_velocity(const Scan& scan,
                                                          const std::vector<double>& ego) {

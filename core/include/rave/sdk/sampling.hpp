@@ -357,6 +357,115 @@ struct Candidate {
   Score score;
 };
 
+// The hypotheses run_sampling() keeps: the best (lowest cost; the first one on ties) and, with a
+// prior, the best near the prior, each locally optimised when it is new.
+template <class E, class Scorer>
+class HypothesisSearch {
+ public:
+  using Model = typename E::Model;
+
+  HypothesisSearch(const E& estimator, const Scorer& scorer, const SamplingOptions& options,
+                   const std::optional<Model>& prior, SamplingStats& stats)
+      : estimator_(estimator),
+        scorer_(scorer),
+        options_(options),
+        prior_(prior),
+        use_prior_(options.prior.enabled() && prior.has_value()),
+        stats_(stats) {}
+
+  bool use_prior() const { return use_prior_; }
+  const Candidate<Model>& best() const { return best_; }
+  const Candidate<Model>& near_prior() const { return near_prior_; }
+
+  bool is_near_prior(const Model& m) const {
+    return use_prior_ && estimator_.distance(m, *prior_) <= options_.prior.max_deviation;
+  }
+
+  // A hypothesis matters only if it beats the best, or, near the prior, the best near it: the
+  // scorer may stop as soon as it cannot beat the weaker of those two.
+  void consider(const Model& model) {
+    const bool near = is_near_prior(model);
+    const double cost_to_beat =
+        near ? std::max(best_.score.cost, near_prior_.score.cost) : best_.score.cost;
+    Score score;
+    if constexpr (requires { scorer_(estimator_, model, cost_to_beat); }) {
+      score = scorer_(estimator_, model, cost_to_beat);
+    } else {  // a policy without early termination (the parameter is optional)
+      score = scorer_(estimator_, model);
+    }
+    if (score.cost < best_.score.cost) {
+      best_ = {model, score};
+      optimise(best_, false);
+    }
+    if (near && score.cost < near_prior_.score.cost) {
+      near_prior_ = {model, score};
+      optimise(near_prior_, true);
+    }
+  }
+
+  // What the search returns: the best, or the best near the prior when the best is not near it
+  // and the near one has enough support (the prior rescue). Needs a best.
+  const Candidate<Model>& chosen() {
+    if (use_prior_ && !is_near_prior(*best_.model) && near_prior_.model &&
+        near_prior_.score.support >= options_.prior.min_support * best_.score.support) {
+      stats_.prior_used = true;
+      return near_prior_;
+    }
+    return best_;
+  }
+
+ private:
+  // Local optimisation of a new best: refit on its inliers while that lowers the cost. For the
+  // prior-near candidate a refit that leaves the prior's neighbourhood is refused.
+  void optimise(Candidate<Model>& c, bool keep_near_prior) {
+    if (!options_.local_optimization.enabled) return;
+    for (uint32_t k = 0; k < options_.local_optimization.iterations; ++k) {
+      const auto inliers = inliers_of(estimator_, *c.model, c.score.inlier_threshold);
+      if (inliers.size() < estimator_.sample_size()) return;
+      std::optional<Model> refit = estimator_.refine(inliers);
+      if (!refit || (keep_near_prior && !is_near_prior(*refit))) return;
+      const Score refit_score = scorer_(estimator_, *refit);
+      if (!(refit_score.cost < c.score.cost)) return;
+      c = {refit, refit_score};
+      ++stats_.local_optimizations;
+    }
+  }
+
+  const E& estimator_;
+  const Scorer& scorer_;
+  const SamplingOptions& options_;
+  const std::optional<Model>& prior_;
+  const bool use_prior_;
+  SamplingStats& stats_;
+  Candidate<Model> best_, near_prior_;
+};
+
+// Final refit, repeated until its inlier set stops changing (at most kFinalRefits times), so
+// that the velocity is the LS solution of exactly the inliers it reports: a single refit of a
+// noisy minimal hypothesis can still hold a stray detection or miss a good one.
+template <class E, class Scorer>
+void refit_until_settled(const E& estimator, const Scorer& scorer,
+                         const Candidate<typename E::Model>& chosen,
+                         SamplingResult<typename E::Model>& result) {
+  using Model = typename E::Model;
+  constexpr int kFinalRefits = 5;
+  result.model = chosen.model;
+  result.score = chosen.score;
+  result.inliers = inliers_of(estimator, *chosen.model, chosen.score.inlier_threshold);
+  for (int k = 0; k < kFinalRefits && result.inliers.size() >= estimator.sample_size(); ++k) {
+    const std::optional<Model> refit = estimator.refine(result.inliers);
+    if (!refit) break;
+    const Score refit_score = scorer(estimator, *refit);
+    std::vector<uint32_t> refit_inliers =
+        inliers_of(estimator, *refit, refit_score.inlier_threshold);
+    const bool settled = refit_inliers == result.inliers;
+    result.model = refit;
+    result.score = refit_score;
+    result.inliers = std::move(refit_inliers);
+    if (settled) break;
+  }
+}
+
 }  // namespace detail
 
 // Draws minimal samples, scores each hypothesis with `scorer`, keeps the best (lowest cost; the
@@ -377,57 +486,14 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
   const StoppingOptions& stop = options.stopping;
   if (n < s) return result;
 
-  const bool use_prior = options.prior.enabled() && prior.has_value();
-  detail::Candidate<Model> best, near_prior;
-  auto is_near_prior = [&](const Model& m) {
-    return use_prior && estimator.distance(m, *prior) <= options.prior.max_deviation;
-  };
-
-  // Local optimisation of a new best: refit on its inliers while that lowers the cost. For the
-  // prior-near candidate a refit that leaves the prior's neighbourhood is refused.
-  auto optimise = [&](detail::Candidate<Model>& c, bool keep_near_prior) {
-    if (!options.local_optimization.enabled) return;
-    for (uint32_t k = 0; k < options.local_optimization.iterations; ++k) {
-      const auto inliers = detail::inliers_of(estimator, *c.model, c.score.inlier_threshold);
-      if (inliers.size() < s) return;
-      std::optional<Model> refit = estimator.refine(inliers);
-      if (!refit || (keep_near_prior && !is_near_prior(*refit))) return;
-      const Score refit_score = scorer(estimator, *refit);
-      if (!(refit_score.cost < c.score.cost)) return;
-      c = {refit, refit_score};
-      ++stats.local_optimizations;
-    }
-  };
-
-  // A hypothesis matters only if it beats the best, or, near the prior, the best near it: the
-  // scorer may stop as soon as it cannot beat the weaker of those two.
-  auto consider = [&](const Model& model) {
-    const bool near = is_near_prior(model);
-    const double cost_to_beat =
-        near ? std::max(best.score.cost, near_prior.score.cost) : best.score.cost;
-    Score score;
-    if constexpr (requires { scorer(estimator, model, cost_to_beat); }) {
-      score = scorer(estimator, model, cost_to_beat);
-    } else {  // a policy without early termination (the parameter is optional)
-      score = scorer(estimator, model);
-    }
-    if (score.cost < best.score.cost) {
-      best = {model, score};
-      optimise(best, false);
-    }
-    if (near && score.cost < near_prior.score.cost) {
-      near_prior = {model, score};
-      optimise(near_prior, true);
-    }
-  };
-
+  detail::HypothesisSearch<E, Scorer> search(estimator, scorer, options, prior, stats);
   // The prior competes as a hypothesis of its own, so that it can be returned even when no
   // sample happens to land near it.
-  if (use_prior) consider(*prior);
+  if (search.use_prior()) search.consider(*prior);
 
   auto needed_for_best = [&]() {
-    if (!best.model) return std::numeric_limits<double>::infinity();
-    return required_iterations(static_cast<double>(best.score.support) / n, s,
+    if (!search.best().model) return std::numeric_limits<double>::infinity();
+    return required_iterations(static_cast<double>(search.best().score.support) / n, s,
                                stop.success_probability);
   };
   double required =
@@ -449,44 +515,18 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
       ++stats.degenerate_samples;
       continue;
     }
-    const uint32_t support_before = best.score.support;
-    consider(*model);
-    if (stop.adaptive && best.score.support != support_before) {
+    const uint32_t support_before = search.best().score.support;
+    search.consider(*model);
+    if (stop.adaptive && search.best().score.support != support_before) {
       required = needed_for_best();
       needed = clamp_count(required);
     }
   }
   stats.termination = stats.iterations >= required ? RAVE_TERMINATION_CONFIDENCE_REACHED
                                                    : RAVE_TERMINATION_MAX_ITERATIONS;
-  if (!best.model) return result;
-  stats.best_score = best.score;
-
-  detail::Candidate<Model> chosen = best;
-  if (use_prior && !is_near_prior(*best.model) && near_prior.model &&
-      near_prior.score.support >= options.prior.min_support * best.score.support) {
-    chosen = near_prior;
-    stats.prior_used = true;
-  }
-
-  // Final refit, repeated until its inlier set stops changing (at most kFinalRefits times), so
-  // that the velocity is the LS solution of exactly the inliers it reports: a single refit of a
-  // noisy minimal hypothesis can still hold a stray detection or miss a good one.
-  constexpr int kFinalRefits = 5;
-  result.model = chosen.model;
-  result.score = chosen.score;
-  result.inliers = detail::inliers_of(estimator, *chosen.model, chosen.score.inlier_threshold);
-  for (int k = 0; k < kFinalRefits && result.inliers.size() >= s; ++k) {
-    const std::optional<Model> refit = estimator.refine(result.inliers);
-    if (!refit) break;
-    const Score refit_score = scorer(estimator, *refit);
-    std::vector<uint32_t> refit_inliers =
-        detail::inliers_of(estimator, *refit, refit_score.inlier_threshold);
-    const bool settled = refit_inliers == result.inliers;
-    result.model = refit;
-    result.score = refit_score;
-    result.inliers = std::move(refit_inliers);
-    if (settled) break;
-  }
+  if (!search.best().model) return result;
+  stats.best_score = search.best().score;
+  detail::refit_until_settled(estimator, scorer, search.chosen(), result);
   return result;
 }
 
