@@ -3,6 +3,8 @@
 # Checks that the project's own C and C++ sources are formatted by the root .clang-format (the
 # project style, 100 columns): every tracked *.c, *.h, *.cpp and *.hpp, or only the given files.
 # Changes nothing; prints each file that differs with the first lines of the change and exits 1.
+# Then checks the rule that no function outside tests/ runs over 80 lines
+# (tools/check-function-length.py, on the same files) and exits 1 when one does.
 # To format a file: clang-format -i FILE ($CLANG_FORMAT, default clang-format-14, then
 # clang-format: the version pins the output, since versions format some constructs differently).
 set -eu
@@ -42,8 +44,13 @@ for f in $files; do
     sed -n '3,12p' "$diff_out"
   fi
 done
+length=0
+sources=$(printf '%s\n' $files | grep -v '^tests/' || true)
+# shellcheck disable=SC2086 # one name a line, none with spaces
+[ -z "$sources" ] || python3 tools/check-function-length.py $sources || length=1
 if [ "$bad" -gt 0 ]; then
   echo "check-format: $bad of $checked files differ from .clang-format"
   exit 1
 fi
+[ "$length" = 0 ] || exit 1
 echo "check-format: $checked files formatted"
