@@ -22,7 +22,6 @@ usage() {
   exit 2
 }
 
-# The columns (CSV), keys (JSON) and headers (Markdown) that measure time, not results.
 # The Python side: `filter FILE` prints a file as diff sees it; `diff REF NEW` compares two trees.
 # Timing is the columns (CSV), keys (JSON) and cells (Markdown) that measure time, not results.
 outputs_py() {
