@@ -6,8 +6,8 @@
 #include "rave/io/estimates_csv.hpp"
 #include "rave/motion/body_csv.hpp"
 #include "rave/motion/dead_reckoning.hpp"
-#include "rave/motion/rig.hpp"
 #include "rave/motion/trajectory_io.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::cli {
 
@@ -43,8 +43,8 @@ std::vector<motion::BodyEstimate> read_body_motion(const Args& args,
   if (args.has("--truth-vehicle")) {
     return motion::body_from_vehicle(motion::read_vehicle_csv(args.value("--truth-vehicle")));
   }
-  const motion::Rig rig = motion::load_rig(args.require("--rig"));
-  const motion::RadarMount& mount = rig.radar(args.require("--radar"));
+  const Rig rig = load_rig(args.require("--rig"));
+  const RadarMount& mount = rig.radar(args.require("--radar"));
   if (!mount.planar()) {
     throw InputError(rig.file.string() + ": radar '" + mount.name +
                      "': expected a planar mounting (roll = pitch = 0) for planar odometry");
@@ -60,11 +60,8 @@ int run_odometry(int argc, char** argv) {
                   {"--estimates", "--radar-estimates", "--rig", "--radar", "--truth-vehicle",
                    "--gyro", "--out", "--integration"},
                   {"--quiet"});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.positional().empty()) throw UsageError("unexpected argument " + args.positional()[0]);
+  if (args.print_help(kUsage)) return 0;
+  args.refuse_positional();
   const std::string out_path = args.require("--out");
   std::vector<motion::GyroSample> gyro;
   if (args.has("--gyro")) gyro = motion::read_gyro_csv(args.value("--gyro"));
