@@ -1,13 +1,18 @@
 // rave_ros_latency: publish -> twist received latency of rave_ros_node over the loopback.
 //
-//   rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE] [--queue
-//   Q]
+//   rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE]
+//                    [--queue Q] [--receive inline|spinner]
 //
 // Starts its own rosmaster on a free port and rave_ros_node (tests/ros/ros_harness.hpp), then
 // for each rate publishes synthetic clouds of N detections (a moving radar, 10 % outliers: every
 // scan gives an `ok` twist) for S seconds, and times each cloud from just before publish() to the
-// twist's arrival (steady clock, one process). Prints one line per rate: sent, received, lost,
-// median and p99 latency, and the node's queue drops. Both connections use TCP_NODELAY.
+// twist's arrival (steady clock, one process): the time counts the cloud's serialization, both
+// TCP hops, the node's decode, estimate and publish, and the twist's deserialization. "Arrival"
+// is taken on roscpp's network thread as soon as the twist is read (--receive inline, the
+// default: core/ros/inline_callback_queue.hpp), or in an AsyncSpinner's callback as a node with
+// the global queue would see it (--receive spinner: one thread wake-up more). Prints one line
+// per rate: sent, received, lost, median and p99 latency, and the node's queue drops. Both
+// connections use TCP_NODELAY.
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -22,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "inline_callback_queue.hpp"
 #include "messages.hpp"
 #include "rave/synthetic.hpp"
 #include "ros_harness.hpp"
@@ -121,6 +127,7 @@ int main(int argc, char** argv) {
   std::string rates_text = "10,100,200,500,1000,2000",
               config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
   std::string queue = "1";  // the node's ~queue_size
+  std::string receive = "inline";
   double seconds = 10.0;
   std::size_t detections = 300;
   for (int k = 1; k + 1 < argc; k += 2) {
@@ -135,6 +142,8 @@ int main(int argc, char** argv) {
       config = value;
     else if (key == "--queue")
       queue = value;
+    else if (key == "--receive" && (value == "inline" || value == "spinner"))
+      receive = value;
     else {
       std::fprintf(stderr, "rave_ros_latency: unknown option %s\n", key.c_str());
       return 2;
@@ -148,15 +157,18 @@ int main(int argc, char** argv) {
   std::mutex mutex;
   std::vector<Clock::time_point> sent_at(total + 2), received_at(total + 2);
   rave::test::DiagnosticsProbe diagnostics(node);
-  ros::Subscriber sub = node.subscribe<geometry_msgs::TwistWithCovarianceStamped>(
-      "/twist", 10000,
-      [&](const geometry_msgs::TwistWithCovarianceStamped::ConstPtr& t) {
+  rave::ros_node::InlineCallbackQueue inline_queue;
+  ros::SubscribeOptions twist_options;
+  twist_options.init<geometry_msgs::TwistWithCovarianceStamped>(
+      "/twist", 10000, [&](const geometry_msgs::TwistWithCovarianceStamped::ConstPtr& t) {
         const auto now = Clock::now();
         const uint32_t id = (t->header.stamp.sec - 1000) * 10 + t->header.stamp.nsec / 100000000;
         std::lock_guard<std::mutex> lock(mutex);
         if (id < received_at.size()) received_at[id] = now;
-      },
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+      });
+  twist_options.transport_hints = ros::TransportHints().tcpNoDelay();
+  if (receive == "inline") twist_options.callback_queue = &inline_queue;
+  ros::Subscriber sub = node.subscribe(twist_options);
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>("/radar", 1000);
   world.start_node({{"config", config},
                     {"fields", "ti_mmwave"},
@@ -188,5 +200,6 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   spinner.stop();
+  sub.shutdown();  // before inline_queue goes
   return 0;
 }

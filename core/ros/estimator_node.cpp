@@ -2,6 +2,9 @@
 
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
 
+#include <time.h>
+
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -32,6 +35,24 @@ std::optional<Eigen::Matrix3d> imu_rate_covariance(const sensor_msgs::Imu& imu) 
   return m;
 }
 
+// A subscription whose callback runs on roscpp's network thread, over TCP_NODELAY.
+template <class Message, class Callback>
+ros::Subscriber subscribe_inline(ros::NodeHandle& node, const std::string& topic,
+                                 Callback callback, InlineCallbackQueue& queue) {
+  ros::SubscribeOptions options;
+  options.init<Message>(topic, 1, callback);
+  options.transport_hints = ros::TransportHints().tcpNoDelay();
+  options.callback_queue = &queue;
+  return node.subscribe(options);
+}
+
+// CPU time, not wall time: a thread preempted by other work has not found the pipeline slow.
+double thread_cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 }  // namespace
 
 EstimatorNode::EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node)
@@ -39,13 +60,15 @@ EstimatorNode::EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node)
       config_(load_config(options_.config)),
       stream_(config_, load_plugins(registry_, config_)),
       updater_(node, private_node) {
-  // The transport queue only has to absorb what the spinner has not taken yet: the policy is
-  // the node's own queue (enqueue), where drops are counted.
-  cloud_sub_ = node.subscribe("scan", 100, &EstimatorNode::on_cloud, this,
-                              ros::TransportHints().tcpNoDelay());
+  // Received on roscpp's network thread (receive_queue_): the node's queue (enqueue) is the only
+  // one where scans wait, and its drops are counted.
+  cloud_sub_ = subscribe_inline<sensor_msgs::PointCloud2>(
+      node, "scan", [this](const sensor_msgs::PointCloud2::ConstPtr& c) { on_cloud(c); },
+      receive_queue_);
   if (options_.use_imu) {
-    imu_sub_ = node.subscribe("imu", 200, &EstimatorNode::on_imu, this,
-                              ros::TransportHints().tcpNoDelay());
+    imu_sub_ = subscribe_inline<sensor_msgs::Imu>(
+        node, "imu", [this](const sensor_msgs::Imu::ConstPtr& imu) { on_imu(imu); },
+        receive_queue_);
   }
   twist_pub_ = node.advertise<geometry_msgs::TwistWithCovarianceStamped>("twist", 100);
   if (!options_.body_frame_id.empty()) {
@@ -66,6 +89,9 @@ EstimatorNode::EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node)
 }
 
 EstimatorNode::~EstimatorNode() {
+  // First: no callback may run on the network thread once the members below start to go.
+  cloud_sub_.shutdown();
+  imu_sub_.shutdown();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
@@ -120,7 +146,20 @@ void EstimatorNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
     ++counts_.zero_stamps;
   }
   pending.scan.stamp = pending.header.stamp.toSec();
-  enqueue(std::move(pending));
+  if (claim_inline_estimate())
+    estimate(pending);
+  else
+    enqueue(std::move(pending));
+}
+
+// True (and the estimator is this thread's) when nothing waits, nothing is being estimated and
+// the last estimate was quick: see the thread model in estimator_node.hpp.
+bool EstimatorNode::claim_inline_estimate() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (estimating_ || !queue_.empty() || last_estimate_cpu_s_ > kInlineBudget) return false;
+  estimating_ = true;
+  ++counts_.estimated_on_receipt;
+  return true;
 }
 
 void EstimatorNode::enqueue(Pending&& pending) {
@@ -150,14 +189,25 @@ void EstimatorNode::estimate_loop() {
     Pending pending;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      wake_.wait(lock, [this] { return stopping_ || (!queue_.empty() && !estimating_); });
       if (stopping_) return;
       pending = std::move(queue_.front());
       queue_.pop_front();
+      estimating_ = true;
     }
-    const StreamResult& result = stream_.push(pending.scan);
-    publish(pending, result);
-    const double latency_us = (ros::WallTime::now() - pending.received).toSec() * 1e6;
+    estimate(pending);
+  }
+}
+
+// Runs on whichever thread set estimating_ (on_cloud's or estimate_loop's), and releases it.
+void EstimatorNode::estimate(const Pending& pending) {
+  const double cpu_start = thread_cpu_seconds();
+  const StreamResult& result = stream_.push(pending.scan);
+  publish(pending, result);
+  const double latency_us = (ros::WallTime::now() - pending.received).toSec() * 1e6;
+  const double cpu = thread_cpu_seconds() - cpu_start;
+  bool waiting = false;
+  {
     std::lock_guard<std::mutex> lock(mutex_);
     counts_.stream = stream_.statistics();
     if (result.estimated()) {
@@ -165,7 +215,11 @@ void EstimatorNode::estimate_loop() {
       counts_.window_latency_sum_us += latency_us;
       counts_.window_latency_max_us = std::max(counts_.window_latency_max_us, latency_us);
     }
+    last_estimate_cpu_s_ = cpu;
+    estimating_ = false;
+    waiting = !queue_.empty();
   }
+  if (waiting) wake_.notify_one();  // queued while this thread estimated
 }
 
 void EstimatorNode::publish(const Pending& pending, const StreamResult& result) {
@@ -242,6 +296,7 @@ void EstimatorNode::report(diagnostic_updater::DiagnosticStatusWrapper& status) 
     status.add(std::string("dropped ") + verdict_name(static_cast<StreamVerdict>(v)),
                c.stream.verdicts[static_cast<std::size_t>(v)]);
   status.add("dropped queue_full", c.queue_dropped);
+  status.add("estimated on receipt", c.estimated_on_receipt);
   status.add("zero stamps (receipt time used)", c.zero_stamps);
   status.add("imu missing", c.imu_missing);
   status.add("rate_hz", static_cast<double>(c.window_scans) / options_.diagnostics_period);

@@ -3,11 +3,18 @@
 //   scan (PointCloud2) -> decode (io/pointcloud2) -> bounded queue -> ScanStream -> twist, ...
 //   imu (Imu, optional) -> angular rate buffer ------------------------------------^ body_twist
 //
-// Threads: the ROS spinner (one thread) receives clouds, decodes and checks them and puts the scan
-// on the queue; one estimator thread takes scans off the queue, runs the stream and publishes.
+// Threads: roscpp's network thread receives each cloud and decodes and checks it in the same
+// thread (inline_callback_queue.hpp: no hand-off to a spinner). Then, when no scan waits, no
+// estimate is running and the last estimate took under kInlineBudget of CPU, it estimates and
+// publishes the scan itself: no thread wakes up between a cloud's arrival and its twist, and
+// the twist is written by that same thread. Otherwise the scan goes on the queue, and one
+// estimator thread takes scans off it. Either way one scan is estimated at a time, in arrival
+// order. A slow pipeline (over the budget, e.g. MLESAC with many hypotheses) therefore stops the
+// network thread for one scan at most, and from then on the queue policy decides:
 // Queue policy: at most ~queue_size scans wait; when a scan arrives at a full queue the OLDEST
 // waiting scan is dropped (counted as queue_dropped): under a burst the estimator skips ahead to
 // the newest data instead of falling behind, and the scans it does estimate stay in time order.
+// The main thread spins the global queue: the diagnostics timer only.
 // Malformed clouds (a layout defect, a NaN value, no points) are counted by kind, logged at most
 // every 5 s, and get no output; an empty cloud still takes its place in the sequence (as offline,
 // where it is a `failed` row) so the scans after it use the same random streams as offline.
@@ -26,6 +33,7 @@
 #include <thread>
 
 #include "body_frame.hpp"
+#include "inline_callback_queue.hpp"
 #include "node_options.hpp"
 #include "rave/config.hpp"
 #include "rave/loader.hpp"
@@ -37,12 +45,18 @@ namespace rave::ros_node {
 inline constexpr std::size_t kNonFinite = io::kCloudDefects, kEmpty = io::kCloudDefects + 1;
 inline constexpr std::size_t kMalformedKinds = io::kCloudDefects + 2;
 
+// The CPU time [s] of one estimate (stream and publish) under which the network thread may run
+// the next one itself. Far above the ~15 us of RANSAC + LS on 300 detections, and short enough
+// that a cloud arriving meanwhile waits less than a radar's frame period.
+inline constexpr double kInlineBudget = 1e-3;
+
 // Everything /diagnostics reports, since the start.
 struct NodeCounts {
   uint64_t received = 0;
   std::array<uint64_t, kMalformedKinds> malformed{};
   uint64_t zero_stamps = 0;  // header stamp 0: the receipt time was used
   uint64_t queue_dropped = 0;
+  uint64_t estimated_on_receipt = 0;  // by the network thread (the rest: the estimator thread)
   uint64_t twists = 0;
   uint64_t imu_missing = 0;  // body twist not published: no IMU sample near the scan
   StreamStatistics stream;
@@ -71,8 +85,10 @@ class EstimatorNode {
   void on_imu(const sensor_msgs::Imu::ConstPtr& imu);
   bool decode(const sensor_msgs::PointCloud2& cloud, Scan& scan);
   void count_malformed(std::size_t kind, const std::string& why);
+  bool claim_inline_estimate();
   void enqueue(Pending&& pending);
   void estimate_loop();
+  void estimate(const Pending& pending);
   void publish(const Pending& pending, const StreamResult& result);
   void publish_body_twist(const Pending& pending, const ScanEstimate& estimate);
   void report(diagnostic_updater::DiagnosticStatusWrapper& status);
@@ -81,6 +97,7 @@ class EstimatorNode {
   Config config_;
   PluginRegistry registry_;
   ScanStream stream_;  // estimator thread only
+  InlineCallbackQueue receive_queue_;  // scan and imu: callbacks on roscpp's network thread
   ros::Subscriber cloud_sub_, imu_sub_;
   ros::Publisher twist_pub_, body_twist_pub_, inliers_pub_, outliers_pub_;
   diagnostic_updater::Updater updater_;
@@ -89,6 +106,8 @@ class EstimatorNode {
   std::mutex mutex_;  // guards everything below
   std::condition_variable wake_;
   std::deque<Pending> queue_;
+  bool estimating_ = false;             // a thread is in estimate(): stream_ is its
+  double last_estimate_cpu_s_ = 0.0;    // that estimate's CPU time
   bool stopping_ = false;
   NodeCounts counts_;
   AngularRateBuffer rates_;
