@@ -1,17 +1,19 @@
 # rave_ros_node: the ROS 1 adapter over rave::ScanStream (estimator_node.hpp).
 #
-# C++17: the ROS message headers do not compile as C++20 (cmake/FindRosbag.cmake). rave_core is
-# linked by its file (and its own link dependencies named) so that its C++20 usage requirement
-# does not reach these files; the rave headers they include (scan_stream.hpp and what it
-# includes) are C++17-clean.
+# C++17: the ROS message headers do not compile as C++20 (cmake/FindRosbag.cmake). So rave::core
+# comes through rave_ros_core_link, whose interface holds it as $<LINK_ONLY:...> (CMake honours
+# that in an INTERFACE_LINK_LIBRARIES; in a target's own link list only from 3.27): its library
+# and everything it links come along, but not its usage requirements, whose cxx_std_20 would make
+# these files C++20. The include folder and Eigen they would have given are named instead; the
+# rave headers these files include (scan_stream.hpp, motion/kinematics.hpp and what they include)
+# are C++17-clean. rave_bag_source (C++17) holds the PointCloud2 decoder the node calls.
+add_library(rave_ros_core_link INTERFACE)
+target_link_libraries(rave_ros_core_link INTERFACE "$<LINK_ONLY:rave::core>")
 add_library(rave_ros_adapter STATIC body_frame.cpp estimator_node.cpp messages.cpp node_options.cpp)
 target_include_directories(rave_ros_adapter PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
                            "${PROJECT_SOURCE_DIR}/core/include")
-target_link_libraries(rave_ros_adapter PUBLIC PkgConfig::RaveRos Eigen3::Eigen
-                      "$<TARGET_FILE:rave_core>" "$<TARGET_FILE:rave_toml>" "$<TARGET_FILE:rave_plugin_client>"
-                      "$<TARGET_FILE:rave_synthetic>" rave_bag_source HDF5::HDF5
-                      tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
-add_dependencies(rave_ros_adapter rave_core rave_toml rave_plugin_client rave_synthetic)
+target_link_libraries(rave_ros_adapter PUBLIC PkgConfig::RaveRos Eigen3::Eigen rave_bag_source
+                      rave_ros_core_link)
 set_target_properties(rave_ros_adapter PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 rave_set_warnings(rave_ros_adapter)
 

@@ -2,29 +2,15 @@
 
 #include <cmath>
 
+#include "rave/motion/kinematics.hpp"
+
 namespace rave::ros_node {
 
-namespace {
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-}  // namespace
-
 BodyVelocity to_body_frame(const Eigen::Vector3d& radar_velocity,
-                           const Eigen::Matrix3d& radar_covariance, const Extrinsics& extrinsics,
+                           const Eigen::Matrix3d& radar_covariance, const motion::RadarMount& mount,
                            const AngularRate& angular) {
-  const Eigen::Matrix3d r = extrinsics.rotation.normalized().toRotationMatrix();
-  BodyVelocity body;
-  body.velocity = r * radar_velocity - angular.rate.cross(extrinsics.lever_arm);
-  body.covariance = r * radar_covariance * r.transpose();
-  if (angular.covariance) {
-    // w x l = -[l]x w: the same covariance either way round.
-    const Eigen::Matrix3d l = skew(extrinsics.lever_arm);
-    body.covariance += l * *angular.covariance * l.transpose();
-  }
-  return body;
+  return {motion::body_velocity_from_radar(mount, radar_velocity, angular.rate),
+          motion::body_velocity_covariance(mount, radar_covariance, angular.covariance)};
 }
 
 void AngularRateBuffer::add(const AngularRate& sample) {

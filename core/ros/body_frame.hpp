@@ -1,28 +1,26 @@
 // core/ros/body_frame.hpp - the radar's velocity moved into the robot's body frame.
 //
 // The radar is mounted at l (its origin in the body frame, the lever arm) with the rotation R
-// taking radar-frame vectors to body-frame vectors. A rigid body moving with v_b and turning with
-// w_b (both in the body frame) moves the radar's origin with R v_r = v_b + w_b x l, so
+// taking radar-frame vectors to body-frame vectors: a motion::RadarMount (translation l,
+// rotation R). A rigid body moving with v_b and turning with w_b (both in the body frame) moves
+// the radar's origin with R v_r = v_b + w_b x l, so
 //
 //   v_b = R v_r - w_b x l,        cov(v_b) = R cov(v_r) R^T + [l]x cov(w_b) [l]x^T
 //
-// (the same convention as the bag reader's truth, rave/io/scan_source.hpp: v_r = R^T (v_b + w_b x
-// l)). w_b comes from an IMU whose frame is the body frame; without one w_b = 0, which is right
-// only when the body does not turn or l = 0.
+// computed by rave/motion/kinematics.hpp (the one place this maths lives; the same convention as
+// the bag reader's truth, rave/io/scan_source.hpp: v_r = R^T (v_b + w_b x l)). w_b comes from an
+// IMU whose frame is the body frame; without one w_b = 0, which is right only when the body does
+// not turn or l = 0.
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <cstddef>
 #include <deque>
 #include <optional>
 
-namespace rave::ros_node {
+#include "rave/motion/rig.hpp"
 
-struct Extrinsics {
-  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();           // l [m]
-  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R: radar -> body
-};
+namespace rave::ros_node {
 
 struct AngularRate {
   double stamp = 0.0;
@@ -37,7 +35,7 @@ struct BodyVelocity {
 };
 
 BodyVelocity to_body_frame(const Eigen::Vector3d& radar_velocity,
-                           const Eigen::Matrix3d& radar_covariance, const Extrinsics& extrinsics,
+                           const Eigen::Matrix3d& radar_covariance, const motion::RadarMount& mount,
                            const AngularRate& angular);
 
 // The latest IMU samples, and the one nearest a scan's stamp.

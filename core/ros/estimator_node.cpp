@@ -1,7 +1,6 @@
 #include "estimator_node.hpp"
 
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
-
 #include <time.h>
 
 #include <algorithm>
@@ -37,8 +36,8 @@ std::optional<Eigen::Matrix3d> imu_rate_covariance(const sensor_msgs::Imu& imu) 
 
 // A subscription whose callback runs on roscpp's network thread, over TCP_NODELAY.
 template <class Message, class Callback>
-ros::Subscriber subscribe_inline(ros::NodeHandle& node, const std::string& topic,
-                                 Callback callback, InlineCallbackQueue& queue) {
+ros::Subscriber subscribe_inline(ros::NodeHandle& node, const std::string& topic, Callback callback,
+                                 InlineCallbackQueue& queue) {
   ros::SubscribeOptions options;
   options.init<Message>(topic, 1, callback);
   options.transport_hints = ros::TransportHints().tcpNoDelay();
@@ -153,10 +152,10 @@ void EstimatorNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
 }
 
 // True (and the estimator is this thread's) when nothing waits, nothing is being estimated and
-// the last estimate was quick: see the thread model in estimator_node.hpp.
+// the pipeline is not slow: see the thread model in estimator_node.hpp.
 bool EstimatorNode::claim_inline_estimate() {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (estimating_ || !queue_.empty() || last_estimate_cpu_s_ > kInlineBudget) return false;
+  if (estimating_ || !queue_.empty() || slow_estimates_ >= kSlowEstimatesForHandOff) return false;
   estimating_ = true;
   ++counts_.estimated_on_receipt;
   return true;
@@ -215,7 +214,7 @@ void EstimatorNode::estimate(const Pending& pending) {
       counts_.window_latency_sum_us += latency_us;
       counts_.window_latency_max_us = std::max(counts_.window_latency_max_us, latency_us);
     }
-    last_estimate_cpu_s_ = cpu;
+    slow_estimates_ = cpu > kInlineBudget ? slow_estimates_ + 1 : 0;
     estimating_ = false;
     waiting = !queue_.empty();
   }
@@ -257,7 +256,7 @@ void EstimatorNode::publish_body_twist(const Pending& pending, const ScanEstimat
   }
   // Unknown entries (vz in 2-D) stay unknown through the rotation: NaN spreads to what it touches.
   const BodyVelocity body =
-      to_body_frame(estimate.velocity, estimate.covariance, options_.extrinsics, rate);
+      to_body_frame(estimate.velocity, estimate.covariance, options_.mount, rate);
   std_msgs::Header header = pending.header;
   header.frame_id = options_.body_frame_id;
   body_twist_pub_.publish(

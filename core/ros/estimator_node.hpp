@@ -5,12 +5,13 @@
 //
 // Threads: roscpp's network thread receives each cloud and decodes and checks it in the same
 // thread (inline_callback_queue.hpp: no hand-off to a spinner). Then, when no scan waits, no
-// estimate is running and the last estimate took under kInlineBudget of CPU, it estimates and
+// estimate is running and the pipeline is not slow (below), it estimates and
 // publishes the scan itself: no thread wakes up between a cloud's arrival and its twist, and
 // the twist is written by that same thread. Otherwise the scan goes on the queue, and one
 // estimator thread takes scans off it. Either way one scan is estimated at a time, in arrival
 // order. A slow pipeline (over the budget, e.g. MLESAC with many hypotheses) therefore stops the
-// network thread for one scan at most, and from then on the queue policy decides:
+// network thread for kSlowEstimatesForHandOff scans at most, and from then on the queue policy
+// decides:
 // Queue policy: at most ~queue_size scans wait; when a scan arrives at a full queue the OLDEST
 // waiting scan is dropped (counted as queue_dropped): under a burst the estimator skips ahead to
 // the newest data instead of falling behind, and the scans it does estimate stay in time order.
@@ -49,6 +50,10 @@ inline constexpr std::size_t kMalformedKinds = io::kCloudDefects + 2;
 // the next one itself. Far above the ~15 us of RANSAC + LS on 300 detections, and short enough
 // that a cloud arriving meanwhile waits less than a radar's frame period.
 inline constexpr double kInlineBudget = 1e-3;
+// The pipeline counts as slow (scans go to the estimator thread) after this many estimates in a
+// row over the budget: one slow estimate is more often a stall (the first call's page faults, a
+// virtual machine's CPU taken away, which the thread's CPU clock counts) than a slow pipeline.
+inline constexpr int kSlowEstimatesForHandOff = 3;
 
 // Everything /diagnostics reports, since the start.
 struct NodeCounts {
@@ -96,7 +101,7 @@ class EstimatorNode {
   NodeOptions options_;
   Config config_;
   PluginRegistry registry_;
-  ScanStream stream_;  // estimator thread only
+  ScanStream stream_;                  // only the thread that set estimating_
   InlineCallbackQueue receive_queue_;  // scan and imu: callbacks on roscpp's network thread
   ros::Subscriber cloud_sub_, imu_sub_;
   ros::Publisher twist_pub_, body_twist_pub_, inliers_pub_, outliers_pub_;
@@ -106,8 +111,8 @@ class EstimatorNode {
   std::mutex mutex_;  // guards everything below
   std::condition_variable wake_;
   std::deque<Pending> queue_;
-  bool estimating_ = false;             // a thread is in estimate(): stream_ is its
-  double last_estimate_cpu_s_ = 0.0;    // that estimate's CPU time
+  bool estimating_ = false;  // a thread is in estimate(): stream_ is its
+  int slow_estimates_ = 0;   // in a row, over kInlineBudget of CPU
   bool stopping_ = false;
   NodeCounts counts_;
   AngularRateBuffer rates_;

@@ -1,5 +1,8 @@
 #include "node_options.hpp"
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "rave/error.hpp"
@@ -62,18 +65,24 @@ std::vector<double> read_vector(const ros::NodeHandle& node, const std::string& 
   return values;
 }
 
-Extrinsics read_extrinsics(const ros::NodeHandle& node) {
+// The radar's mount in the body frame. Its roll, pitch and yaw (R = Rz(yaw) Ry(pitch) Rx(roll),
+// rig.hpp) are those of the quaternion's R, so that RadarMount::planar() tells the truth.
+motion::RadarMount read_mount(const ros::NodeHandle& node) {
   const std::vector<double> t = read_vector(node, "radar_translation", {0, 0, 0});
   const std::vector<double> q = read_vector(node, "radar_rotation", {0, 0, 0, 1});
-  Extrinsics e;
-  e.lever_arm = Eigen::Vector3d(t[0], t[1], t[2]);
-  e.rotation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
-  if (!e.lever_arm.allFinite() || !(e.rotation.norm() > 1e-9)) {
+  const Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
+  motion::RadarMount m;
+  m.name = "radar";
+  m.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+  if (!m.translation.allFinite() || !(rotation.norm() > 1e-9)) {
     throw InputError(where(node, "radar_rotation") +
                      ": expected a finite translation and a non-zero quaternion [qx,qy,qz,qw]");
   }
-  e.rotation.normalize();
-  return e;
+  m.rotation = rotation.normalized().toRotationMatrix();
+  m.pitch = std::asin(std::clamp(-m.rotation(2, 0), -1.0, 1.0));
+  m.roll = std::atan2(m.rotation(2, 1), m.rotation(2, 2));
+  m.yaw = std::atan2(m.rotation(1, 0), m.rotation(0, 0));
+  return m;
 }
 
 }  // namespace
@@ -99,7 +108,7 @@ NodeOptions read_node_options(const ros::NodeHandle& node) {
                      std::to_string(o.diagnostics_period));
   }
   node.param<std::string>("body_frame_id", o.body_frame_id, "");
-  o.extrinsics = read_extrinsics(node);
+  o.mount = read_mount(node);
   node.param("use_imu", o.use_imu, false);
   node.param("imu_max_age", o.imu_max_age, o.imu_max_age);
   return o;

@@ -73,6 +73,37 @@ TEST(Kinematics, BodyFromOneRadarInvertsTheLeverArm) {
   EXPECT_TRUE(planar_body_from_radar_nonholonomic(side, vr).hasNaN());
 }
 
+TEST(Kinematics, BodyVelocityFromARadarAndAGyroInvertsTheLeverArmIn3d) {
+  const RadarMount m = mount_at(1.2, -0.4, 0.9, 0.1, -0.3, 2.0);
+  const BodyMotion truth{{4.0, -0.5, 0.2}, {0.05, -0.1, 0.6}};
+  const Eigen::Vector3d vr = radar_velocity(m, truth);
+  EXPECT_NEAR((body_velocity_from_radar(m, vr, truth.angular) - truth.linear).norm(), 0.0, 1e-12);
+  // The covariance is J diag(C_r, C_w) J^T for the map's Jacobian J, found here by differences
+  // (the map is linear: exact up to rounding).
+  Eigen::Matrix<double, 3, 6> jacobian;
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<double, 6, 1> step = Eigen::Matrix<double, 6, 1>::Zero();
+    step(k) = 1.0;
+    jacobian.col(k) =
+        body_velocity_from_radar(m, vr + step.head<3>(), truth.angular + step.tail<3>()) -
+        body_velocity_from_radar(m, vr, truth.angular);
+  }
+  Eigen::Matrix3d c_r, c_w;
+  c_r << 0.04, 0.01, 0.0, 0.01, 0.09, -0.02, 0.0, -0.02, 0.25;
+  c_w = Eigen::Vector3d(1e-4, 2e-4, 5e-4).asDiagonal();
+  Eigen::Matrix<double, 6, 6> joint = Eigen::Matrix<double, 6, 6>::Zero();
+  joint.topLeftCorner<3, 3>() = c_r;
+  joint.bottomRightCorner<3, 3>() = c_w;
+  EXPECT_NEAR(
+      (body_velocity_covariance(m, c_r, c_w) - jacobian * joint * jacobian.transpose()).norm(), 0.0,
+      1e-12);
+  // Without the gyro's covariance only the rotated radar term is left.
+  EXPECT_NEAR(
+      (body_velocity_covariance(m, c_r, std::nullopt) - m.rotation * c_r * m.rotation.transpose())
+          .norm(),
+      0.0, 1e-15);
+}
+
 // The radar's velocity for the car motion `sample`.
 Eigen::Vector2d radar_truth(const RadarMount& m, double v, double w) {
   return radar_velocity(m, {{v, 0, 0}, {0, 0, w}}).head<2>();

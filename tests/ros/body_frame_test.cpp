@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace rave::ros_node {
@@ -11,13 +12,13 @@ namespace {
 // A body turning at w about z with the radar 1 m ahead: the radar moves sideways w x l faster
 // than the body. Rigid motion, all in the body frame: R v_r = v_b + w x l.
 TEST(BodyFrame, RemovesTheLeverArmTermOfARigidRotation) {
-  Extrinsics e;
-  e.lever_arm = Eigen::Vector3d(1.0, 0.0, 0.0);
-  e.rotation = Eigen::Quaterniond(
-      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));  // radar x = body y
+  motion::RadarMount e;
+  e.translation = Eigen::Vector3d(1.0, 0.0, 0.0);
+  e.rotation =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // radar x = body y
   const Eigen::Vector3d v_body(2.0, 0.0, 0.0), w(0.0, 0.0, 0.5);
-  const Eigen::Vector3d radar_in_body = v_body + w.cross(e.lever_arm);     // (2, 0.5, 0)
-  const Eigen::Vector3d v_radar = e.rotation.conjugate() * radar_in_body;  // in radar axes
+  const Eigen::Vector3d radar_in_body = v_body + w.cross(e.translation);   // (2, 0.5, 0)
+  const Eigen::Vector3d v_radar = e.rotation.transpose() * radar_in_body;  // in radar axes
   EXPECT_NEAR(v_radar.x(), 0.5, 1e-12);  // sideways for the body is forward for the radar
   EXPECT_NEAR(v_radar.y(), -2.0, 1e-12);
   AngularRate rate;

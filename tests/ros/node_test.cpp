@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 
+#include "estimator_node.hpp"
 #include "messages.hpp"
 #include "rave/config.hpp"
 #include "rave/io/scan_source.hpp"
@@ -127,6 +128,9 @@ TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit
   }
   EXPECT_EQ(diagnostics.value("malformed"), 0.0);
   EXPECT_EQ(diagnostics.value("dropped queue_full"), 0.0);
+  // RANSAC + LS is far under the inline budget: the network thread estimates (nearly) every scan
+  // itself, no hand-off to the estimator thread.
+  EXPECT_GT(diagnostics.value("estimated on receipt"), 0.5 * static_cast<double>(published));
   EXPECT_TRUE(rave.running());
 }
 
@@ -263,6 +267,9 @@ TEST(RosNode, BurstFasterThanTheEstimatorDropsTheOldestAndEstimatesTheNewest) {
   spin_until([] { return false; }, std::chrono::milliseconds(200));
   const double dropped = diagnostics.value("dropped queue_full");
   EXPECT_GT(dropped, 0.0);
+  // Over the inline budget: the network thread estimated the first scans only (until it knew the
+  // pipeline was slow), then handed every scan to the estimator thread through the queue.
+  EXPECT_LE(diagnostics.value("estimated on receipt"), ros_node::kSlowEstimatesForHandOff);
   EXPECT_EQ(static_cast<double>(log.twists.size()), kBurst - dropped);
   ASSERT_FALSE(log.twists.empty());
   // The newest scan is never the one dropped, and what is estimated stays in time order.

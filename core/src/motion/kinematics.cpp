@@ -53,12 +53,30 @@ Eigen::Matrix<double, 1, 3> planar_doppler_row(const RadarMount& mount,
   return {full(0), full(1), full(5)};
 }
 
+Eigen::Vector3d body_velocity_from_radar(const RadarMount& mount,
+                                         const Eigen::Vector3d& radar_velocity,
+                                         const Eigen::Vector3d& angular) {
+  const Eigen::Vector3d v_car = mount.rotation * radar_velocity;
+  return v_car - angular.cross(mount.translation);
+}
+
+Eigen::Matrix3d body_velocity_covariance(const RadarMount& mount,
+                                         const Eigen::Matrix3d& radar_covariance,
+                                         const std::optional<Eigen::Matrix3d>& angular_covariance) {
+  Eigen::Matrix3d covariance = mount.rotation * radar_covariance * mount.rotation.transpose();
+  if (angular_covariance) {
+    // -w x t = [t]x w: the same covariance either way round.
+    const Eigen::Matrix3d t = skew(mount.translation);
+    covariance += t * *angular_covariance * t.transpose();
+  }
+  return covariance;
+}
+
 Eigen::Vector3d planar_body_from_radar(const RadarMount& mount,
                                        const Eigen::Vector2d& radar_velocity, double yaw_rate) {
-  const Eigen::Vector3d v_car =
-      mount.rotation * Eigen::Vector3d(radar_velocity.x(), radar_velocity.y(), 0.0);
-  const Eigen::Vector3d lever = Eigen::Vector3d(0.0, 0.0, yaw_rate).cross(mount.translation);
-  return {v_car.x() - lever.x(), v_car.y() - lever.y(), yaw_rate};
+  const Eigen::Vector3d v = body_velocity_from_radar(
+      mount, {radar_velocity.x(), radar_velocity.y(), 0.0}, {0.0, 0.0, yaw_rate});
+  return {v.x(), v.y(), yaw_rate};
 }
 
 Eigen::Vector3d planar_body_from_radar_nonholonomic(const RadarMount& mount,

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "rave/motion/rig.hpp"
 
@@ -42,6 +43,17 @@ Eigen::Matrix<double, 1, 6> doppler_row(const RadarMount& mount, const Eigen::Ve
 // The planar row: doppler = row . [vx, vy, wz], for a direction (x, y) in the radar's plane.
 Eigen::Matrix<double, 1, 3> planar_doppler_row(const RadarMount& mount,
                                                const Eigen::Vector2d& direction);
+
+// The car's velocity v from one radar's velocity v_r (in the radar frame) and the car's angular
+// velocity w (a gyro, car frame): v = R v_r - w x t, radar_velocity solved for v.
+Eigen::Vector3d body_velocity_from_radar(const RadarMount& mount,
+                                         const Eigen::Vector3d& radar_velocity,
+                                         const Eigen::Vector3d& angular);
+// Its covariance for independent v_r and w: R C_r R^T + [t]x C_w [t]x^T, the second term only when
+// C_w is known (without it, w is taken as exact).
+Eigen::Matrix3d body_velocity_covariance(const RadarMount& mount,
+                                         const Eigen::Matrix3d& radar_covariance,
+                                         const std::optional<Eigen::Matrix3d>& angular_covariance);
 
 // The car's planar motion (vx, vy, wz) from one planar radar's velocity (vx, vy in its frame)
 // and a known yaw rate wz (a gyro): v = R v_r - w x t.
