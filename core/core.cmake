@@ -77,6 +77,7 @@ add_library(rave_core STATIC
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp
   src/pipeline/mode_selection.cpp
+  src/pipeline/noise_model.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/scan_stream.cpp
   src/pipeline/zero_velocity.cpp)

@@ -6,6 +6,11 @@
 // Covariance: sigma^2 (H^T W H)^-1 with sigma^2 = sum w e^2 / (n - dims), the unbiased residual
 // variance (sdk::least_squares_covariance). final_cost = sum w_i e_i^2 / 2, the L2 loss of
 // losses.hpp, so that it compares with the iterative solvers run with loss = "l2".
+//
+// ABI 1.1 (RAVE_CAPABILITY_ROW_SCALE): with the host's per-detection noise scales s_i the fit is
+// weighted by w_i = 1 / s_i^2 (instead of the configured weights) and the covariance is
+// (H^T W H)^-1, not rescaled by the residual variance: the scales are the noise model, and a
+// rescale would hide a wrong one from the NEES (it would also read a lucky scan as precise).
 #include <string>
 #include <vector>
 
@@ -40,7 +45,9 @@ class LeastSquaresSolver final : public rave::sdk::Solver {
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
-    const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
+    const bool scaled = !call.row_scale.empty();
+    const std::vector<double> w = scaled ? inverse_square_scales(call)
+                                         : rave::sdk::detection_weights(call, options_.weights);
     rave::sdk::NormalEquations ne;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (w[i] > 0.0) ne.add(p, i, w[i]);
@@ -61,17 +68,36 @@ class LeastSquaresSolver final : public rave::sdk::Solver {
     }
     result.velocity = *v;
     result.covariance =
-        rave::sdk::least_squares_covariance(ne, call.dimensions, weighted_square_sum);
+        scaled ? rave::sdk::observable_inverse(ne.hth, call.dimensions)
+               : rave::sdk::least_squares_covariance(ne, call.dimensions, weighted_square_sum);
     result.final_cost = 0.5 * weighted_square_sum;
     result.iterations = 0;
     result.termination = RAVE_TERMINATION_CLOSED_FORM;
   }
 
  private:
+  // 1 / s_i^2 for the used detections, 0 for the others; at least `dimensions` of them.
+  static std::vector<double> inverse_square_scales(const rave::sdk::SolverCall& call) {
+    std::vector<double> w(call.problem.size(), 0.0);
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (!call.used(i)) continue;
+      w[i] = 1.0 / (call.row_scale[i] * call.row_scale[i]);
+      ++used;
+    }
+    if (used < static_cast<std::size_t>(call.dimensions)) {
+      throw rave::sdk::Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
+                             "ls: " + std::to_string(used) + " inliers for a " +
+                                 std::to_string(call.dimensions) + "-D fit");
+    }
+    return w;
+  }
+
   LeastSquaresOptions options_;
 };
 
 }  // namespace
 
 RAVE_PLUGIN_LIBRARY(rave::sdk::describe_solver<LeastSquaresSolver>(
-    "ls", "1.0.0", "Closed-form (weighted) least squares on the inliers", kLeastSquaresOptions))
+    "ls", "1.0.0", "Closed-form (weighted) least squares on the inliers", kLeastSquaresOptions,
+    RAVE_CAPABILITY_ROW_SCALE))

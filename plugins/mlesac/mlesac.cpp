@@ -38,11 +38,25 @@ Mlesac::Mlesac(const MlesacOptions& options) : options_(options), sampling_(opti
 
 void Mlesac::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   sdk::require_minimal_sample("mlesac", call);
-  const sdk::DopplerEstimator estimator(call.problem, options_.min_sample_determinant);
-  const sdk::MlesacScore scorer{options_.sigma, outlier_span(call.problem, options_.sigma),
+  // With the host's row scales the residuals are in units of s_i: the inlier noise is 1.
+  const bool in_sigma = !call.row_scale.empty();
+  if (in_sigma) sdk::scale_problem(call.problem, call.row_scale, scaled_);
+  const sdk::DopplerEstimator estimator =
+      in_sigma ? sdk::DopplerEstimator(scaled_, call.problem, options_.min_sample_determinant)
+               : sdk::DopplerEstimator(call.problem, options_.min_sample_determinant);
+  const double sigma = in_sigma ? 1.0 : options_.sigma;
+  const sdk::MlesacScore scorer{sigma, outlier_span(in_sigma ? scaled_ : call.problem, sigma),
                                 options_.em_iterations};
-  const auto run = sdk::run_sampling(estimator, scorer, sampling_, call.seed, call.prior);
+  sdk::SamplingOptions sampling = sampling_;
+  sampling.modes.count = std::max(call.max_hypotheses, 1u);
+  sampling.modes.merge_distance = 2.0 * options_.sigma;
+  const auto run = sdk::run_sampling(estimator, scorer, sampling, call.seed, call.prior);
   sdk::write_rejector_result("mlesac", scorer, run, result);
+  if (call.max_hypotheses > 0) {
+    const sdk::ModeLikelihood likelihood{sigma, 3.0,
+                                         in_sigma ? sdk::log_scale_sum(call.row_scale) : 0.0};
+    sdk::write_rejector_modes(estimator, scorer, run, likelihood, result);
+  }
 }
 
 }  // namespace rave::plugins::mlesac

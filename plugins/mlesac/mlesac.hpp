@@ -14,6 +14,10 @@
 // Result: the least-squares refit on the chosen hypothesis' inliers; the mask marks the
 // posterior inliers of that refit. stats.score: the best hypothesis' negative log-likelihood.
 // The loop (and the prior rescue, sdk::PriorOptions) is the one of rave/sdk/sampling.hpp.
+// ABI 1.1: with the host's per-detection scales s_i (row_scale) every residual is in units of
+// s_i, so the inlier noise is 1 (sigma is then unused) and refits are weighted by 1 / s_i^2;
+// asked for several hypotheses it returns the distinct modes of sdk::ModeOptions (two closer
+// than 2 sigma are one), each with its covariance and consensus log-likelihood.
 #pragma once
 
 #include "rave/sdk/plugin.hpp"
@@ -106,6 +110,7 @@ class Mlesac final : public sdk::OutlierRejector {
 
  private:
   MlesacOptions options_;
+  sdk::DopplerProblem scaled_;  // the call's problem in units of its row scales (scratch)
   sdk::SamplingOptions sampling_;  // options_.sampling(), made once
 };
 

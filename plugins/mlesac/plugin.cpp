@@ -3,4 +3,4 @@
 
 RAVE_PLUGIN_LIBRARY(rave::sdk::describe_rejector<rave::plugins::mlesac::Mlesac>(
     "mlesac", "1.0.0", "MLESAC: mixture-likelihood scoring with EM inlier fraction",
-    rave::plugins::mlesac::kMlesacOptions))
+    rave::plugins::mlesac::kMlesacOptions, RAVE_CAPABILITY_ROW_SCALE | RAVE_CAPABILITY_HYPOTHESES))

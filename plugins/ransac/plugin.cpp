@@ -3,4 +3,4 @@
 
 RAVE_PLUGIN_LIBRARY(rave::sdk::describe_rejector<rave::plugins::ransac::Ransac>(
     "ransac", "1.0.0", "RANSAC / MSAC with adaptive stopping, LO and a prior rescue",
-    rave::plugins::ransac::kRansacOptions))
+    rave::plugins::ransac::kRansacOptions, RAVE_CAPABILITY_ROW_SCALE | RAVE_CAPABILITY_HYPOTHESES))

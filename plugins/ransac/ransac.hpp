@@ -10,6 +10,11 @@
 //
 // Result: the velocity is the least-squares refit on the inliers of the chosen hypothesis, and
 // the mask marks the inliers (|e| < inlier_threshold) of that refit.
+// ABI 1.1: with per-detection scales s_i from the host (row_scale),
+// every residual is scored in units of s_i (inlier: |e_i| < threshold_sigma s_i; refits weighted
+// by 1 / s_i^2; threshold_sigma = 0 ignores the scales); inlier_threshold is then unused. Asked for several hypotheses, it returns the
+// distinct modes of sdk::ModeOptions, each with its covariance and consensus log-likelihood
+// (sdk::ModeLikelihood: the unit is s_i, or inlier_threshold / 3 without scales).
 // stats.score: the inlier count of the best hypothesis for score = "count", its MSAC cost
 // sum_i min(e_i^2, t^2) [m^2/s^2] for score = "msac". stats.iterations: minimal samples drawn.
 #pragma once
@@ -23,6 +28,7 @@ enum class ScoreKind { count, msac };
 
 struct RansacOptions {
   double inlier_threshold = 0.15;  // [m/s] on |doppler + r . v|
+  double threshold_sigma = 3.0;    // the bound in units of the host's row scales, when given
   ScoreKind score = ScoreKind::count;
   double min_sample_determinant = 1e-3;  // |det| of the sample's direction matrix
   sdk::SamplingOptions sampling;
@@ -39,6 +45,21 @@ inline const sdk::OptionTable<RansacOptions> kRansacOptions{
     {
         sdk::option("inlier_threshold", &RansacOptions::inlier_threshold,
                     sdk::Range::greater_than(0.0), "Inlier bound on |doppler + r.v| [m/s], > 0."),
+        sdk::option("threshold_sigma", &RansacOptions::threshold_sigma, sdk::Range::at_least(0.0),
+                    "Inlier bound in units of the host's per-detection noise scales s_i, used "
+                    "instead of inlier_threshold when the host gives scales ([noise]); 0: "
+                    "ignore the scales, >= 0."),
+        sdk::option("mode_merge_distance",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::modes,
+                              &sdk::ModeOptions::merge_distance),
+                    sdk::Range::greater_than(0.0),
+                    "Several hypotheses: two closer than this [m/s] count as one mode, > 0."),
+        sdk::option("mode_max_shared",
+                    sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::modes,
+                              &sdk::ModeOptions::max_shared),
+                    {0.0, 1.0, true, false},
+                    "Several hypotheses: a mode sharing this fraction of its inliers with a "
+                    "better one is dropped, in (0, 1]."),
         sdk::option("success_probability",
                     sdk::path(&RansacOptions::sampling, &sdk::SamplingOptions::stopping,
                               &sdk::StoppingOptions::success_probability),
@@ -106,6 +127,7 @@ class Ransac final : public sdk::OutlierRejector {
 
  private:
   RansacOptions options_;
+  sdk::DopplerProblem scaled_;  // the call's problem in units of its row scales (scratch)
 };
 
 }  // namespace rave::plugins::ransac

@@ -2,7 +2,9 @@
 // points): determinism, 2-D, degenerate geometry, statistics, config errors and the prior rescue.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "plugins/gnc/gnc.hpp"
@@ -410,3 +412,94 @@ TEST(PriorRescue, RefusedWhenThePriorNeighbourhoodHasTooLittleSupport) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// ABI 1.1: several hypotheses and per-detection noise scales (issue 10)
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+rave::RejectResult reject_modes(CreateFn create, const rave::Scan& scan, uint32_t modes,
+                                const std::vector<double>& row_scale = {},
+                                const std::optional<Eigen::Vector3d>& prior = std::nullopt) {
+  const rave_plugin_descriptor descriptor = rave::test::rejector_descriptor(create);
+  rave::CreateResult created = rave::try_create(descriptor, nullptr);
+  rave::RejectResult out;
+  if (!created.ok()) return out;
+  rave::RejectRequest request;
+  request.scan = &scan;
+  request.dimensions = 3;
+  request.seed = 5;
+  request.prior = prior;
+  request.max_hypotheses = modes;
+  request.hypothesis_masks = true;
+  request.row_scale = row_scale;
+  created.instance->reject(request, out);
+  return out;
+}
+
+}  // namespace
+
+// A truck holding 65 % of the scan outvotes the static scene; asked for modes, ransac and mlesac
+// give both, distinct (less than half of their inliers shared), the best first and equal to the
+// 1.0 fields, each with a finite covariance and a log-likelihood that ranks them as the scores.
+TEST(Modes, TheStaticSceneIsAModeBesideTheTruck) {
+  for (uint64_t seed : {31u, 32u, 33u}) {
+    const auto s = truck_scan(seed);
+    for (const Named& r : {Named{"ransac", kRansac}, Named{"mlesac", kMlesac}}) {
+      const auto out = reject_modes(r.create, s.scan, 4);
+      ASSERT_EQ(out.status, RAVE_STATUS_OK) << r.name << ": " << out.error;
+      ASSERT_GE(out.hypotheses.size(), 2u) << r.name << " seed " << seed;
+      EXPECT_EQ(out.hypotheses[0].solution.head<3>(), out.velocity) << r.name;
+      EXPECT_EQ(out.hypotheses[0].inliers, out.stats.inliers) << r.name;
+      double best_static = 1e9;
+      for (std::size_t k = 0; k < out.hypotheses.size(); ++k) {
+        const rave::Hypothesis& h = out.hypotheses[k];
+        const Eigen::Vector3d v = h.solution.head<3>();
+        best_static = std::min(best_static, (v - s.velocity).norm());
+        EXPECT_TRUE(h.covariance.allFinite()) << r.name << " mode " << k;
+        EXPECT_TRUE(std::isfinite(h.log_likelihood)) << r.name << " mode " << k;
+        if (k > 0) {
+          EXPECT_LE(h.log_likelihood, out.hypotheses[0].log_likelihood + 1e-9) << r.name;
+          uint32_t shared = 0, inliers = 0;
+          for (std::size_t i = 0; i < h.mask.size(); ++i) {
+            inliers += h.mask[i];
+            shared += h.mask[i] & out.hypotheses[0].mask[i];
+          }
+          EXPECT_EQ(inliers, h.inliers);
+          EXPECT_LT(shared, 0.5 * inliers) << r.name << " mode " << k;
+        }
+      }
+      EXPECT_LT(best_static, 0.1) << r.name << " seed " << seed << ": no mode is the scene";
+    }
+  }
+}
+
+// With row scales the inlier test is |e_i| < threshold_sigma s_i (3 by default): one scale s
+// everywhere gives the mask and velocity of the absolute threshold 3 s, a tiny one keeps
+// almost nothing.
+TEST(Modes, RowScalesSetTheBandPerDetection) {
+  const auto s = scan_with(0.3, 3, 41);
+  const std::size_t n = s.scan.size();
+  const auto absolute = rave::test::reject(kRansac, s.scan, 3, 5,
+                                           Config().set("inlier_threshold", 0.1875));
+  // 1/16: dividing by it is exact, so the two runs see the same numbers.
+  const auto scaled = reject_modes(kRansac, s.scan, 0, std::vector<double>(n, 0.0625));
+  ASSERT_EQ(absolute.status, RAVE_STATUS_OK) << absolute.error;
+  ASSERT_EQ(scaled.status, RAVE_STATUS_OK) << scaled.error;
+  EXPECT_EQ(absolute.mask, scaled.mask);
+  EXPECT_LT((absolute.velocity - scaled.velocity).norm(), 1e-9);
+  // A tiny scale everywhere leaves almost nothing inside the band.
+  const auto tight = reject_modes(kRansac, s.scan, 0, std::vector<double>(n, 1e-5));
+  ASSERT_EQ(tight.status, RAVE_STATUS_OK) << tight.error;
+  EXPECT_LT(tight.stats.inliers, absolute.stats.inliers / 4);
+}
+
+TEST(Modes, ABadRowScaleIsRefusedNamingTheDetection) {
+  const auto s = scan_with(0.1, 3, 42);
+  std::vector<double> scale(s.scan.size(), 0.1);
+  scale[7] = 0.0;
+  const auto out = reject_modes(kRansac, s.scan, 0, scale);
+  EXPECT_EQ(out.status, RAVE_STATUS_INVALID_DATA);
+  EXPECT_NE(out.error.find("row_scale 7"), std::string::npos) << out.error;
+}

@@ -48,6 +48,42 @@ struct FilterOptions {
   double max_acceleration = 10.0;   // a_max [m/s^2]: |v_k - v_k-1| / dt must be below
 };
 
+// [noise]: the per-detection noise scale s_i of a Doppler residual, passed to the rejector and
+// the solver (ABI 1.1 row_scale): s_i^2 = sigma_d^2 + v^T J_i Sigma_theta J_i^T v, J_i the
+// derivative of detection i's unit direction w.r.t. azimuth and elevation, Sigma_theta =
+// diag(sigma_az^2, sigma_el^2), v the motion model's prediction ([selection]) or the last
+// accepted estimate. An angular error moves a static detection's residual by about |v| dtheta,
+// so the band grows with speed. Off: no scales are given (the paper's fixed band).
+// With `estimate`, the three sigmas are the starting point of an online estimate from the
+// chosen inliers of each scan (NoiseEstimator in rave/pipeline/noise_model.hpp), remembered over
+// about `memory_scans` scans.
+struct NoiseOptions {
+  bool enabled = false;
+  double sigma_doppler = 0.05;       // [m/s]
+  double sigma_azimuth_deg = 1.0;    // [deg]
+  double sigma_elevation_deg = 1.0;  // [deg]
+  bool estimate = false;
+  double memory_scans = 50.0;
+};
+
+// [selection]: several modes per scan chosen over time (rave/pipeline/mode_selection.hpp).
+enum class OutputKind { per_scan, filtered };
+struct SelectionOptions {
+  bool enabled = false;
+  int modes = 4;  // hypotheses asked of the rejector
+  double min_acceleration = 0.3;
+  double max_acceleration = 5.0;
+  double acceleration_gain = 2.0;
+  int acceleration_window = 10;
+  double gate_chi2 = 0.0;  // 0: the 99.9 % chi-square quantile
+  int min_inliers = 12;
+  int relock_scans = 3;
+  double max_gap_s = 1.0;
+  // per_scan: the refined estimate of the chosen mode; filtered: the motion model's estimate
+  // after the scan (causal) and its covariance.
+  OutputKind output = OutputKind::per_scan;
+};
+
 // One plugin key/value, owned, with the line it came from for error messages.
 struct PluginOption {
   std::string key;
@@ -76,6 +112,8 @@ struct PipelineOptions {
   PluginSelection rejector{"rejector", "ransac", 0, {}};
   PluginSelection solver{"solver", "ls", 0, {}};
   FilterOptions filter;
+  NoiseOptions noise;
+  SelectionOptions selection;
 };
 
 struct Config {

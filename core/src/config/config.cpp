@@ -65,6 +65,51 @@ std::vector<std::filesystem::path> read_plugin_path(TomlTable& pipeline,
   return out;
 }
 
+void read_noise(TomlTable& root, NoiseOptions& noise) {
+  constexpr NumberRange kNonNegative{0.0};
+  TomlTable table = root.table("noise");
+  table.read("enabled", noise.enabled);
+  table.read("sigma_doppler", noise.sigma_doppler, {0.0, kInfinity, true});
+  table.read("sigma_azimuth_deg", noise.sigma_azimuth_deg, kNonNegative);
+  table.read("sigma_elevation_deg", noise.sigma_elevation_deg, kNonNegative);
+  table.read("estimate", noise.estimate);
+  table.read("memory_scans", noise.memory_scans, {1.0});
+  table.finish();
+}
+
+void read_selection(TomlTable& root, SelectionOptions& selection) {
+  constexpr NumberRange kPositive{0.0, kInfinity, true};
+  TomlTable table = root.table("selection");
+  table.read("enabled", selection.enabled);
+  table.read("modes", selection.modes, 1, 16);
+  table.read("min_acceleration", selection.min_acceleration, kPositive);
+  table.read("max_acceleration", selection.max_acceleration, kPositive);
+  table.read("acceleration_gain", selection.acceleration_gain, kPositive);
+  table.read("acceleration_window", selection.acceleration_window, 2, 1000);
+  table.read("gate_chi2", selection.gate_chi2, {0.0});
+  table.read("min_inliers", selection.min_inliers, 0, 100000);
+  table.read("relock_scans", selection.relock_scans, 1, 1000);
+  table.read("max_gap_s", selection.max_gap_s, kPositive);
+  if (const toml::node* output = table.node("output")) {
+    const auto text = output->value<std::string_view>();
+    if (text == "per_scan") {
+      selection.output = OutputKind::per_scan;
+    } else if (text == "filtered") {
+      selection.output = OutputKind::filtered;
+    } else {
+      table.fail(*output, "output", "\"per_scan\" or \"filtered\"", describe_toml(*output));
+    }
+  }
+  table.finish();
+  if (selection.max_acceleration < selection.min_acceleration) {
+    table.fail("max_acceleration", "a value >= selection.min_acceleration",
+               format_toml_number(selection.max_acceleration));
+  }
+  if (selection.output == OutputKind::filtered && !selection.enabled) {
+    table.fail("output", "\"per_scan\" unless selection.enabled = true", "\"filtered\"");
+  }
+}
+
 }  // namespace
 
 Config parse_config(const std::string& text, const std::filesystem::path& name) {
@@ -73,7 +118,8 @@ Config parse_config(const std::string& text, const std::filesystem::path& name) 
   config.file = name;
   PipelineOptions& p = config.pipeline;
   TomlTable root(document, name.string());
-  for (const char* table : {"pipeline", "gate", "zero_velocity", "rejector", "solver", "filter"}) {
+  for (const char* table :
+       {"pipeline", "gate", "zero_velocity", "rejector", "solver", "filter", "noise", "selection"}) {
     root.node(table);
   }
   root.finish("table");
@@ -115,6 +161,8 @@ Config parse_config(const std::string& text, const std::filesystem::path& name) 
   filter.read("max_acceleration", p.filter.max_acceleration, kPositive);
   filter.finish();
 
+  read_noise(root, p.noise);
+  read_selection(root, p.selection);
   p.rejector = read_plugin(root, "rejector", p.rejector);
   p.solver = read_plugin(root, "solver", p.solver);
   return config;

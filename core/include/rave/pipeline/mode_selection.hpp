@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -100,6 +101,12 @@ class ModeSelector {
   ModeChoice update(double stamp, std::span<const Mode> modes);
 
   ModeSelectionStats statistics() const { return stats_; }
+  // The velocity the next scan is predicted at (constant velocity: the state), none before the
+  // first scan.
+  std::optional<Eigen::Vector3d> prediction() const {
+    if (!initialised_) return std::nullopt;
+    return state_;
+  }
   // The process acceleration the next prediction would use.
   double process_acceleration() const;
 

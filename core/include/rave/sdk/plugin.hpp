@@ -64,6 +64,19 @@ struct RejectorCall {
   int dimensions;                     // 2 or 3
   std::optional<Eigen::Vector3d> prior;
   uint64_t seed;
+  // ABI 1.1 (RAVE_CAPABILITY_ROW_SCALE): one noise scale s_i > 0 [m/s] per detection, or empty.
+  std::span<const double> row_scale = {};
+  // ABI 1.1 (RAVE_CAPABILITY_HYPOTHESES): the host wants up to this many modes (0: none).
+  uint32_t max_hypotheses = 0;
+};
+
+// One mode of a rejector's consensus (ABI 1.1), best first in RejectorResult::hypotheses.
+struct RejectorMode {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(NAN);  // NaN: unknown
+  std::vector<uint32_t> inliers;                                // ascending detection indices
+  double score = NAN;           // in the plugin's units, as RejectorResult::score
+  double log_likelihood = NAN;  // comparable between the modes of one call
 };
 
 struct RejectorResult {
@@ -74,6 +87,8 @@ struct RejectorResult {
   rave_termination termination = RAVE_TERMINATION_UNKNOWN;
   bool prior_used = false;
   double score = 0.0;
+  // ABI 1.1: at most call.max_hypotheses modes, the first one the velocity and mask above.
+  std::vector<RejectorMode> hypotheses;
 };
 
 // Refuses a scan with fewer than `needed` detections (RAVE_STATUS_TOO_FEW_DETECTIONS); `fit`
@@ -95,6 +110,8 @@ struct SolverCall {
   std::span<const uint8_t> inlier_mask;  // empty = all detections
   std::span<const double> weights;       // empty = the solver's own choice
   Eigen::Vector3d initial_velocity;
+  // ABI 1.1 (RAVE_CAPABILITY_ROW_SCALE): one noise scale s_i > 0 [m/s] per detection, or empty.
+  std::span<const double> row_scale = {};
 
   bool used(std::size_t i) const { return inlier_mask.empty() || inlier_mask[i] != 0; }
 };
@@ -204,6 +221,51 @@ rave_status guarded(rave_plugin_instance* instance, Body&& body) {
   }
 }
 
+// The 1.1 row scales of a rejector or solver input, when its struct_size covers them; each must
+// be finite and > 0.
+template <class Input>
+std::span<const double> read_row_scale(const Input* input, uint32_t n) {
+  if (!RAVE_STRUCT_HAS_FIELD(input, Input, row_scale) || input->row_scale == nullptr) return {};
+  const std::span<const double> scale(input->row_scale, n);
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!(std::isfinite(scale[i]) && scale[i] > 0.0)) {
+      throw Error(RAVE_STATUS_INVALID_DATA,
+                  "row_scale " + std::to_string(i) + " is not a finite value > 0");
+    }
+  }
+  return scale;
+}
+
+// Copies a rejector's modes into the host's 1.1 arrays (at most hypothesis_capacity; masks only
+// when the host gave room for them).
+inline void write_hypotheses(const RejectorResult& result, int dims, uint32_t n,
+                             rave_rejector_output& output) {
+  const auto count = static_cast<uint32_t>(
+      std::min<std::size_t>(result.hypotheses.size(), output.hypothesis_capacity));
+  for (uint32_t k = 0; k < count; ++k) {
+    const RejectorMode& mode = result.hypotheses[k];
+    rave_hypothesis& h = output.hypotheses[k];
+    h = rave_hypothesis{};
+    h.inliers = static_cast<uint32_t>(mode.inliers.size());
+    std::fill(std::begin(h.solution), std::end(h.solution), 0.0);
+    std::fill(std::begin(h.covariance), std::end(h.covariance), NAN);
+    for (int r = 0; r < 3; ++r) {
+      h.solution[r] = r < dims ? mode.velocity(r) : 0.0;
+      for (int c = 0; c < 3; ++c) {
+        h.covariance[3 * r + c] = r < dims && c < dims ? mode.covariance(r, c) : NAN;
+      }
+    }
+    h.score = mode.score;
+    h.log_likelihood = mode.log_likelihood;
+    if (output.hypothesis_masks != nullptr) {
+      uint8_t* mask = output.hypothesis_masks + static_cast<std::size_t>(k) * output.mask_capacity;
+      std::fill(mask, mask + n, uint8_t{0});
+      for (uint32_t i : mode.inliers) mask[i] = 1;
+    }
+  }
+  output.hypothesis_count = count;
+}
+
 template <class Impl>
 rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_input* input,
                          rave_rejector_output* output, rave_rejector_stats* stats) {
@@ -234,7 +296,14 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
                               dims == 3 ? input->prior_velocity[2] : 0.0);
       if (!prior->allFinite()) prior.reset();
     }
-    const RejectorCall call{input->detections, problem, dims, prior, input->seed};
+    const uint32_t capacity = RAVE_STRUCT_HAS_FIELD(output, rave_rejector_output, hypothesis_masks)
+                                  ? output->hypothesis_capacity
+                                  : 0u;
+    if (capacity > 0 && output->hypotheses == nullptr) {
+      throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: hypothesis_capacity > 0 but no array");
+    }
+    const RejectorCall call{input->detections, problem, dims, prior, input->seed,
+                            read_row_scale(input, n), capacity};
     RejectorResult result;
     result.inlier_mask = std::span(output->inlier_mask, n);
     std::fill(result.inlier_mask.begin(), result.inlier_mask.end(), uint8_t{0});
@@ -248,6 +317,7 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
     stats->termination = result.termination;
     stats->prior_used = result.prior_used ? 1u : 0u;
     stats->score = result.score;
+    if (capacity > 0) write_hypotheses(result, dims, n, *output);
   });
 }
 
@@ -285,7 +355,8 @@ rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input*
     if (!initial.allFinite()) initial.setZero();
     DopplerProblem& problem = self.problem;
     fill_problem(problem, input->detections, dims);
-    const SolverCall call{input->detections, problem, dims, mask, weights, initial};
+    const SolverCall call{input->detections, problem, dims, mask, weights, initial,
+                          read_row_scale(input, n)};
     SolverResult result;
     impl.solve(call, result);
     if (dims == 2) {
@@ -354,7 +425,8 @@ namespace detail {
 // The descriptor of a plugin of `kind` implemented by Impl, listing the options of `options`.
 template <class Impl, class Options>
 rave_plugin_descriptor describe(rave_plugin_kind kind, const char* id, const char* version,
-                                const char* description, const OptionTable<Options>& options) {
+                                const char* description, const OptionTable<Options>& options,
+                                rave_capabilities capabilities = 0) {
   const std::span<const rave_option_info> info = options.info();
   return {sizeof(rave_plugin_descriptor),
           kind,
@@ -363,7 +435,8 @@ rave_plugin_descriptor describe(rave_plugin_kind kind, const char* id, const cha
           description,
           static_cast<uint32_t>(info.size()),
           info.data(),
-          &create_entry<Impl>};
+          &create_entry<Impl>,
+          capabilities};
 }
 
 }  // namespace detail
@@ -373,18 +446,21 @@ rave_plugin_descriptor describe(rave_plugin_kind kind, const char* id, const cha
 template <class Impl, class Options>
 rave_plugin_descriptor describe_rejector(const char* id, const char* version,
                                          const char* description,
-                                         const OptionTable<Options>& options) {
+                                         const OptionTable<Options>& options,
+                                         rave_capabilities capabilities = 0) {
   static_assert(std::is_base_of_v<OutlierRejector, Impl>);
   return detail::describe<Impl>(RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, id, version, description,
-                                options);
+                                options, capabilities);
 }
 
 // Descriptor of a solver implemented by Impl (constructible from ConfigReader&).
 template <class Impl, class Options>
 rave_plugin_descriptor describe_solver(const char* id, const char* version, const char* description,
-                                       const OptionTable<Options>& options) {
+                                       const OptionTable<Options>& options,
+                                       rave_capabilities capabilities = 0) {
   static_assert(std::is_base_of_v<Solver, Impl>);
-  return detail::describe<Impl>(RAVE_PLUGIN_KIND_SOLVER, id, version, description, options);
+  return detail::describe<Impl>(RAVE_PLUGIN_KIND_SOLVER, id, version, description, options,
+                                capabilities);
 }
 
 // Descriptors of plugins without options.

@@ -95,10 +95,25 @@ struct PriorOptions {
   bool operator==(const PriorOptions&) const = default;
 };
 
+// Several modes (ABI 1.1 hypotheses). With count > 1 the loop also keeps a pool of the best
+// distinct hypotheses (4 x count; two closer than `merge_distance` [m/s] count as one, the better
+// kept) and returns up to `count` modes: the chosen hypothesis first, then the pool's best, each
+// refit on its inliers like the chosen one, a mode kept only when it shares less than
+// `max_shared` of its inliers with every better mode (non-maximum suppression on inlier sets).
+// count <= 1: exactly the single-mode loop (no pool, nothing else changes).
+struct ModeOptions {
+  uint32_t count = 1;
+  double merge_distance = 0.15;  // [m/s]
+  double max_shared = 0.5;
+
+  bool operator==(const ModeOptions&) const = default;
+};
+
 struct SamplingOptions {
   StoppingOptions stopping;
   LocalOptimizationOptions local_optimization;
   PriorOptions prior;
+  ModeOptions modes;
 
   bool operator==(const SamplingOptions&) const = default;
 };
@@ -282,13 +297,23 @@ class DopplerEstimator {
   // min_abs_determinant: minimal samples whose directions span less (|det| of the 2x2 or 3x3
   // direction matrix) are degenerate: near-collinear in 2-D, near-coplanar in 3-D.
   DopplerEstimator(const DopplerProblem& problem, double min_abs_determinant)
-      : problem_(problem), min_abs_determinant_(min_abs_determinant) {}
+      : problem_(problem), geometry_(problem), min_abs_determinant_(min_abs_determinant) {}
+  // In units of per-detection noise scales: `scaled` is scaled_problem(geometry, s), so every
+  // residual is e_i / s_i, refits are weighted by 1 / s_i^2 and covariances need no residual
+  // variance; minimal samples are still solved and tested for degeneracy on `geometry`.
+  DopplerEstimator(const DopplerProblem& scaled, const DopplerProblem& geometry,
+                   double min_abs_determinant)
+      : problem_(scaled),
+        geometry_(geometry),
+        min_abs_determinant_(min_abs_determinant),
+        in_sigma_units_(true) {}
 
   uint32_t sample_size() const { return static_cast<uint32_t>(problem_.dimensions); }
   uint32_t num_data() const { return static_cast<uint32_t>(problem_.size()); }
+  bool in_sigma_units() const { return in_sigma_units_; }
 
   std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const {
-    return solve_minimal(problem_, sample, min_abs_determinant_);
+    return solve_minimal(geometry_, sample, min_abs_determinant_);
   }
 
   double residual(uint32_t i, const Model& v) const { return problem_.residual(i, v); }
@@ -302,6 +327,23 @@ class DopplerEstimator {
     return solve_normal_equations(ne, problem_.dimensions);
   }
 
+  // Of the LS fit `v` on `inliers`: (H~^T H~)^-1 in sigma units (the scales are the noise), else
+  // the residual variance times (H^T H)^-1. NaN when there is no redundancy.
+  Eigen::Matrix3d covariance(std::span<const uint32_t> inliers, const Model& v) const {
+    NormalEquations ne;
+    double square_sum = 0.0;
+    for (uint32_t i : inliers) {
+      ne.add(problem_, i);
+      const double e = problem_.residual(i, v);
+      square_sum += e * e;
+    }
+    if (inliers.size() <= static_cast<std::size_t>(problem_.dimensions)) {
+      return Eigen::Matrix3d::Constant(NAN);
+    }
+    if (in_sigma_units_) return observable_inverse(ne.hth, problem_.dimensions);
+    return least_squares_covariance(ne, problem_.dimensions, square_sum);
+  }
+
   // Over the observable components only.
   double distance(const Model& a, const Model& b) const {
     return velocity_distance(a, b, problem_.dimensions);
@@ -309,8 +351,30 @@ class DopplerEstimator {
 
  private:
   const DopplerProblem& problem_;
+  const DopplerProblem& geometry_;
   double min_abs_determinant_;
+  bool in_sigma_units_ = false;
 };
+
+// The problem in units of the noise scales: row i divided by s_i (> 0), so that its residual
+// under v is (doppler_i + r_i . v) / s_i.
+inline void scale_problem(const DopplerProblem& p, std::span<const double> scale,
+                          DopplerProblem& out) {
+  out.dimensions = p.dimensions;
+  out.snr = p.snr;
+  const std::size_t n = p.size();
+  out.rx.resize(n);
+  out.ry.resize(n);
+  out.rz.resize(n);
+  out.doppler.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inverse = 1.0 / scale[i];
+    out.rx[i] = p.rx[i] * inverse;
+    out.ry[i] = p.ry[i] * inverse;
+    out.rz[i] = p.rz[i] * inverse;
+    out.doppler[i] = p.doppler[i] * inverse;
+  }
+}
 
 // ---------------------------------------------------------------------------------------------
 // The loop
@@ -326,11 +390,20 @@ struct SamplingStats {
 };
 
 template <class Model>
+struct SampledMode {
+  Model model;
+  Score score;
+  std::vector<uint32_t> inliers;  // ascending
+};
+
+template <class Model>
 struct SamplingResult {
   std::optional<Model> model;     // nullopt: no non-degenerate sample was found
   Score score;                    // of `model`
   std::vector<uint32_t> inliers;  // of `model`, ascending
   SamplingStats stats;
+  // With ModeOptions::count > 1: the distinct modes, the first one `model` itself.
+  std::vector<SampledMode<Model>> modes;
 };
 
 namespace detail {
@@ -356,6 +429,125 @@ struct Candidate {
   std::optional<Model> model;
   Score score;
 };
+
+// Refits a hypothesis on its inliers until its inlier set stops changing (at most kRefits
+// times), so that the model is the LS solution of exactly the inliers it reports: a single
+// refit of a noisy minimal hypothesis can still hold a stray detection or miss a good one.
+// When a refit fails (too few or degenerate inliers) the last good model stays.
+template <class E, class Scorer>
+SampledMode<typename E::Model> settle(const E& estimator, const Scorer& scorer,
+                                      const Candidate<typename E::Model>& start) {
+  constexpr int kRefits = 5;
+  const uint32_t s = estimator.sample_size();
+  SampledMode<typename E::Model> mode{*start.model, start.score, {}};
+  mode.inliers = inliers_of(estimator, mode.model, mode.score.inlier_threshold);
+  for (int k = 0; k < kRefits && mode.inliers.size() >= s; ++k) {
+    const auto refit = estimator.refine(mode.inliers);
+    if (!refit) break;
+    const Score refit_score = scorer(estimator, *refit);
+    std::vector<uint32_t> refit_inliers =
+        inliers_of(estimator, *refit, refit_score.inlier_threshold);
+    const bool settled = refit_inliers == mode.inliers;
+    mode.model = *refit;
+    mode.score = refit_score;
+    mode.inliers = std::move(refit_inliers);
+    if (settled) break;
+  }
+  return mode;
+}
+
+// The distinct hypotheses seen so far, at most `capacity`: one closer than `merge_distance` to
+// a pooled one replaces it when better, else it takes the place of the worst when better.
+template <class E>
+class ModePool {
+ public:
+  using Model = typename E::Model;
+  ModePool(const E& estimator, const ModeOptions& options)
+      : estimator_(estimator), options_(options), capacity_(4 * options.count) {}
+
+  bool active() const { return options_.count > 1; }
+  // A hypothesis costing this much or more changes nothing in the pool (-inf when inactive:
+  // the pool then asks for no score at all).
+  double cost_to_enter() const {
+    if (!active()) return -std::numeric_limits<double>::infinity();
+    if (pool_.size() < capacity_) return std::numeric_limits<double>::infinity();
+    return worst()->score.cost;
+  }
+  void offer(const Model& model, const Score& score) {
+    if (!active()) return;
+    for (Candidate<Model>& c : pool_) {
+      if (estimator_.distance(*c.model, model) < options_.merge_distance) {
+        if (score.cost < c.score.cost) c = {model, score};
+        return;
+      }
+    }
+    if (pool_.size() < capacity_) {
+      pool_.push_back({model, score});
+    } else if (score.cost < worst()->score.cost) {
+      *worst() = {model, score};
+    }
+  }
+  // Best first.
+  std::vector<Candidate<Model>> sorted() const {
+    std::vector<Candidate<Model>> out = pool_;
+    std::stable_sort(out.begin(), out.end(),
+                     [](const auto& a, const auto& b) { return a.score.cost < b.score.cost; });
+    return out;
+  }
+
+ private:
+  auto worst() const {
+    return std::max_element(pool_.begin(), pool_.end(), [](const auto& a, const auto& b) {
+      return a.score.cost < b.score.cost;
+    });
+  }
+  auto worst() {
+    return std::max_element(pool_.begin(), pool_.end(), [](const auto& a, const auto& b) {
+      return a.score.cost < b.score.cost;
+    });
+  }
+
+  const E& estimator_;
+  ModeOptions options_;
+  std::size_t capacity_;
+  std::vector<Candidate<Model>> pool_;
+};
+
+// The fraction of `a`'s inliers that `b` shares (both ascending).
+inline double shared_fraction(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
+  if (a.empty()) return 1.0;
+  std::size_t shared = 0;
+  for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+    if (a[i] == b[j]) {
+      ++shared, ++i, ++j;
+    } else if (a[i] < b[j]) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+  return static_cast<double>(shared) / static_cast<double>(a.size());
+}
+
+// The chosen mode first, then the pool's settled candidates that share less than max_shared of
+// their inliers with every mode kept before them, up to options.count.
+template <class E, class Scorer>
+std::vector<SampledMode<typename E::Model>> distinct_modes(
+    const E& estimator, const Scorer& scorer, const ModePool<E>& pool,
+    SampledMode<typename E::Model> chosen, const ModeOptions& options) {
+  std::vector<SampledMode<typename E::Model>> modes;
+  modes.push_back(std::move(chosen));
+  for (const auto& candidate : pool.sorted()) {
+    if (modes.size() >= options.count) break;
+    SampledMode<typename E::Model> mode = settle(estimator, scorer, candidate);
+    if (mode.inliers.size() <= estimator.sample_size()) continue;
+    const bool distinct = std::all_of(modes.begin(), modes.end(), [&](const auto& kept) {
+      return shared_fraction(mode.inliers, kept.inliers) < options.max_shared;
+    });
+    if (distinct) modes.push_back(std::move(mode));
+  }
+  return modes;
+}
 
 }  // namespace detail
 
@@ -401,10 +593,12 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
 
   // A hypothesis matters only if it beats the best, or, near the prior, the best near it: the
   // scorer may stop as soon as it cannot beat the weaker of those two.
+  detail::ModePool<E> pool(estimator, options.modes);
   auto consider = [&](const Model& model) {
     const bool near = is_near_prior(model);
-    const double cost_to_beat =
-        near ? std::max(best.score.cost, near_prior.score.cost) : best.score.cost;
+    const double cost_to_beat = std::max(
+        near ? std::max(best.score.cost, near_prior.score.cost) : best.score.cost,
+        pool.cost_to_enter());
     Score score;
     if constexpr (requires { scorer(estimator, model, cost_to_beat); }) {
       score = scorer(estimator, model, cost_to_beat);
@@ -419,11 +613,13 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
       near_prior = {model, score};
       optimise(near_prior, true);
     }
+    pool.offer(model, score);
   };
 
   // The prior competes as a hypothesis of its own, so that it can be returned even when no
-  // sample happens to land near it.
-  if (use_prior) consider(*prior);
+  // sample happens to land near it; with several modes it also seeds one (a prediction of the
+  // static scene that no sample may hit when a mover fills the scan).
+  if (use_prior || (pool.active() && prior.has_value())) consider(*prior);
 
   auto needed_for_best = [&]() {
     if (!best.model) return std::numeric_limits<double>::infinity();
@@ -468,24 +664,13 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
     stats.prior_used = true;
   }
 
-  // Final refit, repeated until its inlier set stops changing (at most kFinalRefits times), so
-  // that the velocity is the LS solution of exactly the inliers it reports: a single refit of a
-  // noisy minimal hypothesis can still hold a stray detection or miss a good one.
-  constexpr int kFinalRefits = 5;
-  result.model = chosen.model;
-  result.score = chosen.score;
-  result.inliers = detail::inliers_of(estimator, *chosen.model, chosen.score.inlier_threshold);
-  for (int k = 0; k < kFinalRefits && result.inliers.size() >= s; ++k) {
-    const std::optional<Model> refit = estimator.refine(result.inliers);
-    if (!refit) break;
-    const Score refit_score = scorer(estimator, *refit);
-    std::vector<uint32_t> refit_inliers =
-        detail::inliers_of(estimator, *refit, refit_score.inlier_threshold);
-    const bool settled = refit_inliers == result.inliers;
-    result.model = refit;
-    result.score = refit_score;
-    result.inliers = std::move(refit_inliers);
-    if (settled) break;
+  SampledMode<Model> settled = detail::settle(estimator, scorer, chosen);
+  result.model = settled.model;
+  result.score = settled.score;
+  result.inliers = settled.inliers;
+  if (pool.active()) {
+    result.modes = detail::distinct_modes(estimator, scorer, pool, std::move(settled),
+                                          options.modes);
   }
   return result;
 }
@@ -517,6 +702,67 @@ void write_rejector_result(std::string_view plugin, const Scorer& scorer,
   result.termination = run.stats.termination;
   result.prior_used = run.stats.prior_used;
   result.score = scorer.reported(run.stats.best_score);
+}
+
+}  // namespace rave::sdk
+
+namespace rave::sdk {
+
+// How a rejector's modes get their consensus log-likelihood, -0.5 sum_i (min(z_i^2, T^2) +
+// log s_i^2): the residuals in units of `unit` (1 when the estimator is in sigma units, e.g.
+// a third of an absolute inlier threshold otherwise), truncated at T = `truncation` sigmas as
+// in MSAC, plus each detection's log s_i^2 (`log_scale_sum`; constant within one call, it keeps
+// calls with different scales comparable). Differences between modes are log-likelihood ratios.
+struct ModeLikelihood {
+  double unit = 1.0;
+  double truncation = 3.0;
+  double log_scale_sum = 0.0;
+};
+
+inline double mode_log_likelihood(const DopplerEstimator& estimator, const Eigen::Vector3d& v,
+                                  const ModeLikelihood& likelihood) {
+  const double t2 = likelihood.truncation * likelihood.truncation;
+  const double inverse_unit = 1.0 / likelihood.unit;
+  double cost = 0.0;
+  for (uint32_t i = 0; i < estimator.num_data(); ++i) {
+    const double z = estimator.residual(i, v) * inverse_unit;
+    cost += std::min(z * z, t2);
+  }
+  return -0.5 * (cost + likelihood.log_scale_sum);
+}
+
+// sum_i log s_i^2 (0 without scales).
+inline double log_scale_sum(std::span<const double> scale) {
+  double sum = 0.0;
+  for (double s : scale) sum += 2.0 * std::log(s);
+  return sum;
+}
+
+// Writes a run's modes (ModeOptions::count > 1) into result.hypotheses: each with its
+// covariance (DopplerEstimator::covariance), the policy's reported score and its consensus
+// log-likelihood. Without modes in the run, the one result is the only mode.
+template <class Scorer>
+void write_rejector_modes(const DopplerEstimator& estimator, const Scorer& scorer,
+                          const SamplingResult<Eigen::Vector3d>& run,
+                          const ModeLikelihood& likelihood, RejectorResult& result) {
+  result.hypotheses.clear();
+  if (!run.model) return;
+  auto add = [&](const Eigen::Vector3d& v, const Score& score,
+                 const std::vector<uint32_t>& inliers) {
+    RejectorMode mode;
+    mode.velocity = v;
+    if (estimator.sample_size() == 2) mode.velocity.z() = 0.0;
+    mode.covariance = estimator.covariance(inliers, v);
+    mode.inliers = inliers;
+    mode.score = scorer.reported(score);
+    mode.log_likelihood = mode_log_likelihood(estimator, v, likelihood);
+    result.hypotheses.push_back(std::move(mode));
+  };
+  if (run.modes.empty()) {
+    add(*run.model, run.score, run.inliers);
+    return;
+  }
+  for (const auto& m : run.modes) add(m.model, m.score, m.inliers);
 }
 
 }  // namespace rave::sdk

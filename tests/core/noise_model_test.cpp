@@ -1,0 +1,87 @@
+#include "rave/pipeline/noise_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace rave {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+Scan one_detection(double azimuth, double elevation, double range = 10.0) {
+  Scan scan;
+  scan.x = {range * std::cos(elevation) * std::cos(azimuth)};
+  scan.y = {range * std::cos(elevation) * std::sin(azimuth)};
+  scan.z = {range * std::sin(elevation)};
+  scan.doppler = {0.0};
+  return scan;
+}
+
+// The residual's change when the direction moves by d(az) or d(el): e = doppler + r . v.
+double residual(double azimuth, double elevation, const Eigen::Vector3d& v) {
+  const Eigen::Vector3d r(std::cos(elevation) * std::cos(azimuth),
+                          std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+  return r.dot(v);
+}
+
+TEST(NoiseModel, AtRestOnlyTheDopplerNoiseIsLeft) {
+  NoiseOptions o{.enabled = true, .sigma_doppler = 0.07, .sigma_azimuth_deg = 2.0,
+                 .sigma_elevation_deg = 3.0};
+  std::vector<double> s;
+  noise_scales(one_detection(0.4, 0.2), o, Eigen::Vector3d::Zero(), s);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0], 0.07, 1e-15);
+}
+
+// The first-order variance equals the numerical derivative of the residual with respect to the
+// angles, for a set of directions and velocities.
+TEST(NoiseModel, MatchesTheNumericalDerivativeOfTheResidual) {
+  const NoiseOptions o{.enabled = true, .sigma_doppler = 0.05, .sigma_azimuth_deg = 1.5,
+                       .sigma_elevation_deg = 2.5};
+  const double h = 1e-6;
+  for (double az : {-1.0, -0.3, 0.0, 0.7, 1.2}) {
+    for (double el : {-0.4, 0.0, 0.25}) {
+      for (const Eigen::Vector3d v : {Eigen::Vector3d(14, 0, 0), Eigen::Vector3d(3, -2, 0.5)}) {
+        const double de_daz = (residual(az + h, el, v) - residual(az - h, el, v)) / (2 * h);
+        const double de_del = (residual(az, el + h, v) - residual(az, el - h, v)) / (2 * h);
+        const double expected = std::sqrt(0.05 * 0.05 + std::pow(1.5 * kDegree * de_daz, 2) +
+                                           std::pow(2.5 * kDegree * de_del, 2));
+        std::vector<double> s;
+        noise_scales(one_detection(az, el), o, v, s);
+        EXPECT_NEAR(s[0], expected, 1e-8) << "az " << az << " el " << el;
+      }
+    }
+  }
+}
+
+TEST(NoiseModel, GrowsWithSpeedAcrossTheLineOfSight) {
+  const NoiseOptions o{.enabled = true, .sigma_doppler = 0.1, .sigma_azimuth_deg = 1.0,
+                       .sigma_elevation_deg = 1.0};
+  std::vector<double> s;
+  // Sideways at 14 m/s: 1 degree of azimuth is 0.24 m/s of residual.
+  noise_scales(one_detection(std::numbers::pi / 2, 0.0), o, Eigen::Vector3d(14, 0, 0), s);
+  EXPECT_NEAR(s[0], std::hypot(0.1, 14 * kDegree), 1e-12);
+  // Straight ahead the angle does not change the residual to first order.
+  noise_scales(one_detection(0.0, 0.0), o, Eigen::Vector3d(14, 0, 0), s);
+  EXPECT_NEAR(s[0], 0.1, 1e-12);
+}
+
+TEST(NoiseModel, WithoutAVelocityTheBandIsTheWidestForTheMedianSpeed) {
+  const NoiseOptions o{.enabled = true, .sigma_doppler = 0.1, .sigma_azimuth_deg = 1.0,
+                       .sigma_elevation_deg = 2.0};
+  Scan scan = one_detection(0.0, 0.0);
+  scan.x = {1, 2, 3};
+  scan.y = {0, 1, 0};
+  scan.z = {0, 0, 1};
+  scan.doppler = {-5, 6, -7};
+  std::vector<double> s;
+  noise_scales(scan, o, std::nullopt, s);
+  const double expected = std::sqrt(0.01 + (std::pow(kDegree, 2) + std::pow(2 * kDegree, 2)) * 36);
+  ASSERT_EQ(s.size(), 3u);
+  for (double si : s) EXPECT_NEAR(si, expected, 1e-12);
+}
+
+}  // namespace
+}  // namespace rave
