@@ -174,13 +174,13 @@ TEST_P(RecordedData, DISABLED_NoRegressionAgainstTheDefaultBeforeIssue10) {
   const EvalSummary before = recorded("default.toml", sequence);
   const EvalSummary after = recorded("tracking.toml", sequence);
   std::printf("%s: vx %.4f -> %.4f, vy %.4f -> %.4f, coverage %.3f -> %.3f\n", GetParam().c_str(),
-              before.rmse.x(), after.rmse.x(), before.rmse.y(), after.rmse.y(), before.coverage,
+              before.errors.rmse.x(), after.errors.rmse.x(), before.errors.rmse.y(), after.errors.rmse.y(), before.coverage,
               after.coverage);
-  for (int k = 0; k < 2; ++k) EXPECT_LE(after.rmse(k), 1.03 * before.rmse(k) + 0.001) << k;
+  for (int k = 0; k < 2; ++k) EXPECT_LE(after.errors.rmse(k), 1.03 * before.errors.rmse(k) + 0.001) << k;
   EXPECT_GE(after.coverage, before.coverage - 0.005);
   if (GetParam() == "radarscenes_108/radar4") {
-    EXPECT_LE(after.rmse.x(), 0.06);
-    EXPECT_LE(after.rmse.y(), 0.11);
+    EXPECT_LE(after.errors.rmse.x(), 0.06);
+    EXPECT_LE(after.errors.rmse.y(), 0.11);
   }
 }
 
