@@ -95,10 +95,25 @@ struct PriorOptions {
   bool operator==(const PriorOptions&) const = default;
 };
 
+// Several modes (ABI 1.1 hypotheses). With count > 1 the loop also keeps a pool of the best
+// distinct hypotheses (4 x count; two closer than `merge_distance` [m/s] count as one, the better
+// kept) and returns up to `count` modes: the chosen hypothesis first, then the pool's best, each
+// refit on its inliers like the chosen one, a mode kept only when it shares less than
+// `max_shared` of its inliers with every better mode (non-maximum suppression on inlier sets).
+// count <= 1: exactly the single-mode loop (no pool, nothing else changes).
+struct ModeOptions {
+  uint32_t count = 1;
+  double merge_distance = 0.15;  // [m/s]
+  double max_shared = 0.5;
+
+  bool operator==(const ModeOptions&) const = default;
+};
+
 struct SamplingOptions {
   StoppingOptions stopping;
   LocalOptimizationOptions local_optimization;
   PriorOptions prior;
+  ModeOptions modes;
 
   bool operator==(const SamplingOptions&) const = default;
 };
@@ -282,13 +297,23 @@ class DopplerEstimator {
   // min_abs_determinant: minimal samples whose directions span less (|det| of the 2x2 or 3x3
   // direction matrix) are degenerate: near-collinear in 2-D, near-coplanar in 3-D.
   DopplerEstimator(const DopplerProblem& problem, double min_abs_determinant)
-      : problem_(problem), min_abs_determinant_(min_abs_determinant) {}
+      : problem_(problem), geometry_(problem), min_abs_determinant_(min_abs_determinant) {}
+  // In units of per-detection noise scales: `scaled` is scaled_problem(geometry, s), so every
+  // residual is e_i / s_i, refits are weighted by 1 / s_i^2 and covariances need no residual
+  // variance; minimal samples are still solved and tested for degeneracy on `geometry`.
+  DopplerEstimator(const DopplerProblem& scaled, const DopplerProblem& geometry,
+                   double min_abs_determinant)
+      : problem_(scaled),
+        geometry_(geometry),
+        min_abs_determinant_(min_abs_determinant),
+        in_sigma_units_(true) {}
 
   uint32_t sample_size() const { return static_cast<uint32_t>(problem_.dimensions); }
   uint32_t num_data() const { return static_cast<uint32_t>(problem_.size()); }
+  bool in_sigma_units() const { return in_sigma_units_; }
 
   std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const {
-    return solve_minimal(problem_, sample, min_abs_determinant_);
+    return solve_minimal(geometry_, sample, min_abs_determinant_);
   }
 
   double residual(uint32_t i, const Model& v) const { return problem_.residual(i, v); }
@@ -302,6 +327,23 @@ class DopplerEstimator {
     return solve_normal_equations(ne, problem_.dimensions);
   }
 
+  // Of the LS fit `v` on `inliers`: (H~^T H~)^-1 in sigma units (the scales are the noise), else
+  // the residual variance times (H^T H)^-1. NaN when there is no redundancy.
+  Eigen::Matrix3d covariance(std::span<const uint32_t> inliers, const Model& v) const {
+    NormalEquations ne;
+    double square_sum = 0.0;
+    for (uint32_t i : inliers) {
+      ne.add(problem_, i);
+      const double e = problem_.residual(i, v);
+      square_sum += e * e;
+    }
+    if (inliers.size() <= static_cast<std::size_t>(problem_.dimensions)) {
+      return Eigen::Matrix3d::Constant(NAN);
+    }
+    if (in_sigma_units_) return observable_inverse(ne.hth, problem_.dimensions);
+    return least_squares_covariance(ne, problem_.dimensions, square_sum);
+  }
+
   // Over the observable components only.
   double distance(const Model& a, const Model& b) const {
     return velocity_distance(a, b, problem_.dimensions);
@@ -309,8 +351,30 @@ class DopplerEstimator {
 
  private:
   const DopplerProblem& problem_;
+  const DopplerProblem& geometry_;
   double min_abs_determinant_;
+  bool in_sigma_units_ = false;
 };
+
+// The problem in units of the noise scales: row i divided by s_i (> 0), so that its residual
+// under v is (doppler_i + r_i . v) / s_i.
+inline void scale_problem(const DopplerProblem& p, std::span<const double> scale,
+                          DopplerProblem& out) {
+  out.dimensions = p.dimensions;
+  out.snr = p.snr;
+  const std::size_t n = p.size();
+  out.rx.resize(n);
+  out.ry.resize(n);
+  out.rz.resize(n);
+  out.doppler.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inverse = 1.0 / scale[i];
+    out.rx[i] = p.rx[i] * inverse;
+    out.ry[i] = p.ry[i] * inverse;
+    out.rz[i] = p.rz[i] * inverse;
+    out.doppler[i] = p.doppler[i] * inverse;
+  }
+}
 
 // ---------------------------------------------------------------------------------------------
 // The loop
@@ -326,11 +390,20 @@ struct SamplingStats {
 };
 
 template <class Model>
+struct SampledMode {
+  Model model;
+  Score score;
+  std::vector<uint32_t> inliers;  // ascending
+};
+
+template <class Model>
 struct SamplingResult {
   std::optional<Model> model;     // nullopt: no non-degenerate sample was found
   Score score;                    // of `model`
   std::vector<uint32_t> inliers;  // of `model`, ascending
   SamplingStats stats;
+  // With ModeOptions::count > 1: the distinct modes, the first one `model` itself.
+  std::vector<SampledMode<Model>> modes;
 };
 
 namespace detail {
@@ -357,112 +430,197 @@ struct Candidate {
   Score score;
 };
 
-// The hypotheses run_sampling() keeps: the best (lowest cost; the first one on ties) and, with a
-// prior, the best near the prior, each locally optimised when it is new.
+// Refits a hypothesis on its inliers until its inlier set stops changing (at most kRefits
+// times), so that the model is the LS solution of exactly the inliers it reports: a single
+// refit of a noisy minimal hypothesis can still hold a stray detection or miss a good one.
+// When a refit fails (too few or degenerate inliers) the last good model stays.
 template <class E, class Scorer>
-class HypothesisSearch {
- public:
-  using Model = typename E::Model;
-
-  HypothesisSearch(const E& estimator, const Scorer& scorer, const SamplingOptions& options,
-                   const std::optional<Model>& prior, SamplingStats& stats)
-      : estimator_(estimator),
-        scorer_(scorer),
-        options_(options),
-        prior_(prior),
-        use_prior_(options.prior.enabled() && prior.has_value()),
-        stats_(stats) {}
-
-  bool use_prior() const { return use_prior_; }
-  const Candidate<Model>& best() const { return best_; }
-  const Candidate<Model>& near_prior() const { return near_prior_; }
-
-  bool is_near_prior(const Model& m) const {
-    return use_prior_ && estimator_.distance(m, *prior_) <= options_.prior.max_deviation;
-  }
-
-  // A hypothesis matters only if it beats the best, or, near the prior, the best near it: the
-  // scorer may stop as soon as it cannot beat the weaker of those two.
-  void consider(const Model& model) {
-    const bool near = is_near_prior(model);
-    const double cost_to_beat =
-        near ? std::max(best_.score.cost, near_prior_.score.cost) : best_.score.cost;
-    Score score;
-    if constexpr (requires { scorer_(estimator_, model, cost_to_beat); }) {
-      score = scorer_(estimator_, model, cost_to_beat);
-    } else {  // a policy without early termination (the parameter is optional)
-      score = scorer_(estimator_, model);
-    }
-    if (score.cost < best_.score.cost) {
-      best_ = {model, score};
-      optimise(best_, false);
-    }
-    if (near && score.cost < near_prior_.score.cost) {
-      near_prior_ = {model, score};
-      optimise(near_prior_, true);
-    }
-  }
-
-  // What the search returns: the best, or the best near the prior when the best is not near it
-  // and the near one has enough support (the prior rescue). Needs a best.
-  const Candidate<Model>& chosen() {
-    if (use_prior_ && !is_near_prior(*best_.model) && near_prior_.model &&
-        near_prior_.score.support >= options_.prior.min_support * best_.score.support) {
-      stats_.prior_used = true;
-      return near_prior_;
-    }
-    return best_;
-  }
-
- private:
-  // Local optimisation of a new best: refit on its inliers while that lowers the cost. For the
-  // prior-near candidate a refit that leaves the prior's neighbourhood is refused.
-  void optimise(Candidate<Model>& c, bool keep_near_prior) {
-    if (!options_.local_optimization.enabled) return;
-    for (uint32_t k = 0; k < options_.local_optimization.iterations; ++k) {
-      const auto inliers = inliers_of(estimator_, *c.model, c.score.inlier_threshold);
-      if (inliers.size() < estimator_.sample_size()) return;
-      std::optional<Model> refit = estimator_.refine(inliers);
-      if (!refit || (keep_near_prior && !is_near_prior(*refit))) return;
-      const Score refit_score = scorer_(estimator_, *refit);
-      if (!(refit_score.cost < c.score.cost)) return;
-      c = {refit, refit_score};
-      ++stats_.local_optimizations;
-    }
-  }
-
-  const E& estimator_;
-  const Scorer& scorer_;
-  const SamplingOptions& options_;
-  const std::optional<Model>& prior_;
-  const bool use_prior_;
-  SamplingStats& stats_;
-  Candidate<Model> best_, near_prior_;
-};
-
-// Final refit, repeated until its inlier set stops changing (at most kFinalRefits times), so
-// that the velocity is the LS solution of exactly the inliers it reports: a single refit of a
-// noisy minimal hypothesis can still hold a stray detection or miss a good one.
-template <class E, class Scorer>
-void refit_until_settled(const E& estimator, const Scorer& scorer,
-                         const Candidate<typename E::Model>& chosen,
-                         SamplingResult<typename E::Model>& result) {
-  using Model = typename E::Model;
-  constexpr int kFinalRefits = 5;
-  result.model = chosen.model;
-  result.score = chosen.score;
-  result.inliers = inliers_of(estimator, *chosen.model, chosen.score.inlier_threshold);
-  for (int k = 0; k < kFinalRefits && result.inliers.size() >= estimator.sample_size(); ++k) {
-    const std::optional<Model> refit = estimator.refine(result.inliers);
+SampledMode<typename E::Model> settle(const E& estimator, const Scorer& scorer,
+                                      const Candidate<typename E::Model>& start) {
+  constexpr int kRefits = 5;
+  const uint32_t s = estimator.sample_size();
+  SampledMode<typename E::Model> mode{*start.model, start.score, {}};
+  mode.inliers = inliers_of(estimator, mode.model, mode.score.inlier_threshold);
+  for (int k = 0; k < kRefits && mode.inliers.size() >= s; ++k) {
+    const auto refit = estimator.refine(mode.inliers);
     if (!refit) break;
     const Score refit_score = scorer(estimator, *refit);
     std::vector<uint32_t> refit_inliers =
         inliers_of(estimator, *refit, refit_score.inlier_threshold);
-    const bool settled = refit_inliers == result.inliers;
-    result.model = refit;
-    result.score = refit_score;
-    result.inliers = std::move(refit_inliers);
+    const bool settled = refit_inliers == mode.inliers;
+    mode.model = *refit;
+    mode.score = refit_score;
+    mode.inliers = std::move(refit_inliers);
     if (settled) break;
+  }
+  return mode;
+}
+
+// The distinct hypotheses seen so far, at most `capacity`: one closer than `merge_distance` to
+// a pooled one replaces it when better, else it takes the place of the worst when better.
+template <class E>
+class ModePool {
+ public:
+  using Model = typename E::Model;
+  ModePool(const E& estimator, const ModeOptions& options)
+      : estimator_(estimator), options_(options), capacity_(4 * options.count) {}
+
+  bool active() const { return options_.count > 1; }
+  // A hypothesis costing this much or more changes nothing in the pool (-inf when inactive:
+  // the pool then asks for no score at all).
+  double cost_to_enter() const {
+    if (!active()) return -std::numeric_limits<double>::infinity();
+    if (pool_.size() < capacity_) return std::numeric_limits<double>::infinity();
+    return worst()->score.cost;
+  }
+  void offer(const Model& model, const Score& score) {
+    if (!active()) return;
+    for (Candidate<Model>& c : pool_) {
+      if (estimator_.distance(*c.model, model) < options_.merge_distance) {
+        if (score.cost < c.score.cost) c = {model, score};
+        return;
+      }
+    }
+    if (pool_.size() < capacity_) {
+      pool_.push_back({model, score});
+    } else if (score.cost < worst()->score.cost) {
+      *worst() = {model, score};
+    }
+  }
+  // Best first.
+  std::vector<Candidate<Model>> sorted() const {
+    std::vector<Candidate<Model>> out = pool_;
+    std::stable_sort(out.begin(), out.end(),
+                     [](const auto& a, const auto& b) { return a.score.cost < b.score.cost; });
+    return out;
+  }
+
+ private:
+  auto worst() const {
+    return std::max_element(pool_.begin(), pool_.end(), [](const auto& a, const auto& b) {
+      return a.score.cost < b.score.cost;
+    });
+  }
+  auto worst() {
+    return std::max_element(pool_.begin(), pool_.end(), [](const auto& a, const auto& b) {
+      return a.score.cost < b.score.cost;
+    });
+  }
+
+  const E& estimator_;
+  ModeOptions options_;
+  std::size_t capacity_;
+  std::vector<Candidate<Model>> pool_;
+};
+
+// The fraction of `a`'s inliers that `b` shares (both ascending).
+inline double shared_fraction(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
+  if (a.empty()) return 1.0;
+  std::size_t shared = 0;
+  for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+    if (a[i] == b[j]) {
+      ++shared, ++i, ++j;
+    } else if (a[i] < b[j]) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+  return static_cast<double>(shared) / static_cast<double>(a.size());
+}
+
+// The chosen mode first, then the pool's settled candidates that share less than max_shared of
+// their inliers with every mode kept before them, up to options.count.
+template <class E, class Scorer>
+std::vector<SampledMode<typename E::Model>> distinct_modes(
+    const E& estimator, const Scorer& scorer, const ModePool<E>& pool,
+    SampledMode<typename E::Model> chosen, const ModeOptions& options) {
+  std::vector<SampledMode<typename E::Model>> modes;
+  modes.push_back(std::move(chosen));
+  for (const auto& candidate : pool.sorted()) {
+    if (modes.size() >= options.count) break;
+    SampledMode<typename E::Model> mode = settle(estimator, scorer, candidate);
+    if (mode.inliers.size() <= estimator.sample_size()) continue;
+    const bool distinct = std::all_of(modes.begin(), modes.end(), [&](const auto& kept) {
+      return shared_fraction(mode.inliers, kept.inliers) < options.max_shared;
+    });
+    if (distinct) modes.push_back(std::move(mode));
+  }
+  return modes;
+}
+
+// A hypothesis' score; a scorer that can stop early is told the cost it has to beat (the
+// parameter is optional for a policy).
+template <class E, class Scorer>
+Score score_within(const E& estimator, const Scorer& scorer, const typename E::Model& model,
+                   double cost_to_beat) {
+  if constexpr (requires { scorer(estimator, model, cost_to_beat); }) {
+    return scorer(estimator, model, cost_to_beat);
+  } else {
+    return scorer(estimator, model);
+  }
+}
+
+// How many samples the stopping rule asks for: fixed from the assumed outlier ratio, or
+// (adaptive) from the best support found so far; `required` is the rule's own count, `needed`
+// that count clamped to [min_iterations, max_iterations].
+struct IterationBudget {
+  IterationBudget(const StoppingOptions& stop, uint32_t num_data, uint32_t sample_size)
+      : stop_(stop), n_(num_data), s_(sample_size) {
+    if (!stop.adaptive) {
+      set(required_iterations(1.0 - stop.outlier_ratio, s_, stop.success_probability));
+    }
+  }
+  // The best hypothesis changed (or, before the loop, whether there is one yet).
+  void update(bool have_best, uint32_t best_support) {
+    if (!stop_.adaptive) return;
+    set(have_best ? required_iterations(static_cast<double>(best_support) / n_, s_,
+                                        stop_.success_probability)
+                  : std::numeric_limits<double>::infinity());
+  }
+  double required = 0.0;
+  uint32_t needed = 0;
+
+ private:
+  void set(double r) {
+    required = r;
+    needed = static_cast<uint32_t>(std::clamp(r, static_cast<double>(stop_.min_iterations),
+                                              static_cast<double>(stop_.max_iterations)));
+  }
+  const StoppingOptions& stop_;
+  uint32_t n_, s_;
+};
+
+// Local optimisation of a new best: refit on its inliers while that lowers the cost and the
+// refit stays `acceptable`.
+template <class E, class Scorer, class Acceptable>
+void optimise_locally(const E& estimator, const Scorer& scorer,
+                      const LocalOptimizationOptions& options, Candidate<typename E::Model>& c,
+                      SamplingStats& stats, const Acceptable& acceptable) {
+  if (!options.enabled) return;
+  for (uint32_t k = 0; k < options.iterations; ++k) {
+    const auto inliers = inliers_of(estimator, *c.model, c.score.inlier_threshold);
+    if (inliers.size() < estimator.sample_size()) return;
+    std::optional<typename E::Model> refit = estimator.refine(inliers);
+    if (!refit || !acceptable(*refit)) return;
+    const Score refit_score = scorer(estimator, *refit);
+    if (!(refit_score.cost < c.score.cost)) return;
+    c = {refit, refit_score};
+    ++stats.local_optimizations;
+  }
+}
+
+// The chosen candidate refit until its inlier set is stable, and the distinct modes beside it.
+template <class E, class Scorer>
+void settle_result(const E& estimator, const Scorer& scorer,
+                   const Candidate<typename E::Model>& chosen, ModePool<E>& pool,
+                   const ModeOptions& modes, SamplingResult<typename E::Model>& result) {
+  SampledMode<typename E::Model> settled = settle(estimator, scorer, chosen);
+  result.model = settled.model;
+  result.score = settled.score;
+  result.inliers = settled.inliers;
+  if (pool.active()) {
+    result.modes = distinct_modes(estimator, scorer, pool, std::move(settled), modes);
   }
 }
 
@@ -483,31 +641,51 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
   SamplingStats& stats = result.stats;
   const uint32_t n = estimator.num_data();
   const uint32_t s = estimator.sample_size();
-  const StoppingOptions& stop = options.stopping;
   if (n < s) return result;
 
-  detail::HypothesisSearch<E, Scorer> search(estimator, scorer, options, prior, stats);
-  // The prior competes as a hypothesis of its own, so that it can be returned even when no
-  // sample happens to land near it.
-  if (search.use_prior()) search.consider(*prior);
+  const bool use_prior = options.prior.enabled() && prior.has_value();
+  detail::Candidate<Model> best, near_prior;
+  auto is_near_prior = [&](const Model& m) {
+    return use_prior && estimator.distance(m, *prior) <= options.prior.max_deviation;
+  };
 
-  auto needed_for_best = [&]() {
-    if (!search.best().model) return std::numeric_limits<double>::infinity();
-    return required_iterations(static_cast<double>(search.best().score.support) / n, s,
-                               stop.success_probability);
+  // Local optimisation of a new best (near the prior: a refit must stay near it).
+  auto optimise = [&](detail::Candidate<Model>& c, bool keep_near_prior) {
+    detail::optimise_locally(estimator, scorer, options.local_optimization, c, stats,
+                             [&](const Model& m) { return !keep_near_prior || is_near_prior(m); });
   };
-  double required =
-      stop.adaptive ? needed_for_best()
-                    : required_iterations(1.0 - stop.outlier_ratio, s, stop.success_probability);
-  auto clamp_count = [&](double r) {
-    return static_cast<uint32_t>(std::clamp(r, static_cast<double>(stop.min_iterations),
-                                            static_cast<double>(stop.max_iterations)));
+
+  // A hypothesis matters only if it beats the best, or, near the prior, the best near it: the
+  // scorer may stop as soon as it cannot beat the weaker of those two.
+  detail::ModePool<E> pool(estimator, options.modes);
+  auto consider = [&](const Model& model) {
+    const bool near = is_near_prior(model);
+    const double cost_to_beat = std::max(
+        near ? std::max(best.score.cost, near_prior.score.cost) : best.score.cost,
+        pool.cost_to_enter());
+    const Score score = detail::score_within(estimator, scorer, model, cost_to_beat);
+    if (score.cost < best.score.cost) {
+      best = {model, score};
+      optimise(best, false);
+    }
+    if (near && score.cost < near_prior.score.cost) {
+      near_prior = {model, score};
+      optimise(near_prior, true);
+    }
+    pool.offer(model, score);
   };
-  uint32_t needed = clamp_count(required);
+
+  // The prior competes as a hypothesis of its own, so that it can be returned even when no
+  // sample happens to land near it; with several modes it also seeds one (a prediction of the
+  // static scene that no sample may hit when a mover fills the scan).
+  if (use_prior || (pool.active() && prior.has_value())) consider(*prior);
+
+  detail::IterationBudget budget(options.stopping, n, s);
+  budget.update(best.model.has_value(), best.score.support);
 
   SplitMix64 rng(seed);
   std::vector<uint32_t> sample(s);
-  while (stats.iterations < needed) {
+  while (stats.iterations < budget.needed) {
     ++stats.iterations;
     sample_distinct(rng, n, s, sample.data());
     const std::optional<Model> model = estimator.minimal_solve(sample);
@@ -515,18 +693,23 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
       ++stats.degenerate_samples;
       continue;
     }
-    const uint32_t support_before = search.best().score.support;
-    search.consider(*model);
-    if (stop.adaptive && search.best().score.support != support_before) {
-      required = needed_for_best();
-      needed = clamp_count(required);
-    }
+    const uint32_t support_before = best.score.support;
+    consider(*model);
+    if (best.score.support != support_before) budget.update(true, best.score.support);
   }
-  stats.termination = stats.iterations >= required ? RAVE_TERMINATION_CONFIDENCE_REACHED
-                                                   : RAVE_TERMINATION_MAX_ITERATIONS;
-  if (!search.best().model) return result;
-  stats.best_score = search.best().score;
-  detail::refit_until_settled(estimator, scorer, search.chosen(), result);
+  stats.termination = stats.iterations >= budget.required ? RAVE_TERMINATION_CONFIDENCE_REACHED
+                                                          : RAVE_TERMINATION_MAX_ITERATIONS;
+  if (!best.model) return result;
+  stats.best_score = best.score;
+
+  detail::Candidate<Model> chosen = best;
+  if (use_prior && !is_near_prior(*best.model) && near_prior.model &&
+      near_prior.score.support >= options.prior.min_support * best.score.support) {
+    chosen = near_prior;
+    stats.prior_used = true;
+  }
+
+  detail::settle_result(estimator, scorer, chosen, pool, options.modes, result);
   return result;
 }
 
@@ -557,6 +740,67 @@ void write_rejector_result(std::string_view plugin, const Scorer& scorer,
   result.termination = run.stats.termination;
   result.prior_used = run.stats.prior_used;
   result.score = scorer.reported(run.stats.best_score);
+}
+
+}  // namespace rave::sdk
+
+namespace rave::sdk {
+
+// How a rejector's modes get their consensus log-likelihood, -0.5 sum_i (min(z_i^2, T^2) +
+// log s_i^2): the residuals in units of `unit` (1 when the estimator is in sigma units, e.g.
+// a third of an absolute inlier threshold otherwise), truncated at T = `truncation` sigmas as
+// in MSAC, plus each detection's log s_i^2 (`log_scale_sum`; constant within one call, it keeps
+// calls with different scales comparable). Differences between modes are log-likelihood ratios.
+struct ModeLikelihood {
+  double unit = 1.0;
+  double truncation = 3.0;
+  double log_scale_sum = 0.0;
+};
+
+inline double mode_log_likelihood(const DopplerEstimator& estimator, const Eigen::Vector3d& v,
+                                  const ModeLikelihood& likelihood) {
+  const double t2 = likelihood.truncation * likelihood.truncation;
+  const double inverse_unit = 1.0 / likelihood.unit;
+  double cost = 0.0;
+  for (uint32_t i = 0; i < estimator.num_data(); ++i) {
+    const double z = estimator.residual(i, v) * inverse_unit;
+    cost += std::min(z * z, t2);
+  }
+  return -0.5 * (cost + likelihood.log_scale_sum);
+}
+
+// sum_i log s_i^2 (0 without scales).
+inline double log_scale_sum(std::span<const double> scale) {
+  double sum = 0.0;
+  for (double s : scale) sum += 2.0 * std::log(s);
+  return sum;
+}
+
+// Writes a run's modes (ModeOptions::count > 1) into result.hypotheses: each with its
+// covariance (DopplerEstimator::covariance), the policy's reported score and its consensus
+// log-likelihood. Without modes in the run, the one result is the only mode.
+template <class Scorer>
+void write_rejector_modes(const DopplerEstimator& estimator, const Scorer& scorer,
+                          const SamplingResult<Eigen::Vector3d>& run,
+                          const ModeLikelihood& likelihood, RejectorResult& result) {
+  result.hypotheses.clear();
+  if (!run.model) return;
+  auto add = [&](const Eigen::Vector3d& v, const Score& score,
+                 const std::vector<uint32_t>& inliers) {
+    RejectorMode mode;
+    mode.velocity = v;
+    if (estimator.sample_size() == 2) mode.velocity.z() = 0.0;
+    mode.covariance = estimator.covariance(inliers, v);
+    mode.inliers = inliers;
+    mode.score = scorer.reported(score);
+    mode.log_likelihood = mode_log_likelihood(estimator, v, likelihood);
+    result.hypotheses.push_back(std::move(mode));
+  };
+  if (run.modes.empty()) {
+    add(*run.model, run.score, run.inliers);
+    return;
+  }
+  for (const auto& m : run.modes) add(m.model, m.score, m.inliers);
 }
 
 }  // namespace rave::sdk
