@@ -1,7 +1,35 @@
 include(GoogleTest)
 
+# The definitions every test is compiled with (rave_add_test); the precompiled header below is
+# built with exactly these, so that every test can use it.
+set(RAVE_TEST_DEFINITIONS
+  RAVE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
+
+# Build time: a test's own code is small, and most of its compile time went to parsing
+# GoogleTest, GoogleMock, Eigen and the standard library again for each of the 50-odd test
+# files. They are parsed once, into one precompiled header that every rave_add_test() target
+# reuses (REUSE_FROM: same compiler flags, definitions and libraries as the tests; a test's own
+# extra definitions do not touch these headers). Only third-party and standard headers go in, so
+# a change to rave's headers never rebuilds it. -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns it
+# off (e.g. to check that a test includes what it uses).
+file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/rave_test_pch.cpp"
+  CONTENT "// The target that owns the tests' precompiled header (tests/CMakeLists.txt).\n")
+add_library(rave_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/rave_test_pch.cpp")
+target_link_libraries(rave_test_pch PRIVATE GTest::gtest GTest::gmock Eigen3::Eigen)
+target_compile_features(rave_test_pch PRIVATE cxx_std_20)
+target_compile_definitions(rave_test_pch PRIVATE ${RAVE_TEST_DEFINITIONS})
+rave_set_warnings(rave_test_pch)
+target_precompile_headers(rave_test_pch PRIVATE
+  <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense>
+  <algorithm> <array> <cmath> <cstddef> <cstdint> <cstdio> <cstdlib> <cstring> <filesystem>
+  <fstream> <functional> <limits> <map> <memory> <numbers> <optional> <set> <span> <sstream>
+  <stdexcept> <string> <string_view> <utility> <vector>)
+
 # rave_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>])
-# One executable per unit (<unit>_test.cpp), its TEST()s registered with ctest one by one.
+# One executable per unit (<unit>_test.cpp), its TEST()s registered with ctest one by one,
+# compiled with the tests' precompiled header (rave_test_pch above).
 # LABELS: "accuracy" for the regression accuracy suite (ctest -L accuracy).
 function(rave_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
@@ -9,11 +37,9 @@ function(rave_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_features(${name} PRIVATE cxx_std_20)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
-  target_compile_definitions(${name} PRIVATE
-    RAVE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-    RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
+  target_compile_definitions(${name} PRIVATE ${RAVE_TEST_DEFINITIONS})
   rave_set_warnings(${name})
+  target_precompile_headers(${name} REUSE_FROM rave_test_pch)
   set(labels unit)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})

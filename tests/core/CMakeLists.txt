@@ -8,6 +8,8 @@ target_compile_options(rave_abi_as_c PRIVATE -Wall -Wextra -pedantic -Werror)
 
 rave_add_test(abi_test SOURCES abi_test.cpp $<TARGET_OBJECTS:rave_abi_as_c> LIBRARIES rave::abi)
 target_compile_options(abi_test PRIVATE -Werror)
+# Without the tests' precompiled header: this test is the ABI headers compiling on their own.
+set_target_properties(abi_test PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
 
 rave_add_test(csv_test SOURCES csv_test.cpp LIBRARIES rave::core)
 rave_add_test(config_test SOURCES config_test.cpp LIBRARIES rave::core)
@@ -19,6 +21,9 @@ set(core_plugins rave_plugin_ransac rave_plugin_ls rave_plugin_none)
 rave_add_test(loader_test SOURCES loader_test.cpp LIBRARIES rave::core)
 add_dependencies(loader_test ${core_plugins})
 rave_add_test(pipeline_test SOURCES pipeline_test.cpp LIBRARIES rave::core rave::synthetic)
+# With the precompiled header, GCC 12 at -O3 inlines std::string's copies here differently and
+# warns falsely (-Warray-bounds inside char_traits' memcpy); compiled without it, it does not.
+set_target_properties(pipeline_test PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
 add_dependencies(pipeline_test ${core_plugins})
 rave_add_test(scan_stream_test SOURCES scan_stream_test.cpp LIBRARIES rave::core)
 add_dependencies(scan_stream_test ${core_plugins})
