@@ -47,10 +47,17 @@ rave_set_warnings(rave_conformance)
 add_library(rave_core STATIC
   src/config/config.cpp
   src/eval/eval.cpp
+  src/experiment/cell_store.cpp
+  src/experiment/execute.cpp
+  src/experiment/fingerprint.cpp
+  src/experiment/isolated_cells.cpp
+  src/experiment/merge.cpp
+  src/experiment/progress.cpp
   src/experiment/reports.cpp
   src/experiment/run_sequence.cpp
   src/experiment/runner.cpp
   src/experiment/schema.cpp
+  src/experiment/shard.cpp
   src/eval/oracle.cpp
   src/eval/trajectory.cpp
   src/io/atomic_file.cpp
@@ -83,7 +90,8 @@ add_library(rave_core STATIC
 add_library(rave::core ALIAS rave_core)
 target_link_libraries(rave_core PUBLIC rave::toml rave::plugin_client rave::sdk rave::synthetic tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_features(rave_core PUBLIC cxx_std_20)
-target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
+target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}"
+                           RAVE_VERSION_STRING="${PROJECT_VERSION}")
 rave_set_warnings(rave_core)
 # The pipeline's own SIMD reduction (the inlier geometry, `#pragma omp simd` in pipeline.cpp; no
 # OpenMP runtime). The plugins' SDK flags are theirs alone (rave_plugin_compile_options).
@@ -124,7 +132,7 @@ endif()
 
 # The command-line tool.
 add_executable(rave cli/main.cpp cli/convert.cpp cli/estimate.cpp cli/eval.cpp cli/plugins.cpp cli/plugin_check.cpp)
-target_sources(rave PRIVATE cli/experiment.cpp)
+target_sources(rave PRIVATE cli/experiment.cpp cli/experiment_merge.cpp)
 target_sources(rave PRIVATE cli/odometry.cpp cli/rig_estimate.cpp)
 target_link_libraries(rave PRIVATE rave::core rave::conformance rave::synthetic)
 rave_set_warnings(rave)

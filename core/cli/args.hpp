@@ -64,6 +64,7 @@ int run_convert(int argc, char** argv);
 int run_plugins(int argc, char** argv);
 int run_eval(int argc, char** argv);
 int run_experiment(int argc, char** argv);
+int run_experiment_merge(int argc, char** argv);  // rave experiment merge
 int run_plugin_check(int argc, char** argv);
 int run_rig_estimate(int argc, char** argv);  // rave estimate --rig
 int run_odometry(int argc, char** argv);

@@ -1,8 +1,8 @@
 // rave experiment: pipelines x sequences, scored, tabulated in the paper's layout.
 //
-// A shim over rave/experiment/: the schema reads the file, the runner runs every (pipeline,
-// sequence) cell on a thread pool, the reports write the tables. Here: the arguments, the output
-// folder, the progress line and the messages.
+// A shim over rave/experiment/: the schema reads the file, execute() runs the shard's cells into
+// the output folder (threads or child processes, resume), the reports write the tables. Here: the
+// arguments and the last message. `rave experiment merge` is experiment_merge.cpp.
 #include <unistd.h>
 
 #include <chrono>
@@ -15,12 +15,10 @@
 
 #include "args.hpp"
 #include "rave/error.hpp"
+#include "rave/experiment/execute.hpp"
 #include "rave/experiment/reports.hpp"
-#include "rave/experiment/runner.hpp"
 #include "rave/experiment/schema.hpp"
-#include "rave/io/scan_source.hpp"
-#include "rave/loader.hpp"
-#include "rave/pipeline/pipeline.hpp"
+#include "rave/experiment/shard.hpp"
 
 namespace rave::cli {
 
@@ -29,7 +27,7 @@ namespace {
 namespace ex = rave::experiment;
 
 constexpr const char* kUsage =
-    "usage: rave experiment FILE.toml --out DIR [--threads N] [--plots]\n"
+    "usage: rave experiment FILE.toml --out DIR [--threads N] [--plots] [--shard I/N] [--resume]\n"
     "                       [--scans PATH [--name N] [--topic T] [--fields PRESET]\n"
     "                        [--truth FILE | --truth-topic T]]\n"
     "\n"
@@ -42,7 +40,14 @@ constexpr const char* kUsage =
     "  estimates/<pipeline>__<sequence>.csv   each run's estimates (rave estimate's format)\n"
     "  truth/<sequence>.csv        each sequence's ground truth in the radar frame\n"
     "\n"
-    "  --out DIR      output folder (created)\n"
+    "  --out DIR      output folder (created); also holds shard.toml and cells/<cell>.toml,\n"
+    "                 one record per finished cell with the hash of its inputs\n"
+    "  --shard I/N    run only shard I of N (1 <= I <= N): the cells ordered by sequence name,\n"
+    "                 then pipeline name, cut into N near-equal runs; then\n"
+    "                 rave experiment merge DIR... --out DIR (see rave experiment merge --help)\n"
+    "  --isolate      run each cell in a child process (as isolate = true in the file)\n"
+    "  --resume       keep the cells of an earlier run into DIR whose record is ok and whose\n"
+    "                 input hash (config, plugins, data, rave build) matches; run the others\n"
     "  --threads N    worker threads (default: [experiment] threads, else 2)\n"
     "  --plots        then draw the figures with tools/plot_experiment.py (python3-matplotlib;\n"
     "                 interpreter: $RAVE_PYTHON, else /usr/bin/python3, else python3)\n"
@@ -58,7 +63,10 @@ constexpr const char* kUsage =
     "                 only twist/odometry/pose topic is its truth unless told otherwise\n"
     "\n"
     "Experiment file (paths relative to it):\n"
-    "  [experiment]  threads = 2\n"
+    "  [experiment]  threads = 2, isolate = false (true: each cell in a child process, so a\n"
+    "                plugin that crashes marks its cell crashed; always for plugins from\n"
+    "                outside rave's own plugin folder), cell_timeout_s = 0 (> 0: a cell's time\n"
+    "                limit, past it the cell is timeout; implies isolate)\n"
     "  [[pipeline]]  name = \"ransac_ls\", config = \"pipelines/ransac_ls.toml\",\n"
     "                optional filter = true|false, zero_velocity = true|false, label = \"...\"\n"
     "  [[sequence]]  name = \"radar3\", path = \"...\" (a .csv, folder, .bag, .bin or\n"
@@ -72,6 +80,9 @@ struct Options {
   std::optional<int> threads;
   bool plots = false;
   std::optional<ex::SequenceSpec> one_sequence;  // --scans
+  ex::Shard shard;
+  bool resume = false;
+  bool isolate = false;
 };
 
 int parse_threads(const std::string& text) {
@@ -112,37 +123,26 @@ Options parse_options(const Args& args) {
   o.out_dir = args.require("--out");
   if (args.has("--threads")) o.threads = parse_threads(args.value("--threads"));
   o.plots = args.flag("--plots");
+  o.resume = args.flag("--resume");
+  o.isolate = args.flag("--isolate");
+  if (args.has("--shard")) {
+    try {
+      o.shard = ex::parse_shard(args.value("--shard"), "--shard");
+    } catch (const InputError& e) {
+      throw UsageError(e.what());
+    }
+  }
   return o;
 }
 
-void create_output_folders(const std::filesystem::path& out_dir) {
-  std::error_code error;
-  std::filesystem::create_directories(out_dir / "estimates", error);
-  std::filesystem::create_directories(out_dir / "truth", error);
-  if (error) {
-    throw InputError(out_dir.string() + ": cannot create the output folder: " + error.message());
-  }
-}
-
-// Reads every sequence (in parallel), reports the readers' notes and writes each truth file.
-std::vector<ex::LoadedSequence> load_sequences(const ex::Experiment& experiment, int threads,
-                                               const std::filesystem::path& out_dir) {
-  std::vector<ex::LoadedSequence> loaded(experiment.sequences.size());
-  ex::parallel_for(loaded.size(), threads,
-                   [&](std::size_t i) { loaded[i] = ex::load_sequence(experiment.sequences[i]); });
-  for (std::size_t i = 0; i < loaded.size(); ++i) {
-    const char* name = experiment.sequences[i].name.c_str();
-    for (const std::string& note : loaded[i].notes) {
-      std::fprintf(stderr, "rave experiment: %s: %s\n", name, note.c_str());
-    }
-    if (!loaded[i].has_truth) {
-      std::fprintf(stderr, "rave experiment: %s: no ground truth; only timing is reported\n", name);
-      continue;
-    }
-    ex::write_file(out_dir / "truth" / (ex::file_name(experiment.sequences[i].name) + ".csv"),
-                   io::format_truth_csv(loaded[i].truth));
-  }
-  return loaded;
+// The experiment as given, for a later merge: paths as typed, with the folder they are relative to.
+ex::ExperimentSource source_of(const Options& o, const Args& args) {
+  ex::ExperimentSource source;
+  source.file = o.file;
+  source.working_dir = std::filesystem::absolute(std::filesystem::current_path());
+  source.data_root = args.value("--data-root");
+  source.one_sequence = o.one_sequence;
+  return source;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -152,46 +152,34 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 int run_experiment(int argc, char** argv) {
+  if (argc > 2 && std::string(argv[2]) == "merge") return run_experiment_merge(argc, argv);
   const Args args(argc, argv, 2,
                   {"--out", "--threads", "--scans", "--name", "--topic", "--fields", "--truth",
-                   "--truth-topic", "--data-root"},
-                  {"--plots"});
+                   "--truth-topic", "--data-root", "--shard"},
+                  {"--plots", "--resume", "--isolate"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
     return 0;
   }
   const Options o = parse_options(args);
   const auto start = std::chrono::steady_clock::now();
-  const auto sequences = o.one_sequence ? ex::Sequences::optional : ex::Sequences::required;
-  ex::Experiment experiment = ex::load_experiment(o.file, sequences, args.value("--data-root"));
-  if (o.one_sequence) ex::use_only_sequence(experiment, *o.one_sequence);
-  const int threads = o.threads.value_or(experiment.threads);
-  create_output_folders(o.out_dir);
+  const ex::ExperimentSource source = source_of(o, args);
+  ex::Experiment experiment = source.load();
+  experiment.isolate = experiment.isolate || o.isolate;
+  ex::ExecuteOptions run;
+  run.out_dir = o.out_dir;
+  run.source = source;
+  run.shard = o.shard;
+  run.resume = o.resume;
+  run.threads = o.threads.value_or(experiment.threads);
+  run.terminal = isatty(fileno(stderr)) != 0;
+  const ex::ExecuteResult result = ex::execute(experiment, run);
 
-  PluginRegistry registry;
-  ex::load_plugins(experiment, registry);
-  // Fail on a bad pipeline before loading any data.
-  for (const ex::PipelineSpec& p : experiment.pipelines) Pipeline check(p.config, registry);
-  const auto loaded = load_sequences(experiment, threads, o.out_dir);
-
-  const bool tty = isatty(fileno(stderr)) != 0;
-  const auto cells = ex::cells_of(experiment);
-  const auto on_done = [&](ex::CellResult& r, std::size_t done, std::size_t total) {
-    ex::write_file(o.out_dir / r.estimates_file, r.estimates_csv);
-    r.estimates_csv = {};  // written: do not hold every cell's estimates until the end
-    std::fprintf(
-        stderr, "%srave experiment: [%zu/%zu] %.1f s  %s x %s%s", tty ? "\r\033[K" : "", done,
-        total, seconds_since(start), experiment.pipelines[r.cell.pipeline].name.c_str(),
-        experiment.sequences[r.cell.sequence].name.c_str(), tty && done < total ? "" : "\n");
-  };
-  const auto results = ex::run_cells(cells, experiment, loaded, registry, threads, on_done);
-
-  std::vector<bool> has_truth;
-  for (const auto& s : loaded) has_truth.push_back(s.has_truth);
   const double wall = seconds_since(start);
-  ex::write_reports(o.out_dir, {experiment, results, has_truth, wall, threads});
+  ex::write_reports(o.out_dir,
+                    {experiment, result.cells, result.sequence_has_truth, wall, run.threads});
   std::fprintf(stderr, "rave experiment: %zu runs in %.1f s -> %s/results.{csv,json,md}\n",
-               results.size(), wall, o.out_dir.c_str());
+               result.cells.size(), wall, o.out_dir.c_str());
   if (o.plots) ex::plot_experiment(o.out_dir, experiment.file);
   return 0;
 }

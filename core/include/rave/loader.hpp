@@ -76,6 +76,9 @@ class PluginRegistry {
 
   // The search path described above, for a config (may be nullptr: no plugin_path).
   static std::vector<std::filesystem::path> search_path(const Config* config);
+  // The last entry of every search path: the install's lib/rave/plugins, else the build's plugin
+  // folder; empty when neither exists. The plugins that come with this rave.
+  static std::filesystem::path bundled_path();
 
   // Loads every library of every entry of `path`, in order. Throws PluginError.
   void load_path(const std::vector<std::filesystem::path>& path);

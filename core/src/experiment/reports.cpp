@@ -76,6 +76,19 @@ std::string csv_row(const ReportInput& in, const CellResult& r) {
   return text;
 }
 
+// Only a cell that did not end ok carries its outcome, so ok runs read as before.
+std::string outcome_json(const CellResult& r) {
+  if (r.outcome == CellOutcome::ok) return {};
+  return ", \"outcome\": " + json_string(outcome_name(r.outcome)) +
+         ", \"outcome_detail\": " + json_string(r.outcome_detail);
+}
+
+// "n/a" for an ok cell without a figure; "crashed (SIGSEGV)", "timeout (5 s)", "failed (...)".
+std::string missing_text(const CellResult& r) {
+  if (r.outcome == CellOutcome::ok) return "n/a";
+  return std::string(outcome_name(r.outcome)) + " (" + r.outcome_detail + ")";
+}
+
 std::string json_cell(const ReportInput& in, const CellResult& r) {
   const EvalSummary& s = r.score;
   const auto count = [](const char* key, std::size_t n) {
@@ -95,7 +108,7 @@ std::string json_cell(const ReportInput& in, const CellResult& r) {
          ", \"inlier_precision\": " + json_number(r.inliers.precision()) +
          ", \"inlier_recall\": " + json_number(r.inliers.recall()) +
          ", \"wall_s\": " + json_number(r.wall_seconds) +
-         ", \"estimates\": " + json_string(r.estimates_file) + "}";
+         ", \"estimates\": " + json_string(r.estimates_file) + outcome_json(r) + "}";
 }
 
 using CellIndex = std::map<std::pair<std::size_t, std::size_t>, const CellResult*>;
@@ -141,7 +154,8 @@ std::string markdown_table(const ReportInput& in, const TableSpec& t, const Cell
     for (std::size_t c = 0; c < t.sequences.size(); ++c) {
       const auto it = cells.find({p, t.sequences[c]});
       const bool scored = it != cells.end() && it->second->has_truth && it->second->score.scored;
-      md += " " + (scored ? rmse_cell(*it->second, best[c]) : "n/a") + " |";
+      const std::string missing = it != cells.end() ? missing_text(*it->second) : "n/a";
+      md += " " + (scored ? rmse_cell(*it->second, best[c]) : missing) + " |";
     }
     md += "\n";
   }
@@ -159,7 +173,7 @@ std::string markdown_cell_row(const ReportInput& in, const CellResult& r) {
   return "| " + in.experiment.pipelines[r.cell.pipeline].label + " | " + sequence_name(in, r) +
          " | " + std::to_string(r.scans) + " | " +
          (r.has_truth ? text_number(s.coverage, "%.3f") : "n/a") + " | " +
-         (mae.empty() ? "n/a" : mae) + " | " + text_number(r.timing.median_us, "%.1f") + " | " +
+         (mae.empty() ? missing_text(r) : mae) + " | " + text_number(r.timing.median_us, "%.1f") + " | " +
          text_number(r.timing.p95_us, "%.1f") + " | " + text_number(r.inliers.precision(), "%.3f") +
          " | " + text_number(r.inliers.recall(), "%.3f") + " |\n";
 }

@@ -36,9 +36,27 @@ LoadedSequence load_sequence(const SequenceSpec& sequence) {
   return loaded;
 }
 
+const char* outcome_name(CellOutcome outcome) {
+  switch (outcome) {
+    case CellOutcome::ok:
+      return "ok";
+    case CellOutcome::failed:
+      return "failed";
+    case CellOutcome::crashed:
+      return "crashed";
+    case CellOutcome::timeout:
+      return "timeout";
+  }
+  return "?";
+}
+
+std::string cell_key(const Experiment& experiment, const Cell& cell) {
+  return file_name(experiment.pipelines[cell.pipeline].name) + "__" +
+         file_name(experiment.sequences[cell.sequence].name);
+}
+
 std::string estimates_file_of(const Experiment& experiment, const Cell& cell) {
-  return "estimates/" + file_name(experiment.pipelines[cell.pipeline].name) + "__" +
-         file_name(experiment.sequences[cell.sequence].name) + ".csv";
+  return "estimates/" + cell_key(experiment, cell) + ".csv";
 }
 
 CellResult run_cell(const Cell& cell, const CellInput& input) {
@@ -86,22 +104,40 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
   if (failure) std::rethrow_exception(failure);
 }
 
-std::vector<CellResult> run_cells(const std::vector<Cell>& cells, const Experiment& experiment,
-                                  const std::vector<LoadedSequence>& sequences,
-                                  const PluginRegistry& registry, int threads,
-                                  const CellDone& on_done) {
+std::vector<std::size_t> longest_first(const std::vector<Cell>& cells,
+                                       const std::vector<LoadedSequence>& sequences) {
   std::vector<std::size_t> order(cells.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return sequences[cells[a].sequence].scans.size() > sequences[cells[b].sequence].scans.size();
   });
+  return order;
+}
+
+CellResult run_cell_or_fail(const Cell& cell, const CellInput& input) {
+  try {
+    return run_cell(cell, input);
+  } catch (const std::exception& e) {
+    CellResult failed;
+    failed.cell = cell;
+    failed.outcome = CellOutcome::failed;
+    failed.outcome_detail = e.what();
+    return failed;
+  }
+}
+
+std::vector<CellResult> run_cells(const std::vector<Cell>& cells, const Experiment& experiment,
+                                  const std::vector<LoadedSequence>& sequences,
+                                  const PluginRegistry& registry, int threads,
+                                  const CellDone& on_done) {
+  const std::vector<std::size_t> order = longest_first(cells, sequences);
   std::vector<CellResult> results(cells.size());
   std::size_t done = 0;
   std::mutex done_mutex;
   parallel_for(order.size(), threads, [&](std::size_t i) {
     const Cell& cell = cells[order[i]];
     CellResult& result = results[order[i]];
-    result = run_cell(cell, {experiment, sequences[cell.sequence], registry});
+    result = run_cell_or_fail(cell, {experiment, sequences[cell.sequence], registry});
     const std::lock_guard lock(done_mutex);
     ++done;
     if (on_done) on_done(result, done, cells.size());

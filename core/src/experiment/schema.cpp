@@ -154,6 +154,9 @@ Experiment from_document(const toml::table& document, const std::filesystem::pat
   const std::filesystem::path base = file.parent_path();
   TomlTable settings = root.table("experiment");
   settings.read("threads", ex.threads, 1, 256);
+  settings.read("isolate", ex.isolate);
+  settings.read("cell_timeout_s", ex.cell_timeout_s, {0.0, 7 * 24 * 3600.0});
+  ex.isolate = ex.isolate || ex.cell_timeout_s > 0.0;
   if (auto root_key = settings.string("data_root"); root_key && data_root.empty()) {
     data_root = relative_to(base, *root_key);
   }

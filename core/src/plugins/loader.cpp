@@ -104,14 +104,15 @@ std::vector<std::filesystem::path> PluginRegistry::search_path(const Config* con
       rest.remove_prefix(colon + 1);
     }
   }
+  if (auto bundled = bundled_path(); !bundled.empty()) path.push_back(std::move(bundled));
+  return path;
+}
+
+std::filesystem::path PluginRegistry::bundled_path() {
   const std::filesystem::path installed = executable_dir() / ".." / "lib" / "rave" / "plugins";
   std::error_code error;
-  if (std::filesystem::is_directory(installed, error)) {
-    path.push_back(installed);
-  } else if (std::strlen(RAVE_BUILD_PLUGIN_DIR) > 0) {
-    path.emplace_back(RAVE_BUILD_PLUGIN_DIR);
-  }
-  return path;
+  if (std::filesystem::is_directory(installed, error)) return installed;
+  return RAVE_BUILD_PLUGIN_DIR;
 }
 
 void PluginRegistry::load_path(const std::vector<std::filesystem::path>& path) {

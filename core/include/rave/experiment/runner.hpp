@@ -20,6 +20,9 @@
 
 namespace rave::experiment {
 
+// The unit of sharding, resuming (its input hash) and crash isolation. Whatever a cell grows
+// (a seed, a sweep's values) must also go into cell_key(), which names its files and orders the
+// shards, so that two cells never share a key.
 struct Cell {
   std::size_t pipeline = 0;  // index into Experiment::pipelines
   std::size_t sequence = 0;  // index into Experiment::sequences
@@ -43,8 +46,16 @@ struct LoadedSequence {
 
 LoadedSequence load_sequence(const SequenceSpec& sequence);
 
+// How a cell ended. Only `ok` cells have figures; the others are marked in the tables.
+enum class CellOutcome { ok, failed, crashed, timeout };
+// "ok", "failed", "crashed", "timeout": as the tables and the cell records write it.
+const char* outcome_name(CellOutcome outcome);
+
 struct CellResult {
   Cell cell;
+  CellOutcome outcome = CellOutcome::ok;
+  // failed: the error's message; crashed: the signal ("SIGSEGV"); timeout: the limit ("5 s").
+  std::string outcome_detail;
   std::size_t scans = 0, detections = 0;
   bool has_truth = false;
   EvalSummary score;
@@ -55,7 +66,9 @@ struct CellResult {
   std::string estimates_file;  // where reports say it is: estimates/<pipeline>__<sequence>.csv
 };
 
-// estimates/<pipeline>__<sequence>.csv, relative to the output folder.
+// "<pipeline>__<sequence>" (file_name() of each): unique per cell, names its files.
+std::string cell_key(const Experiment& experiment, const Cell& cell);
+// estimates/<cell_key>.csv, relative to the output folder.
 std::string estimates_file_of(const Experiment& experiment, const Cell& cell);
 
 struct CellInput {
@@ -74,8 +87,16 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
 // of `total` are finished.
 using CellDone = std::function<void(CellResult& result, std::size_t done, std::size_t total)>;
 
+// Positions into `cells`, longest sequence first (so that every worker stays busy to the end).
+std::vector<std::size_t> longest_first(const std::vector<Cell>& cells,
+                                       const std::vector<LoadedSequence>& sequences);
+
+// run_cell(), with an exception turned into a `failed` result carrying its message.
+CellResult run_cell_or_fail(const Cell& cell, const CellInput& input);
+
 // Runs the cells on `threads` threads, longest sequence first (both threads stay busy to the
-// end). Results come back in the order of `cells`.
+// end); a cell that throws is `failed` and the others go on. Results come back in the order of
+// `cells`.
 std::vector<CellResult> run_cells(const std::vector<Cell>& cells, const Experiment& experiment,
                                   const std::vector<LoadedSequence>& sequences,
                                   const PluginRegistry& registry, int threads,

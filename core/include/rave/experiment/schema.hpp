@@ -1,7 +1,7 @@
 // rave/experiment/schema.hpp - the experiment file: which pipelines run on which sequences, and
 // which tables show them.
 //
-//   [experiment]  threads = 2
+//   [experiment]  threads = 2, isolate = false, cell_timeout_s = 0 (no limit)
 //   [[pipeline]]  name, config (a pipeline TOML), optional label, filter, zero_velocity
 //   [[sequence]]  name, path (anything io::open_source reads, synthetic:NAME included),
 //                 optional truth, topic, fields, truth_topic, radar_translation = [x, y, z],
@@ -44,6 +44,10 @@ struct TableSpec {
 struct Experiment {
   std::filesystem::path file;
   int threads = 2;
+  // Each cell in a child process (rave/experiment/isolated_cells.hpp); a time limit per cell
+  // [s] (0: none) can only be enforced on a child, so a limit turns isolation on.
+  bool isolate = false;
+  double cell_timeout_s = 0.0;
   std::vector<PipelineSpec> pipelines;
   std::vector<SequenceSpec> sequences;
   std::vector<TableSpec> tables;  // an "all" table of everything when the file has none
