@@ -4,8 +4,9 @@
 // a pure function of its cell and its inputs: it writes nothing and its result depends neither
 // on the thread nor on the order cells run in (timing figures aside). Everything that outlives
 // a cell (the estimates file, the tables) is made from CellResults by the caller and by
-// rave/experiment/reports.hpp, so that cells can later be sharded, resumed or run in a child
-// process without changing what they compute.
+// rave/experiment/reports.hpp, so that cells are sharded (shard.hpp), resumed (cell_store.hpp)
+// or run in a child process (isolated_cells.hpp) without changing what they compute; execute.hpp
+// puts those together.
 #pragma once
 
 #include <cstddef>
