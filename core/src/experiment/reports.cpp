@@ -148,6 +148,32 @@ std::string json_extra(const ReportInput& in, const CellResult& r) {
   return text;
 }
 
+// Only a cell that did not end ok carries its outcome, so ok runs read as before.
+std::string outcome_json(const CellResult& r) {
+  if (r.outcome == CellOutcome::ok) return {};
+  return ", \"outcome\": " + json_string(outcome_name(r.outcome)) +
+         ", \"outcome_detail\": " + json_string(r.outcome_detail);
+}
+
+// "n/a" for an ok cell without a figure; "crashed (SIGSEGV)", "timeout (5 s)", "failed (...)".
+std::string missing_text(const CellResult& r) {
+  if (r.outcome == CellOutcome::ok) return "n/a";
+  return std::string(outcome_name(r.outcome)) + " (" + r.outcome_detail + ")";
+}
+
+// What a table shows for a (pipeline, sequence) without a scored run: the outcome of its first
+// run that did not end ok ("crashed (SIGSEGV)", ...), else "n/a".
+std::string unscored_text(std::span<const CellResult> cells, std::size_t pipeline,
+                          std::size_t sequence) {
+  for (const CellResult& r : cells) {
+    if (r.cell.pipeline == pipeline && r.cell.sequence == sequence &&
+        r.outcome != CellOutcome::ok) {
+      return missing_text(r);
+    }
+  }
+  return "n/a";
+}
+
 std::string json_cell(const ReportInput& in, const CellResult& r) {
   const EvalSummary& s = r.score;
   const auto count = [](const char* key, std::size_t n) {
@@ -167,7 +193,8 @@ std::string json_cell(const ReportInput& in, const CellResult& r) {
          ", \"inlier_precision\": " + json_number(r.inliers.precision()) +
          ", \"inlier_recall\": " + json_number(r.inliers.recall()) +
          ", \"wall_s\": " + json_number(r.wall_seconds) +
-         ", \"estimates\": " + json_string(r.estimates_file) + json_extra(in, r) + "}";
+         ", \"estimates\": " + json_string(r.estimates_file) + json_extra(in, r) +
+         outcome_json(r) + "}";
 }
 
 // Per (pipeline, sequence) with scored runs: the per-axis RMSE, the mean over its seeds (the one
@@ -229,7 +256,10 @@ std::string markdown_table(const ReportInput& in, const TableSpec& t, const Cell
     md += "| " + in.experiment.pipelines[p].label + " |";
     for (std::size_t c = 0; c < t.sequences.size(); ++c) {
       const auto it = cells.find({p, t.sequences[c]});
-      md += " " + (it != cells.end() ? rmse_cell(it->second, best[c]) : "n/a") + " |";
+      md += " " +
+            (it != cells.end() ? rmse_cell(it->second, best[c])
+                               : unscored_text(in.cells, p, t.sequences[c])) +
+            " |";
     }
     md += "\n";
   }
@@ -249,8 +279,9 @@ std::string markdown_cell_row(const ReportInput& in, const CellResult& r) {
   return "| " + in.experiment.pipelines[r.cell.pipeline].label + " | " + sequence_name(in, r) +
          seed + " | " + std::to_string(r.scans) + " | " +
          (r.has_truth ? text_number(s.coverage, "%.3f") : "n/a") + " | " +
-         (mae.empty() ? "n/a" : mae) + " | " + text_number(r.timing.median_us, "%.1f") + " | " +
-         text_number(r.timing.p95_us, "%.1f") + " | " + text_number(r.inliers.precision(), "%.3f") +
+         (mae.empty() ? missing_text(r) : mae) + " | " + text_number(r.timing.median_us, "%.1f") +
+         " | " + text_number(r.timing.p95_us, "%.1f") + " | " +
+         text_number(r.inliers.precision(), "%.3f") +
          " | " + text_number(r.inliers.recall(), "%.3f") + " |\n";
 }
 

@@ -212,6 +212,9 @@ Settings read_settings(TomlTable& root, Experiment& ex, const std::filesystem::p
                        std::filesystem::path data_root, std::optional<std::string>& baseline) {
   TomlTable settings = root.table("experiment");
   settings.read("threads", ex.threads, 1, 256);
+  settings.read("isolate", ex.isolate);
+  settings.read("cell_timeout_s", ex.cell_timeout_s, {0.0, 7 * 24 * 3600.0});
+  ex.isolate = ex.isolate || ex.cell_timeout_s > 0.0;
   Settings s;
   if (auto root_key = settings.string("data_root"); root_key && data_root.empty()) {
     data_root = relative_to(base, *root_key);
@@ -346,16 +349,18 @@ uint64_t run_seed(const Experiment& experiment, std::size_t seed_index) {
   return sdk::derive_seed(experiment.seed, seed_index);
 }
 
-void check_pipelines(const Experiment& experiment, const PluginRegistry& registry) {
-  for (const PipelineSpec& p : experiment.pipelines) {
-    try {
-      const Pipeline check(p.config, registry);
-    } catch (const InputError& e) {
-      if (p.origin.empty()) throw;
-      throw InputError(p.origin + "pipeline '" + p.name +
-                       "': " + without_line_zero(e.what(), p.config.file));
-    }
+void check_pipeline(const PipelineSpec& p, const PluginRegistry& registry) {
+  try {
+    const Pipeline check(p.config, registry);
+  } catch (const InputError& e) {
+    if (p.origin.empty()) throw;
+    throw InputError(p.origin + "pipeline '" + p.name +
+                     "': " + without_line_zero(e.what(), p.config.file));
   }
+}
+
+void check_pipelines(const Experiment& experiment, const PluginRegistry& registry) {
+  for (const PipelineSpec& p : experiment.pipelines) check_pipeline(p, registry);
 }
 
 std::string file_name(std::string name) {

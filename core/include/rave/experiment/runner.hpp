@@ -5,8 +5,9 @@
 // a pure function of its cell and its inputs: it writes nothing and its result depends neither
 // on the thread nor on the order cells run in (timing figures aside). Everything that outlives
 // a cell (the estimates file, the tables) is made from CellResults by the caller and by
-// rave/experiment/reports.hpp, so that cells can later be sharded, resumed or run in a child
-// process without changing what they compute.
+// rave/experiment/reports.hpp, so that cells are sharded (shard.hpp), resumed (cell_store.hpp)
+// or run in a child process (isolated_cells.hpp) without changing what they compute; execute.hpp
+// puts those together.
 #pragma once
 
 #include <cstddef>
@@ -23,6 +24,9 @@
 
 namespace rave::experiment {
 
+// The unit of sharding, resuming (its input hash) and crash isolation. Whatever a cell grows
+// (a seed, a sweep's values) must also go into cell_key(), which names its files and orders the
+// shards, so that two cells never share a key.
 struct Cell {
   // Index into Experiment::pipelines; a swept pipeline's values are its PipelineSpec's
   // sweep_values (and already in its config).
@@ -55,8 +59,16 @@ struct LoadedSequence {
 
 LoadedSequence load_sequence(const SequenceSpec& sequence);
 
+// How a cell ended. Only `ok` cells have figures; the others are marked in the tables.
+enum class CellOutcome { ok, failed, crashed, timeout };
+// "ok", "failed", "crashed", "timeout": as the tables and the cell records write it.
+const char* outcome_name(CellOutcome outcome);
+
 struct CellResult {
   Cell cell;
+  CellOutcome outcome = CellOutcome::ok;
+  // failed: the error's message; crashed: the signal ("SIGSEGV"); timeout: the limit ("5 s").
+  std::string outcome_detail;
   std::size_t scans = 0, detections = 0;
   bool has_truth = false;
   EvalSummary score;
@@ -72,8 +84,10 @@ struct CellResult {
   double oracle_catastrophic_rate = NAN;
 };
 
-// estimates/<pipeline>__<sequence>.csv, relative to the output folder; in a seeded experiment
-// estimates/<pipeline>__<sequence>__seed<i>.csv.
+// "<pipeline>__<sequence>" (file_name() of each), in a seeded experiment
+// "<pipeline>__<sequence>__seed<i>": unique per cell, names its files.
+std::string cell_key(const Experiment& experiment, const Cell& cell);
+// estimates/<cell_key>.csv, relative to the output folder.
 std::string estimates_file_of(const Experiment& experiment, const Cell& cell);
 
 struct CellInput {
@@ -92,8 +106,16 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
 // of `total` are finished.
 using CellDone = std::function<void(CellResult& result, std::size_t done, std::size_t total)>;
 
+// Positions into `cells`, longest sequence first (so that every worker stays busy to the end).
+std::vector<std::size_t> longest_first(const std::vector<Cell>& cells,
+                                       const std::vector<LoadedSequence>& sequences);
+
+// run_cell(), with an exception turned into a `failed` result carrying its message.
+CellResult run_cell_or_fail(const Cell& cell, const CellInput& input);
+
 // Runs the cells on `threads` threads, longest sequence first (both threads stay busy to the
-// end). Results come back in the order of `cells`.
+// end); a cell that throws is `failed` and the others go on. Results come back in the order of
+// `cells`.
 std::vector<CellResult> run_cells(const std::vector<Cell>& cells, const Experiment& experiment,
                                   const std::vector<LoadedSequence>& sequences,
                                   const PluginRegistry& registry, int threads,

@@ -1,7 +1,8 @@
 // rave/experiment/schema.hpp - the experiment file: which pipelines run on which sequences, and
 // which tables show them.
 //
-//   [experiment]  threads = 2, optional seeds = N, seed, baseline, catastrophic_bound
+//   [experiment]  threads = 2, optional seeds = N, seed, baseline, catastrophic_bound,
+//                 isolate = false, cell_timeout_s = 0 (no limit)
 //   [[pipeline]]  name, config (a pipeline TOML), optional label, filter, zero_velocity, seeds
 //   [[sweep]]     name, config, optional label, filter, zero_velocity, seeds, mode = "grid" |
 //                 "zip", [sweep.values] with a list of values per config key
@@ -68,6 +69,10 @@ struct TableSpec {
 struct Experiment {
   std::filesystem::path file;
   int threads = 2;
+  // Each cell in a child process (rave/experiment/isolated_cells.hpp); a time limit per cell
+  // [s] (0: none) can only be enforced on a child, so a limit turns isolation on.
+  bool isolate = false;
+  double cell_timeout_s = 0.0;
   std::vector<PipelineSpec> pipelines;  // the [[pipeline]]s, then each [[sweep]]'s combinations
   std::vector<SequenceSpec> sequences;
   std::vector<TableSpec> tables;  // an "all" table of everything when the file has none
@@ -89,6 +94,8 @@ uint64_t run_seed(const Experiment& experiment, std::size_t seed_index);
 // Makes every pipeline once with the registry's plugins, so that a bad plugin or option is
 // refused before any data is read; for a swept pipeline the message names its [[sweep]] too.
 void check_pipelines(const Experiment& experiment, const PluginRegistry& registry);
+// One pipeline's check; a swept pipeline's message names its [[sweep]] and combination.
+void check_pipeline(const PipelineSpec& pipeline, const PluginRegistry& registry);
 
 // Whether the file must list [[sequence]]s; `optional` when the command line gives the sequence.
 enum class Sequences { required, optional };
