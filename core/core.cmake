@@ -4,6 +4,7 @@
 add_library(rave_plugin_client STATIC
   src/plugins/abi_text.cpp
   src/plugins/client.cpp
+  src/plugins/linear_model.cpp
   src/plugins/loader.cpp
   src/plugins/validate.cpp)
 add_library(rave::plugin_client ALIAS rave_plugin_client)

@@ -7,6 +7,8 @@
 // result is the local minimum of that basin.
 //
 // Covariance: sdk::robust_covariance at the solution (Gauss-Newton with the IRLS weights).
+// With a linear model (ABI 1.1) the same over its n unknowns (rave/sdk/model_robust.hpp),
+// starting from the call's initial_solution.
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -15,6 +17,7 @@
 
 #include "bfgs_minimizer.hpp"
 #include "rave/sdk/losses.hpp"
+#include "rave/sdk/model_robust.hpp"
 #include "rave/sdk/plugin.hpp"
 #include "rave/sdk/robust.hpp"
 
@@ -114,11 +117,24 @@ rave_termination termination_of(rave::bfgs::BfgsStop stop) {
   return RAVE_TERMINATION_UNKNOWN;
 }
 
+// The inverse of a model's n x n Hessian when it is safely positive definite, else nothing.
+std::optional<Eigen::MatrixXd> inverse_if_positive_definite(const rave::sdk::SolutionMatrix& h) {
+  const auto values = rave::sdk::symmetric_eigenvalues(h);
+  if (!(values(0) > 0.0) || !(values(values.size() - 1) / values(0) < 1e12)) return std::nullopt;
+  return Eigen::MatrixXd(rave::sdk::positive_definite_inverse(h));
+}
+
 class BfgsSolver final : public rave::sdk::Solver {
  public:
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit BfgsSolver(ConfigReader& config) : options_(kBfgsOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
+    if (call.has_model()) {
+      solve_model(call, result);
+      return;
+    }
     const int dims = call.dimensions;
     const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
     rave::sdk::require_observable(call.problem, dims, w);
@@ -152,6 +168,35 @@ class BfgsSolver final : public rave::sdk::Solver {
   }
 
  private:
+  // The same minimisation over a linear model's n unknowns.
+  void solve_model(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) const {
+    const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
+    rave::sdk::require_observable_model(call.problem, w);
+    const rave::sdk::ModelObjective objective{call.problem, w, options_.loss};
+    const rave::bfgs::Objective f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
+      rave::sdk::Solution g;
+      const double cost = objective.value_and_gradient(x, &g);
+      gradient = g;
+      return cost;
+    };
+    std::optional<Eigen::MatrixXd> h0;
+    if (options_.initial_hessian == InitialHessian::loss) {
+      h0 = inverse_if_positive_definite(objective.hessian(call.initial_solution, false));
+      if (!h0) h0 = inverse_if_positive_definite(objective.hessian(call.initial_solution, true));
+    }
+    const rave::bfgs::BfgsSummary summary = rave::bfgs::minimize_bfgs(
+        f, Eigen::VectorXd(call.initial_solution), options_.minimizer, h0 ? &*h0 : nullptr);
+    if (!summary.x.allFinite() || !std::isfinite(summary.cost)) {
+      throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "bfgs: the iterate became NaN or infinite");
+    }
+    result.solution = summary.x;
+    result.final_cost = summary.cost;
+    result.solution_covariance =
+        rave::sdk::robust_covariance(call.problem, w, options_.loss, result.solution);
+    result.iterations = static_cast<uint32_t>(summary.iterations);
+    result.termination = termination_of(summary.stop);
+  }
+
   BfgsSolverOptions options_;
 };
 

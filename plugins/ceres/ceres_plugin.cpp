@@ -5,15 +5,18 @@
 // by Triggs et al., "Bundle adjustment - a modern synthesis", 1999, sec. 4.3) or, with
 // minimizer = "line_search", Ceres' line-search BFGS with a Wolfe line search. Starts from the
 // call's initial velocity. final_cost is sum_i w_i rho(e_i) of losses.hpp, which equals Ceres'
-// own cost; the covariance is sdk::robust_covariance, shared with the other solvers.
+// own cost; the covariance is sdk::robust_covariance, shared with the other solvers. With a
+// linear model (ABI 1.1) the residuals are its rows, e_i = b_i + a_i . x, over n unknowns.
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "ceres_losses.hpp"
 #include "rave/sdk/losses.hpp"
+#include "rave/sdk/model_robust.hpp"
 #include "rave/sdk/plugin.hpp"
 #include "rave/sdk/robust.hpp"
 
@@ -50,13 +53,14 @@ const rave::sdk::OptionTable<CeresSolverOptions> kCeresOptions{rave::sdk::join(
                           Range::at_least(0.0), "Ceres' relative step tolerance; >= 0."),
     })};
 
-// e = doppler + r . v with its Jacobian r (z column absent in 2-D).
+// e = doppler + r . v with its Jacobian r (z column absent in 2-D), or a linear model's
+// e = b + a . x with its Jacobian a: one row of `dims` unknowns.
 class DopplerResidual final : public ceres::CostFunction {
  public:
-  DopplerResidual(const Eigen::Vector3d& direction, double doppler, int dims)
-      : direction_(direction), doppler_(doppler), dims_(dims) {
+  DopplerResidual(const rave::sdk::Solution& row, double doppler)
+      : direction_(row), doppler_(doppler), dims_(static_cast<int>(row.size())) {
     set_num_residuals(1);
-    mutable_parameter_block_sizes()->push_back(dims);
+    mutable_parameter_block_sizes()->push_back(dims_);
   }
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
@@ -71,20 +75,27 @@ class DopplerResidual final : public ceres::CostFunction {
   }
 
  private:
-  Eigen::Vector3d direction_;
+  rave::sdk::Solution direction_;
   double doppler_;
   int dims_;
 };
 
 class CeresSolver final : public rave::sdk::Solver {
  public:
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit CeresSolver(ConfigReader& config) : options_(kCeresOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
-    const int dims = call.dimensions;
+    const bool model = call.has_model();
+    const int dims = call.unknowns();
     const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
-    rave::sdk::require_observable(p, dims, w);
+    if (model) {
+      rave::sdk::require_observable_model(p, w);
+    } else {
+      rave::sdk::require_observable(p, dims, w);
+    }
 
     // The problem owns the cost functions; the losses live here so that one loss object serves
     // every residual and each weight wraps it without copying.
@@ -94,7 +105,9 @@ class CeresSolver final : public rave::sdk::Solver {
     const std::unique_ptr<ceres::LossFunction> base =
         rave::ceres_solver::make_ceres_loss(options_.loss);
     std::vector<std::unique_ptr<ceres::LossFunction>> scaled;
-    double v[3] = {call.initial_velocity.x(), call.initial_velocity.y(), call.initial_velocity.z()};
+    double v[RAVE_MAX_UNKNOWNS] = {call.initial_velocity.x(), call.initial_velocity.y(),
+                                   call.initial_velocity.z()};
+    if (model) std::copy(call.initial_solution.begin(), call.initial_solution.end(), v);
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (w[i] == 0.0) continue;
       ceres::LossFunction* loss = base.get();
@@ -103,7 +116,8 @@ class CeresSolver final : public rave::sdk::Solver {
             std::make_unique<ceres::ScaledLoss>(base.get(), w[i], ceres::DO_NOT_TAKE_OWNERSHIP));
         loss = scaled.back().get();
       }
-      problem.AddResidualBlock(new DopplerResidual(p.direction(i), p.doppler[i], dims), loss, v);
+      const rave::sdk::Solution row = model ? p.row(i) : rave::sdk::Solution(p.direction(i).head(dims));
+      problem.AddResidualBlock(new DopplerResidual(row, p.doppler[i]), loss, v);
     }
 
     ceres::Solver::Options solver_options;
@@ -124,10 +138,17 @@ class CeresSolver final : public rave::sdk::Solver {
     if (!summary.IsSolutionUsable()) {
       throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "ceres: " + summary.message);
     }
-    result.velocity.setZero();
-    for (int k = 0; k < dims; ++k) result.velocity(k) = v[k];
-    result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.velocity);
-    result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
+    if (model) {
+      result.solution = Eigen::Map<const Eigen::VectorXd>(v, dims);
+      result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.solution);
+      result.solution_covariance =
+          rave::sdk::robust_covariance(p, w, options_.loss, result.solution);
+    } else {
+      result.velocity.setZero();
+      for (int k = 0; k < dims; ++k) result.velocity(k) = v[k];
+      result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.velocity);
+      result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
+    }
     result.iterations =
         static_cast<uint32_t>(summary.num_successful_steps + summary.num_unsuccessful_steps);
     result.termination = summary.termination_type == ceres::CONVERGENCE ? RAVE_TERMINATION_CONVERGED

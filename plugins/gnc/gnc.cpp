@@ -24,13 +24,13 @@ void validate(const GncOptions& o) {
 
 namespace {
 
-std::optional<Eigen::Vector3d> weighted_ls(const sdk::DopplerProblem& p,
-                                           std::span<const double> weights) {
-  sdk::NormalEquations ne;
+template <class Model>
+std::optional<Model> weighted_ls(const sdk::DopplerProblem& p, std::span<const double> weights) {
+  auto ne = sdk::make_normal_equations<Model>(p);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (weights[i] > 0.0) ne.add(p, i, weights[i]);
   }
-  return sdk::solve_normal_equations(ne, p.dimensions);
+  return sdk::solve_normal_equations(ne, p);
 }
 
 // The surrogate's weight and value for squared residual e2 at mu (Yang et al. 2020).
@@ -56,13 +56,12 @@ struct Surrogates {
   }
 };
 
-}  // namespace
-
-GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::Vector3d& start,
-               double max_initial_residual) {
+template <class Model>
+GncRunOf<Model> run_gnc_from(const sdk::DopplerProblem& p, const GncOptions& o, const Model& start,
+                             double max_initial_residual) {
   const std::size_t n = p.size();
   const Surrogates rho{o.surrogate, o.noise_bound * o.noise_bound};
-  GncRun run;
+  GncRunOf<Model> run;
   run.velocity = start;
   run.weights.assign(n, 1.0);
   std::vector<double> e2(n);
@@ -100,7 +99,7 @@ GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::V
       binary = binary && (w == 0.0 || w == 1.0);
       cost += w * e2[i];
     }
-    const std::optional<Eigen::Vector3d> v = weighted_ls(p, run.weights);
+    const std::optional<Model> v = weighted_ls<Model>(p, run.weights);
     if (!v) {
       // The weights left too few or degenerate detections; keep the last good velocity.
       if (it == 0) {
@@ -127,36 +126,58 @@ GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::V
   return finish(mu, RAVE_TERMINATION_MAX_ITERATIONS);
 }
 
+}  // namespace
+
+GncRun run_gnc(const sdk::DopplerProblem& p, const GncOptions& o, const Eigen::Vector3d& start,
+               double max_initial_residual) {
+  return run_gnc_from(p, o, start, max_initial_residual);
+}
+
+GncRunOf<sdk::Solution> run_gnc(const sdk::DopplerProblem& p, const GncOptions& o,
+                                const sdk::Solution& start, double max_initial_residual) {
+  return run_gnc_from(p, o, start, max_initial_residual);
+}
+
 Gnc::Gnc(const GncOptions& options) : options_(options) { validate(options_); }
 
 void Gnc::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
+  sdk::require_detections("gnc", call, static_cast<std::size_t>(call.unknowns()),
+                          "least-squares start");
+  if (call.has_model()) {
+    reject_as<sdk::Solution>(call, call.prior_solution, result);
+  } else {
+    reject_as<Eigen::Vector3d>(call, call.prior, result);
+  }
+}
+
+// The velocity (Model = Eigen::Vector3d) or a linear model's n values (sdk::Solution): one
+// procedure, each with its own normal equations and distance.
+template <class Model>
+void Gnc::reject_as(const sdk::RejectorCall& call, const std::optional<Model>& prior,
+                    sdk::RejectorResult& result) const {
   const sdk::DopplerProblem& p = call.problem;
-  const int dims = call.dimensions;
-  sdk::require_detections("gnc", call, static_cast<std::size_t>(dims), "least-squares start");
   const std::vector<double> ones(p.size(), 1.0);
-  const std::optional<Eigen::Vector3d> ls = weighted_ls(p, ones);
+  const std::optional<Model> ls = weighted_ls<Model>(p, ones);
   if (!ls) {
     throw sdk::Error(RAVE_STATUS_DEGENERATE,
                      "gnc: the detection directions do not span the velocity space");
   }
-  GncRun run = run_gnc(p, options_, *ls);
+  GncRunOf<Model> run = run_gnc(p, options_, *ls);
   uint32_t iterations = run.iterations;
-  auto distance = [dims](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return sdk::velocity_distance(a, b, dims);
-  };
-  if (options_.prior.enabled() && call.prior &&
-      distance(run.velocity, *call.prior) > options_.prior.max_deviation) {
+  auto distance = [&p](const Model& a, const Model& b) { return sdk::estimate_distance(a, b, p); };
+  if (options_.prior.enabled() && prior &&
+      distance(run.velocity, *prior) > options_.prior.max_deviation) {
     // Started from the prior, residuals beyond 3 cbar already count as outliers (mu_0 from
     // e_max = 3 cbar): from the fully convex start GNC would forget the prior after one step.
-    GncRun from_prior = run_gnc(p, options_, *call.prior, 3.0 * options_.noise_bound);
+    GncRunOf<Model> from_prior = run_gnc(p, options_, *prior, 3.0 * options_.noise_bound);
     iterations += from_prior.iterations;
-    if (distance(from_prior.velocity, *call.prior) <= options_.prior.max_deviation &&
+    if (distance(from_prior.velocity, *prior) <= options_.prior.max_deviation &&
         from_prior.inliers >= options_.prior.min_support * run.inliers) {
       run = std::move(from_prior);
       result.prior_used = true;
     }
   }
-  sdk::NormalEquations ne;
+  auto ne = sdk::make_normal_equations<Model>(p);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (run.weights[i] > 0.5) {
       result.inlier_mask[i] = 1;
@@ -164,7 +185,7 @@ void Gnc::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
     }
   }
   // With too few or degenerate inliers the weighted solution is the best answer there is.
-  result.velocity = sdk::solve_normal_equations(ne, dims).value_or(run.velocity);
+  result.set_estimate(sdk::solve_normal_equations(ne, p).value_or(run.velocity));
   result.iterations = iterations;
   result.termination = run.termination;
   result.score = run.surrogate_cost;

@@ -76,30 +76,42 @@ inline const sdk::OptionTable<GncOptions> kGncOptions{
     },
     &validate};
 
-// One GNC run from a starting velocity.
-struct GncRun {
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // the last weighted LS solution
+// One GNC run from a starting estimate: a velocity (Model = Eigen::Vector3d) or, with a linear
+// model (ABI 1.1), its n values (Model = sdk::Solution).
+template <class Model>
+struct GncRunOf {
+  Model velocity;  // the last weighted LS solution
   std::vector<double> weights;
   uint32_t iterations = 0;
   uint32_t inliers = 0;  // weights > 0.5
   double surrogate_cost = 0.0;
   rave_termination termination = RAVE_TERMINATION_UNKNOWN;
 };
+using GncRun = GncRunOf<Eigen::Vector3d>;
 
 // Throws sdk::Error(RAVE_STATUS_DEGENERATE) when a weighted LS system is singular before any
 // answer exists. max_initial_residual caps e_max in mu_0 (a warm start is less convex).
 GncRun run_gnc(const sdk::DopplerProblem& problem, const GncOptions& options,
                const Eigen::Vector3d& start,
                double max_initial_residual = std::numeric_limits<double>::infinity());
+GncRunOf<sdk::Solution> run_gnc(
+    const sdk::DopplerProblem& problem, const GncOptions& options, const sdk::Solution& start,
+    double max_initial_residual = std::numeric_limits<double>::infinity());
 
 class Gnc final : public sdk::OutlierRejector {
  public:
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit Gnc(sdk::ConfigReader& config) : Gnc(kGncOptions.read(config)) {}
   explicit Gnc(const GncOptions& options);
 
   void reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) override;
 
  private:
+  template <class Model>
+  void reject_as(const sdk::RejectorCall& call, const std::optional<Model>& prior,
+                 sdk::RejectorResult& result) const;
+
   GncOptions options_;
 };
 

@@ -6,11 +6,13 @@
 // Covariance: sigma^2 (H^T W H)^-1 with sigma^2 = sum w e^2 / (n - dims), the unbiased residual
 // variance (sdk::least_squares_covariance). final_cost = sum w_i e_i^2 / 2, the L2 loss of
 // losses.hpp, so that it compares with the iterative solvers run with loss = "l2".
+// With a linear model (ABI 1.1) the same on its rows: (A^T W A) x = -A^T W b, n x n.
 #include <string>
 #include <vector>
 
 #include "rave/sdk/doppler.hpp"
 #include "rave/sdk/losses.hpp"
+#include "rave/sdk/model_robust.hpp"
 #include "rave/sdk/plugin.hpp"
 #include "rave/sdk/robust.hpp"
 
@@ -36,38 +38,55 @@ const rave::sdk::OptionTable<LeastSquaresOptions> kLeastSquaresOptions{{
 
 class LeastSquaresSolver final : public rave::sdk::Solver {
  public:
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit LeastSquaresSolver(ConfigReader& config) : options_(kLeastSquaresOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
     const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
-    rave::sdk::NormalEquations ne;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (w[i] > 0.0) ne.add(p, i, w[i]);
-    }
-    const auto v =
-        rave::sdk::solve_normal_equations(ne, call.dimensions, options_.max_condition_number);
-    if (!v) {
-      throw rave::sdk::Error(RAVE_STATUS_DEGENERATE,
-                             "ls: the normal matrix H^T W H is singular or its condition number "
-                             "exceeds max_condition_number: the directions do not span the "
-                             "velocity space");
-    }
     double weighted_square_sum = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (w[i] == 0.0) continue;
-      const double e = p.residual(i, *v);
-      weighted_square_sum += w[i] * e * e;
+    if (call.has_model()) {
+      const rave::sdk::ModelNormalEquations ne = rave::sdk::weighted_normal_equations(p, w);
+      result.solution = solved(rave::sdk::solve_normal_equations(ne, p, max_condition()), p, w,
+                               weighted_square_sum);
+      result.solution_covariance = rave::sdk::least_squares_covariance(ne, weighted_square_sum);
+    } else {
+      rave::sdk::NormalEquations ne;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (w[i] > 0.0) ne.add(p, i, w[i]);
+      }
+      result.velocity = solved(rave::sdk::solve_normal_equations(ne, p, max_condition()), p, w,
+                               weighted_square_sum);
+      result.covariance =
+          rave::sdk::least_squares_covariance(ne, call.dimensions, weighted_square_sum);
     }
-    result.velocity = *v;
-    result.covariance =
-        rave::sdk::least_squares_covariance(ne, call.dimensions, weighted_square_sum);
     result.final_cost = 0.5 * weighted_square_sum;
     result.iterations = 0;
     result.termination = RAVE_TERMINATION_CLOSED_FORM;
   }
 
  private:
+  double max_condition() const { return options_.max_condition_number; }
+
+  // The solution, or DEGENERATE; adds up sum w e^2 at it. Model: the velocity or the model's x.
+  template <class Model>
+  static Model solved(const std::optional<Model>& x, const rave::sdk::DopplerProblem& p,
+                      const std::vector<double>& w, double& weighted_square_sum) {
+    if (!x) {
+      throw rave::sdk::Error(RAVE_STATUS_DEGENERATE,
+                             "ls: the normal matrix H^T W H is singular or its condition number "
+                             "exceeds max_condition_number: the directions do not span the "
+                             "velocity space");
+    }
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (w[i] == 0.0) continue;
+      const double e = p.residual(i, *x);
+      weighted_square_sum += w[i] * e * e;
+    }
+    return *x;
+  }
+
   LeastSquaresOptions options_;
 };
 

@@ -38,11 +38,15 @@ Mlesac::Mlesac(const MlesacOptions& options) : options_(options), sampling_(opti
 
 void Mlesac::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   sdk::require_minimal_sample("mlesac", call);
-  const sdk::DopplerEstimator estimator(call.problem, options_.min_sample_determinant);
+  // With a linear model `doppler` holds its measurements b_i: their span, as for the Doppler.
   const sdk::MlesacScore scorer{options_.sigma, outlier_span(call.problem, options_.sigma),
                                 options_.em_iterations};
-  const auto run = sdk::run_sampling(estimator, scorer, sampling_, call.seed, call.prior);
-  sdk::write_rejector_result("mlesac", scorer, run, result);
+  sdk::with_estimator(call, options_.min_sample_determinant,
+                      [&](const auto& estimator, const auto& prior) {
+                        const auto run =
+                            sdk::run_sampling(estimator, scorer, sampling_, call.seed, prior);
+                        sdk::write_rejector_result("mlesac", scorer, run, result);
+                      });
 }
 
 }  // namespace rave::plugins::mlesac

@@ -99,6 +99,8 @@ inline const sdk::OptionTable<MlesacOptions> kMlesacOptions{
 
 class Mlesac final : public sdk::OutlierRejector {
  public:
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit Mlesac(sdk::ConfigReader& config) : Mlesac(kMlesacOptions.read(config)) {}
   explicit Mlesac(const MlesacOptions& options);
 

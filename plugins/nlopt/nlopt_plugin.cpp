@@ -7,12 +7,16 @@
 //   LN_NELDERMEAD the simplex method (Nelder & Mead, Comput. J. 7, 1965).
 // The gradient-based ones get the analytic gradient of sdk::RobustObjective. Starts from the
 // call's initial velocity; the covariance is sdk::robust_covariance, shared by all solvers.
+// With a linear model (ABI 1.1) the same over its n unknowns (rave/sdk/model_robust.hpp),
+// starting from the call's initial_solution.
 #include <nlopt.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include "rave/sdk/losses.hpp"
+#include "rave/sdk/model_robust.hpp"
 #include "rave/sdk/plugin.hpp"
 #include "rave/sdk/robust.hpp"
 
@@ -58,12 +62,19 @@ const rave::sdk::OptionTable<NloptSolverOptions> kNloptOptions{rave::sdk::join(
     })};
 
 struct ObjectiveContext {
-  const rave::sdk::RobustObjective* objective;
-  int dims;
+  const rave::sdk::RobustObjective* objective;  // the Doppler model, or
+  const rave::sdk::ModelObjective* model;       // a linear model (ABI 1.1)
 };
 
 double nlopt_objective(unsigned n, const double* x, double* gradient, void* data) {
   const auto* context = static_cast<const ObjectiveContext*>(data);
+  if (context->model != nullptr) {
+    const rave::sdk::Solution at = Eigen::Map<const Eigen::VectorXd>(x, n);
+    rave::sdk::Solution g;
+    const double cost = context->model->value_and_gradient(at, gradient != nullptr ? &g : nullptr);
+    if (gradient != nullptr) std::copy(g.begin(), g.end(), gradient);
+    return cost;
+  }
   Eigen::Vector3d v = Eigen::Vector3d::Zero(), g;
   for (unsigned k = 0; k < n; ++k) v(k) = x[k];
   const double cost = context->objective->value_and_gradient(v, gradient != nullptr ? &g : nullptr);
@@ -84,35 +95,34 @@ struct NloptHandle {
 
 class NloptSolver final : public rave::sdk::Solver {
  public:
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit NloptSolver(ConfigReader& config) : options_(kNloptOptions.read(config)) {}
 
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
     const int dims = call.dimensions;
     const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
+    if (call.has_model()) {
+      rave::sdk::require_observable_model(p, w);
+      const rave::sdk::ModelObjective objective{p, w, options_.loss};
+      double x[RAVE_MAX_UNKNOWNS] = {};
+      std::copy(call.initial_solution.begin(), call.initial_solution.end(), x);
+      const nlopt_result code = minimize({nullptr, &objective}, call.unknowns(), x);
+      result.solution = Eigen::Map<const Eigen::VectorXd>(x, call.unknowns());
+      if (!result.solution.allFinite()) {
+        throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "nlopt: the solution is NaN or infinite");
+      }
+      result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.solution);
+      result.solution_covariance = rave::sdk::robust_covariance(p, w, options_.loss, result.solution);
+      result.iterations = evaluations_;
+      result.termination = termination_of(code);
+      return;
+    }
     rave::sdk::require_observable(p, dims, w);
     const rave::sdk::RobustObjective objective{p, w, options_.loss, dims};
-    ObjectiveContext context{&objective, dims};
-
-    const NloptHandle handle(options_.algorithm, static_cast<unsigned>(dims));
-    if (handle.opt == nullptr)
-      throw rave::sdk::Error(RAVE_STATUS_INTERNAL_ERROR, "nlopt_create failed");
-    nlopt_set_min_objective(handle.opt, &nlopt_objective, &context);
-    nlopt_set_ftol_rel(handle.opt, options_.function_tolerance);
-    nlopt_set_xtol_rel(handle.opt, options_.parameter_tolerance);
-    nlopt_set_maxeval(handle.opt, options_.max_evaluations);
-    const double steps[3] = {options_.initial_step, options_.initial_step, options_.initial_step};
-    nlopt_set_initial_step(handle.opt, steps);
-
     double x[3] = {call.initial_velocity.x(), call.initial_velocity.y(), call.initial_velocity.z()};
-    double cost = 0.0;
-    const nlopt_result code = nlopt_optimize(handle.opt, x, &cost);
-    // ROUNDOFF_LIMITED still leaves the best point found in x: at tight tolerances it is the
-    // normal end of L-BFGS, not a failure.
-    if (code < 0 && code != NLOPT_ROUNDOFF_LIMITED) {
-      throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED,
-                             std::string("nlopt: ") + nlopt_result_to_string(code));
-    }
+    const nlopt_result code = minimize({&objective, nullptr}, dims, x);
     result.velocity.setZero();
     for (int k = 0; k < dims; ++k) result.velocity(k) = x[k];
     if (!result.velocity.allFinite()) {
@@ -120,14 +130,44 @@ class NloptSolver final : public rave::sdk::Solver {
     }
     result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.velocity);
     result.covariance = rave::sdk::robust_covariance(p, dims, w, options_.loss, result.velocity);
-    result.iterations = static_cast<uint32_t>(nlopt_get_numevals(handle.opt));
-    result.termination = code == NLOPT_MAXEVAL_REACHED    ? RAVE_TERMINATION_MAX_ITERATIONS
-                         : code == NLOPT_ROUNDOFF_LIMITED ? RAVE_TERMINATION_NO_PROGRESS
-                                                          : RAVE_TERMINATION_CONVERGED;
+    result.iterations = evaluations_;
+    result.termination = termination_of(code);
   }
 
  private:
+  // Minimises the context's objective over `unknowns` values from x (written with the result);
+  // keeps the evaluation count. Throws NOT_CONVERGED for a failure code.
+  nlopt_result minimize(ObjectiveContext context, int unknowns, double* x) {
+    const NloptHandle handle(options_.algorithm, static_cast<unsigned>(unknowns));
+    if (handle.opt == nullptr)
+      throw rave::sdk::Error(RAVE_STATUS_INTERNAL_ERROR, "nlopt_create failed");
+    nlopt_set_min_objective(handle.opt, &nlopt_objective, &context);
+    nlopt_set_ftol_rel(handle.opt, options_.function_tolerance);
+    nlopt_set_xtol_rel(handle.opt, options_.parameter_tolerance);
+    nlopt_set_maxeval(handle.opt, options_.max_evaluations);
+    double steps[RAVE_MAX_UNKNOWNS];
+    std::fill(std::begin(steps), std::end(steps), options_.initial_step);
+    nlopt_set_initial_step(handle.opt, steps);
+    double cost = 0.0;
+    const nlopt_result code = nlopt_optimize(handle.opt, x, &cost);
+    evaluations_ = static_cast<uint32_t>(nlopt_get_numevals(handle.opt));
+    // ROUNDOFF_LIMITED still leaves the best point found in x: at tight tolerances it is the
+    // normal end of L-BFGS, not a failure.
+    if (code < 0 && code != NLOPT_ROUNDOFF_LIMITED) {
+      throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED,
+                             std::string("nlopt: ") + nlopt_result_to_string(code));
+    }
+    return code;
+  }
+
+  static rave_termination termination_of(nlopt_result code) {
+    return code == NLOPT_MAXEVAL_REACHED    ? RAVE_TERMINATION_MAX_ITERATIONS
+           : code == NLOPT_ROUNDOFF_LIMITED ? RAVE_TERMINATION_NO_PROGRESS
+                                            : RAVE_TERMINATION_CONVERGED;
+  }
+
   NloptSolverOptions options_;
+  uint32_t evaluations_ = 0;  // of the last minimize
 };
 
 }  // namespace

@@ -24,9 +24,12 @@ namespace {
 template <class Scorer>
 void run(const RansacOptions& options, const Scorer& scorer, const sdk::RejectorCall& call,
          sdk::RejectorResult& result) {
-  const sdk::DopplerEstimator estimator(call.problem, options.min_sample_determinant);
-  const auto run = sdk::run_sampling(estimator, scorer, options.sampling, call.seed, call.prior);
-  sdk::write_rejector_result("ransac", scorer, run, result);
+  sdk::with_estimator(call, options.min_sample_determinant,
+                      [&](const auto& estimator, const auto& prior) {
+                        const auto run = sdk::run_sampling(estimator, scorer, options.sampling,
+                                                           call.seed, prior);
+                        sdk::write_rejector_result("ransac", scorer, run, result);
+                      });
 }
 
 }  // namespace

@@ -97,6 +97,8 @@ inline const sdk::OptionTable<RansacOptions> kRansacOptions{
 
 class Ransac final : public sdk::OutlierRejector {
  public:
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit Ransac(sdk::ConfigReader& config) : Ransac(kRansacOptions.read(config)) {}
   explicit Ransac(const RansacOptions& options);
 

@@ -5,19 +5,22 @@
 namespace rave_template {
 
 void Lmeds::reject(const rave::sdk::RejectorCall& call, rave::sdk::RejectorResult& result) {
-  const auto p = static_cast<std::size_t>(call.dimensions);
+  // p unknowns: the velocity's dimensions, or a linear model's n (ABI 1.1, LINEAR_MODEL).
+  const auto p = static_cast<std::size_t>(call.unknowns());
   // The scale's small-sample factor 5 / (n - p) needs at least one redundant detection.
-  if (call.problem.size() <= p) {
-    throw rave::sdk::Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
-                           "lmeds: " + std::to_string(call.problem.size()) + " detections, a " +
-                               std::to_string(call.dimensions) + "-D fit needs at least " +
-                               std::to_string(p + 1));
-  }
-  const rave::sdk::DopplerEstimator estimator(call.problem, options_.min_sample_determinant);
+  rave::sdk::require_detections("lmeds", call, p + 1, "fit");
   const LmedsScore score{options_.min_scale};
-  // The prior rescue of sdk::PriorOptions stays off (its default): plain LMedS.
-  const auto run = rave::sdk::run_sampling(estimator, score, options_.sampling, call.seed);
-  rave::sdk::write_rejector_result("lmeds", score, run, result);
+  // with_estimator hands the generic lambda the estimator of the call's problem: the Doppler
+  // one (Model = the velocity) or, when the host passed a linear model, the model's (Model = its
+  // n values). The same loop and score serve both; write_rejector_result puts the estimate in
+  // the velocity or the model's solution. The prior rescue of sdk::PriorOptions stays off (its
+  // default): plain LMedS, so the prior is not passed.
+  rave::sdk::with_estimator(call, options_.min_sample_determinant,
+                            [&](const auto& estimator, const auto& /*prior*/) {
+                              const auto run = rave::sdk::run_sampling(
+                                  estimator, score, options_.sampling, call.seed);
+                              rave::sdk::write_rejector_result("lmeds", score, run, result);
+                            });
 }
 
 }  // namespace rave_template

@@ -23,6 +23,11 @@
 //    squares" step of Rousseeuw & Leroy, eq. 5.1.23, with 0/1 weights), and the inliers of that
 //    refit under its own scale.
 // stats.score: med e^2 of the best subset [m^2/s^2]. stats.iterations: subsets drawn.
+//
+// ABI 1.1: the plugin announces RAVE_CAPABILITY_LINEAR_MODEL (Lmeds::capabilities), so the host
+// may pass the rows of a linear model (e.g. a rig of radars solving for the vehicle's motion)
+// instead of the Doppler model: the residuals are then b_i + a_i . x over n unknowns and the
+// subsets have n rows. The same loop and score serve both (lmeds.cpp, sdk::with_estimator).
 #pragma once
 
 #include <algorithm>
@@ -126,6 +131,10 @@ inline const rave::sdk::OptionTable<LmedsOptions> kLmedsOptions{
 
 class Lmeds final : public rave::sdk::OutlierRejector {
  public:
+  // What the plugin serves beyond ABI 1.0: linear-model rows (a rig's body motion, ...). The SDK
+  // copies this into the descriptor and refuses a model to a class that does not announce it.
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit Lmeds(rave::sdk::ConfigReader& config) : options_(kLmedsOptions.read(config)) {}
   explicit Lmeds(const LmedsOptions& options) : options_(options) {}
 

@@ -12,6 +12,9 @@
 // Covariance: the first-order (Gauss-Newton) covariance sigma^2 (H^T W H)^-1 with sigma^2 from
 // the residuals at the TLS solution (sdk::robust_covariance with the L2 loss). TLS and LS have
 // the same first-order error when the direction noise is small against the Doppler noise.
+// With a linear model (ABI 1.1) the same on its rows: the null vector of [A, -b], (n+1) columns
+// (for a rig the lever-arm columns are in metres, so "equal noise in every column" is then a
+// choice of units, not a property of the data).
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <string>
@@ -19,6 +22,7 @@
 
 #include "rave/sdk/doppler.hpp"
 #include "rave/sdk/losses.hpp"
+#include "rave/sdk/model_robust.hpp"
 #include "rave/sdk/plugin.hpp"
 #include "rave/sdk/robust.hpp"
 
@@ -74,8 +78,37 @@ Eigen::Vector4d null_vector_of(const rave::sdk::DopplerProblem& p, const std::ve
   return out;
 }
 
+// The unknowns x of a linear model by TLS: the eigenvector of the smallest eigenvalue of
+// A^T A, A = W^(1/2) [rows, -b] (n + 1 columns), as null_vector_of; DEGENERATE as there.
+rave::sdk::Solution model_tls(const rave::sdk::DopplerProblem& p, const std::vector<double>& w) {
+  using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, RAVE_MAX_UNKNOWNS + 1,
+                             RAVE_MAX_UNKNOWNS + 1>;
+  const int n = p.unknowns;
+  Gram gram = Gram::Zero(n + 1, n + 1);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, RAVE_MAX_UNKNOWNS + 1, 1> row(n + 1);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(w[i] > 0.0)) continue;
+    row.head(n) = p.row(i);
+    row(n) = -p.doppler[i];
+    gram.noalias() += w[i] * row * row.transpose();
+  }
+  Gram vectors;
+  const auto values = rave::sdk::symmetric_eigenvalues(gram, &vectors);
+  const double smallest = std::max(values(0), 0.0), next = values(1);
+  const auto v = vectors.col(0);
+  if (!(next > smallest * (1.0 + 2e-12)) || !(std::abs(v(n)) > 1e-12 * v.norm())) {
+    throw rave::sdk::Error(RAVE_STATUS_DEGENERATE,
+                           "tls: the smallest singular value of [A, -b] is not simple or its "
+                           "singular vector has no measurement component: no unique TLS "
+                           "solution");
+  }
+  return -v.head(n) / v(n);
+}
+
 class TotalLeastSquaresSolver final : public rave::sdk::Solver {
  public:
+  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+
   explicit TotalLeastSquaresSolver(ConfigReader& config)
       : options_(kTotalLeastSquaresOptions.read(config)) {}
 
@@ -83,6 +116,16 @@ class TotalLeastSquaresSolver final : public rave::sdk::Solver {
     const rave::sdk::DopplerProblem& p = call.problem;
     const int dims = call.dimensions;
     const std::vector<double> w = rave::sdk::detection_weights(call, options_.weights);
+    const rave::sdk::LossSpec l2{rave::sdk::LossKind::l2};
+    result.iterations = 0;
+    result.termination = RAVE_TERMINATION_CLOSED_FORM;
+    if (call.has_model()) {
+      rave::sdk::require_observable_model(p, w, options_.max_condition_number);
+      result.solution = model_tls(p, w);
+      result.solution_covariance = rave::sdk::robust_covariance(p, w, l2, result.solution);
+      result.final_cost = rave::sdk::robust_cost(p, w, l2, result.solution);
+      return;
+    }
     rave::sdk::require_observable(p, dims, w, options_.max_condition_number);
 
     // The right singular vectors of A = W^(1/2) [H, -doppler] are the eigenvectors of the
@@ -96,12 +139,9 @@ class TotalLeastSquaresSolver final : public rave::sdk::Solver {
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     v.head(dims) = -null_vector.head(dims) / null_vector(3);
 
-    const rave::sdk::LossSpec l2{rave::sdk::LossKind::l2};
     result.velocity = v;
     result.covariance = rave::sdk::robust_covariance(p, dims, w, l2, v);
     result.final_cost = rave::sdk::robust_cost(p, w, l2, v);
-    result.iterations = 0;
-    result.termination = RAVE_TERMINATION_CLOSED_FORM;
   }
 
  private:

@@ -8,6 +8,13 @@
 //  - the residual of a detection under v is e = doppler + r . v.
 // In 2-D only (vx, vy) is observable; the direction keeps its 3-D normalisation (exact when the
 // true vz is 0) and its z component is stored as 0.
+//
+// ABI 1.1 generalises the problem to a linear model (rave_linear_model): n unknowns x (1..6) and
+// one row per detection, residual e_i = b_i + a_i . x. The single radar is the case n = dims,
+// a_i = r_i, b_i = doppler_i; a rig of radars adds lever-arm columns for the body's rotation.
+// The Doppler path above keeps its own 3-vector arithmetic (its results must not change by a
+// bit); the model path (DopplerProblem::unknowns > 0) has its own n-dimensional functions below
+// (solve_minimal, NormalEquations, solve_normal_equations, ... overloaded on `Solution`).
 #pragma once
 
 #include <Eigen/Dense>
@@ -15,6 +22,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "rave/plugin.h"
@@ -34,12 +42,39 @@ namespace rave::sdk {
 
 // Unit directions and Doppler of a scan, precomputed once per call (struct-of-arrays so that
 // scoring a hypothesis is a tight loop).
+// The unknowns of a linear model (n <= RAVE_MAX_UNKNOWNS values) and an n x n matrix of them:
+// fixed capacity, so that the model path allocates nothing per hypothesis.
+using Solution = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, RAVE_MAX_UNKNOWNS, 1>;
+using SolutionMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, RAVE_MAX_UNKNOWNS, RAVE_MAX_UNKNOWNS>;
+
 struct DopplerProblem {
   int dimensions = 3;
   std::vector<double> rx, ry, rz, doppler;
   std::vector<double> snr;  // empty when the detections carry no SNR
+  // ABI 1.1: with a linear model (fill_model_problem) `unknowns` is its n and `rows` its a_i
+  // (size() x n, row-major); `doppler` then holds its measurements b_i, and rx, ry, rz still the
+  // detections' directions. 0: no model, the Doppler model of the detections.
+  int unknowns = 0;
+  std::vector<double> rows;
 
   std::size_t size() const { return doppler.size(); }
+  bool has_model() const { return unknowns > 0; }
+  // The number of unknowns solved for: the model's n, else the velocity's dimensions.
+  int columns() const { return has_model() ? unknowns : dimensions; }
+
+  // a_i of the model (n values).
+  Solution row(std::size_t i) const {
+    return Eigen::Map<const Eigen::VectorXd>(rows.data() + i * static_cast<std::size_t>(unknowns),
+                                      unknowns);
+  }
+  // e_i = b_i + a_i . x of the model.
+  double residual(std::size_t i, const Solution& x) const {
+    const double* a = rows.data() + i * static_cast<std::size_t>(unknowns);
+    double e = doppler[i];
+    for (int k = 0; k < unknowns; ++k) e += a[k] * x(k);
+    return e;
+  }
 
   Eigen::Vector3d direction(std::size_t i) const { return {rx[i], ry[i], rz[i]}; }
 
@@ -137,6 +172,8 @@ inline uint32_t DopplerProblem::count_within(const Eigen::Vector3d& v, double th
 // has already checked that every value is finite and no detection sits at the origin.
 inline void fill_problem(DopplerProblem& p, const rave_detections& d, int dimensions) {
   p.dimensions = dimensions;
+  p.unknowns = 0;
+  p.rows.clear();
   const std::size_t n = d.count;
   p.rx.resize(n);
   p.ry.resize(n);
@@ -241,9 +278,11 @@ inline double condition_number(const NormalEquations& ne, int dims) {
 // x with A x = b over the leading dims x dims block (x.z() = 0 in 2-D) for a symmetric positive
 // definite A, by Cholesky A = L L^T written out: Eigen's LLT/LDLT cost ~2 s of compile time in
 // every translation unit of the SDK, for a 3x3 system.
-inline Eigen::Vector3d solve_positive_definite(const Eigen::Matrix3d& a, const Eigen::Vector3d& b,
-                                               int dims) {
-  Eigen::Matrix3d l = Eigen::Matrix3d::Zero();
+// A template so that the model's n x n systems (SolutionMatrix, Solution) share it; the 3x3
+// instance does exactly the arithmetic it always did.
+template <class Matrix, class Vector>
+Vector solve_positive_definite(const Matrix& a, const Vector& b, int dims) {
+  Matrix l = Matrix::Zero(a.rows(), a.cols());
   for (int j = 0; j < dims; ++j) {
     double diagonal = a(j, j);
     for (int k = 0; k < j; ++k) diagonal -= l(j, k) * l(j, k);
@@ -254,7 +293,7 @@ inline Eigen::Vector3d solve_positive_definite(const Eigen::Matrix3d& a, const E
       l(i, j) = sum / l(j, j);
     }
   }
-  Eigen::Vector3d y = Eigen::Vector3d::Zero(), x = Eigen::Vector3d::Zero();
+  Vector y = Vector::Zero(b.size()), x = Vector::Zero(b.size());
   for (int i = 0; i < dims; ++i) {  // L y = b
     double sum = b(i);
     for (int k = 0; k < i; ++k) sum -= l(i, k) * y(k);
@@ -304,6 +343,210 @@ inline Eigen::Matrix3d least_squares_covariance(const NormalEquations& ne, int d
   if (dof <= 0) return cov;
   const double sigma2 = weighted_squared_residual_sum / dof;
   return sigma2 * observable_inverse(ne.hth, dims);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The linear model (ABI 1.1): n unknowns, e_i = b_i + a_i . x
+// ---------------------------------------------------------------------------------------------
+
+// Builds the problem of a linear model into `p`: the detections as fill_problem does (their
+// directions and SNR), then the model's rows a_i and its measurements b_i (in `doppler`). The
+// caller (the SDK boundary) has checked the model: n in 1..RAVE_MAX_UNKNOWNS, every value finite.
+inline void fill_model_problem(DopplerProblem& p, const rave_detections& d, int dimensions,
+                               const rave_linear_model& model) {
+  fill_problem(p, d, dimensions);
+  p.unknowns = static_cast<int>(model.unknowns);
+  p.rows.assign(model.rows, model.rows + std::size_t{d.count} * model.unknowns);
+  p.doppler.assign(model.measurements, model.measurements + d.count);
+}
+
+// Eigenvalues of a symmetric n x n matrix (n <= RAVE_MAX_UNKNOWNS + 1) by cyclic Jacobi
+// rotations (Golub & Van Loan, "Matrix Computations", 4th ed., Alg. 8.5.3), ascending, with the
+// eigenvectors as the columns of *vectors when given. Written out rather than Eigen's iterative
+// solver, which costs seconds of compile time in every unit that includes the SDK; Jacobi is
+// accurate to a few eps of the largest eigenvalue, which is all the condition-number limits
+// (1e4 to 1e12) and the TLS null vector need.
+template <class Matrix>
+Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Matrix::MaxRowsAtCompileTime, 1> symmetric_eigenvalues(
+    Matrix a, Matrix* vectors = nullptr) {
+  const Eigen::Index n = a.rows();
+  Matrix v = Matrix::Identity(n, n);
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    double off = 0.0, scale = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      scale += a(i, i) * a(i, i);
+      for (Eigen::Index j = i + 1; j < n; ++j) off += a(i, j) * a(i, j);
+    }
+    if (!(off > 1e-36 * scale)) break;  // also stops on NaN
+    for (Eigen::Index p = 0; p < n; ++p) {
+      for (Eigen::Index q = p + 1; q < n; ++q) {
+        if (a(p, q) == 0.0) continue;
+        const double theta = (a(q, q) - a(p, p)) / (2.0 * a(p, q));
+        const double t = std::copysign(1.0, theta) / (std::abs(theta) + std::hypot(theta, 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), sn = t * c;
+        for (Eigen::Index k = 0; k < n; ++k) {  // A <- A J, then A <- J^T A, V <- V J
+          const double akp = a(k, p), akq = a(k, q);
+          a(k, p) = c * akp - sn * akq;
+          a(k, q) = sn * akp + c * akq;
+        }
+        for (Eigen::Index k = 0; k < n; ++k) {
+          const double apk = a(p, k), aqk = a(q, k);
+          a(p, k) = c * apk - sn * aqk;
+          a(q, k) = sn * apk + c * aqk;
+        }
+        for (Eigen::Index k = 0; k < n; ++k) {
+          const double vkp = v(k, p), vkq = v(k, q);
+          v(k, p) = c * vkp - sn * vkq;
+          v(k, q) = sn * vkp + c * vkq;
+        }
+        a(p, q) = a(q, p) = 0.0;  // what the rotation makes them, up to rounding
+      }
+    }
+  }
+  // Ascending order (selection sort: n <= 7), the vectors with them.
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Matrix::MaxRowsAtCompileTime, 1> values =
+      a.diagonal();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::Index smallest = i;
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      if (values(j) < values(smallest)) smallest = j;
+    }
+    std::swap(values(i), values(smallest));
+    v.col(i).swap(v.col(smallest));
+  }
+  if (vectors != nullptr) *vectors = v;
+  return values;
+}
+
+// x from exactly n rows of the model (n = p.unknowns), or nullopt when |det| of their n x n
+// matrix is below `min_abs_determinant`. For a single radar's model (a_i = r_i) the matrix and
+// the test are those of the Doppler solve_minimal; for a rig the lever-arm columns are in
+// metres, so the determinant is in m^(number of rotation unknowns). Gaussian elimination with
+// partial pivoting, written out for the same reason as symmetric_eigenvalues.
+inline std::optional<Solution> solve_minimal_model(const DopplerProblem& p,
+                                                   std::span<const uint32_t> sample,
+                                                   double min_abs_determinant = 1e-3) {
+  const int n = p.unknowns;
+  SolutionMatrix a(n, n);
+  Solution x(n);
+  for (int k = 0; k < n; ++k) {
+    const uint32_t i = sample[static_cast<std::size_t>(k)];
+    a.row(k) = p.row(i).transpose();
+    x(k) = -p.doppler[i];
+  }
+  double det = 1.0;
+  for (int c = 0; c < n; ++c) {
+    int pivot = c;
+    for (int r = c + 1; r < n; ++r) {
+      if (std::abs(a(r, c)) > std::abs(a(pivot, c))) pivot = r;
+    }
+    if (pivot != c) {
+      a.row(c).swap(a.row(pivot));
+      std::swap(x(c), x(pivot));
+      det = -det;
+    }
+    det *= a(c, c);
+    if (a(c, c) == 0.0) return std::nullopt;
+    for (int r = c + 1; r < n; ++r) {
+      const double f = a(r, c) / a(c, c);
+      for (int k = c; k < n; ++k) a(r, k) -= f * a(c, k);
+      x(r) -= f * x(c);
+    }
+  }
+  if (!(std::abs(det) >= min_abs_determinant)) return std::nullopt;
+  for (int r = n - 1; r >= 0; --r) {
+    for (int k = r + 1; k < n; ++k) x(r) -= a(r, k) * x(k);
+    x(r) /= a(r, r);
+  }
+  return x;
+}
+
+// Weighted normal equations of the model: sum w a_i a_i^T x = -sum w b_i a_i.
+struct ModelNormalEquations {
+  SolutionMatrix hth;
+  Solution htb;
+  double weight_sum = 0.0;
+  std::size_t count = 0;
+
+  explicit ModelNormalEquations(int unknowns)
+      : hth(SolutionMatrix::Zero(unknowns, unknowns)), htb(Solution::Zero(unknowns)) {}
+
+  void add(const DopplerProblem& p, std::size_t i, double weight = 1.0) {
+    const Solution a = p.row(i);
+    hth.noalias() += weight * a * a.transpose();
+    htb.noalias() += weight * (-p.doppler[i]) * a;
+    weight_sum += weight;
+    ++count;
+  }
+};
+
+// 2-norm condition number of the model's normal matrix (infinite when singular).
+inline double condition_number(const ModelNormalEquations& ne) {
+  const Solution values = symmetric_eigenvalues(ne.hth);
+  if (!(values(0) > 0.0)) return INFINITY;
+  return values(values.size() - 1) / values(0);
+}
+
+// The model's least-squares x; nullopt when singular or worse conditioned than the limit.
+inline std::optional<Solution> solve_normal_equations(const ModelNormalEquations& ne,
+                                                      double max_condition_number = 1e8) {
+  const int n = static_cast<int>(ne.hth.rows());
+  if (ne.count < static_cast<std::size_t>(n)) return std::nullopt;
+  if (!(condition_number(ne) <= max_condition_number)) return std::nullopt;
+  return solve_positive_definite(ne.hth, ne.htb, n);
+}
+
+// The inverse of a symmetric positive definite n x n matrix, column by column by Cholesky.
+inline SolutionMatrix positive_definite_inverse(const SolutionMatrix& m) {
+  const Eigen::Index n = m.rows();
+  SolutionMatrix inverse(n, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    inverse.col(k) = solve_positive_definite(m, Solution(Solution::Unit(n, k)), static_cast<int>(n));
+  }
+  return inverse;
+}
+
+// Covariance of the model's (weighted) least-squares x: sigma^2 (A^T W A)^-1 with sigma^2 =
+// sum w e^2 / (count - n); all NaN without redundancy (count == n), as for the velocity.
+inline SolutionMatrix least_squares_covariance(const ModelNormalEquations& ne,
+                                               double weighted_squared_residual_sum) {
+  const Eigen::Index n = ne.hth.rows();
+  const double dof = static_cast<double>(ne.count) - static_cast<double>(n);
+  if (dof <= 0) return SolutionMatrix::Constant(n, n, NAN);
+  return weighted_squared_residual_sum / dof * positive_definite_inverse(ne.hth);
+}
+
+// Distance between two model solutions: every unknown counts (their units may differ, m/s and
+// rad/s; the prior gate of a rig compares them as they are).
+inline double solution_distance(const Solution& a, const Solution& b) { return (a - b).norm(); }
+
+// For code written once over the estimate's type Model (Eigen::Vector3d for the Doppler model,
+// Solution for a linear model): the normal equations of the problem's unknowns, their solution
+// and the distance between two estimates, each the Doppler path's own function for Vector3d.
+template <class Model>
+auto make_normal_equations(const DopplerProblem& p) {
+  if constexpr (std::is_same_v<Model, Solution>) {
+    return ModelNormalEquations(p.unknowns);
+  } else {
+    return NormalEquations{};
+  }
+}
+inline std::optional<Eigen::Vector3d> solve_normal_equations(const NormalEquations& ne,
+                                                             const DopplerProblem& p,
+                                                             double max_condition_number = 1e8) {
+  return solve_normal_equations(ne, p.dimensions, max_condition_number);
+}
+inline std::optional<Solution> solve_normal_equations(const ModelNormalEquations& ne,
+                                                      const DopplerProblem& /*p*/,
+                                                      double max_condition_number = 1e8) {
+  return solve_normal_equations(ne, max_condition_number);
+}
+inline double estimate_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                const DopplerProblem& p) {
+  return velocity_distance(a, b, p.dimensions);
+}
+inline double estimate_distance(const Solution& a, const Solution& b, const DopplerProblem&) {
+  return solution_distance(a, b);
 }
 
 }  // namespace rave::sdk

@@ -30,7 +30,12 @@
 //  - catches every exception: rave::sdk::Error carries its own status, anything else becomes
 //    RAVE_STATUS_INTERNAL_ERROR; the message is kept as the instance's last error;
 //  - copies results into the host's size-prefixed structs, writing only the fields that the
-//    host's struct_size covers.
+//    host's struct_size covers;
+//  - ABI 1.1: reads a linear model into the call's problem (only for a class that announces
+//    RAVE_CAPABILITY_LINEAR_MODEL, see capabilities_of), the row scales, the prior's or start's n
+//    values and the hypothesis capacity; writes `solution`, `solution_covariance` and the
+//    hypotheses; puts the class's capabilities into its descriptor. A 1.0 host's smaller structs
+//    are accepted (the 1.1 fields are then absent).
 #pragma once
 
 #include <Eigen/Dense>
@@ -58,12 +63,55 @@ namespace rave::sdk {
 // The C++ face of the two plugin kinds
 // ---------------------------------------------------------------------------------------------
 
+// What a plugin class announces beyond ABI 1.0 (rave_capabilities, see plugin.h "ABI 1.1"):
+//
+//   class MyRejector final : public rave::sdk::OutlierRejector {
+//    public:
+//     static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+//     ...
+//
+// describe_rejector / describe_solver copy it into the descriptor, and the boundary refuses a
+// model to a class that does not announce LINEAR_MODEL (the host never sends one; a class
+// written for the Doppler model would misread it). Without the member: 0, a 1.0 plugin.
+template <class Impl>
+constexpr rave_capabilities capabilities_of() {
+  if constexpr (requires { Impl::capabilities; }) {
+    return static_cast<rave_capabilities>(Impl::capabilities);
+  } else {
+    return 0u;
+  }
+}
+
 struct RejectorCall {
   const rave_detections& detections;  // validated: finite, no point at the origin
-  const DopplerProblem& problem;      // unit directions and Doppler, built once by the SDK
-  int dimensions;                     // 2 or 3
-  std::optional<Eigen::Vector3d> prior;
+  // Unit directions and Doppler, built once by the SDK; with a linear model (ABI 1.1,
+  // problem.has_model()) also its rows, and `doppler` holds its measurements.
+  const DopplerProblem& problem;
+  int dimensions;                        // 2 or 3 (of the radar; a model has its own unknowns)
+  std::optional<Eigen::Vector3d> prior;  // without a model only
   uint64_t seed;
+  // ABI 1.1
+  std::optional<Solution> prior_solution;  // with a model: the prior's n values
+  std::span<const double> row_scale;       // one s_i > 0 per detection, or empty: none given
+  uint32_t hypothesis_capacity = 0;        // modes the host takes (0: only the 1.0 fields)
+
+  bool has_model() const { return problem.has_model(); }
+  // The number of unknowns: the model's n, else `dimensions`.
+  int unknowns() const { return problem.columns(); }
+};
+
+// One mode of a rejector's answer (ABI 1.1, RAVE_CAPABILITY_HYPOTHESES), best first in
+// RejectorResult::hypotheses. The first mode is the result itself: the boundary writes its
+// solution, inlier count and mask from the result's own fields (velocity or solution,
+// inlier_mask), so that it always equals the 1.0 fields; only its covariance, score and
+// log-likelihood are read from here.
+struct HypothesisResult {
+  Solution solution;             // the velocity (3 values, vz = 0 in 2-D) or the model's n
+  SolutionMatrix covariance;     // as solution, or empty: unknown (written as NaN)
+  uint32_t inliers = 0;
+  double score = NAN;            // the plugin's units, as RejectorResult::score
+  double log_likelihood = NAN;   // comparable between the modes of one call
+  std::vector<uint8_t> mask;     // one flag per detection, or empty: not kept (see below)
 };
 
 struct RejectorResult {
@@ -74,6 +122,15 @@ struct RejectorResult {
   rave_termination termination = RAVE_TERMINATION_UNKNOWN;
   bool prior_used = false;
   double score = 0.0;
+  // ABI 1.1
+  Solution solution;  // with a model: its n values (the velocity is then not used)
+  // At most RejectorCall::hypothesis_capacity modes are written (the rest are dropped). When the
+  // host asks for masks, modes are written up to the first one after mode 0 without a mask.
+  std::vector<HypothesisResult> hypotheses;
+
+  // The estimate of the call's problem: a velocity, or a model's n values.
+  void set_estimate(const Eigen::Vector3d& v) { velocity = v; }
+  void set_estimate(const Solution& x) { solution = x; }
 };
 
 // Refuses a scan with fewer than `needed` detections (RAVE_STATUS_TOO_FEW_DETECTIONS); `fit`
@@ -81,22 +138,30 @@ struct RejectorResult {
 inline void require_detections(std::string_view plugin, const RejectorCall& call,
                                std::size_t needed, std::string_view fit) {
   if (call.problem.size() < needed) {
+    const std::string problem = call.has_model()
+                                    ? std::to_string(call.unknowns()) + "-unknown model's "
+                                    : std::to_string(call.dimensions) + "-D ";
     throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
                 std::string(plugin) + ": " + std::to_string(call.problem.size()) +
-                    " detections, a " + std::to_string(call.dimensions) + "-D " + std::string(fit) +
-                    " needs " + std::to_string(needed));
+                    " detections, a " + problem + std::string(fit) + " needs " +
+                    std::to_string(needed));
   }
 }
 
 struct SolverCall {
   const rave_detections& detections;  // validated
-  const DopplerProblem& problem;
+  const DopplerProblem& problem;      // with a model (ABI 1.1) also its rows, as in RejectorCall
   int dimensions;
   std::span<const uint8_t> inlier_mask;  // empty = all detections
   std::span<const double> weights;       // empty = the solver's own choice
-  Eigen::Vector3d initial_velocity;
+  Eigen::Vector3d initial_velocity;      // without a model
+  // ABI 1.1
+  Solution initial_solution;          // with a model: the start's n values (0 when not given)
+  std::span<const double> row_scale;  // one s_i > 0 per detection, or empty: none given
 
   bool used(std::size_t i) const { return inlier_mask.empty() || inlier_mask[i] != 0; }
+  bool has_model() const { return problem.has_model(); }
+  int unknowns() const { return problem.columns(); }
 };
 
 struct SolverResult {
@@ -105,6 +170,9 @@ struct SolverResult {
   uint32_t iterations = 0;
   rave_termination termination = RAVE_TERMINATION_UNKNOWN;
   double final_cost = 0.0;
+  // ABI 1.1, with a model: its n values and their n x n covariance (empty: all NaN, unknown).
+  Solution solution;
+  SolutionMatrix solution_covariance;
 };
 
 class OutlierRejector {
@@ -204,6 +272,109 @@ rave_status guarded(rave_plugin_instance* instance, Body&& body) {
   }
 }
 
+// The 1.1 inputs common to reject and solve. A model goes into `problem` (after the check that
+// Impl announces LINEAR_MODEL: the host never sends one otherwise) and the row scales are
+// checked finite and > 0; a struct_size that does not cover the 1.1 fields (a 1.0 host) leaves
+// them absent.
+template <class Impl>
+void fill_call_problem(DopplerProblem& problem, const rave_detections& detections, int dims,
+                       const rave_linear_model* model) {
+  if (model == nullptr) {
+    fill_problem(problem, detections, dims);
+    return;
+  }
+  if ((capabilities_of<Impl>() & RAVE_CAPABILITY_LINEAR_MODEL) == 0) {
+    throw Error(RAVE_STATUS_INVALID_ARGUMENT,
+                "a linear model was given to a plugin that does not announce "
+                "RAVE_CAPABILITY_LINEAR_MODEL");
+  }
+  const uint32_t count = detections.count;
+  if (model->struct_size < sizeof(rave_linear_model) || model->unknowns < 1 ||
+      model->unknowns > RAVE_MAX_UNKNOWNS || model->count != count ||
+      (count > 0 && (model->rows == nullptr || model->measurements == nullptr))) {
+    throw Error(RAVE_STATUS_INVALID_ARGUMENT,
+                "the linear model is malformed (struct_size, unknowns " +
+                    std::to_string(model->unknowns) + " not in 1.." +
+                    std::to_string(RAVE_MAX_UNKNOWNS) + ", " + std::to_string(model->count) +
+                    " rows for " + std::to_string(count) + " detections, or a NULL array)");
+  }
+  for (uint32_t i = 0; i < count; ++i) {
+    bool finite = std::isfinite(model->measurements[i]);
+    for (uint32_t k = 0; k < model->unknowns; ++k) {
+      finite = finite && std::isfinite(model->rows[std::size_t{i} * model->unknowns + k]);
+    }
+    if (!finite) {
+      throw Error(RAVE_STATUS_INVALID_DATA,
+                  "row " + std::to_string(i) + " of the linear model has a NaN or infinite value");
+    }
+  }
+  fill_model_problem(problem, detections, dims, *model);
+}
+
+inline std::span<const double> checked_row_scale(const double* row_scale, uint32_t count) {
+  if (row_scale == nullptr) return {};
+  for (uint32_t i = 0; i < count; ++i) {
+    if (!(std::isfinite(row_scale[i]) && row_scale[i] > 0.0)) {
+      throw Error(RAVE_STATUS_INVALID_DATA, "row_scale " + std::to_string(i) +
+                                                " is not a finite value > 0: " +
+                                                std::to_string(row_scale[i]));
+    }
+  }
+  return std::span(row_scale, count);
+}
+
+// n values of a host array (a prior or a start) as a Solution; nullopt when one is not finite.
+inline std::optional<Solution> finite_solution(const double* values, int n) {
+  Solution x = Eigen::Map<const Eigen::VectorXd>(values, n);
+  if (!x.allFinite()) return std::nullopt;
+  return x;
+}
+
+// The 1.1 outputs of a rejector: the model's solution and the hypotheses (at most the capacity;
+// mode 0 from the result's own fields, see HypothesisResult).
+inline void write_hypotheses(const RejectorCall& call, const RejectorResult& result,
+                             uint32_t inliers, rave_rejector_output& output) {
+  output.hypothesis_count = 0;
+  if (output.hypothesis_capacity == 0 || output.hypotheses == nullptr) return;
+  const int n = call.has_model() ? call.unknowns() : 3;
+  const std::size_t count = call.problem.size();
+  const uint32_t modes = static_cast<uint32_t>(
+      std::min<std::size_t>(result.hypotheses.size(), output.hypothesis_capacity));
+  for (uint32_t k = 0; k < modes; ++k) {
+    const HypothesisResult& h = result.hypotheses[k];
+    const bool wants_mask = output.hypothesis_masks != nullptr;
+    if (wants_mask && k > 0 && h.mask.size() != count) break;
+    rave_hypothesis& out = output.hypotheses[k];
+    out = rave_hypothesis{};
+    const Solution solution = k > 0               ? h.solution
+                              : call.has_model() ? result.solution
+                                                 : Solution(Eigen::Vector3d(result.velocity));
+    std::fill(std::begin(out.solution), std::end(out.solution), 0.0);
+    std::fill(std::begin(out.covariance), std::end(out.covariance), NAN);
+    for (int r = 0; r < n && r < solution.size(); ++r) {
+      out.solution[r] = solution(r);
+      for (int c = 0; c < n; ++c) {
+        if (r < h.covariance.rows() && c < h.covariance.cols()) {
+          out.covariance[n * r + c] = h.covariance(r, c);
+        }
+      }
+    }
+    if (!call.has_model() && call.dimensions == 2) out.solution[2] = 0.0;
+    out.inliers = k == 0 ? inliers : h.inliers;
+    out.score = h.score;
+    out.log_likelihood = h.log_likelihood;
+    if (wants_mask) {
+      uint8_t* mask = output.hypothesis_masks + std::size_t{k} * output.mask_capacity;
+      if (k == 0) {
+        std::copy(result.inlier_mask.begin(), result.inlier_mask.end(), mask);
+      } else {
+        std::copy(h.mask.begin(), h.mask.end(), mask);
+      }
+    }
+    output.hypothesis_count = k + 1;
+  }
+}
+
 template <class Impl>
 rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_input* input,
                          rave_rejector_output* output, rave_rejector_stats* stats) {
@@ -212,11 +383,14 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
     if (input == nullptr || output == nullptr || stats == nullptr) {
       throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: input, output and stats are required");
     }
+    // The 1.0 sizes are enough; the 1.1 fields are read and written only when covered.
     if (input->struct_size < offsetof(rave_rejector_input, seed) + sizeof(uint64_t) ||
-        output->struct_size < sizeof(rave_rejector_output) ||
+        output->struct_size < offsetof(rave_rejector_output, velocity) + sizeof(double[3]) ||
         stats->struct_size < offsetof(rave_rejector_stats, score) + sizeof(double)) {
       throw Error(RAVE_STATUS_INVALID_ARGUMENT, "reject: a struct_size is too small");
     }
+    const bool input_1_1 = RAVE_STRUCT_HAS_FIELD(input, rave_rejector_input, prior_solution);
+    const bool output_1_1 = RAVE_STRUCT_HAS_FIELD(output, rave_rejector_output, hypothesis_masks);
     check_dimensions(input->dimensions);
     check_detections(input->detections);
     const uint32_t n = input->detections.count;
@@ -227,17 +401,28 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
     }
     const int dims = static_cast<int>(input->dimensions);
     DopplerProblem& problem = self.problem;
-    fill_problem(problem, input->detections, dims);
+    fill_call_problem<Impl>(problem, input->detections, dims, input_1_1 ? input->model : nullptr);
     std::optional<Eigen::Vector3d> prior;
-    if (input->has_prior != 0) {
+    std::optional<Solution> prior_solution;
+    if (input->has_prior != 0 && problem.has_model()) {
+      prior_solution = finite_solution(input->prior_solution, problem.unknowns);
+    } else if (input->has_prior != 0) {
       prior = Eigen::Vector3d(input->prior_velocity[0], input->prior_velocity[1],
                               dims == 3 ? input->prior_velocity[2] : 0.0);
       if (!prior->allFinite()) prior.reset();
     }
-    const RejectorCall call{input->detections, problem, dims, prior, input->seed};
+    const RejectorCall call{input->detections,
+                            problem,
+                            dims,
+                            prior,
+                            input->seed,
+                            prior_solution,
+                            checked_row_scale(input_1_1 ? input->row_scale : nullptr, n),
+                            output_1_1 ? output->hypothesis_capacity : 0u};
     RejectorResult result;
     result.inlier_mask = std::span(output->inlier_mask, n);
     std::fill(result.inlier_mask.begin(), result.inlier_mask.end(), uint8_t{0});
+    if (problem.has_model()) result.solution = Solution::Zero(problem.unknowns);
     impl.reject(call, result);
     if (dims == 2) result.velocity.z() = 0.0;
     for (int k = 0; k < 3; ++k) output->velocity[k] = result.velocity(k);
@@ -248,7 +433,38 @@ rave_status reject_entry(rave_plugin_instance* instance, const rave_rejector_inp
     stats->termination = result.termination;
     stats->prior_used = result.prior_used ? 1u : 0u;
     stats->score = result.score;
+    if (!output_1_1) return;
+    for (int k = 0; k < problem.unknowns; ++k) output->solution[k] = result.solution(k);
+    write_hypotheses(call, result, stats->inliers, *output);
   });
+}
+
+// The solver's answer into the host's output: the velocity and its 3x3 covariance (NaN where z
+// is involved in 2-D), and with a model (ABI 1.1) the n values and their n x n covariance.
+inline void write_solver_output(const SolverCall& call, SolverResult& result,
+                                rave_solver_output& output) {
+  if (call.dimensions == 2) {
+    result.velocity.z() = 0.0;
+    result.covariance.row(2).setConstant(NAN);
+    result.covariance.col(2).setConstant(NAN);
+  }
+  for (int r = 0; r < 3; ++r) {
+    output.velocity[r] = result.velocity(r);
+    for (int c = 0; c < 3; ++c) output.covariance[3 * r + c] = result.covariance(r, c);
+  }
+  if (!call.has_model() || !RAVE_STRUCT_HAS_FIELD(&output, rave_solver_output,
+                                                  solution_covariance)) {
+    return;
+  }
+  const int n = call.unknowns();
+  const bool has_covariance =
+      result.solution_covariance.rows() == n && result.solution_covariance.cols() == n;
+  for (int r = 0; r < n; ++r) {
+    output.solution[r] = result.solution(r);
+    for (int c = 0; c < n; ++c) {
+      output.solution_covariance[n * r + c] = has_covariance ? result.solution_covariance(r, c) : NAN;
+    }
+  }
 }
 
 template <class Impl>
@@ -259,11 +475,13 @@ rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input*
     if (input == nullptr || output == nullptr || stats == nullptr) {
       throw Error(RAVE_STATUS_INVALID_ARGUMENT, "solve: input, output and stats are required");
     }
-    if (input->struct_size < sizeof(rave_solver_input) ||
-        output->struct_size < sizeof(rave_solver_output) ||
+    // The 1.0 sizes are enough; the 1.1 fields are read and written only when covered.
+    if (input->struct_size < offsetof(rave_solver_input, initial_velocity) + sizeof(double[3]) ||
+        output->struct_size < offsetof(rave_solver_output, covariance) + sizeof(double[9]) ||
         stats->struct_size < sizeof(rave_solver_stats)) {
       throw Error(RAVE_STATUS_INVALID_ARGUMENT, "solve: a struct_size is too small");
     }
+    const bool input_1_1 = RAVE_STRUCT_HAS_FIELD(input, rave_solver_input, initial_solution);
     check_dimensions(input->dimensions);
     check_detections(input->detections);
     const uint32_t n = input->detections.count;
@@ -284,19 +502,19 @@ rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input*
                             dims == 3 ? input->initial_velocity[2] : 0.0);
     if (!initial.allFinite()) initial.setZero();
     DopplerProblem& problem = self.problem;
-    fill_problem(problem, input->detections, dims);
-    const SolverCall call{input->detections, problem, dims, mask, weights, initial};
+    fill_call_problem<Impl>(problem, input->detections, dims, input_1_1 ? input->model : nullptr);
+    Solution initial_solution;
+    if (problem.has_model()) {
+      initial_solution = finite_solution(input->initial_solution, problem.unknowns)
+                             .value_or(Solution::Zero(problem.unknowns));
+    }
+    const SolverCall call{input->detections, problem,          dims,
+                          mask,              weights,          initial,
+                          initial_solution,  checked_row_scale(input_1_1 ? input->row_scale : nullptr, n)};
     SolverResult result;
+    if (problem.has_model()) result.solution = initial_solution;
     impl.solve(call, result);
-    if (dims == 2) {
-      result.velocity.z() = 0.0;
-      result.covariance.row(2).setConstant(NAN);
-      result.covariance.col(2).setConstant(NAN);
-    }
-    for (int r = 0; r < 3; ++r) {
-      output->velocity[r] = result.velocity(r);
-      for (int c = 0; c < 3; ++c) output->covariance[3 * r + c] = result.covariance(r, c);
-    }
+    write_solver_output(call, result, *output);
     stats->iterations = result.iterations;
     stats->termination = result.termination;
     stats->final_cost = result.final_cost;
@@ -363,7 +581,8 @@ rave_plugin_descriptor describe(rave_plugin_kind kind, const char* id, const cha
           description,
           static_cast<uint32_t>(info.size()),
           info.data(),
-          &create_entry<Impl>};
+          &create_entry<Impl>,
+          capabilities_of<Impl>()};
 }
 
 }  // namespace detail
@@ -399,16 +618,23 @@ constexpr rave_plugin_descriptor describe_rejector(const char* id, const char* v
           description,
           0,
           nullptr,
-          &detail::create_entry<Impl>};
+          &detail::create_entry<Impl>,
+          capabilities_of<Impl>()};
 }
 
 template <class Impl>
 constexpr rave_plugin_descriptor describe_solver(const char* id, const char* version,
                                                  const char* description) {
   static_assert(std::is_base_of_v<Solver, Impl>);
-  return {
-      sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description, 0, nullptr,
-      &detail::create_entry<Impl>};
+  return {sizeof(rave_plugin_descriptor),
+          RAVE_PLUGIN_KIND_SOLVER,
+          id,
+          version,
+          description,
+          0,
+          nullptr,
+          &detail::create_entry<Impl>,
+          capabilities_of<Impl>()};
 }
 
 }  // namespace rave::sdk

@@ -53,11 +53,14 @@ inline std::vector<double> detection_weights(const SolverCall& call, WeightMode 
   }
   std::size_t positive = 0;
   for (double wi : w) positive += wi > 0.0 ? 1 : 0;
-  if (positive < static_cast<std::size_t>(call.dimensions)) {
+  // The unknowns: the velocity's dimensions, or a linear model's n (ABI 1.1).
+  if (positive < static_cast<std::size_t>(call.unknowns())) {
+    const std::string what = call.has_model()
+                                 ? std::to_string(call.unknowns()) + "-unknown linear model"
+                                 : std::to_string(call.dimensions) + "-D velocity";
     throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
                 std::to_string(positive) + " usable (inlier, positive-weight) detections for a " +
-                    std::to_string(call.dimensions) + "-D velocity; at least " +
-                    std::to_string(call.dimensions) + " are needed");
+                    what + "; at least " + std::to_string(call.unknowns()) + " are needed");
   }
   return w;
 }

@@ -312,6 +312,51 @@ class DopplerEstimator {
   double min_abs_determinant_;
 };
 
+// The linear-model estimator (ABI 1.1): the same loop over a model's rows, n unknowns, minimal
+// samples of n rows (see solve_minimal_model for the determinant test), LS refits by the n x n
+// normal equations. For a single radar's model (a_i = r_i) it draws the same samples and keeps
+// the same inliers as DopplerEstimator, so the answers agree to rounding.
+class ModelEstimator {
+ public:
+  using Model = Solution;
+
+  ModelEstimator(const DopplerProblem& problem, double min_abs_determinant)
+      : problem_(problem), min_abs_determinant_(min_abs_determinant) {}
+
+  uint32_t sample_size() const { return static_cast<uint32_t>(problem_.unknowns); }
+  uint32_t num_data() const { return static_cast<uint32_t>(problem_.size()); }
+
+  std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const {
+    return solve_minimal_model(problem_, sample, min_abs_determinant_);
+  }
+
+  double residual(uint32_t i, const Model& x) const { return problem_.residual(i, x); }
+
+  std::optional<Model> refine(std::span<const uint32_t> inliers) const {
+    ModelNormalEquations ne(problem_.unknowns);
+    for (uint32_t i : inliers) ne.add(problem_, i);
+    return solve_normal_equations(ne);
+  }
+
+  double distance(const Model& a, const Model& b) const { return solution_distance(a, b); }
+
+ private:
+  const DopplerProblem& problem_;
+  double min_abs_determinant_;
+};
+
+// Calls f(estimator, prior) with the estimator of the call's problem: DopplerEstimator and the
+// prior velocity, or with a linear model ModelEstimator and the prior's n values. A sampling
+// rejector written once as a generic lambda serves both.
+template <class F>
+void with_estimator(const RejectorCall& call, double min_abs_determinant, F&& f) {
+  if (call.has_model()) {
+    f(ModelEstimator(call.problem, min_abs_determinant), call.prior_solution);
+  } else {
+    f(DopplerEstimator(call.problem, min_abs_determinant), call.prior);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The loop
 // ---------------------------------------------------------------------------------------------
@@ -496,14 +541,15 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
 
 // Refuses a scan with fewer detections than one minimal sample (RAVE_STATUS_TOO_FEW_DETECTIONS).
 inline void require_minimal_sample(std::string_view plugin, const RejectorCall& call) {
-  require_detections(plugin, call, static_cast<std::size_t>(call.dimensions), "minimal sample");
+  require_detections(plugin, call, static_cast<std::size_t>(call.unknowns()), "minimal sample");
 }
 
-// Writes a finished run into `result`: velocity, mask, statistics and the policy's reported
-// score. A run without a model (every minimal sample degenerate) is RAVE_STATUS_DEGENERATE.
-template <class Scorer>
+// Writes a finished run into `result`: velocity (or a linear model's solution), mask,
+// statistics and the policy's reported score. A run without a model (every minimal sample
+// degenerate) is RAVE_STATUS_DEGENERATE.
+template <class Scorer, class Model>
 void write_rejector_result(std::string_view plugin, const Scorer& scorer,
-                           const SamplingResult<Eigen::Vector3d>& run, RejectorResult& result) {
+                           const SamplingResult<Model>& run, RejectorResult& result) {
   result.iterations = run.stats.iterations;
   result.degenerate_samples = run.stats.degenerate_samples;
   if (!run.model) {
@@ -512,7 +558,7 @@ void write_rejector_result(std::string_view plugin, const Scorer& scorer,
                     " minimal samples spans the velocity space (all detections on one line of "
                     "sight or plane?)");
   }
-  result.velocity = *run.model;
+  result.set_estimate(*run.model);
   for (uint32_t i : run.inliers) result.inlier_mask[i] = 1;
   result.termination = run.stats.termination;
   result.prior_used = run.stats.prior_used;
