@@ -105,4 +105,80 @@ TEST(ValidateSolver, SymmetryAndDefinitenessAreCheckedToOnePartIn1e9) {
   EXPECT_THAT(rave::validate_solver_output(s, 3), HasSubstr("not symmetric"));
 }
 
+
+
+// ABI 1.1: a linear model's answers and several hypotheses.
+rave::Hypothesis hypothesis_of(const rave::RejectResult& r) {
+  rave::Hypothesis h;
+  h.inliers = r.stats.inliers;
+  h.solution = r.solution.size() > 0 ? r.solution : rave::Solution(Eigen::Vector3d(r.velocity));
+  h.covariance = rave::SolutionCovariance::Constant(h.solution.size(), h.solution.size(), NAN);
+  h.mask = rave::BorrowedArray<uint8_t>(r.mask);
+  return h;
+}
+
+TEST(ValidateRejector, ModelAnswersAndHypotheses) {
+  rave::RejectResult r = good_rejection();
+  r.velocity = Eigen::Vector3d::Constant(NAN);  // unspecified with a model
+  r.solution = (rave::Solution(3) << 8.0, 0.2, 0.25).finished();
+  r.hypotheses = {hypothesis_of(r)};
+  EXPECT_EQ(rave::validate_rejector_output(r, 2), "");
+  rave::Hypothesis second = hypothesis_of(r);
+  second.solution(0) = -3.0;
+  second.inliers = 1;
+  const std::vector<uint8_t> second_mask = {0, 1, 0, 0};
+  second.mask = rave::BorrowedArray<uint8_t>(second_mask);
+  r.hypotheses.push_back(second);
+  EXPECT_EQ(rave::validate_rejector_output(r, 2), "");
+
+  rave::RejectResult broken = r;
+  broken.solution(1) = INFINITY;
+  EXPECT_THAT(rave::validate_rejector_output(broken, 2), HasSubstr("infinite model solution"));
+  broken = r;
+  broken.hypotheses[1].inliers = 2;  // its mask holds 1
+  EXPECT_THAT(rave::validate_rejector_output(broken, 2),
+              HasSubstr("hypothesis 1: 2 inliers but its mask holds 1"));
+  broken = r;
+  broken.hypotheses[0].solution(2) = 0.3;
+  EXPECT_THAT(rave::validate_rejector_output(broken, 2), HasSubstr("hypothesis 0"));
+  broken = r;
+  broken.hypotheses[1].covariance.setIdentity();
+  broken.hypotheses[1].covariance(0, 1) = 0.5;  // not symmetric
+  EXPECT_THAT(rave::validate_rejector_output(broken, 2),
+              HasSubstr("hypothesis 1: a covariance that is not symmetric"));
+  broken = r;
+  broken.hypotheses[1].inliers = 9;
+  broken.hypotheses[1].mask = {};
+  EXPECT_THAT(rave::validate_rejector_output(broken, 2), HasSubstr("9 inliers of 4 detections"));
+  broken = r;
+  broken.wrote_too_many_hypotheses = true;
+  EXPECT_THAT(rave::validate_rejector_output(broken, 2), HasSubstr("more hypotheses"));
+}
+
+TEST(ValidateRejector, VelocityHypothesesFollowTheVelocityRule) {
+  rave::RejectResult r = good_rejection();
+  r.hypotheses = {hypothesis_of(r)};
+  EXPECT_EQ(rave::validate_rejector_output(r, 3), "");
+  r.hypotheses[0].solution(0) += 1e-9;  // not the 1.0 velocity
+  EXPECT_THAT(rave::validate_rejector_output(r, 3), HasSubstr("hypothesis 0"));
+}
+
+TEST(ValidateSolver, ModelSolutionAndCovariance) {
+  rave::SolveResult s = good_solution(3);
+  s.velocity = Eigen::Vector3d::Constant(NAN);
+  s.solution = (rave::Solution(6) << 5, 0.5, 0.1, 0.05, -0.04, 0.2).finished();
+  s.solution_covariance = rave::SolutionCovariance::Identity(6, 6) * 1e-4;
+  EXPECT_EQ(rave::validate_solver_output(s, 3), "");
+  s.solution_covariance.setConstant(NAN);
+  EXPECT_EQ(rave::validate_solver_output(s, 3), "");  // unknown
+  s.solution_covariance = rave::SolutionCovariance::Identity(6, 6);
+  s.solution_covariance(5, 5) = -1.0;
+  EXPECT_THAT(rave::validate_solver_output(s, 3), HasSubstr("not positive semi-definite"));
+  s.solution_covariance(5, 5) = NAN;
+  EXPECT_THAT(rave::validate_solver_output(s, 3), HasSubstr("NaN or infinite entries"));
+  s.solution_covariance = rave::SolutionCovariance::Identity(6, 6);
+  s.solution(3) = NAN;
+  EXPECT_THAT(rave::validate_solver_output(s, 3), HasSubstr("NaN or infinite model solution"));
+}
+
 }  // namespace

@@ -9,7 +9,14 @@
 //  - solver covariance: the observable block (3x3, or the top-left 2x2 in 2-D) either entirely
 //    NaN (unknown: no redundancy to estimate the noise from, e.g. as many inliers as unknowns) or
 //    finite, symmetric and positive semi-definite, both to 1e-9 of its largest entry; in 2-D
-//    every entry involving z NaN.
+//    every entry involving z NaN;
+//  - ABI 1.1, with a linear model: the model's solution finite instead of the velocity (whose
+//    fields are then unspecified), and the solver's n x n solution_covariance as above (all NaN,
+//    or finite, symmetric, positive semi-definite);
+//  - ABI 1.1 hypotheses: no more than their capacity; each with a finite solution (as the
+//    velocity or the model's), inliers <= count, a covariance as a solver's or all NaN, and its
+//    mask (when asked for) of 0/1 flags holding its inlier count; hypothesis 0 equal to the
+//    answer's own fields (solution, inlier count, mask).
 // Each returns "" when the output is acceptable, else what is wrong (the caller names the plugin).
 #pragma once
 
