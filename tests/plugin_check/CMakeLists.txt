@@ -35,6 +35,17 @@ foreach(i RANGE 0 ${last} 2)
   set_tests_properties(plugin_check.catches_${name} PROPERTIES LABELS plugin_check TIMEOUT 300)
 endforeach()
 
+# A library built as for ABI 1.0 (1.0 descriptors, 1.0 fields only): it must load, pass every
+# check (the 1.1 ones see that it announces nothing) and be refused a linear model.
+add_library(rave_abi_1_0 MODULE abi_1_0.cpp)
+target_link_libraries(rave_abi_1_0 PRIVATE rave::abi Eigen3::Eigen)
+target_compile_features(rave_abi_1_0 PRIVATE cxx_std_20)
+rave_set_warnings(rave_abi_1_0)
+set_target_properties(rave_abi_1_0 PROPERTIES
+  OUTPUT_NAME "rave_abi_1_0" LIBRARY_OUTPUT_DIRECTORY "${broken_dir}")
+add_test(NAME plugin_check.abi_1_0 COMMAND rave plugin-check $<TARGET_FILE:rave_abi_1_0>)
+set_tests_properties(plugin_check.abi_1_0 PROPERTIES LABELS plugin_check TIMEOUT 600)
+
 # Every plugin library of this tree.
 get_property(plugin_targets GLOBAL PROPERTY RAVE_PLUGIN_TARGETS)
 foreach(target IN LISTS plugin_targets)
@@ -47,4 +58,4 @@ endforeach()
 rave_add_test(plugin_loader_test SOURCES plugin_loader_test.cpp LIBRARIES rave::core)
 target_compile_definitions(plugin_loader_test PRIVATE RAVE_BROKEN_PLUGIN_DIR="${broken_dir}")
 add_dependencies(plugin_loader_test rave_broken_wrong_abi rave_broken_missing_entry
-                 rave_broken_returns_nan)
+                 rave_broken_returns_nan rave_abi_1_0)

@@ -66,6 +66,11 @@ std::string abi_version_problem(const rave_version& library_version);
 std::string library_table_problem(const rave_library& table);
 // What the loader needs of a descriptor: struct_size, an id of [a-z0-9_], a known kind, create.
 std::string descriptor_problem(const rave_plugin_descriptor& descriptor);
+// Descriptor `index` of a library's table, stepping by the library's own descriptor size (its
+// first descriptor's struct_size, at least the 1.0 size): a library built for ABI 1.0 lays out
+// its array at the 1.0 stride, shorter than this host's sizeof(rave_plugin_descriptor). Every
+// host reader of `plugins` goes through this.
+const rave_plugin_descriptor& library_plugin(const rave_library& table, uint32_t index);
 
 class PluginRegistry {
  public:

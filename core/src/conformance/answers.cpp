@@ -59,6 +59,40 @@ Answer call(PluginInstance& instance, const Problem& p, std::optional<uint32_t> 
   return answer;
 }
 
+Answer call(PluginInstance& instance, const Problem& p, const CallExtras& extras) {
+  Answer answer;
+  answer.kind = instance.kind();
+  LinearModelView view;
+  if (extras.model != nullptr) view = extras.model->view();
+  const LinearModelView* model = extras.model != nullptr ? &view : nullptr;
+  if (answer.is_rejector()) {
+    RejectRequest request;
+    request.scan = &p.scan;
+    request.dimensions = p.dimensions;
+    request.seed = p.seed;
+    request.model = model;
+    request.row_scale = extras.row_scale;
+    request.max_hypotheses = extras.max_hypotheses;
+    request.hypothesis_masks = extras.max_hypotheses > 0;
+    instance.reject(request, answer.rejection);
+  } else {
+    SolveRequest request;
+    request.scan = &p.scan;
+    request.dimensions = p.dimensions;
+    request.inlier_mask = p.solver_mask;
+    request.model = model;
+    request.row_scale = extras.row_scale;
+    if (model != nullptr) request.initial_solution = Solution::Zero(model->unknowns);
+    instance.solve(request, answer.solution);
+  }
+  return answer;
+}
+
+Solution estimate(const Answer& answer, const Problem& problem, bool model) {
+  if (model) return answer.is_rejector() ? answer.rejection.solution : answer.solution.solution;
+  return answer.velocity().head(problem.dimensions);
+}
+
 std::string output_problem(const Answer& answer, int dimensions) {
   return answer.is_rejector() ? validate_rejector_output(answer.rejection, dimensions)
                               : validate_solver_output(answer.solution, dimensions);

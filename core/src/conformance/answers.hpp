@@ -30,6 +30,20 @@ struct Answer {
 Answer call(PluginInstance& instance, const Problem& problem,
             std::optional<uint32_t> mask_capacity = std::nullopt, int dimensions = 0);
 
+// ABI 1.1 inputs of a call (the defaults: a 1.0 call).
+struct CallExtras {
+  const LinearModel* model = nullptr;   // a linear model instead of the Doppler model
+  std::vector<double> row_scale;        // one s_i per detection, or empty
+  uint32_t max_hypotheses = 0;          // a rejector's modes asked for (with their masks)
+};
+
+// Calls reject or solve on `problem` with the 1.1 inputs of `extras`. A model for a plugin
+// without RAVE_CAPABILITY_LINEAR_MODEL throws the client's PluginError.
+Answer call(PluginInstance& instance, const Problem& problem, const CallExtras& extras);
+
+// The answer's estimate: the model's solution with a model, else the observable velocity.
+Solution estimate(const Answer& answer, const Problem& problem, bool model);
+
 // What validate_*_output finds wrong with an OK answer ("" when nothing).
 std::string output_problem(const Answer& answer, int dimensions);
 

@@ -303,6 +303,164 @@ CheckResult check_accuracy(const rave_plugin_descriptor& d, double tolerance) {
   return pass(text + note);
 }
 
+// ---------------------------------------------------------------------------------------------
+// ABI 1.1: what a plugin announces in its descriptor's capabilities
+// ---------------------------------------------------------------------------------------------
+
+bool announces(const rave_plugin_descriptor& d, rave_capabilities bit) {
+  return (descriptor_capabilities(d) & bit) != 0;
+}
+
+std::string max_error_text(double error) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3g", error);
+  return text;
+}
+
+// The answer to a model problem, checked: ok, valid, and its estimate. Empty failure: fine.
+struct ModelAnswer {
+  Answer answer;
+  Solution estimate;
+  std::string failure;
+};
+
+ModelAnswer answer_model(PluginInstance& instance, const ModelProblem& m) {
+  ModelAnswer out;
+  out.answer = call(instance, m.problem, CallExtras{&m.model, {}, 0});
+  if (out.answer.status() != RAVE_STATUS_OK) {
+    out.failure = m.problem.name + ": " + status_text(out.answer.status()) + ": " +
+                  out.answer.error();
+  } else if (std::string problem = output_problem(out.answer, m.problem.dimensions);
+             !problem.empty()) {
+    out.failure = m.problem.name + ": " + problem;
+  } else {
+    out.estimate = estimate(out.answer, m.problem, true);
+    if (out.estimate.size() != m.model.unknowns) {
+      out.failure = m.problem.name + ": " + std::to_string(out.estimate.size()) +
+                    " values in the solution for " + std::to_string(m.model.unknowns) +
+                    " unknowns";
+    }
+  }
+  return out;
+}
+
+// A single radar's model is the Doppler model: the same answer as the plain call (rejectors:
+// the same mask too), to 1e-9 of the velocity (different but equivalent arithmetic).
+std::string single_radar_mismatch(const rave_plugin_descriptor& d, PluginInstance& instance) {
+  for (int dims : {2, 3}) {
+    const ModelProblem m = single_radar_model(synthetic_problem(dims, 0.2, 30 + dims, true));
+    const Answer plain = call(instance, m.problem);
+    const ModelAnswer modelled = answer_model(instance, m);
+    if (!modelled.failure.empty()) return modelled.failure;
+    if (plain.status() != RAVE_STATUS_OK) return m.problem.name + ": the plain call failed";
+    const Solution velocity = estimate(plain, m.problem, false);
+    const double difference = (modelled.estimate - velocity).cwiseAbs().maxCoeff();
+    if (!(difference <= 1e-9 * std::max(1.0, velocity.norm()))) {
+      return m.problem.name + ": solution differs from the plain call's velocity by " +
+             max_error_text(difference) + " (expected the same answer)";
+    }
+    if (d.kind == RAVE_PLUGIN_KIND_OUTLIER_REJECTOR &&
+        modelled.answer.rejection.mask != plain.rejection.mask) {
+      return m.problem.name + ": a different inlier mask than the plain call's";
+    }
+  }
+  return {};
+}
+
+CheckResult check_linear_model(const rave_plugin_descriptor& d, double tolerance) {
+  PluginInstance instance = default_instance(d);
+  if (!announces(d, RAVE_CAPABILITY_LINEAR_MODEL)) {
+    // The host never hands a model to such a plugin: the client refuses it.
+    const ModelProblem m = single_radar_model(synthetic_problem(3, 0.0, 30, true));
+    try {
+      call(instance, m.problem, CallExtras{&m.model, {}, 0});
+    } catch (const PluginError&) {
+      return pass("not announced (a 1.0 plugin): the host refuses it a model");
+    }
+    return fail("not announced, yet the client handed it a model");
+  }
+  if (std::string problem = single_radar_mismatch(d, instance); !problem.empty()) {
+    return fail(problem);
+  }
+  double worst = 0.0;
+  for (int unknowns : {3, 6}) {
+    ModelProblem m = rig_problem(unknowns, 0.2, 1);
+    ModelAnswer a = answer_model(instance, m);
+    if (a.failure.empty() && d.kind == RAVE_PLUGIN_KIND_OUTLIER_REJECTOR &&
+        a.answer.rejection.stats.termination == RAVE_TERMINATION_ALL_INLIERS) {
+      m = rig_problem(unknowns, 0.0, 1);  // keeps every detection: held to the clean rig
+      a = answer_model(instance, m);
+    }
+    if (!a.failure.empty()) return fail(a.failure);
+    const double error = (a.estimate - m.truth).cwiseAbs().maxCoeff();
+    worst = std::max(worst, error);
+    if (!(error <= tolerance)) {
+      return fail(m.problem.name + ": largest error " + max_error_text(error) +
+                  " (m/s or rad/s) > tolerance " + max_error_text(tolerance));
+    }
+  }
+  return pass("single-radar model = plain answer; rigs of 3 and 6 unknowns within " +
+              max_error_text(worst));
+}
+
+CheckResult check_hypotheses(const rave_plugin_descriptor& d) {
+  if (d.kind != RAVE_PLUGIN_KIND_OUTLIER_REJECTOR) return pass("a solver: not applicable");
+  PluginInstance instance = default_instance(d);
+  const Problem p = two_motion_problem(8);
+  constexpr uint32_t kCapacity = 4;
+  const Answer a = call(instance, p, CallExtras{nullptr, {}, kCapacity});
+  if (a.status() != RAVE_STATUS_OK) {
+    return fail(p.name + ": " + status_text(a.status()) + ": " + a.error());
+  }
+  // validate_rejector_output holds the rule: count <= capacity, mode 0 = the 1.0 fields, each
+  // mode valid, masks of 0/1 flags holding the mode's inliers.
+  if (std::string problem = output_problem(a, p.dimensions); !problem.empty()) {
+    return fail(p.name + ": " + problem);
+  }
+  const std::size_t modes = a.rejection.hypotheses.size();
+  if (modes == 0 || modes > kCapacity) {
+    return fail(p.name + ": " + std::to_string(modes) + " hypotheses for a capacity of " +
+                std::to_string(kCapacity) + " (expected 1 to " + std::to_string(kCapacity) + ")");
+  }
+  if (!announces(d, RAVE_CAPABILITY_HYPOTHESES)) {
+    return pass("not announced: " + std::to_string(modes) + " hypothesis, the 1.0 answer");
+  }
+  if (modes < 2) {
+    return fail(p.name + ": announces RAVE_CAPABILITY_HYPOTHESES but gave one mode for two "
+                "motions");
+  }
+  return pass(std::to_string(modes) + " modes on two motions, masks consistent");
+}
+
+CheckResult check_row_scale(const rave_plugin_descriptor& d, double tolerance) {
+  PluginInstance instance = default_instance(d);
+  // A clean 3-D scan with one detection's Doppler off by 50 m/s: with the scale of that row
+  // 1e6 times the others' it must not pull the answer (a plugin that uses scales weighs it by
+  // 1/s^2 or tests it in units of s). A solver gets every detection (no mask).
+  Problem p = synthetic_problem(3, 0.0, 9, false);
+  p.name = "3-D clean scan with one 50 m/s outlier of scale 1e6 x the others'";
+  p.scan.doppler[0] += 50.0;
+  std::vector<double> scale(p.scan.size(), 0.05);
+  scale[0] = 0.05e6;
+  const Answer a = call(instance, p, CallExtras{nullptr, scale, 0});
+  if (a.status() != RAVE_STATUS_OK) {
+    return fail(p.name + ": " + status_text(a.status()) + ": " + a.error());
+  }
+  if (std::string problem = output_problem(a, p.dimensions); !problem.empty()) {
+    return fail(p.name + ": " + problem);
+  }
+  if (!announces(d, RAVE_CAPABILITY_ROW_SCALE)) {
+    return pass("not announced: row scales accepted and ignored");
+  }
+  const double error = (a.velocity() - p.truth).norm();
+  if (!(error <= tolerance)) {
+    return fail(p.name + ": velocity error " + max_error_text(error) + " m/s > tolerance " +
+                max_error_text(tolerance) + ": the scaled row pulled the answer");
+  }
+  return pass("a row of scale 1e6 x the others' moves the answer by " + max_error_text(error) +
+              " m/s");
+}
+
 CheckResult run_named(const rave_plugin_descriptor& d, const std::string& check,
                       const Options& options) {
   if (check == "descriptor") return check_descriptor(d);
@@ -318,6 +476,9 @@ CheckResult run_named(const rave_plugin_descriptor& d, const std::string& check,
   if (check == "determinism") return check_determinism(d);
   if (check == "thread-safety") return check_thread_safety(d);
   if (check == "accuracy") return check_accuracy(d, options.tolerance);
+  if (check == "linear-model") return check_linear_model(d, options.tolerance);
+  if (check == "hypotheses") return check_hypotheses(d);
+  if (check == "row-scale") return check_row_scale(d, options.tolerance);
   throw std::invalid_argument("unknown conformance check '" + check + "'");
 }
 
@@ -329,7 +490,8 @@ const std::vector<std::string>& plugin_check_names() {
       "option-defaults", "bad-arguments",      "empty-scan",
       "nan-detections",  "too-few-detections", "degenerate-geometry",
       "finite-output",   "determinism",        "thread-safety",
-      "accuracy"};
+      "accuracy",        "linear-model",       "hypotheses",
+      "row-scale"};
   return names;
 }
 

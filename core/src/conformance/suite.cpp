@@ -57,7 +57,7 @@ CheckResult library_table_check(rave_plugin_entry_fn entry, const Options& optio
         if (table->plugin_count == 0) return failed({}, "the library lists no plugins");
         std::set<std::string> ids;
         for (uint32_t i = 0; i < table->plugin_count; ++i) {
-          const char* id = table->plugins[i].id;
+          const char* id = library_plugin(*table, i).id;
           if (!is_valid_plugin_id(id)) {
             return failed({}, "plugin " + std::to_string(i) + " has no valid id");
           }
@@ -109,7 +109,9 @@ CheckedLibrary check_library_table(const std::filesystem::path& library, const O
   // destructors run after the caller's.
   opened->release();
   const rave_library* table = entry();
-  for (uint32_t i = 0; i < table->plugin_count; ++i) checked.plugins.push_back(&table->plugins[i]);
+  for (uint32_t i = 0; i < table->plugin_count; ++i) {
+    checked.plugins.push_back(&library_plugin(*table, i));
+  }
   return checked;
 }
 

@@ -73,10 +73,22 @@ std::string library_table_problem(const rave_library& table) {
   return {};
 }
 
+// The size of a 1.0 descriptor: everything up to `create` (1.1 appended `capabilities`).
+constexpr std::size_t kDescriptorSize_1_0 =
+    offsetof(rave_plugin_descriptor, create) + sizeof(rave_plugin_descriptor::create);
+
+const rave_plugin_descriptor& library_plugin(const rave_library& table, uint32_t index) {
+  // The array's stride is the library's own sizeof(rave_plugin_descriptor), which its first
+  // descriptor's struct_size records: a 1.0 library's descriptors are shorter than the host's.
+  const std::size_t stride = std::max<std::size_t>(table.plugins[0].struct_size, kDescriptorSize_1_0);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(table.plugins);
+  return *reinterpret_cast<const rave_plugin_descriptor*>(bytes + index * stride);
+}
+
 std::string descriptor_problem(const rave_plugin_descriptor& d) {
-  if (d.struct_size < sizeof(rave_plugin_descriptor)) {
+  if (d.struct_size < kDescriptorSize_1_0) {
     return "struct_size " + std::to_string(d.struct_size) + " < " +
-           std::to_string(sizeof(rave_plugin_descriptor));
+           std::to_string(kDescriptorSize_1_0) + " (the ABI 1.0 descriptor)";
   }
   if (!is_valid_plugin_id(d.id)) return "id is not [a-z0-9_]+";
   if (d.kind != RAVE_PLUGIN_KIND_OUTLIER_REJECTOR && d.kind != RAVE_PLUGIN_KIND_SOLVER) {
@@ -159,7 +171,7 @@ void PluginRegistry::load_library(const std::filesystem::path& library) {
   }
   std::vector<PluginInfo> found;
   for (uint32_t i = 0; i < table->plugin_count; ++i) {
-    const rave_plugin_descriptor* d = &table->plugins[i];
+    const rave_plugin_descriptor* d = &library_plugin(*table, i);
     if (std::string problem = descriptor_problem(*d); !problem.empty()) {
       throw PluginError(name + ": plugin " + std::to_string(i) + " has a malformed descriptor (" +
                         problem + ")");

@@ -19,6 +19,16 @@
 //   thread-safety   two instances on two threads give the one-thread results
 //   accuracy        synthetic 2-D and 3-D scans, 200 detections, 20% outliers (solvers get the
 //                   true inlier mask): velocity error below Options::tolerance
+// ABI 1.1, each by what the descriptor's `capabilities` announce:
+//   linear-model    LINEAR_MODEL: a single radar's model (n = dims, a_i = p_i/|p_i|) answered as
+//                   the plain call (same mask, solution within 1e-9); planar (vx, vy, wz) and
+//                   full (v, w) rig problems with 20% outliers within Options::tolerance per
+//                   unknown. Not announced (a 1.0 plugin): the client refuses it a model.
+//   hypotheses      a rejector asked for 4 modes on a scene of two motions: 1 to 4 modes, mode 0
+//                   the 1.0 fields, masks of 0/1 holding each mode's inlier count (the rule of
+//                   validate_rejector_output); with HYPOTHESES at least two modes.
+//   row-scale       per-row scales are accepted; with ROW_SCALE a 50 m/s outlier given a scale
+//                   1e6 times the others' does not move the answer beyond Options::tolerance.
 // Each check runs in a forked child process (Options::isolate), so that a plugin that crashes,
 // aborts or hangs fails that check, with the signal named, instead of taking the caller down.
 #pragma once
