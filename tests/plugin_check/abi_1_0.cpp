@@ -79,8 +79,9 @@ rave_status least_squares(rave_plugin_instance* self, uint32_t dims, const rave_
   for (uint32_t i = 0; i < d.count; ++i) {
     if (mask != nullptr && mask[i] == 0) continue;
     const Eigen::Vector3d p(d.x[i], d.y[i], d.z[i]);
-    Eigen::Vector3d r = p / p.norm();
-    const double e = d.doppler[i] + r.head(n).dot(v);
+    const Eigen::Vector3d r = p / p.norm();
+    double e = d.doppler[i];
+    for (int k = 0; k < n; ++k) e += r(k) * v(k);  // not head(n): a false -Warray-bounds in GCC 12
     squares += e * e;
   }
   const double sigma2 = used > dims ? squares / (used - dims) : NAN;

@@ -64,7 +64,7 @@ double max_difference(const Solution& model, const Eigen::Vector3d& velocity) {
 TEST(SdkLinearModel, JacobiEigenvaluesMatchEigen) {
   for (int n = 1; n <= 7; ++n) {
     using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 7, 7>;
-    const Matrix a = Matrix::Random(n + 3, n);
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n + 3, n);  // more rows than Matrix holds
     const Matrix m = a.transpose() * a;
     Matrix vectors;
     const auto values = rave::sdk::symmetric_eigenvalues(m, &vectors);
