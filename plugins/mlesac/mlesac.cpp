@@ -32,12 +32,30 @@ double outlier_span(const sdk::DopplerProblem& problem, double sigma) {
   return std::max(*hi - *lo, 6.0 * sigma);
 }
 
+// A linear model's problem (ABI 1.1): its measurements b_i are in `doppler`, so their span
+// serves as for the Doppler; absolute units (row scales with a model are not supported yet).
+void Mlesac::reject_on_model(const sdk::RejectorCall& call, sdk::RejectorResult& result) const {
+  if (!call.row_scale.empty()) {
+    throw sdk::Error(RAVE_STATUS_INVALID_ARGUMENT,
+                     "mlesac: row scales with a linear model are not supported yet");
+  }
+  const sdk::MlesacScore scorer{options_.sigma, outlier_span(call.problem, options_.sigma),
+                                options_.em_iterations};
+  const sdk::ModelEstimator estimator(call.problem, options_.min_sample_determinant);
+  const auto run = sdk::run_sampling(estimator, scorer, sampling_, call.seed, call.prior_solution);
+  sdk::write_rejector_result("mlesac", scorer, run, result);
+}
+
 Mlesac::Mlesac(const MlesacOptions& options) : options_(options), sampling_(options.sampling()) {
   validate(options_);
 }
 
 void Mlesac::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   sdk::require_minimal_sample("mlesac", call);
+  if (call.has_model()) {
+    reject_on_model(call, result);
+    return;
+  }
   // With the host's row scales the residuals are in units of s_i: the inlier noise is 1.
   const bool in_sigma = !call.row_scale.empty();
   if (in_sigma) sdk::scale_problem(call.problem, call.row_scale, scaled_);
@@ -48,11 +66,11 @@ void Mlesac::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) 
   const sdk::MlesacScore scorer{sigma, outlier_span(in_sigma ? scaled_ : call.problem, sigma),
                                 options_.em_iterations};
   sdk::SamplingOptions sampling = sampling_;
-  sampling.modes.count = std::max(call.max_hypotheses, 1u);
+  sampling.modes.count = std::max(call.hypothesis_capacity, 1u);
   sampling.modes.merge_distance = 2.0 * options_.sigma;
   const auto run = sdk::run_sampling(estimator, scorer, sampling, call.seed, call.prior);
   sdk::write_rejector_result("mlesac", scorer, run, result);
-  if (call.max_hypotheses > 0) {
+  if (call.hypothesis_capacity > 0) {
     const sdk::ModeLikelihood likelihood{sigma, 3.0,
                                          in_sigma ? sdk::log_scale_sum(call.row_scale) : 0.0};
     sdk::write_rejector_modes(estimator, scorer, run, likelihood, result);

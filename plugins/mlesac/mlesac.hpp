@@ -103,12 +103,17 @@ inline const sdk::OptionTable<MlesacOptions> kMlesacOptions{
 
 class Mlesac final : public sdk::OutlierRejector {
  public:
+  static constexpr rave_capabilities capabilities =
+      RAVE_CAPABILITY_LINEAR_MODEL | RAVE_CAPABILITY_ROW_SCALE | RAVE_CAPABILITY_HYPOTHESES;
+
   explicit Mlesac(sdk::ConfigReader& config) : Mlesac(kMlesacOptions.read(config)) {}
   explicit Mlesac(const MlesacOptions& options);
 
   void reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) override;
 
  private:
+  void reject_on_model(const sdk::RejectorCall& call, sdk::RejectorResult& result) const;
+
   MlesacOptions options_;
   sdk::DopplerProblem scaled_;  // the call's problem in units of its row scales (scratch)
   sdk::SamplingOptions sampling_;  // options_.sampling(), made once

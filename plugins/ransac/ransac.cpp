@@ -27,10 +27,10 @@ void run(const RansacOptions& options, const sdk::DopplerEstimator& estimator,
          const Scorer& scorer, const sdk::ModeLikelihood& likelihood,
          const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   sdk::SamplingOptions sampling = options.sampling;
-  sampling.modes.count = std::max(call.max_hypotheses, 1u);
+  sampling.modes.count = std::max(call.hypothesis_capacity, 1u);
   const auto run = sdk::run_sampling(estimator, scorer, sampling, call.seed, call.prior);
   sdk::write_rejector_result("ransac", scorer, run, result);
-  if (call.max_hypotheses > 0) sdk::write_rejector_modes(estimator, scorer, run, likelihood, result);
+  if (call.hypothesis_capacity > 0) sdk::write_rejector_modes(estimator, scorer, run, likelihood, result);
 }
 
 template <class Scorer>
@@ -40,10 +40,33 @@ void run_with_threshold(const RansacOptions& options, const sdk::DopplerEstimato
   run(options, estimator, Scorer{threshold}, likelihood, call, result);
 }
 
+// A linear model's problem (ABI 1.1): the same loop over its rows, in absolute units.
+template <class Scorer>
+void run_on_model(const RansacOptions& options, const Scorer& scorer,
+                  const sdk::RejectorCall& call, sdk::RejectorResult& result) {
+  const sdk::ModelEstimator estimator(call.problem, options.min_sample_determinant);
+  const auto run =
+      sdk::run_sampling(estimator, scorer, options.sampling, call.seed, call.prior_solution);
+  sdk::write_rejector_result("ransac", scorer, run, result);
+}
+
 }  // namespace
 
 void Ransac::reject(const sdk::RejectorCall& call, sdk::RejectorResult& result) {
   sdk::require_minimal_sample("ransac", call);
+  if (call.has_model()) {
+    if (!call.row_scale.empty()) {
+      throw sdk::Error(RAVE_STATUS_INVALID_ARGUMENT,
+                       "ransac: row scales with a linear model are not supported yet (give "
+                       "either, or use inlier_threshold without scales)");
+    }
+    if (options_.score == ScoreKind::msac) {
+      run_on_model(options_, sdk::MsacScore{options_.inlier_threshold}, call, result);
+    } else {
+      run_on_model(options_, sdk::InlierCountScore{options_.inlier_threshold}, call, result);
+    }
+    return;
+  }
   const bool in_sigma = options_.threshold_sigma > 0.0 && !call.row_scale.empty();
   if (in_sigma) sdk::scale_problem(call.problem, call.row_scale, scaled_);
   const sdk::DopplerEstimator estimator =

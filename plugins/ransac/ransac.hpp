@@ -118,6 +118,9 @@ inline const sdk::OptionTable<RansacOptions> kRansacOptions{
 
 class Ransac final : public sdk::OutlierRejector {
  public:
+  static constexpr rave_capabilities capabilities =
+      RAVE_CAPABILITY_LINEAR_MODEL | RAVE_CAPABILITY_ROW_SCALE | RAVE_CAPABILITY_HYPOTHESES;
+
   explicit Ransac(sdk::ConfigReader& config) : Ransac(kRansacOptions.read(config)) {}
   explicit Ransac(const RansacOptions& options);
 
