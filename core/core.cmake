@@ -68,11 +68,14 @@ add_library(rave_core STATIC
   src/io/sequence_pattern.cpp
   src/io/synthetic_source.cpp
   src/motion/body_csv.cpp
+  src/motion/body_filter.cpp
   src/motion/dead_reckoning.cpp
+  src/motion/detection_fusion.cpp
   src/motion/fusion.cpp
   src/motion/kinematics.cpp
   src/motion/rig.cpp
   src/motion/rig_estimator.cpp
+  src/motion/rig_model.cpp
   src/motion/trajectory_io.cpp
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp

@@ -1,7 +1,9 @@
 // rave estimate --rig: the vehicle's motion from all the radars of a rig (rave estimate
 // dispatches here when --rig is given).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "args.hpp"
 #include "rave/config.hpp"
@@ -15,26 +17,42 @@ namespace {
 constexpr const char* kUsage =
     "usage: rave estimate --config FILE --rig RIG.toml --out BODY.csv [options]\n"
     "\n"
-    "Runs the configured pipeline on every radar of the rig (radars.toml: one [[radar]] per\n"
-    "radar with name, folder, x, y, z, yaw[, roll, pitch]) and fuses the per-scan radar\n"
-    "velocities into the car's planar motion at its origin, one row per distinct scan stamp:\n"
+    "Estimates the car's motion at its origin from every radar of the rig (radars.toml: one\n"
+    "[[radar]] per radar with name, folder, x, y, z, yaw[, roll, pitch]), one row per distinct\n"
+    "scan stamp:\n"
     "  stamp,vx,vy,vz,wx,wy,wz,status,radars,measurements,cov_vx_vx,...,cov_wz_wz\n"
     "(docs/vehicle-motion.md). The output appears only when the run succeeds.\n"
     "\n"
     "  --config FILE      pipeline configuration (TOML) for every radar\n"
     "  --rig FILE         the rig: radars and their mountings\n"
     "  --out FILE         the body-motion CSV to write\n"
-    "  --fusion METHOD    filter (default: Kalman filter + smoother over the radar estimates,\n"
-    "                     weighted by their covariances) or naive (least squares over the\n"
-    "                     estimates within +-40 ms of each step)\n"
-    "  --no-smoother      filter only, causal (no Rauch-Tung-Striebel pass)\n"
+    "  --fusion METHOD    detections (default: every radar's detections within +-40 ms of a\n"
+    "                     step in one robust problem for (vx, vy, wz), the config's rejector and\n"
+    "                     solver on a linear model, then a Kalman filter + smoother), filter\n"
+    "                     (Kalman filter + smoother over each radar's pipeline estimates) or\n"
+    "                     naive (least squares over the radar estimates within +-40 ms)\n"
+    "  --no-smoother      detections, filter: causal (no Rauch-Tung-Striebel pass)\n"
+    "  --window SECONDS   detections, naive: half-width of a step's window (default 0.04)\n"
+    "  --constant-motion  detections: take every scan of a window as if at the step's time\n"
+    "                     (default: its rows propagated there with the motion model's rate)\n"
     "  --skip-bad-rows    drop bad detections instead of stopping\n"
     "  --quiet            no summary on stderr\n";
+
+// A half-width in seconds: a finite number >= 0.
+double parse_window(const std::string& text) {
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(value) || value < 0.0) {
+    throw UsageError("--window: expected seconds >= 0, found '" + text + "'");
+  }
+  return value;
 }
 
+}  // namespace
+
 int run_rig_estimate(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--config", "--rig", "--out", "--fusion"},
-                  {"--no-smoother", "--skip-bad-rows", "--quiet"});
+  const Args args(argc, argv, 2, {"--config", "--rig", "--out", "--fusion", "--window"},
+                  {"--no-smoother", "--constant-motion", "--skip-bad-rows", "--quiet"});
   if (args.help()) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -45,16 +63,20 @@ int run_rig_estimate(int argc, char** argv) {
   const motion::Rig rig = motion::load_rig(args.require("--rig"));
   const std::string out_path = args.require("--out");
   motion::RigEstimateOptions options;
-  options.fusion = motion::parse_fusion_method(args.value("--fusion", "filter"), "--fusion");
+  options.fusion = motion::parse_fusion_method(args.value("--fusion", "detections"), "--fusion");
   options.filter.smooth = !args.flag("--no-smoother");
+  options.detections.filter.smooth = options.filter.smooth;
+  options.detections.propagate = !args.flag("--constant-motion");
+  if (args.has("--window")) {
+    options.detections.window = options.naive.window = parse_window(args.value("--window"));
+  }
 
   PluginRegistry registry;
   registry.load_path(PluginRegistry::search_path(&config));
   io::SourceOptions source_options;
   source_options.skip_bad_rows = args.flag("--skip-bad-rows");
   const motion::RigScans scans = motion::read_rig_scans(rig, source_options);
-  const auto estimates = motion::estimate_radars(config, registry, scans);
-  const auto body = motion::fuse_rig(rig, estimates, options);
+  const auto body = motion::estimate_rig(config, registry, rig, scans, options);
   motion::write_body_csv(out_path, body);
 
   if (!args.flag("--quiet")) {

@@ -6,9 +6,10 @@
 namespace rave::motion {
 
 FusionMethod parse_fusion_method(const std::string& text, const std::string& where) {
+  if (text == "detections") return FusionMethod::detections;
   if (text == "naive") return FusionMethod::naive;
   if (text == "filter") return FusionMethod::filter;
-  throw InputError(where + ": expected naive or filter, found '" + text + "'");
+  throw InputError(where + ": expected detections, naive or filter, found '" + text + "'");
 }
 
 RigScans read_rig_scans(const Rig& rig, const io::SourceOptions& options) {
@@ -50,6 +51,18 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
     default:
       return fuse_filter(rig, merged, options.filter);
   }
+}
+
+std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistry& registry,
+                                       const Rig& rig, const RigScans& scans,
+                                       const RigEstimateOptions& options) {
+  if (options.fusion != FusionMethod::detections) {
+    return fuse_rig(rig, estimate_radars(config, registry, scans), options);
+  }
+  const BodyAxes axes = rig_axes(rig, scans.scans);
+  DetectionFusion fusion(config, registry, rig, axes, options.detections);
+  const std::vector<RigScan> gated = gate_rig_scans(config.pipeline, scans.scans);
+  return fuse_detections(fusion, gated);
 }
 
 }  // namespace rave::motion

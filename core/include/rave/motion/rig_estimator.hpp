@@ -1,11 +1,11 @@
 // rave/motion/rig_estimator.hpp - a whole rig, from its radars' scans to the body motion.
 //
-//   per radar: scans -> Pipeline (the configured rejector + solver) -> RadarVelocity
-//   all radars: merge_in_time -> fuse (naive or filter, fusion.hpp) -> BodyEstimate per step
+//   detections (default): all radars' gated detections -> one robust problem per output step
+//       (the configured rejector + solver on a linear model, detection_fusion.hpp) -> BodyEstimate
+//   naive, filter: per radar: scans -> Pipeline (the configured rejector + solver) ->
+//       RadarVelocity; all radars: merge_in_time -> fuse (fusion.hpp) -> BodyEstimate per step
 //
-// fuse_rig() is the one place the fusion step is chosen: a multi-radar estimator that solves all
-// radars' detections in one robust problem (rows from kinematics.hpp's doppler_row) becomes one
-// more FusionMethod there, fed with the same RigScans.
+// estimate_rig() is the one place the fusion is chosen.
 #pragma once
 
 #include <string>
@@ -14,18 +14,20 @@
 #include "rave/config.hpp"
 #include "rave/io/scan_source.hpp"
 #include "rave/loader.hpp"
+#include "rave/motion/detection_fusion.hpp"
 #include "rave/motion/fusion.hpp"
 #include "rave/motion/rig.hpp"
 
 namespace rave::motion {
 
-enum class FusionMethod { naive, filter };
+enum class FusionMethod { detections, naive, filter };
 
-// "naive" or "filter"; throws InputError naming `where` otherwise.
+// "detections", "naive" or "filter"; throws InputError naming `where` otherwise.
 FusionMethod parse_fusion_method(const std::string& text, const std::string& where);
 
 struct RigEstimateOptions {
-  FusionMethod fusion = FusionMethod::filter;
+  FusionMethod fusion = FusionMethod::detections;
+  DetectionFusionOptions detections;
   NaiveFusionOptions naive;
   FilterFusionOptions filter;
 };
@@ -47,5 +49,10 @@ std::vector<std::vector<ScanEstimate>> estimate_radars(const Config& config,
 std::vector<BodyEstimate> fuse_rig(const Rig& rig,
                                    const std::vector<std::vector<ScanEstimate>>& estimates,
                                    const RigEstimateOptions& options);
+
+// The whole rig with the chosen fusion: the body motion at every output step.
+std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistry& registry,
+                                       const Rig& rig, const RigScans& scans,
+                                       const RigEstimateOptions& options);
 
 }  // namespace rave::motion

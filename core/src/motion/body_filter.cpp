@@ -1,0 +1,204 @@
+#include "rave/motion/body_filter.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rave::motion {
+
+namespace {
+
+// Below these standard deviations the state counts as determined (before that, the first
+// radars have not yet pinned down every unknown).
+constexpr double kMaxSpeedSigma = 1.0;    // [m/s]
+constexpr double kMaxAngularSigma = 0.1;  // [rad/s]
+// The state before any measurement: nothing known (std 100 m/s, 10 rad/s).
+constexpr double kUnknownSpeedVariance = 1e4, kUnknownAngularVariance = 1e2;
+
+bool is_angular(BodyAxes axes, int k) { return body_axes_indices(axes)[std::size_t(k)] >= 3; }
+
+void require_positive(double value, const char* field) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw std::invalid_argument(std::string("body filter: ") + field +
+                                ": expected a finite number > 0, found " + std::to_string(value));
+  }
+}
+
+}  // namespace
+
+void validate(const BodyFilterOptions& options) {
+  require_positive(options.acceleration_sigma, "acceleration_sigma");
+  require_positive(options.angular_acceleration_sigma, "angular_acceleration_sigma");
+  require_positive(options.max_gap, "max_gap");
+  require_positive(options.rate_span, "rate_span");
+  if (!(options.lateral_sigma >= 0.0) || !std::isfinite(options.lateral_sigma)) {
+    throw std::invalid_argument("body filter: lateral_sigma: expected a finite number >= 0 (0: off), found " +
+                                std::to_string(options.lateral_sigma));
+  }
+  if (!(options.gate >= 0.0)) {
+    throw std::invalid_argument("body filter: gate: expected >= 0 (0: the 99.9 % quantile), found " +
+                                std::to_string(options.gate));
+  }
+}
+
+BodyFilter::BodyFilter(BodyAxes axes, const BodyFilterOptions& options)
+    : axes_(axes), options_(options) {
+  validate(options);
+  gate_ = options.gate > 0.0 ? options.gate : (axes == BodyAxes::planar ? 16.27 : 22.46);
+}
+
+bool BodyFilter::well_determined(const SolutionCovariance& covariance) const {
+  for (int k = 0; k < covariance.rows(); ++k) {
+    const double limit = is_angular(axes_, k) ? kMaxAngularSigma : kMaxSpeedSigma;
+    if (!(covariance(k, k) < limit * limit)) return false;
+  }
+  return true;
+}
+
+SolutionCovariance BodyFilter::process_noise(double dt) const {
+  const int n = unknown_count(axes_);
+  SolutionCovariance q = SolutionCovariance::Zero(n, n);
+  for (int k = 0; k < n; ++k) {
+    const double sigma =
+        is_angular(axes_, k) ? options_.angular_acceleration_sigma : options_.acceleration_sigma;
+    q(k, k) = sigma * sigma * dt;
+  }
+  return q;
+}
+
+// The slope of the filtered state over the last rate_span seconds (zero without that history).
+Solution BodyFilter::recent_rate() const {
+  const int n = unknown_count(axes_);
+  if (steps_.empty()) return Solution::Zero(n);
+  const Step& last = steps_.back();
+  for (std::size_t k = steps_.size() - 1; k-- > 0;) {
+    if (steps_[k + 1].restarted) break;
+    const double dt = last.stamp - steps_[k].stamp;
+    if (dt >= options_.rate_span) return (last.state - steps_[k].state) / dt;
+  }
+  return Solution::Zero(n);
+}
+
+std::optional<BodyPrediction> BodyFilter::predict(double stamp) const {
+  if (!has_update_ || stamp - last_update_ > options_.max_gap) return std::nullopt;
+  const Step& last = steps_.back();
+  BodyPrediction p;
+  p.state = last.state;
+  p.covariance = last.covariance + process_noise(stamp - last.stamp);
+  p.well_determined = well_determined(p.covariance);
+  p.rate = recent_rate();
+  return p;
+}
+
+bool BodyFilter::step(double stamp, const Solution* measurement,
+                      const SolutionCovariance* covariance, uint32_t radars,
+                      uint32_t measurements) {
+  const int n = unknown_count(axes_);
+  Step s;
+  s.stamp = stamp;
+  if (const auto prediction = predict(stamp)) {
+    s.predicted_state = prediction->state;
+    s.predicted_covariance = prediction->covariance;
+  } else {
+    // Lost (or never had) the motion: start again from nothing rather than gate against a
+    // stale state.
+    s.restarted = true;
+    s.predicted_state = Solution::Zero(n);
+    s.predicted_covariance = SolutionCovariance::Zero(n, n);
+    for (int k = 0; k < n; ++k) {
+      s.predicted_covariance(k, k) =
+          is_angular(axes_, k) ? kUnknownAngularVariance : kUnknownSpeedVariance;
+    }
+  }
+  s.state = s.predicted_state;
+  s.covariance = s.predicted_covariance;
+  if (measurement != nullptr) {
+    const SolutionCovariance innovation_covariance = s.covariance + *covariance;
+    const Eigen::LDLT<SolutionCovariance> solver(innovation_covariance);
+    const Solution innovation = *measurement - s.state;
+    const bool gated = well_determined(s.covariance) && !s.restarted;
+    if (!gated || innovation.dot(solver.solve(innovation)) <= gate_) {
+      // H = I: K = P S^-1, and the Joseph form keeps P symmetric positive semi-definite.
+      const SolutionCovariance gain = solver.solve(s.covariance).transpose();
+      const SolutionCovariance i_k = SolutionCovariance::Identity(n, n) - gain;
+      s.state += gain * innovation;
+      s.covariance = i_k * s.covariance * i_k.transpose() + gain * *covariance * gain.transpose();
+      s.accepted = true;
+      s.radars = radars;
+      s.measurements = measurements;
+      last_update_ = stamp;
+      has_update_ = true;
+    }
+  }
+  if (s.accepted) measure_no_slip(s);
+  s.since_update = has_update_ ? stamp - last_update_ : options_.max_gap + 1.0;
+  steps_.push_back(std::move(s));
+  return measurement == nullptr || steps_.back().accepted;
+}
+
+// The scalar update with vy = 0, R = lateral_sigma^2 (vy is unknown 1 on both axes).
+void BodyFilter::measure_no_slip(Step& step) const {
+  if (options_.lateral_sigma <= 0.0) return;
+  const double s = step.covariance(1, 1) + options_.lateral_sigma * options_.lateral_sigma;
+  const Solution gain = step.covariance.col(1) / s;
+  const double innovation = -step.state(1);
+  step.state += gain * innovation;
+  step.covariance -= gain * step.covariance.row(1);
+  step.covariance = 0.5 * (step.covariance + step.covariance.transpose()).eval();
+}
+
+BodyEstimate BodyFilter::to_estimate(const Step& step, const Solution& state,
+                                     const SolutionCovariance& covariance) const {
+  BodyStatus status = step.accepted ? BodyStatus::ok : BodyStatus::predicted;
+  if (step.since_update > options_.max_gap || !well_determined(covariance)) {
+    status = BodyStatus::failed;
+  }
+  BodyEstimate e;
+  if (axes_ == BodyAxes::planar) {
+    e = planar_body_estimate(step.stamp, status, state, covariance);
+  } else {
+    e.stamp = step.stamp;
+    e.status = status;
+    e.planar = false;
+    e.motion.linear = state.head<3>();
+    e.motion.angular = state.tail<3>();
+    e.covariance = covariance;
+  }
+  if (status == BodyStatus::failed) {
+    e.motion = BodyMotion{};
+    e.motion.linear.setConstant(NAN);
+    e.motion.angular.setConstant(NAN);
+  }
+  e.radars = step.radars;
+  e.measurements = step.measurements;
+  return e;
+}
+
+std::vector<BodyEstimate> BodyFilter::finish() const {
+  std::vector<Solution> state(steps_.size());
+  std::vector<SolutionCovariance> covariance(steps_.size());
+  for (std::size_t k = 0; k < steps_.size(); ++k) {
+    state[k] = steps_[k].state;
+    covariance[k] = steps_[k].covariance;
+  }
+  // Rauch-Tung-Striebel with the identity transition: every state also learns from the future.
+  for (std::size_t k = steps_.size(); options_.smooth && k-- > 1;) {
+    const Step& next = steps_[k];
+    if (next.restarted) continue;
+    const SolutionCovariance gain =
+        steps_[k - 1].covariance * next.predicted_covariance.inverse();
+    state[k - 1] = steps_[k - 1].state + gain * (state[k] - next.predicted_state);
+    covariance[k - 1] = steps_[k - 1].covariance +
+                        gain * (covariance[k] - next.predicted_covariance) * gain.transpose();
+  }
+  std::vector<BodyEstimate> out;
+  out.reserve(steps_.size());
+  for (std::size_t k = 0; k < steps_.size(); ++k) {
+    out.push_back(to_estimate(steps_[k], state[k], covariance[k]));
+  }
+  return out;
+}
+
+}  // namespace rave::motion

@@ -1,0 +1,139 @@
+#include "rave/motion/body_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rave/sdk/random.hpp"
+
+namespace rave::motion {
+namespace {
+
+Solution state(double vx, double vy, double wz) {
+  Solution x(3);
+  x << vx, vy, wz;
+  return x;
+}
+
+SolutionCovariance diagonal(double speed_sigma, double yaw_sigma) {
+  SolutionCovariance p = SolutionCovariance::Zero(3, 3);
+  p(0, 0) = p(1, 1) = speed_sigma * speed_sigma;
+  p(2, 2) = yaw_sigma * yaw_sigma;
+  return p;
+}
+
+TEST(BodyFilter, NoPredictionBeforeTheFirstMeasurement) {
+  BodyFilter filter(BodyAxes::planar);
+  EXPECT_FALSE(filter.predict(0.0).has_value());
+  filter.step(0.0, nullptr, nullptr);
+  const auto out = filter.finish();
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].status, BodyStatus::failed);
+}
+
+TEST(BodyFilter, SmootherAveragesTheNoise) {
+  // Measurements of a constant motion with 0.1 m/s and 0.02 rad/s noise, 50 Hz for 4 s.
+  BodyFilter filter(BodyAxes::planar);
+  const SolutionCovariance r = diagonal(0.1, 0.02);
+  sdk::SplitMix64 rng(7);
+  for (int k = 0; k < 200; ++k) {
+    const double ex = rng.normal(), ey = rng.normal(), ew = rng.normal();
+    const Solution z = state(8.0 + 0.1 * ex, 0.1 * ey, 0.1 + 0.02 * ew);
+    EXPECT_TRUE(filter.step(0.02 * k, &z, &r, 2, 3));
+  }
+  double yaw_error = 0.0;
+  const auto out = filter.finish();
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    EXPECT_EQ(out[k].status, BodyStatus::ok);
+    // Away from the ends, where the smoother has measurements on both sides.
+    if (k >= 10 && k + 10 < out.size()) {
+      yaw_error = std::max(yaw_error, std::abs(out[k].motion.angular.z() - 0.1));
+    }
+  }
+  // Raw measurements reach 3 sigma = 0.06 rad/s; the smoothed yaw rate stays within half that.
+  EXPECT_LT(yaw_error, 0.03);
+  EXPECT_EQ(out[10].radars, 2u);
+  EXPECT_EQ(out[10].measurements, 3u);
+}
+
+TEST(BodyFilter, GateRefusesAContradictingMeasurementOnceDetermined) {
+  BodyFilter filter(BodyAxes::planar);
+  const SolutionCovariance r = diagonal(0.05, 0.01);
+  const Solution good = state(8.0, 0.0, 0.1);
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(filter.step(0.02 * k, &good, &r));
+  const Solution wrong = state(3.0, 1.0, 0.1);  // a side radar full of movers
+  EXPECT_FALSE(filter.step(0.4, &wrong, &r));
+  const auto prediction = filter.predict(0.42);
+  ASSERT_TRUE(prediction.has_value());
+  EXPECT_NEAR(prediction->state(0), 8.0, 1e-6);
+  EXPECT_EQ(filter.finish().back().status, BodyStatus::predicted);
+}
+
+TEST(BodyFilter, RestartsAfterAGap) {
+  BodyFilterOptions options;
+  options.max_gap = 0.5;
+  BodyFilter filter(BodyAxes::planar, options);
+  const SolutionCovariance r = diagonal(0.05, 0.01);
+  const Solution first = state(8.0, 0.0, 0.1), later = state(2.0, 0.0, -0.2);
+  for (int k = 0; k < 10; ++k) filter.step(0.02 * k, &first, &r);
+  EXPECT_FALSE(filter.predict(1.5).has_value());
+  EXPECT_TRUE(filter.step(1.5, &later, &r));  // not gated against the stale state
+  const auto out = filter.finish();
+  EXPECT_NEAR(out.back().motion.linear.x(), 2.0, 0.01);
+  EXPECT_NEAR(out[5].motion.linear.x(), 8.0, 0.01);  // not smoothed across the restart
+}
+
+TEST(BodyFilter, RateIsTheSlopeOfTheState) {
+  BodyFilter filter(BodyAxes::planar);
+  const SolutionCovariance r = diagonal(0.001, 0.0001);
+  for (int k = 0; k <= 30; ++k) {
+    const double t = 0.02 * k;
+    const Solution z = state(5.0 + 2.0 * t, 0.0, 0.1 - 0.5 * t);  // 2 m/s^2, -0.5 rad/s^2
+    filter.step(t, &z, &r);
+  }
+  const auto prediction = filter.predict(0.62);
+  ASSERT_TRUE(prediction.has_value());
+  EXPECT_NEAR(prediction->rate(0), 2.0, 0.1);
+  EXPECT_NEAR(prediction->rate(2), -0.5, 0.05);
+}
+
+TEST(BodyFilter, NoSlipPullsTheLateralVelocityToZero) {
+  BodyFilterOptions options;
+  options.lateral_sigma = 0.01;
+  BodyFilter with(BodyAxes::planar, options), without(BodyAxes::planar);
+  const SolutionCovariance r = diagonal(0.1, 0.01);
+  const Solution z = state(8.0, 0.2, 0.1);  // 0.2 m/s of apparent slip
+  for (int k = 0; k < 20; ++k) {
+    with.step(0.02 * k, &z, &r);
+    without.step(0.02 * k, &z, &r);
+  }
+  EXPECT_NEAR(without.finish().back().motion.linear.y(), 0.2, 1e-3);
+  // R = 0.1^2 against 0.01^2 per step: the no-slip measurement dominates.
+  EXPECT_LT(std::abs(with.finish().back().motion.linear.y()), 0.01);
+  EXPECT_NEAR(with.finish().back().motion.linear.x(), 8.0, 1e-3);
+}
+
+TEST(BodyFilter, FullAxesReportTheSixVector) {
+  BodyFilter filter(BodyAxes::full);
+  Solution z(6);
+  z << 5, 0.1, 0.2, 0.01, -0.02, 0.3;
+  const SolutionCovariance r = 1e-4 * SolutionCovariance::Identity(6, 6);
+  for (int k = 0; k < 5; ++k) filter.step(0.02 * k, &z, &r);
+  const BodyEstimate e = filter.finish().back();
+  EXPECT_FALSE(e.planar);
+  EXPECT_NEAR(e.motion.linear.z(), 0.2, 1e-3);
+  EXPECT_NEAR(e.motion.angular.y(), -0.02, 1e-3);
+  EXPECT_TRUE(e.covariance.allFinite());
+}
+
+TEST(BodyFilter, RefusesBadOptions) {
+  BodyFilterOptions options;
+  options.acceleration_sigma = 0.0;
+  EXPECT_THROW(BodyFilter(BodyAxes::planar, options), std::invalid_argument);
+  options = {};
+  options.gate = -1.0;
+  EXPECT_THROW(BodyFilter(BodyAxes::planar, options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rave::motion
