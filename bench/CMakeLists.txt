@@ -2,7 +2,7 @@
 # per pipeline x scenario x detections per scan, and the thread throughput); see
 # docs/benchmarking.md for the command and the committed results (bench/results/<machine>.json).
 add_executable(rave_bench bench_main.cpp bench_data.cpp plugin_bench.cpp pipeline_bench.cpp
-                          throughput_bench.cpp)
+                          throughput_bench.cpp rig_bench.cpp)
 target_link_libraries(rave_bench PRIVATE rave::core benchmark::benchmark)
 target_compile_features(rave_bench PRIVATE cxx_std_20)
 target_compile_definitions(rave_bench PRIVATE RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,6 +13,7 @@ namespace rave::bench {
 void register_plugin_benchmarks();
 void register_pipeline_benchmarks();
 void register_throughput_benchmarks();
+void register_rig_benchmarks();
 #ifdef RAVE_BENCH_IO
 void register_io_benchmarks();
 #endif
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
     rave::bench::register_plugin_benchmarks();
     rave::bench::register_pipeline_benchmarks();
     rave::bench::register_throughput_benchmarks();
+    rave::bench::register_rig_benchmarks();
 #ifdef RAVE_BENCH_IO
     rave::bench::register_io_benchmarks();
 #endif

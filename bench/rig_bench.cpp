@@ -1,0 +1,119 @@
+// One fused output step of the multi-radar estimator (rave/motion/detection_fusion.hpp) on the
+// recorded rigs: the scans within +-40 ms of a step, every radar's gated detections as one
+// linear model, the config's rejector and solver (configs/default.toml: ransac + ls) through the
+// plugin ABI, the motion model's update. The scans are read and gated before the timed loop
+// (gating is per scan, not per step); each iteration is the next output step of the recording,
+// in order, the motion model starting afresh when the recording wraps around. Counters: p50_us
+// and p95_us of the step (steady clock around DetectionFusion::step), rows per step, solved
+// share. Registered only when ../shared/data holds the rigs.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench_data.hpp"
+#include "rave/experiment/run_sequence.hpp"
+#include "rave/motion/detection_fusion.hpp"
+#include "rave/motion/rig_estimator.hpp"
+
+namespace rave::bench {
+
+namespace {
+
+struct RigSteps {
+  motion::Rig rig;
+  motion::BodyAxes axes = motion::BodyAxes::planar;
+  std::vector<motion::RigScan> scans;
+  std::vector<double> stamps;                                // the output steps
+  std::vector<std::vector<const motion::RigScan*>> windows;  // each step's scans
+};
+
+std::unique_ptr<RigSteps> load_steps(const std::filesystem::path& rig_file, const Config& config,
+                                     double window) {
+  auto steps = std::make_unique<RigSteps>();
+  steps->rig = motion::load_rig(rig_file);
+  const motion::RigScans raw = motion::read_rig_scans(steps->rig);
+  steps->axes = motion::rig_axes(steps->rig, raw.scans);
+  steps->scans = motion::gate_rig_scans(config.pipeline, raw.scans);
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < steps->scans.size(); ++k) {
+    const double stamp = steps->scans[k].scan.stamp;
+    if (k > 0 && stamp == steps->scans[k - 1].scan.stamp) continue;
+    while (steps->scans[first].scan.stamp < stamp - window) ++first;
+    auto& in_window = steps->windows.emplace_back();
+    for (std::size_t j = first;
+         j < steps->scans.size() && steps->scans[j].scan.stamp <= stamp + window; ++j) {
+      in_window.push_back(&steps->scans[j]);
+    }
+    steps->stamps.push_back(stamp);
+  }
+  return steps;
+}
+
+void fused_step_benchmark(benchmark::State& state, const RigSteps* steps, const Config* config) {
+  std::optional<motion::DetectionFusion> made;
+  try {
+    made.emplace(*config, registry(), steps->rig, steps->axes);
+  } catch (const PluginError& e) {
+    // configs/default.toml's plugins before they serve linear models (ABI 1.1).
+    state.SkipWithError(e.what());
+    for (auto _ : state) {
+    }
+    return;
+  }
+  motion::DetectionFusion& fusion = *made;
+  std::vector<double> times;
+  double rows = 0.0, solved = 0.0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k == steps->stamps.size()) {
+      k = 0;
+      fusion.reset();
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const motion::FusedStep& step = fusion.step(steps->stamps[k], steps->windows[k], k);
+    times.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+            .count());
+    benchmark::DoNotOptimize(step.solution.data());
+    rows += step.rows;
+    solved += step.solved ? 1.0 : 0.0;
+    ++k;
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["p50_us"] = quantile(times, 0.5);
+  state.counters["p95_us"] = quantile(times, 0.95);
+  state.counters["rows"] = rows / n;
+  state.counters["solved"] = solved / n;
+  state.counters["radars"] = static_cast<double>(steps->rig.radars.size());
+}
+
+}  // namespace
+
+void register_rig_benchmarks() {
+  // RAVE_BENCH_RIG_CONFIG names another config (e.g. other plugins serving linear models).
+  const char* chosen = std::getenv("RAVE_BENCH_RIG_CONFIG");
+  static const Config config =
+      load_config(chosen != nullptr ? std::filesystem::path(chosen)
+                                    : std::filesystem::path(RAVE_SOURCE_DIR) /
+                                          "configs/default.toml");
+  static std::vector<std::unique_ptr<RigSteps>> rigs;
+  const std::filesystem::path data = std::filesystem::path(RAVE_SOURCE_DIR) / "../shared/data";
+  for (const char* name : {"radarscenes_108", "nuscenes_0061", "nuscenes_0103"}) {
+    const std::filesystem::path rig_file = data / name / "radars.toml";
+    if (!std::filesystem::exists(rig_file)) continue;
+    rigs.push_back(load_steps(rig_file, config, motion::DetectionFusionOptions{}.window));
+    const std::string bench_name = "rig_step/" + config.pipeline.rejector.id + "_" +
+                                   config.pipeline.solver.id + "/" + name;
+    benchmark::RegisterBenchmark(bench_name.c_str(), fused_step_benchmark, rigs.back().get(),
+                                 &config)
+        ->Unit(benchmark::kMicrosecond);
+  }
+}
+
+}  // namespace rave::bench
