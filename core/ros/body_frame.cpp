@@ -7,7 +7,7 @@
 namespace rave::ros_node {
 
 BodyVelocity to_body_frame(const Eigen::Vector3d& radar_velocity,
-                           const Eigen::Matrix3d& radar_covariance, const motion::RadarMount& mount,
+                           const Eigen::Matrix3d& radar_covariance, const rave::RadarMount& mount,
                            const AngularRate& angular) {
   return {motion::body_velocity_from_radar(mount, radar_velocity, angular.rate),
           motion::body_velocity_covariance(mount, radar_covariance, angular.covariance)};

@@ -1,7 +1,7 @@
 // core/ros/body_frame.hpp - the radar's velocity moved into the robot's body frame.
 //
 // The radar is mounted at l (its origin in the body frame, the lever arm) with the rotation R
-// taking radar-frame vectors to body-frame vectors: a motion::RadarMount (translation l,
+// taking radar-frame vectors to body-frame vectors: a rave::RadarMount (translation l,
 // rotation R). A rigid body moving with v_b and turning with w_b (both in the body frame) moves
 // the radar's origin with R v_r = v_b + w_b x l, so
 //
@@ -18,7 +18,7 @@
 #include <deque>
 #include <optional>
 
-#include "rave/motion/rig.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::ros_node {
 
@@ -35,7 +35,7 @@ struct BodyVelocity {
 };
 
 BodyVelocity to_body_frame(const Eigen::Vector3d& radar_velocity,
-                           const Eigen::Matrix3d& radar_covariance, const motion::RadarMount& mount,
+                           const Eigen::Matrix3d& radar_covariance, const rave::RadarMount& mount,
                            const AngularRate& angular);
 
 // The latest IMU samples, and the one nearest a scan's stamp.

@@ -67,11 +67,11 @@ std::vector<double> read_vector(const ros::NodeHandle& node, const std::string& 
 
 // The radar's mount in the body frame. Its roll, pitch and yaw (R = Rz(yaw) Ry(pitch) Rx(roll),
 // rig.hpp) are those of the quaternion's R, so that RadarMount::planar() tells the truth.
-motion::RadarMount read_mount(const ros::NodeHandle& node) {
+rave::RadarMount read_mount(const ros::NodeHandle& node) {
   const std::vector<double> t = read_vector(node, "radar_translation", {0, 0, 0});
   const std::vector<double> q = read_vector(node, "radar_rotation", {0, 0, 0, 1});
   const Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
-  motion::RadarMount m;
+  rave::RadarMount m;
   m.name = "radar";
   m.translation = Eigen::Vector3d(t[0], t[1], t[2]);
   if (!m.translation.allFinite() || !(rotation.norm() > 1e-9)) {

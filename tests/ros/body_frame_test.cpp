@@ -12,7 +12,7 @@ namespace {
 // A body turning at w about z with the radar 1 m ahead: the radar moves sideways w x l faster
 // than the body. Rigid motion, all in the body frame: R v_r = v_b + w x l.
 TEST(BodyFrame, RemovesTheLeverArmTermOfARigidRotation) {
-  motion::RadarMount e;
+  rave::RadarMount e;
   e.translation = Eigen::Vector3d(1.0, 0.0, 0.0);
   e.rotation =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // radar x = body y
