@@ -145,10 +145,6 @@ ex::ExperimentSource source_of(const Options& o, const Args& args) {
   return source;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace
 
 int run_experiment(int argc, char** argv) {

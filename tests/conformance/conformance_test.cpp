@@ -126,6 +126,7 @@ TEST(Conformance, NanSolverFailsEveryCheckThatLooksAtAnOkAnswer) {
   EXPECT_EQ(failed_names(results),
             (std::set<std::string>{"broken_nan: too-few-detections", "broken_nan: empty-scan",
                                    "broken_nan: degenerate-geometry", "broken_nan: finite-output",
+                                   "broken_nan: row-scale",
                                    "broken_nan: accuracy"}));
   const CheckResult* output = find(results, "broken_nan: finite-output");
   ASSERT_NE(output, nullptr);
@@ -166,10 +167,13 @@ TEST(Conformance, LibraryChecksStopTheRunWhereTheyFail) {
 
 TEST(Conformance, MiscountedInliersFailTheOutputCheckWithBothCounts) {
   const auto results = rave::conformance::check_plugin(kMiscounting, {});
-  // Every ok answer has a mask of n ones and stats.inliers = n - 1; the refusals are fine.
+  // Every ok answer has a mask of n ones and stats.inliers = n - 1; the refusals are fine. The
+  // 1.1 checks that read an ok answer (row scales; hypothesis 0's count against its mask) fail
+  // too.
   EXPECT_EQ(failed_names(results),
             (std::set<std::string>{"miscounting: finite-output", "miscounting: nan-detections",
-                                   "miscounting: degenerate-geometry", "miscounting: accuracy"}));
+                                   "miscounting: degenerate-geometry", "miscounting: accuracy",
+                                   "miscounting: hypotheses", "miscounting: row-scale"}));
   const CheckResult* output = find(results, "miscounting: finite-output");
   ASSERT_NE(output, nullptr);
   EXPECT_THAT(output->detail, HasSubstr("reported 199 inliers but its mask holds 200"));

@@ -49,8 +49,8 @@ ctest="$(dirname "$cmake")/ctest"
   { cat "$work/ctest.txt"; fail "the template's tests"; }
 grep -q "LmedsConformance.lmeds_accuracy .*Passed" "$work/ctest.txt" ||
   { cat "$work/ctest.txt"; fail "the adapter did not run lmeds' accuracy check"; }
-grep -q "100% tests passed, 0 tests failed out of 17" "$work/ctest.txt" ||
-  { cat "$work/ctest.txt"; fail "expected 17 conformance tests (4 library + 13 plugin checks)"; }
+grep -q "100% tests passed, 0 tests failed out of 20" "$work/ctest.txt" ||
+  { cat "$work/ctest.txt"; fail "expected 20 conformance tests (4 library + 16 plugin checks: 13 of ABI 1.0, linear-model, hypotheses, row-scale)"; }
 
 step "RAVE_PLUGIN_PATH=... rave plugins lists it"
 RAVE_PLUGIN_PATH="$work/template-build/plugins" "$rave" plugins > "$work/plugins.txt"

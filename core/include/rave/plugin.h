@@ -386,7 +386,10 @@ typedef struct rave_library {
   rave_version abi_version; /* first, and never moves: RAVE_ABI_VERSION_* at build time */
   uint32_t struct_size;
   uint32_t plugin_count;
-  const rave_plugin_descriptor* plugins; /* static, plugin_count descriptors */
+  /* static, plugin_count descriptors, at a stride of plugins[0].struct_size (this library's
+   * sizeof(rave_plugin_descriptor)): a host of a later minor steps by it, not by its own sizeof,
+   * to read a 1.0 library's shorter descriptors. */
+  const rave_plugin_descriptor* plugins;
 } rave_library;
 
 /* The type of the exported entry. Returns a static table, never NULL; thread-safe. */

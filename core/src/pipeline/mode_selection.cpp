@@ -20,7 +20,7 @@ namespace {
 
 // The index of the mode with the largest consensus log-likelihood among those with enough
 // inliers (all of them when none has), -1 when there are none.
-int best_consensus(std::span<const Mode> modes, uint32_t min_inliers) {
+int best_consensus(const std::vector<Mode>& modes, uint32_t min_inliers) {
   int best = -1;
   for (int pass = 0; pass < 2 && best < 0; ++pass) {
     for (std::size_t m = 0; m < modes.size(); ++m) {
@@ -106,7 +106,7 @@ void ModeSelector::remember_acceleration(const Mode& mode, double dt) {
   last_mode_ = mode;
 }
 
-ModeChoice ModeSelector::initialise(double stamp, std::span<const Mode> modes,
+ModeChoice ModeSelector::initialise(double stamp, const std::vector<Mode>& modes,
                                     ModeDecision decision) {
   const int best = best_consensus(modes, options_.min_inliers);
   const Mode& mode = modes[static_cast<std::size_t>(best)];
@@ -130,7 +130,7 @@ ModeChoice ModeSelector::initialise(double stamp, std::span<const Mode> modes,
 
 // Counts this refused scan's best consensus as a challenger when it agrees with the previous
 // refused scan's; true when `relock_scans` of them in a row agree.
-bool ModeSelector::challenge(double stamp, std::span<const Mode> modes) {
+bool ModeSelector::challenge(double stamp, const std::vector<Mode>& modes) {
   const int best = best_consensus(modes, options_.min_inliers);
   if (best < 0 || modes[static_cast<std::size_t>(best)].inliers < options_.min_inliers) {
     challengers_ = 0;
@@ -148,7 +148,7 @@ bool ModeSelector::challenge(double stamp, std::span<const Mode> modes) {
   return challengers_ >= options_.relock_scans;
 }
 
-ModeChoice ModeSelector::refuse(double stamp, std::span<const Mode> modes, ModeDecision decision,
+ModeChoice ModeSelector::refuse(double stamp, const std::vector<Mode>& modes, ModeDecision decision,
                                 std::string reason) {
   if (challenge(stamp, modes)) return initialise(stamp, modes, ModeDecision::relocked);
   ++(decision == ModeDecision::refused_few_inliers ? stats_.refused_few_inliers
@@ -162,7 +162,7 @@ ModeChoice ModeSelector::refuse(double stamp, std::span<const Mode> modes, ModeD
   return choice;
 }
 
-ModeChoice ModeSelector::update(double stamp, std::span<const Mode> modes) {
+ModeChoice ModeSelector::update(double stamp, const std::vector<Mode>& modes) {
   if (initialised_ && !(stamp > stamp_)) {
     throw std::invalid_argument("ModeSelector::update: stamp " + std::to_string(stamp) +
                                 " is not after the previous " + std::to_string(stamp_));

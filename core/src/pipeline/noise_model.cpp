@@ -63,7 +63,7 @@ NoiseEstimator::NoiseEstimator(const NoiseOptions& start) : start_(start), curre
                       std::pow(start.sigma_elevation_deg * kDegree, 2)};
 }
 
-void NoiseEstimator::update(const Scan& scan, std::span<const uint8_t> inlier,
+void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
                             const Eigen::Vector3d& v, const std::vector<double>& scale,
                             int dims) {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();

@@ -153,7 +153,7 @@ void Pipeline::compute_noise_scales(const std::optional<Eigen::Vector3d>& prior)
 // [noise] estimate = true: an accepted scan's inliers at its own estimate teach the noise model.
 void Pipeline::learn_noise(int dims, const ScanEstimate& out) {
   if (!noise_estimator_ || out.status != EstimateStatus::ok) return;
-  noise_estimator_->update(gated_, std::span<const uint8_t>(chosen_mask_.data(), out.gated),
+  noise_estimator_->update(gated_, BorrowedArray<uint8_t>(chosen_mask_.data(), out.gated),
                            solution_.velocity, row_scale_, dims);
 }
 
@@ -177,12 +177,12 @@ void Pipeline::report_standstill(const Scan& scan, int dims, ScanEstimate& out) 
   for (uint32_t i = 0; i < out.gated; ++i) out.inlier_mask[gated_index_[i]] = 1;
   if (options_.selection.enabled) {
     // The standstill is the scan's one mode: the motion model sees it like any other.
-    Mode still;
-    still.velocity.setZero();
-    still.covariance = s2 * Eigen::Matrix3d::Identity();
-    still.inliers = out.gated;
+    modes_.assign(1, Mode{});
+    modes_[0].velocity.setZero();
+    modes_[0].covariance = s2 * Eigen::Matrix3d::Identity();
+    modes_[0].inliers = out.gated;
     try {
-      choice_ = selector_->update(scan.stamp, std::span<const Mode>(&still, 1));
+      choice_ = selector_->update(scan.stamp, modes_);
     } catch (const std::invalid_argument& e) {
       throw ScanFailure{e.what()};
     }

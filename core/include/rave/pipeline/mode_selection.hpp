@@ -31,7 +31,6 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -98,7 +97,7 @@ class ModeSelector {
 
   // The scan at `stamp` (strictly after the previous one, else std::invalid_argument) with its
   // candidate modes, in any order.
-  ModeChoice update(double stamp, std::span<const Mode> modes);
+  ModeChoice update(double stamp, const std::vector<Mode>& modes);
 
   ModeSelectionStats statistics() const { return stats_; }
   // The velocity the next scan is predicted at (constant velocity: the state), none before the
@@ -111,9 +110,9 @@ class ModeSelector {
   double process_acceleration() const;
 
  private:
-  ModeChoice initialise(double stamp, std::span<const Mode> modes, ModeDecision decision);
-  bool challenge(double stamp, std::span<const Mode> modes);
-  ModeChoice refuse(double stamp, std::span<const Mode> modes, ModeDecision decision,
+  ModeChoice initialise(double stamp, const std::vector<Mode>& modes, ModeDecision decision);
+  bool challenge(double stamp, const std::vector<Mode>& modes);
+  ModeChoice refuse(double stamp, const std::vector<Mode>& modes, ModeDecision decision,
                     std::string reason);
   void remember_acceleration(const Mode& mode, double dt);
   double chi2(const Eigen::Vector3d& innovation, const Eigen::Matrix3d& covariance) const;

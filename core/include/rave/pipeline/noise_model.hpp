@@ -12,12 +12,12 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <optional>
-#include <span>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "rave/config.hpp"
+#include "rave/plugins/client.hpp"
 #include "rave/scan.hpp"
 
 namespace rave {
@@ -46,7 +46,7 @@ class NoiseEstimator {
   const NoiseOptions& current() const { return current_; }
   // One scan: `scan` its detections, `inlier` the chosen mode's flags, `v` its velocity and
   // `scale` the scales it was fitted with.
-  void update(const Scan& scan, std::span<const uint8_t> inlier, const Eigen::Vector3d& v,
+  void update(const Scan& scan, BorrowedArray<uint8_t> inlier, const Eigen::Vector3d& v,
               const std::vector<double>& scale, int dims);
 
  private:
