@@ -98,18 +98,17 @@ void fused_step_benchmark(benchmark::State& state, const RigSteps* steps, const 
 void register_rig_benchmarks() {
   // RAVE_BENCH_RIG_CONFIG names another config (e.g. other plugins serving linear models).
   const char* chosen = std::getenv("RAVE_BENCH_RIG_CONFIG");
-  static const Config config =
-      load_config(chosen != nullptr ? std::filesystem::path(chosen)
-                                    : std::filesystem::path(RAVE_SOURCE_DIR) /
-                                          "configs/default.toml");
+  static const Config config = load_config(
+      chosen != nullptr ? std::filesystem::path(chosen)
+                        : std::filesystem::path(RAVE_SOURCE_DIR) / "configs/default.toml");
   static std::vector<std::unique_ptr<RigSteps>> rigs;
   const std::filesystem::path data = std::filesystem::path(RAVE_SOURCE_DIR) / "../shared/data";
   for (const char* name : {"radarscenes_108", "nuscenes_0061", "nuscenes_0103"}) {
     const std::filesystem::path rig_file = data / name / "radars.toml";
     if (!std::filesystem::exists(rig_file)) continue;
     rigs.push_back(load_steps(rig_file, config, motion::DetectionFusionOptions{}.window));
-    const std::string bench_name = "rig_step/" + config.pipeline.rejector.id + "_" +
-                                   config.pipeline.solver.id + "/" + name;
+    const std::string bench_name =
+        "rig_step/" + config.pipeline.rejector.id + "_" + config.pipeline.solver.id + "/" + name;
     benchmark::RegisterBenchmark(bench_name.c_str(), fused_step_benchmark, rigs.back().get(),
                                  &config)
         ->Unit(benchmark::kMicrosecond);

@@ -20,7 +20,7 @@ struct NodeOptions {
       false;  // ~drop_invalid_points: NaN points dropped, as the bag reader does
   double diagnostics_period = 1.0;  // ~diagnostics_period [s]
   std::string body_frame_id;        // ~body_frame_id: non-empty publishes `body_twist`
-  rave::RadarMount mount;         // ~radar_translation [x,y,z], ~radar_rotation [qx,qy,qz,qw]
+  rave::RadarMount mount;           // ~radar_translation [x,y,z], ~radar_rotation [qx,qy,qz,qw]
   bool use_imu = false;             // ~use_imu: angular rate from the `imu` topic
   double imu_max_age = 0.05;  // ~imu_max_age [s]: the IMU sample must be this close to the scan
 };

@@ -116,7 +116,8 @@ class CeresSolver final : public rave::sdk::Solver {
             std::make_unique<ceres::ScaledLoss>(base.get(), w[i], ceres::DO_NOT_TAKE_OWNERSHIP));
         loss = scaled.back().get();
       }
-      const rave::sdk::Solution row = model ? p.row(i) : rave::sdk::Solution(p.direction(i).head(dims));
+      const rave::sdk::Solution row =
+          model ? p.row(i) : rave::sdk::Solution(p.direction(i).head(dims));
       problem.AddResidualBlock(new DopplerResidual(row, p.doppler[i]), loss, v);
     }
 

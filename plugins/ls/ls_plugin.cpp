@@ -52,8 +52,8 @@ class LeastSquaresSolver final : public rave::sdk::Solver {
   void solve(const rave::sdk::SolverCall& call, rave::sdk::SolverResult& result) override {
     const rave::sdk::DopplerProblem& p = call.problem;
     const bool scaled = !call.row_scale.empty();
-    const std::vector<double> w = scaled ? inverse_square_scales(call)
-                                         : rave::sdk::detection_weights(call, options_.weights);
+    const std::vector<double> w =
+        scaled ? inverse_square_scales(call) : rave::sdk::detection_weights(call, options_.weights);
     double weighted_square_sum = 0.0;
     if (call.has_model()) {
       const rave::sdk::ModelNormalEquations ne = rave::sdk::weighted_normal_equations(p, w);

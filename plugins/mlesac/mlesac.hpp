@@ -115,7 +115,7 @@ class Mlesac final : public sdk::OutlierRejector {
   void reject_on_model(const sdk::RejectorCall& call, sdk::RejectorResult& result) const;
 
   MlesacOptions options_;
-  sdk::DopplerProblem scaled_;  // the call's problem in units of its row scales (scratch)
+  sdk::DopplerProblem scaled_;     // the call's problem in units of its row scales (scratch)
   sdk::SamplingOptions sampling_;  // options_.sampling(), made once
 };
 

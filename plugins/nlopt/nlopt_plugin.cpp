@@ -114,7 +114,8 @@ class NloptSolver final : public rave::sdk::Solver {
         throw rave::sdk::Error(RAVE_STATUS_NOT_CONVERGED, "nlopt: the solution is NaN or infinite");
       }
       result.final_cost = rave::sdk::robust_cost(p, w, options_.loss, result.solution);
-      result.solution_covariance = rave::sdk::robust_covariance(p, w, options_.loss, result.solution);
+      result.solution_covariance =
+          rave::sdk::robust_covariance(p, w, options_.loss, result.solution);
       result.iterations = evaluations_;
       result.termination = termination_of(code);
       return;

@@ -23,14 +23,15 @@ Ransac::Ransac(const RansacOptions& options) : options_(options) { validate(opti
 namespace {
 
 template <class Scorer>
-void run(const RansacOptions& options, const sdk::DopplerEstimator& estimator,
-         const Scorer& scorer, const sdk::ModeLikelihood& likelihood,
-         const sdk::RejectorCall& call, sdk::RejectorResult& result) {
+void run(const RansacOptions& options, const sdk::DopplerEstimator& estimator, const Scorer& scorer,
+         const sdk::ModeLikelihood& likelihood, const sdk::RejectorCall& call,
+         sdk::RejectorResult& result) {
   sdk::SamplingOptions sampling = options.sampling;
   sampling.modes.count = std::max(call.hypothesis_capacity, 1u);
   const auto run = sdk::run_sampling(estimator, scorer, sampling, call.seed, call.prior);
   sdk::write_rejector_result("ransac", scorer, run, result);
-  if (call.hypothesis_capacity > 0) sdk::write_rejector_modes(estimator, scorer, run, likelihood, result);
+  if (call.hypothesis_capacity > 0)
+    sdk::write_rejector_modes(estimator, scorer, run, likelihood, result);
 }
 
 template <class Scorer>
@@ -42,8 +43,8 @@ void run_with_threshold(const RansacOptions& options, const sdk::DopplerEstimato
 
 // A linear model's problem (ABI 1.1): the same loop over its rows, in absolute units.
 template <class Scorer>
-void run_on_model(const RansacOptions& options, const Scorer& scorer,
-                  const sdk::RejectorCall& call, sdk::RejectorResult& result) {
+void run_on_model(const RansacOptions& options, const Scorer& scorer, const sdk::RejectorCall& call,
+                  sdk::RejectorResult& result) {
   const sdk::ModelEstimator estimator(call.problem, options.min_sample_determinant);
   const auto run =
       sdk::run_sampling(estimator, scorer, options.sampling, call.seed, call.prior_solution);

@@ -12,11 +12,12 @@
 // the mask marks the inliers (|e| < inlier_threshold) of that refit.
 // ABI 1.1: with per-detection scales s_i from the host (row_scale),
 // every residual is scored in units of s_i (inlier: |e_i| < threshold_sigma s_i; refits weighted
-// by 1 / s_i^2; threshold_sigma = 0 ignores the scales); inlier_threshold is then unused. Asked for several hypotheses, it returns the
-// distinct modes of sdk::ModeOptions, each with its covariance and consensus log-likelihood
-// (sdk::ModeLikelihood: the unit is s_i, or inlier_threshold / 3 without scales).
-// stats.score: the inlier count of the best hypothesis for score = "count", its MSAC cost
-// sum_i min(e_i^2, t^2) [m^2/s^2] for score = "msac". stats.iterations: minimal samples drawn.
+// by 1 / s_i^2; threshold_sigma = 0 ignores the scales); inlier_threshold is then unused. Asked for
+// several hypotheses, it returns the distinct modes of sdk::ModeOptions, each with its covariance
+// and consensus log-likelihood (sdk::ModeLikelihood: the unit is s_i, or inlier_threshold / 3
+// without scales). stats.score: the inlier count of the best hypothesis for score = "count", its
+// MSAC cost sum_i min(e_i^2, t^2) [m^2/s^2] for score = "msac". stats.iterations: minimal samples
+// drawn.
 #pragma once
 
 #include "rave/sdk/plugin.hpp"

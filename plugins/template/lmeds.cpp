@@ -15,12 +15,11 @@ void Lmeds::reject(const rave::sdk::RejectorCall& call, rave::sdk::RejectorResul
   // n values). The same loop and score serve both; write_rejector_result puts the estimate in
   // the velocity or the model's solution. The prior rescue of sdk::PriorOptions stays off (its
   // default): plain LMedS, so the prior is not passed.
-  rave::sdk::with_estimator(call, options_.min_sample_determinant,
-                            [&](const auto& estimator, const auto& /*prior*/) {
-                              const auto run = rave::sdk::run_sampling(
-                                  estimator, score, options_.sampling, call.seed);
-                              rave::sdk::write_rejector_result("lmeds", score, run, result);
-                            });
+  rave::sdk::with_estimator(
+      call, options_.min_sample_determinant, [&](const auto& estimator, const auto& /*prior*/) {
+        const auto run = rave::sdk::run_sampling(estimator, score, options_.sampling, call.seed);
+        rave::sdk::write_rejector_result("lmeds", score, run, result);
+      });
 }
 
 }  // namespace rave_template

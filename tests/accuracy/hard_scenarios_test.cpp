@@ -101,7 +101,7 @@ struct Shortfall {
   double max_nees_factor;        // target 1.5 x dof
 };
 constexpr Shortfall kShortfalls[] = {
-    {"hard_vehicle_3d", 0.005, kMinCoverage, 1.5},   // 2 of 600 scans catastrophic (0.33 %)
+    {"hard_vehicle_3d", 0.005, kMinCoverage, 1.5},  // 2 of 600 scans catastrophic (0.33 %)
     {"hard_automotive_2d", kMaxCatastrophicRate, 0.98, 2.3},  // coverage 98.6 %, NEES 2.15 x 2
 };
 
@@ -174,9 +174,10 @@ TEST_P(RecordedData, DISABLED_NoRegressionAgainstTheDefaultBeforeIssue10) {
   const EvalSummary before = recorded("default.toml", sequence);
   const EvalSummary after = recorded("tracking.toml", sequence);
   std::printf("%s: vx %.4f -> %.4f, vy %.4f -> %.4f, coverage %.3f -> %.3f\n", GetParam().c_str(),
-              before.errors.rmse.x(), after.errors.rmse.x(), before.errors.rmse.y(), after.errors.rmse.y(), before.coverage,
-              after.coverage);
-  for (int k = 0; k < 2; ++k) EXPECT_LE(after.errors.rmse(k), 1.03 * before.errors.rmse(k) + 0.001) << k;
+              before.errors.rmse.x(), after.errors.rmse.x(), before.errors.rmse.y(),
+              after.errors.rmse.y(), before.coverage, after.coverage);
+  for (int k = 0; k < 2; ++k)
+    EXPECT_LE(after.errors.rmse(k), 1.03 * before.errors.rmse(k) + 0.001) << k;
   EXPECT_GE(after.coverage, before.coverage - 0.005);
   if (GetParam() == "radarscenes_108/radar4") {
     EXPECT_LE(after.errors.rmse.x(), 0.06);
@@ -184,18 +185,19 @@ TEST_P(RecordedData, DISABLED_NoRegressionAgainstTheDefaultBeforeIssue10) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Issue10, RecordedData,
-    testing::Values("radarscenes_108/radar1", "radarscenes_108/radar2", "radarscenes_108/radar3",
-                    "radarscenes_108/radar4", "nuscenes_0061/front", "nuscenes_0061/left",
-                    "nuscenes_0061/right", "nuscenes_0061/rear_left", "nuscenes_0061/rear_right",
-                    "nuscenes_0103/front", "nuscenes_0103/left", "nuscenes_0103/right",
-                    "nuscenes_0103/rear_left", "nuscenes_0103/rear_right"),
-    [](const testing::TestParamInfo<std::string>& info) {
-      std::string name = info.param;
-      for (char& c : name) c = c == '/' ? '_' : c;
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Issue10, RecordedData,
+                         testing::Values("radarscenes_108/radar1", "radarscenes_108/radar2",
+                                         "radarscenes_108/radar3", "radarscenes_108/radar4",
+                                         "nuscenes_0061/front", "nuscenes_0061/left",
+                                         "nuscenes_0061/right", "nuscenes_0061/rear_left",
+                                         "nuscenes_0061/rear_right", "nuscenes_0103/front",
+                                         "nuscenes_0103/left", "nuscenes_0103/right",
+                                         "nuscenes_0103/rear_left", "nuscenes_0103/rear_right"),
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           for (char& c : name) c = c == '/' ? '_' : c;
+                           return name;
+                         });
 
 INSTANTIATE_TEST_SUITE_P(Issue10, HardScenario,
                          testing::Values("hard_handheld_3d", "hard_vehicle_3d", "hard_crowd_3d",

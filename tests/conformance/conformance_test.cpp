@@ -126,8 +126,7 @@ TEST(Conformance, NanSolverFailsEveryCheckThatLooksAtAnOkAnswer) {
   EXPECT_EQ(failed_names(results),
             (std::set<std::string>{"broken_nan: too-few-detections", "broken_nan: empty-scan",
                                    "broken_nan: degenerate-geometry", "broken_nan: finite-output",
-                                   "broken_nan: row-scale",
-                                   "broken_nan: accuracy"}));
+                                   "broken_nan: row-scale", "broken_nan: accuracy"}));
   const CheckResult* output = find(results, "broken_nan: finite-output");
   ASSERT_NE(output, nullptr);
   EXPECT_THAT(output->detail, HasSubstr("NaN or infinite velocity"));

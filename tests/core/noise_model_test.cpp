@@ -27,8 +27,8 @@ double residual(double azimuth, double elevation, const Eigen::Vector3d& v) {
 }
 
 TEST(NoiseModel, AtRestOnlyTheDopplerNoiseIsLeft) {
-  NoiseOptions o{.enabled = true, .sigma_doppler = 0.07, .sigma_azimuth_deg = 2.0,
-                 .sigma_elevation_deg = 3.0};
+  NoiseOptions o{
+      .enabled = true, .sigma_doppler = 0.07, .sigma_azimuth_deg = 2.0, .sigma_elevation_deg = 3.0};
   std::vector<double> s;
   noise_scales(one_detection(0.4, 0.2), o, Eigen::Vector3d::Zero(), s);
   ASSERT_EQ(s.size(), 1u);
@@ -38,8 +38,8 @@ TEST(NoiseModel, AtRestOnlyTheDopplerNoiseIsLeft) {
 // The first-order variance equals the numerical derivative of the residual with respect to the
 // angles, for a set of directions and velocities.
 TEST(NoiseModel, MatchesTheNumericalDerivativeOfTheResidual) {
-  const NoiseOptions o{.enabled = true, .sigma_doppler = 0.05, .sigma_azimuth_deg = 1.5,
-                       .sigma_elevation_deg = 2.5};
+  const NoiseOptions o{
+      .enabled = true, .sigma_doppler = 0.05, .sigma_azimuth_deg = 1.5, .sigma_elevation_deg = 2.5};
   const double h = 1e-6;
   for (double az : {-1.0, -0.3, 0.0, 0.7, 1.2}) {
     for (double el : {-0.4, 0.0, 0.25}) {
@@ -47,7 +47,7 @@ TEST(NoiseModel, MatchesTheNumericalDerivativeOfTheResidual) {
         const double de_daz = (residual(az + h, el, v) - residual(az - h, el, v)) / (2 * h);
         const double de_del = (residual(az, el + h, v) - residual(az, el - h, v)) / (2 * h);
         const double expected = std::sqrt(0.05 * 0.05 + std::pow(1.5 * kDegree * de_daz, 2) +
-                                           std::pow(2.5 * kDegree * de_del, 2));
+                                          std::pow(2.5 * kDegree * de_del, 2));
         std::vector<double> s;
         noise_scales(one_detection(az, el), o, v, s);
         EXPECT_NEAR(s[0], expected, 1e-8) << "az " << az << " el " << el;
@@ -57,8 +57,8 @@ TEST(NoiseModel, MatchesTheNumericalDerivativeOfTheResidual) {
 }
 
 TEST(NoiseModel, GrowsWithSpeedAcrossTheLineOfSight) {
-  const NoiseOptions o{.enabled = true, .sigma_doppler = 0.1, .sigma_azimuth_deg = 1.0,
-                       .sigma_elevation_deg = 1.0};
+  const NoiseOptions o{
+      .enabled = true, .sigma_doppler = 0.1, .sigma_azimuth_deg = 1.0, .sigma_elevation_deg = 1.0};
   std::vector<double> s;
   // Sideways at 14 m/s: 1 degree of azimuth is 0.24 m/s of residual.
   noise_scales(one_detection(std::numbers::pi / 2, 0.0), o, Eigen::Vector3d(14, 0, 0), s);
@@ -69,8 +69,8 @@ TEST(NoiseModel, GrowsWithSpeedAcrossTheLineOfSight) {
 }
 
 TEST(NoiseModel, WithoutAVelocityTheBandIsTheWidestForTheMedianSpeed) {
-  const NoiseOptions o{.enabled = true, .sigma_doppler = 0.1, .sigma_azimuth_deg = 1.0,
-                       .sigma_elevation_deg = 2.0};
+  const NoiseOptions o{
+      .enabled = true, .sigma_doppler = 0.1, .sigma_azimuth_deg = 1.0, .sigma_elevation_deg = 2.0};
   Scan scan = one_detection(0.0, 0.0);
   scan.x = {1, 2, 3};
   scan.y = {0, 1, 0};

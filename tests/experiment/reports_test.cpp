@@ -129,7 +129,7 @@ TEST(Reports, StatisticsMarkASignificantlyBetterPipeline) {
   const std::string md = ex::results_markdown({c.experiment, c.cells, {true}, 1.0, 2});
   EXPECT_THAT(md, HasSubstr("### Title: intervals"));
   EXPECT_THAT(md, HasSubstr("lower / higher than the baseline A"));
-  EXPECT_THAT(md, HasSubstr("] ▼ |"));       // B's RMSE is about half the baseline's
+  EXPECT_THAT(md, HasSubstr("] ▼ |"));  // B's RMSE is about half the baseline's
   EXPECT_THAT(md, HasSubstr("| A | baseline |"));
   EXPECT_THAT(md, HasSubstr("| A | 0.50 |\n| B | 0.00 |\n"));  // catastrophic rates [%]
   EXPECT_THAT(md, HasSubstr("| s (seed 1) |"));

@@ -97,9 +97,13 @@ TEST(Runner, SeededCellsRunEachSeedWithItsDerivedSeed) {
   const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
   const ex::Experiment e = ex::parse_experiment(
       "[experiment]\nseeds = 2\nseed = 5\n"
-      "[[pipeline]]\nname = \"ransac\"\nconfig = \"" + config + "\"\n"
-      "[[pipeline]]\nname = \"once\"\nconfig = \"" + config + "\"\nseeds = 1\n"
-      "[[sequence]]\nname = \"s\"\npath = \"synthetic:vehicle_urban_3d:scans=20\"\n",
+      "[[pipeline]]\nname = \"ransac\"\nconfig = \"" +
+          config +
+          "\"\n"
+          "[[pipeline]]\nname = \"once\"\nconfig = \"" +
+          config +
+          "\"\nseeds = 1\n"
+          "[[sequence]]\nname = \"s\"\npath = \"synthetic:vehicle_urban_3d:scans=20\"\n",
       "/x/exp.toml", ex::Sequences::required);
   const auto cells = ex::cells_of(e);
   ASSERT_EQ(cells.size(), 3u);
@@ -124,9 +128,10 @@ TEST(Runner, SeededCellsRunEachSeedWithItsDerivedSeed) {
 TEST(Runner, ASweptPluginOptionThePluginRefusesNamesTheSweep) {
   const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
   const ex::Experiment e = ex::parse_experiment(
-      "[[sweep]]\nname = \"r\"\nconfig = \"" + config + "\"\n"
-      "values = { \"rejector.inlier_threshold\" = [0.1, -1] }\n"
-      "[[sequence]]\nname = \"s\"\npath = \"synthetic:vehicle_urban_3d:scans=20\"\n",
+      "[[sweep]]\nname = \"r\"\nconfig = \"" + config +
+          "\"\n"
+          "values = { \"rejector.inlier_threshold\" = [0.1, -1] }\n"
+          "[[sequence]]\nname = \"s\"\npath = \"synthetic:vehicle_urban_3d:scans=20\"\n",
       "/x/exp.toml", ex::Sequences::required);
   rave::PluginRegistry registry;
   ex::load_plugins(e, registry);

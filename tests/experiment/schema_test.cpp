@@ -150,8 +150,7 @@ TEST(Schema, APatternNeedingADataRootWithoutOneNamesTheKey) {
 
 namespace {
 
-const std::string kSweep = kExperiment +
-                           "[[sweep]]\nname = \"r\"\nconfig = \"" + kConfig +
+const std::string kSweep = kExperiment + "[[sweep]]\nname = \"r\"\nconfig = \"" + kConfig +
                            "\"\nseeds = 2\n"
                            "[sweep.values]\n"
                            "rejector.inlier_threshold = [0.1, 0.2]\n"
@@ -177,11 +176,10 @@ TEST(Schema, ASweepGridMakesOnePipelinePerCombinationInTheFilesOrder) {
   ASSERT_NE(option(e.pipelines[7], "inlier_threshold"), nullptr);
   EXPECT_DOUBLE_EQ(option(e.pipelines[7], "inlier_threshold")->double_value, 0.2);
   EXPECT_EQ(e.pipelines[7].sweep, "r");
-  EXPECT_EQ(e.pipelines[7].sweep_values,
-            (std::vector<ex::SweepValue>{{"rejector.inlier_threshold", "0.2"},
-                                         {"filter.window", "5"}}));
-  EXPECT_EQ(e.sweep_keys,
-            (std::vector<std::string>{"rejector.inlier_threshold", "filter.window"}));
+  EXPECT_EQ(
+      e.pipelines[7].sweep_values,
+      (std::vector<ex::SweepValue>{{"rejector.inlier_threshold", "0.2"}, {"filter.window", "5"}}));
+  EXPECT_EQ(e.sweep_keys, (std::vector<std::string>{"rejector.inlier_threshold", "filter.window"}));
   // A sweep's seeds make the experiment seeded; the others run once.
   EXPECT_TRUE(e.seeded);
   EXPECT_TRUE(e.statistics);
@@ -258,8 +256,7 @@ TEST(Schema, SeedsAreDerivedFromTheExperimentSeedAndTheBaselineIsNamed) {
   std::string pipelines = kExperiment.substr(kExperiment.find("[[pipeline]]"));
   pipelines.replace(pipelines.find("filter = false\n"), 15, "filter = false\nseeds = 1\n");
   const ex::Experiment e = ex::parse_experiment(
-      "[experiment]\nseeds = 3\nseed = 7\nbaseline = \"a\"\ncatastrophic_bound = 0.5\n" +
-          pipelines,
+      "[experiment]\nseeds = 3\nseed = 7\nbaseline = \"a\"\ncatastrophic_bound = 0.5\n" + pipelines,
       "/x/exp.toml", ex::Sequences::required);
   EXPECT_TRUE(e.seeded);
   EXPECT_EQ(e.seed, 7u);
@@ -274,12 +271,12 @@ TEST(Schema, SeedsAreDerivedFromTheExperimentSeedAndTheBaselineIsNamed) {
   EXPECT_THAT(error_of("[experiment]\nbaseline = \"c\"\n" +
                        kExperiment.substr(kExperiment.find("[[pipeline]]"))),
               HasSubstr("key 'experiment.baseline': expected the name of a pipeline, found 'c'"));
-  EXPECT_THAT(error_of(kExperiment +
-                       "[[table]]\nname = \"t\"\npipelines = [\"a\"]\nbaseline = \"b\"\n"),
-              HasSubstr("[[table]] 1: key 'baseline': expected one of the table's pipelines"));
-  EXPECT_THAT(error_of("[experiment]\nseeds = 0\n" +
-                       kExperiment.substr(kExperiment.find("[[pipeline]]"))),
-              HasSubstr("key 'experiment.seeds': expected an integer from 1 to 10000"));
+  EXPECT_THAT(
+      error_of(kExperiment + "[[table]]\nname = \"t\"\npipelines = [\"a\"]\nbaseline = \"b\"\n"),
+      HasSubstr("[[table]] 1: key 'baseline': expected one of the table's pipelines"));
+  EXPECT_THAT(
+      error_of("[experiment]\nseeds = 0\n" + kExperiment.substr(kExperiment.find("[[pipeline]]"))),
+      HasSubstr("key 'experiment.seeds': expected an integer from 1 to 10000"));
 }
 
 TEST(Schema, WithoutSeedsSweepsOrBaselineTheRunsAreTodays) {

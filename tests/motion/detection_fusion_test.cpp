@@ -213,7 +213,8 @@ TEST(DetectionFusion, RecoversTheBodyMotionThroughTheRejectorAndSolver) {
                          BodyAxes::planar);
   const std::vector<BodyEstimate> body = fuse_detections(fusion, gated);
   std::size_t steps = 0;
-  for (std::size_t k = 0; k < gated.size(); ++k) steps += k == 0 || gated[k].scan.stamp != gated[k - 1].scan.stamp;
+  for (std::size_t k = 0; k < gated.size(); ++k)
+    steps += k == 0 || gated[k].scan.stamp != gated[k - 1].scan.stamp;
   ASSERT_EQ(body.size(), steps);
   double worst_speed = 0.0, worst_yaw = 0.0;
   for (const BodyEstimate& e : body) {
@@ -281,8 +282,8 @@ TEST(DetectionFusion, StandstillGivesZeroMotion) {
 TEST(DetectionFusion, RefusesAPluginWithoutLinearModels) {
   const Rig rig = nuscenes_like_rig();
   try {
-    DetectionFusion fusion(PluginInstance(kRansac), PluginInstance(kOldLs), pipeline_options(),
-                           rig, BodyAxes::planar);
+    DetectionFusion fusion(PluginInstance(kRansac), PluginInstance(kOldLs), pipeline_options(), rig,
+                           BodyAxes::planar);
     FAIL() << "accepted a 1.0 solver";
   } catch (const PluginError& e) {
     EXPECT_NE(std::string(e.what()).find("old_ls"), std::string::npos) << e.what();

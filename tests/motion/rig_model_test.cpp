@@ -25,7 +25,8 @@ x = -0.56
 y = 0.63
 z = 0.53
 yaw = 3.04
-pitch = )" + std::to_string(pitch) + "\n",
+pitch = )" + std::to_string(pitch) +
+                       "\n",
                    "rig.toml");
 }
 
@@ -37,9 +38,9 @@ Scan static_scan(const RadarMount& mount, const BodyMotion& body, double stamp, 
   for (int i = 0; i < 12; ++i) {
     const double azimuth = -1.2 + 0.2 * i, elevation = planar ? 0.0 : 0.05 * (i % 5 - 2);
     const double range = 5.0 + i;
-    const Eigen::Vector3d p = range * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
-                                                      std::cos(elevation) * std::sin(azimuth),
-                                                      std::sin(elevation));
+    const Eigen::Vector3d p =
+        range * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
     scan.x.push_back(p.x());
     scan.y.push_back(p.y());
     scan.z.push_back(p.z());
@@ -70,7 +71,8 @@ TEST(RigModel, PlanarRowsHaveZeroResidualAtTheTrueMotion) {
   body.linear = {8.0, 0.1, 0.0};
   body.angular = {0.0, 0.0, 0.3};
   RigModel model(BodyAxes::planar);
-  for (uint32_t r = 0; r < 2; ++r) model.add_scan(rig.radars[r], r, static_scan(rig.radars[r], body, 0, true));
+  for (uint32_t r = 0; r < 2; ++r)
+    model.add_scan(rig.radars[r], r, static_scan(rig.radars[r], body, 0, true));
   ASSERT_EQ(model.size(), 24u);
   EXPECT_EQ(model.unknowns(), 3);
   EXPECT_LT(max_residual(model, planar_state(body)), 1e-12);

@@ -87,7 +87,8 @@ rave_status least_squares(rave_plugin_instance* self, uint32_t dims, const rave_
   const double sigma2 = used > dims ? squares / (used - dims) : NAN;
   for (int r = 0; r < 3; ++r) {
     velocity[r] = r < n ? v(r) : 0.0;
-    for (int c = 0; c < 3; ++c) covariance[3 * r + c] = r < n && c < n ? sigma2 * inverse(r, c) : NAN;
+    for (int c = 0; c < 3; ++c)
+      covariance[3 * r + c] = r < n && c < n ? sigma2 * inverse(r, c) : NAN;
   }
   return RAVE_STATUS_OK;
 }
@@ -102,7 +103,8 @@ rave_status reject(rave_plugin_instance* self, const rave_rejector_input* in,
   if (out->mask_capacity < d.count || (d.count > 0 && out->inlier_mask == nullptr))
     return fail(self, RAVE_STATUS_INVALID_ARGUMENT, "the mask is too small");
   double covariance[9];
-  const rave_status status = least_squares(self, in->dimensions, d, nullptr, out->velocity, covariance);
+  const rave_status status =
+      least_squares(self, in->dimensions, d, nullptr, out->velocity, covariance);
   if (status != RAVE_STATUS_OK) return status;
   std::memset(out->inlier_mask, 1, d.count);
   stats->iterations = 0;
@@ -114,8 +116,8 @@ rave_status reject(rave_plugin_instance* self, const rave_rejector_input* in,
   return RAVE_STATUS_OK;
 }
 
-rave_status solve(rave_plugin_instance* self, const rave_solver_input* in,
-                  rave_solver_output* out, rave_solver_stats* stats) {
+rave_status solve(rave_plugin_instance* self, const rave_solver_input* in, rave_solver_output* out,
+                  rave_solver_stats* stats) {
   static_cast<State*>(self->self)->error.clear();
   if (in == nullptr || out == nullptr || stats == nullptr || in->struct_size < kSolverInput ||
       out->struct_size < kSolverOutput || stats->struct_size < sizeof(rave_solver_stats))
@@ -168,7 +170,9 @@ const DescriptorV1_0 kDescriptors[] = {
      "an ABI 1.0 least-squares solver", 0, nullptr, &create<RAVE_PLUGIN_KIND_SOLVER>},
 };
 
-const rave_library kLibrary = {{1, 0, 0}, sizeof(rave_library), 2,
+const rave_library kLibrary = {{1, 0, 0},
+                               sizeof(rave_library),
+                               2,
                                reinterpret_cast<const rave_plugin_descriptor*>(kDescriptors)};
 
 }  // namespace

@@ -73,7 +73,8 @@ TEST(PluginLoader, LoadsAnAbi10LibraryAndRefusesItAModel) {
   const rave::PluginInfo& solver = registry.find("abi_1_0_ls", RAVE_PLUGIN_KIND_SOLVER);
   EXPECT_EQ(solver.abi_version.minor, 0u);
   EXPECT_EQ(rave::descriptor_capabilities(*solver.descriptor), 0u);
-  const rave::PluginInfo& rejector = registry.find("abi_1_0_all", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR);
+  const rave::PluginInfo& rejector =
+      registry.find("abi_1_0_all", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR);
 
   rave::Scan scan;
   for (int i = 0; i < 10; ++i) {

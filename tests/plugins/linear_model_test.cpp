@@ -6,6 +6,8 @@
 //    rounding of the n-unknown arithmetic differs).
 //  - A planar rig (three 2-D radars at known yaw mountings, unknowns (vx, vy, wz)) and a 3-D rig
 //    (four radars, unknowns (v, w)) recover the body's motion from scans with 20% outliers.
+#include "rave/plugins/linear_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -17,7 +19,6 @@
 
 #include "rave/loader.hpp"
 #include "rave/plugins/client.hpp"
-#include "rave/plugins/linear_model.hpp"
 #include "rave/sdk/doppler.hpp"
 #include "rave/synthetic.hpp"
 
@@ -244,12 +245,11 @@ TEST(LinearModel, PlanarRigRecoversBodyMotionDespiteOutliers) {
 
 TEST(LinearModel, FullRigRecoversVelocityAndAngularVelocity) {
   // Four 3-D radars spread over the body, turned and pitched, so that w is observable.
-  std::vector<Mounting> mountings = {Mounting::planar(3.6, 0.0, 0.0, 0.5),
-                                     Mounting::planar(-0.8, 0.9, 1.6, 0.8),
-                                     Mounting::planar(-0.8, -0.9, -1.6, 0.8),
-                                     Mounting::planar(1.0, 0.0, 3.1, 1.8)};
-  mountings[3].rotation = mountings[3].rotation *
-                          Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  std::vector<Mounting> mountings = {
+      Mounting::planar(3.6, 0.0, 0.0, 0.5), Mounting::planar(-0.8, 0.9, 1.6, 0.8),
+      Mounting::planar(-0.8, -0.9, -1.6, 0.8), Mounting::planar(1.0, 0.0, 3.1, 1.8)};
+  mountings[3].rotation =
+      mountings[3].rotation * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Solution motion = (Solution(6) << 5.0, 0.5, 0.1, 0.05, -0.04, 0.2).finished();
   const RigScene scene = rig_scene(mountings, motion, 3, 60);
   expect_recovered(scene, motion, 3, 0.06);

@@ -105,8 +105,6 @@ TEST(ValidateSolver, SymmetryAndDefinitenessAreCheckedToOnePartIn1e9) {
   EXPECT_THAT(rave::validate_solver_output(s, 3), HasSubstr("not symmetric"));
 }
 
-
-
 // ABI 1.1: a linear model's answers and several hypotheses.
 rave::Hypothesis hypothesis_of(const rave::RejectResult& r) {
   rave::Hypothesis h;

@@ -442,8 +442,9 @@ rave::RejectResult reject_modes(CreateFn create, const rave::Scan& scan, uint32_
 
 // A truck holding 65 % of the scan outvotes the static scene; asked for modes, ransac gives
 // both (mlesac does not yet: its posterior inlier band of the static hypothesis leaves it too
-// few inliers to be kept as a mode; see the report of issue 10), distinct (less than half of their inliers shared), the best first and equal to the
-// 1.0 fields, each with a finite covariance and a log-likelihood that ranks them as the scores.
+// few inliers to be kept as a mode; see the report of issue 10), distinct (less than half of their
+// inliers shared), the best first and equal to the 1.0 fields, each with a finite covariance and a
+// log-likelihood that ranks them as the scores.
 TEST(Modes, TheStaticSceneIsAModeBesideTheTruck) {
   for (uint64_t seed : {31u, 32u, 33u}) {
     const auto s = truck_scan(seed);
@@ -482,8 +483,8 @@ TEST(Modes, TheStaticSceneIsAModeBesideTheTruck) {
 TEST(Modes, RowScalesSetTheBandPerDetection) {
   const auto s = scan_with(0.3, 3, 41);
   const std::size_t n = s.scan.size();
-  const auto absolute = rave::test::reject(kRansac, s.scan, 3, 5,
-                                           Config().set("inlier_threshold", 0.1875));
+  const auto absolute =
+      rave::test::reject(kRansac, s.scan, 3, 5, Config().set("inlier_threshold", 0.1875));
   // 1/16: dividing by it is exact, so the two runs see the same numbers.
   const auto scaled = reject_modes(kRansac, s.scan, 0, std::vector<double>(n, 0.0625));
   ASSERT_EQ(absolute.status, RAVE_STATUS_OK) << absolute.error;

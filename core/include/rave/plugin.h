@@ -267,8 +267,8 @@ typedef struct rave_rejector_input {
  * fixed and never grows (it is indexed as an array, so its size is part of the contract); a
  * later minor that needs more per mode adds a parallel array instead. */
 typedef struct rave_hypothesis {
-  uint32_t inliers; /* detections consistent with this mode */
-  uint32_t reserved; /* 0 */
+  uint32_t inliers;                   /* detections consistent with this mode */
+  uint32_t reserved;                  /* 0 */
   double solution[RAVE_MAX_UNKNOWNS]; /* the mode's unknowns: the velocity (vz = 0 in 2-D), or
                                          the model's n values */
   double covariance[RAVE_MAX_UNKNOWNS * RAVE_MAX_UNKNOWNS]; /* row-major n x n (n = 3 without a

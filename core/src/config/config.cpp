@@ -122,8 +122,8 @@ Config config_from_toml(const toml::table& document, const std::filesystem::path
   config.file = name;
   PipelineOptions& p = config.pipeline;
   TomlTable root(document, name.string());
-  for (const char* table :
-       {"pipeline", "gate", "zero_velocity", "rejector", "solver", "filter", "noise", "selection"}) {
+  for (const char* table : {"pipeline", "gate", "zero_velocity", "rejector", "solver", "filter",
+                            "noise", "selection"}) {
     root.node(table);
   }
   root.finish("table");

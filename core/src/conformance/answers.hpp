@@ -32,9 +32,9 @@ Answer call(PluginInstance& instance, const Problem& problem,
 
 // ABI 1.1 inputs of a call (the defaults: a 1.0 call).
 struct CallExtras {
-  const LinearModel* model = nullptr;   // a linear model instead of the Doppler model
-  std::vector<double> row_scale;        // one s_i per detection, or empty
-  uint32_t max_hypotheses = 0;          // a rejector's modes asked for (with their masks)
+  const LinearModel* model = nullptr;  // a linear model instead of the Doppler model
+  std::vector<double> row_scale;       // one s_i per detection, or empty
+  uint32_t max_hypotheses = 0;         // a rejector's modes asked for (with their masks)
 };
 
 // Calls reject or solve on `problem` with the 1.1 inputs of `extras`. A model for a plugin

@@ -328,8 +328,8 @@ ModelAnswer answer_model(PluginInstance& instance, const ModelProblem& m) {
   ModelAnswer out;
   out.answer = call(instance, m.problem, CallExtras{&m.model, {}, 0});
   if (out.answer.status() != RAVE_STATUS_OK) {
-    out.failure = m.problem.name + ": " + status_text(out.answer.status()) + ": " +
-                  out.answer.error();
+    out.failure =
+        m.problem.name + ": " + status_text(out.answer.status()) + ": " + out.answer.error();
   } else if (std::string problem = output_problem(out.answer, m.problem.dimensions);
              !problem.empty()) {
     out.failure = m.problem.name + ": " + problem;
@@ -337,8 +337,7 @@ ModelAnswer answer_model(PluginInstance& instance, const ModelProblem& m) {
     out.estimate = estimate(out.answer, m.problem, true);
     if (out.estimate.size() != m.model.unknowns) {
       out.failure = m.problem.name + ": " + std::to_string(out.estimate.size()) +
-                    " values in the solution for " + std::to_string(m.model.unknowns) +
-                    " unknowns";
+                    " values in the solution for " + std::to_string(m.model.unknowns) + " unknowns";
     }
   }
   return out;
@@ -426,7 +425,8 @@ CheckResult check_hypotheses(const rave_plugin_descriptor& d) {
     return pass("not announced: " + std::to_string(modes) + " hypothesis, the 1.0 answer");
   }
   if (modes < 2) {
-    return fail(p.name + ": announces RAVE_CAPABILITY_HYPOTHESES but gave one mode for two "
+    return fail(p.name +
+                ": announces RAVE_CAPABILITY_HYPOTHESES but gave one mode for two "
                 "motions");
   }
   return pass(std::to_string(modes) + " modes on two motions, masks consistent");
@@ -486,11 +486,9 @@ CheckResult run_named(const rave_plugin_descriptor& d, const std::string& check,
 
 const std::vector<std::string>& plugin_check_names() {
   static const std::vector<std::string> names = {
-      "descriptor",      "create-destroy",     "unknown-key",
-      "option-defaults", "bad-arguments",      "empty-scan",
-      "nan-detections",  "too-few-detections", "degenerate-geometry",
-      "finite-output",   "determinism",        "thread-safety",
-      "accuracy",        "linear-model",       "hypotheses",
+      "descriptor",  "create-destroy", "unknown-key",        "option-defaults",     "bad-arguments",
+      "empty-scan",  "nan-detections", "too-few-detections", "degenerate-geometry", "finite-output",
+      "determinism", "thread-safety",  "accuracy",           "linear-model",        "hypotheses",
       "row-scale"};
   return names;
 }

@@ -112,10 +112,9 @@ std::vector<Mounting> rig_mountings(int unknowns) {
     return {Mounting::planar(3.6, 0.0, 0.0), Mounting::planar(-0.8, 0.9, 1.9),
             Mounting::planar(-0.8, -0.9, -1.9)};
   }
-  std::vector<Mounting> m = {Mounting::planar(3.6, 0.0, 0.0, 0.5),
-                             Mounting::planar(-0.8, 0.9, 1.6, 0.8),
-                             Mounting::planar(-0.8, -0.9, -1.6, 0.8),
-                             Mounting::planar(1.0, 0.0, 3.1, 1.8)};
+  std::vector<Mounting> m = {
+      Mounting::planar(3.6, 0.0, 0.0, 0.5), Mounting::planar(-0.8, 0.9, 1.6, 0.8),
+      Mounting::planar(-0.8, -0.9, -1.6, 0.8), Mounting::planar(1.0, 0.0, 3.1, 1.8)};
   const double pitch = 0.3;  // the fourth radar looks down a little: w is observable in full
   Eigen::Matrix3d turn;
   turn << std::cos(pitch), 0.0, std::sin(pitch), 0.0, 1.0, 0.0, -std::sin(pitch), 0.0,
@@ -125,8 +124,11 @@ std::vector<Mounting> rig_mountings(int unknowns) {
 }
 
 void append_scan(Scan& to, const Scan& from) {
-  for (auto [a, b] : {std::pair{&to.x, &from.x}, {&to.y, &from.y}, {&to.z, &from.z},
-                      {&to.doppler, &from.doppler}, {&to.snr, &from.snr}}) {
+  for (auto [a, b] : {std::pair{&to.x, &from.x},
+                      {&to.y, &from.y},
+                      {&to.z, &from.z},
+                      {&to.doppler, &from.doppler},
+                      {&to.snr, &from.snr}}) {
     a->insert(a->end(), b->begin(), b->end());
   }
 }

@@ -94,12 +94,14 @@ double read_double(TomlTable& table, const char* key) {
 std::vector<double> read_list(TomlTable& table, const char* key) {
   const toml::node* n = table.node(key);
   const toml::array* a = n != nullptr ? n->as_array() : nullptr;
-  if (a == nullptr) table.fail(key, "an array of numbers", n != nullptr ? describe_toml(*n) : "nothing");
+  if (a == nullptr)
+    table.fail(key, "an array of numbers", n != nullptr ? describe_toml(*n) : "nothing");
   std::vector<double> values;
   values.reserve(a->size());
   for (const toml::node& e : *a) {
     if (!e.is_number()) table.fail(e, key, "an array of numbers", describe_toml(e));
-    values.push_back(e.is_integer() ? static_cast<double>(*e.value<int64_t>()) : *e.value<double>());
+    values.push_back(e.is_integer() ? static_cast<double>(*e.value<int64_t>())
+                                    : *e.value<double>());
   }
   return values;
 }

@@ -56,9 +56,7 @@ void check_pipelines(Run& run) {
   std::string errors;
   run_in_children(
       isolated.size(), run.isolation(),
-      [&](std::size_t k) {
-        check_pipeline(run.experiment.pipelines[isolated[k]], run.registry);
-      },
+      [&](std::size_t k) { check_pipeline(run.experiment.pipelines[isolated[k]], run.registry); },
       [&](std::size_t, const ChildOutcome& outcome) {
         if (outcome.outcome == CellOutcome::failed)
           errors += (errors.empty() ? "" : "\n") + outcome.detail;

@@ -193,8 +193,8 @@ std::string json_cell(const ReportInput& in, const CellResult& r) {
          ", \"inlier_precision\": " + json_number(r.inliers.precision()) +
          ", \"inlier_recall\": " + json_number(r.inliers.recall()) +
          ", \"wall_s\": " + json_number(r.wall_seconds) +
-         ", \"estimates\": " + json_string(r.estimates_file) + json_extra(in, r) +
-         outcome_json(r) + "}";
+         ", \"estimates\": " + json_string(r.estimates_file) + json_extra(in, r) + outcome_json(r) +
+         "}";
 }
 
 // Per (pipeline, sequence) with scored runs: the per-axis RMSE, the mean over its seeds (the one
@@ -281,8 +281,8 @@ std::string markdown_cell_row(const ReportInput& in, const CellResult& r) {
          (r.has_truth ? text_number(s.coverage, "%.3f") : "n/a") + " | " +
          (mae.empty() ? missing_text(r) : mae) + " | " + text_number(r.timing.median_us, "%.1f") +
          " | " + text_number(r.timing.p95_us, "%.1f") + " | " +
-         text_number(r.inliers.precision(), "%.3f") +
-         " | " + text_number(r.inliers.recall(), "%.3f") + " |\n";
+         text_number(r.inliers.precision(), "%.3f") + " | " +
+         text_number(r.inliers.recall(), "%.3f") + " |\n";
 }
 
 // ▼ / ▲: RMSE significantly lower / higher than the baseline's (paired block bootstrap, 5 %).
@@ -293,9 +293,9 @@ std::string significance_mark(const GroupStatistics& g) {
 }
 
 std::string rmse_statistics_cell(const GroupStatistics& g) {
-  return text_number(g.rmse.mean, "%.4f") + " ±" + text_number(g.rmse.half_width, "%.4f") +
-         " [" + text_number(g.bootstrap.low, "%.4f") + ", " +
-         text_number(g.bootstrap.high, "%.4f") + "]" + significance_mark(g);
+  return text_number(g.rmse.mean, "%.4f") + " ±" + text_number(g.rmse.half_width, "%.4f") + " [" +
+         text_number(g.bootstrap.low, "%.4f") + ", " + text_number(g.bootstrap.high, "%.4f") + "]" +
+         significance_mark(g);
 }
 
 std::string baseline_cell(const GroupStatistics& g) {
@@ -339,7 +339,8 @@ std::string markdown_statistics(const ReportInput& in, const TableSpec& t) {
   const std::vector<GroupStatistics> stats = table_statistics(in.experiment, t, in.cells);
   const std::string bound = text_number(in.experiment.catastrophic_bound, "%g");
   std::string md =
-      "\n### " + t.title + ": intervals\n\nRMSE of the error norm |e| [m/s]: mean over seeds "
+      "\n### " + t.title +
+      ": intervals\n\nRMSE of the error norm |e| [m/s]: mean over seeds "
       "±95 % t half-width over seeds (0: run once), [95 % moving-block bootstrap over scans]";
   if (t.baseline) {
     md += "; ▼ / ▲: significantly lower / higher than the baseline " +
@@ -347,17 +348,17 @@ std::string markdown_statistics(const ReportInput& in, const TableSpec& t) {
   }
   md += ".\n\n" + statistics_grid(in, t, stats, rmse_statistics_cell);
   if (t.baseline) {
-    md += "\nRMSE |e| minus the baseline's on the scans both score [m/s], [95 % paired "
-          "block bootstrap], p of Wilcoxon's signed-rank test on the per-scan |e|:\n\n" +
-          statistics_grid(in, t, stats, baseline_cell);
+    md +=
+        "\nRMSE |e| minus the baseline's on the scans both score [m/s], [95 % paired "
+        "block bootstrap], p of Wilcoxon's signed-rank test on the per-scan |e|:\n\n" +
+        statistics_grid(in, t, stats, baseline_cell);
   }
   const bool oracle = std::any_of(stats.begin(), stats.end(), [](const GroupStatistics& g) {
     return std::isfinite(g.oracle_catastrophic_rate);
   });
   md += "\nCatastrophic rate [%]: scans with |e| > " + bound + " m/s" +
         (oracle ? " / with |e| > 0.3 m/s and > 5x the oracle's |e| (issue 10)" : "") +
-        ", mean over seeds:\n\n" +
-        statistics_grid(in, t, stats, [&](const GroupStatistics& g) {
+        ", mean over seeds:\n\n" + statistics_grid(in, t, stats, [&](const GroupStatistics& g) {
           return catastrophic_cell(g, oracle && std::isfinite(g.oracle_catastrophic_rate));
         });
   return md;
@@ -365,9 +366,8 @@ std::string markdown_statistics(const ReportInput& in, const TableSpec& t) {
 
 std::string statistics_row(const ReportInput& in, const TableSpec& t, const GroupStatistics& g) {
   const Experiment& ex = in.experiment;
-  std::string text =
-      csv_field(t.name) + ',' + csv_field(ex.pipelines[g.pipeline].name) + ',' +
-      csv_field(ex.sequences[g.sequence].name);
+  std::string text = csv_field(t.name) + ',' + csv_field(ex.pipelines[g.pipeline].name) + ',' +
+                     csv_field(ex.sequences[g.sequence].name);
   for (const std::string& key : ex.sweep_keys) {
     std::string value;
     for (const SweepValue& v : ex.pipelines[g.pipeline].sweep_values) {
@@ -378,13 +378,12 @@ std::string statistics_row(const ReportInput& in, const TableSpec& t, const Grou
   text += ',' + std::to_string(g.seeds) + ',' + csv_number(g.rmse.mean, "%.6f") + ',' +
           csv_number(g.rmse.low(), "%.6f") + ',' + csv_number(g.rmse.high(), "%.6f") + ',' +
           csv_number(g.bootstrap.low, "%.6f") + ',' + csv_number(g.bootstrap.high, "%.6f") + ',' +
-          std::to_string(g.bootstrap.block_length) + ',' +
-          csv_number(g.catastrophic_rate, "%.6f") + ',' +
-          csv_number(g.oracle_catastrophic_rate, "%.6f") + ',';
+          std::to_string(g.bootstrap.block_length) + ',' + csv_number(g.catastrophic_rate, "%.6f") +
+          ',' + csv_number(g.oracle_catastrophic_rate, "%.6f") + ',';
   if (!g.versus_baseline) return text + (t.baseline ? "baseline" : "") + ",,,,,,,\n";
   const BaselineComparison& c = *g.versus_baseline;
-  return text + csv_field(ex.pipelines[c.baseline].name) + ',' + std::to_string(c.paired_scans) + ',' +
-         csv_number(c.rmse_difference, "%.6f") + ',' +
+  return text + csv_field(ex.pipelines[c.baseline].name) + ',' + std::to_string(c.paired_scans) +
+         ',' + csv_number(c.rmse_difference, "%.6f") + ',' +
          csv_number(c.difference_interval.low, "%.6f") + ',' +
          csv_number(c.difference_interval.high, "%.6f") + ',' + csv_number(c.wilcoxon.z, "%.4f") +
          ',' + csv_number(c.wilcoxon.p_value, "%.6g") + ',' + std::to_string(c.significance()) +
@@ -409,7 +408,8 @@ std::string results_statistics_csv(const ReportInput& in) {
 }
 
 std::string results_csv(const ReportInput& in) {
-  std::string text = std::string() +
+  std::string text =
+      std::string() +
       "pipeline,sequence,scans,detections,truth_rows,emitted,ok,zero_velocity,rejected,failed,"
       "scored,coverage,rmse_vx,rmse_vy,rmse_vz,mae_vx,mae_vy,mae_vz,speed_rmse,median_us,p95_us,"
       "mean_us,inlier_precision,inlier_recall,wall_s,estimates" +

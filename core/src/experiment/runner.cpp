@@ -22,8 +22,8 @@ std::vector<Cell> cells_of(const Experiment& experiment) {
       for (std::size_t s : table.sequences) {
         for (int i = 0; i < experiment.pipelines[p].seeds; ++i) {
           const auto index = static_cast<std::size_t>(i);
-          const auto seed = experiment.seeded ? std::optional(run_seed(experiment, index))
-                                              : std::nullopt;
+          const auto seed =
+              experiment.seeded ? std::optional(run_seed(experiment, index)) : std::nullopt;
           wanted.insert({p, s, index, seed});
         }
       }

@@ -314,9 +314,10 @@ Experiment from_document(const toml::table& document, const std::filesystem::pat
     baseline = pipeline_of(experiment, "baseline", pipeline_names);
   }
   ex.tables = read_tables(root, pipeline_names, sweeps, sequence_names, baseline);
-  resolve_seeds(ex, settings, !sweeps.empty(), baseline.has_value() ||
-                std::any_of(ex.tables.begin(), ex.tables.end(),
-                            [](const TableSpec& t) { return t.baseline.has_value(); }));
+  resolve_seeds(ex, settings, !sweeps.empty(),
+                baseline.has_value() ||
+                    std::any_of(ex.tables.begin(), ex.tables.end(),
+                                [](const TableSpec& t) { return t.baseline.has_value(); }));
 
   TomlTable plots = root.table("plots");
   if (plots.node("pipelines") != nullptr) {

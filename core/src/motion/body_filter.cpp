@@ -34,12 +34,14 @@ void validate(const BodyFilterOptions& options) {
   require_positive(options.max_gap, "max_gap");
   require_positive(options.rate_span, "rate_span");
   if (!(options.lateral_sigma >= 0.0) || !std::isfinite(options.lateral_sigma)) {
-    throw std::invalid_argument("body filter: lateral_sigma: expected a finite number >= 0 (0: off), found " +
-                                std::to_string(options.lateral_sigma));
+    throw std::invalid_argument(
+        "body filter: lateral_sigma: expected a finite number >= 0 (0: off), found " +
+        std::to_string(options.lateral_sigma));
   }
   if (!(options.gate >= 0.0)) {
-    throw std::invalid_argument("body filter: gate: expected >= 0 (0: the 99.9 % quantile), found " +
-                                std::to_string(options.gate));
+    throw std::invalid_argument(
+        "body filter: gate: expected >= 0 (0: the 99.9 % quantile), found " +
+        std::to_string(options.gate));
   }
 }
 
@@ -187,8 +189,7 @@ std::vector<BodyEstimate> BodyFilter::finish() const {
   for (std::size_t k = steps_.size(); options_.smooth && k-- > 1;) {
     const Step& next = steps_[k];
     if (next.restarted) continue;
-    const SolutionCovariance gain =
-        steps_[k - 1].covariance * next.predicted_covariance.inverse();
+    const SolutionCovariance gain = steps_[k - 1].covariance * next.predicted_covariance.inverse();
     state[k - 1] = steps_[k - 1].state + gain * (state[k] - next.predicted_state);
     covariance[k - 1] = steps_[k - 1].covariance +
                         gain * (covariance[k] - next.predicted_covariance) * gain.transpose();

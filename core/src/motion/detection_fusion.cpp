@@ -61,11 +61,11 @@ void validate(const DetectionFusionOptions& options) {
 DetectionFusion::DetectionFusion(const Config& config, const PluginRegistry& registry,
                                  const Rig& rig, BodyAxes axes,
                                  const DetectionFusionOptions& options)
-    : DetectionFusion(PluginInstance(registry, config.pipeline.rejector,
-                                     RAVE_PLUGIN_KIND_OUTLIER_REJECTOR, config.file),
-                      PluginInstance(registry, config.pipeline.solver, RAVE_PLUGIN_KIND_SOLVER,
-                                     config.file),
-                      config.pipeline, rig, axes, options) {}
+    : DetectionFusion(
+          PluginInstance(registry, config.pipeline.rejector, RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
+                         config.file),
+          PluginInstance(registry, config.pipeline.solver, RAVE_PLUGIN_KIND_SOLVER, config.file),
+          config.pipeline, rig, axes, options) {}
 
 DetectionFusion::DetectionFusion(PluginInstance rejector, PluginInstance solver,
                                  const PipelineOptions& pipeline, const Rig& rig, BodyAxes axes,
@@ -119,9 +119,9 @@ const FusedStep& DetectionFusion::step(double stamp, std::span<const RigScan* co
 void DetectionFusion::build_model(double stamp, std::span<const RigScan* const> window,
                                   const std::optional<BodyPrediction>& prediction) {
   model_.clear();
-  const Solution rate =
-      options_.propagate && prediction && prediction->well_determined ? prediction->rate
-                                                                      : Solution();
+  const Solution rate = options_.propagate && prediction && prediction->well_determined
+                            ? prediction->rate
+                            : Solution();
   std::set<uint32_t> radars;
   for (const RigScan* scan : window) {
     model_.add_scan(rig_.radars[scan->radar], scan->radar, scan->scan, scan->scan.stamp - stamp,
@@ -193,15 +193,14 @@ bool DetectionFusion::solve(uint64_t step_index, const std::optional<BodyPredict
   return true;
 }
 
-void DetectionFusion::add_floor_and_overlap(std::span<const RigScan* const> window,
-                                            double stamp) {
+void DetectionFusion::add_floor_and_overlap(std::span<const RigScan* const> window, double stamp) {
   const auto at_step = static_cast<double>(std::count_if(
       window.begin(), window.end(), [&](const RigScan* s) { return s->scan.stamp == stamp; }));
   const double overlap = at_step > 0.0 ? static_cast<double>(window.size()) / at_step : 1.0;
   last_.covariance *= overlap;
   for (int k = 0; k < last_.covariance.rows(); ++k) {
-    const double floor = is_angular(model_.axes(), k) ? options_.floor_angular_sigma
-                                                      : options_.floor_speed_sigma;
+    const double floor =
+        is_angular(model_.axes(), k) ? options_.floor_angular_sigma : options_.floor_speed_sigma;
     last_.covariance(k, k) += floor * floor;
   }
 }
@@ -224,8 +223,7 @@ std::vector<RigScan> gate_rig_scans(const PipelineOptions& pipeline,
   return out;
 }
 
-std::vector<BodyEstimate> fuse_detections(DetectionFusion& fusion,
-                                          std::span<const RigScan> scans) {
+std::vector<BodyEstimate> fuse_detections(DetectionFusion& fusion, std::span<const RigScan> scans) {
   const double window = fusion.options().window;
   std::vector<const RigScan*> in_window;
   std::size_t first = 0, last = 0;

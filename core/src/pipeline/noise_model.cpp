@@ -1,11 +1,10 @@
 // Per-detection noise scales (rave/pipeline/noise_model.hpp).
 #include "rave/pipeline/noise_model.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Cholesky>
 
 namespace rave {
 
@@ -64,8 +63,7 @@ NoiseEstimator::NoiseEstimator(const NoiseOptions& start) : start_(start), curre
 }
 
 void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
-                            const Eigen::Vector3d& v, const std::vector<double>& scale,
-                            int dims) {
+                            const Eigen::Vector3d& v, const std::vector<double>& scale, int dims) {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
   std::size_t used = 0;
@@ -97,7 +95,8 @@ void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
   for (int k = 0; k < 3; ++k) regularised(k, k) += 1e-9 * information_.trace() + 1e-300;
   const Eigen::Vector3d floor = 1e-6 * start_variances_, ceiling = 100.0 * start_variances_;
   const Eigen::Vector3d variances =
-      regularised.ldlt().solve(moment_ + 1e-9 * information_.trace() * start_variances_)
+      regularised.ldlt()
+          .solve(moment_ + 1e-9 * information_.trace() * start_variances_)
           .cwiseMax(floor)
           .cwiseMin(ceiling);
   current_.sigma_doppler = std::sqrt(std::max(variances(0), 1e-12));

@@ -276,8 +276,7 @@ bool Pipeline::choose_mode(const Scan& scan, ScanEstimate& out) {
 
 // Degenerate geometry: the inlier directions must span the velocity space well enough.
 void Pipeline::check_inlier_geometry(int dims) const {
-  const auto [lo, hi] =
-      sdk::eigenvalue_range(direction_normal_matrix(gated_, chosen_mask_), dims);
+  const auto [lo, hi] = sdk::eigenvalue_range(direction_normal_matrix(gated_, chosen_mask_), dims);
   if (!(lo > 0.0) || hi / lo > options_.max_condition_number) {
     throw ScanFailure{"degenerate geometry: condition number of the inliers' normal matrix " +
                       (lo > 0.0 ? std::to_string(hi / lo) : std::string("infinite")) +

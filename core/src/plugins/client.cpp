@@ -246,12 +246,11 @@ void PluginInstance::check_model_inputs(const LinearModelView* model,
     throw std::invalid_argument(std::string(call) + ": a linear model of " +
                                 std::to_string(model->unknowns) + " unknowns with " +
                                 std::to_string(model->rows.size()) + " row values and " +
-                                std::to_string(model->measurements.size()) +
-                                " measurements for " + std::to_string(count) + " detections");
+                                std::to_string(model->measurements.size()) + " measurements for " +
+                                std::to_string(count) + " detections");
   }
   if (!has_capability(RAVE_CAPABILITY_LINEAR_MODEL)) {
-    throw PluginError("plugin '" + id() + "' cannot solve a linear model of " +
-                      std::to_string(n) +
+    throw PluginError("plugin '" + id() + "' cannot solve a linear model of " + std::to_string(n) +
                       " unknowns: it does not announce RAVE_CAPABILITY_LINEAR_MODEL (ABI 1.1; "
                       "a plugin built for ABI 1.0 serves the single-radar Doppler model only)");
   }
@@ -294,9 +293,8 @@ void read_hypotheses(const rave_rejector_output& output, std::size_t count, int 
   if (modes == 0) {
     Hypothesis only;
     only.inliers = result.stats.inliers;
-    only.solution = result.solution.size() > 0
-                        ? result.solution
-                        : Solution(Eigen::Vector3d(result.velocity));
+    only.solution =
+        result.solution.size() > 0 ? result.solution : Solution(Eigen::Vector3d(result.velocity));
     only.covariance = SolutionCovariance::Constant(n, n, NAN);
     only.score = result.stats.score;
     only.mask = BorrowedArray<uint8_t>(result.mask.data(), masks ? count : 0);

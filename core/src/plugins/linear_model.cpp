@@ -1,7 +1,6 @@
 #include "rave/plugins/linear_model.hpp"
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -14,8 +13,8 @@ LinearModel doppler_model(const Scan& scan, int dimensions) {
   model.rows.reserve(scan.size() * static_cast<std::size_t>(dimensions));
   model.measurements = scan.doppler;
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    const double norm = std::sqrt(scan.x[i] * scan.x[i] + scan.y[i] * scan.y[i] +
-                                  scan.z[i] * scan.z[i]);
+    const double norm =
+        std::sqrt(scan.x[i] * scan.x[i] + scan.y[i] * scan.y[i] + scan.z[i] * scan.z[i]);
     const double inv = norm > 0.0 ? 1.0 / norm : 0.0;
     model.rows.push_back(scan.x[i] * inv);
     model.rows.push_back(scan.y[i] * inv);
@@ -34,9 +33,10 @@ Mounting Mounting::planar(double x, double y, double yaw, double z) {
 
 void append_rig_rows(LinearModel& model, const Scan& scan, const Mounting& mounting) {
   if (model.unknowns != 3 && model.unknowns != 6) {
-    throw std::invalid_argument("append_rig_rows: a rig model has 3 (vx, vy, wz) or 6 (v, w) "
-                                "unknowns, found " +
-                                std::to_string(model.unknowns));
+    throw std::invalid_argument(
+        "append_rig_rows: a rig model has 3 (vx, vy, wz) or 6 (v, w) "
+        "unknowns, found " +
+        std::to_string(model.unknowns));
   }
   const Eigen::Vector3d& l = mounting.translation;
   for (std::size_t i = 0; i < scan.size(); ++i) {

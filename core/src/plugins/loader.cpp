@@ -80,7 +80,8 @@ constexpr std::size_t kDescriptorSize_1_0 =
 const rave_plugin_descriptor& library_plugin(const rave_library& table, uint32_t index) {
   // The array's stride is the library's own sizeof(rave_plugin_descriptor), which its first
   // descriptor's struct_size records: a 1.0 library's descriptors are shorter than the host's.
-  const std::size_t stride = std::max<std::size_t>(table.plugins[0].struct_size, kDescriptorSize_1_0);
+  const std::size_t stride =
+      std::max<std::size_t>(table.plugins[0].struct_size, kDescriptorSize_1_0);
   const auto* bytes = reinterpret_cast<const unsigned char*>(table.plugins);
   return *reinterpret_cast<const rave_plugin_descriptor*>(bytes + index * stride);
 }

@@ -44,7 +44,8 @@ std::string solution_problem(const Solution& solution) {
 std::string model_covariance_problem(const SolutionCovariance& covariance, Eigen::Index n) {
   if (covariance.rows() != n || covariance.cols() != n) return "a covariance of the wrong size";
   if (covariance.array().isNaN().all()) return {};
-  if (!covariance.allFinite()) return "a covariance with NaN or infinite entries beside finite ones";
+  if (!covariance.allFinite())
+    return "a covariance with NaN or infinite entries beside finite ones";
   const double scale = std::max(covariance.cwiseAbs().maxCoeff(), 1e-300);
   if ((covariance - covariance.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) {
     return "a covariance that is not symmetric";
@@ -96,18 +97,19 @@ std::string mask_problem(const uint8_t* mask, std::size_t count, uint32_t* ones)
 // Hypothesis k against the rule of plugin.h: finite solution (z 0 in 2-D without a model),
 // inliers <= count, covariance as a solver's (or all NaN), a mask (when asked for) whose 1s are
 // its inliers.
-std::string hypothesis_problem(const Hypothesis& h, std::size_t count, int dimensions,
-                               bool model) {
+std::string hypothesis_problem(const Hypothesis& h, std::size_t count, int dimensions, bool model) {
   if (model) {
     if (std::string p = solution_problem(h.solution); !p.empty()) return p;
     if (std::string p = model_covariance_problem(h.covariance, h.solution.size()); !p.empty()) {
       return p;
     }
   } else {
-    if (h.solution.size() != 3) return "a solution of " + std::to_string(h.solution.size()) + " values";
+    if (h.solution.size() != 3)
+      return "a solution of " + std::to_string(h.solution.size()) + " values";
     const Eigen::Vector3d v = h.solution;
     if (std::string p = velocity_problem(v, dimensions); !p.empty()) return p;
-    if (h.covariance.rows() != 3 || h.covariance.cols() != 3) return "a covariance of the wrong size";
+    if (h.covariance.rows() != 3 || h.covariance.cols() != 3)
+      return "a covariance of the wrong size";
     if (std::string p = covariance_problem(h.covariance, dimensions); !p.empty()) return p;
   }
   if (h.inliers > count) {
@@ -147,9 +149,8 @@ std::string hypotheses_problem(const RejectResult& result, int dimensions) {
            " inliers) differs from the answer's own solution and inlier count (" +
            std::to_string(result.stats.inliers) + " inliers)";
   }
-  if (!best.mask.empty() &&
-      !std::equal(best.mask.data(), best.mask.data() + best.mask.size(), result.mask.begin(),
-                  result.mask.end())) {
+  if (!best.mask.empty() && !std::equal(best.mask.data(), best.mask.data() + best.mask.size(),
+                                        result.mask.begin(), result.mask.end())) {
     return "hypothesis 0's mask differs from the inlier mask";
   }
   return {};

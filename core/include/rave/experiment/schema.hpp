@@ -47,9 +47,9 @@ struct PipelineSpec {
   // Runs per sequence when Experiment::seeded: seed indices 0..seeds-1 (1 for a method declared
   // deterministic: it is run once and its interval over seeds has zero width).
   int seeds = 1;
-  std::string sweep{};                   // the [[sweep]] it comes from; empty for a [[pipeline]]
+  std::string sweep{};                     // the [[sweep]] it comes from; empty for a [[pipeline]]
   std::vector<SweepValue> sweep_values{};  // its combination, in the sweep's order of keys
-  std::string origin{};                  // "exp.toml:12: [[sweep]] 1: " for messages
+  std::string origin{};                    // "exp.toml:12: [[sweep]] 1: " for messages
 };
 
 struct SequenceSpec {

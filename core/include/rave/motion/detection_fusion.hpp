@@ -29,9 +29,9 @@
 #include "rave/config.hpp"
 #include "rave/loader.hpp"
 #include "rave/motion/body_filter.hpp"
-#include "rave/rig.hpp"
 #include "rave/motion/rig_model.hpp"
 #include "rave/plugins/client.hpp"
+#include "rave/rig.hpp"
 
 namespace rave::motion {
 
@@ -82,8 +82,7 @@ class DetectionFusion {
 
   // One output step at `stamp` (not before the previous) from `window`, the gated scans of the
   // step's window (radars in any order). `step_index` seeds the rejector.
-  const FusedStep& step(double stamp, std::span<const RigScan* const> window,
-                        uint64_t step_index);
+  const FusedStep& step(double stamp, std::span<const RigScan* const> window, uint64_t step_index);
   // Every step so far, through the smoother when options.filter.smooth.
   std::vector<BodyEstimate> finish() const { return filter_.finish(); }
   const DetectionFusionOptions& options() const { return options_; }

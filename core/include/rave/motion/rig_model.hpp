@@ -24,8 +24,8 @@
 #include <span>
 #include <vector>
 
-#include "rave/rig.hpp"
 #include "rave/plugins/client.hpp"
+#include "rave/rig.hpp"
 #include "rave/scan.hpp"
 
 namespace rave::motion {

@@ -109,7 +109,7 @@ class Pipeline {
   std::optional<ModeSelector> selector_;  // with [selection], made for the first scan's dims
   int selector_dims_ = 0;
   std::optional<NoiseEstimator> noise_estimator_;  // with [noise] estimate = true
-  ModeChoice choice_;                     // of the current scan, with [selection]
+  ModeChoice choice_;                              // of the current scan, with [selection]
   // The inliers and velocity the solver refines: the rejector's answer, or the chosen mode's.
   BorrowedArray<uint8_t> chosen_mask_;
   Eigen::Vector3d chosen_velocity_ = Eigen::Vector3d::Zero();

@@ -137,11 +137,11 @@ struct RejectRequest {
 // One mode of a rejector's consensus, best first in RejectResult::hypotheses.
 struct Hypothesis {
   uint32_t inliers = 0;
-  Solution solution;               // 3 values (the velocity) without a model, else n
-  SolutionCovariance covariance;   // as solution; all NaN when the plugin gave none
-  double score = NAN;              // the plugin's units (as rave_rejector_stats.score)
-  double log_likelihood = NAN;     // comparable between the modes of one call; NaN: unknown
-  BorrowedArray<uint8_t> mask;     // into RejectResult's buffers; empty when not asked for
+  Solution solution;              // 3 values (the velocity) without a model, else n
+  SolutionCovariance covariance;  // as solution; all NaN when the plugin gave none
+  double score = NAN;             // the plugin's units (as rave_rejector_stats.score)
+  double log_likelihood = NAN;    // comparable between the modes of one call; NaN: unknown
+  BorrowedArray<uint8_t> mask;    // into RejectResult's buffers; empty when not asked for
 };
 
 // What one reject call gave. Reused across calls, its buffers keep their capacity.
@@ -160,7 +160,7 @@ struct RejectResult {
   // first being the fields above (for a 1.0 plugin, or one that wrote none, it is made from
   // them: covariance and log-likelihood NaN).
   std::vector<Hypothesis> hypotheses;
-  bool wrote_too_many_hypotheses = false;  // hypothesis_count > the capacity given
+  bool wrote_too_many_hypotheses = false;          // hypothesis_count > the capacity given
   std::vector<rave_hypothesis> hypothesis_buffer;  // what the plugin wrote (capacity entries)
   std::vector<uint8_t> hypothesis_mask_buffer;     // capacity x count flags (+ a guard byte)
   bool ok() const { return status == RAVE_STATUS_OK; }

@@ -66,7 +66,7 @@ struct DopplerProblem {
   // a_i of the model (n values).
   Solution row(std::size_t i) const {
     return Eigen::Map<const Eigen::VectorXd>(rows.data() + i * static_cast<std::size_t>(unknowns),
-                                      unknowns);
+                                             unknowns);
   }
   // e_i = b_i + a_i . x of the model.
   double residual(std::size_t i, const Solution& x) const {
@@ -501,7 +501,8 @@ inline SolutionMatrix positive_definite_inverse(const SolutionMatrix& m) {
   const Eigen::Index n = m.rows();
   SolutionMatrix inverse(n, n);
   for (Eigen::Index k = 0; k < n; ++k) {
-    inverse.col(k) = solve_positive_definite(m, Solution(Solution::Unit(n, k)), static_cast<int>(n));
+    inverse.col(k) =
+        solve_positive_definite(m, Solution(Solution::Unit(n, k)), static_cast<int>(n));
   }
   return inverse;
 }

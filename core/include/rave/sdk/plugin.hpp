@@ -106,12 +106,12 @@ struct RejectorCall {
 // inlier_mask), so that it always equals the 1.0 fields; only its covariance, score and
 // log-likelihood are read from here.
 struct HypothesisResult {
-  Solution solution;             // the velocity (3 values, vz = 0 in 2-D) or the model's n
-  SolutionMatrix covariance;     // as solution, or empty: unknown (written as NaN)
+  Solution solution;          // the velocity (3 values, vz = 0 in 2-D) or the model's n
+  SolutionMatrix covariance;  // as solution, or empty: unknown (written as NaN)
   uint32_t inliers = 0;
-  double score = NAN;            // the plugin's units, as RejectorResult::score
-  double log_likelihood = NAN;   // comparable between the modes of one call
-  std::vector<uint8_t> mask;     // one flag per detection, or empty: not kept (see below)
+  double score = NAN;           // the plugin's units, as RejectorResult::score
+  double log_likelihood = NAN;  // comparable between the modes of one call
+  std::vector<uint8_t> mask;    // one flag per detection, or empty: not kept (see below)
 };
 
 struct RejectorResult {
@@ -141,10 +141,10 @@ inline void require_detections(std::string_view plugin, const RejectorCall& call
     const std::string problem = call.has_model()
                                     ? std::to_string(call.unknowns()) + "-unknown model's "
                                     : std::to_string(call.dimensions) + "-D ";
-    throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS,
-                std::string(plugin) + ": " + std::to_string(call.problem.size()) +
-                    " detections, a " + problem + std::string(fit) + " needs " +
-                    std::to_string(needed));
+    throw Error(RAVE_STATUS_TOO_FEW_DETECTIONS, std::string(plugin) + ": " +
+                                                    std::to_string(call.problem.size()) +
+                                                    " detections, a " + problem + std::string(fit) +
+                                                    " needs " + std::to_string(needed));
   }
 }
 
@@ -317,9 +317,9 @@ inline std::span<const double> checked_row_scale(const double* row_scale, uint32
   if (row_scale == nullptr) return {};
   for (uint32_t i = 0; i < count; ++i) {
     if (!(std::isfinite(row_scale[i]) && row_scale[i] > 0.0)) {
-      throw Error(RAVE_STATUS_INVALID_DATA, "row_scale " + std::to_string(i) +
-                                                " is not a finite value > 0: " +
-                                                std::to_string(row_scale[i]));
+      throw Error(RAVE_STATUS_INVALID_DATA,
+                  "row_scale " + std::to_string(i) +
+                      " is not a finite value > 0: " + std::to_string(row_scale[i]));
     }
   }
   return std::span(row_scale, count);
@@ -348,7 +348,7 @@ inline void write_hypotheses(const RejectorCall& call, const RejectorResult& res
     if (wants_mask && k > 0 && h.mask.size() != count) break;
     rave_hypothesis& out = output.hypotheses[k];
     out = rave_hypothesis{};
-    const Solution solution = k > 0               ? h.solution
+    const Solution solution = k > 0              ? h.solution
                               : call.has_model() ? result.solution
                                                  : Solution(Eigen::Vector3d(result.velocity));
     std::fill(std::begin(out.solution), std::end(out.solution), 0.0);
@@ -454,8 +454,8 @@ inline void write_solver_output(const SolverCall& call, SolverResult& result,
     output.velocity[r] = result.velocity(r);
     for (int c = 0; c < 3; ++c) output.covariance[3 * r + c] = result.covariance(r, c);
   }
-  if (!call.has_model() || !RAVE_STRUCT_HAS_FIELD(&output, rave_solver_output,
-                                                  solution_covariance)) {
+  if (!call.has_model() ||
+      !RAVE_STRUCT_HAS_FIELD(&output, rave_solver_output, solution_covariance)) {
     return;
   }
   const int n = call.unknowns();
@@ -464,7 +464,8 @@ inline void write_solver_output(const SolverCall& call, SolverResult& result,
   for (int r = 0; r < n; ++r) {
     output.solution[r] = result.solution(r);
     for (int c = 0; c < n; ++c) {
-      output.solution_covariance[n * r + c] = has_covariance ? result.solution_covariance(r, c) : NAN;
+      output.solution_covariance[n * r + c] =
+          has_covariance ? result.solution_covariance(r, c) : NAN;
     }
   }
 }
@@ -510,9 +511,14 @@ rave_status solve_entry(rave_plugin_instance* instance, const rave_solver_input*
       initial_solution = finite_solution(input->initial_solution, problem.unknowns)
                              .value_or(Solution::Zero(problem.unknowns));
     }
-    const SolverCall call{input->detections, problem,          dims,
-                          mask,              weights,          initial,
-                          initial_solution,  checked_row_scale(input_1_1 ? input->row_scale : nullptr, n)};
+    const SolverCall call{input->detections,
+                          problem,
+                          dims,
+                          mask,
+                          weights,
+                          initial,
+                          initial_solution,
+                          checked_row_scale(input_1_1 ? input->row_scale : nullptr, n)};
     SolverResult result;
     if (problem.has_model()) result.solution = initial_solution;
     impl.solve(call, result);
@@ -628,15 +634,9 @@ template <class Impl>
 constexpr rave_plugin_descriptor describe_solver(const char* id, const char* version,
                                                  const char* description) {
   static_assert(std::is_base_of_v<Solver, Impl>);
-  return {sizeof(rave_plugin_descriptor),
-          RAVE_PLUGIN_KIND_SOLVER,
-          id,
-          version,
-          description,
-          0,
-          nullptr,
-          &detail::create_entry<Impl>,
-          capabilities_of<Impl>()};
+  return {
+      sizeof(rave_plugin_descriptor), RAVE_PLUGIN_KIND_SOLVER, id, version, description, 0, nullptr,
+      &detail::create_entry<Impl>,    capabilities_of<Impl>()};
 }
 
 }  // namespace rave::sdk

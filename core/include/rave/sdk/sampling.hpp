@@ -577,9 +577,10 @@ inline double shared_fraction(const std::vector<uint32_t>& a, const std::vector<
 // The chosen mode first, then the pool's settled candidates that share less than max_shared of
 // their inliers with every mode kept before them, up to options.count.
 template <class E, class Scorer>
-std::vector<SampledMode<typename E::Model>> distinct_modes(
-    const E& estimator, const Scorer& scorer, const ModePool<E>& pool,
-    SampledMode<typename E::Model> chosen, const ModeOptions& options) {
+std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, const Scorer& scorer,
+                                                           const ModePool<E>& pool,
+                                                           SampledMode<typename E::Model> chosen,
+                                                           const ModeOptions& options) {
   std::vector<SampledMode<typename E::Model>> modes;
   modes.push_back(std::move(chosen));
   for (const auto& candidate : pool.sorted()) {
@@ -705,9 +706,9 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
   detail::ModePool<E> pool(estimator, options.modes);
   auto consider = [&](const Model& model) {
     const bool near = is_near_prior(model);
-    const double cost_to_beat = std::max(
-        near ? std::max(best.score.cost, near_prior.score.cost) : best.score.cost,
-        pool.cost_to_enter());
+    const double cost_to_beat =
+        std::max(near ? std::max(best.score.cost, near_prior.score.cost) : best.score.cost,
+                 pool.cost_to_enter());
     const Score score = detail::score_within(estimator, scorer, model, cost_to_beat);
     if (score.cost < best.score.cost) {
       best = {model, score};
