@@ -43,7 +43,7 @@ TEST(NoiseModel, MatchesTheNumericalDerivativeOfTheResidual) {
   const double h = 1e-6;
   for (double az : {-1.0, -0.3, 0.0, 0.7, 1.2}) {
     for (double el : {-0.4, 0.0, 0.25}) {
-      for (const Eigen::Vector3d v : {Eigen::Vector3d(14, 0, 0), Eigen::Vector3d(3, -2, 0.5)}) {
+      for (const Eigen::Vector3d& v : {Eigen::Vector3d(14, 0, 0), Eigen::Vector3d(3, -2, 0.5)}) {
         const double de_daz = (residual(az + h, el, v) - residual(az - h, el, v)) / (2 * h);
         const double de_del = (residual(az, el + h, v) - residual(az, el - h, v)) / (2 * h);
         const double expected = std::sqrt(0.05 * 0.05 + std::pow(1.5 * kDegree * de_daz, 2) +

@@ -36,7 +36,7 @@ TEST(Kinematics, JacobianAndDopplerRowsAgreeWithTheRadarVelocity) {
   x << body.linear, body.angular;
   const Eigen::Vector3d vr = radar_velocity(m, body);
   EXPECT_NEAR((radar_velocity_jacobian(m) * x - vr).norm(), 0.0, 1e-12);
-  for (const Eigen::Vector3d direction :
+  for (const Eigen::Vector3d& direction :
        {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(3, -2, 0.5), Eigen::Vector3d(-0.2, 4, -1)}) {
     // doppler = -u . v_r for a static target in direction u.
     EXPECT_NEAR(doppler_row(m, direction) * x, -direction.normalized().dot(vr), 1e-12);

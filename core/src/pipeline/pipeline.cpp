@@ -168,6 +168,20 @@ void Pipeline::gate(const Scan& scan, int dims, ScanEstimate& out) {
   }
 }
 
+// The motion model's choice among modes_; a refusal makes the scan `rejected` with the
+// selector's reason (false).
+bool Pipeline::choose_mode(double stamp, ScanEstimate& out) {
+  try {
+    choice_ = selector_->update(stamp, modes_);
+  } catch (const std::invalid_argument& e) {
+    throw ScanFailure{e.what()};
+  }
+  if (!choice_.refused()) return true;
+  out.status = EstimateStatus::rejected;
+  out.failure = choice_.reason;
+  return false;
+}
+
 void Pipeline::report_standstill(const Scan& scan, int dims, ScanEstimate& out) {
   out.velocity.setZero();
   out.covariance.setConstant(NAN);
@@ -181,16 +195,7 @@ void Pipeline::report_standstill(const Scan& scan, int dims, ScanEstimate& out) 
     modes_[0].velocity.setZero();
     modes_[0].covariance = s2 * Eigen::Matrix3d::Identity();
     modes_[0].inliers = out.gated;
-    try {
-      choice_ = selector_->update(scan.stamp, modes_);
-    } catch (const std::invalid_argument& e) {
-      throw ScanFailure{e.what()};
-    }
-    if (choice_.refused()) {
-      out.status = EstimateStatus::rejected;
-      out.failure = choice_.reason;
-      return;
-    }
+    if (!choose_mode(scan.stamp, out)) return;
   }
   out.status = filter_.accept(scan.stamp, out.velocity) ? EstimateStatus::zero_velocity
                                                         : EstimateStatus::rejected;
@@ -254,14 +259,7 @@ bool Pipeline::choose_mode(const Scan& scan, ScanEstimate& out) {
   chosen_inliers_ = rejection_.stats.inliers;
   if (!options_.selection.enabled) return true;
   collect_modes();
-  try {
-    choice_ = selector_->update(scan.stamp, modes_);
-  } catch (const std::invalid_argument& e) {
-    throw ScanFailure{e.what()};
-  }
-  if (choice_.refused()) {
-    out.status = EstimateStatus::rejected;
-    out.failure = choice_.reason;
+  if (!choose_mode(scan.stamp, out)) {
     out.velocity = rejection_.velocity;
     out.inliers = rejection_.stats.inliers;
     for (uint32_t i = 0; i < out.gated; ++i) out.inlier_mask[gated_index_[i]] = rejection_.mask[i];

@@ -89,6 +89,7 @@ class Pipeline {
   // The steps of one scan, in order; each throws ScanFailure (pipeline.cpp) to end it `failed`.
   void run_stages(const Scan& scan, uint64_t scan_index, ScanEstimate& out);
   void gate(const Scan& scan, int dims, ScanEstimate& out);
+  bool choose_mode(double stamp, ScanEstimate& out);
   void report_standstill(const Scan& scan, int dims, ScanEstimate& out);
   std::optional<Eigen::Vector3d> warm_start(int dims);
   void compute_noise_scales(const std::optional<Eigen::Vector3d>& prior);
