@@ -24,8 +24,9 @@ const fs::path& dataroot() {
         fs::temp_directory_path() / ("rave_fuzz_nuscenes_" + std::to_string(getpid()));
     rave::test::NuScenesFiles f;
     f.first_sample_timestamp = 1'000'000;
-    f.mountings = {{"RADAR_FRONT", {"front", 3.4, 0.0, 0.5, 0.0}},
-                   {"RADAR_BACK_LEFT", {"rear_left", -0.5, 0.6, 0.5, 3.0}}};
+    f.mountings = {
+        {"RADAR_FRONT", rave::make_mount("front", Eigen::Vector3d(3.4, 0.0, 0.5), 0.0)},
+        {"RADAR_BACK_LEFT", rave::make_mount("rear_left", Eigen::Vector3d(-0.5, 0.6, 0.5), 3.0)}};
     for (int k = 0; k < 8; ++k) {
       rave::test::NsSweep s;
       s.channel = k % 2 ? "RADAR_FRONT" : "RADAR_BACK_LEFT";
