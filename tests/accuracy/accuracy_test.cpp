@@ -13,11 +13,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
 #include <mutex>
 #include <ostream>
 #include <sstream>
 
+#include "bundled_registry.hpp"
 #include "rave/config.hpp"
 #include "rave/eval.hpp"
 #include "rave/experiment/run_sequence.hpp"
@@ -66,20 +66,10 @@ struct Measured {
   double coverage;
 };
 
-const PluginRegistry& registry() {
-  static std::once_flag once;
-  static std::unique_ptr<PluginRegistry> r;
-  std::call_once(once, [] {
-    r = std::make_unique<PluginRegistry>();
-    r->load_path(PluginRegistry::search_path(nullptr));
-  });
-  return *r;
-}
-
 Measured measure(const Case& c) {
   const Config config = load_config(fs::path(RAVE_SOURCE_DIR) / "configs/experiments/pipelines" /
                                     (c.pipeline + ".toml"));
-  Pipeline pipeline(config, registry());
+  Pipeline pipeline(config, test::bundled_registry());
   const auto source = io::open_source(c.path);
   const SequenceRun run = run_sequence(pipeline, *source);
   if (!run.has_truth) throw InputError(c.path + ": expected ground truth, found none");

@@ -18,11 +18,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
+#include "bundled_registry.hpp"
 #include "rave/config.hpp"
 #include "rave/eval/oracle.hpp"
 #include "rave/experiment/run_sequence.hpp"
@@ -39,16 +38,6 @@ constexpr double kPerScanRatio = 1.15;
 constexpr double kFilteredRatio = 1.0;
 constexpr double kMaxCatastrophicRate = 0.002;
 constexpr double kMinCoverage = 0.99;
-
-const PluginRegistry& registry() {
-  static std::once_flag once;
-  static std::unique_ptr<PluginRegistry> r;
-  std::call_once(once, [] {
-    r = std::make_unique<PluginRegistry>();
-    r->load_path(PluginRegistry::search_path(nullptr));
-  });
-  return *r;
-}
 
 io::EstimateRow row_of(const ScanEstimate& e) {
   io::EstimateRow row;
@@ -67,7 +56,7 @@ struct Scored {
 };
 
 Scored score(const Config& config, const std::string& scenario) {
-  Pipeline pipeline(config, registry());
+  Pipeline pipeline(config, test::bundled_registry());
   const auto source = io::open_source("synthetic:" + scenario);
   std::vector<io::EstimateRow> estimates, oracle;
   Scan scan;
@@ -154,7 +143,7 @@ fs::path shared_data() {
 
 EvalSummary recorded(const std::string& config_file, const fs::path& sequence) {
   const Config config = load_config(fs::path(RAVE_SOURCE_DIR) / "configs" / config_file);
-  Pipeline pipeline(config, registry());
+  Pipeline pipeline(config, test::bundled_registry());
   const auto source = io::open_source(sequence.string());
   return run_sequence(pipeline, *source).score;
 }
