@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "broken/crash.hpp"
+
 namespace ex = rave::experiment;
 
 namespace {
@@ -30,13 +32,11 @@ std::map<std::size_t, ex::ChildOutcome> run(std::size_t n, ex::IsolationOptions 
 
 TEST(IsolatedCells, EachWayAChildEndsHasItsOutcome) {
   const auto outcomes = run(5, {2, 2.0}, [](std::size_t i) {
-    static int* volatile null = nullptr;
     switch (i) {
       case 1:
         throw std::runtime_error("bad option 'x'");
       case 2:
-        *null = 1;
-        break;
+        rave::test::die_of_sigsegv();
       case 3:
         std::abort();
       case 4:

@@ -1,16 +1,16 @@
-// Broken on purpose: a solver that writes through a null pointer on its first scan (SIGSEGV).
+// Broken on purpose: a solver that dies of SIGSEGV on its first scan.
 // An isolated experiment must mark its cells crashed (SIGSEGV) and go on.
+#include "crash.hpp"
 #include "rave/sdk/plugin.hpp"
 
 namespace {
 
-// volatile: the compiler cannot see that it is null, so the store is really made.
-int* volatile target = nullptr;
-
 class SegfaultingSolver final : public rave::sdk::Solver {
  public:
   explicit SegfaultingSolver(rave::sdk::ConfigReader&) {}
-  void solve(const rave::sdk::SolverCall&, rave::sdk::SolverResult&) override { *target = 1; }
+  void solve(const rave::sdk::SolverCall&, rave::sdk::SolverResult&) override {
+    rave::test::die_of_sigsegv();
+  }
 };
 
 }  // namespace
