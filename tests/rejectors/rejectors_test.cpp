@@ -477,6 +477,35 @@ TEST(Modes, TheStaticSceneIsAModeBesideTheTruck) {
   }
 }
 
+// A mover holding 92 % of the scan fills the pool of hypotheses with its own slightly different
+// ones, so that without a prediction no mode is the static scene; given the motion model's
+// prediction (here 0.05 m/s off the truth), ransac keeps the prediction's mode apart from the
+// pool and returns it, refit on the static detections, for the temporal choice to see.
+TEST(Modes, ThePredictionKeepsItsModeWhenAMoverFillsTheScan) {
+  for (uint64_t seed : {51u, 52u, 53u}) {
+    syn::ScanSpec spec;
+    spec.velocity = {0.0, -15.0, 0.0};
+    spec.mover_velocity = {0.0, -12.0, 0.0};
+    spec.outlier_fraction = 0.92;
+    spec.outlier_model = syn::OutlierModel::coherent_mover;
+    spec.seed = seed;
+    const auto s = syn::make_scan(spec);
+    auto closest_to_truth = [&](const rave::RejectResult& out) {
+      double best = 1e9;
+      for (const rave::Hypothesis& h : out.hypotheses)
+        best = std::min(best, (h.solution.head<3>() - s.velocity).norm());
+      return best;
+    };
+    const auto blind = reject_modes(kRansac, s.scan, 4);
+    ASSERT_EQ(blind.status, RAVE_STATUS_OK) << blind.error;
+    EXPECT_GT(closest_to_truth(blind), 1.0) << "seed " << seed;
+    const Eigen::Vector3d prediction = s.velocity + Eigen::Vector3d(0.03, 0.04, 0.0);
+    const auto guided = reject_modes(kRansac, s.scan, 4, {}, prediction);
+    ASSERT_EQ(guided.status, RAVE_STATUS_OK) << guided.error;
+    EXPECT_LT(closest_to_truth(guided), 0.1) << "seed " << seed;  // the truck is 3 m/s away
+  }
+}
+
 // With row scales the inlier test is |e_i| < threshold_sigma s_i (3 by default): one scale s
 // everywhere gives the mask and velocity of the absolute threshold 3 s, a tiny one keeps
 // almost nothing.

@@ -100,6 +100,10 @@ struct PriorOptions {
 // kept) and returns up to `count` modes: the chosen hypothesis first, then the pool's best, each
 // refit on its inliers like the chosen one, a mode kept only when it shares less than
 // `max_shared` of its inliers with every better mode (non-maximum suppression on inlier sets).
+// Given a prior (the motion model's prediction), the best hypothesis within `merge_distance` of
+// it is kept apart from the pool and returned second whenever it is distinct: when a mover
+// fills the scan, its many slightly different hypotheses would otherwise fill the pool and push
+// out the static scene at the prediction, the one mode the temporal choice needs to see.
 // count <= 1: exactly the single-mode loop (no pool, nothing else changes).
 struct ModeOptions {
   uint32_t count = 1;
@@ -511,6 +515,15 @@ class ModePool {
       : estimator_(estimator), options_(options), capacity_(4 * options.count) {}
 
   bool active() const { return options_.count > 1; }
+  // The prediction's own mode: `prior` and, from then on, the best hypothesis offered within
+  // merge_distance of it (kept outside the pool, so that no better mode can push it out).
+  void anchor(const Model& prior, const Score& score) {
+    if (!active()) return;
+    anchor_prior_ = prior;
+    anchor_ = Candidate<Model>{prior, score};
+  }
+  const std::optional<Candidate<Model>>& anchored() const { return anchor_; }
+  const std::optional<Model>& prior() const { return anchor_prior_; }
   // A hypothesis costing this much or more changes nothing in the pool (-inf when inactive:
   // the pool then asks for no score at all).
   double cost_to_enter() const {
@@ -520,6 +533,10 @@ class ModePool {
   }
   void offer(const Model& model, const Score& score) {
     if (!active()) return;
+    if (anchor_ && score.cost < anchor_->score.cost &&
+        estimator_.distance(*anchor_prior_, model) < options_.merge_distance) {
+      *anchor_ = {model, score};
+    }
     for (Candidate<Model>& c : pool_) {
       if (estimator_.distance(*c.model, model) < options_.merge_distance) {
         if (score.cost < c.score.cost) c = {model, score};
@@ -556,6 +573,8 @@ class ModePool {
   ModeOptions options_;
   std::size_t capacity_;
   std::vector<Candidate<Model>> pool_;
+  std::optional<Model> anchor_prior_;
+  std::optional<Candidate<Model>> anchor_;
 };
 
 // The fraction of `a`'s inliers that `b` shares (both ascending).
@@ -574,8 +593,64 @@ inline double shared_fraction(const std::vector<uint32_t>& a, const std::vector<
   return static_cast<double>(shared) / static_cast<double>(a.size());
 }
 
-// The chosen mode first, then the pool's settled candidates that share less than max_shared of
-// their inliers with every mode kept before them, up to options.count.
+// The chi-square of a velocity difference `d` under covariance `sum` on the observable axes
+// (+inf when `sum` is not positive definite there).
+inline double difference_chi2(const Eigen::Vector3d& d, const Eigen::Matrix3d& sum, int dims) {
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(sum.topLeftCorner(dims, dims));
+  if (!sum.topLeftCorner(dims, dims).allFinite() || ldlt.info() != Eigen::Success ||
+      !(ldlt.vectorD().minCoeff() > 0.0)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return d.head(dims).dot(ldlt.solve(d.head(dims)));
+}
+
+// The 99.9 % chi-square quantile in 3-D: two velocities this far apart under their noise are
+// different velocities.
+inline constexpr double kDistinctChi2 = 16.27;
+
+// Whether two settled modes' velocities differ beyond their noise (estimators with a
+// covariance; never for the others).
+template <class E>
+bool significantly_apart(const E& estimator, const SampledMode<typename E::Model>& a,
+                         const SampledMode<typename E::Model>& b) {
+  if constexpr (requires { estimator.covariance(a.inliers, a.model); }) {
+    const double d2 = difference_chi2(
+        a.model - b.model,
+        estimator.covariance(a.inliers, a.model) + estimator.covariance(b.inliers, b.model),
+        static_cast<int>(estimator.sample_size()));
+    return std::isfinite(d2) && d2 > kDistinctChi2;
+  } else {
+    return false;
+  }
+}
+
+// Whether the settled anchored mode is still the prediction's: within merge_distance of it and
+// not significantly off it under the mode's own covariance. A refit that slides further has
+// taken in part of a mover sharing the band (hard_crowd_3d's captured scans: 0.1-0.2 m/s off
+// with 60-125 inliers), a worse answer than refusing the scan; a sparse side radar's static
+// scene a prediction that lags 0.1 m/s behind (radarscenes radar4, 10-30 inliers) stays.
+template <class E>
+bool stays_at_prior(const E& estimator, const SampledMode<typename E::Model>& mode,
+                    const typename E::Model& prior, double merge_distance) {
+  if (!(estimator.distance(mode.model, prior) < merge_distance)) return false;
+  if constexpr (requires { estimator.covariance(mode.inliers, mode.model); }) {
+    return difference_chi2(mode.model - prior, estimator.covariance(mode.inliers, mode.model),
+                           static_cast<int>(estimator.sample_size())) <= kDistinctChi2;
+  } else {
+    return true;
+  }
+}
+
+// The chosen mode first, then the pool's settled candidates, each kept when it shares less
+// than max_shared of its inliers with every mode kept before it, up to options.count. When none
+// of them lies within 2 merge_distance of the prior (the motion model's prediction), the
+// prediction's anchored mode takes the last place: a mover that fills the scan offers many
+// slightly different hypotheses that can push the static scene out of the pool, and the
+// temporal choice must still see the prediction's support. It is kept even when it shares more,
+// if its velocity differs significantly from every kept mode's (chi-square of the difference
+// under the two covariances above 16): detections whose directions are blind to the difference
+// between two velocities are inliers of both (a side radar's near-boresight ones when a mover
+// differs from the static scene along the radar's y).
 template <class E, class Scorer>
 std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, const Scorer& scorer,
                                                            const ModePool<E>& pool,
@@ -583,14 +658,34 @@ std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, c
                                                            const ModeOptions& options) {
   std::vector<SampledMode<typename E::Model>> modes;
   modes.push_back(std::move(chosen));
-  for (const auto& candidate : pool.sorted()) {
-    if (modes.size() >= options.count) break;
-    SampledMode<typename E::Model> mode = settle(estimator, scorer, candidate);
-    if (mode.inliers.size() <= estimator.sample_size()) continue;
+  auto keep_if_distinct = [&](SampledMode<typename E::Model> mode, bool anchored) {
+    if (mode.inliers.size() <= estimator.sample_size()) return false;
     const bool distinct = std::all_of(modes.begin(), modes.end(), [&](const auto& kept) {
-      return shared_fraction(mode.inliers, kept.inliers) < options.max_shared;
+      return shared_fraction(mode.inliers, kept.inliers) < options.max_shared ||
+             (anchored && significantly_apart(estimator, mode, kept));
     });
     if (distinct) modes.push_back(std::move(mode));
+    return distinct;
+  };
+  auto near_prior = [&] {
+    return std::any_of(modes.begin(), modes.end(), [&](const auto& kept) {
+      return estimator.distance(kept.model, *pool.prior()) < 2.0 * options.merge_distance;
+    });
+  };
+  const std::vector<Candidate<typename E::Model>> candidates = pool.sorted();
+  auto next = candidates.begin();
+  const std::size_t pool_places = pool.anchored() ? options.count - 1 : options.count;
+  for (; next != candidates.end() && modes.size() < pool_places; ++next) {
+    keep_if_distinct(settle(estimator, scorer, *next), false);
+  }
+  if (pool.anchored() && !near_prior()) {
+    SampledMode<typename E::Model> anchored = settle(estimator, scorer, *pool.anchored());
+    if (stays_at_prior(estimator, anchored, *pool.prior(), options.merge_distance)) {
+      keep_if_distinct(std::move(anchored), true);
+    }
+  }
+  for (; next != candidates.end() && modes.size() < options.count; ++next) {
+    keep_if_distinct(settle(estimator, scorer, *next), false);
   }
   return modes;
 }
@@ -672,6 +767,18 @@ void settle_result(const E& estimator, const Scorer& scorer,
 
 }  // namespace detail
 
+namespace detail {
+
+// The prior rescue's test, once the best hypothesis is far from the prior: the best one near it
+// replaces it when it has at least min_support x its support.
+template <class Model>
+bool rescues(const Candidate<Model>& near_prior, const Candidate<Model>& best,
+             const PriorOptions& prior) {
+  return near_prior.model && near_prior.score.support >= prior.min_support * best.score.support;
+}
+
+}  // namespace detail
+
 // Draws minimal samples, scores each hypothesis with `scorer`, keeps the best (lowest cost; the
 // first one on ties), optionally locally optimises each new best, stops by the rule in
 // StoppingOptions, applies the prior rescue, and finally refits on the chosen hypothesis'
@@ -724,7 +831,11 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
   // The prior competes as a hypothesis of its own, so that it can be returned even when no
   // sample happens to land near it; with several modes it also seeds one (a prediction of the
   // static scene that no sample may hit when a mover fills the scan).
-  if (use_prior || (pool.active() && prior.has_value())) consider(*prior);
+  if (use_prior || (pool.active() && prior.has_value())) {
+    consider(*prior);
+    pool.anchor(*prior, detail::score_within(estimator, scorer, *prior,
+                                             std::numeric_limits<double>::infinity()));
+  }
 
   detail::IterationBudget budget(options.stopping, n, s);
   budget.update(best.model.has_value(), best.score.support);
@@ -748,14 +859,10 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
   if (!best.model) return result;
   stats.best_score = best.score;
 
-  detail::Candidate<Model> chosen = best;
-  if (use_prior && !is_near_prior(*best.model) && near_prior.model &&
-      near_prior.score.support >= options.prior.min_support * best.score.support) {
-    chosen = near_prior;
-    stats.prior_used = true;
-  }
-
-  detail::settle_result(estimator, scorer, chosen, pool, options.modes, result);
+  stats.prior_used =
+      use_prior && !is_near_prior(*best.model) && detail::rescues(near_prior, best, options.prior);
+  detail::settle_result(estimator, scorer, stats.prior_used ? near_prior : best, pool,
+                        options.modes, result);
   return result;
 }
 
