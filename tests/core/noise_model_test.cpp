@@ -83,5 +83,48 @@ TEST(NoiseModel, WithoutAVelocityTheBandIsTheWidestForTheMedianSpeed) {
   for (double si : s) EXPECT_NEAR(si, expected, 1e-12);
 }
 
+// A 2-D scan of `n` static detections spread over +-60 deg at velocity v, each Doppler off the
+// model by `residual` (alternating sign).
+Scan planar_scan(int n, const Eigen::Vector3d& v, double residual) {
+  Scan scan;
+  for (int i = 0; i < n; ++i) {
+    const double az = (-60.0 + 120.0 * i / (n - 1)) * kDegree;
+    const Eigen::Vector3d r(std::cos(az), std::sin(az), 0.0);
+    scan.x.push_back(20.0 * r.x());
+    scan.y.push_back(20.0 * r.y());
+    scan.z.push_back(0.0);
+    scan.doppler.push_back(-r.dot(v) + (i % 2 == 0 ? residual : -residual));
+  }
+  return scan;
+}
+
+// Each learnt sigma stays within [1/2, 4] x its start, whatever the residuals say: residuals of
+// zero would drive sigma_d to nothing (the band of the detections the angular term does not
+// reach would vanish), huge ones would open the band to every mover.
+TEST(NoiseEstimator, EachSigmaStaysWithinHalfAndFourTimesItsStart) {
+  NoiseOptions start;
+  start.enabled = true;
+  start.estimate = true;
+  start.memory_scans = 5.0;
+  const Eigen::Vector3d v(0.5, -11.0, 0.0);
+  for (double residual : {0.0, 5.0}) {
+    NoiseEstimator estimator(start);
+    const Scan scan = planar_scan(40, v, residual);
+    std::vector<double> scale;
+    const std::vector<uint8_t> all(scan.size(), 1);
+    for (int k = 0; k < 100; ++k) {
+      noise_scales(scan, estimator.current(), v, scale);
+      estimator.update(scan, BorrowedArray<uint8_t>(all.data(), all.size()), v, scale, 2);
+    }
+    const NoiseOptions& learnt = estimator.current();
+    // Residuals of one size everywhere are Doppler noise: the angular term is not asked for.
+    const double factor = residual == 0.0 ? 0.5 : 4.0;
+    EXPECT_NEAR(learnt.sigma_doppler, factor * start.sigma_doppler, 1e-9) << residual;
+    EXPECT_NEAR(learnt.sigma_azimuth_deg, 0.5 * start.sigma_azimuth_deg, 1e-9) << residual;
+    // No elevation in 2-D: the start stays.
+    EXPECT_NEAR(learnt.sigma_elevation_deg, start.sigma_elevation_deg, 1e-9) << residual;
+  }
+}
+
 }  // namespace
 }  // namespace rave

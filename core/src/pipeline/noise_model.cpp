@@ -93,7 +93,7 @@ void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
   // The start keeps an unobserved axis (no elevation in 2-D) where it was.
   Eigen::Matrix3d regularised = information_;
   for (int k = 0; k < 3; ++k) regularised(k, k) += 1e-9 * information_.trace() + 1e-300;
-  const Eigen::Vector3d floor = 1e-6 * start_variances_, ceiling = 100.0 * start_variances_;
+  const Eigen::Vector3d floor = 0.25 * start_variances_, ceiling = 16.0 * start_variances_;
   const Eigen::Vector3d variances =
       regularised.ldlt()
           .solve(moment_ + 1e-9 * information_.trace() * start_variances_)

@@ -39,7 +39,10 @@ void noise_scales(const Scan& scan, const NoiseOptions& options,
 // the sequence) and start from the configured sigmas with the weight of one memory's worth of
 // scans at the first scan's size, which also keeps an axis the data cannot see (elevation in
 // 2-D) at its configured value. Robust: only the chosen mode's inliers enter (residuals beyond
-// the band are not statics), and each variance is clipped to [1e-6, 100] x its start.
+// the band are not statics), and each variance is clipped to [1/4, 16] x its start (each sigma
+// to [1/2, 4] x): the three terms are nearly collinear on a radar that sees the scene from one
+// side, and there the regression drove sigma_d to 1e-4 m/s while the angular term took its
+// share (radarscenes radar4), which made the band of the detections near boresight vanish.
 class NoiseEstimator {
  public:
   explicit NoiseEstimator(const NoiseOptions& start);
