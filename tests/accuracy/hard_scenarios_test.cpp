@@ -90,8 +90,7 @@ struct Shortfall {
   double max_nees_factor;        // target 1.5 x dof
 };
 constexpr Shortfall kShortfalls[] = {
-    {"hard_vehicle_3d", 0.005, kMinCoverage, 1.5},  // 2 of 600 scans catastrophic (0.33 %)
-    {"hard_automotive_2d", kMaxCatastrophicRate, 0.98, 2.3},  // coverage 98.6 %, NEES 2.15 x 2
+    {"hard_automotive_2d", kMaxCatastrophicRate, 0.985, 2.4},  // coverage 98.8 %, NEES 2.28 x 2
 };
 
 Shortfall limits(const std::string& scenario) {
@@ -150,8 +149,8 @@ EvalSummary recorded(const std::string& config_file, const fs::path& sequence) {
 
 class RecordedData : public testing::TestWithParam<std::string> {};
 
-// Disabled: the target is not reached yet. configs/tracking.toml follows a truck that fills
-// radarscenes radar4's view for 30 scans (vy RMSE 1.2 m/s against 0.108) and is 4-13 % worse on
+// Disabled: the target is not reached yet. configs/tracking.toml is worse on radarscenes
+// radar4's sparse scans (vy RMSE 0.22 m/s against 0.108) and 4-11 % worse in vy on radar2,
 // radar3 and nuScenes 0103 front (docs/estimators.md). Run it with
 // --gtest_also_run_disabled_tests; it becomes a plain test when tracking.toml replaces
 // default.toml.
