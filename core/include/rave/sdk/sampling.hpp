@@ -641,6 +641,8 @@ bool stays_at_prior(const E& estimator, const SampledMode<typename E::Model>& mo
   }
 }
 
+inline constexpr double kNearCopy = 0.8;
+
 // The chosen mode first, then the pool's settled candidates, each kept when it shares less
 // than max_shared of its inliers with every mode kept before it, up to options.count. When none
 // of them lies within 2 merge_distance of the prior (the motion model's prediction), the
@@ -672,21 +674,30 @@ std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, c
       return estimator.distance(kept.model, *pool.prior()) < 2.0 * options.merge_distance;
     });
   };
+  // A pool candidate whose own inliers are nearly all a kept mode's (kNearCopy) is not refit at
+  // all: most of the pool is such near-copies of the best mode, and their refits were most of
+  // the modes' cost (tracking.toml 84-99 -> 61-69 us per 300-detection scan). Only near-copies:
+  // a candidate sharing merely max_shared before its refit can still settle onto a mode of its
+  // own (one scan of hard_automotive_2d).
+  auto offer_candidate = [&](const Candidate<typename E::Model>& candidate) {
+    const std::vector<uint32_t> raw =
+        inliers_of(estimator, *candidate.model, candidate.score.inlier_threshold);
+    const bool overlaps = std::any_of(modes.begin(), modes.end(), [&](const auto& kept) {
+      return shared_fraction(raw, kept.inliers) >= std::max(kNearCopy, options.max_shared);
+    });
+    if (!overlaps) keep_if_distinct(settle(estimator, scorer, candidate), false);
+  };
   const std::vector<Candidate<typename E::Model>> candidates = pool.sorted();
   auto next = candidates.begin();
   const std::size_t pool_places = pool.anchored() ? options.count - 1 : options.count;
-  for (; next != candidates.end() && modes.size() < pool_places; ++next) {
-    keep_if_distinct(settle(estimator, scorer, *next), false);
-  }
+  for (; next != candidates.end() && modes.size() < pool_places; ++next) offer_candidate(*next);
   if (pool.anchored() && !near_prior()) {
     SampledMode<typename E::Model> anchored = settle(estimator, scorer, *pool.anchored());
     if (stays_at_prior(estimator, anchored, *pool.prior(), options.merge_distance)) {
       keep_if_distinct(std::move(anchored), true);
     }
   }
-  for (; next != candidates.end() && modes.size() < options.count; ++next) {
-    keep_if_distinct(settle(estimator, scorer, *next), false);
-  }
+  for (; next != candidates.end() && modes.size() < options.count; ++next) offer_candidate(*next);
   return modes;
 }
 
