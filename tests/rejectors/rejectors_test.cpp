@@ -351,11 +351,12 @@ TEST(RejectorConfig, UnknownKeyWrongTypeAndOutOfRangeNameTheKey) {
 // fills 65 % of the scan (the RadarScenes radar4 situation).
 // ---------------------------------------------------------------------------------------------
 
-syn::LabeledScan truck_scan(uint64_t seed) {
+// A truck at -12 m/s holding `share` of the detections while the radar moves at -15 m/s.
+syn::LabeledScan truck_scan(uint64_t seed, double share = 0.65) {
   syn::ScanSpec spec;
   spec.velocity = {0.0, -15.0, 0.0};
   spec.mover_velocity = {0.0, -12.0, 0.0};
-  spec.outlier_fraction = 0.65;
+  spec.outlier_fraction = share;
   spec.outlier_model = syn::OutlierModel::coherent_mover;
   spec.seed = seed;
   return syn::make_scan(spec);
@@ -483,13 +484,7 @@ TEST(Modes, TheStaticSceneIsAModeBesideTheTruck) {
 // pool and returns it, refit on the static detections, for the temporal choice to see.
 TEST(Modes, ThePredictionKeepsItsModeWhenAMoverFillsTheScan) {
   for (uint64_t seed : {51u, 52u, 53u}) {
-    syn::ScanSpec spec;
-    spec.velocity = {0.0, -15.0, 0.0};
-    spec.mover_velocity = {0.0, -12.0, 0.0};
-    spec.outlier_fraction = 0.92;
-    spec.outlier_model = syn::OutlierModel::coherent_mover;
-    spec.seed = seed;
-    const auto s = syn::make_scan(spec);
+    const auto s = truck_scan(seed, 0.92);
     auto closest_to_truth = [&](const rave::RejectResult& out) {
       double best = 1e9;
       for (const rave::Hypothesis& h : out.hypotheses)
