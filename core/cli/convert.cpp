@@ -8,7 +8,7 @@
 namespace rave::cli {
 
 namespace {
-constexpr const char* kUsage =
+constexpr const char* kConvertUsage =
     "usage: rave convert SOURCE --out DIR [options]\n"
     "\n"
     "Writes SOURCE in the canonical layout, so that it can be inspected, shared or cut:\n"
@@ -73,7 +73,7 @@ void convert_rig(const std::string& spec, const std::string& out, bool quiet) {
 int run_convert(int argc, char** argv) {
   const Args args(argc, argv, 2, {"--out", "--topic", "--fields", "--truth-topic"},
                   {"--skip-bad-rows", "--quiet"});
-  if (args.print_help(kUsage)) return 0;
+  if (args.print_help(kConvertUsage)) return 0;
   if (args.positional().size() != 1) throw UsageError("expected one SOURCE");
   const std::string spec = args.positional()[0];
   const std::string out = args.require("--out");

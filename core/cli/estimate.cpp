@@ -17,7 +17,7 @@
 namespace rave::cli {
 
 namespace {
-constexpr const char* kUsage =
+constexpr const char* kEstimateUsage =
     "usage: rave estimate --config FILE --scans PATH --out FILE [options]\n"
     "\n"
     "Runs the configured pipeline (gate, zero-velocity, rejector, solver, feasibility filter)\n"
@@ -137,7 +137,7 @@ int run_estimate(int argc, char** argv) {
                   {"--config", "--scans", "--out", "--inliers", "--topic", "--fields",
                    "--truth-topic", "--truth-out", "--oracle-out"},
                   {"--stats", "--skip-bad-rows", "--quiet"});
-  if (args.print_help(kUsage)) return 0;
+  if (args.print_help(kEstimateUsage)) return 0;
   args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
   const Config config = load_config(args.require("--config"));

@@ -11,7 +11,7 @@
 namespace rave::cli {
 
 namespace {
-constexpr const char* kUsage =
+constexpr const char* kEvalUsage =
     "usage: rave eval --estimates FILE --truth FILE [--oracle FILE] [--json]\n"
     "\n"
     "Per-axis RMSE and mean absolute error of the emitted estimates (status ok or\n"
@@ -35,7 +35,7 @@ int run_eval(int argc, char** argv) {
   const Args args(argc, argv, 2,
                   {"--estimates", "--truth", "--oracle", "--trajectory", "--truth-vehicle"},
                   {"--json"});
-  if (args.print_help(kUsage)) return 0;
+  if (args.print_help(kEvalUsage)) return 0;
   args.refuse_positional();
   if (args.has("--truth-vehicle")) return run_vehicle_eval(args);
   const auto rows = io::read_estimates_csv(args.require("--estimates"));

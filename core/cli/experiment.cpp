@@ -26,7 +26,7 @@ namespace {
 
 namespace ex = rave::experiment;
 
-constexpr const char* kUsage =
+constexpr const char* kExperimentUsage =
     "usage: rave experiment FILE.toml --out DIR [--threads N] [--plots] [--shard I/N] [--resume]\n"
     "                       [--scans PATH [--name N] [--topic T] [--fields PRESET]\n"
     "                        [--truth FILE | --truth-topic T]]\n"
@@ -109,7 +109,7 @@ ex::SequenceSpec sequence_of_arguments(const Args& args) {
   return s;
 }
 
-Options parse_options(const Args& args) {
+Options parse_experiment_options(const Args& args) {
   if (args.positional().size() != 1) throw UsageError("expected one experiment file");
   Options o;
   o.file = args.positional()[0];
@@ -154,10 +154,10 @@ int run_experiment(int argc, char** argv) {
                    "--truth-topic", "--data-root", "--shard"},
                   {"--plots", "--resume", "--isolate"});
   if (args.help()) {
-    std::fputs(kUsage, stdout);
+    std::fputs(kExperimentUsage, stdout);
     return 0;
   }
-  const Options o = parse_options(args);
+  const Options o = parse_experiment_options(args);
   const auto start = std::chrono::steady_clock::now();
   const ex::ExperimentSource source = source_of(o, args);
   ex::Experiment experiment = source.load();

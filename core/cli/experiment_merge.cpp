@@ -16,7 +16,7 @@ namespace {
 
 namespace ex = rave::experiment;
 
-constexpr const char* kUsage =
+constexpr const char* kExperimentMergeUsage =
     "usage: rave experiment merge DIR... --out DIR\n"
     "\n"
     "Puts the output folders of `rave experiment FILE --shard I/N --out DIR` together: the same\n"
@@ -35,7 +35,7 @@ constexpr const char* kUsage =
 int run_experiment_merge(int argc, char** argv) {
   const Args args(argc, argv, 3, {"--out"}, {});
   if (args.help()) {
-    std::fputs(kUsage, stdout);
+    std::fputs(kExperimentMergeUsage, stdout);
     return 0;
   }
   if (args.positional().empty()) throw UsageError("expected shard folders: merge DIR... --out DIR");

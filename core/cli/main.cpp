@@ -9,7 +9,7 @@
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kMainUsage =
     "usage: rave <command> [options]\n"
     "\n"
     "commands:\n"
@@ -39,7 +39,7 @@ constexpr Command kCommands[] = {
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    std::fputs(kMainUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
   for (const Command& command : kCommands) {
@@ -58,6 +58,6 @@ int main(int argc, char** argv) {
       return 3;
     }
   }
-  std::fprintf(stderr, "rave: unknown command '%s'\n\n%s", argv[1], kUsage);
+  std::fprintf(stderr, "rave: unknown command '%s'\n\n%s", argv[1], kMainUsage);
   return 2;
 }

@@ -12,7 +12,7 @@
 namespace rave::cli {
 
 namespace {
-constexpr const char* kUsage =
+constexpr const char* kOdometryUsage =
     "usage: rave odometry (--estimates BODY.csv | --radar-estimates EST.csv --rig RIG.toml\n"
     "                      --radar NAME | --truth-vehicle vehicle.csv) [--gyro imu.csv]\n"
     "                     --out TRAJ.tum\n"
@@ -60,7 +60,7 @@ int run_odometry(int argc, char** argv) {
                   {"--estimates", "--radar-estimates", "--rig", "--radar", "--truth-vehicle",
                    "--gyro", "--out", "--integration"},
                   {"--quiet"});
-  if (args.print_help(kUsage)) return 0;
+  if (args.print_help(kOdometryUsage)) return 0;
   args.refuse_positional();
   const std::string out_path = args.require("--out");
   std::vector<motion::GyroSample> gyro;

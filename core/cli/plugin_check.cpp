@@ -10,7 +10,7 @@ namespace rave::cli {
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kPluginCheckUsage =
     "usage: rave plugin-check LIBRARY.so [--tolerance M/S] [--timeout SECONDS]\n"
     "\n"
     "Runs the plugin ABI conformance suite over every plugin of one library and prints a\n"
@@ -39,7 +39,7 @@ constexpr const char* kUsage =
     "\n"
     "The same checks run from a plugin's own gtest: see rave/conformance/gtest.hpp.\n";
 
-conformance::Options parse_options(const Args& args) {
+conformance::Options parse_plugin_check_options(const Args& args) {
   conformance::Options options;
   try {
     options.tolerance = std::stod(args.value("--tolerance", "0.1"));
@@ -63,9 +63,9 @@ void print(const conformance::CheckResult& r) {
 
 int run_plugin_check(int argc, char** argv) {
   const Args args(argc, argv, 2, {"--tolerance", "--timeout"}, {});
-  if (args.print_help(kUsage)) return 0;
+  if (args.print_help(kPluginCheckUsage)) return 0;
   if (args.positional().size() != 1) throw UsageError("expected one plugin library");
-  const conformance::Options options = parse_options(args);
+  const conformance::Options options = parse_plugin_check_options(args);
   const std::string library = args.positional()[0];
   const auto results = conformance::check_library(library, options, print);
   const int failed = conformance::failures(results);

@@ -8,7 +8,7 @@
 namespace rave::cli {
 
 namespace {
-constexpr const char* kUsage =
+constexpr const char* kPluginsUsage =
     "usage: rave plugins [--config FILE] [--options]\n"
     "\n"
     "Lists every plugin on the plugin path: id, kind, version, library.\n"
@@ -21,7 +21,7 @@ constexpr const char* kUsage =
 
 int run_plugins(int argc, char** argv) {
   const Args args(argc, argv, 2, {"--config"}, {"--options"});
-  if (args.print_help(kUsage)) return 0;
+  if (args.print_help(kPluginsUsage)) return 0;
   args.refuse_positional();
   Config config;
   const bool has_config = args.has("--config");

@@ -14,7 +14,7 @@
 namespace rave::cli {
 
 namespace {
-constexpr const char* kUsage =
+constexpr const char* kRigEstimateUsage =
     "usage: rave estimate --config FILE --rig RIG.toml --out BODY.csv [options]\n"
     "\n"
     "Estimates the car's motion at its origin from every radar of the rig (radars.toml: one\n"
@@ -53,7 +53,7 @@ double parse_window(const std::string& text) {
 int run_rig_estimate(int argc, char** argv) {
   const Args args(argc, argv, 2, {"--config", "--rig", "--out", "--fusion", "--window"},
                   {"--no-smoother", "--constant-motion", "--skip-bad-rows", "--quiet"});
-  if (args.print_help(kUsage)) return 0;
+  if (args.print_help(kRigEstimateUsage)) return 0;
   args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
   const Config config = load_config(args.require("--config"));

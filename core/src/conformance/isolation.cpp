@@ -14,13 +14,14 @@ namespace rave::conformance {
 
 namespace {
 
-CheckResult failed(std::string detail) { return {{}, false, std::move(detail)}; }
+// A failed result without its name: run_isolated's caller names the check.
+CheckResult unnamed_failure(std::string detail) { return {{}, false, std::move(detail)}; }
 
 CheckResult guarded(const std::function<CheckResult()>& body) {
   try {
     return body();
   } catch (const std::exception& e) {
-    return failed(std::string("the check threw: ") + e.what());
+    return unnamed_failure(std::string("the check threw: ") + e.what());
   }
 }
 
@@ -32,12 +33,12 @@ CheckResult run_isolated(const std::function<CheckResult()>& body, const Options
   std::fflush(stdout);
   std::fflush(stderr);
   int fds[2];
-  if (pipe(fds) != 0) return failed(std::string("pipe() failed: ") + std::strerror(errno));
+  if (pipe(fds) != 0) return unnamed_failure(std::string("pipe() failed: ") + std::strerror(errno));
   const pid_t pid = fork();
   if (pid < 0) {
     close(fds[0]);
     close(fds[1]);
-    return failed(std::string("fork() failed: ") + std::strerror(errno));
+    return unnamed_failure(std::string("fork() failed: ") + std::strerror(errno));
   }
   if (pid == 0) {
     close(fds[0]);
@@ -71,13 +72,15 @@ CheckResult run_isolated(const std::function<CheckResult()>& body, const Options
   }
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
-    if (sig == SIGALRM) return failed("hung: no answer within " + std::to_string(timeout_s) + " s");
-    return failed("crashed with signal " + std::to_string(sig) + " (" + strsignal(sig) + ")");
+    if (sig == SIGALRM)
+      return unnamed_failure("hung: no answer within " + std::to_string(timeout_s) + " s");
+    return unnamed_failure("crashed with signal " + std::to_string(sig) + " (" + strsignal(sig) +
+                           ")");
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || message.empty()) {
-    return failed("the child process exited with status " +
-                  std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                  " without a result (did the plugin call exit()?)");
+    return unnamed_failure("the child process exited with status " +
+                           std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                           " without a result (did the plugin call exit()?)");
   }
   return {{}, message[0] == 'P', message.substr(1)};
 }

@@ -94,8 +94,10 @@ double ratio(std::size_t part, std::size_t whole) {
   return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : NAN;
 }
 
-std::string number(double v) { return io::format_number(v, "%.4f", io::Medium::text); }
-std::string json_number(double v) { return io::format_number(v, "%.6g", io::Medium::json); }
+using io::json_number;
+
+// The summary table's numbers: four decimals.
+std::string summary_number(double v) { return io::text_number(v, "%.4f"); }
 
 }  // namespace
 
@@ -110,8 +112,8 @@ double InlierScore::recall() const {
 std::string format_summary_table(const EvalSummary& s) {
   auto row = [](const char* name, const Eigen::Vector3d& v) {
     char line[128];
-    std::snprintf(line, sizeof line, "%-6s %8s %8s %8s  m/s\n", name, number(v.x()).c_str(),
-                  number(v.y()).c_str(), number(v.z()).c_str());
+    std::snprintf(line, sizeof line, "%-6s %8s %8s %8s  m/s\n", name, summary_number(v.x()).c_str(),
+                  summary_number(v.y()).c_str(), summary_number(v.z()).c_str());
     return std::string(line);
   };
   std::string out =
@@ -120,8 +122,8 @@ std::string format_summary_table(const EvalSummary& s) {
   std::snprintf(line, sizeof line,
                 "speed RMSE %s m/s\ncoverage %.1f %% (%zu emitted of %zu truth rows; %zu scored)\n"
                 "status: %zu ok, %zu zero_velocity, %zu rejected, %zu failed\n",
-                number(s.speed_rmse).c_str(), 100.0 * s.coverage, s.emitted, s.truth_rows, s.scored,
-                s.ok, s.zero_velocity, s.rejected, s.failed);
+                summary_number(s.speed_rmse).c_str(), 100.0 * s.coverage, s.emitted, s.truth_rows,
+                s.scored, s.ok, s.zero_velocity, s.rejected, s.failed);
   out += line;
   if (!s.errors.vz_observable) out += "vz: not observable (2-D estimates), not scored\n";
   return out;

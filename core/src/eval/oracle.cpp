@@ -169,10 +169,8 @@ OracleComparison compare_to_oracle(std::span<const io::EstimateRow> estimates,
 namespace {
 
 // Missing values follow the one rule of rave/io/number_format.hpp.
-std::string text_number(double v, const char* format) {
-  return io::format_number(v, format, io::Medium::text);
-}
-std::string json_number(double v) { return io::format_number(v, "%.6g", io::Medium::json); }
+using io::json_number;
+using io::text_number;
 
 }  // namespace
 

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "rave/io/number_format.hpp"
+
 namespace rave {
 
 namespace {
@@ -181,28 +183,23 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
 
 namespace {
 
-std::string number(double v, const char* format) {
-  char buffer[48];
-  if (!std::isfinite(v)) return "n/a";
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
-
-std::string json_number(double v) { return std::isfinite(v) ? number(v, "%.6g") : "null"; }
+// Missing values follow the one rule of rave/io/number_format.hpp.
+using io::json_number;
+using io::text_number;
 
 }  // namespace
 
 std::string format_trajectory_table(const TrajectoryScore& s) {
   std::string text = "poses " + std::to_string(s.scored) + " of " + std::to_string(s.poses) +
-                     " scored, truth path " + number(s.truth_length, "%.1f") + " m\n";
-  text += "ATE rmse   " + number(s.ate_rmse, "%.3f") + " m\n";
-  text += "drift      " + number(s.drift, "%.2f") + " % (end error " + number(s.end_error, "%.2f") +
-          " m)\n";
+                     " scored, truth path " + text_number(s.truth_length, "%.1f") + " m\n";
+  text += "ATE rmse   " + text_number(s.ate_rmse, "%.3f") + " m\n";
+  text += "drift      " + text_number(s.drift, "%.2f") + " % (end error " +
+          text_number(s.end_error, "%.2f") + " m)\n";
   text += "RPE  L [m]  segments  t_rel [%]  r_rel [deg/m]\n";
   for (const SegmentError& e : s.rpe) {
     char line[96];
     std::snprintf(line, sizeof line, "     %5.0f  %8zu  %9s  %13s\n", e.length, e.segments,
-                  number(e.t_rel, "%.3f").c_str(), number(e.r_rel, "%.4f").c_str());
+                  text_number(e.t_rel, "%.3f").c_str(), text_number(e.r_rel, "%.4f").c_str());
     text += line;
   }
   return text;
@@ -227,10 +224,10 @@ std::string format_trajectory_json(const TrajectoryScore& s) {
 
 std::string format_body_motion_table(const BodyMotionScore& s) {
   return "rows " + std::to_string(s.rows) + ", usable " + std::to_string(s.usable) + ", scored " +
-         std::to_string(s.scored) + ", coverage " + number(100.0 * s.coverage, "%.1f") + " %\n" +
-         "speed rmse      " + number(s.speed_rmse, "%.4f") + " m/s\n" + "lateral rmse    " +
-         number(s.lateral_rmse, "%.4f") + " m/s\n" + "yaw rate rmse   " +
-         number(s.yaw_rate_rmse, "%.4f") + " rad/s\n";
+         std::to_string(s.scored) + ", coverage " + text_number(100.0 * s.coverage, "%.1f") +
+         " %\n" + "speed rmse      " + text_number(s.speed_rmse, "%.4f") + " m/s\n" +
+         "lateral rmse    " + text_number(s.lateral_rmse, "%.4f") + " m/s\n" + "yaw rate rmse   " +
+         text_number(s.yaw_rate_rmse, "%.4f") + " rad/s\n";
 }
 
 std::string format_body_motion_json(const BodyMotionScore& s) {

@@ -80,7 +80,7 @@ std::vector<std::size_t> sequences_to_read(const Run& run) {
 }
 
 // Reads the sequences (in parallel), reports the readers' notes, writes each truth file.
-void read_sequences(Run& run) {
+void load_needed_sequences(Run& run) {
   const std::vector<std::size_t> wanted = sequences_to_read(run);
   const Experiment& ex = run.experiment;
   run.sequences.resize(ex.sequences.size());
@@ -217,7 +217,7 @@ ExecuteResult execute(const Experiment& experiment, const ExecuteOptions& option
   check_pipelines(run);
   run.prints = experiment_fingerprints(experiment, run.registry);
   run.cells = cells_of_shard(experiment, cells_of(experiment), options.shard);
-  read_sequences(run);
+  load_needed_sequences(run);
   save_manifest(run, false);
   for (const Cell& c : run.cells) run.hashes.push_back(cell_hash(experiment, run.prints, c));
   run.results.resize(run.cells.size());

@@ -29,11 +29,8 @@ std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
-std::string json_number(double value) { return io::format_number(value, "%.6g", io::Medium::json); }
-
-std::string text_number(double value, const char* format) {
-  return io::format_number(value, format, io::Medium::text);
-}
+using io::json_number;
+using io::text_number;
 
 std::string json_string(const std::string& s) {
   std::string out = "\"";

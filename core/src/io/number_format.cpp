@@ -22,6 +22,12 @@ std::string format_number(double value, const char* format, Medium medium) {
   return buffer;
 }
 
+std::string json_number(double value) { return format_number(value, "%.6g", Medium::json); }
+
+std::string text_number(double value, const char* format) {
+  return format_number(value, format, Medium::text);
+}
+
 void append_shortest(std::string& text, double value) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);

@@ -28,7 +28,7 @@ constexpr std::pair<std::string_view, std::string_view> kRadarNames[] = {
     {"RADAR_BACK_RIGHT", "rear_right"}};
 
 // A JSON table: an array of records.
-struct Table {
+struct JsonTable {
   std::string file;
   Json rows;
   Record record(std::size_t i) const {
@@ -40,8 +40,8 @@ struct Table {
   }
 };
 
-Table load_array(const std::filesystem::path& file) {
-  Table table{file.string(), json::load(file)};
+JsonTable load_array(const std::filesystem::path& file) {
+  JsonTable table{file.string(), json::load(file)};
   if (!table.rows.is_array()) {
     throw InputError(table.file + ": expected an array of records, found " +
                      json::describe(table.rows));
@@ -49,7 +49,7 @@ Table load_array(const std::filesystem::path& file) {
   return table;
 }
 
-Table load_table(const std::filesystem::path& version, const char* name) {
+JsonTable load_table(const std::filesystem::path& version, const char* name) {
   return load_array(version / (std::string(name) + ".json"));
 }
 
@@ -73,7 +73,7 @@ struct SceneRecord {
 SceneRecord find_scene(const std::filesystem::path& dataroot, const std::string& name) {
   std::string some;
   for (const auto& version : nuscenes_versions(dataroot)) {
-    const Table scenes = load_table(version, "scene");
+    const JsonTable scenes = load_table(version, "scene");
     for (std::size_t i = 0; i < scenes.rows.size(); ++i) {
       const Record r = scenes.record(i);
       if (r.string("name") == name)
@@ -89,14 +89,14 @@ SceneRecord find_scene(const std::filesystem::path& dataroot, const std::string&
 
 // Radar calibrated_sensor token -> its mounting (named by the short radar name).
 std::map<std::string, RadarMount> radar_mountings(const std::filesystem::path& version) {
-  const Table sensors = load_table(version, "sensor");
+  const JsonTable sensors = load_table(version, "sensor");
   std::unordered_map<std::string, std::string> channel_of;
   for (std::size_t i = 0; i < sensors.rows.size(); ++i) {
     const Record r = sensors.record(i);
     const std::string channel = r.string("channel");
     if (channel.starts_with("RADAR_")) channel_of[r.string("token")] = channel;
   }
-  const Table calibrated = load_table(version, "calibrated_sensor");
+  const JsonTable calibrated = load_table(version, "calibrated_sensor");
   std::map<std::string, RadarMount> mountings;
   for (std::size_t i = 0; i < calibrated.rows.size(); ++i) {
     const Record r = calibrated.record(i);
@@ -113,7 +113,7 @@ std::map<std::string, RadarMount> radar_mountings(const std::filesystem::path& v
 // stamp)`, the stamp its utime in seconds after t0, in file order.
 template <class Sample, class Convert>
 std::vector<Sample> read_can_bus(const std::filesystem::path& file, int64_t t0, Convert sample) {
-  const Table table = load_array(file);
+  const JsonTable table = load_array(file);
   std::vector<Sample> samples;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const Record r = table.record(i);
@@ -177,7 +177,7 @@ std::vector<VehicleSample> vehicle_from_ego_poses(std::vector<VehicleSample> pos
 std::map<std::string, std::vector<Sweep>> scene_sweeps(
     const std::filesystem::path& version, const std::unordered_set<std::string>& samples,
     const std::map<std::string, RadarMount>& radars) {
-  const Table data = load_table(version, "sample_data");
+  const JsonTable data = load_table(version, "sample_data");
   std::map<std::string, std::vector<Sweep>> sweeps;
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
     const Record r = data.record(i);
@@ -202,7 +202,7 @@ std::vector<VehicleSample> sweep_ego_poses(const std::filesystem::path& version,
   for (const auto& [sensor, list] : sweeps) {
     for (const Sweep& s : list) wanted.insert(s.ego_pose);
   }
-  const Table poses = load_table(version, "ego_pose");
+  const JsonTable poses = load_table(version, "ego_pose");
   std::vector<VehicleSample> out;
   for (std::size_t i = 0; i < poses.rows.size(); ++i) {
     const Record r = poses.record(i);
@@ -329,7 +329,7 @@ std::vector<std::filesystem::path> nuscenes_versions(const std::filesystem::path
 std::vector<std::string> nuscenes_scene_names(const std::filesystem::path& dataroot) {
   std::vector<std::string> names;
   for (const auto& version : nuscenes_versions(dataroot)) {
-    const Table scenes = load_table(version, "scene");
+    const JsonTable scenes = load_table(version, "scene");
     for (std::size_t i = 0; i < scenes.rows.size(); ++i)
       names.push_back(scenes.record(i).string("name"));
   }
@@ -338,7 +338,7 @@ std::vector<std::string> nuscenes_scene_names(const std::filesystem::path& datar
 
 RigRecording read_nuscenes_scene(const std::filesystem::path& dataroot, const std::string& scene) {
   const SceneRecord record = find_scene(dataroot, scene);
-  const Table samples = load_table(record.version, "sample");
+  const JsonTable samples = load_table(record.version, "sample");
   std::unordered_set<std::string> scene_samples;
   int64_t t0 = -1;
   for (std::size_t i = 0; i < samples.rows.size(); ++i) {

@@ -39,9 +39,9 @@ void silence_hdf5() {
 }
 
 // One HDF5 compound table, read member by member into native arrays.
-class Table {
+class Hdf5Table {
  public:
-  Table(hid_t file, const std::string& file_name, const char* name)
+  Hdf5Table(hid_t file, const std::string& file_name, const char* name)
       : where_(file_name + ": table '" + std::string(name) + "'"),
         dataset_(H5Lexists(file, name, H5P_DEFAULT) > 0 ? H5Dopen2(file, name, H5P_DEFAULT) : -1,
                  &H5Dclose),
@@ -213,7 +213,7 @@ constexpr DoubleColumn<Odometry> kOdometryColumns[] = {{&Odometry::x, "x_seq"},
 template <class Tables, std::size_t N>
 void read_table(hid_t file, const std::string& file_name, const char* name,
                 const DoubleColumn<Tables> (&columns)[N], Tables& out) {
-  const Table table(file, file_name, name);
+  const Hdf5Table table(file, file_name, name);
   out.timestamp = table.column<int64_t>("timestamp", H5T_NATIVE_INT64);
   for (const auto& [member, column] : columns)
     out.*member = table.column<double>(column, H5T_NATIVE_DOUBLE);

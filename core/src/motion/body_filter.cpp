@@ -12,12 +12,10 @@ namespace {
 
 // Below these standard deviations the state counts as determined (before that, the first
 // radars have not yet pinned down every unknown).
-constexpr double kMaxSpeedSigma = 1.0;    // [m/s]
-constexpr double kMaxAngularSigma = 0.1;  // [rad/s]
+constexpr double kDeterminedSpeedSigma = 1.0;    // [m/s]
+constexpr double kDeterminedAngularSigma = 0.1;  // [rad/s]
 // The state before any measurement: nothing known (std 100 m/s, 10 rad/s).
 constexpr double kUnknownSpeedVariance = 1e4, kUnknownAngularVariance = 1e2;
-
-bool is_angular(BodyAxes axes, int k) { return body_axes_indices(axes)[std::size_t(k)] >= 3; }
 
 void require_positive(double value, const char* field) {
   if (!(value > 0.0) || !std::isfinite(value)) {
@@ -53,7 +51,8 @@ BodyFilter::BodyFilter(BodyAxes axes, const BodyFilterOptions& options)
 
 bool BodyFilter::well_determined(const SolutionCovariance& covariance) const {
   for (int k = 0; k < covariance.rows(); ++k) {
-    const double limit = is_angular(axes_, k) ? kMaxAngularSigma : kMaxSpeedSigma;
+    const double limit =
+        is_angular_unknown(axes_, k) ? kDeterminedAngularSigma : kDeterminedSpeedSigma;
     if (!(covariance(k, k) < limit * limit)) return false;
   }
   return true;
@@ -63,8 +62,8 @@ SolutionCovariance BodyFilter::process_noise(double dt) const {
   const int n = unknown_count(axes_);
   SolutionCovariance q = SolutionCovariance::Zero(n, n);
   for (int k = 0; k < n; ++k) {
-    const double sigma =
-        is_angular(axes_, k) ? options_.angular_acceleration_sigma : options_.acceleration_sigma;
+    const double sigma = is_angular_unknown(axes_, k) ? options_.angular_acceleration_sigma
+                                                      : options_.acceleration_sigma;
     q(k, k) = sigma * sigma * dt;
   }
   return q;
@@ -111,7 +110,7 @@ bool BodyFilter::step(double stamp, const Solution* measurement,
     s.predicted_covariance = SolutionCovariance::Zero(n, n);
     for (int k = 0; k < n; ++k) {
       s.predicted_covariance(k, k) =
-          is_angular(axes_, k) ? kUnknownAngularVariance : kUnknownSpeedVariance;
+          is_angular_unknown(axes_, k) ? kUnknownAngularVariance : kUnknownSpeedVariance;
     }
   }
   s.state = s.predicted_state;

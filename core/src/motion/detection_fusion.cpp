@@ -16,8 +16,6 @@ namespace rave::motion {
 
 namespace {
 
-bool is_angular(BodyAxes axes, int k) { return body_axes_indices(axes)[std::size_t(k)] >= 3; }
-
 // The inliers' normal matrix A^T A, scaled to a unit diagonal (the unknowns have different
 // units), is invertible and no worse conditioned than `max_condition`: else "" is not returned.
 std::string inlier_geometry_problem(const RigModel& model, const std::vector<uint8_t>& mask,
@@ -199,8 +197,8 @@ void DetectionFusion::add_floor_and_overlap(std::span<const RigScan* const> wind
   const double overlap = at_step > 0.0 ? static_cast<double>(window.size()) / at_step : 1.0;
   last_.covariance *= overlap;
   for (int k = 0; k < last_.covariance.rows(); ++k) {
-    const double floor =
-        is_angular(model_.axes(), k) ? options_.floor_angular_sigma : options_.floor_speed_sigma;
+    const double floor = is_angular_unknown(model_.axes(), k) ? options_.floor_angular_sigma
+                                                              : options_.floor_speed_sigma;
     last_.covariance(k, k) += floor * floor;
   }
 }

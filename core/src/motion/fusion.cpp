@@ -17,15 +17,15 @@ using Matrix23 = Eigen::Matrix<double, 2, 3>;
 
 // Below these (smoothed or filtered) standard deviations the state counts as estimated:
 // before that, one radar's two equations have not yet pinned down all three unknowns.
-constexpr double kMaxSpeedSigma = 1.0;    // [m/s]
-constexpr double kMaxYawRateSigma = 0.1;  // [rad/s]
+constexpr double kEstimatedSpeedSigma = 1.0;    // [m/s]
+constexpr double kEstimatedYawRateSigma = 0.1;  // [rad/s]
 // The state before any measurement: nothing known (std 100 m/s, 10 rad/s).
 const Eigen::Matrix3d kUnknown = Eigen::Vector3d(1e4, 1e4, 1e2).asDiagonal();
 
 bool well_determined(const Eigen::Matrix3d& covariance) {
-  return covariance(0, 0) < kMaxSpeedSigma * kMaxSpeedSigma &&
-         covariance(1, 1) < kMaxSpeedSigma * kMaxSpeedSigma &&
-         covariance(2, 2) < kMaxYawRateSigma * kMaxYawRateSigma;
+  return covariance(0, 0) < kEstimatedSpeedSigma * kEstimatedSpeedSigma &&
+         covariance(1, 1) < kEstimatedSpeedSigma * kEstimatedSpeedSigma &&
+         covariance(2, 2) < kEstimatedYawRateSigma * kEstimatedYawRateSigma;
 }
 
 std::vector<Matrix23> jacobians(const Rig& rig) {

@@ -34,6 +34,10 @@ std::span<const int> body_axes_indices(BodyAxes axes) {
   return kFullIndices;
 }
 
+bool is_angular_unknown(BodyAxes axes, int k) {
+  return body_axes_indices(axes)[std::size_t(k)] >= 3;
+}
+
 void RigModel::clear() {
   rows_.clear();
   measurements_.clear();

@@ -17,6 +17,11 @@ enum class Medium { csv, json, text };
 
 std::string format_number(double value, const char* format, Medium medium);
 
+// The two uses every report shares: a number of a JSON file with six significant digits, null
+// when missing; a number of a table for people with `format`, n/a when missing.
+std::string json_number(double value);
+std::string text_number(double value, const char* format);
+
 // Appends the shortest text that reads back to the same double (std::to_chars): converting
 // loses nothing.
 void append_shortest(std::string& text, double value);

@@ -41,6 +41,10 @@ BodyAxes rig_axes(const Rig& rig, std::span<const std::vector<Scan>> scans);
 // The indices of the unknowns in the 6-vector (v, w): (0, 1, 5) planar, 0..5 full.
 std::span<const int> body_axes_indices(BodyAxes axes);
 
+// Whether unknown `k` (0-based, in the order of body_axes_indices) is an angular rate (of w)
+// rather than a speed (of v).
+bool is_angular_unknown(BodyAxes axes, int k);
+
 class RigModel {
  public:
   explicit RigModel(BodyAxes axes = BodyAxes::planar) : axes_(axes) {}
