@@ -3,6 +3,13 @@ project(rave VERSION 0.1.0 DESCRIPTION "Radar ego-velocity estimation and benchm
 
 option(RAVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RAVE_BUILD_BENCHMARKS "Build the Google Benchmark harness" ON)
+# Build time: the targets of many sources (rave_core above all) compile them in batches, one
+# compiler run per batch of files (CMake's unity build, rave_unity_build() in
+# cmake/RaveTargets.cmake), so that Eigen, the standard library and rave's own headers are parsed
+# and instantiated once per batch instead of once per file. One switch for every build (the
+# release build, the sanitized one of tests/sanitize.sh, the install test's template build);
+# OFF compiles each file on its own (e.g. to check that a file includes what it uses).
+option(RAVE_UNITY_BUILD "Compile multi-file targets in unity batches (faster clean builds)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

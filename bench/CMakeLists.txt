@@ -7,6 +7,7 @@ target_link_libraries(rave_bench PRIVATE rave::core benchmark::benchmark)
 target_compile_features(rave_bench PRIVATE cxx_std_20)
 target_compile_definitions(rave_bench PRIVATE RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rave_set_warnings(rave_bench)
+rave_unity_build(rave_bench)
 set_target_properties(rave_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 # The reader benchmark writes its RadarScenes sequence with the tests' data set writer.
 if(TARGET rave_test_dataset_files)

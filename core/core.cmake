@@ -14,6 +14,7 @@ target_link_libraries(rave_plugin_client PUBLIC rave::sdk ${CMAKE_DL_LIBS})
 target_compile_features(rave_plugin_client PUBLIC cxx_std_20)
 target_compile_definitions(rave_plugin_client PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 rave_set_warnings(rave_plugin_client)
+rave_unity_build(rave_plugin_client)
 
 # The one TOML reading layer (rave/config/toml_table.hpp): the host's config and experiment
 # readers and the conformance suite's option defaults all read through it.
@@ -43,6 +44,7 @@ set_target_properties(rave_conformance PROPERTIES EXPORT_NAME conformance
 target_link_libraries(rave_conformance PUBLIC rave::plugin_client rave::synthetic Threads::Threads
                       PRIVATE rave::toml)
 rave_set_warnings(rave_conformance)
+rave_unity_build(rave_conformance)
 
 # The host library: I/O, configuration, the pipeline stages and scoring.
 add_library(rave_core STATIC
@@ -101,6 +103,7 @@ target_compile_features(rave_core PUBLIC cxx_std_20)
 target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}"
                            RAVE_VERSION_STRING="${PROJECT_VERSION}")
 rave_set_warnings(rave_core)
+rave_unity_build(rave_core)
 # The pipeline's own SIMD reduction (the inlier geometry, `#pragma omp simd` in pipeline.cpp; no
 # OpenMP runtime). The plugins' SDK flags are theirs alone (rave_plugin_compile_options).
 target_compile_options(rave_core PRIVATE -fopenmp-simd)
@@ -133,6 +136,7 @@ elseif(RAVE_WITH_ROSBAG)
   set_target_properties(rave_bag_source PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                         CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
   rave_set_warnings(rave_bag_source)
+  rave_unity_build(rave_bag_source)
   target_link_libraries(rave_core PRIVATE rave_bag_source)
   target_compile_definitions(rave_core PRIVATE RAVE_WITH_ROSBAG)
   message(STATUS "rave: ROS 1 bag reader enabled")
@@ -147,6 +151,7 @@ target_sources(rave PRIVATE cli/experiment.cpp cli/experiment_merge.cpp)
 target_sources(rave PRIVATE cli/odometry.cpp cli/rig_estimate.cpp)
 target_link_libraries(rave PRIVATE rave::core rave::conformance rave::synthetic)
 rave_set_warnings(rave)
+rave_unity_build(rave)
 set_target_properties(rave PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 install(TARGETS rave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

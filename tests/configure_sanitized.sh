@@ -13,6 +13,8 @@
 # report and a fuzzer crash, without the full debug info of Eigen's and Ceres' templates, which
 # made the objects twice as large), linked by lld when installed (faster than ld.bfd on the 40
 # test executables).
+# The multi-file targets compile in unity batches like the release build's (RAVE_UNITY_BUILD,
+# ON unless $RAVE_UNITY_BUILD says OFF, e.g. to time the build without them).
 set -eu
 build="$1"
 src=$(cd "$(dirname "$0")/.." && pwd)
@@ -31,5 +33,6 @@ cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
   -DCMAKE_EXE_LINKER_FLAGS="$link" -DCMAKE_MODULE_LINKER_FLAGS="$link" \
   -DCMAKE_SHARED_LINKER_FLAGS="$link" \
+  -DRAVE_UNITY_BUILD="${RAVE_UNITY_BUILD:-ON}" \
   -DRAVE_BUILD_FUZZERS=ON -DRAVE_BUILD_TESTS=ON -DRAVE_BUILD_BENCHMARKS=OFF > "$build.configure.log" 2>&1 ||
   { cat "$build.configure.log"; exit 1; }

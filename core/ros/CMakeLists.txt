@@ -16,6 +16,7 @@ target_link_libraries(rave_ros_adapter PUBLIC PkgConfig::RaveRos Eigen3::Eigen r
                       rave_ros_core_link)
 set_target_properties(rave_ros_adapter PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 rave_set_warnings(rave_ros_adapter)
+rave_unity_build(rave_ros_adapter)
 
 add_executable(rave_ros_node main.cpp)
 target_link_libraries(rave_ros_node PRIVATE rave_ros_adapter)
