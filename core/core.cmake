@@ -123,8 +123,7 @@ if(RAVE_WITH_ROSBAG AND NOT Rosbag_FOUND)
           "packages librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev, or "
           "configure with -DRAVE_WITH_ROSBAG=OFF")
 elseif(RAVE_WITH_ROSBAG)
-  # bag_source_truth.cpp (frame conversions, no ROS headers) lives here too: the reader calls it,
-  # and a static library must not call back into rave_core, which links it.
+  # bag_source_truth.cpp (frame conversions, no ROS headers) lives here too: the reader calls it.
   # bag_check.cpp checks a bag's structure before librosbag reads it and decompresses its chunks
   # itself (libbz2, and roslz4 from Rosbag::Rosbag).
   find_package(BZip2 REQUIRED)
@@ -133,6 +132,13 @@ elseif(RAVE_WITH_ROSBAG)
   target_include_directories(rave_bag_source PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(rave_bag_source PUBLIC Eigen3::Eigen PRIVATE Rosbag::Rosbag BZip2::BZip2)
+  # The reader calls back into rave_core for a bag's --truth CSV (read_truth_csv), so the two
+  # static libraries need each other; declared, CMake lists them twice on each link line. Left
+  # undeclared, a link worked only while it pulled in rave_core's object for other reasons (a
+  # unity batch of this library is one object: a test that needs the truth conversions pulls in
+  # the whole reader). LINK_ONLY and INTERFACE: rave_core's cxx_std_20 must not reach these
+  # C++17 files (cmake/FindRosbag.cmake).
+  target_link_libraries(rave_bag_source INTERFACE "$<LINK_ONLY:rave_core>")
   set_target_properties(rave_bag_source PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                         CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
   rave_set_warnings(rave_bag_source)
