@@ -14,6 +14,7 @@ target_link_libraries(rave_plugin_client PUBLIC rave::sdk ${CMAKE_DL_LIBS})
 target_compile_features(rave_plugin_client PUBLIC cxx_std_20)
 target_compile_definitions(rave_plugin_client PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}")
 rave_set_warnings(rave_plugin_client)
+rave_unity_build(rave_plugin_client)
 
 # The one TOML reading layer (rave/config/toml_table.hpp): the host's config and experiment
 # readers and the conformance suite's option defaults all read through it.
@@ -43,6 +44,7 @@ set_target_properties(rave_conformance PROPERTIES EXPORT_NAME conformance
 target_link_libraries(rave_conformance PUBLIC rave::plugin_client rave::synthetic Threads::Threads
                       PRIVATE rave::toml)
 rave_set_warnings(rave_conformance)
+rave_unity_build(rave_conformance)
 
 # The host library: I/O, configuration, the pipeline stages and scoring.
 add_library(rave_core STATIC
@@ -101,6 +103,7 @@ target_compile_features(rave_core PUBLIC cxx_std_20)
 target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}"
                            RAVE_VERSION_STRING="${PROJECT_VERSION}")
 rave_set_warnings(rave_core)
+rave_unity_build(rave_core)
 # The pipeline's own SIMD reduction (the inlier geometry, `#pragma omp simd` in pipeline.cpp; no
 # OpenMP runtime). The plugins' SDK flags are theirs alone (rave_plugin_compile_options).
 target_compile_options(rave_core PRIVATE -fopenmp-simd)
@@ -120,8 +123,7 @@ if(RAVE_WITH_ROSBAG AND NOT Rosbag_FOUND)
           "packages librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev, or "
           "configure with -DRAVE_WITH_ROSBAG=OFF")
 elseif(RAVE_WITH_ROSBAG)
-  # bag_source_truth.cpp (frame conversions, no ROS headers) lives here too: the reader calls it,
-  # and a static library must not call back into rave_core, which links it.
+  # bag_source_truth.cpp (frame conversions, no ROS headers) lives here too: the reader calls it.
   # bag_check.cpp checks a bag's structure before librosbag reads it and decompresses its chunks
   # itself (libbz2, and roslz4 from Rosbag::Rosbag).
   find_package(BZip2 REQUIRED)
@@ -130,9 +132,17 @@ elseif(RAVE_WITH_ROSBAG)
   target_include_directories(rave_bag_source PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(rave_bag_source PUBLIC Eigen3::Eigen PRIVATE Rosbag::Rosbag BZip2::BZip2)
+  # The reader calls back into rave_core for a bag's --truth CSV (read_truth_csv), so the two
+  # static libraries need each other; declared, CMake lists them twice on each link line. Left
+  # undeclared, a link worked only while it pulled in rave_core's object for other reasons (a
+  # unity batch of this library is one object: a test that needs the truth conversions pulls in
+  # the whole reader). LINK_ONLY and INTERFACE: rave_core's cxx_std_20 must not reach these
+  # C++17 files (cmake/FindRosbag.cmake).
+  target_link_libraries(rave_bag_source INTERFACE "$<LINK_ONLY:rave_core>")
   set_target_properties(rave_bag_source PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                         CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
   rave_set_warnings(rave_bag_source)
+  rave_unity_build(rave_bag_source)
   target_link_libraries(rave_core PRIVATE rave_bag_source)
   target_compile_definitions(rave_core PRIVATE RAVE_WITH_ROSBAG)
   message(STATUS "rave: ROS 1 bag reader enabled")
@@ -147,6 +157,7 @@ target_sources(rave PRIVATE cli/experiment.cpp cli/experiment_merge.cpp)
 target_sources(rave PRIVATE cli/odometry.cpp cli/rig_estimate.cpp)
 target_link_libraries(rave PRIVATE rave::core rave::conformance rave::synthetic)
 rave_set_warnings(rave)
+rave_unity_build(rave)
 set_target_properties(rave PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 install(TARGETS rave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
