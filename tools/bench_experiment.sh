@@ -43,15 +43,9 @@ done
 awk -v pw="$plain_wall" -v iw="$isolate_wall" -v pc="$plain_cpu" -v ic="$isolate_cpu" \
   'BEGIN { printf "isolation: wall %+.1f %%, cpu %+.1f %%\n", 100 * (iw / pw - 1), 100 * (ic / pc - 1) }'
 
-untimed() {
-  python3 - "$1" << 'PY'
-import csv, sys
-rows = list(csv.reader(open(sys.argv[1])))
-drop = {i for i, c in enumerate(rows[0]) if c in ("median_us", "p95_us", "mean_us", "wall_s")}
-for r in rows:
-    print(",".join(v for i, v in enumerate(r) if i not in drop))
-PY
-}
+# results.csv as tools/compare-outputs.sh diff compares it: the timing columns dropped.
+untimed() { tools/compare-outputs.sh filter "$1"; }
+
 for i in 1 2 3 4; do
   "$rave" experiment "$experiment" --shard "$i/4" --out "$work/shard-$i" 2> /dev/null
 done

@@ -11,6 +11,9 @@
 #       Compares two such folders, timing aside (runtime_us, median_us, p95_us, mean_us, wall_s
 #       columns and keys, the [µs] columns and the run time of results.md). Prints `identical`
 #       and exits 0, or prints each differing, missing or extra file and exits 1.
+#   tools/compare-outputs.sh filter FILE
+#       Prints one file as `diff` compares it (the timing columns, keys and cells dropped): what
+#       the Slurm check and test and tools/bench_experiment.sh compare a merged run's results by.
 #
 # The data folder is $RAVE_SHARED_DATA, else REPO/../shared/data (the shared recorded data, its
 # README.md). A refactor is byte-identical when `make` with the build before it and `make` with
@@ -18,7 +21,7 @@
 set -euo pipefail
 
 usage() {
-  sed -n '2,13p' "$0" >&2
+  sed -n '2,16p' "$0" >&2
   exit 2
 }
 
@@ -131,5 +134,6 @@ diff_outputs() {
 case $1 in
   make) [ $# = 4 ] || usage; make_outputs "$2" "$3" "$4" ;;
   diff) [ $# = 3 ] || usage; diff_outputs "$2" "$3" ;;
+  filter) [ $# = 2 ] && [ -f "$2" ] || usage; outputs_py filter "$2" ;;
   *) usage ;;
 esac

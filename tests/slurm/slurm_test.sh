@@ -99,16 +99,9 @@ expect_log_line() { # FILE TEXT
   grep -q -- "$2" "$1" 2> /dev/null || fail "no line '$2' in the log $1"
 }
 
-# results.csv without the timing columns (median_us, p95_us, mean_us, wall_s).
-untimed_csv() {
-  python3 - "$1" << 'PY'
-import csv, sys
-rows = list(csv.reader(open(sys.argv[1])))
-drop = {i for i, c in enumerate(rows[0]) if c in ("median_us", "p95_us", "mean_us", "wall_s")}
-for r in rows:
-    print(",".join(v for i, v in enumerate(r) if i not in drop))
-PY
-}
+# results.csv as tools/compare-outputs.sh diff compares it: the timing columns dropped.
+untimed_csv() { "$src/tools/compare-outputs.sh" filter "$1"; }
+
 
 # The merged run NAME has the one-process run's tables and estimates (timing aside).
 expect_same_as_one_process() {

@@ -41,15 +41,9 @@ merge_id=$(sed -n 's/^merge \([0-9]*\)$/\1/p' <<< "$ids")
 slurm_wait_jobs 1200 "$array_id" "$merge_id"
 slurm_s=$(($(date +%s) - start))
 
-untimed_csv() {
-  python3 - "$1" << 'PY'
-import csv, sys
-rows = list(csv.reader(open(sys.argv[1])))
-drop = {i for i, c in enumerate(rows[0]) if c in ("median_us", "p95_us", "mean_us", "wall_s")}
-for r in rows:
-    print(",".join(v for i, v in enumerate(r) if i not in drop))
-PY
-}
+# results.csv as tools/compare-outputs.sh diff compares it: the timing columns dropped.
+untimed_csv() { "$src/tools/compare-outputs.sh" filter "$1"; }
+
 merged=$work/slurm/merged
 [ -f "$merged/results.csv" ] || {
   echo "check_paper: the merge wrote no results.csv; logs: $(ls "$work/slurm/logs")" >&2
