@@ -9,18 +9,14 @@
 #include <sstream>
 
 #include "rave/experiment/reports.hpp"
+#include "tests/harness/file_bytes.hpp"
 
 namespace ex = rave::experiment;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using rave::test::read_bytes;
 
 std::string without_runtime(const std::string& csv) {
   std::string out;
@@ -101,10 +97,10 @@ TEST(Execute, BrokenPluginsCrashOrTimeOutTheirCellsAndTheOthersGoOn) {
   EXPECT_EQ(r.cells[3].outcome_detail, "1 s");
 
   ex::write_reports(folder.dir / "out", {e, r.cells, r.sequence_has_truth, 1.0, 2});
-  const std::string md = read(folder.dir / "out/results.md");
+  const std::string md = read_bytes(folder.dir / "out/results.md");
   EXPECT_NE(md.find("| segfaults | crashed (SIGSEGV) |"), std::string::npos) << md;
   EXPECT_NE(md.find("| loops | timeout (1 s) |"), std::string::npos) << md;
-  const std::string json = read(folder.dir / "out/results.json");
+  const std::string json = read_bytes(folder.dir / "out/results.json");
   EXPECT_NE(json.find("\"outcome\": \"crashed\", \"outcome_detail\": \"SIGABRT\""),
             std::string::npos);
   // The crash is recorded, so a merge sees it too.
@@ -141,8 +137,8 @@ TEST(Execute, IsolatedCellsComputeWhatInProcessCellsCompute) {
     EXPECT_EQ(child.cells[i].score.errors.rmse.head<2>(),
               here.cells[i].score.errors.rmse.head<2>());
     const std::string file = here.cells[i].estimates_file;
-    EXPECT_EQ(without_runtime(read(folder.dir / "child" / file)),
-              without_runtime(read(folder.dir / "here" / file)));
+    EXPECT_EQ(without_runtime(read_bytes(folder.dir / "child" / file)),
+              without_runtime(read_bytes(folder.dir / "here" / file)));
   }
 }
 

@@ -16,16 +16,13 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/harness/file_bytes.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using rave::test::read_bytes;
 
 struct Folder {
   fs::path dir;
@@ -53,7 +50,7 @@ std::string experiment_text(int pipelines, int scans, int threads) {
   return text;
 }
 
-int rave(const std::string& arguments, const fs::path& log) {
+int run_rave(const std::string& arguments, const fs::path& log) {
   const std::string command =
       std::string(RAVE_EXECUTABLE) + " " + arguments + " 2> " + log.string();
   const int status = std::system(command.c_str());
@@ -115,21 +112,22 @@ std::string without_runtime(const std::string& csv) {
 }
 
 void expect_same_tables(const fs::path& a, const fs::path& b) {
-  EXPECT_EQ(csv_without_timing(read(a / "results.csv")),
-            csv_without_timing(read(b / "results.csv")));
-  EXPECT_EQ(markdown_without_timing(read(a / "results.md")),
-            markdown_without_timing(read(b / "results.md")));
-  EXPECT_EQ(json_without_timing(read(a / "results.json")),
-            json_without_timing(read(b / "results.json")));
+  EXPECT_EQ(csv_without_timing(read_bytes(a / "results.csv")),
+            csv_without_timing(read_bytes(b / "results.csv")));
+  EXPECT_EQ(markdown_without_timing(read_bytes(a / "results.md")),
+            markdown_without_timing(read_bytes(b / "results.md")));
+  EXPECT_EQ(json_without_timing(read_bytes(a / "results.json")),
+            json_without_timing(read_bytes(b / "results.json")));
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(a / "estimates")) {
     ++files;
     const fs::path other = b / "estimates" / entry.path().filename();
-    EXPECT_EQ(without_runtime(read(entry.path())), without_runtime(read(other))) << other;
+    EXPECT_EQ(without_runtime(read_bytes(entry.path())), without_runtime(read_bytes(other)))
+        << other;
   }
   EXPECT_GT(files, 0u);
   for (const auto& entry : fs::directory_iterator(a / "truth")) {
-    EXPECT_EQ(read(entry.path()), read(b / "truth" / entry.path().filename()));
+    EXPECT_EQ(read_bytes(entry.path()), read_bytes(b / "truth" / entry.path().filename()));
   }
 }
 
@@ -158,24 +156,24 @@ TEST(ExperimentShards, ThreeShardsMergedEqualOneProcess) {
   const Folder f("merge");
   std::ofstream(f.dir / "exp.toml") << experiment_text(4, 30, 2);
   const std::string file = (f.dir / "exp.toml").string();
-  ASSERT_EQ(rave("experiment " + file + " --out " + (f.dir / "one").string(), f.dir / "log"), 0)
-      << read(f.dir / "log");
+  ASSERT_EQ(run_rave("experiment " + file + " --out " + (f.dir / "one").string(), f.dir / "log"), 0)
+      << read_bytes(f.dir / "log");
   std::string shards;
   for (int i = 1; i <= 3; ++i) {
     const std::string dir = (f.dir / ("shard-" + std::to_string(i))).string();
-    ASSERT_EQ(rave("experiment " + file + " --shard " + std::to_string(i) + "/3 --out " + dir,
-                   f.dir / "log"),
+    ASSERT_EQ(run_rave("experiment " + file + " --shard " + std::to_string(i) + "/3 --out " + dir,
+                       f.dir / "log"),
               0)
-        << read(f.dir / "log");
+        << read_bytes(f.dir / "log");
     shards += " " + dir;
   }
   // Given out of order: the merge follows the experiment, not the arguments.
   const std::string reversed = (f.dir / "shard-3").string() + " " + (f.dir / "shard-1").string() +
                                " " + (f.dir / "shard-2").string();
-  ASSERT_EQ(
-      rave("experiment merge " + reversed + " --out " + (f.dir / "merged").string(), f.dir / "log"),
-      0)
-      << read(f.dir / "log");
+  ASSERT_EQ(run_rave("experiment merge " + reversed + " --out " + (f.dir / "merged").string(),
+                     f.dir / "log"),
+            0)
+      << read_bytes(f.dir / "log");
   expect_same_tables(f.dir / "one", f.dir / "merged");
   // Each shard ran 4 of the 12 cells.
   EXPECT_EQ(records(f.dir / "shard-2").size(), 4u);
@@ -187,35 +185,36 @@ TEST(ExperimentShards, MergeNamesMissingCellsAndRefusesForeignShards) {
   std::ofstream(f.dir / "other.toml") << experiment_text(3, 10, 1);
   const std::string file = (f.dir / "exp.toml").string();
   for (int i = 1; i <= 2; ++i) {
-    ASSERT_EQ(rave("experiment " + file + " --shard " + std::to_string(i) + "/2 --out " +
-                       (f.dir / ("s" + std::to_string(i))).string(),
-                   f.dir / "log"),
+    ASSERT_EQ(run_rave("experiment " + file + " --shard " + std::to_string(i) + "/2 --out " +
+                           (f.dir / ("s" + std::to_string(i))).string(),
+                       f.dir / "log"),
               0);
   }
-  ASSERT_EQ(rave("experiment " + (f.dir / "other.toml").string() + " --shard 2/2 --out " +
-                     (f.dir / "o2").string(),
-                 f.dir / "log"),
+  ASSERT_EQ(run_rave("experiment " + (f.dir / "other.toml").string() + " --shard 2/2 --out " +
+                         (f.dir / "o2").string(),
+                     f.dir / "log"),
             0);
   const std::string out = " --out " + (f.dir / "merged").string();
-  EXPECT_EQ(rave("experiment merge " + (f.dir / "s1").string() + out, f.dir / "log"), 1);
-  const std::string missing = read(f.dir / "log");
+  EXPECT_EQ(run_rave("experiment merge " + (f.dir / "s1").string() + out, f.dir / "log"), 1);
+  const std::string missing = read_bytes(f.dir / "log");
   EXPECT_NE(missing.find("3 of 6 cells are missing"), std::string::npos) << missing;
   EXPECT_NE(missing.find("p0 x urban: its shard 2/2 was not given"), std::string::npos) << missing;
   EXPECT_EQ(
-      rave("experiment merge " + (f.dir / "s1").string() + " " + (f.dir / "o2").string() + out,
-           f.dir / "log"),
+      run_rave("experiment merge " + (f.dir / "s1").string() + " " + (f.dir / "o2").string() + out,
+               f.dir / "log"),
       1);
-  EXPECT_NE(read(f.dir / "log").find("are shards of different experiments"), std::string::npos)
-      << read(f.dir / "log");
+  EXPECT_NE(read_bytes(f.dir / "log").find("are shards of different experiments"),
+            std::string::npos)
+      << read_bytes(f.dir / "log");
   fs::remove(f.dir / "s2/cells/p1__urban.toml");
   EXPECT_EQ(
-      rave("experiment merge " + (f.dir / "s1").string() + " " + (f.dir / "s2").string() + out,
-           f.dir / "log"),
+      run_rave("experiment merge " + (f.dir / "s1").string() + " " + (f.dir / "s2").string() + out,
+               f.dir / "log"),
       1);
-  EXPECT_NE(read(f.dir / "log").find("p1 x urban: no record in"), std::string::npos)
-      << read(f.dir / "log");
+  EXPECT_NE(read_bytes(f.dir / "log").find("p1 x urban: no record in"), std::string::npos)
+      << read_bytes(f.dir / "log");
   EXPECT_FALSE(fs::exists(f.dir / "merged/results.csv"));
-  EXPECT_EQ(rave("experiment " + file + " --shard 3/2 --out x", f.dir / "log"), 2);
+  EXPECT_EQ(run_rave("experiment " + file + " --shard 3/2 --out x", f.dir / "log"), 2);
 }
 
 TEST(ExperimentShards, RunKilledHalfwayResumesWithoutRecomputingAFinishedCell) {
@@ -245,10 +244,11 @@ TEST(ExperimentShards, RunKilledHalfwayResumesWithoutRecomputingAFinishedCell) {
   ASSERT_LT(finished.size(), 12u);
   EXPECT_FALSE(fs::exists(out / "results.csv"));
 
-  ASSERT_EQ(rave("experiment " + (f.dir / "exp.toml").string() + " --resume --out " + out.string(),
-                 f.dir / "log"),
-            0)
-      << read(f.dir / "log");
+  ASSERT_EQ(
+      run_rave("experiment " + (f.dir / "exp.toml").string() + " --resume --out " + out.string(),
+               f.dir / "log"),
+      0)
+      << read_bytes(f.dir / "log");
   const auto after = records(out);
   EXPECT_EQ(after.size(), 12u);
   std::size_t rewritten = 0;
@@ -261,7 +261,7 @@ TEST(ExperimentShards, RunKilledHalfwayResumesWithoutRecomputingAFinishedCell) {
     }
   }
   EXPECT_EQ(rewritten, 12u - finished.size());
-  const std::string log = read(f.dir / "log");
+  const std::string log = read_bytes(f.dir / "log");
   EXPECT_NE(log.find(std::to_string(finished.size()) + " of 12 cells reused"), std::string::npos)
       << log;
   EXPECT_NE(log.find("12 cells: 12 ok (" + std::to_string(finished.size()) + " reused)"),

@@ -9,16 +9,9 @@
 #include <iterator>
 #include <string>
 
+#include "tests/harness/file_bytes.hpp"
+
 namespace rave::test {
-
-inline std::string read_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-inline void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
-  std::ofstream(file, std::ios::binary) << bytes;
-}
 
 // Little-endian, as in the bag format.
 inline void put_u32(std::string& bytes, std::size_t at, uint32_t value) {

@@ -7,16 +7,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/harness/file_bytes.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using rave::test::read_bytes;
 
 fs::path setup(const std::string& name, const std::string& experiment) {
   const fs::path dir =
@@ -60,22 +57,22 @@ TEST(ExperimentCli, WritesResultsTablesAndEstimatesPerRun) {
   const std::string command = std::string(RAVE_EXECUTABLE) + " experiment " +
                               (dir / "exp.toml").string() + " --out " + (dir / "out").string() +
                               " 2> " + (dir / "stderr.txt").string();
-  ASSERT_EQ(std::system(command.c_str()), 0) << read(dir / "stderr.txt");
-  const std::string csv = read(dir / "out/results.csv");
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_bytes(dir / "stderr.txt");
+  const std::string csv = read_bytes(dir / "out/results.csv");
   std::size_t lines = 0;
   for (char c : csv) lines += c == '\n';
   EXPECT_EQ(lines, 1u + 4u);  // header + 2 pipelines x 2 sequences
   EXPECT_NE(csv.find("ransac_ls,urban,30,"), std::string::npos);
-  const std::string md = read(dir / "out/results.md");
+  const std::string md = read_bytes(dir / "out/results.md");
   EXPECT_NE(md.find("## Filter on / off"), std::string::npos);
   EXPECT_NE(md.find("| pipeline | urban | car2d |"), std::string::npos);
   EXPECT_NE(md.find("**"), std::string::npos);
   EXPECT_NE(md.find("| RANSAC + LS, no filter |"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "out/estimates/ransac_ls__urban.csv"));
   EXPECT_TRUE(fs::exists(dir / "out/truth/car2d.csv"));
-  const std::string json = read(dir / "out/results.json");
+  const std::string json = read_bytes(dir / "out/results.json");
   EXPECT_NE(json.find("\"inlier_precision\": 0."), std::string::npos);  // synthetic labels
-  EXPECT_NE(read(dir / "stderr.txt").find("[4/4]"), std::string::npos);
+  EXPECT_NE(read_bytes(dir / "stderr.txt").find("[4/4]"), std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -87,7 +84,7 @@ TEST(ExperimentCli, ThreadCountDoesNotChangeResults) {
                                 (dir / threads).string() + " 2> /dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0);
   }
-  EXPECT_EQ(read(dir / "1/estimates/ransac_ls__urban.csv").substr(0, 200).size(), 200u);
+  EXPECT_EQ(read_bytes(dir / "1/estimates/ransac_ls__urban.csv").substr(0, 200).size(), 200u);
   // Runtimes differ between runs; velocities and statuses must not.
   const auto strip_runtime = [](std::string text) {
     std::string out;
@@ -95,8 +92,8 @@ TEST(ExperimentCli, ThreadCountDoesNotChangeResults) {
     for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
     return out;
   };
-  EXPECT_EQ(strip_runtime(read(dir / "1/estimates/ransac_ls_nofilter__car2d.csv")),
-            strip_runtime(read(dir / "2/estimates/ransac_ls_nofilter__car2d.csv")));
+  EXPECT_EQ(strip_runtime(read_bytes(dir / "1/estimates/ransac_ls_nofilter__car2d.csv")),
+            strip_runtime(read_bytes(dir / "2/estimates/ransac_ls_nofilter__car2d.csv")));
   fs::remove_all(dir);
 }
 
@@ -107,7 +104,7 @@ TEST(ExperimentCli, BadExperimentFileNamesLineAndKey) {
                               (dir / "exp.toml").string() + " --out " + (dir / "out").string() +
                               " 2> " + (dir / "stderr.txt").string();
   EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 1);
-  const std::string message = read(dir / "stderr.txt");
+  const std::string message = read_bytes(dir / "stderr.txt");
   EXPECT_NE(message.find("exp.toml:4: [[pipeline]] 1: unknown key 'colour'"), std::string::npos)
       << message;
   fs::remove_all(dir);
