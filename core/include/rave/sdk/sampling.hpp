@@ -101,9 +101,10 @@ struct PriorOptions {
 // refit on its inliers like the chosen one, a mode kept only when it shares less than
 // `max_shared` of its inliers with every better mode (non-maximum suppression on inlier sets).
 // Given a prior (the motion model's prediction), the best hypothesis within `merge_distance` of
-// it is kept apart from the pool and returned second whenever it is distinct: when a mover
-// fills the scan, its many slightly different hypotheses would otherwise fill the pool and push
-// out the static scene at the prediction, the one mode the temporal choice needs to see.
+// it is kept apart from the pool and returned in the last place when no other mode lies near
+// the prediction (distinct_modes): when a mover fills the scan, its many slightly different
+// hypotheses would otherwise fill the pool and push out the static scene at the prediction,
+// the one mode the temporal choice needs to see.
 // count <= 1: exactly the single-mode loop (no pool, nothing else changes).
 struct ModeOptions {
   uint32_t count = 1;
@@ -515,14 +516,14 @@ class ModePool {
       : estimator_(estimator), options_(options), capacity_(4 * options.count) {}
 
   bool active() const { return options_.count > 1; }
-  // The prediction's own mode: `prior` and, from then on, the best hypothesis offered within
-  // merge_distance of it (kept outside the pool, so that no better mode can push it out).
-  void anchor(const Model& prior, const Score& score) {
-    if (!active()) return;
-    anchor_prior_ = prior;
-    anchor_ = Candidate<Model>{prior, score};
+  // The prediction's own mode: from now on, the best hypothesis offered within merge_distance
+  // of `prior` (kept outside the pool, so that no better mode can push it out). The prior
+  // itself is offered first (run_sampling), so it starts the anchored mode.
+  void anchor(const Model& prior) {
+    if (active()) anchor_prior_ = prior;
   }
-  const std::optional<Candidate<Model>>& anchored() const { return anchor_; }
+  // The anchored mode; none without a prior or before anything near it was offered.
+  const Candidate<Model>* anchored() const { return anchor_.model ? &anchor_ : nullptr; }
   const std::optional<Model>& prior() const { return anchor_prior_; }
   // A hypothesis costing this much or more changes nothing in the pool (-inf when inactive:
   // the pool then asks for no score at all).
@@ -533,9 +534,9 @@ class ModePool {
   }
   void offer(const Model& model, const Score& score) {
     if (!active()) return;
-    if (anchor_ && score.cost < anchor_->score.cost &&
+    if (anchor_prior_ && score.cost < anchor_.score.cost &&
         estimator_.distance(*anchor_prior_, model) < options_.merge_distance) {
-      *anchor_ = {model, score};
+      anchor_ = {model, score};
     }
     for (Candidate<Model>& c : pool_) {
       if (estimator_.distance(*c.model, model) < options_.merge_distance) {
@@ -574,7 +575,7 @@ class ModePool {
   std::size_t capacity_;
   std::vector<Candidate<Model>> pool_;
   std::optional<Model> anchor_prior_;
-  std::optional<Candidate<Model>> anchor_;
+  Candidate<Model> anchor_;  // no model until one near the prior is offered
 };
 
 // The fraction of `a`'s inliers that `b` shares (both ascending).
@@ -843,9 +844,8 @@ SamplingResult<typename E::Model> run_sampling(const E& estimator, const Scorer&
   // sample happens to land near it; with several modes it also seeds one (a prediction of the
   // static scene that no sample may hit when a mover fills the scan).
   if (use_prior || (pool.active() && prior.has_value())) {
-    consider(*prior);
-    pool.anchor(*prior, detail::score_within(estimator, scorer, *prior,
-                                             std::numeric_limits<double>::infinity()));
+    pool.anchor(*prior);
+    consider(*prior);  // the first hypothesis: nothing to beat yet, so it is scored in full
   }
 
   detail::IterationBudget budget(options.stopping, n, s);
