@@ -95,15 +95,23 @@ constexpr Shortfall kShortfalls[] = {
     {"hard_handheld_3d", kMaxCatastrophicRate, kMinCoverage, 1.5, 1.01},
 };
 
-Shortfall limits(const std::string& scenario) {
+constexpr Shortfall kTargets = {"", kMaxCatastrophicRate, kMinCoverage, 1.5, kFilteredRatio};
+
+// The limits for `scenario`; says so when one that `output` checks is not the target.
+Shortfall limits(const std::string& scenario, bool filtered) {
   for (const Shortfall& s : kShortfalls) {
-    if (scenario == s.scenario) {
-      std::printf("%s: issue 10 target not reached yet, guarded at the measured value\n",
-                  scenario.c_str());
-      return s;
+    if (scenario != s.scenario) continue;
+    const bool relaxed = s.max_catastrophic_rate != kTargets.max_catastrophic_rate ||
+                         s.min_coverage != kTargets.min_coverage ||
+                         (filtered ? s.max_filtered_ratio != kTargets.max_filtered_ratio
+                                   : s.max_nees_factor != kTargets.max_nees_factor);
+    if (relaxed) {
+      std::printf("%s %s: issue 10 target not reached yet, guarded at the measured value\n",
+                  scenario.c_str(), filtered ? "filtered" : "per-scan");
     }
+    return s;
   }
-  return {"", kMaxCatastrophicRate, kMinCoverage, 1.5, kFilteredRatio};
+  return kTargets;
 }
 
 void print_row(const std::string& scenario, const char* output, const Scored& s) {
@@ -119,7 +127,7 @@ TEST_P(HardScenario, PerScanOutputNearTheOracle) {
   const Scored s = score(default_config(false), GetParam());
   const OracleComparison& c = s.comparison;
   print_row(GetParam(), "per-scan", s);
-  const Shortfall limit = limits(GetParam());
+  const Shortfall limit = limits(GetParam(), false);
   EXPECT_LE(c.norm_ratio, kPerScanRatio);
   EXPECT_LE(c.catastrophic_rate, limit.max_catastrophic_rate);
   EXPECT_GE(s.coverage, limit.min_coverage);
@@ -131,7 +139,7 @@ TEST_P(HardScenario, FilteredOutputAtLeastAsGoodAsTheOracle) {
   const Scored s = score(default_config(true), GetParam());
   const OracleComparison& c = s.comparison;
   print_row(GetParam(), "filtered", s);
-  const Shortfall limit = limits(GetParam());
+  const Shortfall limit = limits(GetParam(), true);
   EXPECT_LE(c.norm_ratio, limit.max_filtered_ratio);
   EXPECT_LE(c.catastrophic_rate, limit.max_catastrophic_rate);
   EXPECT_GE(s.coverage, limit.min_coverage);
