@@ -28,9 +28,16 @@ target_precompile_headers(rave_test_pch PRIVATE
   <stdexcept> <string> <string_view> <utility> <vector>)
 
 # rave_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>])
-# One executable per unit (<unit>_test.cpp), its TEST()s registered with ctest one by one,
-# compiled with the tests' precompiled header (rave_test_pch above).
-# LABELS: "accuracy" for the regression accuracy suite (ctest -L accuracy).
+# One executable per part of the pipeline (a folder of tests/), its TEST()s registered with ctest
+# one by one, compiled with the tests' precompiled header (rave_test_pch above).
+# Build time: the test files of one executable compile as one unity batch (rave_unity_build,
+# BATCH_SIZE 0). Each file alone spent most of its time instantiating the same Eigen, GoogleTest
+# and rave templates again (four motion tests: 20 s one by one, 7.5 s as one batch), and the
+# 60-odd test executables were as many links. One batch per executable also makes two files that
+# define the same name a compile error instead of a silent ODR violation: file-local names say
+# what they are (kRigToml, not kToml), and a helper that two files need lives in a header.
+# LABELS: "accuracy" for the regression accuracy suite (ctest -L accuracy); such tests get an
+# executable of their own, since every test of an executable carries its labels.
 function(rave_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -40,6 +47,7 @@ function(rave_add_test name)
   target_compile_definitions(${name} PRIVATE ${RAVE_TEST_DEFINITIONS})
   rave_set_warnings(${name})
   target_precompile_headers(${name} REUSE_FROM rave_test_pch)
+  rave_unity_build(${name} BATCH_SIZE 0)
   set(labels unit)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "rave/error.hpp"
+#include "tests/harness/input_error.hpp"
 
 using ::testing::HasSubstr;
 
@@ -11,13 +12,8 @@ namespace {
 
 const char* kMinimal = "[rejector]\nplugin = \"ransac\"\n[solver]\nplugin = \"ls\"\n";
 
-std::string error_of(const std::string& text) {
-  try {
-    rave::parse_config(text, "test.toml");
-  } catch (const rave::InputError& e) {
-    return e.what();
-  }
-  return "";
+std::string config_error(const std::string& text) {
+  return rave::test::input_error_of([&] { rave::parse_config(text, "test.toml"); });
 }
 
 }  // namespace
@@ -60,40 +56,40 @@ TEST(Config, PluginOptionsAreTypedWithTheirLines) {
 }
 
 TEST(Config, UnknownKeyNamesKeyLineAndAllowedKeys) {
-  const std::string e = error_of(std::string(kMinimal) + "[filter]\nwindow = 5\nwindwo = 3\n");
+  const std::string e = config_error(std::string(kMinimal) + "[filter]\nwindow = 5\nwindwo = 3\n");
   EXPECT_THAT(e, HasSubstr("test.toml:7: unknown key 'filter.windwo'"));
   EXPECT_THAT(e, HasSubstr("max_acceleration"));
 }
 
 TEST(Config, WrongTypeNamesExpectedAndFound) {
   EXPECT_THAT(
-      error_of(std::string(kMinimal) + "[filter]\nwindow = \"five\"\n"),
+      config_error(std::string(kMinimal) + "[filter]\nwindow = \"five\"\n"),
       HasSubstr(
           "test.toml:6: key 'filter.window': expected an integer, found the string \"five\""));
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[zero_velocity]\nenabled = 1\n"),
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[zero_velocity]\nenabled = 1\n"),
               HasSubstr("key 'zero_velocity.enabled': expected true or false"));
 }
 
 TEST(Config, OutOfRangeNamesTheAllowedRange) {
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[zero_velocity]\nmax_moving_fraction = 1.5\n"),
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[zero_velocity]\nmax_moving_fraction = 1.5\n"),
               HasSubstr("key 'zero_velocity.max_moving_fraction': expected a number >= 0 and <= 1, "
                         "found the number 1.5"));
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[pipeline]\ndimensions = 4\n"),
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[pipeline]\ndimensions = 4\n"),
               HasSubstr("key 'pipeline.dimensions': expected \"auto\", 2 or 3"));
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[gate]\nmin_range = 5.0\nmax_range = 2.0\n"),
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[gate]\nmin_range = 5.0\nmax_range = 2.0\n"),
               HasSubstr("gate.max_range"));
 }
 
 TEST(Config, MissingPluginAndUnknownTableAreErrors) {
-  EXPECT_THAT(error_of("[solver]\nplugin = \"ls\"\n"), HasSubstr("missing table [rejector]"));
-  EXPECT_THAT(error_of("[rejector]\nthreshold = 1\n[solver]\nplugin = \"ls\"\n"),
+  EXPECT_THAT(config_error("[solver]\nplugin = \"ls\"\n"), HasSubstr("missing table [rejector]"));
+  EXPECT_THAT(config_error("[rejector]\nthreshold = 1\n[solver]\nplugin = \"ls\"\n"),
               HasSubstr("key 'rejector.plugin': expected the plugin id as a string"));
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[filtre]\n"),
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[filtre]\n"),
               HasSubstr(":5: unknown table 'filtre'"));
 }
 
 TEST(Config, InvalidTomlNamesTheLine) {
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[filter\n"),
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[filter\n"),
               HasSubstr("test.toml:5: invalid TOML"));
 }
 

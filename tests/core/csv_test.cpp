@@ -9,6 +9,7 @@
 #include <string>
 
 #include "rave/io/scan_source.hpp"
+#include "tests/harness/input_error.hpp"
 
 using ::testing::HasSubstr;
 
@@ -33,13 +34,8 @@ std::vector<rave::Scan> read(const std::string& text, bool skip = false,
   return scans;
 }
 
-std::string error_of(const std::string& text) {
-  try {
-    read(text);
-  } catch (const rave::InputError& e) {
-    return e.what();
-  }
-  return "";
+std::string csv_error(const std::string& text) {
+  return rave::test::input_error_of([&] { read(text); });
 }
 
 }  // namespace
@@ -67,37 +63,37 @@ TEST(CsvScans, AcceptsAnyColumnOrderAndIgnoresUnknownColumns) {
 }
 
 TEST(CsvScans, MissingColumnNamesTheColumnAndTheHeader) {
-  const std::string e = error_of("stamp,x,y,doppler\n1,1,0,0\n");
+  const std::string e = csv_error("stamp,x,y,doppler\n1,1,0,0\n");
   EXPECT_THAT(e, HasSubstr("scans.csv:1: missing column 'z'"));
   EXPECT_THAT(e, HasSubstr("stamp,x,y,doppler"));
 }
 
 TEST(CsvScans, BadNumberNamesLineColumnAndValue) {
-  const std::string e = error_of("stamp,x,y,z,doppler\n1,1,0,0,-1\n1,1,abc,0,-1\n");
+  const std::string e = csv_error("stamp,x,y,z,doppler\n1,1,0,0,-1\n1,1,abc,0,-1\n");
   EXPECT_THAT(e, HasSubstr("scans.csv:3: column 'y': expected a number, found 'abc'"));
 }
 
 TEST(CsvScans, NanAndInfAreErrors) {
-  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,nan,0,0,-1\n"),
+  EXPECT_THAT(csv_error("stamp,x,y,z,doppler\n1,nan,0,0,-1\n"),
               HasSubstr(":2: column 'x': expected a finite number, found 'nan'"));
-  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,1,0,0,inf\n"),
+  EXPECT_THAT(csv_error("stamp,x,y,z,doppler\n1,1,0,0,inf\n"),
               HasSubstr(":2: column 'doppler': expected a finite number"));
 }
 
 TEST(CsvScans, StampGoingBackwardsIsAnError) {
-  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n2,1,0,0,-1\n1,1,0,0,-1\n"),
+  EXPECT_THAT(csv_error("stamp,x,y,z,doppler\n2,1,0,0,-1\n1,1,0,0,-1\n"),
               HasSubstr(":3: column 'stamp': expected a time >= 2"));
 }
 
 TEST(CsvScans, WrongFieldCountAndOriginAreErrors) {
-  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,1,0,0\n"),
+  EXPECT_THAT(csv_error("stamp,x,y,z,doppler\n1,1,0,0\n"),
               HasSubstr(":2: expected 5 fields as in the header, found 4"));
-  EXPECT_THAT(error_of("stamp,x,y,z,doppler\n1,0,0,0,1\n"),
+  EXPECT_THAT(csv_error("stamp,x,y,z,doppler\n1,0,0,0,1\n"),
               HasSubstr(":2: expected a detection away"));
 }
 
 TEST(CsvScans, EmptyFileIsAnError) {
-  EXPECT_THAT(error_of(""), HasSubstr("empty file, expected a header line"));
+  EXPECT_THAT(csv_error(""), HasSubstr("empty file, expected a header line"));
 }
 
 TEST(CsvScans, SkipBadRowsDropsAndCountsThem) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "rave/config.hpp"
+#include "tests/harness/input_error.hpp"
 
 using ::testing::HasSubstr;
 
@@ -27,13 +28,8 @@ std::filesystem::path scratch_dir(const std::string& name) {
 }
 
 template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const rave::InputError& e) {
-    return e.what();
-  }
-  return "";
+std::string loader_error(F&& f) {
+  return rave::test::input_error_of([&] { f(); });
 }
 
 }  // namespace
@@ -49,9 +45,9 @@ TEST(Loader, LoadsTheBuiltPluginsById) {
 
 TEST(Loader, MissingFile) {
   rave::PluginRegistry registry;
-  EXPECT_THAT(error_of([&] { registry.load_library("/nonexistent/libx.so"); }),
+  EXPECT_THAT(loader_error([&] { registry.load_library("/nonexistent/libx.so"); }),
               HasSubstr("/nonexistent/libx.so: plugin library not found"));
-  EXPECT_THAT(error_of([&] { registry.load_path({"/nonexistent/dir"}); }),
+  EXPECT_THAT(loader_error([&] { registry.load_path({"/nonexistent/dir"}); }),
               HasSubstr("/nonexistent/dir: plugin path entry does not exist"));
 }
 
@@ -59,7 +55,7 @@ TEST(Loader, NotASharedLibrary) {
   const auto dir = scratch_dir("not_so");
   std::ofstream(dir / "libfake.so") << "this is text, not ELF";
   rave::PluginRegistry registry;
-  EXPECT_THAT(error_of([&] { registry.load_path({dir}); }),
+  EXPECT_THAT(loader_error([&] { registry.load_path({dir}); }),
               HasSubstr("libfake.so: not a loadable shared library"));
 }
 
@@ -68,7 +64,7 @@ TEST(Loader, DuplicateIdNamesBothLibraries) {
   std::filesystem::copy_file(kPlugins / "librave_ls.so", dir / "librave_ls_copy.so");
   rave::PluginRegistry registry;
   registry.load_library(kPlugins / "librave_ls.so");
-  const std::string e = error_of([&] { registry.load_library(dir / "librave_ls_copy.so"); });
+  const std::string e = loader_error([&] { registry.load_library(dir / "librave_ls_copy.so"); });
   EXPECT_THAT(e, HasSubstr("librave_ls_copy.so: duplicate plugin id 'ls', already provided by"));
   EXPECT_THAT(e, HasSubstr("librave_ls.so"));
 }
@@ -85,10 +81,10 @@ TEST(Loader, UnknownIdListsWhatIsAvailable) {
   rave::PluginRegistry registry;
   registry.load_path({kPlugins});
   const std::string e =
-      error_of([&] { registry.find("ransack", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR); });
+      loader_error([&] { registry.find("ransack", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR); });
   EXPECT_THAT(e, HasSubstr("unknown rejector plugin 'ransack'; available:"));
   EXPECT_THAT(e, HasSubstr("ransac"));
-  EXPECT_THAT(error_of([&] { registry.find("ls", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR); }),
+  EXPECT_THAT(loader_error([&] { registry.find("ls", RAVE_PLUGIN_KIND_OUTLIER_REJECTOR); }),
               HasSubstr("is a solver, expected a rejector"));
 }
 
@@ -99,13 +95,13 @@ TEST(Loader, BadPluginOptionNamesConfigFileAndLine) {
       "[rejector]\nplugin = \"ransac\"\ninlier_threshold = -1.0\n[solver]\nplugin = \"ls\"\n"
       "colour = \"red\"\n",
       "my.toml");
-  const std::string bad_value = error_of([&] {
+  const std::string bad_value = loader_error([&] {
     rave::PluginInstance(registry, config.pipeline.rejector, RAVE_PLUGIN_KIND_OUTLIER_REJECTOR,
                          config.file);
   });
   EXPECT_THAT(bad_value, HasSubstr("my.toml:3: [rejector] plugin 'ransac'"));
   EXPECT_THAT(bad_value, HasSubstr("inlier_threshold"));
-  const std::string unknown = error_of([&] {
+  const std::string unknown = loader_error([&] {
     rave::PluginInstance(registry, config.pipeline.solver, RAVE_PLUGIN_KIND_SOLVER, config.file);
   });
   EXPECT_THAT(unknown, HasSubstr("my.toml:6: [solver] plugin 'ls'"));

@@ -24,8 +24,6 @@ class PipelineTest : public ::testing::Test {
   rave::PluginRegistry registry_;
 };
 
-}  // namespace
-
 TEST_F(PipelineTest, RecoversTheVelocityOfA3dScanWithOutliers) {
   rave::synthetic::ScanSpec spec;
   spec.outlier_fraction = 0.3;
@@ -138,10 +136,10 @@ TEST_F(PipelineTest, NanDetectionFailsTheScanNamingTheRejector) {
 
 TEST_F(PipelineTest, EveryShippedConfigMakesAPipeline) {
   // Catches a config that names a missing plugin or an option a plugin no longer accepts.
-  std::vector<std::filesystem::path> configs = {std::string(RAVE_SOURCE_DIR) +
-                                                "/configs/default.toml"};
-  for (const auto& f :
-       std::filesystem::directory_iterator(std::string(RAVE_SOURCE_DIR) + "/configs/paper")) {
+  // Paths joined with / : GCC 12 at -O3 warns falsely (-Warray-bounds) on std::string + literal.
+  const std::filesystem::path source(RAVE_SOURCE_DIR);
+  std::vector<std::filesystem::path> configs = {source / "configs/default.toml"};
+  for (const auto& f : std::filesystem::directory_iterator(source / "configs/paper")) {
     configs.push_back(f.path());
   }
   ASSERT_GE(configs.size(), 10u);
@@ -184,3 +182,5 @@ TEST_F(PipelineTest, WithoutARejectorTheSolverStartsFromTheLastAcceptedEstimate)
   EXPECT_NEAR(e.velocity.x(), 6.0, 0.05);
   EXPECT_NEAR(e.velocity.y(), -1.0, 0.05);
 }
+
+}  // namespace

@@ -7,19 +7,15 @@
 #include <numbers>
 
 #include "rave/error.hpp"
+#include "tests/harness/input_error.hpp"
 
 namespace rave {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string error_of(const std::string& text) {
-  try {
-    parse_rig(text, "/rigs/car.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+std::string rig_error(const std::string& text) {
+  return rave::test::input_error_of([&] { parse_rig(text, "/rigs/car.toml"); }, "no error");
 }
 
 constexpr const char* kTwoRadars = R"([[radar]]
@@ -68,23 +64,23 @@ TEST(Rig, ErrorsNameFileLineKeyExpectedAndFound) {
   std::string text = kTwoRadars;
   text.replace(text.find("x = 2"), 5, "x = \"2\"");
   EXPECT_THAT(
-      error_of(text),
+      rig_error(text),
       HasSubstr(
           "/rigs/car.toml:12: [[radar]] 2: key 'x': expected a number, found the string \"2\""));
   EXPECT_THAT(
-      error_of("[[radar]]\nname = \"a\"\nfolder = \"a\"\nx = 1\ny = 0\nz = 0\n"),
+      rig_error("[[radar]]\nname = \"a\"\nfolder = \"a\"\nx = 1\ny = 0\nz = 0\n"),
       HasSubstr("/rigs/car.toml:1: [[radar]] 1: key 'yaw': expected a number, found nothing"));
-  EXPECT_THAT(error_of(std::string(kTwoRadars) + "colour = 1\n"),
+  EXPECT_THAT(rig_error(std::string(kTwoRadars) + "colour = 1\n"),
               HasSubstr(":17: [[radar]] 2: unknown key 'colour'"));
-  EXPECT_THAT(error_of("answer = 42\n"), HasSubstr(":1: unknown key 'answer'"));
-  EXPECT_THAT(error_of("# nothing\n"),
+  EXPECT_THAT(rig_error("answer = 42\n"), HasSubstr(":1: unknown key 'answer'"));
+  EXPECT_THAT(rig_error("# nothing\n"),
               HasSubstr("expected at least one [[radar]] table, found none"));
-  EXPECT_THAT(error_of("[[radar]\n"), HasSubstr("/rigs/car.toml:1: invalid TOML"));
+  EXPECT_THAT(rig_error("[[radar]\n"), HasSubstr("/rigs/car.toml:1: invalid TOML"));
   std::string twice = kTwoRadars;
   twice.replace(twice.find("\"left\""), 6, "\"front\"");
-  EXPECT_THAT(error_of(twice), HasSubstr("expected a unique name, found \"front\" a second time"));
-  EXPECT_THAT(error_of(std::string(kTwoRadars)
-                           .replace(std::string(kTwoRadars).find("yaw = 0.0"), 9, "yaw = nan")),
+  EXPECT_THAT(rig_error(twice), HasSubstr("expected a unique name, found \"front\" a second time"));
+  EXPECT_THAT(rig_error(std::string(kTwoRadars)
+                            .replace(std::string(kTwoRadars).find("yaw = 0.0"), 9, "yaw = nan")),
               AllOf(HasSubstr("[[radar]] 1: key 'yaw': expected a number"),
                     HasSubstr("found the number nan")));
 }

@@ -20,7 +20,7 @@ class ScanStreamTest : public ::testing::Test {
   void SetUp() override { registry_.load_path({RAVE_BUILD_PLUGIN_DIR}); }
 
   static Config default_config() {
-    return load_config(std::string(RAVE_SOURCE_DIR) + "/configs/default.toml");
+    return load_config(std::filesystem::path(RAVE_SOURCE_DIR) / "configs/default.toml");
   }
 
   PluginRegistry registry_;

@@ -6,18 +6,14 @@
 #include <functional>
 
 #include "rave/error.hpp"
+#include "tests/harness/input_error.hpp"
 
 using ::testing::HasSubstr;
 
 namespace {
 
-std::string error_of(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const rave::InputError& e) {
-    return e.what();
-  }
-  return "";
+std::string toml_error(const std::function<void()>& read) {
+  return rave::test::input_error_of(read);
 }
 
 const char* kText =
@@ -53,21 +49,21 @@ TEST(TomlTable, ErrorsNameFileLineKeyExpectedAndFound) {
   const toml::table document = rave::parse_toml(kText, "t.toml");
   rave::TomlTable root(document, "t.toml");
   rave::TomlTable filter = root.table("filter");
-  EXPECT_EQ(error_of([&] { filter.integer("window", 1, 10); }),
+  EXPECT_EQ(toml_error([&] { filter.integer("window", 1, 10); }),
             "t.toml:3: key 'filter.window': expected an integer, found the string \"five\"");
-  EXPECT_EQ(error_of([&] {
+  EXPECT_EQ(toml_error([&] {
               filter.number("scale", {0.0, 1.0});
             }),
             "t.toml:4: key 'filter.scale': expected a number >= 0 and <= 1, found the number 1.5");
-  EXPECT_EQ(error_of([&] { root.integer("threads", 4, 8); }),
+  EXPECT_EQ(toml_error([&] { root.integer("threads", 4, 8); }),
             "t.toml:1: key 'threads': expected an integer from 4 to 8, found the integer 3");
   auto pipelines = root.tables("pipeline");
-  EXPECT_THAT(error_of([&] { pipelines[0].require_string("label"); }),
+  EXPECT_THAT(toml_error([&] { pipelines[0].require_string("label"); }),
               HasSubstr("t.toml:5: [[pipeline]] 1: key 'label': expected a string, found nothing"));
   EXPECT_THAT(
-      error_of([&] { pipelines[1].numbers("offset", 2); }),
+      toml_error([&] { pipelines[1].numbers("offset", 2); }),
       HasSubstr("key 'offset': expected an array of 2 finite numbers, found an array of 3"));
-  EXPECT_THAT(error_of([&] { root.tables("sequence", true); }),
+  EXPECT_THAT(toml_error([&] { root.tables("sequence", true); }),
               HasSubstr("expected at least one [[sequence]] table"));
 }
 
@@ -77,23 +73,23 @@ TEST(TomlTable, FinishRefusesKeysNoReadAskedFor) {
   auto pipelines = root.tables("pipeline");
   pipelines[1].string("name");
   pipelines[1].numbers("offset", 3);
-  EXPECT_EQ(error_of([&] { pipelines[1].finish(); }),
+  EXPECT_EQ(toml_error([&] { pipelines[1].finish(); }),
             "t.toml:9: [[pipeline]] 2: unknown key 'colour'; expected one of name, offset");
   pipelines[0].string("name");
   EXPECT_NO_THROW(pipelines[0].finish());
-  EXPECT_THAT(error_of([&] { root.finish("table"); }),
+  EXPECT_THAT(toml_error([&] { root.finish("table"); }),
               "t.toml:2: unknown table 'filter'; expected one of pipeline");
 }
 
 TEST(TomlTable, ParseErrorsAndScalarsFromText) {
-  EXPECT_THAT(error_of([] { rave::parse_toml("[filter\n", "t.toml"); }),
+  EXPECT_THAT(toml_error([] { rave::parse_toml("[filter\n", "t.toml"); }),
               HasSubstr("t.toml:1: invalid TOML"));
   EXPECT_EQ(rave::parse_toml_scalar("true", "option 'a'").type, RAVE_VALUE_BOOL);
   EXPECT_EQ(rave::parse_toml_scalar("3", "option 'a'").int_value, 3);
   EXPECT_DOUBLE_EQ(rave::parse_toml_scalar("0.25", "option 'a'").double_value, 0.25);
   EXPECT_EQ(rave::parse_toml_scalar("\"msac\"", "option 'a'").string_value, "msac");
-  EXPECT_THAT(error_of([] { rave::parse_toml_scalar("[1, 2]", "option 'a'"); }),
+  EXPECT_THAT(toml_error([] { rave::parse_toml_scalar("[1, 2]", "option 'a'"); }),
               HasSubstr("option 'a': expected a boolean, number or string, found an array"));
-  EXPECT_THAT(error_of([] { rave::parse_toml_scalar("1.2.3", "option 'a'"); }),
+  EXPECT_THAT(toml_error([] { rave::parse_toml_scalar("1.2.3", "option 'a'"); }),
               HasSubstr("option 'a': expected a TOML value, found '1.2.3'"));
 }

@@ -17,23 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using rave::test::read_bytes;
-
-std::string without_runtime(const std::string& csv) {
-  std::string out;
-  std::istringstream in(csv);
-  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
-struct Folder {
-  fs::path dir;
-  explicit Folder(const std::string& name)
-      : dir(fs::temp_directory_path() / ("rave_execute_" + name + std::to_string(getpid()))) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Folder() { fs::remove_all(dir); }
-};
+using rave::test::without_runtime;
 
 // A pipeline config solving with `solver`, loading the broken plugins' folder.
 void write_pipeline(const fs::path& file, const std::string& solver) {
@@ -81,7 +65,7 @@ ex::Experiment good_experiment(bool isolate) {
 }  // namespace
 
 TEST(Execute, BrokenPluginsCrashOrTimeOutTheirCellsAndTheOthersGoOn) {
-  const Folder folder("broken");
+  const rave::test::TempFolder folder("execute_broken");
   const ex::Experiment e = broken_experiment(folder.dir, "cell_timeout_s = 1");
   EXPECT_TRUE(e.isolate);  // a limit implies isolation
   const ex::ExecuteResult r = ex::execute(e, options_for(folder.dir / "out"));
@@ -110,7 +94,7 @@ TEST(Execute, BrokenPluginsCrashOrTimeOutTheirCellsAndTheOthersGoOn) {
 }
 
 TEST(Execute, PluginsFromOutsideTheBuildAreIsolatedWithoutBeingAsked) {
-  const Folder folder("outside");
+  const rave::test::TempFolder folder("execute_outside");
   const ex::Experiment e = broken_experiment(folder.dir, "");
   EXPECT_FALSE(e.isolate);
   rave::PluginRegistry registry;
@@ -127,7 +111,7 @@ TEST(Execute, PluginsFromOutsideTheBuildAreIsolatedWithoutBeingAsked) {
 }
 
 TEST(Execute, IsolatedCellsComputeWhatInProcessCellsCompute) {
-  const Folder folder("same");
+  const rave::test::TempFolder folder("execute_same");
   const auto here = ex::execute(good_experiment(false), options_for(folder.dir / "here"));
   const auto child = ex::execute(good_experiment(true), options_for(folder.dir / "child"));
   ASSERT_EQ(here.cells.size(), 4u);
@@ -143,7 +127,7 @@ TEST(Execute, IsolatedCellsComputeWhatInProcessCellsCompute) {
 }
 
 TEST(Execute, ResumeReusesFinishedCellsAndRerunsChangedOnes) {
-  const Folder folder("resume");
+  const rave::test::TempFolder folder("execute_resume");
   ex::ExecuteOptions o = options_for(folder.dir / "out");
   const ex::Experiment e = good_experiment(false);
   const auto first = ex::execute(e, o);

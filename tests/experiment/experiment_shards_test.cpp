@@ -23,16 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using rave::test::read_bytes;
-
-struct Folder {
-  fs::path dir;
-  explicit Folder(const std::string& name)
-      : dir(fs::temp_directory_path() / ("rave_shards_" + name + std::to_string(getpid()))) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Folder() { fs::remove_all(dir); }
-};
+using rave::test::without_runtime;
 
 // `pipelines` copies of the default pipeline (every second one without the filter) on three
 // synthetic sequences of `scans` scans.
@@ -104,13 +95,6 @@ std::string json_without_timing(const std::string& json) {
   return std::regex_replace(json, timing, "\"$1\": -");
 }
 
-std::string without_runtime(const std::string& csv) {
-  std::string out;
-  std::istringstream in(csv);
-  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
 void expect_same_tables(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(csv_without_timing(read_bytes(a / "results.csv")),
             csv_without_timing(read_bytes(b / "results.csv")));
@@ -153,7 +137,7 @@ std::map<std::string, RecordStamp> records(const fs::path& dir) {
 }  // namespace
 
 TEST(ExperimentShards, ThreeShardsMergedEqualOneProcess) {
-  const Folder f("merge");
+  const rave::test::TempFolder f("shards_merge");
   std::ofstream(f.dir / "exp.toml") << experiment_text(4, 30, 2);
   const std::string file = (f.dir / "exp.toml").string();
   ASSERT_EQ(run_rave("experiment " + file + " --out " + (f.dir / "one").string(), f.dir / "log"), 0)
@@ -180,7 +164,7 @@ TEST(ExperimentShards, ThreeShardsMergedEqualOneProcess) {
 }
 
 TEST(ExperimentShards, MergeNamesMissingCellsAndRefusesForeignShards) {
-  const Folder f("refuse");
+  const rave::test::TempFolder f("shards_refuse");
   std::ofstream(f.dir / "exp.toml") << experiment_text(2, 10, 1);
   std::ofstream(f.dir / "other.toml") << experiment_text(3, 10, 1);
   const std::string file = (f.dir / "exp.toml").string();
@@ -218,7 +202,7 @@ TEST(ExperimentShards, MergeNamesMissingCellsAndRefusesForeignShards) {
 }
 
 TEST(ExperimentShards, RunKilledHalfwayResumesWithoutRecomputingAFinishedCell) {
-  const Folder f("kill");
+  const rave::test::TempFolder f("shards_kill");
   // 12 cells of 3000 scans on one thread: long enough to be caught halfway.
   std::ofstream(f.dir / "exp.toml") << experiment_text(4, 3000, 1);
   const fs::path out = f.dir / "out";

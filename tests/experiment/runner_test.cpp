@@ -8,10 +8,13 @@
 #include <stdexcept>
 
 #include "rave/error.hpp"
+#include "tests/harness/file_bytes.hpp"
 
 namespace ex = rave::experiment;
 
 namespace {
+
+using rave::test::without_runtime;
 
 ex::Experiment experiment() {
   const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
@@ -26,14 +29,6 @@ ex::Experiment experiment() {
           "[[table]]\nname = \"one\"\npipelines = [\"ransac\"]\nsequences = [\"long\"]\n"
           "[[table]]\nname = \"two\"\nsequences = [\"long\", \"short\"]\n",
       "/x/exp.toml", ex::Sequences::required);
-}
-
-// The estimates without the last column (runtime_us, which differs from run to run).
-std::string without_runtime(const std::string& csv) {
-  std::string out;
-  std::istringstream in(csv);
-  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
 }
 
 }  // namespace

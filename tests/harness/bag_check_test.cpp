@@ -12,6 +12,7 @@
 #include "bag_writer.hpp"
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
+#include "tests/harness/input_error.hpp"
 
 namespace rave::io {
 namespace {
@@ -19,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::BagWriter;
 
-fs::path temp_file(const std::string& name) {
+fs::path bag_check_file(const std::string& name) {
   return fs::temp_directory_path() /
          ("rave_bag_check_test_" + std::to_string(::getpid()) + "_" + name);
 }
@@ -40,24 +41,23 @@ using rave::test::put_u32;
 using rave::test::read_bytes;
 using rave::test::write_bytes;
 
-std::string error_of(const fs::path& file) {
-  try {
-    SourceOptions options;
-    options.topic = "/radar";
-    options.fields = "ti_mmwave";
-    read_all(*open_source(file, options));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+std::string bag_check_error(const fs::path& file) {
+  return rave::test::input_error_of(
+      [&] {
+        SourceOptions options;
+        options.topic = "/radar";
+        options.fields = "ti_mmwave";
+        read_all(*open_source(file, options));
+      },
+      "no error");
 }
 
 TEST(BagCheck, WellFormedBagsOfEveryCompressionPass) {
   for (const auto compression :
        {BagWriter::Compression::none, BagWriter::Compression::bz2, BagWriter::Compression::lz4}) {
-    const fs::path file = temp_file("good.bag");
+    const fs::path file = bag_check_file("good.bag");
     write_bag(file, compression);
-    EXPECT_EQ(error_of(file), "no error") << static_cast<int>(compression);
+    EXPECT_EQ(bag_check_error(file), "no error") << static_cast<int>(compression);
     fs::remove(file);
   }
 }
@@ -65,9 +65,9 @@ TEST(BagCheck, WellFormedBagsOfEveryCompressionPass) {
 // A bag without messages ends with its file header (index_pos = the file's size): the reader's
 // own message, not a damaged bag.
 TEST(BagCheck, EmptyBagIsNotDamaged) {
-  const fs::path file = temp_file("empty.bag");
+  const fs::path file = bag_check_file("empty.bag");
   BagWriter(file.string()).close();
-  const std::string error = error_of(file);
+  const std::string error = bag_check_error(file);
   EXPECT_NE(
       error.find("topic '/radar': expected a sensor_msgs/PointCloud2 topic, found no such topic"),
       std::string::npos)
@@ -78,7 +78,7 @@ TEST(BagCheck, EmptyBagIsNotDamaged) {
 // What fuzz_bag found first: a header field whose length runs past its header made
 // ros::Header::parse read beyond librosbag's buffer.
 TEST(BagCheck, HeaderFieldLongerThanItsHeaderNamesFileAndByte) {
-  const fs::path file = temp_file("field.bag");
+  const fs::path file = bag_check_file("field.bag");
   write_bag(file, BagWriter::Compression::none);
   std::string bytes = read_bytes(file);
   // The connection records of the index section, at the end, repeat "topic=/radar".
@@ -86,7 +86,7 @@ TEST(BagCheck, HeaderFieldLongerThanItsHeaderNamesFileAndByte) {
   ASSERT_NE(field, std::string::npos);
   put_u32(bytes, field - 4, 6144);
   write_bytes(file, bytes);
-  const std::string error = error_of(file);
+  const std::string error = bag_check_error(file);
   EXPECT_NE(error.find(file.string() + ": byte "), std::string::npos) << error;
   EXPECT_NE(error.find("expected a header field inside the header's"), std::string::npos) << error;
   EXPECT_NE(error.find("found one of 6144 bytes"), std::string::npos) << error;
@@ -94,19 +94,19 @@ TEST(BagCheck, HeaderFieldLongerThanItsHeaderNamesFileAndByte) {
 }
 
 TEST(BagCheck, TruncatedBagsAreRefusedWithWhatIsMissing) {
-  const fs::path file = temp_file("cut.bag");
+  const fs::path file = bag_check_file("cut.bag");
   write_bag(file, BagWriter::Compression::none);
   const std::string whole = read_bytes(file);
   for (const std::size_t size :
        {std::size_t{5}, std::size_t{100}, whole.size() / 2, whole.size() - 30}) {
     write_bytes(file, whole.substr(0, size));
-    const std::string error = error_of(file);
+    const std::string error = bag_check_error(file);
     EXPECT_EQ(error.rfind(file.string() + ": ", 0), 0u) << size << ": " << error;
     EXPECT_NE(error.find("expected"), std::string::npos) << size << ": " << error;
   }
   write_bytes(file, "#ROSBAG V1.2\n");
   EXPECT_NE(
-      error_of(file).find(
+      bag_check_error(file).find(
           "expected a ROS 1 bag, format 2.0 (first line '#ROSBAG V2.0'), found '#ROSBAG V1.2'"),
       std::string::npos);
   fs::remove(file);
@@ -114,7 +114,7 @@ TEST(BagCheck, TruncatedBagsAreRefusedWithWhatIsMissing) {
 
 TEST(BagCheck, CompressedChunkOfAnotherSizeThanDeclared) {
   for (const auto compression : {BagWriter::Compression::bz2, BagWriter::Compression::lz4}) {
-    const fs::path file = temp_file("size.bag");
+    const fs::path file = bag_check_file("size.bag");
     write_bag(file, compression);
     std::string bytes = read_bytes(file);
     // The chunk record's header: compression=..., op=0x05, size=<uncompressed bytes>.
@@ -123,7 +123,7 @@ TEST(BagCheck, CompressedChunkOfAnotherSizeThanDeclared) {
     const uint32_t size = rave::test::get_u32(bytes, size_field + 5);
     put_u32(bytes, size_field + 5, size + 1);
     write_bytes(file, bytes);
-    const std::string error = error_of(file);
+    const std::string error = bag_check_error(file);
     EXPECT_NE(error.find("expected"), std::string::npos) << error;
     EXPECT_NE(error.find(std::to_string(size + 1)), std::string::npos) << error;
     fs::remove(file);
@@ -133,7 +133,7 @@ TEST(BagCheck, CompressedChunkOfAnotherSizeThanDeclared) {
 // The reader's own layout checks: rows of a cloud running past its data, and a field offset that
 // wraps around uint32 (found by fuzz_bag; both read outside the message).
 TEST(BagCheck, CloudLayoutOutsideItsDataIsRefused) {
-  const fs::path file = temp_file("layout.bag");
+  const fs::path file = bag_check_file("layout.bag");
   write_bag(file, BagWriter::Compression::none);
   const std::string whole = read_bytes(file);
   // The first cloud: point_step 20, 3 points, 60 bytes of data.
@@ -143,20 +143,20 @@ TEST(BagCheck, CloudLayoutOutsideItsDataIsRefused) {
   put_u32(rows, layout.height, 2);
   put_u32(rows, layout.row_step, 30);
   write_bytes(file, rows);
-  EXPECT_NE(
-      error_of(file).find("message 0: expected row_step >= width x point_step = 60 (rows that do "
-                          "not overlap), found 30"),
-      std::string::npos)
-      << error_of(file);
+  EXPECT_NE(bag_check_error(file).find(
+                "message 0: expected row_step >= width x point_step = 60 (rows that do "
+                "not overlap), found 30"),
+            std::string::npos)
+      << bag_check_error(file);
 
   std::string wrap = whole;
   put_u32(wrap, layout.first_field_offset, 0xffffffffu);
   write_bytes(file, wrap);
-  EXPECT_NE(
-      error_of(file).find("field 'x': expected a numeric PointField inside point_step 20, found "
-                          "datatype 7 at offset 4294967295"),
-      std::string::npos)
-      << error_of(file);
+  EXPECT_NE(bag_check_error(file).find(
+                "field 'x': expected a numeric PointField inside point_step 20, found "
+                "datatype 7 at offset 4294967295"),
+            std::string::npos)
+      << bag_check_error(file);
   fs::remove(file);
 }
 

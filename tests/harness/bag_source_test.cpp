@@ -12,23 +12,19 @@
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
 #include "rave/synthetic.hpp"
+#include "tests/harness/input_error.hpp"
 
 namespace rave::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_file(const std::string& name) {
+fs::path bag_test_file(const std::string& name) {
   return fs::temp_directory_path() / ("rave_bag_test_" + std::to_string(::getpid()) + "_" + name);
 }
 
-std::string error_of(const fs::path& file, const SourceOptions& options) {
-  try {
-    open_source(file, options);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+std::string bag_source_error(const fs::path& file, const SourceOptions& options) {
+  return rave::test::input_error_of([&] { open_source(file, options); }, "no error");
 }
 
 bool has_note(const ScanSource& source, const std::string& text) {
@@ -39,7 +35,7 @@ bool has_note(const ScanSource& source, const std::string& text) {
 }
 
 TEST(BagSource, TiMmwavePresetMapsVelocityAndIntensityAndFallsBackToRecordTime) {
-  const fs::path file = temp_file("ti.bag");
+  const fs::path file = bag_test_file("ti.bag");
   {
     test::BagWriter bag(file.string());
     // ti_mmwave layout: x, y, z, (pad), intensity, velocity, point_step 32 as in the real bag.
@@ -75,7 +71,7 @@ TEST(BagSource, TiMmwavePresetMapsVelocityAndIntensityAndFallsBackToRecordTime) 
 }
 
 TEST(BagSource, IrsAndColoradarPresetsAndAutoDetection) {
-  const fs::path file = temp_file("irs.bag");
+  const fs::path file = bag_test_file("irs.bag");
   {
     test::BagWriter bag(file.string());
     bag.cloud("/irs", 7.0, 9.0, {"x", "y", "z", "snr_db", "noise_db", "v_doppler_mps"},
@@ -102,7 +98,7 @@ TEST(BagSource, IrsAndColoradarPresetsAndAutoDetection) {
 }
 
 TEST(BagSource, UserErrorsNameTopicFieldAndWhatWasFound) {
-  const fs::path file = temp_file("errors.bag");
+  const fs::path file = bag_test_file("errors.bag");
   {
     test::BagWriter bag(file.string());
     bag.cloud("/radar", 1.0, 1.0, {"x", "y", "z", "intensity", "velocity"}, {{1, 0, 0, 1, 1}});
@@ -110,11 +106,11 @@ TEST(BagSource, UserErrorsNameTopicFieldAndWhatWasFound) {
     bag.twist_stamped("/twist", 1.0, {1, 0, 0}, {0, 0, 0});
   }
   SourceOptions o;
-  EXPECT_NE(
-      error_of(file, o).find("expected --topic (the bag has 2 sensor_msgs/PointCloud2 topics)"),
-      std::string::npos);
+  EXPECT_NE(bag_source_error(file, o).find(
+                "expected --topic (the bag has 2 sensor_msgs/PointCloud2 topics)"),
+            std::string::npos);
   o.topic = "/twist";
-  const std::string wrong_type = error_of(file, o);
+  const std::string wrong_type = bag_source_error(file, o);
   EXPECT_NE(wrong_type.find("topic '/twist': expected a sensor_msgs/PointCloud2 topic, found "
                             "geometry_msgs/TwistStamped"),
             std::string::npos)
@@ -122,22 +118,23 @@ TEST(BagSource, UserErrorsNameTopicFieldAndWhatWasFound) {
   EXPECT_NE(wrong_type.find("/radar (sensor_msgs/PointCloud2)"), std::string::npos) << wrong_type;
   o.topic = "/radar";
   o.fields = "irs";
-  const std::string missing = error_of(file, o);
+  const std::string missing = bag_source_error(file, o);
   EXPECT_NE(missing.find("expected the field 'v_doppler_mps' of the preset 'irs', found fields "
                          "x,y,z,intensity,velocity"),
             std::string::npos)
       << missing;
   o.fields = "velodyne";
-  EXPECT_NE(error_of(file, o).find(
+  EXPECT_NE(bag_source_error(file, o).find(
                 "--fields: expected one of irs, coloradar, ti_mmwave, found 'velodyne'"),
             std::string::npos);
   o.fields = "";
   o.truth_topic = "/radar2";
-  EXPECT_NE(error_of(file, o).find("truth topic '/radar2': expected geometry_msgs/TwistStamped"),
-            std::string::npos);
-  const fs::path not_a_bag = temp_file("text.bag");
+  EXPECT_NE(
+      bag_source_error(file, o).find("truth topic '/radar2': expected geometry_msgs/TwistStamped"),
+      std::string::npos);
+  const fs::path not_a_bag = bag_test_file("text.bag");
   std::ofstream(not_a_bag) << "hello";
-  EXPECT_NE(error_of(not_a_bag, {}).find("expected a ROS 1 bag"), std::string::npos);
+  EXPECT_NE(bag_source_error(not_a_bag, {}).find("expected a ROS 1 bag"), std::string::npos);
   fs::remove(not_a_bag);
   fs::remove(file);
 }
@@ -170,7 +167,7 @@ void write_truth_bag(const fs::path& file, const std::string& kind) {
 
 TEST(BagSource, TruthFromTwistOdometryAndPoseTopicsInTheRadarFrame) {
   for (const std::string kind : {"twist", "twist_cov", "odom"}) {
-    const fs::path file = temp_file(kind + ".bag");
+    const fs::path file = bag_test_file(kind + ".bag");
     write_truth_bag(file, kind);
     SourceOptions o;
     o.topic = "/radar";
@@ -186,7 +183,7 @@ TEST(BagSource, TruthFromTwistOdometryAndPoseTopicsInTheRadarFrame) {
     EXPECT_NEAR(truth[4].velocity.x(), 3.0 - 0.5, 1e-6) << kind;
     fs::remove(file);
   }
-  const fs::path file = temp_file("pose.bag");
+  const fs::path file = bag_test_file("pose.bag");
   write_truth_bag(file, "pose");
   SourceOptions o;
   o.topic = "/radar";
@@ -202,7 +199,7 @@ TEST(BagSource, TruthFromTwistOdometryAndPoseTopicsInTheRadarFrame) {
 }
 
 TEST(BagSource, NonFiniteTruthIsAnErrorNamingTopicAndMessage) {
-  const fs::path file = temp_file("nan_truth.bag");
+  const fs::path file = bag_test_file("nan_truth.bag");
   {
     test::BagWriter bag(file.string());
     bag.cloud("/radar", 100.0, 100.0, {"x", "y", "z", "intensity", "velocity"}, {{1, 0, 0, 1, 1}});
@@ -214,15 +211,17 @@ TEST(BagSource, NonFiniteTruthIsAnErrorNamingTopicAndMessage) {
   SourceOptions o;
   o.topic = "/radar";
   o.truth_topic = "/truth";
-  EXPECT_NE(error_of(file, o).find("truth topic '/truth': message 1 (stamp 101.000000): expected a "
-                                   "finite twist, found NaN or Inf"),
+  EXPECT_NE(bag_source_error(file, o).find(
+                "truth topic '/truth': message 1 (stamp 101.000000): expected a "
+                "finite twist, found NaN or Inf"),
             std::string::npos)
-      << error_of(file, o);
+      << bag_source_error(file, o);
   o.truth_topic = "/pose";
-  EXPECT_NE(error_of(file, o).find("truth topic '/pose': message 1 (stamp 101.000000): expected a "
-                                   "finite pose"),
+  EXPECT_NE(bag_source_error(file, o).find(
+                "truth topic '/pose': message 1 (stamp 101.000000): expected a "
+                "finite pose"),
             std::string::npos)
-      << error_of(file, o);
+      << bag_source_error(file, o);
   fs::remove(file);
 }
 
@@ -246,7 +245,7 @@ TEST(BagSource, RecordedTiMmwaveBagLoadsEveryScanAndPoint) {
 
 TEST(BagSource, RaveEstimateRunsOnTheRecordedTiMmwaveBag) {
   if (!fs::exists(kTiBag)) GTEST_SKIP() << "missing " << kTiBag;
-  const fs::path out = temp_file("est.csv");
+  const fs::path out = bag_test_file("est.csv");
   const std::string command =
       std::string(RAVE_EXECUTABLE) + " estimate --config " + RAVE_SOURCE_DIR +
       "/configs/default.toml --scans " + kTiBag.string() +
@@ -306,8 +305,8 @@ std::string read_text(const fs::path& file) {
 // of the table, scored against the bag's own truth topic, in one command.
 TEST(BagSource, MethodsTableFromAnIrsBagInOneCommand) {
   const Eigen::Vector3d velocity(1.5, -0.4, 0.2);
-  const fs::path bag = temp_file("irs_run.bag"), out = temp_file("irs_results"),
-                 log = temp_file("irs_log.txt");
+  const fs::path bag = bag_test_file("irs_run.bag"), out = bag_test_file("irs_results"),
+                 log = bag_test_file("irs_log.txt");
   write_irs_run(bag, velocity, false);
   const std::string experiment = std::string(RAVE_EXECUTABLE) + " experiment " + RAVE_SOURCE_DIR +
                                  "/configs/experiments/methods.toml --scans " + bag.string() +

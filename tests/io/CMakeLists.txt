@@ -5,14 +5,12 @@ target_link_libraries(rave_test_dataset_files PUBLIC rave::core PRIVATE HDF5::HD
 target_compile_features(rave_test_dataset_files PUBLIC cxx_std_20)
 rave_set_warnings(rave_test_dataset_files)
 
-rave_add_test(radarscenes_test SOURCES radarscenes_test.cpp LIBRARIES rave_test_dataset_files)
-rave_add_test(nuscenes_test SOURCES nuscenes_test.cpp LIBRARIES rave_test_dataset_files)
-rave_add_test(pcd_test SOURCES pcd_test.cpp LIBRARIES rave_test_dataset_files)
-rave_add_test(rig_layout_test SOURCES rig_layout_test.cpp LIBRARIES rave_test_dataset_files tomlplusplus::tomlplusplus)
-rave_add_test(sequence_pattern_test SOURCES sequence_pattern_test.cpp LIBRARIES rave_test_dataset_files)
-
-# The readers against the shared recorded sequences (or the committed excerpts), through the CLI.
-rave_add_test(shared_sequences_test SOURCES shared_sequences_test.cpp LIBRARIES rave_test_dataset_files)
-target_compile_definitions(shared_sequences_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>"
+# The readers on those files, and (shared_sequences_test.cpp) against the shared recorded
+# sequences or the committed excerpts, through the CLI.
+rave_add_test(io_test
+  SOURCES radarscenes_test.cpp nuscenes_test.cpp pcd_test.cpp rig_layout_test.cpp
+          sequence_pattern_test.cpp shared_sequences_test.cpp
+  LIBRARIES rave_test_dataset_files tomlplusplus::tomlplusplus)
+target_compile_definitions(io_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>"
                            RAVE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-add_dependencies(shared_sequences_test rave)
+add_dependencies(io_test rave)

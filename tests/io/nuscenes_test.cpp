@@ -6,11 +6,12 @@
 
 #include "dataset_files.hpp"
 #include "rave/error.hpp"
+#include "tests/harness/input_error.hpp"
 
 namespace rave::test {
 namespace {
 
-constexpr int64_t kStart = 1'532'402'927'647'951;  // the first sample [us]
+constexpr int64_t kFirstSample = 1'532'402'927'647'951;  // the first sample [us]
 constexpr double kSpeed = 8.0, kYawRate = 0.15;
 
 // The car drives a circle at kSpeed, kYawRate; its pose at t seconds after the first sample.
@@ -40,14 +41,14 @@ std::vector<NsPoint> static_points(const RadarMount& m, int count) {
 
 NuScenesFiles small_scene() {
   NuScenesFiles f;
-  f.first_sample_timestamp = kStart;
+  f.first_sample_timestamp = kFirstSample;
   f.mountings = {{"RADAR_FRONT", kFront}, {"RADAR_FRONT_LEFT", kLeft}};
   for (int k = 0; k < 12; ++k) {
     for (const auto& [channel, m] : f.mountings) {
       NsSweep s;
       s.channel = channel;
-      s.timestamp = kStart + 75'000 * k + (channel == "RADAR_FRONT" ? 10'000 : 40'000);
-      pose_at(static_cast<double>(s.timestamp - kStart) / 1e6, s.ego_x, s.ego_y, s.ego_yaw);
+      s.timestamp = kFirstSample + 75'000 * k + (channel == "RADAR_FRONT" ? 10'000 : 40'000);
+      pose_at(static_cast<double>(s.timestamp - kFirstSample) / 1e6, s.ego_x, s.ego_y, s.ego_yaw);
       s.points =
           (k == 5 && channel == "RADAR_FRONT_LEFT") ? std::vector<NsPoint>{} : static_points(m, 6);
       f.sweeps.push_back(s);
@@ -86,10 +87,10 @@ TEST(NuScenes, TheSceneIsARigWithTheCanBusWhenPresent) {
   NuScenesFiles f = small_scene();
   for (int k = 0; k < 60; ++k) {
     const double t = 0.02 * k;
-    NsCanPose p{kStart + 20'000 * k, 0.0, 0.0, 0.0, 5.0 + t, -0.1};
+    NsCanPose p{kFirstSample + 20'000 * k, 0.0, 0.0, 0.0, 5.0 + t, -0.1};
     pose_at(t, p.x, p.y, p.yaw);
     f.can_pose.push_back(p);
-    f.imu.push_back({kStart + 20'000 * k, -0.1, 0.5, 0.01});
+    f.imu.push_back({kFirstSample + 20'000 * k, -0.1, 0.5, 0.01});
   }
   write_nuscenes(f, root);
   const io::RigRecording rig = io::read_rig("nuscenes:" + root.string() + ":scene-0001");
@@ -110,21 +111,17 @@ TEST(NuScenes, TheSceneIsARigWithTheCanBusWhenPresent) {
   fs::remove_all(root);
 }
 
-std::string error_of(const fs::path& root) {
-  try {
-    io::read_all(*io::open_source("nuscenes:" + root.string() + ":scene-0001:front"));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+std::string nuscenes_error(const fs::path& root) {
+  return rave::test::input_error_of(
+      [&] { io::read_all(*io::open_source("nuscenes:" + root.string() + ":scene-0001:front")); });
 }
 
 TEST(NuScenes, AMissingTableNamesTheFile) {
   const fs::path root = fresh_folder("ns_no_table");
   write_nuscenes(small_scene(), root);
   fs::remove(root / "v1.0-mini" / "sample_data.json");
-  EXPECT_NE(error_of(root).find("sample_data.json: cannot open the file"), std::string::npos)
-      << error_of(root);
+  EXPECT_NE(nuscenes_error(root).find("sample_data.json: cannot open the file"), std::string::npos)
+      << nuscenes_error(root);
   fs::remove_all(root);
 }
 
@@ -135,10 +132,11 @@ TEST(NuScenes, AFieldOfTheWrongTypeNamesTheRecordAndTheKey) {
   std::string text = read_file(table);
   text.replace(text.find("\"translation\": ["), 16, "\"translation\": \"front\", \"x\": [");
   write_file(table, text);
-  EXPECT_NE(error_of(root).find("calibrated_sensor.json: record 0 (token 'calib_RADAR_FRONT'): key "
+  EXPECT_NE(
+      nuscenes_error(root).find("calibrated_sensor.json: record 0 (token 'calib_RADAR_FRONT'): key "
                                 "'translation': expected an array of 3 numbers, found the string"),
-            std::string::npos)
-      << error_of(root);
+      std::string::npos)
+      << nuscenes_error(root);
   fs::remove_all(root);
 }
 
@@ -148,9 +146,10 @@ TEST(NuScenes, ATruncatedPcdNamesTheFile) {
   const fs::path pcd = root / "sweeps" / "RADAR_FRONT" / "sd4.pcd";
   const std::string bytes = read_file(pcd);
   write_file(pcd, bytes.substr(0, bytes.size() - 7));
-  EXPECT_NE(error_of(root).find("sd4.pcd: expected 6 points of 35 bytes after the header, found"),
-            std::string::npos)
-      << error_of(root);
+  EXPECT_NE(
+      nuscenes_error(root).find("sd4.pcd: expected 6 points of 35 bytes after the header, found"),
+      std::string::npos)
+      << nuscenes_error(root);
   fs::remove_all(root);
 }
 
@@ -158,11 +157,11 @@ TEST(NuScenes, ASampleDataRowPointingAtAMissingFileNamesTheRowAndTheFile) {
   const fs::path root = fresh_folder("ns_missing_pcd");
   write_nuscenes(small_scene(), root);
   fs::remove(root / "sweeps" / "RADAR_FRONT" / "sd6.pcd");
-  EXPECT_NE(
-      error_of(root).find("sample_data.json: record 6 (token 'sd6'): key 'filename': expected an "
-                          "existing PCD file, found"),
-      std::string::npos)
-      << error_of(root);
+  EXPECT_NE(nuscenes_error(root).find(
+                "sample_data.json: record 6 (token 'sd6'): key 'filename': expected an "
+                "existing PCD file, found"),
+            std::string::npos)
+      << nuscenes_error(root);
   fs::remove_all(root);
 }
 

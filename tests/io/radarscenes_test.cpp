@@ -6,24 +6,25 @@
 
 #include "dataset_files.hpp"
 #include "rave/error.hpp"
+#include "tests/harness/input_error.hpp"
 
 namespace rave::test {
 namespace {
 
-constexpr int64_t kStart = 1'500'000'000'000;  // first_timestamp [us]
+constexpr int64_t kFirstTimestamp = 1'500'000'000'000;  // first_timestamp [us]
 
 // Two radars on a car at 10 m/s turning at 0.2 rad/s; odometry at 50 Hz; radar 1 sees three
 // detections per scan (one on a moving car), radar 2's second scan is empty.
 RadarScenesFiles small_sequence(bool float32) {
   RadarScenesFiles f;
-  f.first_timestamp = kStart;
+  f.first_timestamp = kFirstTimestamp;
   f.float32 = float32;
   f.sensors = {{1, 3.663, -0.873, -1.484}, {2, 3.86, -0.70, -0.436}};
   for (int k = 0; k < 30; ++k) {
-    f.odometry.push_back({kStart + 20'000 * k, 1.0 * k, 2.0, 0.1, 10.0 + 0.1 * k, 0.2});
+    f.odometry.push_back({kFirstTimestamp + 20'000 * k, 1.0 * k, 2.0, 0.1, 10.0 + 0.1 * k, 0.2});
   }
   for (int k = 0; k < 4; ++k) {
-    const int64_t t = kStart + 75'000 * k + 5'000;
+    const int64_t t = kFirstTimestamp + 75'000 * k + 5'000;
     add_scene(f, t, 1,
               {{0, 1, 10.0 + k, 0.1, 5.0, -9.0, 11},
                {0, 1, 20.0, -0.3, 3.0, -8.5, 11},
@@ -86,13 +87,9 @@ TEST(RadarScenes, Float32MembersAsDistributedReadToTheirPrecision) {
 }
 
 // The message of reading `dir` as radar1 (empty when it reads).
-std::string error_of(const fs::path& dir) {
-  try {
-    io::read_all(*io::open_source("radarscenes:" + dir.string() + ":radar1"));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+std::string radarscenes_error(const fs::path& dir) {
+  return rave::test::input_error_of(
+      [&] { io::read_all(*io::open_source("radarscenes:" + dir.string() + ":radar1")); });
 }
 
 TEST(RadarScenes, AMissingTableNamesTheFileAndTheTable) {
@@ -100,7 +97,7 @@ TEST(RadarScenes, AMissingTableNamesTheFileAndTheTable) {
   RadarScenesFiles f = small_sequence(true);
   f.omit_table = "odometry";
   write_radarscenes(f, dir);
-  const std::string message = error_of(dir);
+  const std::string message = radarscenes_error(dir);
   EXPECT_NE(message.find("radar_data.h5: table 'odometry': expected this dataset, found none"),
             std::string::npos)
       << message;
@@ -112,7 +109,7 @@ TEST(RadarScenes, AMemberOfTheWrongTypeNamesTheMember) {
   RadarScenesFiles f = small_sequence(true);
   f.string_member = "vr";
   write_radarscenes(f, dir);
-  const std::string message = error_of(dir);
+  const std::string message = radarscenes_error(dir);
   EXPECT_NE(
       message.find("table 'radar_data': member 'vr': expected an integer or float, found a string"),
       std::string::npos)
@@ -125,7 +122,7 @@ TEST(RadarScenes, SceneRowsOutsideTheTableAreRefusedNamingTheKey) {
   RadarScenesFiles f = small_sequence(true);
   f.scenes.back().end = 1000;
   write_radarscenes(f, dir);
-  const std::string message = error_of(dir);
+  const std::string message = radarscenes_error(dir);
   EXPECT_NE(message.find("key 'radar_indices': expected rows within the"), std::string::npos)
       << message;
   fs::remove_all(dir.parent_path());
@@ -152,19 +149,20 @@ TEST(RadarScenes, DamagedJsonAndHdf5FilesGetClearErrors) {
   const fs::path dir = fresh_folder("rs_damaged") / "sequence_1";
   write_radarscenes(small_sequence(true), dir);
   write_file(dir / "scenes.json", "{\"first_timestamp\": \"soon\", \"scenes\": {}}");
-  EXPECT_NE(error_of(dir).find(
+  EXPECT_NE(radarscenes_error(dir).find(
                 "scenes.json: key 'first_timestamp': expected an integer, found the string"),
             std::string::npos)
-      << error_of(dir);
+      << radarscenes_error(dir);
   write_file(dir / "scenes.json", "{\"first_timestamp\": 1, \"scenes\": {");
-  EXPECT_NE(error_of(dir).find("scenes.json: expected JSON, found a parse error"),
+  EXPECT_NE(radarscenes_error(dir).find("scenes.json: expected JSON, found a parse error"),
             std::string::npos);
   write_radarscenes(small_sequence(true), dir);
   write_file(dir / "radar_data.h5", "not an HDF5 file at all");
-  EXPECT_NE(error_of(dir).find("radar_data.h5: expected an HDF5 file"), std::string::npos)
-      << error_of(dir);
+  EXPECT_NE(radarscenes_error(dir).find("radar_data.h5: expected an HDF5 file"), std::string::npos)
+      << radarscenes_error(dir);
   fs::remove(dir.parent_path() / "sensors.json");
-  EXPECT_NE(error_of(dir).find("expected sensors.json"), std::string::npos) << error_of(dir);
+  EXPECT_NE(radarscenes_error(dir).find("expected sensors.json"), std::string::npos)
+      << radarscenes_error(dir);
   fs::remove_all(dir.parent_path());
 }
 

@@ -18,7 +18,7 @@
 namespace rave::test {
 namespace {
 
-constexpr int64_t kStart = 1'543'000'000'000'000;  // us, any integer
+constexpr int64_t kSequenceStart = 1'543'000'000'000'000;  // us, any integer
 
 struct Recording {
   std::string kind;  // "radarscenes" or "nuscenes"
@@ -45,10 +45,10 @@ std::vector<Recording> recordings() {
 std::string write_native(const Recording& r, const io::RigRecording& rig, const fs::path& dir,
                          bool exact) {
   if (r.kind == "radarscenes") {
-    write_radarscenes(radarscenes_from(rig, kStart, !exact), dir / "sequence_108");
+    write_radarscenes(radarscenes_from(rig, kSequenceStart, !exact), dir / "sequence_108");
     return "radarscenes:" + (dir / "sequence_108").string() + ":";
   }
-  write_nuscenes(nuscenes_from(rig, kStart, exact), dir);
+  write_nuscenes(nuscenes_from(rig, kSequenceStart, exact), dir);
   return "nuscenes:" + dir.string() + ":scene-0061:";
 }
 

@@ -1,6 +1,6 @@
 # Tests of the vehicle-motion layer: the rig, the kinematics, BODY.csv, fusion, dead reckoning and
 # trajectory scoring.
-foreach(unit kinematics body_csv fusion dead_reckoning trajectory rig_model body_filter
-    detection_fusion)
-  rave_add_test(${unit}_test SOURCES ${unit}_test.cpp LIBRARIES rave::core)
-endforeach()
+rave_add_test(motion_test
+  SOURCES kinematics_test.cpp body_csv_test.cpp fusion_test.cpp dead_reckoning_test.cpp
+          trajectory_test.cpp rig_model_test.cpp body_filter_test.cpp detection_fusion_test.cpp
+  LIBRARIES rave::core)

@@ -3,9 +3,7 @@
 # plugin modules through the C ABI (dlopen from RAVE_BUILD_PLUGIN_DIR).
 set(rejector_logic rave::plugin_ransac rave::plugin_mlesac rave::plugin_gnc rave::plugin_none)
 
-rave_add_test(sampling_test SOURCES sampling_test.cpp LIBRARIES rave::sdk)
-
-rave_add_test(rejectors_test SOURCES rejectors_test.cpp
+rave_add_test(rejectors_test SOURCES sampling_test.cpp rejectors_test.cpp
   LIBRARIES ${rejector_logic} rave::plugin_client rave::synthetic)
 
 rave_add_test(rejectors_accuracy_test SOURCES rejectors_accuracy_test.cpp

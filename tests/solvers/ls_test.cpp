@@ -10,18 +10,8 @@
 namespace {
 
 using rave::test::Config;
+using rave::test::scan_of;
 using rave::test::SolverPlugin;
-
-rave::synthetic::LabeledScan scan_of(int dimensions, double noise, double outliers, uint64_t seed,
-                                     uint32_t detections = 200) {
-  rave::synthetic::ScanSpec spec;
-  spec.detections = detections;
-  spec.dimensions = dimensions;
-  spec.doppler_noise = noise;
-  spec.outlier_fraction = outliers;
-  spec.seed = seed;
-  return rave::synthetic::make_scan(spec);
-}
 
 TEST(LeastSquares, NoiseFreeScanGivesTheTruth) {
   SolverPlugin ls("ls", "ls");

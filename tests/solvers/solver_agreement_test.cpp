@@ -15,6 +15,7 @@
 namespace {
 
 using rave::test::Config;
+using rave::test::scan_of;
 using rave::test::SolverPlugin;
 
 struct LossCase {
@@ -128,29 +129,21 @@ class SolverAgreement : public ::testing::Test {
   static inline std::unique_ptr<SolverPlugin> bfgs_, ceres_, nlopt_;
 };
 
-rave::synthetic::LabeledScan scan_of(int dims, double outliers, uint64_t seed) {
-  rave::synthetic::ScanSpec spec;
-  spec.detections = 200;
-  spec.dimensions = dims;
-  spec.outlier_fraction = outliers;
-  spec.seed = seed;
-  return rave::synthetic::make_scan(spec);
-}
-
 TEST_F(SolverAgreement, CleanThreeDimensionalScan) {
-  expect_agreement(scan_of(3, 0.0, 31), 3, "clean-3d");
+  expect_agreement(scan_of(3, 0.05, 0.0, 31), 3, "clean-3d");
 }
 
 TEST_F(SolverAgreement, ThreeDimensionalScanWithThirtyPercentOutliers) {
-  expect_agreement(scan_of(3, 0.3, 32), 3, "outliers-3d");
+  expect_agreement(scan_of(3, 0.05, 0.3, 32), 3, "outliers-3d");
 }
 
 TEST_F(SolverAgreement, TwoDimensionalScanWithThirtyPercentOutliers) {
-  expect_agreement(scan_of(2, 0.3, 33), 2, "outliers-2d");
+  expect_agreement(scan_of(2, 0.05, 0.3, 33), 2, "outliers-2d");
 }
 
 TEST_F(SolverAgreement, SnrWeightedThreeDimensionalScanWithOutliers) {
-  expect_agreement(scan_of(3, 0.3, 34), 3, "outliers-3d-snr", {{"weights", std::string("snr")}});
+  expect_agreement(scan_of(3, 0.05, 0.3, 34), 3, "outliers-3d-snr",
+                   {{"weights", std::string("snr")}});
 }
 
 }  // namespace

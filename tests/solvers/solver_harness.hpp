@@ -15,6 +15,7 @@
 #include "rave/loader.hpp"
 #include "rave/plugins/client.hpp"
 #include "rave/scan.hpp"
+#include "rave/synthetic.hpp"
 
 namespace rave::test {
 
@@ -91,5 +92,18 @@ class SolverPlugin {
   rave::PluginLibrary library_;
   const rave_plugin_descriptor* descriptor_ = nullptr;
 };
+
+// A synthetic scan of `detections` detections: Doppler noise `noise` [m/s], a share `outliers` of
+// them outliers.
+inline rave::synthetic::LabeledScan scan_of(int dimensions, double noise, double outliers,
+                                            uint64_t seed, uint32_t detections = 200) {
+  rave::synthetic::ScanSpec spec;
+  spec.detections = detections;
+  spec.dimensions = dimensions;
+  spec.doppler_noise = noise;
+  spec.outlier_fraction = outliers;
+  spec.seed = seed;
+  return rave::synthetic::make_scan(spec);
+}
 
 }  // namespace rave::test

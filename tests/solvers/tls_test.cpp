@@ -8,21 +8,13 @@
 
 namespace {
 
+using rave::test::scan_of;
 using rave::test::SolverPlugin;
-
-rave::synthetic::LabeledScan scan_of(int dimensions, double noise, uint64_t seed) {
-  rave::synthetic::ScanSpec spec;
-  spec.detections = 200;
-  spec.dimensions = dimensions;
-  spec.doppler_noise = noise;
-  spec.seed = seed;
-  return rave::synthetic::make_scan(spec);
-}
 
 TEST(TotalLeastSquares, NoiseFreeScanGivesTheTruth) {
   SolverPlugin tls("tls", "tls");
   for (int dims : {2, 3}) {
-    const auto data = scan_of(dims, 0.0, 21);
+    const auto data = scan_of(dims, 0.0, 0.0, 21);
     for (const char* weights : {"none", "snr"}) {
       const auto out =
           tls.solve({{"weights", std::string(weights)}}, data.scan, dims, Eigen::Vector3d::Zero());
@@ -37,7 +29,7 @@ TEST(TotalLeastSquares, NoiseFreeScanGivesTheTruth) {
 TEST(TotalLeastSquares, NoisyScanIsCloseToLeastSquaresAndNotCheaper) {
   SolverPlugin tls("tls", "tls");
   SolverPlugin ls("ls", "ls");
-  const auto data = scan_of(3, 0.1, 22);
+  const auto data = scan_of(3, 0.1, 0.0, 22);
   const auto t = tls.solve({}, data.scan, 3, Eigen::Vector3d::Zero());
   const auto l = ls.solve({}, data.scan, 3, Eigen::Vector3d::Zero());
   ASSERT_EQ(t.status, RAVE_STATUS_OK) << t.error;
@@ -49,7 +41,7 @@ TEST(TotalLeastSquares, NoisyScanIsCloseToLeastSquaresAndNotCheaper) {
 
 TEST(TotalLeastSquares, TwoDimensionalScanHasZeroVzAndNanZCovariance) {
   SolverPlugin tls("tls", "tls");
-  const auto data = scan_of(2, 0.05, 23);
+  const auto data = scan_of(2, 0.05, 0.0, 23);
   const auto out = tls.solve({}, data.scan, 2, Eigen::Vector3d::Zero());
   ASSERT_EQ(out.status, RAVE_STATUS_OK) << out.error;
   EXPECT_EQ(out.velocity.z(), 0.0);
