@@ -203,8 +203,9 @@ TEST(ExperimentShards, MergeNamesMissingCellsAndRefusesForeignShards) {
 
 TEST(ExperimentShards, RunKilledHalfwayResumesWithoutRecomputingAFinishedCell) {
   const rave::test::TempFolder f("shards_kill");
-  // 12 cells of 3000 scans on one thread: long enough to be caught halfway.
-  std::ofstream(f.dir / "exp.toml") << experiment_text(4, 3000, 1);
+  // 12 cells of 1000 scans on one thread: about 50 ms a cell in the release build (3 s under
+  // the sanitizers), long enough to be caught halfway by a poll every 2 ms.
+  std::ofstream(f.dir / "exp.toml") << experiment_text(4, 1000, 1);
   const fs::path out = f.dir / "out";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);

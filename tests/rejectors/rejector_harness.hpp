@@ -28,7 +28,8 @@ inline rave_plugin_descriptor rejector_descriptor(CreateFn create) {
           "a rejector under test",
           0,
           nullptr,
-          create};
+          create,
+          0};  // capabilities: none announced, as a 1.0 rejector
 }
 
 struct CreateOutcome {

@@ -333,7 +333,14 @@ Option<Options> choice(const char* key, FieldPath<Options, Field> field, Choices
               if (name == chosen) field(o) = v;
             }
           },
-          [=](const Options& o) { return "\"" + name_of(field(o)) + "\""; }};
+          // Appended, not "\"" + name + "\"": GCC 12 at -O3 warns falsely
+          // (-Wstringop-overflow) on that operator+ where this is inlined into a large unit.
+          [=](const Options& o) {
+            std::string quoted = "\"";
+            quoted += name_of(field(o));
+            quoted += '"';
+            return quoted;
+          }};
 }
 
 template <class Options, class Field>
