@@ -16,6 +16,14 @@ if(TARGET rave_test_dataset_files)
   target_compile_definitions(rave_bench PRIVATE RAVE_BENCH_IO)
 endif()
 
+# Every benchmark runs once (one iteration each, about 20 s in all): the timings are not checked
+# here (docs/benchmarking.md), only that each benchmark's data and pipeline work. The pipeline
+# benchmarks of the hard scenarios once aborted the whole run on data the bench made the wrong way.
+if(RAVE_BUILD_TESTS)
+  add_test(NAME bench.every_benchmark_runs COMMAND rave_bench --benchmark_min_time=0.001)
+  set_tests_properties(bench.every_benchmark_runs PROPERTIES LABELS bench TIMEOUT 300)
+endif()
+
 # rave_ros_latency: rave_ros_node's publish -> twist latency over the loopback, with its own
 # rosmaster (docs/benchmarking.md). C++17 with ROS headers, like the node.
 if(TARGET rave_ros_harness)

@@ -61,7 +61,8 @@ const Sequence& sequence(const std::string& scenario, uint32_t detections) {
         "synthetic:" + scenario + ":detections=" + std::to_string(detections));
     for (uint32_t k = 0; k < kScansPerSequence; ++k) {
       double stamp = 0.0;
-      synthetic::LabeledScan s = synthetic::make_scan(io::synthetic_scan_spec(spec, k, stamp));
+      // Any scenario, the hard ones (scene scenarios) too, exactly as the source delivers it.
+      synthetic::LabeledScan s = io::synthetic_sequence_scan(spec, k, stamp);
       s.scan.stamp = stamp;
       it->second.scans.push_back(std::move(s.scan));
       it->second.truth.push_back(s.velocity);
