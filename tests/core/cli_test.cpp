@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/harness/file_bytes.hpp"
+
 using ::testing::HasSubstr;
 
 namespace {
@@ -41,13 +43,6 @@ std::filesystem::path scratch(const std::string& name) {
   return dir / name;
 }
 
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 double json_field(const std::string& json, const std::string& object, const std::string& key) {
   const std::regex pattern("\"" + object + "\": \\{[^}]*\"" + key + "\": ([-0-9.eE+]+)");
   std::smatch m;
@@ -72,7 +67,7 @@ TEST(Cli, EstimateAndEvalOnTheRecordedExcerpt) {
       run("estimate --config " + kDefault + " --scans " + kExcerpt + " --out " + out.string());
   ASSERT_EQ(estimate.exit_code, 0) << estimate.output;
   EXPECT_THAT(estimate.output, HasSubstr("80 scans"));
-  const std::string csv = read_file(out);
+  const std::string csv = rave::test::read_bytes(out);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "stamp,vx,vy,vz,status,points,inliers,sigma_vx,sigma_vy,sigma_vz,runtime_us");
   const CommandResult eval =
@@ -97,7 +92,7 @@ TEST(Cli, SameSeedSameOutputExceptRuntime) {
       run("estimate --quiet --config " + kDefault + " --scans " + kExcerpt + " --out " + b.string())
           .exit_code,
       0);
-  EXPECT_EQ(without_runtime(read_file(a)), without_runtime(read_file(b)));
+  EXPECT_EQ(without_runtime(rave::test::read_bytes(a)), without_runtime(rave::test::read_bytes(b)));
 }
 
 TEST(Cli, BadConfigKeyFailsWithLineAndLeavesNoOutput) {
@@ -138,9 +133,9 @@ TEST(Cli, StatsAndInliersFiles) {
       run("estimate --quiet --stats --inliers " + inliers.string() + " --config " + kDefault +
           " --scans " + kExcerpt + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string csv = read_file(out);
+  const std::string csv = rave::test::read_bytes(out);
   EXPECT_THAT(csv.substr(0, csv.find('\n')), HasSubstr("rejector_iterations,rejector_score"));
-  const std::string flags = read_file(inliers);
+  const std::string flags = rave::test::read_bytes(inliers);
   EXPECT_EQ(flags.substr(0, flags.find('\n')), "stamp,detection,inlier,label");
   // One row per detection of the excerpt (10,638) plus the header.
   EXPECT_EQ(std::count(flags.begin(), flags.end(), '\n'), 10639);

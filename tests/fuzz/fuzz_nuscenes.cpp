@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 
+#include "../harness/file_bytes.hpp"
 #include "../io/dataset_files.hpp"
 #include "rave/error.hpp"
 #include "rave/io/nuscenes.hpp"
@@ -53,7 +54,7 @@ const char* const kTables[] = {"v1.0-mini/scene.json",
 
 void read_table(unsigned which, const std::string& text) {
   const fs::path file = dataroot() / kTables[which % 7];
-  const std::string original = rave::test::read_file(file);
+  const std::string original = rave::test::read_bytes(file);
   rave::test::write_file(file, text);
   try {
     const rave::io::RigRecording rig = rave::io::read_nuscenes_scene(dataroot(), "scene-0001");

@@ -12,6 +12,7 @@
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
 #include "rave/synthetic.hpp"
+#include "tests/harness/file_bytes.hpp"
 #include "tests/harness/input_error.hpp"
 
 namespace rave::io {
@@ -294,13 +295,6 @@ void write_irs_run(const fs::path& file, const Eigen::Vector3d& velocity, bool e
   }
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // rave experiment configs/experiments/methods.toml --scans RUN.bag --fields irs: every method
 // of the table, scored against the bag's own truth topic, in one command.
 TEST(BagSource, MethodsTableFromAnIrsBagInOneCommand) {
@@ -311,11 +305,13 @@ TEST(BagSource, MethodsTableFromAnIrsBagInOneCommand) {
   const std::string experiment = std::string(RAVE_EXECUTABLE) + " experiment " + RAVE_SOURCE_DIR +
                                  "/configs/experiments/methods.toml --scans " + bag.string() +
                                  " --fields irs --out " + out.string();
-  ASSERT_EQ(std::system((experiment + " 2> " + log.string()).c_str()), 0) << read_text(log);
-  EXPECT_NE(read_text(log).find("ground truth from the only twist/odometry/pose topic, "
-                                "/ground_truth/pose"),
-            std::string::npos)
-      << read_text(log);
+  ASSERT_EQ(std::system((experiment + " 2> " + log.string()).c_str()), 0)
+      << rave::test::read_bytes(log);
+  EXPECT_NE(
+      rave::test::read_bytes(log).find("ground truth from the only twist/odometry/pose topic, "
+                                       "/ground_truth/pose"),
+      std::string::npos)
+      << rave::test::read_bytes(log);
   std::ifstream csv(out / "results.csv");
   std::string line;
   std::getline(csv, line);
@@ -334,13 +330,14 @@ TEST(BagSource, MethodsTableFromAnIrsBagInOneCommand) {
     for (int axis = 12; axis <= 14; ++axis) EXPECT_LT(std::stod(f[axis]), 0.05) << line;
   }
   EXPECT_EQ(rows, 8);  // the methods table's pipelines
-  EXPECT_NE(read_text(out / "results.md").find("Methods"), std::string::npos);
+  EXPECT_NE(rave::test::read_bytes(out / "results.md").find("Methods"), std::string::npos);
   fs::remove_all(out);
 
   // Two candidate truth topics: no guess, a note naming both; --truth-topic picks one.
   write_irs_run(bag, velocity, true);
-  ASSERT_EQ(std::system((experiment + " 2> " + log.string()).c_str()), 0) << read_text(log);
-  const std::string notes = read_text(log);
+  ASSERT_EQ(std::system((experiment + " 2> " + log.string()).c_str()), 0)
+      << rave::test::read_bytes(log);
+  const std::string notes = rave::test::read_bytes(log);
   EXPECT_NE(notes.find("several candidate truth topics (/ground_truth/pose "
                        "(geometry_msgs/PoseStamped), /odom (nav_msgs/Odometry))"),
             std::string::npos)
@@ -348,7 +345,7 @@ TEST(BagSource, MethodsTableFromAnIrsBagInOneCommand) {
   EXPECT_NE(notes.find("no ground truth; only timing is reported"), std::string::npos) << notes;
   fs::remove_all(out);
   ASSERT_EQ(std::system((experiment + " --truth-topic /odom 2> " + log.string()).c_str()), 0)
-      << read_text(log);
+      << rave::test::read_bytes(log);
   std::ifstream again(out / "results.csv");
   std::getline(again, line);
   std::getline(again, line);

@@ -25,11 +25,6 @@ void write_file(const fs::path& file, const std::string& text) {
   out << text;
 }
 
-std::string read_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 namespace {
 
 // A packed HDF5 compound table built member by member, written as it is.

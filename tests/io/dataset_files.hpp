@@ -15,7 +15,6 @@ namespace fs = std::filesystem;
 
 fs::path fresh_folder(const std::string& name);
 void write_file(const fs::path& file, const std::string& text);
-std::string read_file(const fs::path& file);
 
 // ---- RadarScenes --------------------------------------------------------------------------
 struct RsDetection {

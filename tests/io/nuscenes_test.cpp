@@ -6,6 +6,7 @@
 
 #include "dataset_files.hpp"
 #include "rave/error.hpp"
+#include "tests/harness/file_bytes.hpp"
 #include "tests/harness/input_error.hpp"
 
 namespace rave::test {
@@ -129,7 +130,7 @@ TEST(NuScenes, AFieldOfTheWrongTypeNamesTheRecordAndTheKey) {
   const fs::path root = fresh_folder("ns_wrong_type");
   write_nuscenes(small_scene(), root);
   const fs::path table = root / "v1.0-mini" / "calibrated_sensor.json";
-  std::string text = read_file(table);
+  std::string text = read_bytes(table);
   text.replace(text.find("\"translation\": ["), 16, "\"translation\": \"front\", \"x\": [");
   write_file(table, text);
   EXPECT_NE(
@@ -144,7 +145,7 @@ TEST(NuScenes, ATruncatedPcdNamesTheFile) {
   const fs::path root = fresh_folder("ns_truncated");
   write_nuscenes(small_scene(), root);
   const fs::path pcd = root / "sweeps" / "RADAR_FRONT" / "sd4.pcd";
-  const std::string bytes = read_file(pcd);
+  const std::string bytes = read_bytes(pcd);
   write_file(pcd, bytes.substr(0, bytes.size() - 7));
   EXPECT_NE(
       nuscenes_error(root).find("sd4.pcd: expected 6 points of 35 bytes after the header, found"),

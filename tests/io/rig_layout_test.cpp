@@ -6,6 +6,7 @@
 #include "dataset_files.hpp"
 #include "rave/error.hpp"
 #include "rave/io/rig.hpp"
+#include "tests/harness/file_bytes.hpp"
 
 namespace rave::test {
 namespace {
@@ -59,12 +60,12 @@ io::RigRecording two_radar_rig() {
 TEST(Rig, WrittenInTheCanonicalLayoutWithoutLosingDigits) {
   const fs::path dir = fresh_folder("rig_write");
   io::write_rig(two_radar_rig(), dir, "test rig");
-  EXPECT_EQ(read_file(dir / "radar1" / "scans.csv"),
+  EXPECT_EQ(read_bytes(dir / "radar1" / "scans.csv"),
             "stamp,x,y,z,doppler,label\n40.074918,12.3829,-3.5541,0,-3.813,0\n"
             "40.074918,0.1,0.3333333333333333,0,2,1\n");
-  EXPECT_EQ(read_file(dir / "vehicle.csv"),
+  EXPECT_EQ(read_bytes(dir / "vehicle.csv"),
             "stamp,x,y,yaw,v,yaw_rate\n39.519994,401.97,-2105.3601,2.685014,11.375,-0.066497\n");
-  EXPECT_EQ(read_file(dir / "imu.csv"), "stamp,gyro_z,ax,ay\n0.5,0.01,-0.4,0.2\n");
+  EXPECT_EQ(read_bytes(dir / "imu.csv"), "stamp,gyro_z,ax,ay\n0.5,0.01,-0.4,0.2\n");
   EXPECT_TRUE(fs::exists(dir / "radar2" / "truth.csv"));
   // radars.toml reads back as TOML with float mounting values.
   const toml::table radars = toml::parse_file((dir / "radars.toml").string());
