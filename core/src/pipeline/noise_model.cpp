@@ -20,17 +20,18 @@ double median_abs(const std::vector<double>& values) {
 }
 
 // a_i and b_i of NoiseEstimator: the residual's sensitivity to azimuth and elevation at v,
-// squared.
+// squared. With r = (x, y, z), q = x^2 + y^2 and R^2 = q + z^2, the unit direction's derivatives
+// give (v . du/d az)^2 = (x vy - y vx)^2 / R^2 and (v . du/d el)^2 = (q vz - z (x vx + y vy))^2 /
+// (R^2 q): no square root, no hypot (this runs for every detection of every scan, twice).
 Eigen::Vector2d angular_terms(double x, double y, double z, const Eigen::Vector3d& v) {
-  const double range = std::sqrt(x * x + y * y + z * z);
-  const double rx = x / range, ry = y / range, rz = z / range;
-  const double c = std::hypot(rx, ry);
-  const double along_azimuth = -ry * v.x() + rx * v.y();
-  // At the zenith (c = 0) azimuth is undefined and dr/d el is any horizontal unit vector: take
+  const double q = x * x + y * y;
+  const double range2 = q + z * z;
+  const double along_azimuth = x * v.y() - y * v.x();
+  // At the zenith (q = 0) azimuth is undefined and dr/d el is any horizontal unit vector: take
   // its largest effect.
-  const double along_elevation =
-      c > 1e-9 ? (-rz * rx * v.x() - rz * ry * v.y()) / c + c * v.z() : v.head<2>().norm();
-  return {along_azimuth * along_azimuth, along_elevation * along_elevation};
+  if (!(q > 1e-18 * range2)) return {0.0, v.head<2>().squaredNorm()};
+  const double along_elevation = q * v.z() - z * (x * v.x() + y * v.y());
+  return {along_azimuth * along_azimuth / range2, along_elevation * along_elevation / (range2 * q)};
 }
 
 constexpr double kDegree = std::numbers::pi / 180.0;
@@ -76,7 +77,8 @@ void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
     const double e = scan.doppler[i] + r.normalized().dot(v);
     const Eigen::Vector2d ab = angular_terms(scan.x[i], scan.y[i], scan.z[i], v);
     const Eigen::Vector3d row(1.0, ab.x(), ab.y());
-    const double weight = 1.0 / std::pow(scale[i], 4);
+    const double variance = scale[i] * scale[i];
+    const double weight = 1.0 / (variance * variance);
     information.noalias() += weight * row * row.transpose();
     moment += weight * row * (e * e / dof_correction);
   }

@@ -578,19 +578,20 @@ class ModePool {
   Candidate<Model> anchor_;  // no model until one near the prior is offered
 };
 
-// The fraction of `a`'s inliers that `b` shares (both ascending).
-inline double shared_fraction(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
+// Detection i is an inlier (1) or not (0): a kept mode's inliers as distinct_modes compares
+// every pool candidate with them.
+inline std::vector<uint8_t> inlier_mask(const std::vector<uint32_t>& inliers, uint32_t n) {
+  std::vector<uint8_t> mask(n, 0);
+  for (const uint32_t i : inliers) mask[i] = 1;
+  return mask;
+}
+
+// The fraction of `a`'s inliers (indices) that are inliers of `mask`. A lookup per index, not a
+// merge of two sorted lists, whose branches mispredicted as randomly as the inlier patterns.
+inline double shared_fraction(const std::vector<uint32_t>& a, const std::vector<uint8_t>& mask) {
   if (a.empty()) return 1.0;
   std::size_t shared = 0;
-  for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
-    if (a[i] == b[j]) {
-      ++shared, ++i, ++j;
-    } else if (a[i] < b[j]) {
-      ++i;
-    } else {
-      ++j;
-    }
-  }
+  for (const uint32_t i : a) shared += mask[i];
   return static_cast<double>(shared) / static_cast<double>(a.size());
 }
 
@@ -660,15 +661,22 @@ std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, c
                                                            SampledMode<typename E::Model> chosen,
                                                            const ModeOptions& options) {
   std::vector<SampledMode<typename E::Model>> modes;
-  modes.push_back(std::move(chosen));
+  std::vector<std::vector<uint8_t>> masks;  // masks[k]: modes[k]'s inliers
+  auto keep = [&](SampledMode<typename E::Model> mode) {
+    masks.push_back(inlier_mask(mode.inliers, estimator.num_data()));
+    modes.push_back(std::move(mode));
+  };
+  keep(std::move(chosen));
   auto keep_if_distinct = [&](SampledMode<typename E::Model> mode, bool anchored) {
     if (mode.inliers.size() <= estimator.sample_size()) return false;
-    const bool distinct = std::all_of(modes.begin(), modes.end(), [&](const auto& kept) {
-      return shared_fraction(mode.inliers, kept.inliers) < options.max_shared ||
-             (anchored && significantly_apart(estimator, mode, kept));
-    });
-    if (distinct) modes.push_back(std::move(mode));
-    return distinct;
+    for (std::size_t k = 0; k < modes.size(); ++k) {
+      if (!(shared_fraction(mode.inliers, masks[k]) < options.max_shared ||
+            (anchored && significantly_apart(estimator, mode, modes[k])))) {
+        return false;
+      }
+    }
+    keep(std::move(mode));
+    return true;
   };
   auto near_prior = [&] {
     return std::any_of(modes.begin(), modes.end(), [&](const auto& kept) {
@@ -683,8 +691,8 @@ std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, c
   auto offer_candidate = [&](const Candidate<typename E::Model>& candidate) {
     const std::vector<uint32_t> raw =
         inliers_of(estimator, *candidate.model, candidate.score.inlier_threshold);
-    const bool overlaps = std::any_of(modes.begin(), modes.end(), [&](const auto& kept) {
-      return shared_fraction(raw, kept.inliers) >= std::max(kNearCopy, options.max_shared);
+    const bool overlaps = std::any_of(masks.begin(), masks.end(), [&](const auto& mask) {
+      return shared_fraction(raw, mask) >= std::max(kNearCopy, options.max_shared);
     });
     if (!overlaps) keep_if_distinct(settle(estimator, scorer, candidate), false);
   };
