@@ -50,14 +50,6 @@ double json_field(const std::string& json, const std::string& object, const std:
   return std::stod(m[1]);
 }
 
-// Drops the runtime_us column (the last of the 11 columns).
-std::string without_runtime(const std::string& csv) {
-  std::stringstream in(csv), out;
-  std::string line;
-  while (std::getline(in, line)) out << line.substr(0, line.rfind(',')) << '\n';
-  return out.str();
-}
-
 }  // namespace
 
 TEST(Cli, EstimateAndEvalOnTheRecordedExcerpt) {
@@ -92,7 +84,8 @@ TEST(Cli, SameSeedSameOutputExceptRuntime) {
       run("estimate --quiet --config " + kDefault + " --scans " + kExcerpt + " --out " + b.string())
           .exit_code,
       0);
-  EXPECT_EQ(without_runtime(rave::test::read_bytes(a)), without_runtime(rave::test::read_bytes(b)));
+  EXPECT_EQ(rave::test::without_runtime(rave::test::read_bytes(a)),
+            rave::test::without_runtime(rave::test::read_bytes(b)));
 }
 
 TEST(Cli, BadConfigKeyFailsWithLineAndLeavesNoOutput) {

@@ -14,6 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using rave::test::read_bytes;
+using rave::test::without_runtime;
 
 fs::path setup(const std::string& name, const std::string& experiment) {
   const fs::path dir =
@@ -86,14 +87,8 @@ TEST(ExperimentCli, ThreadCountDoesNotChangeResults) {
   }
   EXPECT_EQ(read_bytes(dir / "1/estimates/ransac_ls__urban.csv").substr(0, 200).size(), 200u);
   // Runtimes differ between runs; velocities and statuses must not.
-  const auto strip_runtime = [](std::string text) {
-    std::string out;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
-    return out;
-  };
-  EXPECT_EQ(strip_runtime(read_bytes(dir / "1/estimates/ransac_ls_nofilter__car2d.csv")),
-            strip_runtime(read_bytes(dir / "2/estimates/ransac_ls_nofilter__car2d.csv")));
+  EXPECT_EQ(without_runtime(read_bytes(dir / "1/estimates/ransac_ls_nofilter__car2d.csv")),
+            without_runtime(read_bytes(dir / "2/estimates/ransac_ls_nofilter__car2d.csv")));
   fs::remove_all(dir);
 }
 

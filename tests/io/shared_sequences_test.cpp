@@ -14,6 +14,7 @@
 #include "dataset_files.hpp"
 #include "rave/io/nuscenes.hpp"
 #include "rave/io/radarscenes.hpp"
+#include "tests/harness/file_bytes.hpp"
 
 namespace rave::test {
 namespace {
@@ -107,14 +108,6 @@ std::string run(const std::string& command) {
   return status == 0 ? "" : "failed: " + command;
 }
 
-// The estimates file without its runtime_us column (the only column that depends on the run).
-std::string estimates_without_runtime(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
 TEST(SharedSequences, EstimateGivesTheSameEstimatesOnNativeFilesAndOnTheCsv) {
   const std::string rave = RAVE_EXECUTABLE;
   const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
@@ -132,7 +125,7 @@ TEST(SharedSequences, EstimateGivesTheSameEstimatesOnNativeFilesAndOnTheCsv) {
       ASSERT_EQ(run(rave + " estimate --quiet --config " + config + " --scans '" + prefix +
                     radar.mounting.name + "' --out " + native_out.string()),
                 "");
-      EXPECT_EQ(estimates_without_runtime(native_out), estimates_without_runtime(csv_out))
+      EXPECT_EQ(without_runtime(read_bytes(native_out)), without_runtime(read_bytes(csv_out)))
           << r.radars_toml << " " << radar.mounting.name;
     }
     // rave convert writes the rig back in the canonical layout; its scans read to the same doubles.
