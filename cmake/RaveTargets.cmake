@@ -11,10 +11,11 @@ endfunction()
 
 # rave_unity_build(<target> [BATCH_SIZE <n>])
 # Compiles the target's sources in batches of <n> (default 8; 0: all of them in one batch) when
-# RAVE_UNITY_BUILD is ON (the top-level CMakeLists.txt). A batch is one translation unit, so the sources of one target must
-# not define the same file-local name twice: a helper that two files both need lives in a header,
-# and file-local names say what they are (kExperimentUsage, not kUsage). 8 keeps a batch's
-# memory and time moderate and leaves the two cores several batches of rave_core to share.
+# RAVE_UNITY_BUILD is ON (the top-level CMakeLists.txt). A batch is one translation unit, so the
+# sources of one target must not define the same file-local name twice: a helper that two files
+# both need lives in a header, and file-local names say what they are (kExperimentUsage, not
+# kUsage). 8 keeps a batch's memory and time moderate and leaves the two cores several batches
+# of rave_core to share.
 function(rave_unity_build target)
   cmake_parse_arguments(ARG "" "BATCH_SIZE" "" ${ARGN})
   if(NOT DEFINED ARG_BATCH_SIZE)

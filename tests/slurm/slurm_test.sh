@@ -102,7 +102,6 @@ expect_log_line() { # FILE TEXT
 # results.csv as tools/compare-outputs.sh diff compares it: the timing columns dropped.
 untimed_csv() { "$src/tools/compare-outputs.sh" filter "$1"; }
 
-
 # The merged run NAME has the one-process run's tables and estimates (timing aside).
 expect_same_as_one_process() {
   local name=$1 file

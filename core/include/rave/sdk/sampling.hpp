@@ -785,10 +785,6 @@ void settle_result(const E& estimator, const Scorer& scorer,
   }
 }
 
-}  // namespace detail
-
-namespace detail {
-
 // The prior rescue's test, once the best hypothesis is far from the prior: the best one near it
 // replaces it when it has at least min_support x its support.
 template <class Model>
