@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
 #include "tests/harness/input_error.hpp"
 
@@ -131,4 +133,31 @@ TEST(OpenSource, UnknownExtensionAndMissingFileAreErrors) {
     EXPECT_THAT(e.what(), HasSubstr("unknown scan format '.xyz'"));
   }
   EXPECT_THROW(rave::io::open_source("/nonexistent/scans.csv"), rave::InputError);
+}
+
+// A failed or refused scan may lack the solver's or the rejector's statistics; its row must
+// still have the header's field count, or rave eval refuses the file rave estimate --stats wrote.
+TEST(EstimatesCsv, EveryRowWithStatsHasTheHeadersFieldsWhateverStatsItHas) {
+  const rave::io::EstimateColumns columns{/*stats=*/true};
+  std::string text = rave::io::estimates_header(columns);
+  const auto header_fields = std::count(text.begin(), text.end(), ',');
+  int row_count = 0;
+  for (const bool rejector : {false, true}) {
+    for (const bool solver : {false, true}) {
+      rave::ScanEstimate e;
+      e.stamp = ++row_count;
+      e.status = solver ? rave::EstimateStatus::rejected : rave::EstimateStatus::failed;
+      e.velocity = solver ? Eigen::Vector3d(1, 2, 0) : Eigen::Vector3d::Constant(NAN);
+      e.has_rejector_stats = rejector;
+      e.has_solver_stats = solver;
+      e.failure = "no mode, not even one";  // free text with a comma
+      const std::string row = rave::io::format_estimate(e, columns);
+      EXPECT_EQ(std::count(row.begin(), row.end(), ','), header_fields)
+          << "rejector stats " << rejector << ", solver stats " << solver << ": " << row;
+      text += row;
+    }
+  }
+  const auto rows = rave::io::read_estimates_csv(write_file("estimates.csv", text));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[3].status, rave::EstimateStatus::rejected);
 }

@@ -70,14 +70,14 @@ std::string format_estimate(const ScanEstimate& e, const EstimateColumns& column
               std::to_string(e.rejector.degenerate_samples) + ',' +
               std::to_string(e.rejector.prior_used) + ',';
     } else {
-      line += ",,,,,";
+      line += ",,,,,";  // the five rejector fields left empty
     }
     if (e.has_solver_stats) {
       line += std::to_string(e.solver.iterations) + ',';
       append(line, "%.9g", e.solver.final_cost);
       line += termination_name(e.solver.termination);
     } else {
-      line += ",";
+      line += ",,";  // iterations, cost and termination left empty
     }
     // The failure reason is free text: keep the CSV parseable.
     std::string reason = e.failure;
