@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace {
 
@@ -171,3 +172,19 @@ TEST(SamplingOptionsValidation, NamesTheBadKey) {
 }
 
 }  // namespace
+
+// The mode likelihood's sum of log s_i^2 is taken over products of scales: it must equal the
+// plain sum of logarithms, also where a product would leave the range of a double.
+TEST(LogScaleSum, EqualsTheSumOfLogsAlsoForExtremeScales) {
+  std::vector<double> typical, extreme;
+  for (int i = 0; i < 37; ++i) {
+    typical.push_back(0.02 + 0.011 * i);  // 0.02-0.42 m/s, 2 full blocks + 5
+    extreme.push_back(i % 3 == 0 ? 1e-250 : i % 3 == 1 ? 1e250 : 0.5);
+  }
+  for (const auto* scales : {&typical, &extreme}) {
+    double expected = 0.0;
+    for (double s : *scales) expected += 2.0 * std::log(s);
+    EXPECT_NEAR(rave::sdk::log_scale_sum(*scales), expected, 1e-12 * std::abs(expected) + 1e-12);
+  }
+  EXPECT_EQ(rave::sdk::log_scale_sum({}), 0.0);
+}

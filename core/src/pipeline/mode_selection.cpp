@@ -13,6 +13,10 @@ namespace rave {
 
 namespace {
 
+// The observable block (2 x 2 or 3 x 3) in storage of 3 x 3: dynamic-size arithmetic without a
+// heap allocation, several times per scan.
+using ObservableBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+
 [[noreturn]] void bad_option(const char* field, const char* expected, double found) {
   throw std::invalid_argument(std::string("ModeSelectionOptions::") + field + ": expected " +
                               expected + ", found " + std::to_string(found));
@@ -86,7 +90,7 @@ double ModeSelector::process_acceleration() const {
 double ModeSelector::chi2(const Eigen::Vector3d& innovation,
                           const Eigen::Matrix3d& covariance) const {
   const int p = dims();
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(covariance.topLeftCorner(p, p));
+  const Eigen::LDLT<ObservableBlock> ldlt(covariance.topLeftCorner(p, p));
   if (ldlt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
   return innovation.head(p).dot(ldlt.solve(innovation.head(p)));
 }
@@ -211,9 +215,9 @@ ModeChoice ModeSelector::update(double stamp, const std::vector<Mode>& modes) {
                       " inliers, expected >= " + std::to_string(options_.min_inliers));
   }
   // Kalman update on the observable axes, Joseph form (stays symmetric positive definite).
-  const Eigen::MatrixXd s = (covariance_ + mode.covariance).topLeftCorner(p, p);
-  const Eigen::MatrixXd gain = covariance_.topLeftCorner(p, p) * s.inverse();
-  const Eigen::MatrixXd i_k = Eigen::MatrixXd::Identity(p, p) - gain;
+  const ObservableBlock s = (covariance_ + mode.covariance).topLeftCorner(p, p);
+  const ObservableBlock gain = covariance_.topLeftCorner(p, p) * s.inverse();
+  const ObservableBlock i_k = ObservableBlock::Identity(p, p) - gain;
   state_.head(p) += gain * (mode.velocity - state_).head(p);
   covariance_.topLeftCorner(p, p) = i_k * covariance_.topLeftCorner(p, p) * i_k.transpose() +
                                     gain * mode.covariance.topLeftCorner(p, p) * gain.transpose();

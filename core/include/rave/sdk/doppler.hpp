@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -90,6 +91,9 @@ struct DopplerProblem {
   // it, the partial count instead (<= must_exceed): most hypotheses of a dirty scan are dropped
   // after a third of the scan. The exact count is returned whenever it exceeds must_exceed.
   uint32_t count_within(const Eigen::Vector3d& v, double threshold, uint32_t must_exceed = 0) const;
+  // The indices i with |e_i| < threshold, ascending: the inlier set of a hypothesis, which
+  // RANSAC's refits and mode search take many times per scan.
+  std::vector<uint32_t> indices_within(const Eigen::Vector3d& v, double threshold) const;
 };
 
 namespace detail {
@@ -141,7 +145,42 @@ struct CountWithin {
   }
 };
 
+// The body of DopplerProblem::indices_within, compiled twice like CountWithin and with the same
+// IEEE operations per detection, so both versions keep the same indices as the scalar residual.
+// Per block, the test vectorises into flags and a branch-free compaction writes every index and
+// advances only past inliers (the inlier pattern is random: a branch would mispredict about once
+// per outlier).
+struct IndicesWithin {
+  const double *d, *x, *y, *z;
+  std::size_t n;
+  double vx, vy, vz, threshold;
+
+  [[gnu::always_inline]] inline std::size_t run(uint32_t* out) const {
+    constexpr std::size_t kBlock = 64;
+    double inside[kBlock];
+    const double ax = vx, ay = vy, az = vz, t = threshold;
+    std::size_t kept = 0;
+    for (std::size_t begin = 0; begin < n; begin += kBlock) {
+      const std::size_t m = std::min(kBlock, n - begin);
+      const double *d0 = d + begin, *x0 = x + begin, *y0 = y + begin, *z0 = z + begin;
+      RAVE_SDK_OMP_SIMD()
+      for (std::size_t i = 0; i < m; ++i) {
+        inside[i] = std::abs(d0[i] + x0[i] * ax + y0[i] * ay + z0[i] * az) < t ? 1.0 : 0.0;
+      }
+      for (std::size_t i = 0; i < m; ++i) {
+        out[kept] = static_cast<uint32_t>(begin + i);
+        kept += inside[i] != 0.0 ? 1u : 0u;
+      }
+    }
+    return kept;
+  }
+};
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+[[gnu::target("avx2")]] inline std::size_t indices_within_avx2(const IndicesWithin& c,
+                                                               uint32_t* out) {
+  return c.run(out);
+}
 [[gnu::target("avx2")]] inline uint32_t count_within_avx2(const CountWithin& c,
                                                           uint32_t must_exceed) {
   return c.run(must_exceed);
@@ -165,6 +204,21 @@ inline uint32_t DopplerProblem::count_within(const Eigen::Vector3d& v, double th
   if (detail::cpu_has_avx2()) return detail::count_within_avx2(c, must_exceed);
 #endif
   return c.run(must_exceed);
+}
+
+inline std::vector<uint32_t> DopplerProblem::indices_within(const Eigen::Vector3d& v,
+                                                            double threshold) const {
+  const detail::IndicesWithin c{doppler.data(), rx.data(), ry.data(), rz.data(), size(),
+                                v.x(),          v.y(),     v.z(),     threshold};
+  std::vector<uint32_t> out(size());
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (detail::cpu_has_avx2()) {
+    out.resize(detail::indices_within_avx2(c, out.data()));
+    return out;
+  }
+#endif
+  out.resize(c.run(out.data()));
+  return out;
 }
 
 // Builds the problem into `p`, reusing its storage (the SDK keeps one per plugin instance, so a

@@ -17,14 +17,15 @@
 //
 // An estimator provides (see DopplerEstimator below for the one every rave rejector uses):
 //   using Model = ...;
-//   uint32_t sample_size() const;                 // s
-//   uint32_t num_data() const;                    // N
-//   std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const;  // nullopt:
-//   degenerate double residual(uint32_t i, const Model&) const; std::optional<Model>
-//   refine(std::span<const uint32_t> inliers) const;  // non-minimal fit double distance(const
-//   Model&, const Model&) const;  // for the prior gate optional: uint32_t count_within(const
-//   Model&, double threshold, uint32_t must_exceed) const;
-//             // a fast loop for InlierCountScore (see DopplerProblem::count_within)
+//   uint32_t sample_size() const;  // s
+//   uint32_t num_data() const;     // N
+//   std::optional<Model> minimal_solve(std::span<const uint32_t> sample) const;  // or nullopt
+//   double residual(uint32_t i, const Model&) const;
+//   std::optional<Model> refine(std::span<const uint32_t> inliers) const;  // non-minimal fit
+//   double distance(const Model&, const Model&) const;  // for the prior gate
+// and optionally, as fast loops (see DopplerProblem):
+//   uint32_t count_within(const Model&, double threshold, uint32_t must_exceed) const;
+//   std::vector<uint32_t> indices_within(const Model&, double threshold) const;
 // A scoring policy provides
 //   template <class E> Score operator()(const E&, const typename E::Model&
 //                                       [, double cost_to_beat]) const;
@@ -325,6 +326,9 @@ class DopplerEstimator {
   uint32_t count_within(const Model& v, double threshold, uint32_t must_exceed) const {
     return problem_.count_within(v, threshold, must_exceed);
   }
+  std::vector<uint32_t> indices_within(const Model& v, double threshold) const {
+    return problem_.indices_within(v, threshold);
+  }
 
   std::optional<Model> refine(std::span<const uint32_t> inliers) const {
     NormalEquations ne;
@@ -461,6 +465,9 @@ namespace detail {
 template <class E>
 std::vector<uint32_t> inliers_of(const E& estimator, const typename E::Model& model,
                                  double threshold) {
+  if constexpr (requires { estimator.indices_within(model, threshold); }) {
+    return estimator.indices_within(model, threshold);  // a vectorised loop, same indices
+  }
   // Branch-free compaction: every index is written, the end advances only past inliers. The
   // inlier pattern of a scan is random, so a branch here mispredicts about once per outlier.
   const uint32_t n = estimator.num_data();
@@ -598,7 +605,9 @@ inline double shared_fraction(const std::vector<uint32_t>& a, const std::vector<
 // The chi-square of a velocity difference `d` under covariance `sum` on the observable axes
 // (+inf when `sum` is not positive definite there).
 inline double difference_chi2(const Eigen::Vector3d& d, const Eigen::Matrix3d& sum, int dims) {
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(sum.topLeftCorner(dims, dims));
+  // 2 x 2 or 3 x 3 in storage of 3 x 3: the dynamic-size factorisation without a heap allocation.
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+  const Eigen::LDLT<Block> ldlt(sum.topLeftCorner(dims, dims));
   if (!sum.topLeftCorner(dims, dims).allFinite() || ldlt.info() != Eigen::Success ||
       !(ldlt.vectorD().minCoeff() > 0.0)) {
     return std::numeric_limits<double>::infinity();
@@ -938,10 +947,23 @@ inline double mode_log_likelihood(const DopplerEstimator& estimator, const Eigen
   return -0.5 * (cost + likelihood.log_scale_sum);
 }
 
-// sum_i log s_i^2 (0 without scales).
+// sum_i log s_i^2 (0 without scales), as the log of products of 16 scales: one logarithm per
+// 16 detections instead of one each (it was 3 % of the tracking pipeline's time). Only scales
+// beyond 1e+-19 can take a product of 16 out of the normal range; such a block takes one
+// logarithm per scale.
 inline double log_scale_sum(std::span<const double> scale) {
+  constexpr std::size_t kBlock = 16;
   double sum = 0.0;
-  for (double s : scale) sum += 2.0 * std::log(s);
+  for (std::size_t begin = 0; begin < scale.size(); begin += kBlock) {
+    const std::size_t end = std::min(scale.size(), begin + kBlock);
+    double product = 1.0;
+    for (std::size_t i = begin; i < end; ++i) product *= scale[i];
+    if (std::isnormal(product)) {
+      sum += 2.0 * std::log(product);
+    } else {
+      for (std::size_t i = begin; i < end; ++i) sum += 2.0 * std::log(scale[i]);
+    }
+  }
   return sum;
 }
 
