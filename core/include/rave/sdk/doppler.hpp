@@ -94,6 +94,10 @@ struct DopplerProblem {
   // The indices i with |e_i| < threshold, ascending: the inlier set of a hypothesis, which
   // RANSAC's refits and mode search take many times per scan.
   std::vector<uint32_t> indices_within(const Eigen::Vector3d& v, double threshold) const;
+  // The same test as a mask (`inside[i]` 1 or 0, resized to size()); returns the count. For
+  // overlap tests between inlier sets, which need no indices.
+  uint32_t mask_within(const Eigen::Vector3d& v, double threshold,
+                       std::vector<uint8_t>& inside) const;
 };
 
 namespace detail {
@@ -174,12 +178,36 @@ struct IndicesWithin {
     }
     return kept;
   }
+
+  // The flags are formed as doubles (a compare the loop vectorises, as in run) and only then
+  // narrowed to bytes: a byte store inside the compare loop makes GCC emit scalar inserts.
+  [[gnu::always_inline]] inline uint32_t mask(uint8_t* inside) const {
+    constexpr std::size_t kBlock = 64;
+    double flag[kBlock];
+    const double ax = vx, ay = vy, az = vz, t = threshold;
+    double count = 0.0;
+    for (std::size_t begin = 0; begin < n; begin += kBlock) {
+      const std::size_t m = std::min(kBlock, n - begin);
+      const double *d0 = d + begin, *x0 = x + begin, *y0 = y + begin, *z0 = z + begin;
+      RAVE_SDK_OMP_SIMD(reduction(+ : count))
+      for (std::size_t i = 0; i < m; ++i) {
+        flag[i] = std::abs(d0[i] + x0[i] * ax + y0[i] * ay + z0[i] * az) < t ? 1.0 : 0.0;
+        count += flag[i];
+      }
+      uint8_t* out = inside + begin;
+      for (std::size_t i = 0; i < m; ++i) out[i] = static_cast<uint8_t>(flag[i]);
+    }
+    return static_cast<uint32_t>(count);
+  }
 };
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 [[gnu::target("avx2")]] inline std::size_t indices_within_avx2(const IndicesWithin& c,
                                                                uint32_t* out) {
   return c.run(out);
+}
+[[gnu::target("avx2")]] inline uint32_t mask_within_avx2(const IndicesWithin& c, uint8_t* inside) {
+  return c.mask(inside);
 }
 [[gnu::target("avx2")]] inline uint32_t count_within_avx2(const CountWithin& c,
                                                           uint32_t must_exceed) {
@@ -219,6 +247,17 @@ inline std::vector<uint32_t> DopplerProblem::indices_within(const Eigen::Vector3
 #endif
   out.resize(c.run(out.data()));
   return out;
+}
+
+inline uint32_t DopplerProblem::mask_within(const Eigen::Vector3d& v, double threshold,
+                                            std::vector<uint8_t>& inside) const {
+  const detail::IndicesWithin c{doppler.data(), rx.data(), ry.data(), rz.data(), size(),
+                                v.x(),          v.y(),     v.z(),     threshold};
+  inside.resize(size());
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (detail::cpu_has_avx2()) return detail::mask_within_avx2(c, inside.data());
+#endif
+  return c.mask(inside.data());
 }
 
 // Builds the problem into `p`, reusing its storage (the SDK keeps one per plugin instance, so a

@@ -42,6 +42,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -329,6 +330,9 @@ class DopplerEstimator {
   std::vector<uint32_t> indices_within(const Model& v, double threshold) const {
     return problem_.indices_within(v, threshold);
   }
+  uint32_t mask_within(const Model& v, double threshold, std::vector<uint8_t>& inside) const {
+    return problem_.mask_within(v, threshold, inside);
+  }
 
   std::optional<Model> refine(std::span<const uint32_t> inliers) const {
     NormalEquations ne;
@@ -602,6 +606,23 @@ inline double shared_fraction(const std::vector<uint32_t>& a, const std::vector<
   return static_cast<double>(shared) / static_cast<double>(a.size());
 }
 
+// The same for a set given as a mask with `count` ones, 8 flags at a time: the bytes of
+// (a & mask) are 0 or 1, so multiplying their word by 0x0101...01 sums them into the top byte.
+inline double shared_fraction(const std::vector<uint8_t>& a, uint32_t count,
+                              const std::vector<uint8_t>& mask) {
+  if (count == 0) return 1.0;
+  const std::size_t n = a.size();
+  std::size_t shared = 0, i = 0;
+  for (; i + 8 <= n; i += 8) {
+    uint64_t wa, wm;
+    std::memcpy(&wa, a.data() + i, 8);
+    std::memcpy(&wm, mask.data() + i, 8);
+    shared += ((wa & wm) * 0x0101010101010101ull) >> 56;
+  }
+  for (; i < n; ++i) shared += a[i] & mask[i];
+  return static_cast<double>(shared) / static_cast<double>(count);
+}
+
 // The chi-square of a velocity difference `d` under covariance `sum` on the observable axes
 // (+inf when `sum` is not positive definite there).
 inline double difference_chi2(const Eigen::Vector3d& d, const Eigen::Matrix3d& sum, int dims) {
@@ -697,12 +718,22 @@ std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, c
   // the modes' cost (tracking.toml 84-99 -> 61-69 us per 300-detection scan). Only near-copies:
   // a candidate sharing merely max_shared before its refit can still settle onto a mode of its
   // own (one scan of hard_automotive_2d).
+  const double near_copy = std::max(kNearCopy, options.max_shared);
+  std::vector<uint8_t> raw_mask;
   auto offer_candidate = [&](const Candidate<typename E::Model>& candidate) {
-    const std::vector<uint32_t> raw =
-        inliers_of(estimator, *candidate.model, candidate.score.inlier_threshold);
-    const bool overlaps = std::any_of(masks.begin(), masks.end(), [&](const auto& mask) {
-      return shared_fraction(raw, mask) >= std::max(kNearCopy, options.max_shared);
-    });
+    const double threshold = candidate.score.inlier_threshold;
+    bool overlaps = false;
+    if constexpr (requires { estimator.mask_within(*candidate.model, threshold, raw_mask); }) {
+      const uint32_t raw = estimator.mask_within(*candidate.model, threshold, raw_mask);
+      overlaps = std::any_of(masks.begin(), masks.end(), [&](const auto& mask) {
+        return shared_fraction(raw_mask, raw, mask) >= near_copy;
+      });
+    } else {
+      const std::vector<uint32_t> raw = inliers_of(estimator, *candidate.model, threshold);
+      overlaps = std::any_of(masks.begin(), masks.end(), [&](const auto& mask) {
+        return shared_fraction(raw, mask) >= near_copy;
+      });
+    }
     if (!overlaps) keep_if_distinct(settle(estimator, scorer, candidate), false);
   };
   const std::vector<Candidate<typename E::Model>> candidates = pool.sorted();
