@@ -78,6 +78,16 @@ TEST(Config, OutOfRangeNamesTheAllowedRange) {
               HasSubstr("key 'pipeline.dimensions': expected \"auto\", 2 or 3"));
   EXPECT_THAT(config_error(std::string(kMinimal) + "[gate]\nmin_range = 5.0\nmax_range = 2.0\n"),
               HasSubstr("gate.max_range"));
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[selection]\nweak_mode_gate = -2.0\n"),
+              HasSubstr("key 'selection.weak_mode_gate': expected a number >= 0 and <= 1000, "
+                        "found the number -2"));
+}
+
+TEST(Config, SelectionReadsTheWeakModeGate) {
+  const rave::Config c =
+      rave::parse_config(std::string(kMinimal) + "[selection]\nweak_mode_gate = 2.0\n", "t.toml");
+  EXPECT_DOUBLE_EQ(c.pipeline.selection.weak_mode_gate, 2.0);
+  EXPECT_DOUBLE_EQ(rave::parse_config(kMinimal, "t.toml").pipeline.selection.weak_mode_gate, 0.0);
 }
 
 TEST(Config, MissingPluginAndUnknownTableAreErrors) {

@@ -80,6 +80,24 @@ TEST(ModeSelection, RefusesAConsistentModeWithTooFewInliers) {
   EXPECT_EQ(selector.statistics().refused_few_inliers, 1u);
 }
 
+// A mode far less certain than the prediction (sigma 0.5 against about 0.04 m/s) widens the
+// innovation gate until a velocity 1.2 m/s off passes it; weak_mode_gate refuses it, judged
+// under the prediction's covariance alone, and still accepts such a mode near the prediction.
+TEST(ModeSelection, AWeakModeFarFromAConfidentPredictionIsRefused) {
+  const std::vector<Mode> far{mode(2.2, 0.0, 50, 0.5)};
+  EXPECT_EQ(settled().update(2.0, far).decision, ModeDecision::accepted);  // the gate alone
+  ModeSelectionOptions o;
+  o.weak_mode_gate = 2.0;
+  ModeSelector selector = settled(o);
+  const ModeChoice c = selector.update(2.0, far);
+  EXPECT_EQ(c.decision, ModeDecision::refused_weak_mode);
+  EXPECT_NE(c.reason.find("less certain than the prediction"), std::string::npos) << c.reason;
+  EXPECT_EQ(selector.statistics().refused_weak_mode, 1u);
+  EXPECT_NEAR(c.filtered_velocity.x(), 1.0, 1e-9);  // the prediction, untouched
+  const std::vector<Mode> near{mode(1.05, 0.0, 50, 0.5)};
+  EXPECT_EQ(selector.update(2.1, near).decision, ModeDecision::accepted);
+}
+
 TEST(ModeSelection, RefusalKeepsThePredictionAndGrowsItsCovariance) {
   ModeSelector selector = settled();
   const ModeChoice before = selector.update(2.0, std::vector<Mode>{mode(1.0, 0.0, 50)});
@@ -166,6 +184,10 @@ TEST(ModeSelection, ValidationNamesTheField) {
   o.acceleration_window = 1;
   EXPECT_NE(message(o).find("acceleration_window: expected >= 2, found 1"), std::string::npos);
   EXPECT_THROW(ModeSelector{o}, std::invalid_argument);
+  o = {};
+  o.weak_mode_gate = -1.0;
+  EXPECT_NE(message(o).find("weak_mode_gate: expected a finite number >= 0 (0: off), found -1"),
+            std::string::npos);
 }
 
 // A simulated track: white acceleration of std a on each axis, one measured mode per scan with

@@ -91,6 +91,7 @@ void read_selection(TomlTable& root, SelectionOptions& selection) {
   table.read("min_inliers", selection.min_inliers, 0, 100000);
   table.read("relock_scans", selection.relock_scans, 1, 1000);
   table.read("max_gap_s", selection.max_gap_s, kPositive);
+  table.read("weak_mode_gate", selection.weak_mode_gate, {0.0, 1000.0});
   if (const toml::node* output = table.node("output")) {
     const auto text = output->value<std::string_view>();
     if (text == "per_scan") {

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -51,6 +52,9 @@ void validate(const ModeSelectionOptions& o) {
   if (!(o.gate_chi2 >= 0.0)) bad_option("gate_chi2", ">= 0 (0: the 99.9 % quantile)", o.gate_chi2);
   if (o.relock_scans < 1) bad_option("relock_scans", ">= 1", o.relock_scans);
   if (!(o.max_gap_s > 0.0)) bad_option("max_gap_s", "> 0", o.max_gap_s);
+  if (!(o.weak_mode_gate >= 0.0 && std::isfinite(o.weak_mode_gate))) {
+    bad_option("weak_mode_gate", "a finite number >= 0 (0: off)", o.weak_mode_gate);
+  }
 }
 
 const char* decision_name(ModeDecision decision) {
@@ -67,6 +71,8 @@ const char* decision_name(ModeDecision decision) {
       return "refused_few_inliers";
     case ModeDecision::refused_no_modes:
       return "refused_no_modes";
+    case ModeDecision::refused_weak_mode:
+      return "refused_weak_mode";
   }
   return "unknown";
 }
@@ -93,6 +99,24 @@ double ModeSelector::chi2(const Eigen::Vector3d& innovation,
   const Eigen::LDLT<ObservableBlock> ldlt(covariance.topLeftCorner(p, p));
   if (ldlt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
   return innovation.head(p).dot(ldlt.solve(innovation.head(p)));
+}
+
+// Why `mode` is refused as weak (see weak_mode_gate in the header), none when it is not.
+std::optional<std::string> ModeSelector::weak_mode(const Mode& mode) const {
+  if (options_.weak_mode_gate <= 0.0) return std::nullopt;
+  const int p = dims();
+  const double mode_trace = mode.covariance.topLeftCorner(p, p).trace();
+  const double prediction_trace = covariance_.topLeftCorner(p, p).trace();
+  if (!(mode_trace > prediction_trace)) return std::nullopt;
+  const double d2 = chi2(mode.velocity - state_, covariance_);
+  const double limit = options_.weak_mode_gate * gate_;
+  if (d2 <= limit) return std::nullopt;
+  char reason[200];
+  std::snprintf(reason, sizeof reason,
+                "the chosen mode is less certain than the prediction (covariance trace %.3g vs "
+                "%.3g) and lies at chi-square %.3g from it, expected <= %.3g",
+                mode_trace, prediction_trace, d2, limit);
+  return std::string(reason);
 }
 
 // The acceleration between two accepted modes, per axis, with the part their own noise explains
@@ -157,6 +181,7 @@ ModeChoice ModeSelector::refuse(double stamp, const std::vector<Mode>& modes, Mo
   if (challenge(stamp, modes)) return initialise(stamp, modes, ModeDecision::relocked);
   ++(decision == ModeDecision::refused_few_inliers ? stats_.refused_few_inliers
      : decision == ModeDecision::refused_no_modes  ? stats_.refused_no_modes
+     : decision == ModeDecision::refused_weak_mode ? stats_.refused_weak_mode
                                                    : stats_.refused_no_consistent_mode);
   ModeChoice choice;
   choice.decision = decision;
@@ -209,6 +234,9 @@ ModeChoice ModeSelector::update(double stamp, const std::vector<Mode>& modes) {
                   "no mode within the gate of the prediction");
   }
   const Mode& mode = modes[static_cast<std::size_t>(chosen)];
+  if (const std::optional<std::string> weak = weak_mode(mode)) {
+    return refuse(stamp, modes, ModeDecision::refused_weak_mode, *weak);
+  }
   if (mode.inliers < options_.min_inliers) {
     return refuse(stamp, modes, ModeDecision::refused_few_inliers,
                   "the consistent mode has " + std::to_string(mode.inliers) +

@@ -17,11 +17,17 @@
 // prediction through at walking speed or breaks a fast start.
 //
 // It refuses a scan (the state moves to the prediction, the covariance grows) when no mode lies
-// inside the gate (chi-square of the innovation) or when the chosen mode has fewer than
-// `min_inliers` inliers. It does not lock onto a wrong track: when `relock_scans` consecutive
-// refused scans have best-consensus modes that agree with each other, it re-initialises on them.
-// The first scan (and the first after a gap longer than `max_gap_s`) initialises on its best
-// consensus mode.
+// inside the gate (chi-square of the innovation), when the chosen mode has fewer than
+// `min_inliers` inliers, or (with `weak_mode_gate` > 0) when the chosen mode is less certain than
+// the prediction (a larger covariance trace) and lies outside `weak_mode_gate` x the gate under
+// the prediction's covariance alone. The innovation gate cannot catch such a mode: its own
+// covariance widens the gate until almost any velocity passes. And its covariance understates
+// its error: with a few inliers in a weak geometry (a sparse side radar at speed, where the
+// Doppler hardly depends on the velocity along the radar's y), one mover inside the band moves
+// the fit along the weak direction without raising a residual. It does not lock onto a wrong track:
+// when `relock_scans` consecutive refused scans have best-consensus modes that agree with each
+// other, it re-initialises on them. The first scan (and the first after a gap longer than
+// `max_gap_s`) initialises on its best consensus mode.
 //
 // Each update returns the per-scan choice and the filtered estimate after it (causal: it uses
 // only this scan and the earlier ones), with its covariance. Not thread-safe: one selector per
@@ -55,6 +61,7 @@ struct ModeSelectionOptions {
   uint32_t min_inliers = 12;          // a chosen mode with fewer is refused
   uint32_t relock_scans = 3;          // agreeing refused scans that re-initialise the track
   double max_gap_s = 1.0;             // a longer gap between stamps re-initialises
+  double weak_mode_gate = 0.0;        // 0: off; else the refusal of weak modes (see above)
 };
 
 // Throws std::invalid_argument naming the bad field, what was expected and what was found.
@@ -67,6 +74,7 @@ enum class ModeDecision : uint8_t {
   refused_no_consistent_mode,
   refused_few_inliers,
   refused_no_modes,
+  refused_weak_mode,
 };
 
 const char* decision_name(ModeDecision decision);
@@ -88,6 +96,7 @@ struct ModeSelectionStats {
   uint32_t scans = 0;
   uint32_t initialised = 0, accepted = 0, relocked = 0;
   uint32_t refused_no_consistent_mode = 0, refused_few_inliers = 0, refused_no_modes = 0;
+  uint32_t refused_weak_mode = 0;
   double process_acceleration = 0.0;  // the last one used [m/s^2]
 };
 
@@ -115,6 +124,7 @@ class ModeSelector {
   ModeChoice refuse(double stamp, const std::vector<Mode>& modes, ModeDecision decision,
                     std::string reason);
   void remember_acceleration(const Mode& mode, double dt);
+  std::optional<std::string> weak_mode(const Mode& mode) const;
   double chi2(const Eigen::Vector3d& innovation, const Eigen::Matrix3d& covariance) const;
   int dims() const { return options_.dimensions; }
 
