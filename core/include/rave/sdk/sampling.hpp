@@ -636,9 +636,9 @@ inline double difference_chi2(const Eigen::Vector3d& d, const Eigen::Matrix3d& s
   return d.head(dims).dot(ldlt.solve(d.head(dims)));
 }
 
-// The 99.9 % chi-square quantile in 3-D: two velocities this far apart under their noise are
-// different velocities.
-inline constexpr double kDistinctChi2 = 16.27;
+// The 99.9 % chi-square quantile for 2 or 3 degrees of freedom: two velocities this far apart
+// under their noise are different velocities.
+inline double distinct_chi2(int dims) { return dims == 2 ? 13.82 : 16.27; }
 
 // Whether two settled modes' velocities differ beyond their noise (estimators with a
 // covariance; never for the others).
@@ -650,7 +650,7 @@ bool significantly_apart(const E& estimator, const SampledMode<typename E::Model
         a.model - b.model,
         estimator.covariance(a.inliers, a.model) + estimator.covariance(b.inliers, b.model),
         static_cast<int>(estimator.sample_size()));
-    return std::isfinite(d2) && d2 > kDistinctChi2;
+    return std::isfinite(d2) && d2 > distinct_chi2(static_cast<int>(estimator.sample_size()));
   } else {
     return false;
   }
@@ -666,8 +666,9 @@ bool stays_at_prior(const E& estimator, const SampledMode<typename E::Model>& mo
                     const typename E::Model& prior, double merge_distance) {
   if (!(estimator.distance(mode.model, prior) < merge_distance)) return false;
   if constexpr (requires { estimator.covariance(mode.inliers, mode.model); }) {
+    const int dims = static_cast<int>(estimator.sample_size());
     return difference_chi2(mode.model - prior, estimator.covariance(mode.inliers, mode.model),
-                           static_cast<int>(estimator.sample_size())) <= kDistinctChi2;
+                           dims) <= distinct_chi2(dims);
   } else {
     return true;
   }
