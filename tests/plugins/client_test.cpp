@@ -59,7 +59,8 @@ const rave_plugin_descriptor kOverflowing = {sizeof(rave_plugin_descriptor),
                                              "writes past its mask",
                                              0,
                                              nullptr,
-                                             overflowing_create};
+                                             overflowing_create,
+                                             0};  // capabilities: a plain 1.0-style rejector
 
 TEST(PluginConfig, EntriesPointIntoTheirOwnStringsAfterGrowthCopiesAndMoves) {
   rave::PluginConfig config;

@@ -188,3 +188,21 @@ TEST(LogScaleSum, EqualsTheSumOfLogsAlsoForExtremeScales) {
   }
   EXPECT_EQ(rave::sdk::log_scale_sum({}), 0.0);
 }
+
+// The prediction's own mode stays the prediction's while its refit lies within twice the merge
+// distance of it: a prediction lags behind an accelerating car (radarscenes radar4: the static
+// scene 0.16 m/s from it at merge distance 0.15). Further off, the refit has slid to something
+// else. (The mock has no covariance, so only the distance decides.)
+TEST(AnchoredMode, StaysThePredictionsWithinTwiceTheMergeDistance) {
+  const MockEstimator estimator;
+  const double prior = 10.0, merge = 0.15;
+  auto stays = [&](double v) {
+    const rave::sdk::SampledMode<double> mode{v, {}, {0, 1, 2, 3}};
+    return rave::sdk::detail::stays_at_prior(estimator, mode, prior, merge);
+  };
+  EXPECT_TRUE(stays(prior + 0.05));
+  EXPECT_TRUE(stays(prior - 0.16));
+  EXPECT_TRUE(stays(prior + 0.29));
+  EXPECT_FALSE(stays(prior + 0.31));
+  EXPECT_FALSE(stays(prior - 1.0));
+}

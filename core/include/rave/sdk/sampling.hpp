@@ -656,15 +656,18 @@ bool significantly_apart(const E& estimator, const SampledMode<typename E::Model
   }
 }
 
-// Whether the settled anchored mode is still the prediction's: within merge_distance of it and
-// not significantly off it under the mode's own covariance. A refit that slides further has
-// taken in part of a mover sharing the band (hard_crowd_3d's captured scans: 0.1-0.2 m/s off
-// with 60-125 inliers), a worse answer than refusing the scan; a sparse side radar's static
-// scene a prediction that lags 0.1 m/s behind (radarscenes radar4, 10-30 inliers) stays.
+// Whether the settled anchored mode is still the prediction's: near it (within 2 merge_distance,
+// the nearness distinct_modes asks of the other modes) and not significantly off it under the
+// mode's own covariance. A refit that slides further has taken in part of a mover sharing the
+// band (hard_crowd_3d's captured scans: 0.1-0.2 m/s off with 60-125 inliers, which the
+// chi-square test refuses), a worse answer than refusing the scan. A sparse side radar's static
+// scene that a prediction lags behind while the car accelerates stays (radarscenes radar4 at
+// 13 m/s: 4 statics of 6 detections 0.16 m/s from the prediction, which merge_distance alone
+// refused; with 2 merge_distance radar4 loses 3 fewer scans and nuScenes 0103 right 1).
 template <class E>
 bool stays_at_prior(const E& estimator, const SampledMode<typename E::Model>& mode,
                     const typename E::Model& prior, double merge_distance) {
-  if (!(estimator.distance(mode.model, prior) < merge_distance)) return false;
+  if (!(estimator.distance(mode.model, prior) < 2.0 * merge_distance)) return false;
   if constexpr (requires { estimator.covariance(mode.inliers, mode.model); }) {
     const int dims = static_cast<int>(estimator.sample_size());
     return difference_chi2(mode.model - prior, estimator.covariance(mode.inliers, mode.model),
