@@ -149,51 +149,52 @@ struct CountWithin {
   }
 };
 
-// The body of DopplerProblem::indices_within, compiled twice like CountWithin and with the same
-// IEEE operations per detection, so both versions keep the same indices as the scalar residual.
-// Per block, the test vectorises into flags and a branch-free compaction writes every index and
-// advances only past inliers (the inlier pattern is random: a branch would mispredict about once
-// per outlier).
-struct IndicesWithin {
+// The bodies of DopplerProblem::indices_within and mask_within, compiled twice like CountWithin
+// and with the same IEEE operations per detection, so every version keeps the same detections as
+// the scalar residual. Per block of 64, the test vectorises into flags formed as doubles (a byte
+// store inside the compare loop makes GCC emit scalar inserts); the indices are then compacted
+// branch-free (every index written, the end advanced only past inliers: the inlier pattern is
+// random, a branch would mispredict about once per outlier), or the flags narrowed to bytes.
+struct InlierTest {
+  static constexpr std::size_t kBlock = 64;
   const double *d, *x, *y, *z;
   std::size_t n;
   double vx, vy, vz, threshold;
 
-  [[gnu::always_inline]] inline std::size_t run(uint32_t* out) const {
-    constexpr std::size_t kBlock = 64;
-    double inside[kBlock];
+  // Flags 1 / 0 of detections [begin, begin + m), m <= kBlock; returns how many are 1.
+  [[gnu::always_inline]] inline double flag_block(std::size_t begin, std::size_t m,
+                                                  double* flag) const {
+    const double *d0 = d + begin, *x0 = x + begin, *y0 = y + begin, *z0 = z + begin;
     const double ax = vx, ay = vy, az = vz, t = threshold;
+    double count = 0.0;
+    RAVE_SDK_OMP_SIMD(reduction(+ : count))
+    for (std::size_t i = 0; i < m; ++i) {
+      flag[i] = std::abs(d0[i] + x0[i] * ax + y0[i] * ay + z0[i] * az) < t ? 1.0 : 0.0;
+      count += flag[i];
+    }
+    return count;
+  }
+
+  [[gnu::always_inline]] inline std::size_t indices(uint32_t* out) const {
+    double flag[kBlock];
     std::size_t kept = 0;
     for (std::size_t begin = 0; begin < n; begin += kBlock) {
       const std::size_t m = std::min(kBlock, n - begin);
-      const double *d0 = d + begin, *x0 = x + begin, *y0 = y + begin, *z0 = z + begin;
-      RAVE_SDK_OMP_SIMD()
-      for (std::size_t i = 0; i < m; ++i) {
-        inside[i] = std::abs(d0[i] + x0[i] * ax + y0[i] * ay + z0[i] * az) < t ? 1.0 : 0.0;
-      }
+      flag_block(begin, m, flag);
       for (std::size_t i = 0; i < m; ++i) {
         out[kept] = static_cast<uint32_t>(begin + i);
-        kept += inside[i] != 0.0 ? 1u : 0u;
+        kept += flag[i] != 0.0 ? 1u : 0u;
       }
     }
     return kept;
   }
 
-  // The flags are formed as doubles (a compare the loop vectorises, as in run) and only then
-  // narrowed to bytes: a byte store inside the compare loop makes GCC emit scalar inserts.
   [[gnu::always_inline]] inline uint32_t mask(uint8_t* inside) const {
-    constexpr std::size_t kBlock = 64;
     double flag[kBlock];
-    const double ax = vx, ay = vy, az = vz, t = threshold;
     double count = 0.0;
     for (std::size_t begin = 0; begin < n; begin += kBlock) {
       const std::size_t m = std::min(kBlock, n - begin);
-      const double *d0 = d + begin, *x0 = x + begin, *y0 = y + begin, *z0 = z + begin;
-      RAVE_SDK_OMP_SIMD(reduction(+ : count))
-      for (std::size_t i = 0; i < m; ++i) {
-        flag[i] = std::abs(d0[i] + x0[i] * ax + y0[i] * ay + z0[i] * az) < t ? 1.0 : 0.0;
-        count += flag[i];
-      }
+      count += flag_block(begin, m, flag);
       uint8_t* out = inside + begin;
       for (std::size_t i = 0; i < m; ++i) out[i] = static_cast<uint8_t>(flag[i]);
     }
@@ -202,11 +203,10 @@ struct IndicesWithin {
 };
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-[[gnu::target("avx2")]] inline std::size_t indices_within_avx2(const IndicesWithin& c,
-                                                               uint32_t* out) {
-  return c.run(out);
+[[gnu::target("avx2")]] inline std::size_t indices_within_avx2(const InlierTest& c, uint32_t* out) {
+  return c.indices(out);
 }
-[[gnu::target("avx2")]] inline uint32_t mask_within_avx2(const IndicesWithin& c, uint8_t* inside) {
+[[gnu::target("avx2")]] inline uint32_t mask_within_avx2(const InlierTest& c, uint8_t* inside) {
   return c.mask(inside);
 }
 [[gnu::target("avx2")]] inline uint32_t count_within_avx2(const CountWithin& c,
@@ -236,8 +236,8 @@ inline uint32_t DopplerProblem::count_within(const Eigen::Vector3d& v, double th
 
 inline std::vector<uint32_t> DopplerProblem::indices_within(const Eigen::Vector3d& v,
                                                             double threshold) const {
-  const detail::IndicesWithin c{doppler.data(), rx.data(), ry.data(), rz.data(), size(),
-                                v.x(),          v.y(),     v.z(),     threshold};
+  const detail::InlierTest c{doppler.data(), rx.data(), ry.data(), rz.data(), size(),
+                             v.x(),          v.y(),     v.z(),     threshold};
   std::vector<uint32_t> out(size());
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
   if (detail::cpu_has_avx2()) {
@@ -245,14 +245,14 @@ inline std::vector<uint32_t> DopplerProblem::indices_within(const Eigen::Vector3
     return out;
   }
 #endif
-  out.resize(c.run(out.data()));
+  out.resize(c.indices(out.data()));
   return out;
 }
 
 inline uint32_t DopplerProblem::mask_within(const Eigen::Vector3d& v, double threshold,
                                             std::vector<uint8_t>& inside) const {
-  const detail::IndicesWithin c{doppler.data(), rx.data(), ry.data(), rz.data(), size(),
-                                v.x(),          v.y(),     v.z(),     threshold};
+  const detail::InlierTest c{doppler.data(), rx.data(), ry.data(), rz.data(), size(),
+                             v.x(),          v.y(),     v.z(),     threshold};
   inside.resize(size());
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
   if (detail::cpu_has_avx2()) return detail::mask_within_avx2(c, inside.data());

@@ -26,6 +26,7 @@
 // and optionally, as fast loops (see DopplerProblem):
 //   uint32_t count_within(const Model&, double threshold, uint32_t must_exceed) const;
 //   std::vector<uint32_t> indices_within(const Model&, double threshold) const;
+//   uint32_t mask_within(const Model&, double threshold, std::vector<uint8_t>& inside) const;
 // A scoring policy provides
 //   template <class E> Score operator()(const E&, const typename E::Model&
 //                                       [, double cost_to_beat]) const;
@@ -485,6 +486,24 @@ std::vector<uint32_t> inliers_of(const E& estimator, const typename E::Model& mo
   return out;
 }
 
+// The same test as a mask (resized to the data, 1 for an inlier), returning the inlier count:
+// the estimator's vectorised loop when it has one.
+template <class E>
+uint32_t inlier_flags(const E& estimator, const typename E::Model& model, double threshold,
+                      std::vector<uint8_t>& inside) {
+  if constexpr (requires { estimator.mask_within(model, threshold, inside); }) {
+    return estimator.mask_within(model, threshold, inside);
+  }
+  const uint32_t n = estimator.num_data();
+  inside.resize(n);
+  uint32_t count = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    inside[i] = std::abs(estimator.residual(i, model)) < threshold ? 1 : 0;
+    count += inside[i];
+  }
+  return count;
+}
+
 template <class Model>
 struct Candidate {
   std::optional<Model> model;
@@ -626,9 +645,8 @@ inline double shared_fraction(const std::vector<uint8_t>& a, uint32_t count,
 // The chi-square of a velocity difference `d` under covariance `sum` on the observable axes
 // (+inf when `sum` is not positive definite there).
 inline double difference_chi2(const Eigen::Vector3d& d, const Eigen::Matrix3d& sum, int dims) {
-  // 2 x 2 or 3 x 3 in storage of 3 x 3: the dynamic-size factorisation without a heap allocation.
-  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-  const Eigen::LDLT<Block> ldlt(sum.topLeftCorner(dims, dims));
+  // In fixed-capacity storage: the dynamic-size factorisation without a heap allocation.
+  const Eigen::LDLT<SolutionMatrix> ldlt(sum.topLeftCorner(dims, dims));
   if (!sum.topLeftCorner(dims, dims).allFinite() || ldlt.info() != Eigen::Success ||
       !(ldlt.vectorD().minCoeff() > 0.0)) {
     return std::numeric_limits<double>::infinity();
@@ -656,8 +674,11 @@ bool significantly_apart(const E& estimator, const SampledMode<typename E::Model
   }
 }
 
-// Whether the settled anchored mode is still the prediction's: near it (within 2 merge_distance,
-// the nearness distinct_modes asks of the other modes) and not significantly off it under the
+// A mode is near the prior (the motion model's prediction) within this many merge distances.
+inline constexpr double kNearPriorMerges = 2.0;
+
+// Whether the settled anchored mode is still the prediction's: near it (kNearPriorMerges, the
+// nearness distinct_modes asks of the other modes) and not significantly off it under the
 // mode's own covariance. A refit that slides further has taken in part of a mover sharing the
 // band (hard_crowd_3d's captured scans: 0.1-0.2 m/s off with 60-125 inliers, which the
 // chi-square test refuses), a worse answer than refusing the scan. A sparse side radar's static
@@ -667,7 +688,7 @@ bool significantly_apart(const E& estimator, const SampledMode<typename E::Model
 template <class E>
 bool stays_at_prior(const E& estimator, const SampledMode<typename E::Model>& mode,
                     const typename E::Model& prior, double merge_distance) {
-  if (!(estimator.distance(mode.model, prior) < 2.0 * merge_distance)) return false;
+  if (!(estimator.distance(mode.model, prior) < kNearPriorMerges * merge_distance)) return false;
   if constexpr (requires { estimator.covariance(mode.inliers, mode.model); }) {
     const int dims = static_cast<int>(estimator.sample_size());
     return difference_chi2(mode.model - prior, estimator.covariance(mode.inliers, mode.model),
@@ -714,7 +735,8 @@ std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, c
   };
   auto near_prior = [&] {
     return std::any_of(modes.begin(), modes.end(), [&](const auto& kept) {
-      return estimator.distance(kept.model, *pool.prior()) < 2.0 * options.merge_distance;
+      return estimator.distance(kept.model, *pool.prior()) <
+             kNearPriorMerges * options.merge_distance;
     });
   };
   // A pool candidate whose own inliers are nearly all a kept mode's (kNearCopy) is not refit at
@@ -725,19 +747,11 @@ std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, c
   const double near_copy = std::max(kNearCopy, options.max_shared);
   std::vector<uint8_t> raw_mask;
   auto offer_candidate = [&](const Candidate<typename E::Model>& candidate) {
-    const double threshold = candidate.score.inlier_threshold;
-    bool overlaps = false;
-    if constexpr (requires { estimator.mask_within(*candidate.model, threshold, raw_mask); }) {
-      const uint32_t raw = estimator.mask_within(*candidate.model, threshold, raw_mask);
-      overlaps = std::any_of(masks.begin(), masks.end(), [&](const auto& mask) {
-        return shared_fraction(raw_mask, raw, mask) >= near_copy;
-      });
-    } else {
-      const std::vector<uint32_t> raw = inliers_of(estimator, *candidate.model, threshold);
-      overlaps = std::any_of(masks.begin(), masks.end(), [&](const auto& mask) {
-        return shared_fraction(raw, mask) >= near_copy;
-      });
-    }
+    const uint32_t raw =
+        inlier_flags(estimator, *candidate.model, candidate.score.inlier_threshold, raw_mask);
+    const bool overlaps = std::any_of(masks.begin(), masks.end(), [&](const auto& mask) {
+      return shared_fraction(raw_mask, raw, mask) >= near_copy;
+    });
     if (!overlaps) keep_if_distinct(settle(estimator, scorer, candidate), false);
   };
   const std::vector<Candidate<typename E::Model>> candidates = pool.sorted();
