@@ -22,6 +22,14 @@ endif()
 if(RAVE_BUILD_TESTS)
   add_test(NAME bench.every_benchmark_runs COMMAND rave_bench --benchmark_min_time=0.001)
   set_tests_properties(bench.every_benchmark_runs PROPERTIES LABELS bench TIMEOUT 300)
+  # Data the harness cannot build (here: a rig config that does not exist) is an error that names
+  # the file and a non-zero exit, not std::terminate.
+  add_test(NAME bench.data_it_cannot_build_is_an_error_naming_it
+           COMMAND sh -c "out=$(RAVE_BENCH_RIG_CONFIG=/nonexistent/rig.toml \"$1\" \
+                            --benchmark_filter=^none$ 2>&1); status=$?; echo \"$out\"; \
+                          [ $status = 1 ] && echo \"$out\" | grep -q 'rave_bench: error: .*/nonexistent/rig.toml'"
+                   sh $<TARGET_FILE:rave_bench>)
+  set_tests_properties(bench.data_it_cannot_build_is_an_error_naming_it PROPERTIES LABELS bench)
 endif()
 
 # rave_ros_latency: rave_ros_node's publish -> twist latency over the loopback, with its own

@@ -1,8 +1,13 @@
 // Shared by the benchmark files: the plugin registry, the pipelines and the prebuilt scans.
 #pragma once
 
+#include <benchmark/benchmark.h>
+
+#include <atomic>
 #include <cstdint>
+#include <exception>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rave/config.hpp"
@@ -31,6 +36,25 @@ struct Sequence {
   std::vector<Eigen::Vector3d> truth;
 };
 const Sequence& sequence(const std::string& scenario, uint32_t detections);
+
+// How many benchmarks failed with an exception (register_guarded); main's exit status.
+inline std::atomic<int> failed_benchmarks{0};
+
+// Registers `run(state, args...)` as `name`. An exception from its body (a data file that cannot
+// be written or read, a plugin that refuses its config) fails that one benchmark with the
+// message (SkipWithError) and counts it in failed_benchmarks: the other benchmarks still run, and
+// the harness exits non-zero, instead of std::terminate ending the whole run without a word.
+template <class Run, class... Args>
+benchmark::internal::Benchmark* register_guarded(const std::string& name, Run run, Args... args) {
+  return benchmark::RegisterBenchmark(name.c_str(), [run, args...](benchmark::State& state) {
+    try {
+      run(state, args...);
+    } catch (const std::exception& e) {
+      ++failed_benchmarks;
+      state.SkipWithError(e.what());
+    }
+  });
+}
 
 inline constexpr uint32_t kDetections[] = {50, 100, 300, 1000, 3000};
 inline constexpr uint32_t kScansPerSequence = 64;

@@ -5,9 +5,9 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <exception>
 
 #include "bench_data.hpp"
-#include "rave/error.hpp"
 
 namespace rave::bench {
 void register_plugin_benchmarks();
@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
 #ifdef RAVE_BENCH_IO
     rave::bench::register_io_benchmarks();
 #endif
-  } catch (const rave::InputError& e) {
+  } catch (const std::exception& e) {
+    // Building a benchmark's data or loading the plugins failed before any benchmark ran.
     std::fprintf(stderr, "rave_bench: error: %s\n", e.what());
     return 1;
   }
@@ -37,5 +38,11 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (const int failed = rave::bench::failed_benchmarks; failed > 0) {
+    std::fprintf(stderr,
+                 "rave_bench: error: %d benchmark(s) failed (their error is in the report)\n",
+                 failed);
+    return 1;
+  }
   return 0;
 }

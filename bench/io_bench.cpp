@@ -82,13 +82,11 @@ void read_source(benchmark::State& state, std::string spec) {
 
 void register_io_benchmarks() {
   const fs::path dir = sequence_dir();
-  benchmark::RegisterBenchmark("io/radarscenes/rig/detections=60000", read_rig)
+  register_guarded("io/radarscenes/rig/detections=60000", read_rig)->Unit(benchmark::kMillisecond);
+  register_guarded("io/radarscenes/radar1", read_source, "radarscenes:" + dir.string() + ":radar1")
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("io/radarscenes/radar1", read_source,
-                               "radarscenes:" + dir.string() + ":radar1")
-      ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("io/canonical_csv/radar1", read_source,
-                               (dir.parent_path() / "radar1_csv").string())
+  register_guarded("io/canonical_csv/radar1", read_source,
+                   (dir.parent_path() / "radar1_csv").string())
       ->Unit(benchmark::kMillisecond);
 }
 

@@ -58,7 +58,7 @@ void register_pipeline_benchmarks() {
       for (const uint32_t n : kDetections) {
         const std::string name =
             "pipeline/" + config.name + "/" + scenario + "/n=" + std::to_string(n);
-        benchmark::RegisterBenchmark(name.c_str(), pipeline_benchmark, &config, scenario, n)
+        register_guarded(name, pipeline_benchmark, &config, scenario, n)
             ->Unit(benchmark::kMicrosecond);
       }
     }

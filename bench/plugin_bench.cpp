@@ -80,11 +80,9 @@ void register_plugin_benchmarks() {
       const std::string name = std::string("plugin/") + kind_name(info.descriptor->kind) + "/" +
                                info.descriptor->id + "/3d/n=" + std::to_string(n);
       if (info.descriptor->kind == RAVE_PLUGIN_KIND_OUTLIER_REJECTOR) {
-        benchmark::RegisterBenchmark(name.c_str(), rejector_benchmark, &info, n)
-            ->Unit(benchmark::kMicrosecond);
+        register_guarded(name, rejector_benchmark, &info, n)->Unit(benchmark::kMicrosecond);
       } else if (info.descriptor->kind == RAVE_PLUGIN_KIND_SOLVER) {
-        benchmark::RegisterBenchmark(name.c_str(), solver_benchmark, &info, n)
-            ->Unit(benchmark::kMicrosecond);
+        register_guarded(name, solver_benchmark, &info, n)->Unit(benchmark::kMicrosecond);
       }
     }
   }

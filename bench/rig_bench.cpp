@@ -109,8 +109,7 @@ void register_rig_benchmarks() {
     rigs.push_back(load_steps(rig_file, config, motion::DetectionFusionOptions{}.window));
     const std::string bench_name =
         "rig_step/" + config.pipeline.rejector.id + "_" + config.pipeline.solver.id + "/" + name;
-    benchmark::RegisterBenchmark(bench_name.c_str(), fused_step_benchmark, rigs.back().get(),
-                                 &config)
+    register_guarded(bench_name, fused_step_benchmark, rigs.back().get(), &config)
         ->Unit(benchmark::kMicrosecond);
   }
 }

@@ -29,8 +29,8 @@ void register_throughput_benchmarks() {
   sequence("vehicle_urban_3d", 300);
   for (const NamedConfig& config : pipelines()) {
     if (config.name != "ransac_ls" && config.name != "ransac_bfgs_cauchy") continue;
-    benchmark::RegisterBenchmark(("throughput/" + config.name + "/vehicle_urban_3d/n=300").c_str(),
-                                 throughput_benchmark, &config)
+    register_guarded("throughput/" + config.name + "/vehicle_urban_3d/n=300", throughput_benchmark,
+                     &config)
         ->Threads(1)
         ->Threads(2)
         ->UseRealTime()
