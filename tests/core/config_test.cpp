@@ -83,6 +83,16 @@ TEST(Config, OutOfRangeNamesTheAllowedRange) {
                         "found the number -2"));
 }
 
+TEST(Config, NoiseReadsItsScaleFloor) {
+  const rave::Config c =
+      rave::parse_config(std::string(kMinimal) + "[noise]\nmin_scale = 0.07\n", "t.toml");
+  EXPECT_DOUBLE_EQ(c.pipeline.noise.min_scale, 0.07);
+  EXPECT_DOUBLE_EQ(rave::parse_config(kMinimal, "t.toml").pipeline.noise.min_scale, 0.0);
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[noise]\nmin_scale = -0.1\n"),
+              HasSubstr("key 'noise.min_scale': expected a number >= 0 and <= 10, "
+                        "found the number -0.1"));
+}
+
 TEST(Config, SelectionReadsTheWeakModeGate) {
   const rave::Config c =
       rave::parse_config(std::string(kMinimal) + "[selection]\nweak_mode_gate = 2.0\n", "t.toml");

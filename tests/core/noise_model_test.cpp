@@ -68,6 +68,29 @@ TEST(NoiseModel, GrowsWithSpeedAcrossTheLineOfSight) {
   EXPECT_NEAR(s[0], 0.1, 1e-12);
 }
 
+// min_scale is a floor, not an addition: a scale above it is left as it is, with or without a
+// velocity.
+TEST(NoiseModel, NoScaleIsBelowTheFloor) {
+  NoiseOptions o{
+      .enabled = true, .sigma_doppler = 0.04, .sigma_azimuth_deg = 1.0, .sigma_elevation_deg = 1.0};
+  o.min_scale = 0.07;
+  Scan scan = one_detection(0.0, 0.0);
+  scan.x = {10, 0};
+  scan.y = {0, 10};
+  scan.z = {0, 0};
+  scan.doppler = {-14, 0};
+  std::vector<double> s;
+  // Ahead of a car at 14 m/s only sigma_d is left (0.04, floored to 0.07); sideways the angular
+  // term (0.24 m/s) is above the floor.
+  noise_scales(scan, o, Eigen::Vector3d(14, 0, 0), s);
+  EXPECT_DOUBLE_EQ(s[0], 0.07);
+  EXPECT_NEAR(s[1], std::hypot(0.04, 14 * kDegree), 1e-12);
+  o.min_scale = 0.5;
+  noise_scales(scan, o, std::nullopt, s);
+  EXPECT_DOUBLE_EQ(s[0], 0.5);
+  EXPECT_DOUBLE_EQ(s[1], 0.5);
+}
+
 TEST(NoiseModel, WithoutAVelocityTheBandIsTheWidestForTheMedianSpeed) {
   const NoiseOptions o{
       .enabled = true, .sigma_doppler = 0.1, .sigma_azimuth_deg = 1.0, .sigma_elevation_deg = 2.0};

@@ -56,7 +56,9 @@ struct FilterOptions {
 // so the band grows with speed. Off: no scales are given (the paper's fixed band).
 // With `estimate`, the three sigmas are the starting point of an online estimate from the
 // chosen inliers of each scan (NoiseEstimator in rave/pipeline/noise_model.hpp), remembered over
-// about `memory_scans` scans.
+// about `memory_scans` scans. `min_scale` is a floor under every s_i: no residual is trusted
+// more finely than, say, the radar's Doppler resolution or its time-stamp error, and the weights
+// of the refinement stay within (s_max / min_scale)^2 of each other.
 struct NoiseOptions {
   bool enabled = false;
   double sigma_doppler = 0.05;       // [m/s]
@@ -64,6 +66,7 @@ struct NoiseOptions {
   double sigma_elevation_deg = 1.0;  // [deg]
   bool estimate = false;
   double memory_scans = 50.0;
+  double min_scale = 0.0;  // [m/s] floor of every s_i; 0: none
 };
 
 // [selection]: several modes per scan chosen over time (rave/pipeline/mode_selection.hpp).

@@ -75,6 +75,7 @@ void read_noise(TomlTable& root, NoiseOptions& noise) {
   table.read("sigma_elevation_deg", noise.sigma_elevation_deg, kNonNegative);
   table.read("estimate", noise.estimate);
   table.read("memory_scans", noise.memory_scans, {1.0});
+  table.read("min_scale", noise.min_scale, {0.0, 10.0});
   table.finish();
 }
 

@@ -48,12 +48,13 @@ void noise_scales(const Scan& scan, const NoiseOptions& options,
   if (!v) {
     const double speed = median_abs(scan.doppler);
     const double s = std::sqrt(doppler_variance + (az2 + el2) * speed * speed);
-    std::fill(scale.begin(), scale.end(), s);
+    std::fill(scale.begin(), scale.end(), std::max(s, options.min_scale));
     return;
   }
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d ab = angular_terms(scan.x[i], scan.y[i], scan.z[i], *v);
-    scale[i] = std::sqrt(doppler_variance + az2 * ab.x() + el2 * ab.y());
+    scale[i] =
+        std::max(std::sqrt(doppler_variance + az2 * ab.x() + el2 * ab.y()), options.min_scale);
   }
 }
 

@@ -25,7 +25,7 @@ namespace rave {
 // s_i for every detection of `scan`, at velocity `v`. Without a velocity (the first scan of a
 // track) the speed is guessed as the median |doppler| and the angular term taken at its bound,
 // (sigma_az^2 + sigma_el^2) |v|^2: a wider band for one scan, never a narrower one. 2-D scans
-// (every z = 0) have no elevation term.
+// (every z = 0) have no elevation term. No s_i is below options.min_scale.
 void noise_scales(const Scan& scan, const NoiseOptions& options,
                   const std::optional<Eigen::Vector3d>& v, std::vector<double>& scale);
 
