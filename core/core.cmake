@@ -87,6 +87,7 @@ add_library(rave_core STATIC
   src/motion/fusion.cpp
   src/motion/kinematics.cpp
   src/rig.cpp
+  src/motion/mounting_calibration.cpp
   src/motion/rig_estimator.cpp
   src/motion/rig_model.cpp
   src/motion/trajectory_io.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <numbers>
 
 #include "args.hpp"
 #include "rave/config.hpp"
@@ -35,6 +36,9 @@ constexpr const char* kRigEstimateUsage =
     "  --window SECONDS   detections, naive: half-width of a step's window (default 0.04)\n"
     "  --constant-motion  detections: take every scan of a window as if at the step's time\n"
     "                     (default: its rows propagated there with the motion model's rate)\n"
+    "  --calibrate-yaw    estimate each radar's mounting yaw error first, from the radars' own\n"
+    "                     estimates and the no-slip condition (no ground truth), print it and\n"
+    "                     fuse with the corrected rig\n"
     "  --skip-bad-rows    drop bad detections instead of stopping\n"
     "  --quiet            no summary on stderr\n";
 
@@ -51,8 +55,9 @@ double parse_window(const std::string& text) {
 }  // namespace
 
 int run_rig_estimate(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--config", "--rig", "--out", "--fusion", "--window"},
-                  {"--no-smoother", "--constant-motion", "--skip-bad-rows", "--quiet"});
+  const Args args(
+      argc, argv, 2, {"--config", "--rig", "--out", "--fusion", "--window"},
+      {"--no-smoother", "--constant-motion", "--calibrate-yaw", "--skip-bad-rows", "--quiet"});
   if (args.print_help(kRigEstimateUsage)) return 0;
   args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
@@ -64,6 +69,7 @@ int run_rig_estimate(int argc, char** argv) {
   options.filter.smooth = !args.flag("--no-smoother");
   options.detections.filter.smooth = options.filter.smooth;
   options.detections.propagate = !args.flag("--constant-motion");
+  options.calibrate_yaw = args.flag("--calibrate-yaw");
   if (args.has("--window")) {
     options.detections.window = options.naive.window = parse_window(args.value("--window"));
   }
@@ -73,10 +79,22 @@ int run_rig_estimate(int argc, char** argv) {
   io::SourceOptions source_options;
   source_options.skip_bad_rows = args.flag("--skip-bad-rows");
   const motion::RigScans scans = motion::read_rig_scans(rig, source_options);
-  const auto body = motion::estimate_rig(config, registry, rig, scans, options);
+  std::vector<motion::MountingYawError> yaw_errors;
+  const auto body = motion::estimate_rig(config, registry, rig, scans, options, &yaw_errors);
   motion::write_body_csv(out_path, body);
 
   if (!args.flag("--quiet")) {
+    for (const motion::MountingYawError& e : yaw_errors) {
+      if (e.estimated) {
+        std::fprintf(stderr,
+                     "rave estimate: %s: mounting yaw %+.3f deg (spread %.3f deg, %zu scans)\n",
+                     e.radar.c_str(), e.yaw_error * 180.0 / std::numbers::pi,
+                     e.spread * 180.0 / std::numbers::pi, e.scans);
+      } else {
+        std::fprintf(stderr, "rave estimate: %s: mounting yaw not estimated (%zu usable scans)\n",
+                     e.radar.c_str(), e.scans);
+      }
+    }
     std::size_t counts[3] = {0, 0, 0};
     for (const motion::BodyEstimate& e : body) ++counts[static_cast<int>(e.status)];
     const double seconds = seconds_since(start);

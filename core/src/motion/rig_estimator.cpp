@@ -53,16 +53,46 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
   }
 }
 
-std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistry& registry,
-                                       const Rig& rig, const RigScans& scans,
-                                       const RigEstimateOptions& options) {
-  if (options.fusion != FusionMethod::detections) {
-    return fuse_rig(rig, estimate_radars(config, registry, scans), options);
-  }
+namespace {
+
+std::vector<BodyEstimate> fuse_all_detections(const Config& config, const PluginRegistry& registry,
+                                              const Rig& rig, const RigScans& scans,
+                                              const DetectionFusionOptions& options) {
   const BodyAxes axes = rig_axes(rig, scans.scans);
-  DetectionFusion fusion(config, registry, rig, axes, options.detections);
+  DetectionFusion fusion(config, registry, rig, axes, options);
   const std::vector<RigScan> gated = gate_rig_scans(config.pipeline, scans.scans);
   return fuse_detections(fusion, gated);
+}
+
+}  // namespace
+
+std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistry& registry,
+                                       const Rig& rig, const RigScans& scans,
+                                       const RigEstimateOptions& options,
+                                       std::vector<MountingYawError>* yaw_errors) {
+  if (!options.calibrate_yaw) {
+    if (options.fusion == FusionMethod::detections) {
+      return fuse_all_detections(config, registry, rig, scans, options.detections);
+    }
+    return fuse_rig(rig, estimate_radars(config, registry, scans), options);
+  }
+  // The radars' own estimates do not depend on their mountings: computed once, they give the
+  // errors and, for naive and filter, the fusion itself. The yaw rate comes from the chosen
+  // fusion on the rig as configured (the detection fusion's is the best of the three: 0.0125
+  // rad/s RMSE on nuscenes_0061 against the naive fusion's 0.014).
+  const std::vector<std::vector<ScanEstimate>> estimates = estimate_radars(config, registry, scans);
+  const std::vector<BodyEstimate> first =
+      options.fusion == FusionMethod::detections
+          ? fuse_all_detections(config, registry, rig, scans, options.detections)
+          : fuse_rig(rig, estimates, options);
+  const std::vector<MountingYawError> errors =
+      estimate_mounting_yaw(rig, estimates, first, options.calibration);
+  if (yaw_errors != nullptr) *yaw_errors = errors;
+  const Rig corrected = corrected_rig(rig, errors);
+  if (options.fusion == FusionMethod::detections) {
+    return fuse_all_detections(config, registry, corrected, scans, options.detections);
+  }
+  return fuse_rig(corrected, estimates, options);
 }
 
 }  // namespace rave::motion

@@ -16,6 +16,7 @@
 #include "rave/loader.hpp"
 #include "rave/motion/detection_fusion.hpp"
 #include "rave/motion/fusion.hpp"
+#include "rave/motion/mounting_calibration.hpp"
 #include "rave/rig.hpp"
 
 namespace rave::motion {
@@ -30,6 +31,11 @@ struct RigEstimateOptions {
   DetectionFusionOptions detections;
   NaiveFusionOptions naive;
   FilterFusionOptions filter;
+  // Estimate each radar's mounting yaw error first (mounting_calibration.hpp: from the radars'
+  // own pipeline estimates and the yaw rate of this fusion on the configured rig) and fuse
+  // again with the corrected rig.
+  bool calibrate_yaw = false;
+  MountingYawOptions calibration;
 };
 
 // Every radar's scans, radar by radar in rig order (scans[r] belongs to rig.radars[r]).
@@ -50,9 +56,11 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
                                    const std::vector<std::vector<ScanEstimate>>& estimates,
                                    const RigEstimateOptions& options);
 
-// The whole rig with the chosen fusion: the body motion at every output step.
+// The whole rig with the chosen fusion: the body motion at every output step. With
+// options.calibrate_yaw, `yaw_errors` (when given) receives the mounting errors it corrected.
 std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistry& registry,
                                        const Rig& rig, const RigScans& scans,
-                                       const RigEstimateOptions& options);
+                                       const RigEstimateOptions& options,
+                                       std::vector<MountingYawError>* yaw_errors = nullptr);
 
 }  // namespace rave::motion

@@ -1,0 +1,87 @@
+// Mounting yaw errors from the no-slip condition (rave/motion/mounting_calibration.hpp).
+#include "rave/motion/mounting_calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace rave::motion {
+
+namespace {
+
+double wrapped(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
+
+double median_of(std::vector<double> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// The body's yaw rate at `stamp`: that of the nearest usable body estimate, if one lies within
+// `tolerance` seconds (the body steps are the scans' own stamps for every fusion).
+bool yaw_rate_at(const std::vector<BodyEstimate>& body, double stamp, double tolerance,
+                 double& yaw_rate) {
+  const auto after = std::lower_bound(body.begin(), body.end(), stamp,
+                                      [](const BodyEstimate& e, double t) { return e.stamp < t; });
+  const BodyEstimate* best = nullptr;
+  for (auto it : {after, after == body.begin() ? body.end() : std::prev(after)}) {
+    if (it == body.end() || !it->usable()) continue;
+    if (best == nullptr || std::abs(it->stamp - stamp) < std::abs(best->stamp - stamp)) best = &*it;
+  }
+  if (best == nullptr || !(std::abs(best->stamp - stamp) <= tolerance)) return false;
+  yaw_rate = best->motion.angular.z();
+  return std::isfinite(yaw_rate);
+}
+
+}  // namespace
+
+std::vector<MountingYawError> estimate_mounting_yaw(
+    const Rig& rig, const std::vector<std::vector<ScanEstimate>>& estimates,
+    const std::vector<BodyEstimate>& body, const MountingYawOptions& options) {
+  std::vector<MountingYawError> errors;
+  for (std::size_t r = 0; r < rig.radars.size(); ++r) {
+    const RadarMount& mount = rig.radars[r];
+    MountingYawError& error = errors.emplace_back();
+    error.radar = mount.name;
+    if (!mount.planar() || r >= estimates.size()) continue;
+    const double x = mount.translation.x();
+    std::vector<double> scan_errors;
+    for (const ScanEstimate& e : estimates[r]) {
+      if (e.status != EstimateStatus::ok || !e.velocity.head<2>().allFinite()) continue;
+      const Eigen::Vector2d measured = (mount.rotation * e.velocity).head<2>();
+      const double speed = measured.norm();
+      double w = 0.0;
+      if (!(speed > options.min_speed) || !yaw_rate_at(body, e.stamp, 0.05, w) ||
+          !(std::abs(w) <= options.max_yaw_rate)) {
+        continue;
+      }
+      const double lateral = w * x;  // the radar's car-frame vy without slip
+      if (!(speed > std::abs(lateral))) continue;
+      // u - w y from the speed, with the sign of the measured car-frame vx (forward or reverse).
+      const double along =
+          std::copysign(std::sqrt(speed * speed - lateral * lateral), measured.x());
+      const double predicted = std::atan2(lateral, along);
+      scan_errors.push_back(wrapped(predicted - std::atan2(measured.y(), measured.x())));
+    }
+    error.scans = scan_errors.size();
+    if (scan_errors.size() < std::max<std::size_t>(options.min_scans, 1)) continue;
+    error.yaw_error = median_of(scan_errors);
+    for (double& d : scan_errors) d = std::abs(d - error.yaw_error);
+    error.spread = median_of(scan_errors);
+    error.estimated = true;
+  }
+  return errors;
+}
+
+Rig corrected_rig(const Rig& rig, const std::vector<MountingYawError>& errors) {
+  Rig out = rig;
+  for (std::size_t r = 0; r < out.radars.size() && r < errors.size(); ++r) {
+    if (!errors[r].estimated) continue;
+    RadarMount& m = out.radars[r];
+    m.yaw = wrapped(m.yaw + errors[r].yaw_error);
+    m.rotation = mount_rotation(m.roll, m.pitch, m.yaw);
+  }
+  return out;
+}
+
+}  // namespace rave::motion
