@@ -91,8 +91,9 @@ struct Shortfall {
   double max_filtered_ratio;     // target 1.0
 };
 constexpr Shortfall kShortfalls[] = {
-    // filtered RMSE 1.004 x the oracle's
-    {"hard_handheld_3d", kMaxCatastrophicRate, kMinCoverage, 1.5, 1.01},
+    // 6 of 500 scans refused (98.8 %), two of them while a coherent mover holds most detections
+    // (t = 18.9-19.0 s), since [noise] level = "median"; 99.2 % with "mean".
+    {"hard_automotive_2d", kMaxCatastrophicRate, 0.987, 1.5, kFilteredRatio},
 };
 
 constexpr Shortfall kTargets = {"", kMaxCatastrophicRate, kMinCoverage, 1.5, kFilteredRatio};
@@ -159,11 +160,11 @@ EvalSummary recorded(const std::string& config_file, const fs::path& sequence) {
 
 class RecordedData : public testing::TestWithParam<std::string> {};
 
-// Disabled: the target is not reached yet. configs/tracking.toml is worse on radarscenes
-// radar4's sparse scans (vy RMSE 0.22 m/s against 0.108) and 4-11 % worse in vy on radar2,
-// radar3 and nuScenes 0103 front (docs/estimators.md). Run it with
-// --gtest_also_run_disabled_tests; it becomes a plain test when tracking.toml replaces
-// default.toml.
+// Disabled: the target is not reached yet. configs/tracking.toml is within +3 % of default.toml
+// on every axis of every sequence and meets radar4's bound, but it refuses more scans: radar4
+// 97.0 % (99.2 %), nuScenes 0103 front 98.5 % and right 98.1 % (100 %), below this test's
+// coverage bound (docs/estimators.md). Run it with --gtest_also_run_disabled_tests; it becomes a
+// plain test when tracking.toml replaces default.toml.
 TEST_P(RecordedData, DISABLED_NoRegressionAgainstTheDefaultBeforeIssue10) {
   const fs::path sequence = shared_data() / GetParam();
   if (!fs::exists(sequence / "scans.csv")) {

@@ -93,6 +93,15 @@ TEST(Config, NoiseReadsItsScaleFloor) {
                         "found the number -0.1"));
 }
 
+TEST(Config, NoiseReadsItsLevel) {
+  EXPECT_EQ(rave::parse_config(std::string(kMinimal) + "[noise]\nlevel = \"median\"\n", "t.toml")
+                .pipeline.noise.level,
+            rave::NoiseLevel::median);
+  EXPECT_EQ(rave::parse_config(kMinimal, "t.toml").pipeline.noise.level, rave::NoiseLevel::mean);
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[noise]\nlevel = \"mode\"\n"),
+              HasSubstr("key 'noise.level': expected \"mean\" or \"median\", found"));
+}
+
 TEST(Config, SelectionReadsTheWeakModeGate) {
   const rave::Config c =
       rave::parse_config(std::string(kMinimal) + "[selection]\nweak_mode_gate = 2.0\n", "t.toml");

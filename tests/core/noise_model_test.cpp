@@ -149,5 +149,62 @@ TEST(NoiseEstimator, EachSigmaStaysWithinHalfAndFourTimesItsStart) {
   }
 }
 
+// The standard normal quantile, by bisection on erf (precise enough for a test's residuals).
+double normal_quantile(double p) {
+  double lo = -10.0, hi = 10.0;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// sigma_d learnt from 2000 scans at rest (no angular term) whose residuals are the n quantiles of
+// `core` x N(0, 1), or with tail > 0 every fifth of them +-tail instead (a heavy tail, as the
+// recorded radars' residuals have).
+double learnt_sigma_d(NoiseLevel level, double core, double tail) {
+  NoiseOptions start;
+  start.enabled = true;
+  start.estimate = true;
+  start.sigma_doppler = 0.1;
+  start.level = level;
+  const int n = 600;  // many, so that the median's rank is close to the quantile's
+  const Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  Scan scan = planar_scan(n, v, 0.0);
+  const int core_count = tail > 0.0 ? n - n / 5 : n;
+  for (int i = 0, c = 0; i < n; ++i) {
+    const bool in_tail = tail > 0.0 && i % 5 == 4;
+    scan.doppler[static_cast<std::size_t>(i)] =
+        in_tail ? (i % 2 == 0 ? tail : -tail) : core * normal_quantile((c++ + 0.5) / core_count);
+  }
+  NoiseEstimator estimator(start);
+  std::vector<double> scale;
+  const std::vector<uint8_t> all(scan.size(), 1);
+  for (int k = 0; k < 2000; ++k) {
+    noise_scales(scan, estimator.current(), v, scale);
+    estimator.update(scan, BorrowedArray<uint8_t>(all.data(), all.size()), v, scale, 2);
+  }
+  return estimator.current().sigma_doppler;
+}
+
+// Gaussian residuals: both levels learn their sigma. With a fifth of the residuals in a tail at
+// 3.75 sigma the mean square says sqrt(0.8 x 0.12^2 + 0.2 x 0.45^2) = 0.23 m/s; the median of
+// the squares is then the core's 62.5th percentile of |z|, so the median level says
+// 0.12 x 0.887 / 0.674 = 0.158 m/s, near the core. Tolerance 2 %: the fit's degrees of freedom
+// (1 / (1 - 2/600)) and the rank of the median among 600 discrete quantiles (0.4 %). The level's
+// smoothing follows a regression that is itself converging: after 300 scans (memory 50) the
+// tailed median level was still 4 % high, after 2000 it is within the 2 %.
+TEST(NoiseEstimator, TheMedianLevelFollowsTheCoreOfAHeavyTailedDistribution) {
+  const double gaussian_mean = learnt_sigma_d(NoiseLevel::mean, 0.12, 0.0);
+  const double gaussian_median = learnt_sigma_d(NoiseLevel::median, 0.12, 0.0);
+  EXPECT_NEAR(gaussian_mean, 0.12, 0.02 * 0.12);
+  EXPECT_NEAR(gaussian_median, 0.12, 0.02 * 0.12);
+  const double tailed_mean = learnt_sigma_d(NoiseLevel::mean, 0.12, 0.45);
+  const double tailed_median = learnt_sigma_d(NoiseLevel::median, 0.12, 0.45);
+  EXPECT_NEAR(tailed_mean, std::sqrt(0.8 * 0.12 * 0.12 + 0.2 * 0.45 * 0.45), 0.02 * 0.23);
+  const double core_percentile = normal_quantile(0.5 + 0.625 / 2) / normal_quantile(0.75);
+  EXPECT_NEAR(tailed_median, 0.12 * core_percentile, 0.02 * 0.158);
+}
+
 }  // namespace
 }  // namespace rave

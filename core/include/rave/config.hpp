@@ -59,6 +59,10 @@ struct FilterOptions {
 // about `memory_scans` scans. `min_scale` is a floor under every s_i: no residual is trusted
 // more finely than, say, the radar's Doppler resolution or its time-stamp error, and the weights
 // of the refinement stay within (s_max / min_scale)^2 of each other.
+// How the online estimate sets the sigmas' common level (`level`): "mean", the weighted mean of
+// the inliers' squared residuals; "median", their median (NoiseEstimator).
+enum class NoiseLevel { mean, median };
+
 struct NoiseOptions {
   bool enabled = false;
   double sigma_doppler = 0.05;       // [m/s]
@@ -67,6 +71,7 @@ struct NoiseOptions {
   bool estimate = false;
   double memory_scans = 50.0;
   double min_scale = 0.0;  // [m/s] floor of every s_i; 0: none
+  NoiseLevel level = NoiseLevel::mean;
 };
 
 // [selection]: several modes per scan chosen over time (rave/pipeline/mode_selection.hpp).

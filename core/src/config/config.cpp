@@ -76,6 +76,16 @@ void read_noise(TomlTable& root, NoiseOptions& noise) {
   table.read("estimate", noise.estimate);
   table.read("memory_scans", noise.memory_scans, {1.0});
   table.read("min_scale", noise.min_scale, {0.0, 10.0});
+  if (const toml::node* level = table.node("level")) {
+    const auto text = level->value<std::string_view>();
+    if (text == "mean") {
+      noise.level = NoiseLevel::mean;
+    } else if (text == "median") {
+      noise.level = NoiseLevel::median;
+    } else {
+      table.fail(*level, "level", "\"mean\" or \"median\"", describe_toml(*level));
+    }
+  }
   table.finish();
 }
 

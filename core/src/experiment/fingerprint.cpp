@@ -84,9 +84,10 @@ void hash_options(Hasher& h, const PipelineOptions& o) {
   const NoiseOptions& n = o.noise;
   h.integer(n.enabled).number(n.sigma_doppler).number(n.sigma_azimuth_deg);
   h.number(n.sigma_elevation_deg).integer(n.estimate).number(n.memory_scans);
-  // Hashed only when set, so that the fingerprints of configs from before the key stay as they
-  // were (a cell finished then is not run again by --resume).
+  // Hashed only when not the default, so that the fingerprints of configs from before the key stay
+  // as they were (a cell finished then is not run again by --resume).
   if (n.min_scale > 0.0) h.number(n.min_scale);
+  if (n.level != NoiseLevel::mean) h.integer(static_cast<uint64_t>(n.level));
   const SelectionOptions& m = o.selection;
   h.integer(m.enabled).integer(static_cast<uint64_t>(m.modes)).number(m.min_acceleration);
   h.number(m.max_acceleration).number(m.acceleration_gain);

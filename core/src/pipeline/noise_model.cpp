@@ -72,6 +72,8 @@ void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
   for (std::size_t i = 0; i < scan.size(); ++i) used += inlier[i] != 0 ? 1 : 0;
   if (used <= static_cast<std::size_t>(dims) + 1) return;
   const double dof_correction = 1.0 - static_cast<double>(dims) / static_cast<double>(used);
+  const bool median_level = start_.level == NoiseLevel::median;
+  rows_.clear();
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (inlier[i] == 0) continue;
     const Eigen::Vector3d r(scan.x[i], scan.y[i], scan.z[i]);
@@ -80,8 +82,10 @@ void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
     const Eigen::Vector3d row(1.0, ab.x(), ab.y());
     const double variance = scale[i] * scale[i];
     const double weight = 1.0 / (variance * variance);
+    const double square = e * e / dof_correction;
     information.noalias() += weight * row * row.transpose();
-    moment += weight * row * (e * e / dof_correction);
+    moment += weight * row * square;
+    if (median_level) rows_.push_back({square, ab.x(), ab.y()});
   }
   const double keep = 1.0 - 1.0 / start_.memory_scans;
   if (!seeded_) {
@@ -97,11 +101,22 @@ void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
   Eigen::Matrix3d regularised = information_;
   for (int k = 0; k < 3; ++k) regularised(k, k) += 1e-9 * information_.trace() + 1e-300;
   const Eigen::Vector3d floor = 0.25 * start_variances_, ceiling = 16.0 * start_variances_;
-  const Eigen::Vector3d variances =
-      regularised.ldlt()
-          .solve(moment_ + 1e-9 * information_.trace() * start_variances_)
-          .cwiseMax(floor)
-          .cwiseMin(ceiling);
+  Eigen::Vector3d variances = regularised.ldlt()
+                                  .solve(moment_ + 1e-9 * information_.trace() * start_variances_)
+                                  .cwiseMax(floor)
+                                  .cwiseMin(ceiling);
+  if (median_level) {
+    core_.clear();
+    for (const Eigen::Vector3d& row : rows_) {
+      core_.push_back(row(0) / (variances(0) + variances(1) * row(1) + variances(2) * row(2)));
+    }
+    // The median of chi-square with one degree of freedom.
+    constexpr double kChiSquare1Median = 0.4549364;
+    const auto middle = core_.begin() + static_cast<std::ptrdiff_t>(core_.size() / 2);
+    std::nth_element(core_.begin(), middle, core_.end());
+    level_ = keep * level_ + (1.0 - keep) * (*middle / kChiSquare1Median);
+    variances = (variances * level_).cwiseMax(floor).cwiseMin(ceiling);
+  }
   current_.sigma_doppler = std::sqrt(std::max(variances(0), 1e-12));
   current_.sigma_azimuth_deg = std::sqrt(variances(1)) / kDegree;
   current_.sigma_elevation_deg = std::sqrt(variances(2)) / kDegree;

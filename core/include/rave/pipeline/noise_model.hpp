@@ -43,6 +43,16 @@ void noise_scales(const Scan& scan, const NoiseOptions& options,
 // to [1/2, 4] x): the three terms are nearly collinear on a radar that sees the scene from one
 // side, and there the regression drove sigma_d to 1e-4 m/s while the angular term took its
 // share (radarscenes radar4), which made the band of the detections near boresight vanish.
+//
+// level = "median": the regression's sigmas keep their ratios, but their common level comes from
+// the median of the inliers' z_i^2 = e_i^2 / s_i^2 (s_i at the regression's sigmas) divided by
+// 0.4549, the median of a chi-square with one degree of freedom, smoothed with the same memory
+// (then clipped as above). For Gaussian residuals that factor is 1, and the two levels agree
+// (hard_vehicle_3d: 1.03-1.12). The recorded radars' residuals are peaked with a heavy tail
+// (radarscenes radar2 under tracking.toml: 84 % of the inliers within 1 sigma where a Gaussian
+// has 68 %, 1.4 % at 3-4 sigma against 0.27 %): the mean square, pulled up by the tail, gave a
+// band too wide for the core, which let the tail into the fit; the median follows the core
+// (factor 0.3-0.6 on radar2).
 class NoiseEstimator {
  public:
   explicit NoiseEstimator(const NoiseOptions& start);
@@ -58,6 +68,9 @@ class NoiseEstimator {
   Eigen::Matrix3d information_ = Eigen::Matrix3d::Zero();
   Eigen::Vector3d moment_ = Eigen::Vector3d::Zero();
   bool seeded_ = false;
+  double level_ = 1.0;                 // level = "median": the smoothed median factor
+  std::vector<double> core_;           // scratch: the scan's z_i^2
+  std::vector<Eigen::Vector3d> rows_;  // scratch: e_i^2 (dof-corrected), a_i, b_i
 };
 
 }  // namespace rave
