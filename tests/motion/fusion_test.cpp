@@ -3,36 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "rave/motion/kinematics.hpp"
+#include "test_rigs.hpp"
 
 namespace rave::motion {
 namespace {
-
-Rig three_radars() {
-  return parse_rig(R"(
-[[radar]]
-name = "front"
-folder = "f"
-x = 3.4
-y = 0
-z = 0
-yaw = 0
-[[radar]]
-name = "left"
-folder = "l"
-x = 2.4
-y = 0.8
-z = 0
-yaw = 1.54
-[[radar]]
-name = "rear_right"
-folder = "r"
-x = -0.56
-y = -0.62
-z = 0
-yaw = -3.07
-)",
-                   "rig.toml");
-}
 
 // Radar r's exact velocity for the planar motion x, at `stamp`.
 RadarVelocity measure(const Rig& rig, std::size_t r, double stamp, const Eigen::Vector3d& x) {
@@ -56,7 +30,7 @@ std::vector<RadarVelocity> constant_motion(const Rig& rig, const Eigen::Vector3d
 }
 
 TEST(Fusion, OutputStepsAreTheDistinctScanStampsInOrder) {
-  const Rig rig = three_radars();
+  const Rig rig = test::three_radars();
   const auto merged = constant_motion(rig, {5, 0, 0.1}, 4);
   ASSERT_EQ(merged.size(), 12u);
   const auto steps = output_steps(merged);
@@ -66,7 +40,7 @@ TEST(Fusion, OutputStepsAreTheDistinctScanStampsInOrder) {
 }
 
 TEST(Fusion, NaiveRecoversAConstantMotionExactly) {
-  const Rig rig = three_radars();
+  const Rig rig = test::three_radars();
   const Eigen::Vector3d truth(8.0, 0.2, -0.3);
   const auto body = fuse_naive(rig, constant_motion(rig, truth, 10));
   ASSERT_EQ(body.size(), 30u);
@@ -78,7 +52,7 @@ TEST(Fusion, NaiveRecoversAConstantMotionExactly) {
 }
 
 TEST(Fusion, NaiveFailsWhereOnlyOneRadarIsInTheWindow) {
-  const Rig rig = three_radars();
+  const Rig rig = test::three_radars();
   // One radar alone gives two equations for three unknowns.
   const std::vector<RadarVelocity> merged = {measure(rig, 0, 0.0, {5, 0, 0.1}),
                                              measure(rig, 1, 1.0, {5, 0, 0.1})};
@@ -89,7 +63,7 @@ TEST(Fusion, NaiveFailsWhereOnlyOneRadarIsInTheWindow) {
 }
 
 TEST(Fusion, FilterConvergesAndRefusesAFailedRadar) {
-  const Rig rig = three_radars();
+  const Rig rig = test::three_radars();
   const Eigen::Vector3d truth(6.0, 0.0, 0.2);
   auto merged = constant_motion(rig, truth, 40);
   // The left radar locks onto a truck for ten scans: 3 m/s off.
@@ -117,7 +91,7 @@ TEST(Fusion, FilterConvergesAndRefusesAFailedRadar) {
 }
 
 TEST(Fusion, FilterPredictsOverAGapAndFailsBeyondMaxGap) {
-  const Rig rig = three_radars();
+  const Rig rig = test::three_radars();
   std::vector<RadarVelocity> merged = constant_motion(rig, {5, 0, 0}, 10);
   RadarVelocity unusable = merged.back();
   unusable.usable = false;

@@ -5,38 +5,12 @@
 #include <numbers>
 
 #include "rave/motion/kinematics.hpp"
+#include "test_rigs.hpp"
 
 namespace rave::motion {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-Rig calibration_rig() {
-  return parse_rig(R"(
-[[radar]]
-name = "front"
-folder = "f"
-x = 3.4
-y = 0
-z = 0.5
-yaw = 0
-[[radar]]
-name = "left"
-folder = "l"
-x = 2.4
-y = 0.8
-z = 0.5
-yaw = 1.54
-[[radar]]
-name = "rear_right"
-folder = "r"
-x = -0.56
-y = -0.62
-z = 0.5
-yaw = -3.07
-)",
-                   "rig.toml");
-}
 
 // A car driving without side slip, speeding up and turning: the body motion at step k.
 BodyMotion car_motion(int k) {
@@ -76,7 +50,7 @@ Recording record(const Rig& configured, const std::vector<double>& errors, int s
 }
 
 TEST(MountingYaw, RecoversEachRadarsErrorWithoutGroundTruth) {
-  const Rig rig = calibration_rig();
+  const Rig rig = test::three_radars();
   const std::vector<double> errors = {0.5 * kDeg, -1.4 * kDeg, 0.0};
   const Recording data = record(rig, errors, 200);
   const std::vector<MountingYawError> found = estimate_mounting_yaw(rig, data.estimates, data.body);
@@ -99,7 +73,7 @@ TEST(MountingYaw, RecoversEachRadarsErrorWithoutGroundTruth) {
 // A tenth of the scans captured by movers (directions 20 degrees off) does not move the median
 // by more than the spread of the rest; slow scans and scans during fast turns are not used.
 TEST(MountingYaw, CapturedSlowAndFastTurningScansDoNotMoveIt) {
-  const Rig rig = calibration_rig();
+  const Rig rig = test::three_radars();
   const std::vector<double> errors = {0.8 * kDeg, 0.3 * kDeg, -0.6 * kDeg};
   Recording data = record(rig, errors, 200);
   for (auto& radar : data.estimates) {

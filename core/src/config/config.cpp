@@ -66,6 +66,25 @@ std::vector<std::filesystem::path> read_plugin_path(TomlTable& pipeline,
   return out;
 }
 
+// A string key that names one of two choices ("a" or "b"); absent: `out` stays.
+template <class Choice>
+void read_choice(TomlTable& table, const char* key, Choice& out,
+                 const std::pair<std::string_view, Choice> (&choices)[2]) {
+  const toml::node* node = table.node(key);
+  if (node == nullptr) return;
+  const auto text = node->value<std::string_view>();
+  for (const auto& [name, value] : choices) {
+    if (text == name) {
+      out = value;
+      return;
+    }
+  }
+  table.fail(
+      *node, key,
+      "\"" + std::string(choices[0].first) + "\" or \"" + std::string(choices[1].first) + "\"",
+      describe_toml(*node));
+}
+
 void read_noise(TomlTable& root, NoiseOptions& noise) {
   constexpr NumberRange kNonNegative{0.0};
   TomlTable table = root.table("noise");
@@ -76,16 +95,8 @@ void read_noise(TomlTable& root, NoiseOptions& noise) {
   table.read("estimate", noise.estimate);
   table.read("memory_scans", noise.memory_scans, {1.0});
   table.read("min_scale", noise.min_scale, {0.0, 10.0});
-  if (const toml::node* level = table.node("level")) {
-    const auto text = level->value<std::string_view>();
-    if (text == "mean") {
-      noise.level = NoiseLevel::mean;
-    } else if (text == "median") {
-      noise.level = NoiseLevel::median;
-    } else {
-      table.fail(*level, "level", "\"mean\" or \"median\"", describe_toml(*level));
-    }
-  }
+  read_choice(table, "level", noise.level,
+              {{"mean", NoiseLevel::mean}, {"median", NoiseLevel::median}});
   table.finish();
 }
 
@@ -103,16 +114,8 @@ void read_selection(TomlTable& root, SelectionOptions& selection) {
   table.read("relock_scans", selection.relock_scans, 1, 1000);
   table.read("max_gap_s", selection.max_gap_s, kPositive);
   table.read("weak_mode_gate", selection.weak_mode_gate, {0.0, 1000.0});
-  if (const toml::node* output = table.node("output")) {
-    const auto text = output->value<std::string_view>();
-    if (text == "per_scan") {
-      selection.output = OutputKind::per_scan;
-    } else if (text == "filtered") {
-      selection.output = OutputKind::filtered;
-    } else {
-      table.fail(*output, "output", "\"per_scan\" or \"filtered\"", describe_toml(*output));
-    }
-  }
+  read_choice(table, "output", selection.output,
+              {{"per_scan", OutputKind::per_scan}, {"filtered", OutputKind::filtered}});
   table.finish();
   if (selection.max_acceleration < selection.min_acceleration) {
     table.fail("max_acceleration", "a value >= selection.min_acceleration",
