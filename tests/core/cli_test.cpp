@@ -147,3 +147,22 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_THAT(plugins.output, HasSubstr("ransac"));
   EXPECT_THAT(plugins.output, HasSubstr("rejector"));
 }
+
+// --calibrate-yaw names every radar with what it found. The excerpt's radars have fewer usable
+// scans (14-15) than the estimate needs (20), so each yaw stays as configured and the body
+// motion is that of the run without the flag, byte for byte.
+TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
+  const std::string rig =
+      std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt/radars.toml";
+  const auto plain = scratch("body_plain.csv"), calibrated = scratch("body_calibrated.csv");
+  const CommandResult without =
+      run("estimate --config " + kDefault + " --rig " + rig + " --out " + plain.string());
+  ASSERT_EQ(without.exit_code, 0) << without.output;
+  const CommandResult with = run("estimate --config " + kDefault + " --rig " + rig + " --out " +
+                                 calibrated.string() + " --calibrate-yaw");
+  ASSERT_EQ(with.exit_code, 0) << with.output;
+  EXPECT_THAT(with.output, HasSubstr("front: mounting yaw not estimated (14 usable scans)"));
+  EXPECT_THAT(with.output, HasSubstr("left: mounting yaw not estimated (15 usable scans)"));
+  EXPECT_THAT(without.output, ::testing::Not(HasSubstr("mounting yaw")));
+  EXPECT_EQ(rave::test::read_bytes(calibrated), rave::test::read_bytes(plain));
+}
