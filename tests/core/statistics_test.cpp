@@ -146,3 +146,14 @@ TEST(Statistics, ScanErrorNormsFollowEvaluatesScoring) {
   const rave::EvalSummary s = rave::evaluate(planar, truth);
   EXPECT_NEAR(norms[0], std::hypot(s.errors.rmse.x(), s.errors.rmse.y()), 1e-12);
 }
+
+// The value at index n / 2 in order: the middle of an odd count, the upper middle of an even
+// one, never an interpolation; NaN for no values.
+TEST(Statistics, UpperMedianIsTheUpperMiddleValue) {
+  std::vector<double> odd = {5.0, -1.0, 3.0, 9.0, 0.5};
+  EXPECT_EQ(rave::upper_median(odd), 3.0);
+  std::vector<double> even = {4.0, 1.0, 3.0, 2.0};
+  EXPECT_EQ(rave::upper_median(even), 3.0);
+  std::vector<double> none;
+  EXPECT_TRUE(std::isnan(rave::upper_median(none)));
+}

@@ -10,6 +10,13 @@
 
 namespace rave {
 
+double upper_median(std::span<double> values) {
+  if (values.empty()) return NAN;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
 double student_t_quantile(double q, double dof) {
   return boost::math::quantile(boost::math::students_t_distribution<double>(dof), q);
 }

@@ -5,20 +5,16 @@
 #include <cmath>
 #include <numbers>
 
+#include "rave/eval/statistics.hpp"  // upper_median
+
 namespace rave::motion {
 
 namespace {
 
 double wrapped(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
 
-double median_of(std::vector<double> values) {
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
-
 // The body's yaw rate at `stamp`: that of the nearest usable body estimate, if one lies within
-// `tolerance` seconds (the body steps are the scans' own stamps for every fusion).
+// `tolerance` seconds.
 bool yaw_rate_at(const std::vector<BodyEstimate>& body, double stamp, double tolerance,
                  double& yaw_rate) {
   const auto after = std::lower_bound(body.begin(), body.end(), stamp,
@@ -51,7 +47,7 @@ std::vector<MountingYawError> estimate_mounting_yaw(
       const Eigen::Vector2d measured = (mount.rotation * e.velocity).head<2>();
       const double speed = measured.norm();
       double w = 0.0;
-      if (!(speed > options.min_speed) || !yaw_rate_at(body, e.stamp, 0.05, w) ||
+      if (!(speed > options.min_speed) || !yaw_rate_at(body, e.stamp, options.max_stamp_gap, w) ||
           !(std::abs(w) <= options.max_yaw_rate)) {
         continue;
       }
@@ -65,9 +61,9 @@ std::vector<MountingYawError> estimate_mounting_yaw(
     }
     error.scans = scan_errors.size();
     if (scan_errors.size() < std::max<std::size_t>(options.min_scans, 1)) continue;
-    error.yaw_error = median_of(scan_errors);
+    error.yaw_error = upper_median(scan_errors);
     for (double& d : scan_errors) d = std::abs(d - error.yaw_error);
-    error.spread = median_of(scan_errors);
+    error.spread = upper_median(scan_errors);
     error.estimated = true;
   }
   return errors;

@@ -1,5 +1,7 @@
 #include "rave/motion/rig_estimator.hpp"
 
+#include <optional>
+
 #include "rave/error.hpp"
 #include "rave/pipeline/pipeline.hpp"
 
@@ -70,29 +72,27 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
                                        const Rig& rig, const RigScans& scans,
                                        const RigEstimateOptions& options,
                                        std::vector<MountingYawError>* yaw_errors) {
-  if (!options.calibrate_yaw) {
+  // The radars' own estimates do not depend on their mountings: computed at most once, they
+  // serve the naive and filter fusions and the calibration.
+  std::optional<std::vector<std::vector<ScanEstimate>>> estimates;
+  auto radar_estimates = [&]() -> const std::vector<std::vector<ScanEstimate>>& {
+    if (!estimates) estimates = estimate_radars(config, registry, scans);
+    return *estimates;
+  };
+  auto fuse = [&](const Rig& mounted) {
     if (options.fusion == FusionMethod::detections) {
-      return fuse_all_detections(config, registry, rig, scans, options.detections);
+      return fuse_all_detections(config, registry, mounted, scans, options.detections);
     }
-    return fuse_rig(rig, estimate_radars(config, registry, scans), options);
-  }
-  // The radars' own estimates do not depend on their mountings: computed once, they give the
-  // errors and, for naive and filter, the fusion itself. The yaw rate comes from the chosen
-  // fusion on the rig as configured (the detection fusion's is the best of the three: 0.0125
-  // rad/s RMSE on nuscenes_0061 against the naive fusion's 0.014).
-  const std::vector<std::vector<ScanEstimate>> estimates = estimate_radars(config, registry, scans);
-  const std::vector<BodyEstimate> first =
-      options.fusion == FusionMethod::detections
-          ? fuse_all_detections(config, registry, rig, scans, options.detections)
-          : fuse_rig(rig, estimates, options);
+    return fuse_rig(mounted, radar_estimates(), options);
+  };
+  if (!options.calibrate_yaw) return fuse(rig);
+  // The yaw rate comes from the chosen fusion on the rig as configured (the detection fusion's
+  // is the best of the three: 0.0125 rad/s RMSE on nuscenes_0061 against the naive fusion's
+  // 0.014).
   const std::vector<MountingYawError> errors =
-      estimate_mounting_yaw(rig, estimates, first, options.calibration);
+      estimate_mounting_yaw(rig, radar_estimates(), fuse(rig), options.calibration);
   if (yaw_errors != nullptr) *yaw_errors = errors;
-  const Rig corrected = corrected_rig(rig, errors);
-  if (options.fusion == FusionMethod::detections) {
-    return fuse_all_detections(config, registry, corrected, scans, options.detections);
-  }
-  return fuse_rig(corrected, estimates, options);
+  return fuse(corrected_rig(rig, errors));
 }
 
 }  // namespace rave::motion

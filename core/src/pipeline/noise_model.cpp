@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "rave/eval/statistics.hpp"  // upper_median
+
 namespace rave {
 
 namespace {
@@ -13,10 +15,7 @@ namespace {
 double median_abs(const std::vector<double>& values) {
   std::vector<double> a(values.size());
   std::transform(values.begin(), values.end(), a.begin(), [](double d) { return std::abs(d); });
-  if (a.empty()) return 0.0;
-  const auto middle = a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2);
-  std::nth_element(a.begin(), middle, a.end());
-  return *middle;
+  return a.empty() ? 0.0 : upper_median(a);
 }
 
 // a_i and b_i of NoiseEstimator: the residual's sensitivity to azimuth and elevation at v,
@@ -112,9 +111,7 @@ void NoiseEstimator::update(const Scan& scan, BorrowedArray<uint8_t> inlier,
     }
     // The median of chi-square with one degree of freedom.
     constexpr double kChiSquare1Median = 0.4549364;
-    const auto middle = core_.begin() + static_cast<std::ptrdiff_t>(core_.size() / 2);
-    std::nth_element(core_.begin(), middle, core_.end());
-    level_ = keep * level_ + (1.0 - keep) * (*middle / kChiSquare1Median);
+    level_ = keep * level_ + (1.0 - keep) * (upper_median(core_) / kChiSquare1Median);
     variances = (variances * level_).cwiseMax(floor).cwiseMin(ceiling);
   }
   current_.sigma_doppler = std::sqrt(std::max(variances(0), 1e-12));

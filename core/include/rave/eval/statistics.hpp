@@ -33,6 +33,10 @@ namespace rave {
 double student_t_quantile(double q, double dof);
 // The standard normal distribution function Phi(x).
 double normal_cdf(double x);
+// The element at index n / 2 of `values` in order (the upper of the two middle ones for an even
+// count), by a partial sort that reorders `values`; NaN when empty. Robust estimates over
+// detections or scans take it as their median (no interpolation: it is one of the values).
+double upper_median(std::span<double> values);
 
 struct MeanInterval {
   std::size_t n = 0;

@@ -30,6 +30,9 @@ struct MountingYawOptions {
   double min_speed = 2.0;      // [m/s] slower scans say little about a direction
   double max_yaw_rate = 0.2;   // [rad/s] the body's w at the scan's stamp
   std::size_t min_scans = 20;  // fewer usable scans leave the radar's yaw as configured
+  // [s] the body estimate whose yaw rate a scan takes is the nearest usable one, at most this far
+  // from the scan's stamp (the body steps are the scans' own stamps for every fusion)
+  double max_stamp_gap = 0.05;
 };
 
 struct MountingYawError {
