@@ -80,41 +80,6 @@ Config default_config(bool filtered) {
   return config;
 }
 
-// Where a target of issue 10 is not reached yet, the limit is the measured value with a small
-// margin (so that the test still catches a regression) and the shortfall is printed; these are
-// listed in docs/estimators.md. Measured 2026-12-16 with configs/tracking.toml.
-struct Shortfall {
-  const char* scenario;
-  double max_catastrophic_rate;  // target 0.002
-  double min_coverage;           // target 0.99
-  double max_nees_factor;        // target 1.5 x dof
-  double max_filtered_ratio;     // target 1.0
-};
-constexpr Shortfall kShortfalls[] = {
-    // 6 of 500 scans refused (98.8 %), two of them while a coherent mover holds most detections
-    // (t = 18.9-19.0 s), since [noise] level = "median"; 99.2 % with "mean".
-    {"hard_automotive_2d", kMaxCatastrophicRate, 0.987, 1.5, kFilteredRatio},
-};
-
-constexpr Shortfall kTargets = {"", kMaxCatastrophicRate, kMinCoverage, 1.5, kFilteredRatio};
-
-// The limits for `scenario`; says so when one that `output` checks is not the target.
-Shortfall limits(const std::string& scenario, bool filtered) {
-  for (const Shortfall& s : kShortfalls) {
-    if (scenario != s.scenario) continue;
-    const bool relaxed = s.max_catastrophic_rate != kTargets.max_catastrophic_rate ||
-                         s.min_coverage != kTargets.min_coverage ||
-                         (filtered ? s.max_filtered_ratio != kTargets.max_filtered_ratio
-                                   : s.max_nees_factor != kTargets.max_nees_factor);
-    if (relaxed) {
-      std::printf("%s %s: issue 10 target not reached yet, guarded at the measured value\n",
-                  scenario.c_str(), filtered ? "filtered" : "per-scan");
-    }
-    return s;
-  }
-  return kTargets;
-}
-
 void print_row(const std::string& scenario, const char* output, const Scored& s) {
   const OracleComparison& c = s.comparison;
   std::printf("%s %s: ratio %.3f, catastrophic %.2f %%, coverage %.1f %%, NEES %.2f (%d)\n",
@@ -128,22 +93,20 @@ TEST_P(HardScenario, PerScanOutputNearTheOracle) {
   const Scored s = score(default_config(false), GetParam());
   const OracleComparison& c = s.comparison;
   print_row(GetParam(), "per-scan", s);
-  const Shortfall limit = limits(GetParam(), false);
   EXPECT_LE(c.norm_ratio, kPerScanRatio);
-  EXPECT_LE(c.catastrophic_rate, limit.max_catastrophic_rate);
-  EXPECT_GE(s.coverage, limit.min_coverage);
+  EXPECT_LE(c.catastrophic_rate, kMaxCatastrophicRate);
+  EXPECT_GE(s.coverage, kMinCoverage);
   EXPECT_GE(c.mean_nees, 0.7 * c.dof);
-  EXPECT_LE(c.mean_nees, limit.max_nees_factor * c.dof);
+  EXPECT_LE(c.mean_nees, 1.5 * c.dof);
 }
 
 TEST_P(HardScenario, FilteredOutputAtLeastAsGoodAsTheOracle) {
   const Scored s = score(default_config(true), GetParam());
   const OracleComparison& c = s.comparison;
   print_row(GetParam(), "filtered", s);
-  const Shortfall limit = limits(GetParam(), true);
-  EXPECT_LE(c.norm_ratio, limit.max_filtered_ratio);
-  EXPECT_LE(c.catastrophic_rate, limit.max_catastrophic_rate);
-  EXPECT_GE(s.coverage, limit.min_coverage);
+  EXPECT_LE(c.norm_ratio, kFilteredRatio);
+  EXPECT_LE(c.catastrophic_rate, kMaxCatastrophicRate);
+  EXPECT_GE(s.coverage, kMinCoverage);
 }
 
 fs::path shared_data() {

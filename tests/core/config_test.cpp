@@ -109,6 +109,17 @@ TEST(Config, SelectionReadsTheWeakModeGate) {
   EXPECT_DOUBLE_EQ(rave::parse_config(kMinimal, "t.toml").pipeline.selection.weak_mode_gate, 0.0);
 }
 
+TEST(Config, SelectionReadsTheGatesAcceleration) {
+  const rave::Config c = rave::parse_config(
+      std::string(kMinimal) + "[selection]\ngate_min_acceleration = 1.0\n", "t.toml");
+  EXPECT_DOUBLE_EQ(c.pipeline.selection.gate_min_acceleration, 1.0);
+  EXPECT_DOUBLE_EQ(rave::parse_config(kMinimal, "t.toml").pipeline.selection.gate_min_acceleration,
+                   0.0);
+  EXPECT_THAT(config_error(std::string(kMinimal) + "[selection]\ngate_min_acceleration = -1.5\n"),
+              HasSubstr("key 'selection.gate_min_acceleration': expected a number >= 0 and <= "
+                        "1000, found the number -1.5"));
+}
+
 TEST(Config, MissingPluginAndUnknownTableAreErrors) {
   EXPECT_THAT(config_error("[solver]\nplugin = \"ls\"\n"), HasSubstr("missing table [rejector]"));
   EXPECT_THAT(config_error("[rejector]\nthreshold = 1\n[solver]\nplugin = \"ls\"\n"),

@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <stdexcept>
@@ -98,6 +99,28 @@ TEST(ModeSelection, AWeakModeFarFromAConfidentPredictionIsRefused) {
   EXPECT_EQ(selector.update(2.1, near).decision, ModeDecision::accepted);
 }
 
+// The settled track's process acceleration is at its lower bound, 0.3 m/s^2: the prediction's
+// standard deviation is about 0.04 m/s, so a start of 2.5 m/s^2 (0.25 m/s in 0.1 s) lies at
+// chi-square ~26, outside the 3-D gate (16.27). Allowing 1.5 m/s^2 in the gate lets it in
+// (chi-square ~2.6) but not a mover 1 m/s off the prediction (~41), and changes nothing of the
+// filter's own update.
+TEST(ModeSelection, TheGateAllowsAStartThatTheFilterNoiseDoesNot) {
+  const std::vector<Mode> start{mode(1.25, 0.0, 50)};
+  EXPECT_EQ(settled().update(2.0, start).decision, ModeDecision::refused_no_consistent_mode);
+  ModeSelectionOptions o;
+  o.gate_min_acceleration = 1.5;
+  EXPECT_EQ(settled(o).update(2.0, start).decision, ModeDecision::accepted);
+  const std::vector<Mode> mover{mode(2.0, 0.0, 50)};
+  EXPECT_EQ(settled(o).update(2.0, mover).decision, ModeDecision::refused_no_consistent_mode);
+  // Inside both gates, the same update with and without the option.
+  const std::vector<Mode> small{mode(1.05, 0.0, 50)};
+  const ModeChoice plain = settled().update(2.0, small);
+  const ModeChoice allowed = settled(o).update(2.0, small);
+  EXPECT_EQ(plain.filtered_velocity, allowed.filtered_velocity);
+  EXPECT_EQ(plain.filtered_covariance, allowed.filtered_covariance);
+  EXPECT_NE(plain.innovation_chi2, allowed.innovation_chi2);
+}
+
 TEST(ModeSelection, RefusalKeepsThePredictionAndGrowsItsCovariance) {
   ModeSelector selector = settled();
   const ModeChoice before = selector.update(2.0, std::vector<Mode>{mode(1.0, 0.0, 50)});
@@ -187,6 +210,10 @@ TEST(ModeSelection, ValidationNamesTheField) {
   o = {};
   o.weak_mode_gate = -1.0;
   EXPECT_NE(message(o).find("weak_mode_gate: expected a finite number >= 0 (0: off), found -1"),
+            std::string::npos);
+  o = {};
+  o.gate_min_acceleration = NAN;
+  EXPECT_NE(message(o).find("gate_min_acceleration: expected a finite number >= 0"),
             std::string::npos);
 }
 

@@ -87,7 +87,8 @@ struct SelectionOptions {
   int min_inliers = 12;
   int relock_scans = 3;
   double max_gap_s = 1.0;
-  double weak_mode_gate = 0.0;  // 0: off (ModeSelectionOptions::weak_mode_gate)
+  double weak_mode_gate = 0.0;         // 0: off (ModeSelectionOptions::weak_mode_gate)
+  double gate_min_acceleration = 0.0;  // 0: off (ModeSelectionOptions::gate_min_acceleration)
   // per_scan: the refined estimate of the chosen mode; filtered: the motion model's estimate
   // after the scan (causal) and its covariance.
   OutputKind output = OutputKind::per_scan;

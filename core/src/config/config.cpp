@@ -114,6 +114,7 @@ void read_selection(TomlTable& root, SelectionOptions& selection) {
   table.read("relock_scans", selection.relock_scans, 1, 1000);
   table.read("max_gap_s", selection.max_gap_s, kPositive);
   table.read("weak_mode_gate", selection.weak_mode_gate, {0.0, 1000.0});
+  table.read("gate_min_acceleration", selection.gate_min_acceleration, {0.0, 1000.0});
   read_choice(table, "output", selection.output,
               {{"per_scan", OutputKind::per_scan}, {"filtered", OutputKind::filtered}});
   table.finish();

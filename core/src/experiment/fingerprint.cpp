@@ -94,6 +94,7 @@ void hash_options(Hasher& h, const PipelineOptions& o) {
   h.integer(static_cast<uint64_t>(m.acceleration_window)).number(m.gate_chi2);
   h.integer(static_cast<uint64_t>(m.min_inliers)).integer(static_cast<uint64_t>(m.relock_scans));
   h.number(m.max_gap_s).integer(static_cast<uint64_t>(m.output)).number(m.weak_mode_gate);
+  if (m.gate_min_acceleration > 0.0) h.number(m.gate_min_acceleration);
 }
 
 std::string read_text(const std::filesystem::path& file) {

@@ -55,6 +55,9 @@ void validate(const ModeSelectionOptions& o) {
   if (!(o.weak_mode_gate >= 0.0 && std::isfinite(o.weak_mode_gate))) {
     bad_option("weak_mode_gate", "a finite number >= 0 (0: off)", o.weak_mode_gate);
   }
+  if (!(o.gate_min_acceleration >= 0.0 && std::isfinite(o.gate_min_acceleration))) {
+    bad_option("gate_min_acceleration", "a finite number >= 0 (0: off)", o.gate_min_acceleration);
+  }
 }
 
 const char* decision_name(ModeDecision decision) {
@@ -217,8 +220,11 @@ ModeChoice ModeSelector::update(double stamp, const std::vector<Mode>& modes) {
   int chosen = -1;
   double chosen_score = -std::numeric_limits<double>::infinity(), chosen_chi2 = 0.0;
   const int p = dims();
+  const double g = options_.gate_min_acceleration;
+  const Eigen::Matrix3d gated_prediction =
+      covariance_ + std::max(0.0, g * g - a * a) * dt * dt * Eigen::Matrix3d::Identity();
   for (std::size_t m = 0; m < modes.size(); ++m) {
-    const Eigen::Matrix3d s = covariance_ + modes[m].covariance;
+    const Eigen::Matrix3d s = gated_prediction + modes[m].covariance;
     const double d2 = chi2(modes[m].velocity - state_, s);
     if (!(d2 <= gate_)) continue;
     const double log_det = std::log(s.topLeftCorner(p, p).determinant());

@@ -138,6 +138,7 @@ std::optional<Eigen::Vector3d> Pipeline::warm_start(int dims) {
     o.relock_scans = static_cast<uint32_t>(s.relock_scans);
     o.max_gap_s = s.max_gap_s;
     o.weak_mode_gate = s.weak_mode_gate;
+    o.gate_min_acceleration = s.gate_min_acceleration;
     selector_.emplace(o);
     selector_dims_ = dims;
   }

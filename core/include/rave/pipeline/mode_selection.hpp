@@ -16,6 +16,15 @@
 // `acceleration_window` scans of history exist. A fixed a either lets a mover 1 m/s off the
 // prediction through at walking speed or breaks a fast start.
 //
+// The gate (and the prediction term of the score) may allow for more acceleration than the
+// filter's own process noise: with `gate_min_acceleration` g > a it uses
+// P + (g^2 - a^2) dt^2 I. A small process noise is what makes the filtered estimate smooth, but
+// it is learnt from the past, so when the vehicle starts to accelerate (a jerk the constant-
+// velocity model does not have) the lagging prediction refused correct modes (hard_automotive_2d
+// at 12.5 m/s: 0.25 m/s ahead of the prediction after 0.3 s of 1-2 m/s^2, with a = 0.42 m/s^2).
+// Raising min_acceleration to 0.7-1 instead widened the gate the same way, but also the filter's
+// noise: the filtered output on hard_crowd_3d went from 0.94 to 1.03-1.07 x the oracle.
+//
 // It refuses a scan (the state moves to the prediction, the covariance grows) when no mode lies
 // inside the gate (chi-square of the innovation), when the chosen mode has fewer than
 // `min_inliers` inliers, or (with `weak_mode_gate` > 0) when the chosen mode is less certain than
@@ -51,17 +60,18 @@ struct Mode {
 };
 
 struct ModeSelectionOptions {
-  int dimensions = 3;                 // 2 or 3
-  double min_acceleration = 0.3;      // [m/s^2] lower clip of the process acceleration
-  double max_acceleration = 5.0;      // upper clip, and the fallback without history
-  double acceleration_gain = 2.0;     // process acceleration = gain x RMS of the recent ones
-  uint32_t acceleration_window = 10;  // accepted scans in the RMS (>= 2)
-  double gate_chi2 = 0.0;             // innovation gate; 0: the 99.9 % chi-square quantile
-                                      // for the dimensions (13.82 in 2-D, 16.27 in 3-D)
-  uint32_t min_inliers = 12;          // a chosen mode with fewer is refused
-  uint32_t relock_scans = 3;          // agreeing refused scans that re-initialise the track
-  double max_gap_s = 1.0;             // a longer gap between stamps re-initialises
-  double weak_mode_gate = 0.0;        // 0: off; else the refusal of weak modes (see above)
+  int dimensions = 3;                  // 2 or 3
+  double min_acceleration = 0.3;       // [m/s^2] lower clip of the process acceleration
+  double max_acceleration = 5.0;       // upper clip, and the fallback without history
+  double acceleration_gain = 2.0;      // process acceleration = gain x RMS of the recent ones
+  uint32_t acceleration_window = 10;   // accepted scans in the RMS (>= 2)
+  double gate_chi2 = 0.0;              // innovation gate; 0: the 99.9 % chi-square quantile
+                                       // for the dimensions (13.82 in 2-D, 16.27 in 3-D)
+  uint32_t min_inliers = 12;           // a chosen mode with fewer is refused
+  uint32_t relock_scans = 3;           // agreeing refused scans that re-initialise the track
+  double max_gap_s = 1.0;              // a longer gap between stamps re-initialises
+  double weak_mode_gate = 0.0;         // 0: off; else the refusal of weak modes (see above)
+  double gate_min_acceleration = 0.0;  // [m/s^2] 0: off; the gate allows at least this (above)
 };
 
 // Throws std::invalid_argument naming the bad field, what was expected and what was found.
