@@ -24,12 +24,11 @@ const PluginRegistry& registry() { return *g_registry; }
 const std::vector<NamedConfig>& pipelines() {
   static const std::vector<NamedConfig> list = [] {
     std::vector<NamedConfig> out;
-    // The recommended pipeline and issue 10's tracking pipeline, whose speed target is stated
-    // against the default's (<= 30 us per 300-detection 3-D scan).
+    // The default (issue 10's tracking pipeline, <= 30 us per 300-detection 3-D scan) and the
+    // paper's pipeline it replaced.
     const std::filesystem::path configs = std::filesystem::path(RAVE_SOURCE_DIR) / "configs";
-    for (const char* name : {"default", "tracking"}) {
-      out.push_back({name, load_config(configs / (std::string(name) + ".toml"))});
-    }
+    out.push_back({"default", load_config(configs / "default.toml")});
+    out.push_back({"ransac_ls_filter", load_config(configs / "paper/ransac_ls_filter.toml")});
     const std::filesystem::path dir = configs / "experiments/pipelines";
     for (const char* name : {"ransac_ls", "ransac_tls", "ransac_bfgs_cauchy", "ransac_ceres_cauchy",
                              "ransac_nlopt_cauchy", "mlesac_ls", "gnc_ls", "none_bfgs_cauchy"}) {

@@ -20,7 +20,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RADARSCENES = ["radarscenes_108/radar1", "radarscenes_108/radar2",
                "radarscenes_108/radar3", "radarscenes_108/radar4"]
 
-# The stages other than the method under test keep default.toml's settings (filter on), so that
+# The stages other than the method under test keep the paper's settings (ransac_ls_filter.toml: filter on), so that
 # rows differ only in the method.
 BASE = """
 [pipeline]
@@ -35,7 +35,7 @@ REJECTORS = {
     "ransac (fixed count: 87 in 3-D, 41 in 2-D)": 'plugin = "ransac"\nadaptive = false',
     "ransac (adaptive)": 'plugin = "ransac"',
     "ransac (adaptive, LO, MSAC)": 'plugin = "ransac"\nlocal_optimization = true\nscore = "msac"',
-    "ransac + prior rescue (default.toml)":
+    "ransac + prior rescue (paper/ransac_ls_filter.toml)":
         'plugin = "ransac"\nprior_max_deviation = 1.0\nprior_min_support = 0.3',
     "mlesac": 'plugin = "mlesac"',
     "mlesac + prior rescue": 'plugin = "mlesac"\nprior_max_deviation = 1.0\nprior_min_support = 0.3',

@@ -1,7 +1,7 @@
 # Regression accuracy suite: `ctest -L accuracy`. Baseline: baseline.csv, changed only by
 # tools/update_accuracy_baseline.sh (review its diff).
 # hard_scenarios_test.cpp: issue 10's targets on the hard synthetic scenarios
-# (configs/tracking.toml against the oracle).
+# (configs/default.toml against the oracle).
 rave_add_test(accuracy_test SOURCES accuracy_test.cpp hard_scenarios_test.cpp LIBRARIES rave::core
               LABELS accuracy)
 target_compile_definitions(accuracy_test PRIVATE

@@ -149,7 +149,7 @@ TEST(Cli, HelpAndUsageErrors) {
 }
 
 // --calibrate-yaw names every radar with what it found. The excerpt's radars have fewer usable
-// scans (14-15) than the estimate needs (20), so each yaw stays as configured and the body
+// scans (15-16) than the estimate needs (20), so each yaw stays as configured and the body
 // motion is that of the run without the flag, byte for byte.
 TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   const std::string rig =
@@ -161,8 +161,8 @@ TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   const CommandResult with = run("estimate --config " + kDefault + " --rig " + rig + " --out " +
                                  calibrated.string() + " --calibrate-yaw");
   ASSERT_EQ(with.exit_code, 0) << with.output;
-  EXPECT_THAT(with.output, HasSubstr("front: mounting yaw not estimated (14 usable scans)"));
-  EXPECT_THAT(with.output, HasSubstr("left: mounting yaw not estimated (15 usable scans)"));
+  EXPECT_THAT(with.output, HasSubstr("front: mounting yaw not estimated (15 usable scans)"));
+  EXPECT_THAT(with.output, HasSubstr("left: mounting yaw not estimated (16 usable scans)"));
   EXPECT_THAT(without.output, ::testing::Not(HasSubstr("mounting yaw")));
   EXPECT_EQ(rave::test::read_bytes(calibrated), rave::test::read_bytes(plain));
 }

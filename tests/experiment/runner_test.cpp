@@ -89,7 +89,9 @@ TEST(Runner, MissingSequenceFileIsAnInputError) {
 }
 
 TEST(Runner, SeededCellsRunEachSeedWithItsDerivedSeed) {
-  const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+  // The paper's RANSAC, whose estimates depend on the seed on these scans; the default's
+  // settled modes do not.
+  const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/paper/ransac_ls_filter.toml";
   const ex::Experiment e = ex::parse_experiment(
       "[experiment]\nseeds = 2\nseed = 5\n"
       "[[pipeline]]\nname = \"ransac\"\nconfig = \"" +

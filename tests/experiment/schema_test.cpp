@@ -13,7 +13,9 @@ namespace ex = rave::experiment;
 
 namespace {
 
-const std::string kConfig = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+// A config whose file enables the feasibility filter, so that the experiment's `filter = false`
+// switch shows.
+const std::string kConfig = std::string(RAVE_SOURCE_DIR) + "/configs/paper/ransac_ls_filter.toml";
 
 const std::string kExperiment =
     "[experiment]\nthreads = 3\n"

@@ -49,7 +49,7 @@ void noise_scales(const Scan& scan, const NoiseOptions& options,
 // 0.4549, the median of a chi-square with one degree of freedom, smoothed with the same memory
 // (then clipped as above). For Gaussian residuals that factor is 1, and the two levels agree
 // (hard_vehicle_3d: 1.03-1.12). The recorded radars' residuals are peaked with a heavy tail
-// (radarscenes radar2 under tracking.toml: 84 % of the inliers within 1 sigma where a Gaussian
+// (radarscenes radar2 under the default config: 84 % of the inliers within 1 sigma where a Gaussian
 // has 68 %, 1.4 % at 3-4 sigma against 0.27 %): the mean square, pulled up by the tail, gave a
 // band too wide for the core, which let the tail into the fit; the median follows the core
 // (factor 0.3-0.6 on radar2).

@@ -741,7 +741,7 @@ std::vector<SampledMode<typename E::Model>> distinct_modes(const E& estimator, c
   };
   // A pool candidate whose own inliers are nearly all a kept mode's (kNearCopy) is not refit at
   // all: most of the pool is such near-copies of the best mode, and their refits were most of
-  // the modes' cost (tracking.toml 84-99 -> 61-69 us per 300-detection scan). Only near-copies:
+  // the modes' cost (default.toml 84-99 -> 61-69 us per 300-detection scan). Only near-copies:
   // a candidate sharing merely max_shared before its refit can still settle onto a mode of its
   // own (one scan of hard_automotive_2d).
   const double near_copy = std::max(kNearCopy, options.max_shared);
