@@ -28,6 +28,8 @@
 // may pass the rows of a linear model (e.g. a rig of radars solving for the vehicle's motion)
 // instead of the Doppler model: the residuals are then b_i + a_i . x over n unknowns and the
 // subsets have n rows. The same loop and score serve both (lmeds.cpp, sdk::with_estimator).
+// It also announces RAVE_CAPABILITY_HYPOTHESES: asked for several, it returns the scan's distinct
+// modes (the Doppler model only), which a pipeline with [selection] chooses among over time.
 #pragma once
 
 #include <algorithm>
@@ -131,9 +133,11 @@ inline const rave::sdk::OptionTable<LmedsOptions> kLmedsOptions{
 
 class Lmeds final : public rave::sdk::OutlierRejector {
  public:
-  // What the plugin serves beyond ABI 1.0: linear-model rows (a rig's body motion, ...). The SDK
-  // copies this into the descriptor and refuses a model to a class that does not announce it.
-  static constexpr rave_capabilities capabilities = RAVE_CAPABILITY_LINEAR_MODEL;
+  // What the plugin serves beyond ABI 1.0: linear-model rows (a rig's body motion, ...) and
+  // several hypotheses per scan. The SDK copies this into the descriptor and refuses a model to a
+  // class that does not announce it; `rave plugin-check` holds the plugin to both.
+  static constexpr rave_capabilities capabilities =
+      RAVE_CAPABILITY_LINEAR_MODEL | RAVE_CAPABILITY_HYPOTHESES;
 
   explicit Lmeds(rave::sdk::ConfigReader& config) : options_(kLmedsOptions.read(config)) {}
   explicit Lmeds(const LmedsOptions& options) : options_(options) {}
