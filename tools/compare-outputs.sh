@@ -9,8 +9,9 @@
 #       experiment (configs/experiments/paper.toml, run from REPO) in OUTDIR/paper_exp.
 #   tools/compare-outputs.sh diff REF NEW
 #       Compares two such folders, timing aside (runtime_us, median_us, p95_us, mean_us, wall_s
-#       columns and keys, the [µs] columns and the run time of results.md). Prints `identical`
-#       and exits 0, or prints each differing, missing or extra file and exits 1.
+#       columns and keys, also in the cell records and shard.toml, the [µs] columns and the run
+#       time of results.md). Prints `identical` and exits 0, or prints each differing, missing
+#       or extra file and exits 1.
 #   tools/compare-outputs.sh filter FILE
 #       Prints one file as `diff` compares it (the timing columns, keys and cells dropped): what
 #       the Slurm check and test and tools/bench_experiment.sh compare a merged run's results by.
@@ -21,7 +22,7 @@
 set -euo pipefail
 
 usage() {
-  sed -n '2,16p' "$0" >&2
+  sed -n '2,17p' "$0" >&2
   exit 2
 }
 
@@ -59,6 +60,10 @@ def filtered(path):
                 drop = []
             out.append(line + "\n")
         return "".join(out)
+    if path.endswith(".toml"):
+        # An experiment's cell records and shard manifest: their timing keys, one per line.
+        return "".join(line for line in open(path, encoding="utf-8")
+                       if line.split("=", 1)[0].strip() not in TIMING)
     return open(path, encoding="utf-8", errors="replace").read()
 
 def files(root):
