@@ -36,12 +36,7 @@ CommandResult run(const std::string& arguments) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
-std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("rave_cli_test_" + std::to_string(::getpid()));  // ctest runs tests in parallel
-  std::filesystem::create_directories(dir);
-  return dir / name;
-}
+std::filesystem::path scratch(const std::string& name) { return rave::test::scratch_root() / name; }
 
 double json_field(const std::string& json, const std::string& object, const std::string& key) {
   const std::regex pattern("\"" + object + "\": \\{[^}]*\"" + key + "\": ([-0-9.eE+]+)");

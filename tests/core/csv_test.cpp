@@ -11,6 +11,7 @@
 
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
+#include "tests/harness/file_bytes.hpp"
 #include "tests/harness/input_error.hpp"
 
 using ::testing::HasSubstr;
@@ -18,10 +19,7 @@ using ::testing::HasSubstr;
 namespace {
 
 std::filesystem::path write_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("rave_csv_test_" + std::to_string(::getpid()));  // ctest runs tests in parallel
-  std::filesystem::create_directories(dir);
-  const auto path = dir / name;
+  const auto path = rave::test::scratch_root() / name;
   std::ofstream(path) << text;
   return path;
 }
@@ -113,9 +111,7 @@ TEST(CsvScans, SkipBadRowsDropsAndCountsThem) {
 TEST(CsvScans, HeaderOnlyGivesNoScans) { EXPECT_TRUE(read("stamp,x,y,z,doppler\n").empty()); }
 
 TEST(CsvTruth, ReadsSiblingTruthAndChecksOrder) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("rave_csv_truth_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = rave::test::fresh_folder("csv_truth");
   std::ofstream(dir / "scans.csv") << "stamp,x,y,z,doppler\n1,1,0,0,-1\n";
   std::ofstream(dir / "truth.csv") << "stamp,vx,vy,vz\n0.5,1,0,0\n1.5,2,0,0\n";
   auto source = rave::io::open_source(dir);

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "rave/config.hpp"
+#include "tests/harness/file_bytes.hpp"
 #include "tests/harness/input_error.hpp"
 
 using ::testing::HasSubstr;
@@ -20,11 +21,7 @@ namespace {
 const std::filesystem::path kPlugins = RAVE_BUILD_PLUGIN_DIR;
 
 std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("rave_loader_test_" + std::to_string(::getpid()) + "_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return rave::test::fresh_folder("loader_" + name);
 }
 
 template <class F>

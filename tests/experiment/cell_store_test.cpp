@@ -11,6 +11,7 @@
 
 #include "rave/error.hpp"
 #include "rave/experiment/shard.hpp"
+#include "tests/harness/file_bytes.hpp"
 
 namespace ex = rave::experiment;
 namespace fs = std::filesystem;
@@ -109,8 +110,8 @@ TEST(CellStore, RecordOfAnotherCellOrMalformedIsRefusedNamingFileAndKey) {
 }
 
 TEST(CellStore, SaveWritesEstimatesThenRecordAndLoadReadsIt) {
-  const fs::path dir = fs::temp_directory_path() / ("rave_cell_store_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const rave::test::TempFolder folder("cell_store");
+  const fs::path dir = folder.dir / "out";
   const ex::Experiment e = experiment({"a", "b"}, {"s"});
   const ex::CellStore store(dir);
   store.create_folders();
@@ -132,8 +133,8 @@ TEST(CellStore, SaveWritesEstimatesThenRecordAndLoadReadsIt) {
 }
 
 TEST(CellStore, ManifestRoundTripsAndAFolderWithoutOneIsRefused) {
-  const fs::path dir = fs::temp_directory_path() / ("rave_manifest_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const rave::test::TempFolder folder("manifest");
+  const fs::path dir = folder.dir / "out";
   const ex::CellStore store(dir);
   EXPECT_THROW(store.load_manifest(), rave::InputError);
   store.create_folders();

@@ -12,6 +12,7 @@
 #include "bag_writer.hpp"
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
+#include "tests/harness/file_bytes.hpp"
 #include "tests/harness/input_error.hpp"
 
 namespace rave::io {
@@ -21,8 +22,7 @@ namespace fs = std::filesystem;
 using test::BagWriter;
 
 fs::path bag_check_file(const std::string& name) {
-  return fs::temp_directory_path() /
-         ("rave_bag_check_test_" + std::to_string(::getpid()) + "_" + name);
+  return rave::test::scratch_root() / ("bag_check_" + name);
 }
 
 // Two scans of the ti_mmwave preset and a twist topic.

@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path bag_test_file(const std::string& name) {
-  return fs::temp_directory_path() / ("rave_bag_test_" + std::to_string(::getpid()) + "_" + name);
+  return rave::test::scratch_root() / ("bag_" + name);
 }
 
 std::string bag_source_error(const fs::path& file, const SourceOptions& options) {
@@ -322,7 +322,7 @@ TEST(BagSource, MethodsTableFromAnIrsBagInOneCommand) {
     for (std::string cell; std::getline(fields, cell, ',');) f.push_back(cell);
     ASSERT_GT(f.size(), 14u) << line;
     ++rows;
-    EXPECT_EQ(f[1], "rave_bag_test_" + std::to_string(::getpid()) + "_irs_run") << line;
+    EXPECT_EQ(f[1], "bag_irs_run") << line;  // the sequence is named after its bag
     EXPECT_EQ(f[4], "40") << line;  // truth rows: every scan lies inside the poses' time span
     EXPECT_GE(std::stod(f[11]), 0.9) << line;  // coverage
     // 150 detections, Doppler noise 0.05 m/s: a few cm/s per axis at most; ransac_ls reaches

@@ -7,19 +7,14 @@
 
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
+#include "tests/harness/file_bytes.hpp"
 
 namespace rave::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_folder(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("rave_bin_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_folder(const std::string& name) { return rave::test::fresh_folder("bin_" + name); }
 
 // A VoD-style scan of static points seen from a radar moving with v: v_r = -(p/|p|).v + moving
 // offsets for the listed points, v_r_compensated = v_r - (-(p/|p|).v).

@@ -17,10 +17,7 @@ using rave::test::read_bytes;
 using rave::test::without_runtime;
 
 fs::path setup(const std::string& name, const std::string& experiment) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("rave_experiment_test_" + name + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = rave::test::fresh_folder("experiment_" + name);
   std::ofstream(dir / "exp.toml") << experiment;
   return dir;
 }

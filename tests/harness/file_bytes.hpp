@@ -9,6 +9,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <system_error>
 
 namespace rave::test {
 
@@ -21,20 +22,53 @@ inline void write_bytes(const std::filesystem::path& file, const std::string& by
   std::ofstream(file, std::ios::binary) << bytes;
 }
 
-// A fresh folder rave_<name>_<pid> in the temporary directory, removed with everything in it
-// when the object goes.
+// The folder a test process writes its scratch files under: rave_test_<pid> in the temporary
+// directory, made on first use and removed with everything in it when the process ends. Before,
+// each helper made rave_<something>_<pid> of its own and most never removed it: every ctest run
+// left about a hundred folders in /tmp. The process that made it removes it, not a forked child
+// that exits (the crash-isolation tests fork). ctest runs every test in a process of its own, so
+// parallel tests never share it.
+inline const std::filesystem::path& scratch_root() {
+  struct Root {
+    std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("rave_test_" + std::to_string(::getpid()));
+    pid_t owner = ::getpid();
+    Root() {
+      std::filesystem::remove_all(dir);
+      std::filesystem::create_directories(dir);
+    }
+    ~Root() {
+      std::error_code ignored;  // a destructor at exit: nothing to report a failure to
+      if (::getpid() == owner) std::filesystem::remove_all(dir, ignored);
+    }
+  };
+  static const Root root;
+  return root.dir;
+}
+
+// A fresh folder scratch_root()/<name>, empty when made (a name used twice in one process starts
+// again), removed with everything in it when the object goes.
 struct TempFolder {
   std::filesystem::path dir;
-  explicit TempFolder(const std::string& name)
-      : dir(std::filesystem::temp_directory_path() /
-            ("rave_" + name + "_" + std::to_string(::getpid()))) {
+  explicit TempFolder(const std::string& name) : dir(scratch_root() / name) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
   }
-  ~TempFolder() { std::filesystem::remove_all(dir); }
+  ~TempFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+  }
   TempFolder(const TempFolder&) = delete;
   TempFolder& operator=(const TempFolder&) = delete;
 };
+
+// A fresh folder scratch_root()/<name> for a test's files, left until the process ends.
+inline std::filesystem::path fresh_folder(const std::string& name) {
+  const std::filesystem::path dir = scratch_root() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
 
 // An estimates CSV without its last column (runtime_us), the one that differs between two runs.
 inline std::string without_runtime(const std::string& csv) {

@@ -3,6 +3,7 @@
 add_library(rave_test_dataset_files STATIC dataset_files.cpp)
 target_link_libraries(rave_test_dataset_files PUBLIC rave::core PRIVATE HDF5::HDF5)
 target_compile_features(rave_test_dataset_files PUBLIC cxx_std_20)
+target_include_directories(rave_test_dataset_files PUBLIC "${PROJECT_SOURCE_DIR}")  # tests/harness
 rave_set_warnings(rave_test_dataset_files)
 
 # The readers on those files, and (shared_sequences_test.cpp) against the shared recorded

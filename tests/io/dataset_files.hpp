@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "rave/io/rig.hpp"
+#include "tests/harness/file_bytes.hpp"  // fresh_folder
 
 namespace rave::test {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_folder(const std::string& name);
 void write_file(const fs::path& file, const std::string& text);
 
 // ---- RadarScenes --------------------------------------------------------------------------

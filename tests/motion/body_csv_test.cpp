@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "rave/error.hpp"
+#include "tests/harness/file_bytes.hpp"
 
 namespace rave::motion {
 namespace {
@@ -14,7 +15,7 @@ namespace {
 using ::testing::HasSubstr;
 
 std::filesystem::path temp(const char* name) {
-  return std::filesystem::temp_directory_path() / (std::string("rave_body_csv_") + name);
+  return rave::test::scratch_root() / (std::string("body_csv_") + name);
 }
 
 TEST(BodyCsv, PlanarRowsRoundTripWithOnlyTheObservableCovariance) {
