@@ -8,14 +8,6 @@ namespace rave_template {
 
 namespace {
 
-// The fraction of `inliers` that are flagged in `mask`.
-double shared_fraction(const std::vector<uint32_t>& inliers, const std::vector<uint8_t>& mask) {
-  if (inliers.empty()) return 1.0;
-  std::size_t shared = 0;
-  for (const uint32_t i : inliers) shared += mask[i];
-  return static_cast<double>(shared) / static_cast<double>(inliers.size());
-}
-
 // ABI 1.1 hypotheses. LMedS' scale is the majority's, so a mover's hypothesis (a minority) gets
 // a band wide enough to hold the static scene too and would never stand apart from it. The
 // other modes are therefore searched in the answer's own band (2.5 s) with MSAC, in a second
@@ -42,20 +34,11 @@ void write_modes(const rave::sdk::DopplerEstimator& estimator, const LmedsScore&
         std::all_of(result.hypotheses.begin(), result.hypotheses.end(), [&](const auto& kept) {
           const Eigen::Vector3d v = kept.solution.template head<3>();
           return estimator.distance(m.model, v) >= modes.merge_distance &&
-                 shared_fraction(m.inliers, kept.mask) < modes.max_shared;
+                 rave::sdk::shared_fraction(m.inliers, kept.mask) < modes.max_shared;
         });
     if (!distinct) continue;
-    rave::sdk::HypothesisResult mode;
-    Eigen::Vector3d velocity = m.model;
-    if (estimator.sample_size() == 2) velocity.z() = 0.0;
-    mode.solution = rave::sdk::Solution(velocity);
-    mode.covariance = rave::sdk::SolutionMatrix(estimator.covariance(m.inliers, m.model));
-    mode.inliers = static_cast<uint32_t>(m.inliers.size());
-    mode.mask.assign(estimator.num_data(), uint8_t{0});
-    for (const uint32_t i : m.inliers) mode.mask[i] = 1;
-    mode.score = msac.reported(m.score);
-    mode.log_likelihood = rave::sdk::mode_log_likelihood(estimator, m.model, likelihood);
-    result.hypotheses.push_back(std::move(mode));
+    result.hypotheses.push_back(rave::sdk::hypothesis_of(estimator, m.model, m.inliers,
+                                                         msac.reported(m.score), likelihood));
   }
 }
 

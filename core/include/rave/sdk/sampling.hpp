@@ -1016,34 +1016,46 @@ inline double log_scale_sum(std::span<const double> scale) {
   return sum;
 }
 
-// Writes a run's modes (ModeOptions::count > 1) into result.hypotheses: each with its
-// covariance (DopplerEstimator::covariance), the policy's reported score and its consensus
-// log-likelihood. Without modes in the run, the one result is the only mode.
+// One mode of velocity `v` as the ABI returns it: its covariance over `inliers`
+// (DopplerEstimator::covariance), the inlier count and mask, the policy's reported score and the
+// consensus log-likelihood (vz = 0 in 2-D).
+inline HypothesisResult hypothesis_of(const DopplerEstimator& estimator, const Eigen::Vector3d& v,
+                                      const std::vector<uint32_t>& inliers, double reported_score,
+                                      const ModeLikelihood& likelihood) {
+  HypothesisResult mode;
+  Eigen::Vector3d velocity = v;
+  if (estimator.sample_size() == 2) velocity.z() = 0.0;
+  mode.solution = Solution(velocity);
+  mode.covariance = SolutionMatrix(estimator.covariance(inliers, v));
+  mode.inliers = static_cast<uint32_t>(inliers.size());
+  mode.mask.assign(estimator.num_data(), uint8_t{0});
+  for (uint32_t i : inliers) mode.mask[i] = 1;
+  mode.score = reported_score;
+  mode.log_likelihood = mode_log_likelihood(estimator, v, likelihood);
+  return mode;
+}
+
+// The fraction of an inlier set (ascending indices) flagged in a mode's mask: a plugin that
+// builds its own modes compares them with it as distinct_modes does.
+using detail::shared_fraction;
+
+// Writes a run's modes (ModeOptions::count > 1) into result.hypotheses (hypothesis_of each).
+// Without modes in the run, the one result is the only mode.
 template <class Scorer>
 void write_rejector_modes(const DopplerEstimator& estimator, const Scorer& scorer,
                           const SamplingResult<Eigen::Vector3d>& run,
                           const ModeLikelihood& likelihood, RejectorResult& result) {
   result.hypotheses.clear();
   if (!run.model) return;
-  auto add = [&](const Eigen::Vector3d& v, const Score& score,
-                 const std::vector<uint32_t>& inliers) {
-    HypothesisResult mode;
-    Eigen::Vector3d velocity = v;
-    if (estimator.sample_size() == 2) velocity.z() = 0.0;
-    mode.solution = Solution(velocity);
-    mode.covariance = SolutionMatrix(estimator.covariance(inliers, v));
-    mode.inliers = static_cast<uint32_t>(inliers.size());
-    mode.mask.assign(estimator.num_data(), uint8_t{0});
-    for (uint32_t i : inliers) mode.mask[i] = 1;
-    mode.score = scorer.reported(score);
-    mode.log_likelihood = mode_log_likelihood(estimator, v, likelihood);
-    result.hypotheses.push_back(std::move(mode));
-  };
   if (run.modes.empty()) {
-    add(*run.model, run.score, run.inliers);
+    result.hypotheses.push_back(
+        hypothesis_of(estimator, *run.model, run.inliers, scorer.reported(run.score), likelihood));
     return;
   }
-  for (const auto& m : run.modes) add(m.model, m.score, m.inliers);
+  for (const auto& m : run.modes) {
+    result.hypotheses.push_back(
+        hypothesis_of(estimator, m.model, m.inliers, scorer.reported(m.score), likelihood));
+  }
 }
 
 }  // namespace rave::sdk
