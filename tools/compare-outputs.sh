@@ -9,9 +9,9 @@
 #       experiment (configs/experiments/paper.toml, run from REPO) in OUTDIR/paper_exp.
 #   tools/compare-outputs.sh diff REF NEW
 #       Compares two such folders, timing aside (runtime_us, median_us, p95_us, mean_us, wall_s
-#       columns and keys, also in the cell records and shard.toml, the [µs] columns and the run
-#       time of results.md). Prints `identical` and exits 0, or prints each differing, missing
-#       or extra file and exits 1.
+#       columns and keys, also in the cell records and shard.toml, whose input hashes are left
+#       out too, the [µs] columns and the run time of results.md). Prints `identical` and exits
+#       0, or prints each differing, missing or extra file and exits 1.
 #   tools/compare-outputs.sh filter FILE
 #       Prints one file as `diff` compares it (the timing columns, keys and cells dropped): what
 #       the Slurm check and test and tools/bench_experiment.sh compare a merged run's results by.
@@ -32,6 +32,7 @@ outputs_py() {
   python3 - "$@" << 'PY'
 import csv, io, json, os, re, sys
 TIMING = {"runtime_us", "median_us", "p95_us", "mean_us", "wall_s"}
+INPUT_HASHES = {"hash", "fingerprint"}
 
 def filtered(path):
     if path.endswith(".csv"):
@@ -61,9 +62,11 @@ def filtered(path):
             out.append(line + "\n")
         return "".join(out)
     if path.endswith(".toml"):
-        # An experiment's cell records and shard manifest: their timing keys, one per line.
+        # An experiment's cell records and shard manifest: their timing keys, one per line, and
+        # the input hashes (`hash`, `fingerprint`), which cover the executable's and the plugins'
+        # bytes and so change with any rebuild that leaves every result as it was.
         return "".join(line for line in open(path, encoding="utf-8")
-                       if line.split("=", 1)[0].strip() not in TIMING)
+                       if line.split("=", 1)[0].strip() not in TIMING | INPUT_HASHES)
     return open(path, encoding="utf-8", errors="replace").read()
 
 def files(root):

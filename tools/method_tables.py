@@ -20,8 +20,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RADARSCENES = ["radarscenes_108/radar1", "radarscenes_108/radar2",
                "radarscenes_108/radar3", "radarscenes_108/radar4"]
 
-# The stages other than the method under test keep the paper's settings (ransac_ls_filter.toml: filter on), so that
-# rows differ only in the method.
+# The stages other than the method under test keep the paper's settings (as in
+# paper/ransac_ls_filter.toml: filter on), so that rows differ only in the method.
 BASE = """
 [pipeline]
 seed = 1
