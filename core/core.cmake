@@ -55,6 +55,7 @@ add_library(rave_core STATIC
   src/experiment/fingerprint.cpp
   src/experiment/isolated_cells.cpp
   src/experiment/merge.cpp
+  src/experiment/odometry.cpp
   src/experiment/progress.cpp
   src/experiment/reports.cpp
   src/experiment/run_sequence.cpp

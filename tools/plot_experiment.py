@@ -10,6 +10,11 @@ and writes under DIR/plots/:
   errors_<sequence>.png      histograms of the per-axis error of each chosen pipeline
   time_vs_detections.png     time per scan against detections per scan, every run of the
                              chosen pipelines
+With an odometry table (DIR/odometry.csv, the experiment's [[rig]]s), also:
+  trajectory_<rig>.png       from above: the truth's path and each chosen pipeline's
+                             dead-reckoned trajectories (fused, fused + gyro; beside them the
+                             first chosen pipeline's single radars), each started at the truth's
+                             pose at its first stamp
 The chosen pipelines are --pipelines, else the experiment's [plots] pipelines, else the first three.
 `rave experiment --plots` runs this script.
 """
@@ -59,6 +64,74 @@ def safe(name):
     return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
 
 
+def read_tum(path):
+    """(stamp, x, y, yaw) per pose of a TUM file (planar: the yaw from qz, qw)."""
+    poses = []
+    with open(path) as f:
+        for line in f:
+            fields = line.split()
+            if not fields or fields[0].startswith("#"):
+                continue
+            t, x, y, qz, qw = (float(fields[k]) for k in (0, 1, 2, 6, 7))
+            poses.append((t, x, y, 2.0 * math.atan2(qz, qw)))
+    return poses
+
+
+def pose_at(poses, stamp):
+    """The pose interpolated at stamp (yaw along the shorter arc); None outside the poses."""
+    p = interpolate([(t, [x, y, math.cos(a), math.sin(a)]) for t, x, y, a in poses], stamp)
+    return None if p is None else (p[0], p[1], math.atan2(p[3], p[2]))
+
+
+def anchored(poses, start):
+    """The trajectory moved so that its first pose is `start` (x, y, yaw)."""
+    t0, x0, y0, a0 = poses[0]
+    c, s = math.cos(start[2] - a0), math.sin(start[2] - a0)
+    return [(start[0] + c * (x - x0) - s * (y - y0), start[1] + s * (x - x0) + c * (y - y0))
+            for _, x, y, _ in poses]
+
+
+def plot_odometry(directory, out_dir, chosen):
+    """trajectory_<rig>.png per rig of DIR/odometry.csv; returns the number of figures."""
+    rows = read_csv(os.path.join(directory, "odometry.csv"))
+    pipelines = list(dict.fromkeys(r["pipeline"] for r in rows if r["pipeline"]))
+    chosen = [p for p in (chosen or pipelines[:3]) if p in pipelines]
+    written = 0
+    for rig in dict.fromkeys(r["rig"] for r in rows):
+        truth = read_tum(os.path.join(directory, "odometry", f"{safe(rig)}__truth_poses.tum"))
+        runs = [r for r in rows if r["rig"] == rig and r["pipeline"] in chosen]
+        singles = [r for r in runs if r["variant"] not in ("fused", "fused_gyro") and r["pipeline"] == chosen[0]]
+        panels = [("fused", [r for r in runs if r["variant"] in ("fused", "fused_gyro")])]
+        if singles:
+            panels.append((f"single radars ({singles[0]['label']})", singles))
+        fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 6), squeeze=False)
+        for ax, (title, panel_runs) in zip(axes[0], panels):
+            ax.plot([p[1] for p in truth], [p[2] for p in truth], color="black", lw=2, label="truth")
+            for r in panel_runs:
+                stem = safe(f"{r['pipeline']}__{rig}__{r['variant']}")
+                poses = read_tum(os.path.join(directory, "odometry", stem + ".tum"))
+                start = pose_at(truth, poses[0][0]) if poses else None
+                if start is None:
+                    continue
+                xy = anchored(poses, start)
+                label = r["motion"] if len(chosen) == 1 or r in singles else f"{r['label']}: {r['motion']}"
+                ax.plot([p[0] for p in xy], [p[1] for p in xy], lw=1,
+                        ls="--" if r["yaw_from_gyro"] == "true" and r not in singles else "-",
+                        label=f"{label} (t_rel 20 m {number(r['t_rel_20']):.2f} %)")
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel("y [m]")
+            ax.set_title(title)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7, loc="best")
+        fig.suptitle(f"{rig}: dead-reckoned trajectories against the truth (top view)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out_dir, f"trajectory_{safe(rig)}.png"), dpi=110)
+        plt.close(fig)
+        written += 1
+    return written
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("dir", help="the --out folder of rave experiment")
@@ -67,8 +140,17 @@ def main():
     args = parser.parse_args()
 
     results_file = os.path.join(args.dir, "results.json")
-    if not os.path.exists(results_file):
+    odometry_file = os.path.join(args.dir, "odometry.csv")
+    if not os.path.exists(results_file) and not os.path.exists(odometry_file):
         sys.exit(f"plot_experiment: {results_file}: no such file (run rave experiment --out {args.dir} first)")
+    out_dir = os.path.join(args.dir, "plots")
+    os.makedirs(out_dir, exist_ok=True)
+    written = 0
+    if os.path.exists(odometry_file):
+        written += plot_odometry(args.dir, out_dir, args.pipelines.split(",") if args.pipelines else None)
+    if not os.path.exists(results_file):
+        print(f"plot_experiment: {written} figures -> {out_dir}", file=sys.stderr)
+        return
     with open(results_file) as f:
         results = json.load(f)
     all_pipelines = [p["name"] for p in results["pipelines"]]
@@ -85,9 +167,6 @@ def main():
     if args.sequences:
         wanted = args.sequences.split(",")
         sequences = [s for s in results["sequences"] if s["name"] in wanted]
-    out_dir = os.path.join(args.dir, "plots")
-    os.makedirs(out_dir, exist_ok=True)
-    written = 0
 
     for sequence in sequences:
         name = sequence["name"]

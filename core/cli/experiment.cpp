@@ -16,7 +16,9 @@
 #include "args.hpp"
 #include "rave/error.hpp"
 #include "rave/experiment/execute.hpp"
+#include "rave/experiment/odometry.hpp"
 #include "rave/experiment/reports.hpp"
+#include "rave/experiment/runner.hpp"
 #include "rave/experiment/schema.hpp"
 #include "rave/experiment/shard.hpp"
 
@@ -39,6 +41,10 @@ constexpr const char* kExperimentUsage =
     "                              precision / recall (where the data has labels)\n"
     "  estimates/<pipeline>__<sequence>.csv   each run's estimates (rave estimate's format)\n"
     "  truth/<sequence>.csv        each sequence's ground truth in the radar frame\n"
+    "  odometry.md, odometry.csv   with [[rig]]s: per rig, each pipeline's vehicle motion (fused,\n"
+    "                              fused + gyro, each radar alone) dead-reckoned and scored\n"
+    "                              against the truth: ATE, t_rel / r_rel over 10-100 m, drift\n"
+    "  odometry/                   their trajectories (.tum) and fused body motion (.body.csv)\n"
     "\n"
     "  --out DIR      output folder (created); also holds shard.toml and cells/<cell>.toml,\n"
     "                 one record per finished cell with the hash of its inputs\n"
@@ -73,7 +79,11 @@ constexpr const char* kExperimentUsage =
     "                synthetic:NAME), optional truth, topic, fields, truth_topic,\n"
     "                radar_translation = [x, y, z], radar_rpy_deg = [roll, pitch, yaw]\n"
     "  [[table]]     name, title, pipelines = [...], sequences = [...] (default: all)\n"
-    "  [plots]       pipelines = [...] drawn against the truth over time\n";
+    "  [plots]       pipelines = [...] drawn against the truth over time\n"
+    "  [[rig]]       name, path = \"radars.toml\", truth = \"vehicle.csv\", optional gyro =\n"
+    "                \"imu.csv\" (then no [[sequence]] is needed; not with --shard)\n"
+    "  [odometry]    pipelines = [...] (default: all), fusion = \"detections\" | \"naive\" |\n"
+    "                \"filter\", single_radars = true\n";
 
 struct Options {
   std::filesystem::path file, out_dir;
@@ -145,6 +155,40 @@ ex::ExperimentSource source_of(const Options& o, const Args& args) {
   return source;
 }
 
+// The cells (pipelines x sequences) into the output folder, then results.{csv,json,md}.
+void run_cells(const ex::Experiment& experiment, const Options& o,
+               const ex::ExperimentSource& source) {
+  const auto start = std::chrono::steady_clock::now();
+  ex::ExecuteOptions run;
+  run.out_dir = o.out_dir;
+  run.source = source;
+  run.shard = o.shard;
+  run.resume = o.resume;
+  run.threads = o.threads.value_or(experiment.threads);
+  run.terminal = isatty(fileno(stderr)) != 0;
+  const ex::ExecuteResult result = ex::execute(experiment, run);
+  const double wall = seconds_since(start);
+  ex::write_reports(o.out_dir,
+                    {experiment, result.cells, result.sequence_has_truth, wall, run.threads});
+  std::fprintf(stderr, "rave experiment: %zu runs in %.1f s -> %s/results.{csv,json,md}\n",
+               result.cells.size(), wall, o.out_dir.c_str());
+}
+
+// The odometry table of the file's [[rig]]s, after the cells (rave/experiment/odometry.hpp).
+void run_odometry_table(const ex::Experiment& experiment, const std::filesystem::path& out_dir) {
+  const auto start = std::chrono::steady_clock::now();
+  PluginRegistry registry;
+  ex::load_plugins(experiment, registry);
+  const ex::OdometryResult odometry = ex::run_odometry(experiment, registry);
+  ex::write_odometry(out_dir, experiment, odometry);
+  for (const std::string& note : odometry.notes) {
+    std::fprintf(stderr, "rave experiment: %s\n", note.c_str());
+  }
+  std::fprintf(stderr,
+               "rave experiment: %zu odometry runs on %zu rigs in %.1f s -> %s/odometry.md\n",
+               odometry.runs.size(), experiment.rigs.size(), seconds_since(start), out_dir.c_str());
+}
+
 }  // namespace
 
 int run_experiment(int argc, char** argv) {
@@ -158,24 +202,16 @@ int run_experiment(int argc, char** argv) {
     return 0;
   }
   const Options o = parse_experiment_options(args);
-  const auto start = std::chrono::steady_clock::now();
   const ex::ExperimentSource source = source_of(o, args);
   ex::Experiment experiment = source.load();
   experiment.isolate = experiment.isolate || o.isolate;
-  ex::ExecuteOptions run;
-  run.out_dir = o.out_dir;
-  run.source = source;
-  run.shard = o.shard;
-  run.resume = o.resume;
-  run.threads = o.threads.value_or(experiment.threads);
-  run.terminal = isatty(fileno(stderr)) != 0;
-  const ex::ExecuteResult result = ex::execute(experiment, run);
-
-  const double wall = seconds_since(start);
-  ex::write_reports(o.out_dir,
-                    {experiment, result.cells, result.sequence_has_truth, wall, run.threads});
-  std::fprintf(stderr, "rave experiment: %zu runs in %.1f s -> %s/results.{csv,json,md}\n",
-               result.cells.size(), wall, o.out_dir.c_str());
+  if (!experiment.rigs.empty() && o.shard.count > 1) {
+    throw UsageError("--shard " + o.shard.text() + ": " + o.file.string() +
+                     " has [[rig]]s, whose odometry table is not sharded: run it without --shard");
+  }
+  // An experiment of rigs alone has no cells and writes no results.*.
+  if (!experiment.sequences.empty()) run_cells(experiment, o, source);
+  if (!experiment.rigs.empty()) run_odometry_table(experiment, o.out_dir);
   if (o.plots) ex::plot_experiment(o.out_dir, experiment.file);
   return 0;
 }

@@ -161,3 +161,24 @@ TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   EXPECT_THAT(without.output, ::testing::Not(HasSubstr("mounting yaw")));
   EXPECT_EQ(rave::test::read_bytes(calibrated), rave::test::read_bytes(plain));
 }
+
+// An experiment of [[rig]]s alone: the odometry table, its files and no cells (no results.*);
+// sharding it is refused, since the table is not sharded.
+TEST(Cli, ExperimentWithARigWritesTheOdometryTable) {
+  const std::string rig = std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt";
+  const auto file = scratch("odometry_experiment.toml"), out = scratch("odometry_out");
+  rave::test::write_bytes(file, "[[pipeline]]\nname = \"default\"\nconfig = \"" + kDefault +
+                                    "\"\n[[rig]]\nname = \"n61\"\npath = \"" + rig +
+                                    "/radars.toml\"\ntruth = \"" + rig + "/vehicle.csv\"\n");
+  const CommandResult ok = run("experiment " + file.string() + " --out " + out.string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_THAT(ok.output, HasSubstr("4 odometry runs on 1 rigs"));
+  EXPECT_THAT(rave::test::read_bytes(out / "odometry.md"),
+              HasSubstr("| default | fused (detections) |"));
+  EXPECT_TRUE(std::filesystem::exists(out / "odometry" / "default__n61__left_noslip.tum"));
+  EXPECT_FALSE(std::filesystem::exists(out / "results.csv"));
+  const CommandResult sharded =
+      run("experiment " + file.string() + " --out " + out.string() + "_s --shard 1/2");
+  EXPECT_NE(sharded.exit_code, 0);
+  EXPECT_THAT(sharded.output, HasSubstr("has [[rig]]s, whose odometry table is not sharded"));
+}

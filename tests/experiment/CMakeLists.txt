@@ -15,7 +15,7 @@ foreach(name segfaults aborts loops)
 endforeach()
 
 rave_add_test(experiment_test
-  SOURCES schema_test.cpp reports_test.cpp run_sequence_test.cpp runner_test.cpp
+  SOURCES schema_test.cpp reports_test.cpp run_sequence_test.cpp runner_test.cpp odometry_test.cpp
           cell_store_test.cpp isolated_cells_test.cpp execute_test.cpp experiment_shards_test.cpp
   LIBRARIES rave::core rave_test_dataset_files)
 target_compile_definitions(experiment_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>"

@@ -289,3 +289,39 @@ TEST(Schema, WithoutSeedsSweepsOrBaselineTheRunsAreTodays) {
   EXPECT_TRUE(e.sweep_keys.empty());
   EXPECT_FALSE(e.tables[0].baseline.has_value());
 }
+
+// [[rig]]s make the odometry table; with one, no [[sequence]] is needed. {data_root} in a rig's
+// paths is the data root, and a relative data root is taken relative to the file once.
+TEST(Schema, RigsNeedNoSequencesAndTheOdometryTableNamesItsPipelines) {
+  const std::string text = "[experiment]\ndata_root = \"../data\"\n" + kOnePipeline +
+                           "[[rig]]\nname = \"car\"\npath = \"{data_root}/car/radars.toml\"\n"
+                           "truth = \"{data_root}/car/vehicle.csv\"\ngyro = \"imu.csv\"\n"
+                           "[[rig]]\nname = \"van\"\npath = \"/d/van.toml\"\ntruth = \"/d/v.csv\"\n"
+                           "[odometry]\nfusion = \"filter\"\nsingle_radars = false\n";
+  const ex::Experiment e = ex::parse_experiment(text, "/x/y/exp.toml", ex::Sequences::required);
+  EXPECT_TRUE(e.sequences.empty());
+  ASSERT_EQ(e.rigs.size(), 2u);
+  EXPECT_EQ(e.rigs[0].rig, "/x/data/car/radars.toml");
+  EXPECT_EQ(e.rigs[0].truth, "/x/data/car/vehicle.csv");
+  EXPECT_EQ(e.rigs[0].gyro, "/x/y/imu.csv");
+  EXPECT_TRUE(e.rigs[1].gyro.empty());
+  EXPECT_EQ(e.odometry.fusion, rave::motion::FusionMethod::filter);
+  EXPECT_FALSE(e.odometry.single_radars);
+  EXPECT_EQ(e.odometry.pipelines, (std::vector<std::size_t>{0}));  // all, by default
+}
+
+TEST(Schema, BadRigsAndOdometryKeysNameTheLineAndKey) {
+  const std::string rig = "[[rig]]\nname = \"car\"\npath = \"r.toml\"\ntruth = \"v.csv\"\n";
+  EXPECT_THAT(error_of(kOnePipeline + rig + "[odometry]\nfusion = \"kalman\"\n"),
+              HasSubstr("exp.toml:9: key 'odometry.fusion': expected detections, naive or filter, "
+                        "found 'kalman'"));
+  EXPECT_THAT(error_of(kOnePipeline + rig + "[odometry]\npipelines = [\"z\"]\n"),
+              HasSubstr("key 'odometry.pipelines': expected names from a, found 'z'"));
+  EXPECT_THAT(error_of(kOnePipeline + "[[rig]]\nname = \"car\"\npath = \"r.toml\"\n"),
+              HasSubstr("[[rig]] 1: key 'truth'"));
+  EXPECT_THAT(error_of(kOnePipeline + rig + rig),
+              HasSubstr("expected a unique name, found 'car' twice"));
+  EXPECT_THAT(
+      error_of(kExperiment + "[odometry]\nfusion = \"naive\"\n"),
+      HasSubstr("key 'odometry': expected [[rig]] tables for the odometry table to run on"));
+}

@@ -9,6 +9,7 @@
 #include "rave/error.hpp"
 #include "rave/experiment/statistics.hpp"
 #include "rave/io/atomic_file.hpp"
+#include "rave/io/csv.hpp"
 #include "rave/io/number_format.hpp"
 #include "rave/loader.hpp"
 
@@ -20,15 +21,7 @@ std::string csv_number(double value, const char* format = "%.4f") {
   return io::format_number(value, format, io::Medium::csv);
 }
 
-// A text field of a CSV row, quoted (RFC 4180) where it holds a comma, a quote or a line break:
-// a swept pipeline's name has commas ("ransac[inlier_threshold=0.1,max_iterations=10]").
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
+using io::csv_field;
 using io::json_number;
 using io::text_number;
 

@@ -219,7 +219,8 @@ Settings read_settings(TomlTable& root, Experiment& ex, const std::filesystem::p
   if (auto root_key = settings.string("data_root"); root_key && data_root.empty()) {
     data_root = relative_to(base, *root_key);
   }
-  s.data_root = std::move(data_root);
+  // Absolute, so that a `path` made from it is not taken relative to the file a second time.
+  s.data_root = data_root.empty() ? data_root : std::filesystem::absolute(data_root);
   s.seeds = settings.integer("seeds", 1, kMaxSeeds);
   s.seed = settings.unsigned_integer("seed");
   s.catastrophic_bound = settings.number("catastrophic_bound", {0.0, kInfinity, true});
@@ -264,7 +265,8 @@ void read_pipelines(TomlTable& root, Experiment& ex, const std::filesystem::path
 void read_sequences(TomlTable& root, Experiment& ex, Sequences sequences,
                     const std::filesystem::path& base, const std::filesystem::path& data_root,
                     std::vector<std::string>& names) {
-  for (TomlTable& table : root.tables("sequence", sequences == Sequences::required)) {
+  const bool required = sequences == Sequences::required && root.node("rig") == nullptr;
+  for (TomlTable& table : root.tables("sequence", required)) {
     std::vector<SequenceSpec> specs;
     if (table.node("pattern") != nullptr) {
       specs = read_sequence_pattern(table, data_root);
@@ -277,6 +279,41 @@ void read_sequences(TomlTable& root, Experiment& ex, Sequences sequences,
       ex.sequences.push_back(std::move(spec));
     }
   }
+}
+
+void read_rigs(TomlTable& root, Experiment& ex, const std::filesystem::path& base,
+               const std::filesystem::path& data_root) {
+  std::vector<std::string> names;
+  for (TomlTable& table : root.tables("rig")) {
+    RigSpec r;
+    r.name = table.require_string("name");
+    require_unique(table, names, r.name);
+    names.push_back(r.name);
+    r.rig = relative_to(base, with_data_root(table.require_string("path"), data_root));
+    r.truth = relative_to(base, with_data_root(table.require_string("truth"), data_root));
+    if (auto gyro = table.string("gyro"))
+      r.gyro = relative_to(base, with_data_root(*gyro, data_root));
+    table.finish();
+    ex.rigs.push_back(std::move(r));
+  }
+}
+
+void read_odometry(TomlTable& root, Experiment& ex, const std::vector<std::string>& pipelines,
+                   const Groups& sweeps) {
+  if (root.node("odometry") != nullptr && ex.rigs.empty()) {
+    root.fail("odometry", "[[rig]] tables for the odometry table to run on", "none");
+  }
+  TomlTable table = root.table("odometry");
+  ex.odometry.pipelines = indices_of(table, "pipelines", pipelines, sweeps);
+  if (auto fusion = table.string("fusion")) {
+    const auto method = motion::fusion_method_named(*fusion);
+    if (!method) {
+      table.fail(*table.node("fusion"), "fusion", motion::kFusionMethods, "'" + *fusion + "'");
+    }
+    ex.odometry.fusion = *method;
+  }
+  table.read("single_radars", ex.odometry.single_radars);
+  table.finish();
 }
 
 // Seeds: a pipeline's own `seeds`, else the experiment's, else 1.
@@ -294,7 +331,8 @@ void resolve_seeds(Experiment& ex, const Settings& s, bool any_sweep, bool basel
 Experiment from_document(const toml::table& document, const std::filesystem::path& file,
                          Sequences sequences, std::filesystem::path data_root) {
   TomlTable root(document, file.string());
-  for (const char* table : {"experiment", "pipeline", "sweep", "sequence", "table", "plots"}) {
+  for (const char* table :
+       {"experiment", "pipeline", "sweep", "sequence", "table", "plots", "rig", "odometry"}) {
     root.node(table);
   }
   root.finish("table");
@@ -308,6 +346,8 @@ Experiment from_document(const toml::table& document, const std::filesystem::pat
   Groups sweeps;
   read_pipelines(root, ex, base, pipeline_names, sweeps);
   read_sequences(root, ex, sequences, base, settings.data_root, sequence_names);
+  read_rigs(root, ex, base, settings.data_root);
+  read_odometry(root, ex, pipeline_names, sweeps);
   std::optional<std::size_t> baseline;
   if (baseline_name) {
     TomlTable experiment = root.table("experiment");

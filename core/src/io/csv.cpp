@@ -129,4 +129,11 @@ long CsvReader::integer(int column) const {
 
 std::string CsvReader::where() const { return name_ + ":" + std::to_string(line_) + ": "; }
 
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 }  // namespace rave::io

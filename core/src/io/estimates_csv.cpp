@@ -97,6 +97,19 @@ std::optional<EstimateStatus> parse_status(std::string_view name) {
   return std::nullopt;
 }
 
+EstimateRow estimate_row(const ScanEstimate& e) {
+  EstimateRow row;
+  row.stamp = e.stamp;
+  row.status = e.status;
+  row.velocity = e.velocity;
+  for (int k = 0; k < 3; ++k) {
+    const double variance = e.covariance(k, k);
+    row.sigma(k) = variance >= 0.0 ? std::sqrt(variance) : NAN;
+  }
+  row.vz_observable = !std::isnan(row.sigma(2));
+  return row;
+}
+
 std::vector<EstimateRow> read_estimates_csv(const std::filesystem::path& file) {
   CsvReader csv(file);
   const int c_stamp = csv.require("stamp");

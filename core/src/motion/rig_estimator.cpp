@@ -7,11 +7,27 @@
 
 namespace rave::motion {
 
+std::optional<FusionMethod> fusion_method_named(std::string_view name) {
+  for (FusionMethod m : {FusionMethod::detections, FusionMethod::naive, FusionMethod::filter}) {
+    if (name == fusion_method_name(m)) return m;
+  }
+  return std::nullopt;
+}
+
+const char* fusion_method_name(FusionMethod method) {
+  switch (method) {
+    case FusionMethod::naive:
+      return "naive";
+    case FusionMethod::filter:
+      return "filter";
+    default:
+      return "detections";
+  }
+}
+
 FusionMethod parse_fusion_method(const std::string& text, const std::string& where) {
-  if (text == "detections") return FusionMethod::detections;
-  if (text == "naive") return FusionMethod::naive;
-  if (text == "filter") return FusionMethod::filter;
-  throw InputError(where + ": expected detections, naive or filter, found '" + text + "'");
+  if (const auto method = fusion_method_named(text)) return *method;
+  throw InputError(where + ": expected " + kFusionMethods + ", found '" + text + "'");
 }
 
 RigScans read_rig_scans(const Rig& rig, const io::SourceOptions& options) {

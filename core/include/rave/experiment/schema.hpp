@@ -13,8 +13,14 @@
 //   [[table]]     name, optional title, pipelines = [...] (a sweep's name: all of its
 //                 pipelines), sequences = [...] (default: all), baseline
 //   [plots]       pipelines = [...] drawn against the truth over time
+//   [[rig]]       name, path (a radars.toml, rave/rig.hpp), truth (the vehicle's vehicle.csv),
+//                 optional gyro (imu.csv: stamp,gyro_z[,...]): the odometry table's columns
+//   [odometry]    optional pipelines = [...] (default: every pipeline), fusion = "detections" |
+//                 "naive" | "filter" (default detections), single_radars = true
+//                 (rave/experiment/odometry.hpp)
 //
-// Paths are relative to the experiment file. Every error names the file, the line, the table
+// An experiment with a [[rig]] needs no [[sequence]]. Paths are relative to the experiment file.
+// Every error names the file, the line, the table
 // ("[[pipeline]] 2") and the key. The pipeline configs are loaded (and checked) here; the
 // sequences are only described: reading them is the runner's job.
 #pragma once
@@ -29,6 +35,7 @@
 #include "rave/config.hpp"
 #include "rave/io/scan_source.hpp"
 #include "rave/loader.hpp"
+#include "rave/motion/rig_estimator.hpp"
 
 namespace rave::experiment {
 
@@ -58,6 +65,21 @@ struct SequenceSpec {
   io::SourceOptions options;
 };
 
+// A vehicle with several radars, scored by dead reckoning against its truth.
+struct RigSpec {
+  std::string name;
+  std::filesystem::path rig;    // radars.toml
+  std::filesystem::path truth;  // vehicle.csv
+  std::filesystem::path gyro;   // imu.csv; empty: the rig has no gyro
+};
+
+// What the odometry table runs on every rig (rave/experiment/odometry.hpp).
+struct OdometrySpec {
+  std::vector<std::size_t> pipelines;  // indices into Experiment::pipelines
+  motion::FusionMethod fusion = motion::FusionMethod::detections;
+  bool single_radars = true;  // each radar alone (with the gyro when the rig has one)
+};
+
 struct TableSpec {
   std::string name, title;
   std::vector<std::size_t> pipelines, sequences;  // indices into Experiment's lists
@@ -77,6 +99,8 @@ struct Experiment {
   std::vector<SequenceSpec> sequences;
   std::vector<TableSpec> tables;  // an "all" table of everything when the file has none
   std::vector<std::string> plot_pipelines;
+  std::vector<RigSpec> rigs;  // empty: no odometry table
+  OdometrySpec odometry;
   // Some `seeds` key is set: cell (p, s, i) runs with [pipeline] seed = run_seed(*this, i)
   // instead of its config's own seed. Without, every cell keeps its config's seed (today's runs).
   bool seeded = false;

@@ -60,4 +60,8 @@ class CsvReader {
   std::vector<std::string_view> fields_;
 };
 
+// A text field of a CSV row as rave writes one: quoted (RFC 4180) where it holds a comma, a quote
+// or a line break (a swept pipeline's name has commas: "ransac[inlier_threshold=0.1,...]").
+std::string csv_field(const std::string& text);
+
 }  // namespace rave::io

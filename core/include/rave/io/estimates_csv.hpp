@@ -32,6 +32,9 @@ struct EstimateRow {
   Eigen::Vector3d sigma = Eigen::Vector3d::Constant(NAN);  // NaN where the column is empty
 };
 
+// An estimate as its row reads back, before the file's rounding to 6 digits.
+EstimateRow estimate_row(const ScanEstimate& e);
+
 // The status named as in the file (status_name's spelling); nullopt for any other text.
 std::optional<EstimateStatus> parse_status(std::string_view name);
 

@@ -8,7 +8,9 @@
 // estimate_rig() is the one place the fusion is chosen.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rave/config.hpp"
@@ -22,8 +24,12 @@
 namespace rave::motion {
 
 enum class FusionMethod { detections, naive, filter };
+inline constexpr const char* kFusionMethods = "detections, naive or filter";
 
-// "detections", "naive" or "filter"; throws InputError naming `where` otherwise.
+// The method's name, as --fusion and [odometry] fusion spell it; nullopt for any other text.
+std::optional<FusionMethod> fusion_method_named(std::string_view name);
+const char* fusion_method_name(FusionMethod method);
+// fusion_method_named(text); throws InputError naming `where` otherwise.
 FusionMethod parse_fusion_method(const std::string& text, const std::string& where);
 
 struct RigEstimateOptions {

@@ -1,0 +1,279 @@
+#include "rave/experiment/odometry.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <span>
+#include <string_view>
+
+#include "rave/error.hpp"
+#include "rave/eval.hpp"
+#include "rave/experiment/reports.hpp"
+#include "rave/io/csv.hpp"
+#include "rave/io/estimates_csv.hpp"
+#include "rave/io/number_format.hpp"
+#include "rave/motion/dead_reckoning.hpp"
+#include "rave/motion/rig_estimator.hpp"
+
+namespace rave::experiment {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// One row: the body motion integrated (the yaw from the gyro when given) and scored.
+OdometryRun scored(std::string rig, const PipelineSpec* pipeline, std::string variant,
+                   std::string motion, std::vector<motion::BodyEstimate> body,
+                   std::span<const motion::GyroSample> gyro,
+                   std::span<const motion::VehicleSample> truth) {
+  OdometryRun run;
+  run.rig = std::move(rig);
+  run.pipeline = pipeline != nullptr ? pipeline->name : "";
+  run.label = pipeline != nullptr ? pipeline->label : "truth";
+  run.variant = std::move(variant);
+  run.motion = std::move(motion);
+  run.yaw_from_gyro = !gyro.empty();
+  run.poses = motion::integrate(body, gyro, motion::Integration::euler);
+  run.trajectory = score_trajectory(run.poses, truth);
+  run.body = score_body_motion(body, truth);
+  if (run.yaw_from_gyro) run.body.yaw_rate_rmse = NAN;
+  run.body_motion = std::move(body);
+  return run;
+}
+
+// Each radar alone: its pipeline's estimates moved to the car origin through its mounting.
+void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
+                       const PipelineSpec& pipeline, const PluginRegistry& registry,
+                       std::span<const motion::GyroSample> gyro,
+                       std::span<const motion::VehicleSample> truth, OdometryResult& out) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto estimates = motion::estimate_radars(pipeline.config, registry, scans);
+  const double seconds = seconds_since(start);
+  std::size_t total_scans = 0;
+  for (const std::vector<Scan>& radar : scans.scans) total_scans += radar.size();
+  for (std::size_t r = 0; r < rig.radars.size(); ++r) {
+    const RadarMount& mount = rig.radars[r];
+    if (!mount.planar()) {
+      out.notes.push_back(spec.name + ": radar '" + mount.name +
+                          "' left out of the single-radar rows: its mounting is not planar");
+      continue;
+    }
+    std::vector<io::EstimateRow> rows;
+    rows.reserve(estimates[r].size());
+    for (const ScanEstimate& e : estimates[r]) rows.push_back(io::estimate_row(e));
+    OdometryRun run =
+        scored(spec.name, &pipeline, mount.name + (gyro.empty() ? "_noslip" : "_gyro"),
+               mount.name + (gyro.empty() ? ", no slip" : " + gyro"),
+               motion::body_from_radar_estimates(mount, rows, gyro), gyro, truth);
+    run.body_motion.clear();  // only the fused motion is written
+    run.no_slip = gyro.empty();
+    if (run.no_slip) run.body.lateral_rmse = NAN;  // vy = 0 by assumption, not measured
+    // The pipelines' time is shared out by scans: each radar's pipeline ran on its own scans.
+    run.seconds = seconds * static_cast<double>(scans.scans[r].size()) /
+                  static_cast<double>(std::max<std::size_t>(1, total_scans));
+    out.runs.push_back(std::move(run));
+  }
+}
+
+void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegistry& registry,
+             OdometryResult& out) {
+  const Rig rig = load_rig(spec.rig);
+  const std::vector<motion::VehicleSample> truth = motion::read_vehicle_csv(spec.truth);
+  std::vector<motion::GyroSample> gyro;
+  if (!spec.gyro.empty()) gyro = motion::read_gyro_csv(spec.gyro);
+  const motion::RigScans scans = motion::read_rig_scans(rig);
+  for (const std::string& note : scans.notes) out.notes.push_back(spec.name + ": " + note);
+
+  out.runs.push_back(scored(spec.name, nullptr, "floor", "speed + yaw rate (the floor)",
+                            motion::body_from_vehicle(truth), {}, truth));
+  out.runs.back().body_motion.clear();
+  motion::RigEstimateOptions options;
+  options.fusion = experiment.odometry.fusion;
+  const std::string fused =
+      std::string("fused (") + motion::fusion_method_name(options.fusion) + ")";
+  for (std::size_t p : experiment.odometry.pipelines) {
+    const PipelineSpec& pipeline = experiment.pipelines[p];
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<motion::BodyEstimate> body =
+        motion::estimate_rig(pipeline.config, registry, rig, scans, options);
+    const double seconds = seconds_since(start);
+    out.runs.push_back(scored(spec.name, &pipeline, "fused", fused, body, {}, truth));
+    out.runs.back().seconds = seconds;
+    if (!gyro.empty()) {
+      out.runs.push_back(scored(spec.name, &pipeline, "fused_gyro", fused + " + gyro",
+                                std::move(body), gyro, truth));
+      out.runs.back().body_motion.clear();  // the fused row holds it
+      out.runs.back().seconds = seconds;
+    }
+    if (experiment.odometry.single_radars) {
+      add_single_radars(spec, rig, scans, pipeline, registry, gyro, truth, out);
+    }
+  }
+}
+
+}  // namespace
+
+OdometryResult run_odometry(const Experiment& experiment, const PluginRegistry& registry) {
+  OdometryResult out;
+  for (const RigSpec& spec : experiment.rigs) run_rig(experiment, spec, registry, out);
+  return out;
+}
+
+namespace {
+
+// The error columns of the tables, with the value each run gives.
+struct Column {
+  const char* header;  // Markdown
+  const char* csv;     // odometry.csv
+  const char* format;
+  double (*value)(const OdometryRun&);
+  bool error;  // lower is better: the best estimated value in bold
+};
+
+double segment(const OdometryRun& r, double length, bool rotation) {
+  for (const SegmentError& s : r.trajectory.rpe) {
+    if (s.length == length) return rotation ? s.r_rel : s.t_rel;
+  }
+  return NAN;
+}
+
+const Column kColumns[] = {
+    {"yaw-rate RMSE [rad/s]", "yaw_rate_rmse", "%.4f",
+     [](const OdometryRun& r) { return r.body.yaw_rate_rmse; }, true},
+    {"speed RMSE [m/s]", "speed_rmse", "%.3f",
+     [](const OdometryRun& r) { return r.body.speed_rmse; }, true},
+    {"lateral RMSE [m/s]", "lateral_rmse", "%.3f",
+     [](const OdometryRun& r) { return r.body.lateral_rmse; }, true},
+    {"coverage", "coverage", "%.3f", [](const OdometryRun& r) { return r.body.coverage; }, false},
+    {"ATE [m]", "ate_m", "%.2f", [](const OdometryRun& r) { return r.trajectory.ate_rmse; }, true},
+    {"t_rel 10 m [%]", "t_rel_10", "%.2f",
+     [](const OdometryRun& r) { return segment(r, 10.0, false); }, true},
+    {"t_rel 20 m [%]", "t_rel_20", "%.2f",
+     [](const OdometryRun& r) { return segment(r, 20.0, false); }, true},
+    {"t_rel 50 m [%]", "t_rel_50", "%.2f",
+     [](const OdometryRun& r) { return segment(r, 50.0, false); }, true},
+    {"t_rel 100 m [%]", "t_rel_100", "%.2f",
+     [](const OdometryRun& r) { return segment(r, 100.0, false); }, true},
+    {"r_rel 20 m [deg/m]", "r_rel_20", "%.3f",
+     [](const OdometryRun& r) { return segment(r, 20.0, true); }, true},
+    {"r_rel 50 m [deg/m]", "r_rel_50", "%.3f",
+     [](const OdometryRun& r) { return segment(r, 50.0, true); }, true},
+    {"drift [%]", "drift", "%.2f", [](const OdometryRun& r) { return r.trajectory.drift; }, true},
+};
+
+// The csv's own columns besides kColumns (segment counts show which t_rel are meaningful).
+double segments(const OdometryRun& r, double length) {
+  for (const SegmentError& s : r.trajectory.rpe) {
+    if (s.length == length) return static_cast<double>(s.segments);
+  }
+  return 0.0;
+}
+
+std::string rig_table(const RigSpec& rig, std::span<const OdometryRun> runs) {
+  std::string header = "| pipeline | motion |", rule = "|---|---|";
+  for (const Column& c : kColumns) {
+    header += std::string(" ") + c.header + " |";
+    rule += "---|";
+  }
+  std::string text = "## " + rig.name + "\n\n";
+  double length = 0.0;
+  for (const OdometryRun& r : runs) length = std::max(length, r.trajectory.truth_length);
+  text += "Truth path " + io::text_number(length, "%.0f") + " m" +
+          (rig.gyro.empty() ? ", no gyro" : ", with a gyro") + ".\n\n" + header + "\n" + rule +
+          "\n";
+  // The best estimated value per error column (the truth row and the gyro's yaw rate aside).
+  std::vector<double> best(std::size(kColumns), NAN);
+  for (std::size_t k = 0; k < std::size(kColumns); ++k) {
+    for (const OdometryRun& r : runs) {
+      const double v = kColumns[k].value(r);
+      if (kColumns[k].error && !r.pipeline.empty() && std::isfinite(v) && !(v >= best[k])) {
+        best[k] = v;
+      }
+    }
+  }
+  for (const OdometryRun& r : runs) {
+    text += "| " + r.label + " | " + r.motion + " |";
+    for (std::size_t k = 0; k < std::size(kColumns); ++k) {
+      const Column& c = kColumns[k];
+      const double v = c.value(r);
+      std::string cell = io::text_number(v, c.format);
+      if (r.yaw_from_gyro && std::string_view(c.csv) == "yaw_rate_rmse") cell = "(gyro)";
+      if (r.no_slip && std::string_view(c.csv) == "lateral_rmse") cell = "(no slip)";
+      const bool is_best =
+          !r.pipeline.empty() && std::isfinite(v) && cell == io::text_number(best[k], c.format);
+      text += " " + (is_best ? "**" + cell + "**" : cell) + " |";
+    }
+    text += "\n";
+  }
+  return text + "\n";
+}
+
+}  // namespace
+
+std::string odometry_csv(const OdometryResult& result) {
+  std::string text = "rig,pipeline,label,variant,motion,yaw_from_gyro,steps,poses";
+  for (const Column& c : kColumns) text += std::string(",") + c.csv;
+  text += ",segments_20,segments_50,truth_length_m,seconds\n";
+  for (const OdometryRun& r : result.runs) {
+    text += io::csv_field(r.rig) + ',' + io::csv_field(r.pipeline) + ',' + io::csv_field(r.label) +
+            ',' + io::csv_field(r.variant) + ',' + io::csv_field(r.motion) + ',' +
+            (r.yaw_from_gyro ? "true" : "false") + ',' + std::to_string(r.body.rows) + ',' +
+            std::to_string(r.trajectory.poses);
+    for (const Column& c : kColumns) {
+      text += ',' + io::format_number(c.value(r), "%.6g", io::Medium::csv);
+    }
+    text += ',' + std::to_string(static_cast<std::size_t>(segments(r, 20.0))) + ',' +
+            std::to_string(static_cast<std::size_t>(segments(r, 50.0))) + ',' +
+            io::format_number(r.trajectory.truth_length, "%.3f", io::Medium::csv) + ',' +
+            io::format_number(r.pipeline.empty() ? NAN : r.seconds, "%.3f", io::Medium::csv) + '\n';
+  }
+  return text;
+}
+
+std::string odometry_markdown(const Experiment& experiment, const OdometryResult& result) {
+  std::string text =
+      "# Odometry\n\nEach pipeline's vehicle motion dead-reckoned (Euler, from the origin) and "
+      "scored against the rig's vehicle.csv: ATE after an SE(2) alignment, RPE t_rel / r_rel over "
+      "distance segments along the truth (KITTI), the end-point drift in % of the path "
+      "(docs/vehicle-motion.md). The best estimated value of each error column is in bold; the "
+      "truth row integrates the truth's own speed and yaw rate (the floor).\n\n";
+  for (const RigSpec& rig : experiment.rigs) {
+    std::vector<OdometryRun> runs;
+    for (const OdometryRun& r : result.runs) {
+      if (r.rig == rig.name) runs.push_back(r);
+    }
+    text += rig_table(rig, runs);
+  }
+  return text;
+}
+
+std::string odometry_file_stem(const OdometryRun& run) {
+  return file_name((run.pipeline.empty() ? std::string("truth") : run.pipeline) + "__" + run.rig +
+                   "__" + run.variant);
+}
+
+void write_odometry(const std::filesystem::path& dir, const Experiment& experiment,
+                    const OdometryResult& result) {
+  const std::filesystem::path folder = dir / "odometry";
+  std::filesystem::create_directories(folder);
+  for (const RigSpec& rig : experiment.rigs) {
+    std::vector<motion::Pose2> poses;
+    for (const motion::VehicleSample& s : motion::read_vehicle_csv(rig.truth)) {
+      poses.push_back(s.pose);
+    }
+    motion::write_tum(folder / (file_name(rig.name) + "__truth_poses.tum"), poses);
+  }
+  for (const OdometryRun& run : result.runs) {
+    const std::string stem = odometry_file_stem(run);
+    motion::write_tum(folder / (stem + ".tum"), run.poses);
+    if (!run.body_motion.empty()) {
+      motion::write_body_csv(folder / (stem + ".body.csv"), run.body_motion);
+    }
+  }
+  write_file(dir / "odometry.csv", odometry_csv(result));
+  write_file(dir / "odometry.md", odometry_markdown(experiment, result));
+}
+
+}  // namespace rave::experiment

@@ -1,0 +1,162 @@
+// The odometry table (rave/experiment/odometry.hpp) on the committed nuScenes scene-0061 excerpt
+// (front and left radars, 1.6 s, about 14 m: RPE over 10 m segments only).
+#include "rave/experiment/odometry.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rave/experiment/runner.hpp"
+#include "rave/motion/dead_reckoning.hpp"
+#include "tests/harness/file_bytes.hpp"
+
+namespace fs = std::filesystem;
+namespace ex = rave::experiment;
+using ::testing::HasSubstr;
+
+// Named: the test executable is a unity build, and other files have a kConfig of their own.
+namespace odometry_test {
+namespace {
+
+const fs::path kRig = fs::path(RAVE_TEST_DATA_DIR) / "nuscenes_0061_rig_excerpt";
+const std::string kConfig = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+
+ex::Experiment rig_experiment(const fs::path& folder, const std::string& rig_keys = "") {
+  const std::string text = "[[pipeline]]\nname = \"default\"\nconfig = \"" + kConfig +
+                           "\"\n"
+                           "[[rig]]\nname = \"n61\"\npath = \"" +
+                           (kRig / "radars.toml").string() + "\"\ntruth = \"" +
+                           (kRig / "vehicle.csv").string() + "\"\n" + rig_keys;
+  return ex::parse_experiment(text, folder / "exp.toml", ex::Sequences::required);
+}
+
+ex::OdometryResult run(const ex::Experiment& experiment) {
+  rave::PluginRegistry registry;
+  ex::load_plugins(experiment, registry);
+  return ex::run_odometry(experiment, registry);
+}
+
+const ex::OdometryRun& row(const ex::OdometryResult& result, const std::string& variant) {
+  for (const ex::OdometryRun& r : result.runs) {
+    if (r.variant == variant) return r;
+  }
+  throw std::runtime_error("no row " + variant);
+}
+
+double t_rel_10(const rave::TrajectoryScore& s) { return s.rpe.at(0).t_rel; }
+double r_rel_10(const rave::TrajectoryScore& s) { return s.rpe.at(0).r_rel; }
+
+// A gyro file of the truth's yaw rate plus `bias` [rad/s], at the truth's stamps.
+fs::path write_gyro(const fs::path& folder, double bias) {
+  std::string text = "stamp,gyro_z,ax,ay\n";
+  for (const rave::motion::VehicleSample& s :
+       rave::motion::read_vehicle_csv(kRig / "vehicle.csv")) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%.6f,%.6f,0,0\n", s.pose.stamp, s.yaw_rate + bias);
+    text += line;
+  }
+  const fs::path file = folder / ("imu_" + std::to_string(bias) + ".csv");
+  rave::test::write_bytes(file, text);
+  return file;
+}
+
+}  // namespace
+
+// Without a gyro: the truth's floor, the fused rig and each radar alone under the no-slip
+// assumption; the floor is the truth integrated, exactly.
+TEST(Odometry, ARigWithoutAGyroHasTheFloorTheFusedRigAndEachRadarWithoutSlip) {
+  const rave::test::TempFolder folder("odometry_rows");
+  const ex::OdometryResult result = run(rig_experiment(folder.dir));
+  std::vector<std::string> variants;
+  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  EXPECT_EQ(variants, (std::vector<std::string>{"floor", "fused", "front_noslip", "left_noslip"}));
+
+  const auto truth = rave::motion::read_vehicle_csv(kRig / "vehicle.csv");
+  const auto floor = rave::score_trajectory(
+      rave::motion::integrate(rave::motion::body_from_vehicle(truth)), truth);
+  EXPECT_EQ(t_rel_10(row(result, "floor").trajectory), t_rel_10(floor));
+
+  const ex::OdometryRun& fused = row(result, "fused");
+  EXPECT_EQ(fused.pipeline, "default");
+  EXPECT_EQ(fused.motion, "fused (detections)");
+  EXPECT_DOUBLE_EQ(fused.body.coverage, 1.0);  // every output step has a scan
+  ASSERT_GT(fused.trajectory.rpe.at(0).segments, 0u);
+  EXPECT_TRUE(std::isfinite(t_rel_10(fused.trajectory)));
+  EXPECT_TRUE(std::isfinite(fused.body.yaw_rate_rmse));
+  // No slip: the lateral velocity is assumed, not measured.
+  EXPECT_TRUE(row(result, "front_noslip").no_slip);
+  EXPECT_TRUE(std::isnan(row(result, "front_noslip").body.lateral_rmse));
+}
+
+// With a gyro the heading is the gyro's: a gyro equal to the truth's yaw rate gives the floor's
+// rotation error, 0.012 deg/m (within 0.005 deg/m: the integration steps are the scans', not the
+// truth's; measured 0.011 fused, 0.013 front), a gyro 0.1 rad/s off turns the trajectory by about
+// 6 deg over the 10 m segments (0.66 deg/m measured).
+TEST(Odometry, TheGyroRowsTakeTheHeadingFromTheGyro) {
+  const rave::test::TempFolder folder("odometry_gyro");
+  const ex::OdometryResult exact =
+      run(rig_experiment(folder.dir, "gyro = \"" + write_gyro(folder.dir, 0.0).string() + "\"\n"));
+  const ex::OdometryResult biased =
+      run(rig_experiment(folder.dir, "gyro = \"" + write_gyro(folder.dir, 0.1).string() + "\"\n"));
+  EXPECT_NEAR(r_rel_10(row(exact, "fused_gyro").trajectory),
+              r_rel_10(row(exact, "floor").trajectory), 0.005);
+  EXPECT_NEAR(r_rel_10(row(exact, "front_gyro").trajectory),
+              r_rel_10(row(exact, "floor").trajectory), 0.005);
+  EXPECT_GT(r_rel_10(row(biased, "fused_gyro").trajectory), 0.4);
+  EXPECT_TRUE(std::isnan(row(exact, "fused_gyro").body.yaw_rate_rmse));  // the gyro's, not ours
+  // The fused motion without the gyro is the same in both.
+  EXPECT_EQ(t_rel_10(row(exact, "fused").trajectory), t_rel_10(row(biased, "fused").trajectory));
+}
+
+// The files: each run's trajectory, the fused body motion, the truth's poses, the tables. The
+// fused body motion as written, integrated again, scores as the table says (to its rounding).
+TEST(Odometry, WritesTheTablesTrajectoriesAndBodyMotion) {
+  const rave::test::TempFolder folder("odometry_files");
+  const ex::Experiment experiment =
+      rig_experiment(folder.dir, "[odometry]\nsingle_radars = false\n");
+  const ex::OdometryResult result = run(experiment);
+  ASSERT_EQ(result.runs.size(), 2u);
+  ex::write_odometry(folder.dir, experiment, result);
+  const fs::path odometry = folder.dir / "odometry";
+  EXPECT_TRUE(fs::exists(odometry / "n61__truth_poses.tum"));
+  EXPECT_TRUE(fs::exists(odometry / "truth__n61__floor.tum"));
+  ASSERT_TRUE(fs::exists(odometry / "default__n61__fused.body.csv"));
+  const auto truth = rave::motion::read_vehicle_csv(kRig / "vehicle.csv");
+  const auto again = rave::score_trajectory(rave::motion::integrate(rave::motion::read_body_csv(
+                                                odometry / "default__n61__fused.body.csv")),
+                                            truth);
+  EXPECT_NEAR(t_rel_10(again), t_rel_10(row(result, "fused").trajectory), 1e-3);
+  EXPECT_EQ(rave::motion::read_tum(odometry / "default__n61__fused.tum").size(),
+            row(result, "fused").poses.size());
+
+  const std::string markdown = rave::test::read_bytes(folder.dir / "odometry.md");
+  EXPECT_THAT(markdown, HasSubstr("## n61\n"));
+  EXPECT_THAT(markdown, HasSubstr("| truth | speed + yaw rate (the floor) |"));
+  EXPECT_THAT(markdown, HasSubstr("| default | fused (detections) | **"));  // the only estimate
+  const std::string csv = rave::test::read_bytes(folder.dir / "odometry.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header + 2 rows
+  EXPECT_THAT(csv, HasSubstr("\nn61,default,default,fused,fused (detections),false,"));
+}
+
+// A rig whose truth cannot be read stops the table with the file's name.
+TEST(Odometry, AMissingTruthNamesTheFile) {
+  const rave::test::TempFolder folder("odometry_missing");
+  const std::string text = "[[pipeline]]\nname = \"default\"\nconfig = \"" + kConfig +
+                           "\"\n[[rig]]\nname = \"n61\"\npath = \"" +
+                           (kRig / "radars.toml").string() + "\"\ntruth = \"nowhere.csv\"\n";
+  const ex::Experiment experiment =
+      ex::parse_experiment(text, folder.dir / "exp.toml", ex::Sequences::required);
+  try {
+    run(experiment);
+    FAIL() << "expected an InputError";
+  } catch (const rave::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("nowhere.csv"));
+  }
+}
+
+}  // namespace odometry_test
