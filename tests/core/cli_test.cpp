@@ -162,8 +162,8 @@ TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   EXPECT_EQ(rave::test::read_bytes(calibrated), rave::test::read_bytes(plain));
 }
 
-// An experiment of [[rig]]s alone: the odometry table, its files and no cells (no results.*);
-// sharding it is refused, since the table is not sharded.
+// An experiment of [[rig]]s alone: the odometry table, its files and plots and no cells (no
+// results.*); sharding it is refused, since the table is not sharded.
 TEST(Cli, ExperimentWithARigWritesTheOdometryTable) {
   const std::string rig = std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt";
   const auto file = scratch("odometry_experiment.toml"), out = scratch("odometry_out");
@@ -177,6 +177,12 @@ TEST(Cli, ExperimentWithARigWritesTheOdometryTable) {
               HasSubstr("| default | fused (detections) |"));
   EXPECT_TRUE(std::filesystem::exists(out / "odometry" / "default__n61__left_noslip.tum"));
   EXPECT_FALSE(std::filesystem::exists(out / "results.csv"));
+  // --plots: the top view of the rig's trajectories (python3-matplotlib, installed by
+  // tools/install-dependencies.sh), without a results.json to draw from.
+  const CommandResult plots =
+      run("experiment " + file.string() + " --out " + out.string() + " --plots");
+  ASSERT_EQ(plots.exit_code, 0) << plots.output;
+  EXPECT_GT(std::filesystem::file_size(out / "plots" / "trajectory_n61.png"), 10000u);
   const CommandResult sharded =
       run("experiment " + file.string() + " --out " + out.string() + "_s --shard 1/2");
   EXPECT_NE(sharded.exit_code, 0);
