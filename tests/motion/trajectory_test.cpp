@@ -125,6 +125,27 @@ TEST(BodyMotionScore, ErrorsAgainstTheVehicleTruth) {
   EXPECT_NEAR(s.speed_rmse, std::hypot(10.3, 0.4) - 10.0, 1e-12);
   EXPECT_NEAR(s.lateral_rmse, 0.4, 1e-12);
   EXPECT_NEAR(s.yaw_rate_rmse, 0.05, 1e-12);
+  // The poses move at the speed column's 10 m/s too.
+  EXPECT_EQ(s.pose_speed_scored, 10u);
+  EXPECT_NEAR(s.pose_speed_rmse, std::hypot(10.3, 0.4) - 10.0, 1e-9);
+}
+
+// A speed column 2 % below the poses' own speed (nuscenes_0103's is 2.2 % low): the estimate
+// that follows the poses is 0.2 m/s off the column and on the poses; rows within 0.25 s of the
+// truth's ends have no pose speed.
+TEST(BodyMotionScore, TheSpeedAgainstThePosesIgnoresAScaledSpeedColumn) {
+  auto truth = straight_truth();
+  for (VehicleSample& s : truth) s.speed *= 0.98;
+  std::vector<motion::BodyEstimate> body;
+  for (double t : {0.1, 5.0, 10.0, 29.9}) {
+    body.push_back(motion::planar_body_estimate(t, motion::BodyStatus::ok, {10.0, 0.0, 0.0},
+                                                Eigen::Matrix3d::Constant(NAN)));
+  }
+  const BodyMotionScore s = score_body_motion(body, truth);
+  EXPECT_EQ(s.scored, 4u);
+  EXPECT_NEAR(s.speed_rmse, 0.2, 1e-9);
+  EXPECT_EQ(s.pose_speed_scored, 2u);
+  EXPECT_NEAR(s.pose_speed_rmse, 0.0, 1e-9);
 }
 
 TEST(Tum, RoundTripAndErrors) {

@@ -150,11 +150,20 @@ TrajectoryScore score_trajectory(std::span<const Pose2> estimate,
   return score;
 }
 
+double pose_speed(std::span<const VehicleSample> truth, double stamp) {
+  motion::Pose2 before, after;
+  if (!interpolate_vehicle_pose(truth, stamp - kPoseSpeedHalfWindow, before) ||
+      !interpolate_vehicle_pose(truth, stamp + kPoseSpeedHalfWindow, after)) {
+    return NAN;
+  }
+  return std::hypot(after.x - before.x, after.y - before.y) / (2.0 * kPoseSpeedHalfWindow);
+}
+
 BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
                                   std::span<const VehicleSample> truth) {
   BodyMotionScore score;
   score.rows = body.size();
-  double speed = 0.0, lateral = 0.0, yaw_rate = 0.0;
+  double speed = 0.0, lateral = 0.0, yaw_rate = 0.0, speed_vs_poses = 0.0;
   for (const motion::BodyEstimate& e : body) {
     if (!e.usable()) continue;
     ++score.usable;
@@ -165,7 +174,12 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
     const VehicleSample& s1 = truth[std::min(k + 1, truth.size() - 1)];
     const double true_speed = s0.speed + a * (s1.speed - s0.speed);
     const double true_yaw_rate = s0.yaw_rate + a * (s1.yaw_rate - s0.yaw_rate);
-    speed += std::pow(std::hypot(e.motion.linear.x(), e.motion.linear.y()) - true_speed, 2);
+    const double estimated_speed = std::hypot(e.motion.linear.x(), e.motion.linear.y());
+    speed += std::pow(estimated_speed - true_speed, 2);
+    if (const double from_poses = pose_speed(truth, e.stamp); std::isfinite(from_poses)) {
+      speed_vs_poses += std::pow(estimated_speed - from_poses, 2);
+      ++score.pose_speed_scored;
+    }
     lateral += std::pow(e.motion.linear.y(), 2);
     yaw_rate += std::pow(e.motion.angular.z() - true_yaw_rate, 2);
     ++score.scored;
@@ -177,6 +191,10 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
     score.speed_rmse = std::sqrt(speed / n);
     score.lateral_rmse = std::sqrt(lateral / n);
     score.yaw_rate_rmse = std::sqrt(yaw_rate / n);
+  }
+  if (score.pose_speed_scored > 0) {
+    score.pose_speed_rmse =
+        std::sqrt(speed_vs_poses / static_cast<double>(score.pose_speed_scored));
   }
   return score;
 }
@@ -226,6 +244,7 @@ std::string format_body_motion_table(const BodyMotionScore& s) {
   return "rows " + std::to_string(s.rows) + ", usable " + std::to_string(s.usable) + ", scored " +
          std::to_string(s.scored) + ", coverage " + text_number(100.0 * s.coverage, "%.1f") +
          " %\n" + "speed rmse      " + text_number(s.speed_rmse, "%.4f") + " m/s\n" +
+         "  vs the poses  " + text_number(s.pose_speed_rmse, "%.4f") + " m/s\n" +
          "lateral rmse    " + text_number(s.lateral_rmse, "%.4f") + " m/s\n" + "yaw rate rmse   " +
          text_number(s.yaw_rate_rmse, "%.4f") + " rad/s\n";
 }
@@ -235,6 +254,7 @@ std::string format_body_motion_json(const BodyMotionScore& s) {
          ", \"scored\": " + std::to_string(s.scored) +
          ", \"coverage\": " + json_number(s.coverage) +
          ", \"speed_rmse\": " + json_number(s.speed_rmse) +
+         ", \"pose_speed_rmse\": " + json_number(s.pose_speed_rmse) +
          ", \"lateral_rmse\": " + json_number(s.lateral_rmse) +
          ", \"yaw_rate_rmse\": " + json_number(s.yaw_rate_rmse) + "}\n";
 }

@@ -144,6 +144,8 @@ const Column kColumns[] = {
      [](const OdometryRun& r) { return r.body.yaw_rate_rmse; }, true},
     {"speed RMSE [m/s]", "speed_rmse", "%.3f",
      [](const OdometryRun& r) { return r.body.speed_rmse; }, true},
+    {"speed RMSE vs poses [m/s]", "pose_speed_rmse", "%.3f",
+     [](const OdometryRun& r) { return r.body.pose_speed_rmse; }, true},
     {"lateral RMSE [m/s]", "lateral_rmse", "%.3f",
      [](const OdometryRun& r) { return r.body.lateral_rmse; }, true},
     {"coverage", "coverage", "%.3f", [](const OdometryRun& r) { return r.body.coverage; }, false},

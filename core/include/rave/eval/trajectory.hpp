@@ -13,8 +13,9 @@
 // - Drift: the estimate started at the truth's first paired pose; the end-point position error
 //   in % of the truth's path length.
 // - Body motion: the usable rows (ok, predicted) against the truth interpolated at their stamps:
-//   speed |(vx, vy)| vs v, lateral velocity vy vs 0 (the car origin does not slide sideways),
-//   yaw rate wz vs yaw_rate; coverage = usable rows / rows.
+//   speed |(vx, vy)| vs v (and vs the poses' own speed, pose_speed()), lateral velocity vy vs 0
+//   (the car origin does not slide sideways), yaw rate wz vs yaw_rate; coverage = usable rows /
+//   rows.
 #pragma once
 
 #include <cstddef>
@@ -69,7 +70,18 @@ struct BodyMotionScore {
   std::size_t rows = 0, usable = 0, scored = 0;
   double coverage = 0.0;  // usable / rows
   double speed_rmse = NAN, lateral_rmse = NAN, yaw_rate_rmse = NAN;
+  // The speed against the truth's own poses instead of its speed column: the chord of the
+  // truth's path over [t - h, t + h] / 2h, h = kPoseSpeedHalfWindow (rows whose window leaves the
+  // truth are not in it). On nuscenes_0103 the speed column is 2.2 % below the poses' speed
+  // (median over the samples above 2 m/s), and the trajectories are scored against the poses.
+  double pose_speed_rmse = NAN;
+  std::size_t pose_speed_scored = 0;
 };
+
+inline constexpr double kPoseSpeedHalfWindow = 0.25;  // [s]
+
+// The truth's speed at `stamp` from its poses (see BodyMotionScore); NaN outside them.
+double pose_speed(std::span<const motion::VehicleSample> truth, double stamp);
 
 BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
                                   std::span<const motion::VehicleSample> truth);
