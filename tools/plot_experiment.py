@@ -100,8 +100,9 @@ def plot_odometry(directory, out_dir, chosen):
     for rig in dict.fromkeys(r["rig"] for r in rows):
         truth = read_tum(os.path.join(directory, "odometry", f"{safe(rig)}__truth_poses.tum"))
         runs = [r for r in rows if r["rig"] == rig and r["pipeline"] in chosen]
-        singles = [r for r in runs if r["variant"] not in ("fused", "fused_gyro") and r["pipeline"] == chosen[0]]
-        panels = [("fused", [r for r in runs if r["variant"] in ("fused", "fused_gyro")])]
+        fused = [r for r in runs if r["variant"].startswith("fused_")]
+        singles = [r for r in runs if r not in fused and r["pipeline"] == chosen[0]]
+        panels = [("fused", fused)]
         if singles:
             panels.append((f"single radars ({singles[0]['label']})", singles))
         fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 6), squeeze=False)

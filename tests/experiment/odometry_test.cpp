@@ -74,14 +74,15 @@ TEST(Odometry, ARigWithoutAGyroHasTheFloorTheFusedRigAndEachRadarWithoutSlip) {
   const ex::OdometryResult result = run(rig_experiment(folder.dir));
   std::vector<std::string> variants;
   for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
-  EXPECT_EQ(variants, (std::vector<std::string>{"floor", "fused", "front_noslip", "left_noslip"}));
+  EXPECT_EQ(variants,
+            (std::vector<std::string>{"floor", "fused_detections", "front_noslip", "left_noslip"}));
 
   const auto truth = rave::motion::read_vehicle_csv(kRig / "vehicle.csv");
   const auto floor = rave::score_trajectory(
       rave::motion::integrate(rave::motion::body_from_vehicle(truth)), truth);
   EXPECT_EQ(t_rel_10(row(result, "floor").trajectory), t_rel_10(floor));
 
-  const ex::OdometryRun& fused = row(result, "fused");
+  const ex::OdometryRun& fused = row(result, "fused_detections");
   EXPECT_EQ(fused.pipeline, "default");
   EXPECT_EQ(fused.motion, "fused (detections)");
   EXPECT_DOUBLE_EQ(fused.body.coverage, 1.0);  // every output step has a scan
@@ -103,14 +104,16 @@ TEST(Odometry, TheGyroRowsTakeTheHeadingFromTheGyro) {
       run(rig_experiment(folder.dir, "gyro = \"" + write_gyro(folder.dir, 0.0).string() + "\"\n"));
   const ex::OdometryResult biased =
       run(rig_experiment(folder.dir, "gyro = \"" + write_gyro(folder.dir, 0.1).string() + "\"\n"));
-  EXPECT_NEAR(r_rel_10(row(exact, "fused_gyro").trajectory),
+  EXPECT_NEAR(r_rel_10(row(exact, "fused_detections_gyro").trajectory),
               r_rel_10(row(exact, "floor").trajectory), 0.005);
   EXPECT_NEAR(r_rel_10(row(exact, "front_gyro").trajectory),
               r_rel_10(row(exact, "floor").trajectory), 0.005);
-  EXPECT_GT(r_rel_10(row(biased, "fused_gyro").trajectory), 0.4);
-  EXPECT_TRUE(std::isnan(row(exact, "fused_gyro").body.yaw_rate_rmse));  // the gyro's, not ours
+  EXPECT_GT(r_rel_10(row(biased, "fused_detections_gyro").trajectory), 0.4);
+  EXPECT_TRUE(
+      std::isnan(row(exact, "fused_detections_gyro").body.yaw_rate_rmse));  // the gyro's, not ours
   // The fused motion without the gyro is the same in both.
-  EXPECT_EQ(t_rel_10(row(exact, "fused").trajectory), t_rel_10(row(biased, "fused").trajectory));
+  EXPECT_EQ(t_rel_10(row(exact, "fused_detections").trajectory),
+            t_rel_10(row(biased, "fused_detections").trajectory));
 }
 
 // The files: each run's trajectory, the fused body motion, the truth's poses, the tables. The
@@ -125,14 +128,15 @@ TEST(Odometry, WritesTheTablesTrajectoriesAndBodyMotion) {
   const fs::path odometry = folder.dir / "odometry";
   EXPECT_TRUE(fs::exists(odometry / "n61__truth_poses.tum"));
   EXPECT_TRUE(fs::exists(odometry / "truth__n61__floor.tum"));
-  ASSERT_TRUE(fs::exists(odometry / "default__n61__fused.body.csv"));
+  ASSERT_TRUE(fs::exists(odometry / "default__n61__fused_detections.body.csv"));
   const auto truth = rave::motion::read_vehicle_csv(kRig / "vehicle.csv");
-  const auto again = rave::score_trajectory(rave::motion::integrate(rave::motion::read_body_csv(
-                                                odometry / "default__n61__fused.body.csv")),
-                                            truth);
-  EXPECT_NEAR(t_rel_10(again), t_rel_10(row(result, "fused").trajectory), 1e-3);
-  EXPECT_EQ(rave::motion::read_tum(odometry / "default__n61__fused.tum").size(),
-            row(result, "fused").poses.size());
+  const auto again = rave::score_trajectory(
+      rave::motion::integrate(
+          rave::motion::read_body_csv(odometry / "default__n61__fused_detections.body.csv")),
+      truth);
+  EXPECT_NEAR(t_rel_10(again), t_rel_10(row(result, "fused_detections").trajectory), 1e-3);
+  EXPECT_EQ(rave::motion::read_tum(odometry / "default__n61__fused_detections.tum").size(),
+            row(result, "fused_detections").poses.size());
 
   const std::string markdown = rave::test::read_bytes(folder.dir / "odometry.md");
   EXPECT_THAT(markdown, HasSubstr("## n61\n"));
@@ -140,7 +144,24 @@ TEST(Odometry, WritesTheTablesTrajectoriesAndBodyMotion) {
   EXPECT_THAT(markdown, HasSubstr("| default | fused (detections) | **"));  // the only estimate
   const std::string csv = rave::test::read_bytes(folder.dir / "odometry.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header + 2 rows
-  EXPECT_THAT(csv, HasSubstr("\nn61,default,default,fused,fused (detections),false,"));
+  EXPECT_THAT(csv, HasSubstr("\nn61,default,default,fused_detections,fused (detections),false,"));
+}
+
+// Several fusions: one row each (and one with the gyro each), in the file's order, before the
+// single radars; the filter fusion's motion is not the detection fusion's.
+TEST(Odometry, EachFusionMethodHasItsRows) {
+  const rave::test::TempFolder folder("odometry_fusions");
+  const ex::OdometryResult result = run(
+      rig_experiment(folder.dir, "gyro = \"" + write_gyro(folder.dir, 0.0).string() +
+                                     "\"\n[odometry]\nfusion = [\"detections\", \"filter\"]\n"));
+  std::vector<std::string> variants;
+  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  EXPECT_EQ(variants, (std::vector<std::string>{"floor", "fused_detections",
+                                                "fused_detections_gyro", "fused_filter",
+                                                "fused_filter_gyro", "front_gyro", "left_gyro"}));
+  EXPECT_EQ(row(result, "fused_filter").motion, "fused (filter)");
+  EXPECT_NE(t_rel_10(row(result, "fused_filter").trajectory),
+            t_rel_10(row(result, "fused_detections").trajectory));
 }
 
 // A rig whose truth cannot be read stops the table with the file's name.

@@ -305,7 +305,8 @@ TEST(Schema, RigsNeedNoSequencesAndTheOdometryTableNamesItsPipelines) {
   EXPECT_EQ(e.rigs[0].truth, "/x/data/car/vehicle.csv");
   EXPECT_EQ(e.rigs[0].gyro, "/x/y/imu.csv");
   EXPECT_TRUE(e.rigs[1].gyro.empty());
-  EXPECT_EQ(e.odometry.fusion, rave::motion::FusionMethod::filter);
+  EXPECT_EQ(e.odometry.fusions,
+            (std::vector<rave::motion::FusionMethod>{rave::motion::FusionMethod::filter}));
   EXPECT_FALSE(e.odometry.single_radars);
   EXPECT_EQ(e.odometry.pipelines, (std::vector<std::size_t>{0}));  // all, by default
 }
@@ -315,6 +316,10 @@ TEST(Schema, BadRigsAndOdometryKeysNameTheLineAndKey) {
   EXPECT_THAT(error_of(kOnePipeline + rig + "[odometry]\nfusion = \"kalman\"\n"),
               HasSubstr("exp.toml:9: key 'odometry.fusion': expected detections, naive or filter, "
                         "found 'kalman'"));
+  EXPECT_THAT(error_of(kOnePipeline + rig + "[odometry]\nfusion = [\"naive\", \"naive\"]\n"),
+              HasSubstr("key 'odometry.fusion': expected each method once, found 'naive' twice"));
+  EXPECT_THAT(error_of(kOnePipeline + rig + "[odometry]\nfusion = []\n"),
+              HasSubstr("key 'odometry.fusion': expected at least one method"));
   EXPECT_THAT(error_of(kOnePipeline + rig + "[odometry]\npipelines = [\"z\"]\n"),
               HasSubstr("key 'odometry.pipelines': expected names from a, found 'z'"));
   EXPECT_THAT(error_of(kOnePipeline + "[[rig]]\nname = \"car\"\npath = \"r.toml\"\n"),

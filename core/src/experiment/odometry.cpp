@@ -77,6 +77,29 @@ void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigSca
   }
 }
 
+// The rig fused with `method`: its row, and with the gyro's heading its second.
+void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
+               const PipelineSpec& pipeline, motion::FusionMethod method,
+               const PluginRegistry& registry, std::span<const motion::GyroSample> gyro,
+               std::span<const motion::VehicleSample> truth, OdometryResult& out) {
+  motion::RigEstimateOptions options;
+  options.fusion = method;
+  const std::string name = motion::fusion_method_name(method);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<motion::BodyEstimate> body =
+      motion::estimate_rig(pipeline.config, registry, rig, scans, options);
+  const double seconds = seconds_since(start);
+  out.runs.push_back(
+      scored(spec.name, &pipeline, "fused_" + name, "fused (" + name + ")", body, {}, truth));
+  out.runs.back().seconds = seconds;
+  if (!gyro.empty()) {
+    out.runs.push_back(scored(spec.name, &pipeline, "fused_" + name + "_gyro",
+                              "fused (" + name + ") + gyro", std::move(body), gyro, truth));
+    out.runs.back().body_motion.clear();  // the fused row holds it
+    out.runs.back().seconds = seconds;
+  }
+}
+
 void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegistry& registry,
              OdometryResult& out) {
   const Rig rig = load_rig(spec.rig);
@@ -89,23 +112,10 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
   out.runs.push_back(scored(spec.name, nullptr, "floor", "speed + yaw rate (the floor)",
                             motion::body_from_vehicle(truth), {}, truth));
   out.runs.back().body_motion.clear();
-  motion::RigEstimateOptions options;
-  options.fusion = experiment.odometry.fusion;
-  const std::string fused =
-      std::string("fused (") + motion::fusion_method_name(options.fusion) + ")";
   for (std::size_t p : experiment.odometry.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];
-    const auto start = std::chrono::steady_clock::now();
-    std::vector<motion::BodyEstimate> body =
-        motion::estimate_rig(pipeline.config, registry, rig, scans, options);
-    const double seconds = seconds_since(start);
-    out.runs.push_back(scored(spec.name, &pipeline, "fused", fused, body, {}, truth));
-    out.runs.back().seconds = seconds;
-    if (!gyro.empty()) {
-      out.runs.push_back(scored(spec.name, &pipeline, "fused_gyro", fused + " + gyro",
-                                std::move(body), gyro, truth));
-      out.runs.back().body_motion.clear();  // the fused row holds it
-      out.runs.back().seconds = seconds;
+    for (const motion::FusionMethod method : experiment.odometry.fusions) {
+      add_fused(spec, rig, scans, pipeline, method, registry, gyro, truth, out);
     }
     if (experiment.odometry.single_radars) {
       add_single_radars(spec, rig, scans, pipeline, registry, gyro, truth, out);

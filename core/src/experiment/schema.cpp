@@ -305,12 +305,20 @@ void read_odometry(TomlTable& root, Experiment& ex, const std::vector<std::strin
   }
   TomlTable table = root.table("odometry");
   ex.odometry.pipelines = indices_of(table, "pipelines", pipelines, sweeps);
-  if (auto fusion = table.string("fusion")) {
-    const auto method = motion::fusion_method_named(*fusion);
-    if (!method) {
-      table.fail(*table.node("fusion"), "fusion", motion::kFusionMethods, "'" + *fusion + "'");
+  if (const toml::node* fusion = table.node("fusion")) {
+    const auto names = fusion->is_string() ? std::vector<std::string>{*table.string("fusion")}
+                                           : *table.strings("fusion");
+    ex.odometry.fusions.clear();
+    for (const std::string& name : names) {
+      const auto method = motion::fusion_method_named(name);
+      if (!method) table.fail(*fusion, "fusion", motion::kFusionMethods, "'" + name + "'");
+      auto& chosen = ex.odometry.fusions;
+      if (std::find(chosen.begin(), chosen.end(), *method) != chosen.end()) {
+        table.fail(*fusion, "fusion", "each method once", "'" + name + "' twice");
+      }
+      chosen.push_back(*method);
     }
-    ex.odometry.fusion = *method;
+    if (ex.odometry.fusions.empty()) table.fail(*fusion, "fusion", "at least one method", "[]");
   }
   table.read("single_radars", ex.odometry.single_radars);
   table.finish();

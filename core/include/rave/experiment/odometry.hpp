@@ -5,9 +5,9 @@
 // Per [[rig]] (schema.hpp) the radars' scans are read once; then the rows of its table:
 //   truth            the truth's own speed and yaw rate integrated: the floor of dead reckoning
 //                    scored against the truth's poses
-//   fused            per pipeline: estimate_rig() with [odometry] fusion (rig_estimator.hpp),
+//   fused (F)        per pipeline and [odometry] fusion F: estimate_rig() (rig_estimator.hpp),
 //                    the yaw from the fusion's own yaw rate
-//   fused + gyro     the same body motion, the yaw from the rig's gyro (rigs with a gyro)
+//   fused (F) + gyro the same body motion, the yaw from the rig's gyro (rigs with a gyro)
 //   <radar> + gyro   each radar alone, its pipeline estimates moved to the car origin through
 //                    its mounting with the gyro's yaw rate; "<radar>, no slip" on a rig without
 //                    a gyro (vy = 0 at the origin gives the yaw rate); with single_radars only,
@@ -33,8 +33,10 @@ struct OdometryRun {
   std::string rig;       // RigSpec::name
   std::string pipeline;  // PipelineSpec::name; empty for the truth row
   std::string label;     // the pipeline's label, "truth" for the truth row
-  std::string variant;   // for file names: floor, fused, fused_gyro, <radar>_gyro, <radar>_noslip
-  std::string motion;    // for tables: "fused (detections)", "front + gyro", ...
+  // For file names: floor, fused_<F>, fused_<F>_gyro (F: detections, naive, filter),
+  // <radar>_gyro, <radar>_noslip.
+  std::string variant;
+  std::string motion;  // for tables: "fused (detections)", "front + gyro", ...
   bool yaw_from_gyro = false;
   bool no_slip = false;  // a single radar without a gyro: vy = 0 at the car origin assumed
   // The body motion integrated and the trajectory's score. The yaw-rate RMSE is NaN when the yaw

@@ -16,7 +16,7 @@
 //   [[rig]]       name, path (a radars.toml, rave/rig.hpp), truth (the vehicle's vehicle.csv),
 //                 optional gyro (imu.csv: stamp,gyro_z[,...]): the odometry table's columns
 //   [odometry]    optional pipelines = [...] (default: every pipeline), fusion = "detections" |
-//                 "naive" | "filter" (default detections), single_radars = true
+//                 "naive" | "filter" or a list of them (default detections), single_radars = true
 //                 (rave/experiment/odometry.hpp)
 //
 // An experiment with a [[rig]] needs no [[sequence]]. Paths are relative to the experiment file.
@@ -76,7 +76,8 @@ struct RigSpec {
 // What the odometry table runs on every rig (rave/experiment/odometry.hpp).
 struct OdometrySpec {
   std::vector<std::size_t> pipelines;  // indices into Experiment::pipelines
-  motion::FusionMethod fusion = motion::FusionMethod::detections;
+  // Each fused on every rig, in this order (one row, and one with the gyro, per method).
+  std::vector<motion::FusionMethod> fusions = {motion::FusionMethod::detections};
   bool single_radars = true;  // each radar alone (with the gyro when the rig has one)
 };
 
