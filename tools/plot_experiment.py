@@ -12,9 +12,9 @@ and writes under DIR/plots/:
                              chosen pipelines
 With an odometry table (DIR/odometry.csv, the experiment's [[rig]]s), also:
   trajectory_<rig>.png       from above: the truth's path and each chosen pipeline's
-                             dead-reckoned trajectories (fused, fused + gyro; beside them the
-                             first chosen pipeline's single radars), each started at the truth's
-                             pose at its first stamp
+                             dead-reckoned trajectories (each fusion, and with the gyro; beside
+                             them the first chosen pipeline's single radars), each started at
+                             the truth's pose at its first stamp
 The chosen pipelines are --pipelines, else the experiment's [plots] pipelines, else the first three.
 `rave experiment --plots` runs this script.
 """
@@ -100,8 +100,10 @@ def plot_odometry(directory, out_dir, chosen):
     for rig in dict.fromkeys(r["rig"] for r in rows):
         truth = read_tum(os.path.join(directory, "odometry", f"{safe(rig)}__truth_poses.tum"))
         runs = [r for r in rows if r["rig"] == rig and r["pipeline"] in chosen]
-        fused = [r for r in runs if r["variant"].startswith("fused_")]
-        singles = [r for r in runs if r not in fused and r["pipeline"] == chosen[0]]
+        # The fused rows as estimated (the oracle and calibrated rows stay in the tables).
+        fused = [r for r in runs if r["variant"].startswith("fused_")
+                 and not r["variant"].endswith("_truthyaw") and "_calibrated" not in r["variant"]]
+        singles = [r for r in runs if not r["variant"].startswith("fused_") and r["pipeline"] == chosen[0]]
         panels = [("fused", fused)]
         if singles:
             panels.append((f"single radars ({singles[0]['label']})", singles))

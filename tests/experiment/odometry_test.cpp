@@ -164,6 +164,26 @@ TEST(Odometry, EachFusionMethodHasItsRows) {
             t_rel_10(row(result, "fused_detections").trajectory));
 }
 
+// The oracle and calibration rows: with the truth's yaw rate the heading is the floor's; the
+// excerpt's radars have too few usable scans (15, 16) for a mounting yaw, so the calibrated rows
+// are the plain ones and the notes say why.
+TEST(Odometry, TruthYawAndCalibratedRowsFollowEachFusedRow) {
+  const rave::test::TempFolder folder("odometry_oracle");
+  const ex::OdometryResult result = run(rig_experiment(
+      folder.dir, "[odometry]\nsingle_radars = false\ncalibrate_yaw = true\ntruth_yaw = true\n"));
+  std::vector<std::string> variants;
+  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  EXPECT_EQ(variants, (std::vector<std::string>{
+                          "floor", "fused_detections", "fused_detections_truthyaw",
+                          "fused_detections_calibrated", "fused_detections_calibrated_truthyaw"}));
+  EXPECT_NEAR(r_rel_10(row(result, "fused_detections_truthyaw").trajectory),
+              r_rel_10(row(result, "floor").trajectory), 0.005);
+  EXPECT_EQ(t_rel_10(row(result, "fused_detections_calibrated").trajectory),
+            t_rel_10(row(result, "fused_detections").trajectory));
+  EXPECT_THAT(result.notes, ::testing::Contains(HasSubstr(
+                                "n61: default, detections: front: mounting yaw not estimated")));
+}
+
 // A rig whose truth cannot be read stops the table with the file's name.
 TEST(Odometry, AMissingTruthNamesTheFile) {
   const rave::test::TempFolder folder("odometry_missing");

@@ -297,7 +297,8 @@ TEST(Schema, RigsNeedNoSequencesAndTheOdometryTableNamesItsPipelines) {
                            "[[rig]]\nname = \"car\"\npath = \"{data_root}/car/radars.toml\"\n"
                            "truth = \"{data_root}/car/vehicle.csv\"\ngyro = \"imu.csv\"\n"
                            "[[rig]]\nname = \"van\"\npath = \"/d/van.toml\"\ntruth = \"/d/v.csv\"\n"
-                           "[odometry]\nfusion = \"filter\"\nsingle_radars = false\n";
+                           "[odometry]\nfusion = \"filter\"\nsingle_radars = false\n"
+                           "calibrate_yaw = true\ntruth_yaw = true\n";
   const ex::Experiment e = ex::parse_experiment(text, "/x/y/exp.toml", ex::Sequences::required);
   EXPECT_TRUE(e.sequences.empty());
   ASSERT_EQ(e.rigs.size(), 2u);
@@ -308,6 +309,8 @@ TEST(Schema, RigsNeedNoSequencesAndTheOdometryTableNamesItsPipelines) {
   EXPECT_EQ(e.odometry.fusions,
             (std::vector<rave::motion::FusionMethod>{rave::motion::FusionMethod::filter}));
   EXPECT_FALSE(e.odometry.single_radars);
+  EXPECT_TRUE(e.odometry.calibrate_yaw);
+  EXPECT_TRUE(e.odometry.truth_yaw);
   EXPECT_EQ(e.odometry.pipelines, (std::vector<std::size_t>{0}));  // all, by default
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <span>
 #include <string_view>
 
@@ -77,27 +79,56 @@ void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigSca
   }
 }
 
-// The rig fused with `method`: its row, and with the gyro's heading its second.
+// The rig's yaw rate from the truth, as a gyro: the oracle rows' heading.
+std::vector<motion::GyroSample> truth_gyro(std::span<const motion::VehicleSample> truth) {
+  std::vector<motion::GyroSample> gyro;
+  gyro.reserve(truth.size());
+  for (const motion::VehicleSample& s : truth) gyro.push_back({s.pose.stamp, s.yaw_rate});
+  return gyro;
+}
+
+// The rig fused with `method` (and the mounting yaws calibrated first when `calibrated`): its
+// row, with the rig's gyro its second, with the truth's yaw rate (`truth_yaw`) its third.
 void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
-               const PipelineSpec& pipeline, motion::FusionMethod method,
-               const PluginRegistry& registry, std::span<const motion::GyroSample> gyro,
+               const PipelineSpec& pipeline, motion::FusionMethod method, bool calibrated,
+               bool truth_yaw, const PluginRegistry& registry,
+               std::span<const motion::GyroSample> gyro,
                std::span<const motion::VehicleSample> truth, OdometryResult& out) {
   motion::RigEstimateOptions options;
   options.fusion = method;
+  options.calibrate_yaw = calibrated;
   const std::string name = motion::fusion_method_name(method);
+  const std::string variant = "fused_" + name + (calibrated ? "_calibrated" : "");
+  const std::string motion =
+      "fused (" + name + (calibrated ? ", mounting yaws calibrated" : "") + ")";
   const auto start = std::chrono::steady_clock::now();
+  std::vector<motion::MountingYawError> yaw_errors;
   std::vector<motion::BodyEstimate> body =
-      motion::estimate_rig(pipeline.config, registry, rig, scans, options);
+      motion::estimate_rig(pipeline.config, registry, rig, scans, options, &yaw_errors);
   const double seconds = seconds_since(start);
-  out.runs.push_back(
-      scored(spec.name, &pipeline, "fused_" + name, "fused (" + name + ")", body, {}, truth));
+  for (const motion::MountingYawError& e : yaw_errors) {
+    char found[96];
+    if (e.estimated) {
+      std::snprintf(found, sizeof found, "mounting yaw %+.3f deg (%zu scans)",
+                    e.yaw_error * 180.0 / std::numbers::pi, e.scans);
+    } else {
+      std::snprintf(found, sizeof found, "mounting yaw not estimated (%zu usable scans)", e.scans);
+    }
+    out.notes.push_back(spec.name + ": " + pipeline.name + ", " + name + ": " + e.radar + ": " +
+                        found);
+  }
+  out.runs.push_back(scored(spec.name, &pipeline, variant, motion, body, {}, truth));
   out.runs.back().seconds = seconds;
-  if (!gyro.empty()) {
-    out.runs.push_back(scored(spec.name, &pipeline, "fused_" + name + "_gyro",
-                              "fused (" + name + ") + gyro", std::move(body), gyro, truth));
+  const auto add_heading = [&](const std::string& suffix, const std::string& what,
+                               std::span<const motion::GyroSample> heading) {
+    out.runs.push_back(
+        scored(spec.name, &pipeline, variant + suffix, motion + what, body, heading, truth));
     out.runs.back().body_motion.clear();  // the fused row holds it
     out.runs.back().seconds = seconds;
-  }
+    out.runs.back().oracle = suffix == "_truthyaw";
+  };
+  if (!gyro.empty()) add_heading("_gyro", " + gyro", gyro);
+  if (truth_yaw) add_heading("_truthyaw", " + the truth's yaw rate", truth_gyro(truth));
 }
 
 void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegistry& registry,
@@ -115,7 +146,11 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
   for (std::size_t p : experiment.odometry.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];
     for (const motion::FusionMethod method : experiment.odometry.fusions) {
-      add_fused(spec, rig, scans, pipeline, method, registry, gyro, truth, out);
+      for (const bool calibrated : {false, true}) {
+        if (calibrated && !experiment.odometry.calibrate_yaw) continue;
+        add_fused(spec, rig, scans, pipeline, method, calibrated, experiment.odometry.truth_yaw,
+                  registry, gyro, truth, out);
+      }
     }
     if (experiment.odometry.single_radars) {
       add_single_radars(spec, rig, scans, pipeline, registry, gyro, truth, out);
@@ -200,7 +235,8 @@ std::string rig_table(const RigSpec& rig, std::span<const OdometryRun> runs) {
   for (std::size_t k = 0; k < std::size(kColumns); ++k) {
     for (const OdometryRun& r : runs) {
       const double v = kColumns[k].value(r);
-      if (kColumns[k].error && !r.pipeline.empty() && std::isfinite(v) && !(v >= best[k])) {
+      if (kColumns[k].error && !r.pipeline.empty() && !r.oracle && std::isfinite(v) &&
+          !(v >= best[k])) {
         best[k] = v;
       }
     }
@@ -211,7 +247,9 @@ std::string rig_table(const RigSpec& rig, std::span<const OdometryRun> runs) {
       const Column& c = kColumns[k];
       const double v = c.value(r);
       std::string cell = io::text_number(v, c.format);
-      if (r.yaw_from_gyro && std::string_view(c.csv) == "yaw_rate_rmse") cell = "(gyro)";
+      if (r.yaw_from_gyro && std::string_view(c.csv) == "yaw_rate_rmse") {
+        cell = r.oracle ? "(truth)" : "(gyro)";
+      }
       if (r.no_slip && std::string_view(c.csv) == "lateral_rmse") cell = "(no slip)";
       const bool is_best =
           !r.pipeline.empty() && std::isfinite(v) && cell == io::text_number(best[k], c.format);
@@ -250,7 +288,8 @@ std::string odometry_markdown(const Experiment& experiment, const OdometryResult
       "scored against the rig's vehicle.csv: ATE after an SE(2) alignment, RPE t_rel / r_rel over "
       "distance segments along the truth (KITTI), the end-point drift in % of the path "
       "(docs/vehicle-motion.md). The best estimated value of each error column is in bold; the "
-      "truth row integrates the truth's own speed and yaw rate (the floor).\n\n";
+      "truth row integrates the truth's own speed and yaw rate (the floor), and rows \"+ the "
+      "truth's yaw rate\" are oracles, never in bold.\n\n";
   for (const RigSpec& rig : experiment.rigs) {
     std::vector<OdometryRun> runs;
     for (const OdometryRun& r : result.runs) {

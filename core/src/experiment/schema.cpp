@@ -321,6 +321,8 @@ void read_odometry(TomlTable& root, Experiment& ex, const std::vector<std::strin
     if (ex.odometry.fusions.empty()) table.fail(*fusion, "fusion", "at least one method", "[]");
   }
   table.read("single_radars", ex.odometry.single_radars);
+  table.read("calibrate_yaw", ex.odometry.calibrate_yaw);
+  table.read("truth_yaw", ex.odometry.truth_yaw);
   table.finish();
 }
 

@@ -8,6 +8,11 @@
 //   fused (F)        per pipeline and [odometry] fusion F: estimate_rig() (rig_estimator.hpp),
 //                    the yaw from the fusion's own yaw rate
 //   fused (F) + gyro the same body motion, the yaw from the rig's gyro (rigs with a gyro)
+//   ... + the truth's yaw rate   with [odometry] truth_yaw: the same body motion, the yaw from
+//                    vehicle.csv's yaw rate (an oracle: what the speed and lateral velocity
+//                    alone give)
+//   fused (F, mounting yaws calibrated)   with [odometry] calibrate_yaw: each radar's mounting
+//                    yaw estimated first (mounting_calibration.hpp), then the rows above again
 //   <radar> + gyro   each radar alone, its pipeline estimates moved to the car origin through
 //                    its mounting with the gyro's yaw rate; "<radar>, no slip" on a rig without
 //                    a gyro (vy = 0 at the origin gives the yaw rate); with single_radars only,
@@ -33,12 +38,13 @@ struct OdometryRun {
   std::string rig;       // RigSpec::name
   std::string pipeline;  // PipelineSpec::name; empty for the truth row
   std::string label;     // the pipeline's label, "truth" for the truth row
-  // For file names: floor, fused_<F>, fused_<F>_gyro (F: detections, naive, filter),
-  // <radar>_gyro, <radar>_noslip.
+  // For file names: floor, fused_<F>[_calibrated][_gyro | _truthyaw] (F: detections, naive,
+  // filter), <radar>_gyro, <radar>_noslip.
   std::string variant;
   std::string motion;  // for tables: "fused (detections)", "front + gyro", ...
   bool yaw_from_gyro = false;
   bool no_slip = false;  // a single radar without a gyro: vy = 0 at the car origin assumed
+  bool oracle = false;   // the heading from the truth's yaw rate: never in bold
   // The body motion integrated and the trajectory's score. The yaw-rate RMSE is NaN when the yaw
   // came from the gyro (the column would show the gyro's, not the estimator's), the lateral RMSE
   // when vy = 0 was assumed.

@@ -16,7 +16,8 @@
 //   [[rig]]       name, path (a radars.toml, rave/rig.hpp), truth (the vehicle's vehicle.csv),
 //                 optional gyro (imu.csv: stamp,gyro_z[,...]): the odometry table's columns
 //   [odometry]    optional pipelines = [...] (default: every pipeline), fusion = "detections" |
-//                 "naive" | "filter" or a list of them (default detections), single_radars = true
+//                 "naive" | "filter" or a list of them (default detections), single_radars = true,
+//                 calibrate_yaw = false, truth_yaw = false
 //                 (rave/experiment/odometry.hpp)
 //
 // An experiment with a [[rig]] needs no [[sequence]]. Paths are relative to the experiment file.
@@ -78,7 +79,9 @@ struct OdometrySpec {
   std::vector<std::size_t> pipelines;  // indices into Experiment::pipelines
   // Each fused on every rig, in this order (one row, and one with the gyro, per method).
   std::vector<motion::FusionMethod> fusions = {motion::FusionMethod::detections};
-  bool single_radars = true;  // each radar alone (with the gyro when the rig has one)
+  bool single_radars = true;   // each radar alone (with the gyro when the rig has one)
+  bool calibrate_yaw = false;  // each fusion also with the mounting yaws calibrated first
+  bool truth_yaw = false;      // each fused row also with the truth's yaw rate (an oracle)
 };
 
 struct TableSpec {
