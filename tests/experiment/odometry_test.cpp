@@ -164,13 +164,15 @@ TEST(Odometry, EachFusionMethodHasItsRows) {
             t_rel_10(row(result, "fused_detections").trajectory));
 }
 
-// The oracle and calibration rows: with the truth's yaw rate the heading is the floor's; the
+// The oracle and calibration rows: with the truth's yaw rate the heading is the floor's, and such a
+// row is never in bold; the
 // excerpt's radars have too few usable scans (15, 16) for a mounting yaw, so the calibrated rows
 // are the plain ones and the notes say why.
 TEST(Odometry, TruthYawAndCalibratedRowsFollowEachFusedRow) {
   const rave::test::TempFolder folder("odometry_oracle");
-  const ex::OdometryResult result = run(rig_experiment(
-      folder.dir, "[odometry]\nsingle_radars = false\ncalibrate_yaw = true\ntruth_yaw = true\n"));
+  const ex::Experiment experiment = rig_experiment(
+      folder.dir, "[odometry]\nsingle_radars = false\ncalibrate_yaw = true\ntruth_yaw = true\n");
+  const ex::OdometryResult result = run(experiment);
   std::vector<std::string> variants;
   for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
   EXPECT_EQ(variants, (std::vector<std::string>{
@@ -182,6 +184,14 @@ TEST(Odometry, TruthYawAndCalibratedRowsFollowEachFusedRow) {
             t_rel_10(row(result, "fused_detections").trajectory));
   EXPECT_THAT(result.notes, ::testing::Contains(HasSubstr(
                                 "n61: default, detections: front: mounting yaw not estimated")));
+  // The oracle rows share the fused rows' speed columns, yet only the estimates are in bold.
+  const std::string markdown = ex::odometry_markdown(experiment, result);
+  for (std::size_t at = markdown.find("the truth's yaw rate |"); at != std::string::npos;
+       at = markdown.find("the truth's yaw rate |", at + 1)) {
+    const std::string line = markdown.substr(at, markdown.find('\n', at) - at);
+    EXPECT_EQ(line.find("**"), std::string::npos) << line;
+  }
+  EXPECT_THAT(markdown, HasSubstr("| (truth) |"));
 }
 
 // A rig whose truth cannot be read stops the table with the file's name.

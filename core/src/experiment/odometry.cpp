@@ -251,8 +251,8 @@ std::string rig_table(const RigSpec& rig, std::span<const OdometryRun> runs) {
         cell = r.oracle ? "(truth)" : "(gyro)";
       }
       if (r.no_slip && std::string_view(c.csv) == "lateral_rmse") cell = "(no slip)";
-      const bool is_best =
-          !r.pipeline.empty() && std::isfinite(v) && cell == io::text_number(best[k], c.format);
+      const bool is_best = !r.pipeline.empty() && !r.oracle && std::isfinite(v) &&
+                           cell == io::text_number(best[k], c.format);
       text += " " + (is_best ? "**" + cell + "**" : cell) + " |";
     }
     text += "\n";
