@@ -41,8 +41,8 @@ constexpr const char* kExperimentUsage =
     "                              precision / recall (where the data has labels)\n"
     "  estimates/<pipeline>__<sequence>.csv   each run's estimates (rave estimate's format)\n"
     "  truth/<sequence>.csv        each sequence's ground truth in the radar frame\n"
-    "  odometry.md, odometry.csv   with [[rig]]s: per rig, each pipeline's vehicle motion (fused,\n"
-    "                              fused + gyro, each radar alone) dead-reckoned and scored\n"
+    "  odometry.md, odometry.csv   with [[rig]]s: per rig, each pipeline's vehicle motion (each\n"
+    "                              fusion, + gyro, each radar alone) dead-reckoned and scored\n"
     "                              against the truth: ATE, t_rel / r_rel over 10-100 m, drift\n"
     "  odometry/                   their trajectories (.tum) and fused body motion (.body.csv)\n"
     "\n"
@@ -83,7 +83,9 @@ constexpr const char* kExperimentUsage =
     "  [[rig]]       name, path = \"radars.toml\", truth = \"vehicle.csv\", optional gyro =\n"
     "                \"imu.csv\" (then no [[sequence]] is needed; not with --shard)\n"
     "  [odometry]    pipelines = [...] (default: all), fusion = \"detections\" | \"naive\" |\n"
-    "                \"filter\", single_radars = true\n";
+    "                \"filter\" or a list of them, single_radars = true, calibrate_yaw = false\n"
+    "                (each fusion again with the mounting yaws estimated first), truth_yaw =\n"
+    "                false (each fused row again with the truth's yaw rate, an oracle)\n";
 
 struct Options {
   std::filesystem::path file, out_dir;

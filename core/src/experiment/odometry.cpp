@@ -27,7 +27,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // One row: the body motion integrated (the yaw from the gyro when given) and scored.
 OdometryRun scored(std::string rig, const PipelineSpec* pipeline, std::string variant,
-                   std::string motion, std::vector<motion::BodyEstimate> body,
+                   std::string motion, std::span<const motion::BodyEstimate> body,
                    std::span<const motion::GyroSample> gyro,
                    std::span<const motion::VehicleSample> truth) {
   OdometryRun run;
@@ -41,7 +41,6 @@ OdometryRun scored(std::string rig, const PipelineSpec* pipeline, std::string va
   run.trajectory = score_trajectory(run.poses, truth);
   run.body = score_body_motion(body, truth);
   if (run.yaw_from_gyro) run.body.yaw_rate_rmse = NAN;
-  run.body_motion = std::move(body);
   return run;
 }
 
@@ -69,7 +68,6 @@ void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigSca
         scored(spec.name, &pipeline, mount.name + (gyro.empty() ? "_noslip" : "_gyro"),
                mount.name + (gyro.empty() ? ", no slip" : " + gyro"),
                motion::body_from_radar_estimates(mount, rows, gyro), gyro, truth);
-    run.body_motion.clear();  // only the fused motion is written
     run.no_slip = gyro.empty();
     if (run.no_slip) run.body.lateral_rmse = NAN;  // vy = 0 by assumption, not measured
     // The pipelines' time is shared out by scans: each radar's pipeline ran on its own scans.
@@ -117,18 +115,18 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
     out.notes.push_back(spec.name + ": " + pipeline.name + ", " + name + ": " + e.radar + ": " +
                         found);
   }
-  out.runs.push_back(scored(spec.name, &pipeline, variant, motion, body, {}, truth));
-  out.runs.back().seconds = seconds;
-  const auto add_heading = [&](const std::string& suffix, const std::string& what,
-                               std::span<const motion::GyroSample> heading) {
+  const std::size_t fused_row = out.runs.size();
+  const auto add = [&](const std::string& suffix, const std::string& what,
+                       std::span<const motion::GyroSample> heading) {
     out.runs.push_back(
         scored(spec.name, &pipeline, variant + suffix, motion + what, body, heading, truth));
-    out.runs.back().body_motion.clear();  // the fused row holds it
     out.runs.back().seconds = seconds;
     out.runs.back().oracle = suffix == "_truthyaw";
   };
-  if (!gyro.empty()) add_heading("_gyro", " + gyro", gyro);
-  if (truth_yaw) add_heading("_truthyaw", " + the truth's yaw rate", truth_gyro(truth));
+  add("", "", {});
+  if (!gyro.empty()) add("_gyro", " + gyro", gyro);
+  if (truth_yaw) add("_truthyaw", " + the truth's yaw rate", truth_gyro(truth));
+  out.runs[fused_row].body_motion = std::move(body);  // written once, with the fused row
 }
 
 void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegistry& registry,
@@ -140,19 +138,22 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
   const motion::RigScans scans = motion::read_rig_scans(rig);
   for (const std::string& note : scans.notes) out.notes.push_back(spec.name + ": " + note);
 
+  auto& poses = out.truth_poses.emplace_back();
+  for (const motion::VehicleSample& s : truth) poses.push_back(s.pose);
   out.runs.push_back(scored(spec.name, nullptr, "floor", "speed + yaw rate (the floor)",
                             motion::body_from_vehicle(truth), {}, truth));
-  out.runs.back().body_motion.clear();
-  for (std::size_t p : experiment.odometry.pipelines) {
+  const OdometrySpec& table = experiment.odometry;
+  for (std::size_t p : table.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];
-    for (const motion::FusionMethod method : experiment.odometry.fusions) {
-      for (const bool calibrated : {false, true}) {
-        if (calibrated && !experiment.odometry.calibrate_yaw) continue;
-        add_fused(spec, rig, scans, pipeline, method, calibrated, experiment.odometry.truth_yaw,
-                  registry, gyro, truth, out);
+    for (const motion::FusionMethod method : table.fusions) {
+      add_fused(spec, rig, scans, pipeline, method, false, table.truth_yaw, registry, gyro, truth,
+                out);
+      if (table.calibrate_yaw) {
+        add_fused(spec, rig, scans, pipeline, method, true, table.truth_yaw, registry, gyro, truth,
+                  out);
       }
     }
-    if (experiment.odometry.single_radars) {
+    if (table.single_radars) {
       add_single_radars(spec, rig, scans, pipeline, registry, gyro, truth, out);
     }
   }
@@ -177,11 +178,17 @@ struct Column {
   bool error;  // lower is better: the best estimated value in bold
 };
 
-double segment(const OdometryRun& r, double length, bool rotation) {
+// The run's RPE over `length` metres; nullptr when it was not scored.
+const SegmentError* segment_of(const OdometryRun& r, double length) {
   for (const SegmentError& s : r.trajectory.rpe) {
-    if (s.length == length) return rotation ? s.r_rel : s.t_rel;
+    if (s.length == length) return &s;
   }
-  return NAN;
+  return nullptr;
+}
+
+double segment(const OdometryRun& r, double length, bool rotation) {
+  const SegmentError* s = segment_of(r, length);
+  return s == nullptr ? NAN : rotation ? s->r_rel : s->t_rel;
 }
 
 const Column kColumns[] = {
@@ -211,14 +218,15 @@ const Column kColumns[] = {
 };
 
 // The csv's own columns besides kColumns (segment counts show which t_rel are meaningful).
-double segments(const OdometryRun& r, double length) {
-  for (const SegmentError& s : r.trajectory.rpe) {
-    if (s.length == length) return static_cast<double>(s.segments);
-  }
-  return 0.0;
+std::size_t segments(const OdometryRun& r, double length) {
+  const SegmentError* s = segment_of(r, length);
+  return s == nullptr ? 0 : s->segments;
 }
 
-std::string rig_table(const RigSpec& rig, std::span<const OdometryRun> runs) {
+// Whether a row takes part in the bold: an estimate, neither the truth's floor nor an oracle.
+bool competes(const OdometryRun& r) { return !r.pipeline.empty() && !r.oracle; }
+
+std::string rig_table(const RigSpec& rig, const std::vector<const OdometryRun*>& rows) {
   std::string header = "| pipeline | motion |", rule = "|---|---|";
   for (const Column& c : kColumns) {
     header += std::string(" ") + c.header + " |";
@@ -226,22 +234,20 @@ std::string rig_table(const RigSpec& rig, std::span<const OdometryRun> runs) {
   }
   std::string text = "## " + rig.name + "\n\n";
   double length = 0.0;
-  for (const OdometryRun& r : runs) length = std::max(length, r.trajectory.truth_length);
+  for (const OdometryRun* r : rows) length = std::max(length, r->trajectory.truth_length);
   text += "Truth path " + io::text_number(length, "%.0f") + " m" +
           (rig.gyro.empty() ? ", no gyro" : ", with a gyro") + ".\n\n" + header + "\n" + rule +
           "\n";
-  // The best estimated value per error column (the truth row and the gyro's yaw rate aside).
+  // The best estimated value per error column (the truth's rows and the gyro's yaw rate aside).
   std::vector<double> best(std::size(kColumns), NAN);
   for (std::size_t k = 0; k < std::size(kColumns); ++k) {
-    for (const OdometryRun& r : runs) {
-      const double v = kColumns[k].value(r);
-      if (kColumns[k].error && !r.pipeline.empty() && !r.oracle && std::isfinite(v) &&
-          !(v >= best[k])) {
-        best[k] = v;
-      }
+    for (const OdometryRun* r : rows) {
+      const double v = kColumns[k].value(*r);
+      if (kColumns[k].error && competes(*r) && std::isfinite(v) && !(v >= best[k])) best[k] = v;
     }
   }
-  for (const OdometryRun& r : runs) {
+  for (const OdometryRun* row : rows) {
+    const OdometryRun& r = *row;
     text += "| " + r.label + " | " + r.motion + " |";
     for (std::size_t k = 0; k < std::size(kColumns); ++k) {
       const Column& c = kColumns[k];
@@ -251,8 +257,8 @@ std::string rig_table(const RigSpec& rig, std::span<const OdometryRun> runs) {
         cell = r.oracle ? "(truth)" : "(gyro)";
       }
       if (r.no_slip && std::string_view(c.csv) == "lateral_rmse") cell = "(no slip)";
-      const bool is_best = !r.pipeline.empty() && !r.oracle && std::isfinite(v) &&
-                           cell == io::text_number(best[k], c.format);
+      const bool is_best =
+          competes(r) && std::isfinite(v) && cell == io::text_number(best[k], c.format);
       text += " " + (is_best ? "**" + cell + "**" : cell) + " |";
     }
     text += "\n";
@@ -274,9 +280,8 @@ std::string odometry_csv(const OdometryResult& result) {
     for (const Column& c : kColumns) {
       text += ',' + io::format_number(c.value(r), "%.6g", io::Medium::csv);
     }
-    text += ',' + std::to_string(static_cast<std::size_t>(segments(r, 20.0))) + ',' +
-            std::to_string(static_cast<std::size_t>(segments(r, 50.0))) + ',' +
-            io::format_number(r.trajectory.truth_length, "%.3f", io::Medium::csv) + ',' +
+    text += ',' + std::to_string(segments(r, 20.0)) + ',' + std::to_string(segments(r, 50.0)) +
+            ',' + io::format_number(r.trajectory.truth_length, "%.3f", io::Medium::csv) + ',' +
             io::format_number(r.pipeline.empty() ? NAN : r.seconds, "%.3f", io::Medium::csv) + '\n';
   }
   return text;
@@ -291,11 +296,11 @@ std::string odometry_markdown(const Experiment& experiment, const OdometryResult
       "truth row integrates the truth's own speed and yaw rate (the floor), and rows \"+ the "
       "truth's yaw rate\" are oracles, never in bold.\n\n";
   for (const RigSpec& rig : experiment.rigs) {
-    std::vector<OdometryRun> runs;
+    std::vector<const OdometryRun*> rows;
     for (const OdometryRun& r : result.runs) {
-      if (r.rig == rig.name) runs.push_back(r);
+      if (r.rig == rig.name) rows.push_back(&r);
     }
-    text += rig_table(rig, runs);
+    text += rig_table(rig, rows);
   }
   return text;
 }
@@ -309,12 +314,9 @@ void write_odometry(const std::filesystem::path& dir, const Experiment& experime
                     const OdometryResult& result) {
   const std::filesystem::path folder = dir / "odometry";
   std::filesystem::create_directories(folder);
-  for (const RigSpec& rig : experiment.rigs) {
-    std::vector<motion::Pose2> poses;
-    for (const motion::VehicleSample& s : motion::read_vehicle_csv(rig.truth)) {
-      poses.push_back(s.pose);
-    }
-    motion::write_tum(folder / (file_name(rig.name) + "__truth_poses.tum"), poses);
+  for (std::size_t k = 0; k < experiment.rigs.size() && k < result.truth_poses.size(); ++k) {
+    motion::write_tum(folder / (file_name(experiment.rigs[k].name) + "__truth_poses.tum"),
+                      result.truth_poses[k]);
   }
   for (const OdometryRun& run : result.runs) {
     const std::string stem = odometry_file_stem(run);

@@ -118,11 +118,17 @@ std::string with_data_root(std::string text, const std::filesystem::path& data_r
   return text;
 }
 
+// A file path of the experiment: {data_root} filled in, then relative to the experiment file.
+std::filesystem::path path_of(const std::filesystem::path& base, const std::string& text,
+                              const std::filesystem::path& data_root) {
+  return relative_to(base, with_data_root(text, data_root));
+}
+
 SequenceSpec read_sequence(TomlTable& table, const std::filesystem::path& base,
                            const std::filesystem::path& data_root) {
   SequenceSpec s;
   s.name = table.require_string("name");
-  s.path = relative_to(base, with_data_root(table.require_string("path"), data_root));
+  s.path = path_of(base, table.require_string("path"), data_root);
   if (auto truth = table.string("truth")) s.options.truth = relative_to(base, *truth);
   s.options.topic = table.string("topic").value_or("");
   s.options.fields = table.string("fields").value_or("");
@@ -289,10 +295,9 @@ void read_rigs(TomlTable& root, Experiment& ex, const std::filesystem::path& bas
     r.name = table.require_string("name");
     require_unique(table, names, r.name);
     names.push_back(r.name);
-    r.rig = relative_to(base, with_data_root(table.require_string("path"), data_root));
-    r.truth = relative_to(base, with_data_root(table.require_string("truth"), data_root));
-    if (auto gyro = table.string("gyro"))
-      r.gyro = relative_to(base, with_data_root(*gyro, data_root));
+    r.rig = path_of(base, table.require_string("path"), data_root);
+    r.truth = path_of(base, table.require_string("truth"), data_root);
+    if (auto gyro = table.string("gyro")) r.gyro = path_of(base, *gyro, data_root);
     table.finish();
     ex.rigs.push_back(std::move(r));
   }

@@ -34,6 +34,13 @@ const char* termination_name(rave_termination t) {
   }
 }
 
+// The standard deviation of axis k, as the file writes it: NaN where the variance is not (a 2-D
+// estimate's vz, a failed scan).
+double sigma_of(const ScanEstimate& e, int k) {
+  const double variance = e.covariance(k, k);
+  return variance >= 0.0 ? std::sqrt(variance) : NAN;
+}
+
 }  // namespace
 
 std::string estimates_header(const EstimateColumns& columns) {
@@ -54,10 +61,7 @@ std::string format_estimate(const ScanEstimate& e, const EstimateColumns& column
   for (int k = 0; k < 3; ++k) append(line, "%.6f", e.velocity(k));
   line += status_name(e.status);
   line += ',' + std::to_string(e.points) + ',' + std::to_string(e.inliers) + ',';
-  for (int k = 0; k < 3; ++k) {
-    const double variance = e.covariance(k, k);
-    append(line, "%.6g", variance >= 0.0 ? std::sqrt(variance) : NAN);
-  }
+  for (int k = 0; k < 3; ++k) append(line, "%.6g", sigma_of(e, k));
   char runtime[32];
   std::snprintf(runtime, sizeof runtime, "%.1f", e.runtime_us);
   line += runtime;
@@ -102,10 +106,7 @@ EstimateRow estimate_row(const ScanEstimate& e) {
   row.stamp = e.stamp;
   row.status = e.status;
   row.velocity = e.velocity;
-  for (int k = 0; k < 3; ++k) {
-    const double variance = e.covariance(k, k);
-    row.sigma(k) = variance >= 0.0 ? std::sqrt(variance) : NAN;
-  }
+  for (int k = 0; k < 3; ++k) row.sigma(k) = sigma_of(e, k);
   row.vz_observable = !std::isnan(row.sigma(2));
   return row;
 }

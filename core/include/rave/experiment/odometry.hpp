@@ -58,6 +58,8 @@ struct OdometryRun {
 struct OdometryResult {
   std::vector<OdometryRun> runs;   // per rig in the file's order: truth, then per pipeline
   std::vector<std::string> notes;  // readers' notes and skipped radars, for stderr
+  // Per Experiment::rigs entry, the truth's poses as read (written for the plots).
+  std::vector<std::vector<motion::Pose2>> truth_poses;
 };
 
 // Runs the table; InputError naming the rig's file for unreadable rigs, truths or gyros.
