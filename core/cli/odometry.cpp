@@ -49,7 +49,9 @@ std::vector<motion::BodyEstimate> read_body_motion(const Args& args,
     throw InputError(rig.file.string() + ": radar '" + mount.name +
                      "': expected a planar mounting (roll = pitch = 0) for planar odometry");
   }
-  const auto rows = io::read_estimates_csv(args.value("--radar-estimates"));
+  auto rows = io::read_estimates_csv(args.value("--radar-estimates"));
+  // `rave estimate --scans` stamps with the radar's clock; the gyro's is the car's.
+  for (io::EstimateRow& row : rows) row.stamp += mount.time_offset;
   return motion::body_from_radar_estimates(mount, rows, gyro);
 }
 

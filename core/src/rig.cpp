@@ -40,6 +40,7 @@ RadarMount read_radar(TomlTable& table, const std::filesystem::path& base) {
   mount.yaw = required_number(table, "yaw");
   mount.roll = mounting_number(table, "roll").value_or(0.0);
   mount.pitch = mounting_number(table, "pitch").value_or(0.0);
+  mount.time_offset = table.number("time_offset", {-kMaxTimeOffset, kMaxTimeOffset}).value_or(0.0);
   table.finish();
   mount.rotation = mount_rotation(mount.roll, mount.pitch, mount.yaw);
   return mount;
@@ -125,6 +126,7 @@ std::string format_rig_toml(const Rig& rig, std::string_view comment) {
                                                           {"yaw", m.yaw}};
     if (m.roll != 0.0) values.emplace_back("roll", m.roll);
     if (m.pitch != 0.0) values.emplace_back("pitch", m.pitch);
+    if (m.time_offset != 0.0) values.emplace_back("time_offset", m.time_offset);
     for (const auto& [key, value] : values) {
       text += std::string(key) + " = ";
       const std::size_t start = text.size();

@@ -162,6 +162,33 @@ TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   EXPECT_EQ(rave::test::read_bytes(calibrated), rave::test::read_bytes(plain));
 }
 
+// One radar's estimates (stamped by the radar's clock, `rave estimate --scans`) dead-reckoned
+// through its mounting start on the car's clock: with the rig's time_offset added.
+TEST(Cli, OdometryOfOneRadarPutsItsEstimatesOnTheCarsClock) {
+  const std::string excerpt = std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt";
+  const auto estimates = scratch("front_estimates.csv");
+  const CommandResult estimated = run("estimate --quiet --config " + kDefault + " --scans " +
+                                      excerpt + "/front --out " + estimates.string());
+  ASSERT_EQ(estimated.exit_code, 0) << estimated.output;
+  std::string rig = rave::test::read_bytes(excerpt + "/radars.toml");
+  rig.replace(rig.find("folder = \"front\""), 16, "folder = \"front\"\ntime_offset = -0.25");
+  const auto late = scratch("late_radars.toml");
+  rave::test::write_bytes(late, rig);
+  const auto first_stamp = [&](const std::string& rig_file, const std::string& name) {
+    const auto tum = scratch(name);
+    const CommandResult r = run("odometry --quiet --radar-estimates " + estimates.string() +
+                                " --rig " + rig_file + " --radar front --out " + tum.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::istringstream lines(rave::test::read_bytes(tum));
+    std::string line;
+    while (std::getline(lines, line) && line.rfind('#', 0) == 0) {
+    }
+    return std::stod(line);
+  };
+  EXPECT_NEAR(first_stamp(late.string(), "late.tum"),
+              first_stamp(excerpt + "/radars.toml", "given.tum") - 0.25, 1e-6);
+}
+
 // An experiment of [[rig]]s alone: the odometry table, its files and plots and no cells (no
 // results.*); sharding it is refused, since the table is not sharded.
 TEST(Cli, ExperimentWithARigWritesTheOdometryTable) {

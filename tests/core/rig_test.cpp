@@ -121,6 +121,20 @@ TEST(Rig, WrittenTomlReadsBackToTheSameMountings) {
   EXPECT_FALSE(back.radars[1].planar());
 }
 
+// A radar's clock: read where given (0 elsewhere), written back only where not 0, and an offset
+// of more than 10 s is refused as a wrong unit.
+TEST(Rig, TimeOffsetIsReadWrittenBackAndBounded) {
+  const Rig rig = parse_rig(std::string(kTwoRadars) + "time_offset = -0.1\n", "/rigs/car.toml");
+  EXPECT_EQ(rig.radars[0].time_offset, 0.0);
+  EXPECT_EQ(rig.radars[1].time_offset, -0.1);
+  const std::string text = format_rig_toml(rig, "clocks");
+  EXPECT_EQ(text.find("time_offset"), text.rfind("time_offset"));  // once: radar 1 has none
+  EXPECT_EQ(parse_rig(text, "/rigs/car.toml").radars[1].time_offset, -0.1);
+  EXPECT_THAT(rig_error(std::string(kTwoRadars) + "time_offset = 100\n"),
+              HasSubstr(":17: [[radar]] 2: key 'time_offset': expected a number >= -10 and <= 10, "
+                        "found the integer 100"));
+}
+
 TEST(Rig, MissingFileIsAnInputError) {
   EXPECT_THROW(load_rig("/nonexistent/radars.toml"), InputError);
 }

@@ -297,6 +297,7 @@ TEST(Schema, RigsNeedNoSequencesAndTheOdometryTableNamesItsPipelines) {
                            "[[rig]]\nname = \"car\"\npath = \"{data_root}/car/radars.toml\"\n"
                            "truth = \"{data_root}/car/vehicle.csv\"\ngyro = \"imu.csv\"\n"
                            "[[rig]]\nname = \"van\"\npath = \"/d/van.toml\"\ntruth = \"/d/v.csv\"\n"
+                           "time_offset = -0.1\n"
                            "[odometry]\nfusion = \"filter\"\nsingle_radars = false\n"
                            "calibrate_yaw = true\ntruth_yaw = true\n";
   const ex::Experiment e = ex::parse_experiment(text, "/x/y/exp.toml", ex::Sequences::required);
@@ -306,6 +307,8 @@ TEST(Schema, RigsNeedNoSequencesAndTheOdometryTableNamesItsPipelines) {
   EXPECT_EQ(e.rigs[0].truth, "/x/data/car/vehicle.csv");
   EXPECT_EQ(e.rigs[0].gyro, "/x/y/imu.csv");
   EXPECT_TRUE(e.rigs[1].gyro.empty());
+  EXPECT_EQ(e.rigs[0].time_offset, 0.0);
+  EXPECT_EQ(e.rigs[1].time_offset, -0.1);
   EXPECT_EQ(e.odometry.fusions,
             (std::vector<rave::motion::FusionMethod>{rave::motion::FusionMethod::filter}));
   EXPECT_FALSE(e.odometry.single_radars);
@@ -327,6 +330,8 @@ TEST(Schema, BadRigsAndOdometryKeysNameTheLineAndKey) {
               HasSubstr("key 'odometry.pipelines': expected names from a, found 'z'"));
   EXPECT_THAT(error_of(kOnePipeline + "[[rig]]\nname = \"car\"\npath = \"r.toml\"\n"),
               HasSubstr("[[rig]] 1: key 'truth'"));
+  EXPECT_THAT(error_of(kOnePipeline + rig + "time_offset = \"0.1\"\n"),
+              HasSubstr("exp.toml:8: [[rig]] 1: key 'time_offset': expected a number"));
   EXPECT_THAT(error_of(kOnePipeline + rig + rig),
               HasSubstr("expected a unique name, found 'car' twice"));
   EXPECT_THAT(

@@ -15,6 +15,13 @@
 //   yaw = 0.003491        # [rad], rotation about z from the car frame to the radar frame
 //   roll = 0.0            # optional [rad], for 3-D rigs; default 0
 //   pitch = 0.0           # optional [rad]; default 0
+//   time_offset = -0.1    # optional [s], added to the radar's stamps; default 0
+//
+// time_offset is the radar's clock against the car's (the clock of vehicle.csv, the gyro and
+// the other radars): a scan stamped t was measured at t + time_offset. A radar that stamps its
+// scans when they leave its processing, not when it measured them, needs a negative one.
+// read_rig_scans() applies it to every scan; `rave eval --estimates BODY.csv --truth-vehicle`
+// prints the clock offset of an estimate against its truth, which is how to measure it.
 //
 // The radar-to-car rotation is R = Rz(yaw) Ry(pitch) Rx(roll): a vector u in the radar frame is
 // R u in the car frame. Every error names the file, the line, the key, what was expected and
@@ -35,11 +42,15 @@ struct RadarMount {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();   // t: the radar origin in the car frame
   double roll = 0.0, pitch = 0.0, yaw = 0.0;               // [rad]
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R: radar frame -> car frame
+  double time_offset = 0.0;  // [s] radar clock -> car clock: measured at stamp + time_offset
 
   // True when the radar's boresight plane is the car's ground plane (roll = pitch = 0): a 2-D
   // radar then constrains the planar motion (vx, vy, wz) only.
   bool planar() const { return roll == 0.0 && pitch == 0.0; }
 };
+
+// [s] a time_offset beyond +-it is a wrong unit, not a radar's latency: refused.
+inline constexpr double kMaxTimeOffset = 10.0;
 
 struct Rig {
   std::filesystem::path file;  // where it was read from

@@ -12,6 +12,7 @@
 #include "rave/io/sequence_pattern.hpp"
 #include "rave/io/synthetic_source.hpp"
 #include "rave/pipeline/pipeline.hpp"
+#include "rave/rig.hpp"
 #include "rave/sdk/random.hpp"
 #include "sweep.hpp"
 
@@ -298,6 +299,7 @@ void read_rigs(TomlTable& root, Experiment& ex, const std::filesystem::path& bas
     r.rig = path_of(base, table.require_string("path"), data_root);
     r.truth = path_of(base, table.require_string("truth"), data_root);
     if (auto gyro = table.string("gyro")) r.gyro = path_of(base, *gyro, data_root);
+    table.read("time_offset", r.time_offset, {-kMaxTimeOffset, kMaxTimeOffset});
     table.finish();
     ex.rigs.push_back(std::move(r));
   }

@@ -72,6 +72,9 @@ struct RigSpec {
   std::filesystem::path rig;    // radars.toml
   std::filesystem::path truth;  // vehicle.csv
   std::filesystem::path gyro;   // imu.csv; empty: the rig has no gyro
+  // [s] added to every radar's own time_offset (rave/rig.hpp): the rig's clock against the
+  // truth's, for a radars.toml one cannot edit (a data set's, read-only).
+  double time_offset = 0.0;
 };
 
 // What the odometry table runs on every rig (rave/experiment/odometry.hpp).

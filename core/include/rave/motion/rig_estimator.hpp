@@ -44,7 +44,8 @@ struct RigEstimateOptions {
   MountingYawOptions calibration;
 };
 
-// Every radar's scans, radar by radar in rig order (scans[r] belongs to rig.radars[r]).
+// Every radar's scans, radar by radar in rig order (scans[r] belongs to rig.radars[r]), their
+// stamps on the car's clock (each radar's time_offset added, rave/rig.hpp).
 struct RigScans {
   std::vector<std::vector<Scan>> scans;
   std::vector<std::string> notes;  // the readers' notes, prefixed with the radar's name
