@@ -194,6 +194,25 @@ TEST(Odometry, TruthYawAndCalibratedRowsFollowEachFusedRow) {
   EXPECT_THAT(markdown, HasSubstr("| (truth) |"));
 }
 
+// A rig's time_offset moves every radar's scans onto the truth's clock: the fused steps are the
+// same motion 0.05 s later (the steps and windows are relative, so only rounding differs). (The
+// excerpt's 1.6 s are too short for the clock offset column: it needs 20 rows 0.55 s inside.)
+TEST(Odometry, ARigsTimeOffsetMovesEveryStepOntoTheTruthsClock) {
+  const rave::test::TempFolder folder("odometry_clock");
+  const std::string keys = "[odometry]\nsingle_radars = false\n";
+  const ex::OdometryResult given = run(rig_experiment(folder.dir, keys));
+  const ex::OdometryResult moved = run(rig_experiment(folder.dir, "time_offset = 0.05\n" + keys));
+  const auto& a = row(given, "fused_detections").body_motion;
+  const auto& b = row(moved, "fused_detections").body_motion;
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 20u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_NEAR(b[k].stamp - a[k].stamp, 0.05, 1e-9);
+    EXPECT_NEAR((b[k].motion.linear - a[k].motion.linear).norm(), 0.0, 1e-6);
+    EXPECT_NEAR((b[k].motion.angular - a[k].motion.angular).norm(), 0.0, 1e-6);
+  }
+}
+
 // A rig whose truth cannot be read stops the table with the file's name.
 TEST(Odometry, AMissingTruthNamesTheFile) {
   const rave::test::TempFolder folder("odometry_missing");

@@ -148,6 +148,49 @@ TEST(BodyMotionScore, TheSpeedAgainstThePosesIgnoresAScaledSpeedColumn) {
   EXPECT_NEAR(s.pose_speed_rmse, 0.0, 1e-9);
 }
 
+// A drive along x whose speed swings 8 +- 3 m/s (period 2 pi s), sampled at 50 Hz for 30 s.
+std::vector<VehicleSample> swinging_truth() {
+  std::vector<VehicleSample> truth;
+  for (int k = 0; k <= 1500; ++k) {
+    const double t = 0.02 * k;
+    truth.push_back(
+        {{t, 8.0 * t + 3.0 * (1.0 - std::cos(t)), 0.0, 0.0}, 8.0 + 3.0 * std::sin(t), 0.0});
+  }
+  return truth;
+}
+
+// Estimates at ~14 Hz from 1 s to 29 s that carry the speed of `late` seconds before their stamp.
+std::vector<motion::BodyEstimate> stamped_late(double late, double end = 29.0) {
+  std::vector<motion::BodyEstimate> body;
+  for (double t = 1.0; t < end; t += 0.07) {
+    body.push_back(motion::planar_body_estimate(t, motion::BodyStatus::ok,
+                                                {8.0 + 3.0 * std::sin(t - late), 0.0, 0.0},
+                                                Eigen::Matrix3d::Constant(NAN)));
+  }
+  return body;
+}
+
+// Stamped 0.08 s late: the estimates meet the truth with their stamps moved by -0.08 s. The
+// tolerance: the 5 ms search step refined by a parabola (the curve is smooth, symmetric about
+// its minimum to second order); the pose speed, a chord over +-0.25 s, averages the sinusoid
+// symmetrically and so does not move the minimum.
+TEST(BodyMotionScore, TheClockOffsetIsTheShiftThatMatchesTheSpeedToThePoses) {
+  const auto truth = swinging_truth();
+  const BodyMotionScore s = score_body_motion(stamped_late(0.08), truth);
+  EXPECT_NEAR(s.clock_offset, -0.08, 0.001);
+  // What is left is the chord's loss of amplitude, 3 (1 - sin(0.25) / 0.25) / sqrt(2) m/s.
+  EXPECT_NEAR(s.clock_offset_speed_rmse, 3.0 * (1.0 - std::sin(0.25) / 0.25) / std::sqrt(2.0),
+              0.001);
+  EXPECT_GT(s.pose_speed_rmse, 0.1);  // against the stamps as they are
+  EXPECT_NEAR(estimate_clock_offset(stamped_late(-0.15), truth).offset, 0.15, 0.001);
+  // Beyond the +-0.3 s searched, too few rows, no truth: not found.
+  EXPECT_TRUE(std::isnan(estimate_clock_offset(stamped_late(0.5), truth).offset));
+  const ClockOffset few = estimate_clock_offset(stamped_late(0.08, 2.3), truth);
+  EXPECT_EQ(few.rows, 19u);
+  EXPECT_TRUE(std::isnan(few.offset));
+  EXPECT_TRUE(std::isnan(estimate_clock_offset(stamped_late(0.08), {}).speed_rmse));
+}
+
 TEST(Tum, RoundTripAndErrors) {
   const std::vector<Pose2> poses = {{1.0, 2.0, 3.0, 0.5}, {1.1, 2.5, 3.1, -3.0}};
   const auto back = motion::parse_tum(motion::format_tum(poses), "t.tum");

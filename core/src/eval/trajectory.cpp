@@ -159,6 +159,44 @@ double pose_speed(std::span<const VehicleSample> truth, double stamp) {
   return std::hypot(after.x - before.x, after.y - before.y) / (2.0 * kPoseSpeedHalfWindow);
 }
 
+ClockOffset estimate_clock_offset(std::span<const motion::BodyEstimate> body,
+                                  std::span<const VehicleSample> truth) {
+  ClockOffset found;
+  if (truth.empty()) return found;
+  // Rows whose pose speed exists at every shift of the search.
+  const double margin = kClockOffsetRange + kPoseSpeedHalfWindow;
+  std::vector<double> stamps, speeds;
+  for (const motion::BodyEstimate& e : body) {
+    if (!e.usable() || e.stamp - margin < truth.front().pose.stamp ||
+        e.stamp + margin > truth.back().pose.stamp) {
+      continue;
+    }
+    stamps.push_back(e.stamp);
+    speeds.push_back(std::hypot(e.motion.linear.x(), e.motion.linear.y()));
+  }
+  found.rows = stamps.size();
+  if (found.rows < kClockOffsetMinRows) return found;
+  const auto mean_square = [&](double shift) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < stamps.size(); ++i)
+      sum += std::pow(speeds[i] - pose_speed(truth, stamps[i] + shift), 2);
+    return sum / static_cast<double>(stamps.size());
+  };
+  const int steps = static_cast<int>(std::lround(kClockOffsetRange / kClockOffsetStep));
+  std::vector<double> curve;
+  for (int k = -steps; k <= steps; ++k) curve.push_back(mean_square(k * kClockOffsetStep));
+  const auto best =
+      static_cast<std::size_t>(std::min_element(curve.begin(), curve.end()) - curve.begin());
+  if (best == 0 || best + 1 == curve.size()) return found;  // no minimum inside the range
+  // The vertex of the parabola through the best step and its two neighbours.
+  const double left = curve[best - 1], middle = curve[best], right = curve[best + 1];
+  const double curvature = left - 2.0 * middle + right;
+  const double vertex = curvature > 0.0 ? 0.5 * (left - right) / curvature : 0.0;
+  found.offset = (static_cast<double>(best) - steps + vertex) * kClockOffsetStep;
+  found.speed_rmse = std::sqrt(mean_square(found.offset));
+  return found;
+}
+
 BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
                                   std::span<const VehicleSample> truth) {
   BodyMotionScore score;
@@ -196,6 +234,9 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
     score.pose_speed_rmse =
         std::sqrt(speed_vs_poses / static_cast<double>(score.pose_speed_scored));
   }
+  const ClockOffset clock = estimate_clock_offset(body, truth);
+  score.clock_offset = clock.offset;
+  score.clock_offset_speed_rmse = clock.speed_rmse;
   return score;
 }
 
@@ -246,7 +287,10 @@ std::string format_body_motion_table(const BodyMotionScore& s) {
          " %\n" + "speed rmse      " + text_number(s.speed_rmse, "%.4f") + " m/s\n" +
          "  vs the poses  " + text_number(s.pose_speed_rmse, "%.4f") + " m/s\n" +
          "lateral rmse    " + text_number(s.lateral_rmse, "%.4f") + " m/s\n" + "yaw rate rmse   " +
-         text_number(s.yaw_rate_rmse, "%.4f") + " rad/s\n";
+         text_number(s.yaw_rate_rmse, "%.4f") + " rad/s\n" + "clock offset    " +
+         text_number(s.clock_offset, "%+.3f") + " s (speed vs the poses " +
+         text_number(s.clock_offset_speed_rmse, "%.4f") +
+         " m/s with the stamps moved by it; a rig's time_offset)\n";
 }
 
 std::string format_body_motion_json(const BodyMotionScore& s) {
@@ -256,7 +300,9 @@ std::string format_body_motion_json(const BodyMotionScore& s) {
          ", \"speed_rmse\": " + json_number(s.speed_rmse) +
          ", \"pose_speed_rmse\": " + json_number(s.pose_speed_rmse) +
          ", \"lateral_rmse\": " + json_number(s.lateral_rmse) +
-         ", \"yaw_rate_rmse\": " + json_number(s.yaw_rate_rmse) + "}\n";
+         ", \"yaw_rate_rmse\": " + json_number(s.yaw_rate_rmse) +
+         ", \"clock_offset_s\": " + json_number(s.clock_offset) +
+         ", \"clock_offset_pose_speed_rmse\": " + json_number(s.clock_offset_speed_rmse) + "}\n";
 }
 
 }  // namespace rave

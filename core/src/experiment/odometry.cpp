@@ -131,7 +131,8 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
 
 void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegistry& registry,
              OdometryResult& out) {
-  const Rig rig = load_rig(spec.rig);
+  Rig rig = load_rig(spec.rig);
+  for (RadarMount& mount : rig.radars) mount.time_offset += spec.time_offset;
   const std::vector<motion::VehicleSample> truth = motion::read_vehicle_csv(spec.truth);
   std::vector<motion::GyroSample> gyro;
   if (!spec.gyro.empty()) gyro = motion::read_gyro_csv(spec.gyro);
@@ -215,6 +216,9 @@ const Column kColumns[] = {
     {"r_rel 50 m [deg/m]", "r_rel_50", "%.3f",
      [](const OdometryRun& r) { return segment(r, 50.0, true); }, true},
     {"drift [%]", "drift", "%.2f", [](const OdometryRun& r) { return r.trajectory.drift; }, true},
+    // Not an error: the clock the rows' speed says the radars run on (rave/rig.hpp time_offset).
+    {"clock offset [s]", "clock_offset_s", "%+.3f",
+     [](const OdometryRun& r) { return r.body.clock_offset; }, false},
 };
 
 // The csv's own columns besides kColumns (segment counts show which t_rel are meaningful).

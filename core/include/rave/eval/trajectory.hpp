@@ -15,7 +15,7 @@
 // - Body motion: the usable rows (ok, predicted) against the truth interpolated at their stamps:
 //   speed |(vx, vy)| vs v (and vs the poses' own speed, pose_speed()), lateral velocity vy vs 0
 //   (the car origin does not slide sideways), yaw rate wz vs yaw_rate; coverage = usable rows /
-//   rows.
+//   rows; and the clock offset of the estimates against the truth (estimate_clock_offset).
 #pragma once
 
 #include <cstddef>
@@ -76,12 +76,35 @@ struct BodyMotionScore {
   // (median over the samples above 2 m/s), and the trajectories are scored against the poses.
   double pose_speed_rmse = NAN;
   std::size_t pose_speed_scored = 0;
+  // The estimates' clock against the truth's (estimate_clock_offset); NaN when not found.
+  double clock_offset = NAN;             // [s]
+  double clock_offset_speed_rmse = NAN;  // speed vs the poses at stamp + clock_offset [m/s]
 };
 
 inline constexpr double kPoseSpeedHalfWindow = 0.25;  // [s]
 
 // The truth's speed at `stamp` from its poses (see BodyMotionScore); NaN outside them.
 double pose_speed(std::span<const motion::VehicleSample> truth, double stamp);
+
+// The clock offset of `body` against `truth`: the shift d of the estimates' stamps (the estimate
+// stamped t compared with the truth at t + d) that minimises the speed RMSE against the truth's
+// poses (pose_speed), searched over |d| <= kClockOffsetRange in kClockOffsetStep steps and
+// refined by a parabola through the best step and its neighbours. The rows are the usable ones
+// whose pose speed exists at every d, so every d is scored on the same rows. A radar's scans that
+// are stamped late (when they leave its processing) give a negative d: that is the rig's
+// `time_offset` (rave/rig.hpp). Speed changes make d observable; on a constant speed the minimum
+// is shallow. NaN (and rmse NaN) with fewer than kClockOffsetMinRows rows or with the minimum at
+// the end of the range.
+inline constexpr double kClockOffsetRange = 0.3;   // [s]
+inline constexpr double kClockOffsetStep = 0.005;  // [s]
+inline constexpr std::size_t kClockOffsetMinRows = 20;
+struct ClockOffset {
+  double offset = NAN;      // [s]
+  double speed_rmse = NAN;  // vs the poses with the stamps moved by `offset` [m/s]
+  std::size_t rows = 0;
+};
+ClockOffset estimate_clock_offset(std::span<const motion::BodyEstimate> body,
+                                  std::span<const motion::VehicleSample> truth);
 
 BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
                                   std::span<const motion::VehicleSample> truth);
