@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "tests/harness/file_bytes.hpp"
+#include "tests/harness/sanitized.hpp"
 
 namespace {
 
@@ -203,9 +204,9 @@ TEST(ExperimentShards, MergeNamesMissingCellsAndRefusesForeignShards) {
 
 TEST(ExperimentShards, RunKilledHalfwayResumesWithoutRecomputingAFinishedCell) {
   const rave::test::TempFolder f("shards_kill");
-  // 12 cells of 1000 scans on one thread: about 50 ms a cell in the release build (3 s under
-  // the sanitizers), long enough to be caught halfway by a poll every 2 ms.
-  std::ofstream(f.dir / "exp.toml") << experiment_text(4, 1000, 1);
+  // 12 cells of 1000 scans on one thread: about 50 ms a cell in the release build, long enough to
+  // be caught halfway by a poll every 2 ms; under the sanitizers 100 scans take 0.3 s a cell.
+  std::ofstream(f.dir / "exp.toml") << experiment_text(4, rave::test::kSanitized ? 100 : 1000, 1);
   const fs::path out = f.dir / "out";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);

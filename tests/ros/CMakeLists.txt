@@ -9,6 +9,7 @@ function(rave_add_ros_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE rave_ros_adapter ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")  # tests/harness/*.hpp
   set_target_properties(${name} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_compile_definitions(${name} PRIVATE
     RAVE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data" RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -21,6 +21,7 @@
 #include "rave/pipeline/pipeline.hpp"
 #include "rave/synthetic.hpp"
 #include "ros_harness.hpp"
+#include "tests/harness/sanitized.hpp"
 
 namespace rave::test {
 namespace {
@@ -233,12 +234,14 @@ TEST(RosNode, MalformedCloudsAndBadStampsAreCountedAndGetNoOutput) {
 }
 
 TEST(RosNode, BurstFasterThanTheEstimatorDropsTheOldestAndEstimatesTheNewest) {
-  // MLESAC with 20000 hypotheses: several ms a scan, far slower than the burst arrives.
+  // MLESAC with 20000 hypotheses: several ms a scan, far slower than the burst arrives (2000
+  // under the sanitizers are as slow).
   const fs::path config =
       fs::temp_directory_path() / ("rave_ros_burst_" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(config)
-      << "[rejector]\nplugin = \"mlesac\"\niterations = 20000\n[solver]\nplugin = \"ls\"\n"
-      << "[pipeline]\nplugin_path = [\"" << RAVE_BUILD_PLUGIN_DIR << "\"]\n";
+  std::ofstream(config) << "[rejector]\nplugin = \"mlesac\"\niterations = "
+                        << (rave::test::kSanitized ? 2000 : 20000)
+                        << "\n[solver]\nplugin = \"ls\"\n"
+                        << "[pipeline]\nplugin_path = [\"" << RAVE_BUILD_PLUGIN_DIR << "\"]\n";
   RosWorld world("rave_test_burst");
   ros::NodeHandle node;
   TwistLog log(node, "/twist");
