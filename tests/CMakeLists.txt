@@ -14,6 +14,13 @@ set(RAVE_TEST_DEFINITIONS
 # extra definitions do not touch these headers). Only third-party and standard headers go in, so
 # a change to rave's headers never rebuilds it. -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns it
 # off (e.g. to check that a test includes what it uses).
+# Extra compile options of the tests' own code only (the test executables, their precompiled
+# header and the test-only plugins), never of the library and plugins they test.
+# tests/configure_sanitized.sh takes the libFuzzer coverage off them: no fuzzer links them, and
+# the coverage is 8 % of their compile time there. (-O0 would halve it, but tests such as
+# ModeSelectionOnHardScenarios run their Eigen code in the test file: 19 s -> 251 s.)
+set(RAVE_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options of the tests' own code only")
+
 file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/rave_test_pch.cpp"
   CONTENT "// The target that owns the tests' precompiled header (tests/CMakeLists.txt).\n")
 add_library(rave_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/rave_test_pch.cpp")
@@ -21,6 +28,7 @@ target_link_libraries(rave_test_pch PRIVATE GTest::gtest GTest::gmock Eigen3::Ei
 target_compile_features(rave_test_pch PRIVATE cxx_std_20)
 target_compile_definitions(rave_test_pch PRIVATE ${RAVE_TEST_DEFINITIONS})
 rave_set_warnings(rave_test_pch)
+target_compile_options(rave_test_pch PRIVATE ${RAVE_TEST_COMPILE_OPTIONS})
 target_precompile_headers(rave_test_pch PRIVATE
   <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense>
   <algorithm> <array> <cmath> <cstddef> <cstdint> <cstdio> <cstdlib> <cstring> <filesystem>
@@ -46,6 +54,7 @@ function(rave_add_test name)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
   target_compile_definitions(${name} PRIVATE ${RAVE_TEST_DEFINITIONS})
   rave_set_warnings(${name})
+  target_compile_options(${name} PRIVATE ${RAVE_TEST_COMPILE_OPTIONS})
   target_precompile_headers(${name} REUSE_FROM rave_test_pch)
   rave_unity_build(${name} BATCH_SIZE 0)
   set(labels unit)

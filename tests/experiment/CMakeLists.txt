@@ -10,6 +10,7 @@ foreach(name segfaults aborts loops)
   target_compile_features(rave_experiment_broken_${name} PRIVATE cxx_std_20)
   rave_set_warnings(rave_experiment_broken_${name})
   rave_plugin_properties(rave_experiment_broken_${name})
+  target_compile_options(rave_experiment_broken_${name} PRIVATE ${RAVE_TEST_COMPILE_OPTIONS})
   set_target_properties(rave_experiment_broken_${name} PROPERTIES
     OUTPUT_NAME "rave_broken_${name}" LIBRARY_OUTPUT_DIRECTORY "${rave_experiment_broken_dir}")
 endforeach()

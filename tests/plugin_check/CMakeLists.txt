@@ -10,6 +10,7 @@ function(rave_broken_plugin name)
   target_compile_features(${target} PRIVATE cxx_std_20)
   rave_set_warnings(${target})
   rave_plugin_properties(${target})
+  target_compile_options(${target} PRIVATE ${RAVE_TEST_COMPILE_OPTIONS})  # tests/CMakeLists.txt
   set_target_properties(${target} PROPERTIES
     OUTPUT_NAME "rave_broken_${name}" LIBRARY_OUTPUT_DIRECTORY "${broken_dir}")
 endfunction()
@@ -41,6 +42,7 @@ add_library(rave_abi_1_0 MODULE abi_1_0.cpp)
 target_link_libraries(rave_abi_1_0 PRIVATE rave::abi Eigen3::Eigen)
 target_compile_features(rave_abi_1_0 PRIVATE cxx_std_20)
 rave_set_warnings(rave_abi_1_0)
+target_compile_options(rave_abi_1_0 PRIVATE ${RAVE_TEST_COMPILE_OPTIONS})
 set_target_properties(rave_abi_1_0 PROPERTIES
   OUTPUT_NAME "rave_abi_1_0" LIBRARY_OUTPUT_DIRECTORY "${broken_dir}")
 add_test(NAME plugin_check.abi_1_0 COMMAND rave plugin-check $<TARGET_FILE:rave_abi_1_0>)

@@ -15,6 +15,7 @@ function(rave_add_ros_test name)
     RAVE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data" RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}" RAVE_ROS_NODE="$<TARGET_FILE:rave_ros_node>")
   rave_set_warnings(${name})
+  target_compile_options(${name} PRIVATE ${RAVE_TEST_COMPILE_OPTIONS})  # tests/CMakeLists.txt
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
