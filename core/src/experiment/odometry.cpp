@@ -25,10 +25,12 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// One row: the body motion integrated (the yaw from the gyro when given) and scored.
+// One row: the body motion integrated (the yaw from the gyro when given) and scored. The body
+// motion's own score (score_body_motion, with its clock-offset search) is the caller's: the rows
+// of one fused motion with different headings share it.
 OdometryRun scored(std::string rig, const PipelineSpec* pipeline, std::string variant,
                    std::string motion, std::span<const motion::BodyEstimate> body,
-                   std::span<const motion::GyroSample> gyro,
+                   const BodyMotionScore& body_score, std::span<const motion::GyroSample> gyro,
                    std::span<const motion::VehicleSample> truth) {
   OdometryRun run;
   run.rig = std::move(rig);
@@ -39,7 +41,7 @@ OdometryRun scored(std::string rig, const PipelineSpec* pipeline, std::string va
   run.yaw_from_gyro = !gyro.empty();
   run.poses = motion::integrate(body, gyro, motion::Integration::euler);
   run.trajectory = score_trajectory(run.poses, truth);
-  run.body = score_body_motion(body, truth);
+  run.body = body_score;
   if (run.yaw_from_gyro) run.body.yaw_rate_rmse = NAN;
   return run;
 }
@@ -64,10 +66,11 @@ void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigSca
     std::vector<io::EstimateRow> rows;
     rows.reserve(estimates[r].size());
     for (const ScanEstimate& e : estimates[r]) rows.push_back(io::estimate_row(e));
+    const auto body = motion::body_from_radar_estimates(mount, rows, gyro);
     OdometryRun run =
         scored(spec.name, &pipeline, mount.name + (gyro.empty() ? "_noslip" : "_gyro"),
-               mount.name + (gyro.empty() ? ", no slip" : " + gyro"),
-               motion::body_from_radar_estimates(mount, rows, gyro), gyro, truth);
+               mount.name + (gyro.empty() ? ", no slip" : " + gyro"), body,
+               score_body_motion(body, truth), gyro, truth);
     run.no_slip = gyro.empty();
     if (run.no_slip) run.body.lateral_rmse = NAN;  // vy = 0 by assumption, not measured
     // The pipelines' time is shared out by scans: each radar's pipeline ran on its own scans.
@@ -116,10 +119,11 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
                         found);
   }
   const std::size_t fused_row = out.runs.size();
+  const BodyMotionScore body_score = score_body_motion(body, truth);
   const auto add = [&](const std::string& suffix, const std::string& what,
                        std::span<const motion::GyroSample> heading) {
-    out.runs.push_back(
-        scored(spec.name, &pipeline, variant + suffix, motion + what, body, heading, truth));
+    out.runs.push_back(scored(spec.name, &pipeline, variant + suffix, motion + what, body,
+                              body_score, heading, truth));
     out.runs.back().seconds = seconds;
     out.runs.back().oracle = suffix == "_truthyaw";
   };
@@ -141,8 +145,9 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
 
   auto& poses = out.truth_poses.emplace_back();
   for (const motion::VehicleSample& s : truth) poses.push_back(s.pose);
-  out.runs.push_back(scored(spec.name, nullptr, "floor", "speed + yaw rate (the floor)",
-                            motion::body_from_vehicle(truth), {}, truth));
+  const auto floor = motion::body_from_vehicle(truth);
+  out.runs.push_back(scored(spec.name, nullptr, "floor", "speed + yaw rate (the floor)", floor,
+                            score_body_motion(floor, truth), {}, truth));
   const OdometrySpec& table = experiment.odometry;
   for (std::size_t p : table.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];

@@ -36,9 +36,7 @@ RigScans read_rig_scans(const Rig& rig, const io::SourceOptions& options) {
     const auto source = io::open_source(mount.folder, options);
     std::vector<Scan>& radar = out.scans.emplace_back(io::read_all(*source));
     // From here on every stamp is the car's clock (rave/rig.hpp: time_offset).
-    if (mount.time_offset != 0.0) {
-      for (Scan& scan : radar) scan.stamp += mount.time_offset;
-    }
+    for (Scan& scan : radar) scan.stamp += mount.time_offset;
     for (const std::string& note : source->notes()) out.notes.push_back(mount.name + ": " + note);
   }
   return out;
