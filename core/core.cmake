@@ -49,6 +49,7 @@ rave_unity_build(rave_conformance)
 # The host library: I/O, configuration, the pipeline stages and scoring.
 add_library(rave_core STATIC
   src/config/config.cpp
+  src/eval/clock_offset.cpp
   src/eval/eval.cpp
   src/experiment/cell_store.cpp
   src/experiment/execute.cpp

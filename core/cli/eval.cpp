@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "args.hpp"
+#include "rave/eval/clock_offset.hpp"
 #include "rave/eval/oracle.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/scan_source.hpp"
@@ -16,7 +17,8 @@ constexpr const char* kEvalUsage =
     "\n"
     "Per-axis RMSE and mean absolute error of the emitted estimates (status ok or\n"
     "zero_velocity), the truth linearly interpolated at each estimate's stamp, and\n"
-    "coverage = emitted estimates / truth rows.\n"
+    "coverage = emitted estimates / truth rows; and the clock offset: the shift of the\n"
+    "truth that best matches it to the estimates (positive: the truth is stamped late).\n"
     "\n"
     "  --estimates FILE  the output of rave estimate\n"
     "  --truth FILE      stamp,vx,vy[,vz] (the data set's truth.csv)\n"
@@ -45,8 +47,11 @@ int run_eval(int argc, char** argv) {
   estimates.reserve(rows.size());
   for (const auto& r : rows) estimates.push_back({r.stamp, r.status, r.velocity, r.vz_observable});
   const EvalSummary summary = evaluate(estimates, truth);
+  const ClockOffset clock = estimate_clock_offset(estimates, truth);
   std::string text =
-      args.flag("--json") ? format_summary_json(summary) : format_summary_table(summary);
+      args.flag("--json")
+          ? append_json_members(format_summary_json(summary), clock_offset_json_members(clock))
+          : format_summary_table(summary) + format_clock_offset_table(clock);
   if (args.has("--oracle")) {
     const OracleComparison c =
         compare_to_oracle(rows, io::read_estimates_csv(args.value("--oracle")), truth);

@@ -67,6 +67,15 @@ TEST(Cli, EstimateAndEvalOnTheRecordedExcerpt) {
   EXPECT_LT(json_field(eval.output, "rmse", "vy"), 0.045) << eval.output;
   EXPECT_THAT(eval.output, HasSubstr("\"coverage\": 1"));
   EXPECT_THAT(eval.output, HasSubstr("\"vz_observable\": false"));
+  // RadarScenes' radars stamp their scans about 0.1 s after its odometry's clock, from which the
+  // truth comes (radar3 over the whole sequence: -0.097 s; this excerpt -0.088 s, 71 rows): the
+  // truth matches the estimates best 0.1 s earlier, and the error is smaller there.
+  const double offset = json_field(eval.output, "clock_offset", "offset_s");
+  EXPECT_GT(offset, -0.12) << eval.output;
+  EXPECT_LT(offset, -0.06) << eval.output;
+  EXPECT_LT(json_field(eval.output, "clock_offset", "rmse"),
+            json_field(eval.output, "clock_offset", "rmse_as_stamped"))
+      << eval.output;
 }
 
 TEST(Cli, SameSeedSameOutputExceptRuntime) {

@@ -188,7 +188,7 @@ TEST(BodyMotionScore, TheClockOffsetIsTheShiftThatMatchesTheSpeedToThePoses) {
   const ClockOffset few = estimate_clock_offset(stamped_late(0.08, 2.3), truth);
   EXPECT_EQ(few.rows, 19u);
   EXPECT_TRUE(std::isnan(few.offset));
-  EXPECT_TRUE(std::isnan(estimate_clock_offset(stamped_late(0.08), {}).speed_rmse));
+  EXPECT_TRUE(std::isnan(estimate_clock_offset(stamped_late(0.08), {}).rmse));
 }
 
 TEST(Tum, RoundTripAndErrors) {

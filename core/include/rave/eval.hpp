@@ -67,5 +67,8 @@ struct InlierScore {
 // rave eval's outputs; missing values follow rave/io/number_format.hpp (n/a, null).
 std::string format_summary_table(const EvalSummary& summary);
 std::string format_summary_json(const EvalSummary& summary);
+// `object` (one of the JSON objects above) with `members` (", \"key\": value, ...") added at its
+// end: how rave eval's optional parts (the oracle, the clock offset) join its summary.
+std::string append_json_members(std::string object, const std::string& members);
 
 }  // namespace rave

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "rave/io/number_format.hpp"
 
@@ -145,6 +146,16 @@ std::string format_summary_json(const EvalSummary& s) {
          ", \"rejected\": " + std::to_string(s.rejected) +
          ", \"failed\": " + std::to_string(s.failed) +
          ", \"vz_observable\": " + (s.errors.vz_observable ? "true" : "false") + "}\n";
+}
+
+std::string append_json_members(std::string object, const std::string& members) {
+  const std::size_t close = object.rfind('}');
+  if (close == std::string::npos) {
+    throw std::invalid_argument("append_json_members: expected a JSON object, found '" + object +
+                                "'");
+  }
+  object.insert(close, members);
+  return object;
 }
 
 }  // namespace rave

@@ -192,9 +192,6 @@ std::string format_oracle_table(const OracleComparison& c) {
 }
 
 std::string append_oracle_json(std::string summary_json, const OracleComparison& c) {
-  const std::size_t close = summary_json.rfind('}');
-  if (close == std::string::npos)
-    throw std::invalid_argument("append_oracle_json: expected a JSON object");
   const Eigen::Vector3d& r = c.axis_ratio;
   const std::string oracle =
       ", \"oracle\": {\"paired\": " + std::to_string(c.paired) +
@@ -207,8 +204,7 @@ std::string append_oracle_json(std::string summary_json, const OracleComparison&
       ", \"dof\": " + std::to_string(c.dof) + ", \"nees_scans\": " + std::to_string(c.nees_scans) +
       ", \"mean_nees\": " + json_number(c.mean_nees) +
       ", \"oracle_mean_nees\": " + json_number(c.oracle_mean_nees) + "}";
-  summary_json.insert(close, oracle);
-  return summary_json;
+  return append_json_members(std::move(summary_json), oracle);
 }
 
 }  // namespace rave

@@ -161,8 +161,7 @@ double pose_speed(std::span<const VehicleSample> truth, double stamp) {
 
 ClockOffset estimate_clock_offset(std::span<const motion::BodyEstimate> body,
                                   std::span<const VehicleSample> truth) {
-  ClockOffset found;
-  if (truth.empty()) return found;
+  if (truth.empty()) return {};
   // Rows whose pose speed exists at every shift of the search.
   const double margin = kClockOffsetRange + kPoseSpeedHalfWindow;
   std::vector<double> stamps, speeds;
@@ -174,27 +173,12 @@ ClockOffset estimate_clock_offset(std::span<const motion::BodyEstimate> body,
     stamps.push_back(e.stamp);
     speeds.push_back(std::hypot(e.motion.linear.x(), e.motion.linear.y()));
   }
-  found.rows = stamps.size();
-  if (found.rows < kClockOffsetMinRows) return found;
-  const auto mean_square = [&](double shift) {
+  return minimise_over_shifts(stamps.size(), [&](double shift) {
     double sum = 0.0;
     for (std::size_t i = 0; i < stamps.size(); ++i)
       sum += std::pow(speeds[i] - pose_speed(truth, stamps[i] + shift), 2);
     return sum / static_cast<double>(stamps.size());
-  };
-  const int steps = static_cast<int>(std::lround(kClockOffsetRange / kClockOffsetStep));
-  std::vector<double> curve;
-  for (int k = -steps; k <= steps; ++k) curve.push_back(mean_square(k * kClockOffsetStep));
-  const auto best =
-      static_cast<std::size_t>(std::min_element(curve.begin(), curve.end()) - curve.begin());
-  if (best == 0 || best + 1 == curve.size()) return found;  // no minimum inside the range
-  // The vertex of the parabola through the best step and its two neighbours.
-  const double left = curve[best - 1], middle = curve[best], right = curve[best + 1];
-  const double curvature = left - 2.0 * middle + right;
-  const double vertex = curvature > 0.0 ? 0.5 * (left - right) / curvature : 0.0;
-  found.offset = (static_cast<double>(best) - steps + vertex) * kClockOffsetStep;
-  found.speed_rmse = std::sqrt(mean_square(found.offset));
-  return found;
+  });
 }
 
 BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
@@ -236,7 +220,7 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
   }
   const ClockOffset clock = estimate_clock_offset(body, truth);
   score.clock_offset = clock.offset;
-  score.clock_offset_speed_rmse = clock.speed_rmse;
+  score.clock_offset_speed_rmse = clock.rmse;
   return score;
 }
 

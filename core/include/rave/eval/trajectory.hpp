@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "rave/eval/clock_offset.hpp"
 #include "rave/motion/body_csv.hpp"
 #include "rave/motion/trajectory_io.hpp"
 
@@ -86,23 +87,9 @@ inline constexpr double kPoseSpeedHalfWindow = 0.25;  // [s]
 // The truth's speed at `stamp` from its poses (see BodyMotionScore); NaN outside them.
 double pose_speed(std::span<const motion::VehicleSample> truth, double stamp);
 
-// The clock offset of `body` against `truth`: the shift d of the estimates' stamps (the estimate
-// stamped t compared with the truth at t + d) that minimises the speed RMSE against the truth's
-// poses (pose_speed), searched over |d| <= kClockOffsetRange in kClockOffsetStep steps and
-// refined by a parabola through the best step and its neighbours. The rows are the usable ones
-// whose pose speed exists at every d, so every d is scored on the same rows. A radar's scans that
-// are stamped late (when they leave its processing) give a negative d: that is the rig's
-// `time_offset` (rave/rig.hpp). Speed changes make d observable; on a constant speed the minimum
-// is shallow. NaN (and rmse NaN) with fewer than kClockOffsetMinRows rows or with the minimum at
-// the end of the range.
-inline constexpr double kClockOffsetRange = 0.3;   // [s]
-inline constexpr double kClockOffsetStep = 0.005;  // [s]
-inline constexpr std::size_t kClockOffsetMinRows = 20;
-struct ClockOffset {
-  double offset = NAN;      // [s]
-  double speed_rmse = NAN;  // vs the poses with the stamps moved by `offset` [m/s]
-  std::size_t rows = 0;
-};
+// The clock offset of `body` against `truth` (rave/eval/clock_offset.hpp): the error is the speed
+// against the truth's poses (pose_speed), over the usable rows whose pose speed exists at every
+// shift.
 ClockOffset estimate_clock_offset(std::span<const motion::BodyEstimate> body,
                                   std::span<const motion::VehicleSample> truth);
 
