@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "rave/seconds_since.hpp"
+
 namespace rave::cli {
 
 class UsageError : public std::runtime_error {
@@ -69,11 +71,6 @@ class Args {
   std::vector<std::string> positional_;
   bool help_ = false;
 };
-
-// The seconds a subcommand's summary reports.
-inline double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Subcommands: each returns the process exit code.
 int run_estimate(int argc, char** argv);

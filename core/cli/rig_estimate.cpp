@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <numbers>
 
 #include "args.hpp"
 #include "rave/config.hpp"
@@ -84,17 +83,8 @@ int run_rig_estimate(int argc, char** argv) {
   motion::write_body_csv(out_path, body);
 
   if (!args.flag("--quiet")) {
-    for (const motion::MountingYawError& e : yaw_errors) {
-      if (e.estimated) {
-        std::fprintf(stderr,
-                     "rave estimate: %s: mounting yaw %+.3f deg (spread %.3f deg, %zu scans)\n",
-                     e.radar.c_str(), e.yaw_error * 180.0 / std::numbers::pi,
-                     e.spread * 180.0 / std::numbers::pi, e.scans);
-      } else {
-        std::fprintf(stderr, "rave estimate: %s: mounting yaw not estimated (%zu usable scans)\n",
-                     e.radar.c_str(), e.scans);
-      }
-    }
+    for (const motion::MountingYawError& e : yaw_errors)
+      std::fprintf(stderr, "rave estimate: %s: %s\n", e.radar.c_str(), describe(e).c_str());
     std::size_t counts[3] = {0, 0, 0};
     for (const motion::BodyEstimate& e : body) ++counts[static_cast<int>(e.status)];
     const double seconds = seconds_since(start);

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "broken/crash.hpp"
+#include "rave/seconds_since.hpp"
 
 namespace ex = rave::experiment;
 
@@ -69,8 +70,7 @@ TEST(IsolatedCells, RunsAtMostProcessesAtOnceAndEveryJobOnce) {
   const auto outcomes = run(6, {3, 0.0}, [](std::size_t) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   });
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = rave::seconds_since(start);
   EXPECT_EQ(outcomes.size(), 6u);
   for (const auto& [i, o] : outcomes) EXPECT_EQ(o.outcome, ex::CellOutcome::ok) << i;
   EXPECT_GE(seconds, 0.19);

@@ -95,5 +95,12 @@ TEST(MountingYaw, CapturedSlowAndFastTurningScansDoNotMoveIt) {
   for (std::size_t r = 0; r < 3; ++r) EXPECT_EQ(same.radars[r].yaw, rig.radars[r].yaw);
 }
 
+TEST(MountingYaw, DescribedInDegreesWithItsSpreadAndScans) {
+  MountingYawError found{"left", 0.5 * kDeg, 180, 0.21 * kDeg, true};
+  EXPECT_EQ(describe(found), "mounting yaw +0.500 deg (spread 0.210 deg, 180 scans)");
+  EXPECT_EQ(describe(MountingYawError{"front", 0.0, 12, 0.0, false}),
+            "mounting yaw not estimated (12 usable scans)");
+}
+
 }  // namespace
 }  // namespace rave::motion

@@ -15,6 +15,7 @@
 #include "option_defaults.hpp"
 #include "rave/conformance/suite.hpp"
 #include "rave/loader.hpp"
+#include "rave/seconds_since.hpp"
 
 namespace rave::conformance {
 
@@ -219,8 +220,7 @@ CheckResult check_thread_safety(const rave_plugin_descriptor& d) {
   // About a second of calls per thread, at least 100 and at most 4000. The threads run free
   // (no lock step: waking from a barrier takes longer than a call) on scans large enough that
   // their calls overlap.
-  const double per_call_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count() / 8.0;
+  const double per_call_s = seconds_since(begin) / 8.0;
   const int rounds = static_cast<int>(std::clamp(1.0 / std::max(per_call_s, 1e-7), 100.0, 4000.0));
   std::latch start(2);
   std::string mismatch[2];

@@ -10,6 +10,7 @@
 #include "rave/experiment/reports.hpp"
 #include "rave/io/scan_source.hpp"
 #include "rave/pipeline/pipeline.hpp"
+#include "rave/seconds_since.hpp"
 
 namespace rave::experiment {
 
@@ -113,8 +114,7 @@ void save_manifest(const Run& run, bool complete) {
   m.shard = run.options.shard;
   m.threads = run.options.threads;
   m.complete = complete;
-  m.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - run.start).count();
+  m.wall_seconds = seconds_since(run.start);
   for (std::size_t s = 0; s < run.loaded.size(); ++s) {
     if (run.loaded[s]) m.sequences.push_back({s, run.sequences[s].has_truth});
   }

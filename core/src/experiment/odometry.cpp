@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <numbers>
 #include <span>
 #include <string_view>
 
@@ -16,14 +14,11 @@
 #include "rave/io/number_format.hpp"
 #include "rave/motion/dead_reckoning.hpp"
 #include "rave/motion/rig_estimator.hpp"
+#include "rave/seconds_since.hpp"
 
 namespace rave::experiment {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // One row: the body motion integrated (the yaw from the gyro when given) and scored. The body
 // motion's own score (score_body_motion, with its clock-offset search) is the caller's: the rows
@@ -108,15 +103,8 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
       motion::estimate_rig(pipeline.config, registry, rig, scans, options, &yaw_errors);
   const double seconds = seconds_since(start);
   for (const motion::MountingYawError& e : yaw_errors) {
-    char found[96];
-    if (e.estimated) {
-      std::snprintf(found, sizeof found, "mounting yaw %+.3f deg (%zu scans)",
-                    e.yaw_error * 180.0 / std::numbers::pi, e.scans);
-    } else {
-      std::snprintf(found, sizeof found, "mounting yaw not estimated (%zu usable scans)", e.scans);
-    }
     out.notes.push_back(spec.name + ": " + pipeline.name + ", " + name + ": " + e.radar + ": " +
-                        found);
+                        describe(e));
   }
   const std::size_t fused_row = out.runs.size();
   const BodyMotionScore body_score = score_body_motion(body, truth);

@@ -1,6 +1,7 @@
 #include "rave/experiment/progress.hpp"
 
 #include "rave/io/number_format.hpp"
+#include "rave/seconds_since.hpp"
 
 namespace rave::experiment {
 
@@ -18,9 +19,7 @@ std::string cell_title(const Experiment& experiment, const Cell& cell) {
 Progress::Progress(std::FILE* out, bool terminal, std::size_t total, std::size_t work)
     : out_(out), terminal_(terminal), total_(total), work_total_(work) {}
 
-double Progress::elapsed() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-}
+double Progress::elapsed() const { return seconds_since(start_); }
 
 void Progress::reused(std::size_t count) {
   done_ += count;

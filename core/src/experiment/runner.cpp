@@ -12,6 +12,7 @@
 #include "rave/experiment/statistics.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/pipeline/pipeline.hpp"
+#include "rave/seconds_since.hpp"
 
 namespace rave::experiment {
 
@@ -91,7 +92,7 @@ CellResult run_cell(const Cell& cell, const CellInput& input) {
   r.inliers = run.inliers;
   r.estimates_file = estimates_file_of(input.experiment, cell);
   score_scans(r, run, input.sequence);
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.wall_seconds = seconds_since(start);
   return r;
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "rave/eval/statistics.hpp"  // upper_median
@@ -78,6 +79,18 @@ Rig corrected_rig(const Rig& rig, const std::vector<MountingYawError>& errors) {
     m.rotation = mount_rotation(m.roll, m.pitch, m.yaw);
   }
   return out;
+}
+
+std::string describe(const MountingYawError& e) {
+  constexpr double kDegrees = 180.0 / std::numbers::pi;
+  char text[128];
+  if (e.estimated) {
+    std::snprintf(text, sizeof text, "mounting yaw %+.3f deg (spread %.3f deg, %zu scans)",
+                  e.yaw_error * kDegrees, e.spread * kDegrees, e.scans);
+  } else {
+    std::snprintf(text, sizeof text, "mounting yaw not estimated (%zu usable scans)", e.scans);
+  }
+  return text;
 }
 
 }  // namespace rave::motion

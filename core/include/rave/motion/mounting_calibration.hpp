@@ -43,6 +43,10 @@ struct MountingYawError {
   bool estimated = false;  // false: too few usable scans, or not a planar mounting
 };
 
+// What was found, as rave estimate and the odometry experiment report it: "mounting yaw +0.534
+// deg (spread 0.210 deg, 180 scans)" or "mounting yaw not estimated (12 usable scans)".
+std::string describe(const MountingYawError& error);
+
 // One entry per radar of `rig`, in its order. estimates[r] are radar r's pipeline estimates
 // (estimate_radars), `body` the body motion they give (any fusion; only its yaw rate is used).
 std::vector<MountingYawError> estimate_mounting_yaw(
