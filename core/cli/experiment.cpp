@@ -158,7 +158,7 @@ ex::ExperimentSource source_of(const Options& o, const Args& args) {
 }
 
 // The cells (pipelines x sequences) into the output folder, then results.{csv,json,md}.
-void run_cells(const ex::Experiment& experiment, const Options& o,
+void run_cells(const ex::Experiment& experiment, const PluginRegistry& registry, const Options& o,
                const ex::ExperimentSource& source) {
   const auto start = std::chrono::steady_clock::now();
   ex::ExecuteOptions run;
@@ -168,7 +168,7 @@ void run_cells(const ex::Experiment& experiment, const Options& o,
   run.resume = o.resume;
   run.threads = o.threads.value_or(experiment.threads);
   run.terminal = isatty(fileno(stderr)) != 0;
-  const ex::ExecuteResult result = ex::execute(experiment, run);
+  const ex::ExecuteResult result = ex::execute(experiment, registry, run);
   const double wall = seconds_since(start);
   ex::write_reports(o.out_dir,
                     {experiment, result.cells, result.sequence_has_truth, wall, run.threads});
@@ -177,10 +177,9 @@ void run_cells(const ex::Experiment& experiment, const Options& o,
 }
 
 // The odometry table of the file's [[rig]]s, after the cells (rave/experiment/odometry.hpp).
-void run_odometry_table(const ex::Experiment& experiment, const std::filesystem::path& out_dir) {
+void run_odometry_table(const ex::Experiment& experiment, const PluginRegistry& registry,
+                        const std::filesystem::path& out_dir) {
   const auto start = std::chrono::steady_clock::now();
-  PluginRegistry registry;
-  ex::load_plugins(experiment, registry);
   const ex::OdometryResult odometry = ex::run_odometry(experiment, registry);
   ex::write_odometry(out_dir, experiment, odometry);
   for (const std::string& note : odometry.notes) {
@@ -211,9 +210,11 @@ int run_experiment(int argc, char** argv) {
     throw UsageError("--shard " + o.shard.text() + ": " + o.file.string() +
                      " has [[rig]]s, whose odometry table is not sharded: run it without --shard");
   }
+  PluginRegistry registry;
+  ex::load_plugins(experiment, registry);
   // An experiment of rigs alone has no cells and writes no results.*.
-  if (!experiment.sequences.empty()) run_cells(experiment, o, source);
-  if (!experiment.rigs.empty()) run_odometry_table(experiment, o.out_dir);
+  if (!experiment.sequences.empty()) run_cells(experiment, registry, o, source);
+  if (!experiment.rigs.empty()) run_odometry_table(experiment, registry, o.out_dir);
   if (o.plots) ex::plot_experiment(o.out_dir, experiment.file);
   return 0;
 }

@@ -42,6 +42,13 @@ ex::Experiment broken_experiment(const fs::path& dir, const std::string& setting
   return ex::load_experiment(dir / "exp.toml", ex::Sequences::required);
 }
 
+// execute() with the experiment's own plugins, as rave experiment loads them.
+ex::ExecuteResult execute(const ex::Experiment& experiment, const ex::ExecuteOptions& options) {
+  rave::PluginRegistry registry;
+  ex::load_plugins(experiment, registry);
+  return ex::execute(experiment, registry, options);
+}
+
 ex::ExecuteOptions options_for(const fs::path& out) {
   ex::ExecuteOptions o;
   o.out_dir = out;
@@ -68,7 +75,7 @@ TEST(Execute, BrokenPluginsCrashOrTimeOutTheirCellsAndTheOthersGoOn) {
   const rave::test::TempFolder folder("execute_broken");
   const ex::Experiment e = broken_experiment(folder.dir, "cell_timeout_s = 1");
   EXPECT_TRUE(e.isolate);  // a limit implies isolation
-  const ex::ExecuteResult r = ex::execute(e, options_for(folder.dir / "out"));
+  const ex::ExecuteResult r = execute(e, options_for(folder.dir / "out"));
   ASSERT_EQ(r.cells.size(), 4u);
   EXPECT_EQ(r.cells[0].outcome, ex::CellOutcome::ok);
   EXPECT_EQ(r.cells[0].scans, 20u);
@@ -103,7 +110,7 @@ TEST(Execute, PluginsFromOutsideTheBuildAreIsolatedWithoutBeingAsked) {
   EXPECT_TRUE(ex::needs_isolation(e, e.pipelines[1], registry));
   ex::Experiment without_loop = e;
   without_loop.tables[0].pipelines = {0, 1, 2};  // no time limit: leave out the endless one
-  const ex::ExecuteResult r = ex::execute(without_loop, options_for(folder.dir / "out"));
+  const ex::ExecuteResult r = execute(without_loop, options_for(folder.dir / "out"));
   ASSERT_EQ(r.cells.size(), 3u);
   EXPECT_EQ(r.cells[0].outcome, ex::CellOutcome::ok);
   EXPECT_EQ(r.cells[1].outcome_detail, "SIGSEGV");
@@ -112,8 +119,8 @@ TEST(Execute, PluginsFromOutsideTheBuildAreIsolatedWithoutBeingAsked) {
 
 TEST(Execute, IsolatedCellsComputeWhatInProcessCellsCompute) {
   const rave::test::TempFolder folder("execute_same");
-  const auto here = ex::execute(good_experiment(false), options_for(folder.dir / "here"));
-  const auto child = ex::execute(good_experiment(true), options_for(folder.dir / "child"));
+  const auto here = execute(good_experiment(false), options_for(folder.dir / "here"));
+  const auto child = execute(good_experiment(true), options_for(folder.dir / "child"));
   ASSERT_EQ(here.cells.size(), 4u);
   ASSERT_EQ(child.cells.size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) {
@@ -130,10 +137,10 @@ TEST(Execute, ResumeReusesFinishedCellsAndRerunsChangedOnes) {
   const rave::test::TempFolder folder("execute_resume");
   ex::ExecuteOptions o = options_for(folder.dir / "out");
   const ex::Experiment e = good_experiment(false);
-  const auto first = ex::execute(e, o);
+  const auto first = execute(e, o);
   EXPECT_EQ(first.computed, 4u);
   o.resume = true;
-  const auto again = ex::execute(e, o);
+  const auto again = execute(e, o);
   EXPECT_EQ(again.reused, 4u);
   EXPECT_EQ(again.computed, 0u);
   for (std::size_t i = 0; i < 4; ++i) {
@@ -144,12 +151,12 @@ TEST(Execute, ResumeReusesFinishedCellsAndRerunsChangedOnes) {
   // Another seed for pipeline b: its two cells' hashes change, a's do not.
   ex::Experiment changed = e;
   changed.pipelines[1].config.pipeline.seed = 99;
-  const auto rerun = ex::execute(changed, o);
+  const auto rerun = execute(changed, o);
   EXPECT_EQ(rerun.reused, 2u);
   EXPECT_EQ(rerun.computed, 2u);
   // A record that is gone is recomputed; without --resume everything is.
   fs::remove(folder.dir / "out/cells/a__car.toml");
-  EXPECT_EQ(ex::execute(changed, o).computed, 1u);
+  EXPECT_EQ(execute(changed, o).computed, 1u);
   o.resume = false;
-  EXPECT_EQ(ex::execute(changed, o).computed, 4u);
+  EXPECT_EQ(execute(changed, o).computed, 4u);
 }

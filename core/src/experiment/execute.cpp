@@ -21,7 +21,7 @@ struct Run {
   const Experiment& experiment;
   const ExecuteOptions& options;
   CellStore store;
-  PluginRegistry registry;
+  const PluginRegistry& registry;
   Fingerprints prints;
   std::vector<bool> isolated;             // per pipeline
   std::vector<Cell> cells;                // the shard's
@@ -31,7 +31,8 @@ struct Run {
   std::vector<CellResult> results;        // per cell
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 
-  Run(const Experiment& e, const ExecuteOptions& o) : experiment(e), options(o), store(o.out_dir) {}
+  Run(const Experiment& e, const PluginRegistry& r, const ExecuteOptions& o)
+      : experiment(e), options(o), store(o.out_dir), registry(r) {}
   IsolationOptions isolation() const { return {options.threads, experiment.cell_timeout_s}; }
 };
 
@@ -207,10 +208,10 @@ bool needs_isolation(const Experiment& experiment, const PipelineSpec& pipeline,
          !is_bundled(registry.find(o.solver.id, RAVE_PLUGIN_KIND_SOLVER).library);
 }
 
-ExecuteResult execute(const Experiment& experiment, const ExecuteOptions& options) {
-  Run run(experiment, options);
+ExecuteResult execute(const Experiment& experiment, const PluginRegistry& registry,
+                      const ExecuteOptions& options) {
+  Run run(experiment, registry, options);
   run.store.create_folders();
-  load_plugins(experiment, run.registry);
   for (const PipelineSpec& p : experiment.pipelines) {
     run.isolated.push_back(needs_isolation(experiment, p, run.registry));
   }

@@ -40,7 +40,10 @@ struct ExecuteResult {
   std::size_t reused = 0, computed = 0;
 };
 
-ExecuteResult execute(const Experiment& experiment, const ExecuteOptions& options);
+// `registry` holds the experiment's plugins (load_plugins): loaded once by the caller, it also
+// serves the odometry table of the same run.
+ExecuteResult execute(const Experiment& experiment, const PluginRegistry& registry,
+                      const ExecuteOptions& options);
 
 // Whether the cells of this pipeline run in a child process: `isolate` or a time limit in the
 // experiment, or a plugin library outside PluginRegistry::bundled_path().
