@@ -129,9 +129,14 @@ TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit
   }
   EXPECT_EQ(diagnostics.value("malformed"), 0.0);
   EXPECT_EQ(diagnostics.value("dropped queue_full"), 0.0);
-  // RANSAC + LS is far under the inline budget: the network thread estimates (nearly) every scan
-  // itself, no hand-off to the estimator thread.
-  EXPECT_GT(diagnostics.value("estimated on receipt"), 0.5 * static_cast<double>(published));
+  // Which thread estimated a scan does not change its twist (checked above, bit for bit). The first
+  // scan always finds the network thread free (nothing queued, no slow estimate before it), so it
+  // is estimated on receipt; how many more are depends on the pipeline's speed against the 1 ms
+  // inline budget, which is the latency benchmark's question (bench/ros_latency.cpp), not this
+  // test's: under ASan the default pipeline takes 0.63 ms median and 4.7 ms at the p90 on the
+  // excerpt, and with a second test running beside it fewer than half its scans stayed inline.
+  EXPECT_GE(diagnostics.value("estimated on receipt"), 1.0);
+  EXPECT_LE(diagnostics.value("estimated on receipt"), static_cast<double>(published));
   EXPECT_TRUE(rave.running());
 }
 
