@@ -45,7 +45,7 @@ ClockOffset minimise_over_shifts(std::size_t rows,
 ClockOffset estimate_clock_offset(std::span<const EstimateForEval> estimates,
                                   std::span<const TruthSample> truth);
 
-// rave eval's line and JSON members (", \"clock_offset_s\": ..."; see append_json_members).
+// rave eval's line, and its JSON member (", \"clock_offset\": {...}"; see append_json_members).
 std::string format_clock_offset_table(const ClockOffset& clock);
 std::string clock_offset_json_members(const ClockOffset& clock);
 
