@@ -32,17 +32,19 @@ ClockOffset estimate_clock_offset(std::span<const EstimateForEval> estimates,
                                   std::span<const TruthSample> truth) {
   if (truth.empty()) return {};
   std::vector<const EstimateForEval*> rows;
+  bool any_3d = false;  // vz counts for every row when any is 3-D, as evaluate() decides it
   for (const EstimateForEval& e : estimates) {
     if (e.emitted() && e.stamp - kClockOffsetRange >= truth.front().stamp &&
         e.stamp + kClockOffsetRange <= truth.back().stamp) {
       rows.push_back(&e);
+      any_3d = any_3d || e.vz_observable;
     }
   }
   return minimise_over_shifts(rows.size(), [&](double shift) {
     double sum = 0.0;
     for (const EstimateForEval* e : rows) {
       const Eigen::Vector3d error = e->velocity - *interpolate_truth(truth, e->stamp + shift);
-      sum += e->vz_observable ? error.squaredNorm() : error.head<2>().squaredNorm();
+      sum += any_3d ? error.squaredNorm() : error.head<2>().squaredNorm();
     }
     return sum / static_cast<double>(rows.size());
   });

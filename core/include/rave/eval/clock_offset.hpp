@@ -41,7 +41,8 @@ ClockOffset minimise_over_shifts(std::size_t rows,
                                  const std::function<double(double)>& mean_square);
 
 // One radar's emitted estimates against its velocity truth (rave eval --estimates --truth): the
-// error is the velocity error vector on the estimates' observable axes (vz only when 3-D).
+// error is the velocity error vector on the observable axes (vz when any row is 3-D: the rule of
+// evaluate() and scan_error_norms()).
 ClockOffset estimate_clock_offset(std::span<const EstimateForEval> estimates,
                                   std::span<const TruthSample> truth);
 
