@@ -6,7 +6,8 @@
 //   abi_1_0_ls   a least-squares solver
 // It must pass `rave plugin-check` (the 1.1 checks see that it announces nothing), load in the
 // host, and be refused a linear model by the client with a clear PluginError.
-#include <Eigen/Dense>
+#include <Eigen/Core>
+#include <Eigen/LU>  // the fixed-size inverse
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -69,12 +70,23 @@ rave_status least_squares(rave_plugin_instance* self, uint32_t dims, const rave_
     ++used;
   }
   if (used < dims) return fail(self, RAVE_STATUS_TOO_FEW_DETECTIONS, "too few detections");
-  const Eigen::MatrixXd block = hth.topLeftCorner(n, n);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(block);
-  if (!(eigen.eigenvalues()(0) > 1e-8 * eigen.eigenvalues()(n - 1)))
+  // Fixed-size inverses (cofactors) and the Frobenius-norm condition number, which bounds the
+  // 2-norm one from above: a dynamic-size eigen solver and LU made this small library take 17 s
+  // to compile (33 s under the sanitizers). In 2-D the third row and column stay zero.
+  Eigen::Matrix3d inverse = Eigen::Matrix3d::Zero();
+  double condition = NAN;
+  if (n == 2) {
+    const Eigen::Matrix2d block = hth.topLeftCorner<2, 2>();
+    const Eigen::Matrix2d block_inverse = block.inverse();
+    inverse.topLeftCorner<2, 2>() = block_inverse;
+    condition = block.norm() * block_inverse.norm();
+  } else {
+    inverse = hth.inverse();
+    condition = hth.norm() * inverse.norm();
+  }
+  if (!(condition < 1e8))
     return fail(self, RAVE_STATUS_DEGENERATE, "the directions do not span the velocity space");
-  const Eigen::MatrixXd inverse = block.inverse();
-  const Eigen::VectorXd v = inverse * htb.head(n);
+  const Eigen::Vector3d v = inverse * htb;
   double squares = 0.0;
   for (uint32_t i = 0; i < d.count; ++i) {
     if (mask != nullptr && mask[i] == 0) continue;
