@@ -2,19 +2,23 @@
 # tests/configure_sanitized.sh BUILD_DIR
 # Configures the one sanitized build that both tests/sanitize.sh (the whole test suite) and
 # tests/fuzz/run.sh (the libFuzzer targets) build into, so that the library and the plugins are
-# compiled once for both: clang ($CC/$CXX, default clang-14), -fsanitize=address,undefined with
-# UBSan findings fatal, coverage for libFuzzer (fuzzer-no-link; the fuzzer main is linked only
-# into the fuzz targets, tests/fuzz/CMakeLists.txt), benchmarks off.
+# compiled once for both: clang ($CC/$CXX, default clang-14), -fsanitize=address,undefined (but
+# object-size, below) with UBSan findings fatal, coverage for libFuzzer (fuzzer-no-link; the
+# fuzzer main is linked only into the fuzz targets, tests/fuzz/CMakeLists.txt), benchmarks off.
 # One shared sanitizer runtime for the executables and the dlopen()ed plugins (-shared-libsan),
 # so that the plugins link with -z defs and both sides report into one ASan; its folder goes
 # into the rpath.
-# Build time (CI builds this once per run): -O1 (what the ASan documentation recommends; it
-# compiles faster than -O2), no libFuzzer coverage in the tests' own code (no fuzzer links it:
-# RAVE_TEST_COMPILE_OPTIONS, tests/CMakeLists.txt; core_test compiles in 45.6 s instead of
-# 49.7 s) and -gline-tables-only (the file:line of every frame in a sanitizer
-# report and a fuzzer crash, without the full debug info of Eigen's and Ceres' templates, which
-# made the objects twice as large), linked by lld when installed (faster than ld.bfd on the 40
-# test executables).
+# Build time (CI builds this once per run): UBSan without its object-size check
+# (-fno-sanitize=object-size: an access beyond the object that __builtin_object_size can bound,
+# which ASan's shadow memory catches anyway, on the heap, the stack and globals; the check made
+# the instrumented Eigen code of each file compile about a third longer: rave_core's largest
+# batch 72-79 s -> 58 s; docs/architecture.md has the whole build), -O1 (what the ASan
+# documentation recommends; it compiles faster than -O2), no libFuzzer coverage in the tests'
+# own code (no fuzzer links it: RAVE_TEST_COMPILE_OPTIONS, tests/CMakeLists.txt; core_test
+# compiles in 45.6 s instead of 49.7 s) and -gline-tables-only (the file:line of every frame in
+# a sanitizer report and a fuzzer crash, without the full debug info of Eigen's and Ceres'
+# templates, which made the objects twice as large), linked by lld when installed (faster than
+# ld.bfd on the 40 test executables).
 # The multi-file targets compile in unity batches like the release build's (RAVE_UNITY_BUILD,
 # ON unless $RAVE_UNITY_BUILD says OFF, e.g. to time the build without them).
 set -eu
@@ -24,7 +28,7 @@ cc="${CC:-clang-14}" cxx="${CXX:-clang++-14}"
 runtime_dir=$(dirname "$("$cxx" -print-file-name=libclang_rt.asan-x86_64.so)")
 # -Wno-pass-failed: the instrumentation keeps some `omp simd` loops from vectorising, which clang
 # reports as a warning; vectorisation is the release build's concern, not this build's.
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link -shared-libsan -fno-omit-frame-pointer -gline-tables-only -Wno-pass-failed"
+flags="-fsanitize=address,undefined -fno-sanitize=object-size -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link -shared-libsan -fno-omit-frame-pointer -gline-tables-only -Wno-pass-failed"
 # What -fsanitize=fuzzer-no-link adds, taken off again for the tests' own code.
 no_coverage="-fno-sanitize-coverage=inline-8bit-counters,indirect-calls,trace-cmp,pc-table"
 link="-Wl,-rpath,$runtime_dir"
