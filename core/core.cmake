@@ -103,8 +103,11 @@ add_library(rave_core STATIC
 add_library(rave::core ALIAS rave_core)
 target_link_libraries(rave_core PUBLIC rave::toml rave::plugin_client rave::sdk rave::synthetic tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_features(rave_core PUBLIC cxx_std_20)
+# RAVE_SOURCE_TOOLS_DIR: where `rave experiment --plots` finds tools/plot_experiment.py when the
+# build tree is not inside the source tree (cmake -B /elsewhere), as the plugin folder is found.
 target_compile_definitions(rave_core PRIVATE RAVE_BUILD_PLUGIN_DIR="${RAVE_BUILD_PLUGIN_DIR}"
-                           RAVE_VERSION_STRING="${PROJECT_VERSION}")
+                           RAVE_VERSION_STRING="${PROJECT_VERSION}"
+                           RAVE_SOURCE_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 rave_set_warnings(rave_core)
 rave_unity_build(rave_core)
 # The pipeline's own SIMD reduction (the inlier geometry, `#pragma omp simd` in pipeline.cpp; no

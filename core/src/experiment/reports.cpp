@@ -475,7 +475,8 @@ std::filesystem::path find_plot_script(const std::filesystem::path& experiment_f
   const std::filesystem::path exe = rave::executable_dir();
   for (const auto& candidate :
        {exe / "../../tools/plot_experiment.py", exe / "../share/rave/tools/plot_experiment.py",
-        experiment_file.parent_path() / "../../tools/plot_experiment.py"}) {
+        experiment_file.parent_path() / "../../tools/plot_experiment.py",
+        std::filesystem::path(RAVE_SOURCE_TOOLS_DIR) / "plot_experiment.py"}) {
     std::error_code error;
     if (std::filesystem::exists(candidate, error)) return candidate.lexically_normal();
   }

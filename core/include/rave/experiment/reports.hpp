@@ -46,8 +46,9 @@ void write_file(const std::filesystem::path& file, const std::string& text);
 void write_reports(const std::filesystem::path& dir, const ReportInput& input);
 
 // tools/plot_experiment.py: $RAVE_PLOT_SCRIPT, beside a build tree (build/bin/rave -> tools/),
-// in an install (bin/rave -> share/rave/tools/), or relative to the experiment file
-// (configs/experiments/); empty when none exists.
+// in an install (bin/rave -> share/rave/tools/), relative to the experiment file
+// (configs/experiments/), or in the source tree the build was configured from (a build tree
+// outside it); empty when none exists.
 std::filesystem::path find_plot_script(const std::filesystem::path& experiment_file);
 // Draws the figures of the results under `dir` with $RAVE_PYTHON, else /usr/bin/python3 (which
 // carries Debian's python3-matplotlib), else python3. InputError when there is no script or it
