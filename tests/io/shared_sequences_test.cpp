@@ -15,6 +15,7 @@
 #include "rave/io/nuscenes.hpp"
 #include "rave/io/radarscenes.hpp"
 #include "tests/harness/file_bytes.hpp"
+#include "tests/harness/sanitized.hpp"
 
 namespace rave::test {
 namespace {
@@ -30,7 +31,10 @@ std::vector<Recording> recordings() {
   std::vector<Recording> list = {
       {"radarscenes", fs::path(RAVE_TEST_DATA_DIR) / "radarscenes_108_rig_excerpt" / "radars.toml"},
       {"nuscenes", fs::path(RAVE_TEST_DATA_DIR) / "nuscenes_0061_rig_excerpt" / "radars.toml"}};
-  // ../shared/data beside the source tree, or $RAVE_SHARED_DATA (e.g. from a git worktree).
+  // ../shared/data beside the source tree, or $RAVE_SHARED_DATA (e.g. from a git worktree). Not
+  // in the sanitized build (tests/harness/sanitized.hpp): the excerpts above run the same readers
+  // and estimator code, and the whole sequences took 24-26 s per test under ASan.
+  if (kSanitized) return list;
   const char* override_dir = std::getenv("RAVE_SHARED_DATA");
   const fs::path shared =
       override_dir != nullptr ? fs::path(override_dir) : fs::path(RAVE_SHARED_DATA_DIR);
