@@ -16,12 +16,20 @@ if(TARGET rave_test_dataset_files)
   target_compile_definitions(rave_bench PRIVATE RAVE_BENCH_IO)
 endif()
 
-# Every benchmark runs once (one iteration each, about 20 s in all): the timings are not checked
-# here (docs/benchmarking.md), only that each benchmark's data and pipeline work. The pipeline
+# Every benchmark runs once (one iteration each) on sequences of 8 scans instead of 64 (40 s ->
+# ~6 s, the longest test of the suite before): the timings are not checked here
+# (docs/benchmarking.md), only that each benchmark's data and pipeline work. The pipeline
 # benchmarks of the hard scenarios once aborted the whole run on data the bench made the wrong way.
 if(RAVE_BUILD_TESTS)
   add_test(NAME bench.every_benchmark_runs COMMAND rave_bench --benchmark_min_time=0.001)
-  set_tests_properties(bench.every_benchmark_runs PROPERTIES LABELS bench TIMEOUT 300)
+  set_tests_properties(bench.every_benchmark_runs PROPERTIES LABELS bench TIMEOUT 300
+                       ENVIRONMENT RAVE_BENCH_SCANS=8)
+  # A scan count that is not a number is an error naming the variable, before any benchmark runs.
+  add_test(NAME bench.bad_scan_count_is_an_error_naming_it
+           COMMAND sh -c "out=$(RAVE_BENCH_SCANS=64x \"$1\" --benchmark_filter=^none$ 2>&1); status=$?; echo \"$out\"; \
+                          [ $status = 1 ] && echo \"$out\" | grep -q \"rave_bench: error: RAVE_BENCH_SCANS: .*found '64x'\""
+                   sh $<TARGET_FILE:rave_bench>)
+  set_tests_properties(bench.bad_scan_count_is_an_error_naming_it PROPERTIES LABELS bench)
   # Data the harness cannot build (here: a rig config that does not exist) is an error that names
   # the file and a non-zero exit, not std::terminate.
   add_test(NAME bench.data_it_cannot_build_is_an_error_naming_it

@@ -1,9 +1,13 @@
 #include "bench_data.hpp"
 
+#include <charconv>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 #include "rave/io/synthetic_source.hpp"
 #include "rave/synthetic.hpp"
@@ -50,6 +54,23 @@ plugin = "ls"
   return list;
 }
 
+uint32_t scans_per_sequence() {
+  static const uint32_t scans = [] {
+    const char* text = std::getenv("RAVE_BENCH_SCANS");
+    if (text == nullptr) return kScansPerSequence;
+    uint32_t value = 0;
+    const char* end = text + std::strlen(text);
+    const auto [rest, error] = std::from_chars(text, end, value);
+    if (error != std::errc{} || rest != end || value < 1 || value > 100000) {
+      throw std::invalid_argument(std::string("RAVE_BENCH_SCANS: expected a whole number of scans "
+                                              "from 1 to 100000, found '") +
+                                  text + "'");
+    }
+    return value;
+  }();
+  return scans;
+}
+
 const Sequence& sequence(const std::string& scenario, uint32_t detections) {
   static std::mutex mutex;
   static std::map<std::pair<std::string, uint32_t>, Sequence> cache;
@@ -58,7 +79,7 @@ const Sequence& sequence(const std::string& scenario, uint32_t detections) {
   if (inserted) {
     const io::SyntheticSequence spec = io::parse_synthetic_spec(
         "synthetic:" + scenario + ":detections=" + std::to_string(detections));
-    for (uint32_t k = 0; k < kScansPerSequence; ++k) {
+    for (uint32_t k = 0; k < scans_per_sequence(); ++k) {
       double stamp = 0.0;
       // Any scenario, the hard ones (scene scenarios) too, exactly as the source delivers it.
       synthetic::LabeledScan s = io::synthetic_sequence_scan(spec, k, stamp);

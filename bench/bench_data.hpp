@@ -59,4 +59,10 @@ benchmark::internal::Benchmark* register_guarded(const std::string& name, Run ru
 inline constexpr uint32_t kDetections[] = {50, 100, 300, 1000, 3000};
 inline constexpr uint32_t kScansPerSequence = 64;
 
+// Scans per sequence(): $RAVE_BENCH_SCANS (a whole number from 1 to 100000), else
+// kScansPerSequence. Fewer scans make each pass shorter, not different: ctest's
+// bench.every_benchmark_runs uses 8, as it checks only that every benchmark runs. Throws
+// std::invalid_argument naming the variable and what it holds when that is not such a number.
+uint32_t scans_per_sequence();
+
 }  // namespace rave::bench

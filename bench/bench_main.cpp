@@ -21,6 +21,7 @@ void register_io_benchmarks();
 
 int main(int argc, char** argv) {
   try {
+    rave::bench::scans_per_sequence();  // a bad $RAVE_BENCH_SCANS stops the run here, once
     rave::bench::load_registry();
     rave::bench::register_plugin_benchmarks();
     rave::bench::register_pipeline_benchmarks();

@@ -1,7 +1,7 @@
 // Whole pipelines (gate -> zero-velocity -> reject -> solve -> filter) per scenario and
 // detections per scan, through run_sequence() as every caller runs them. The scans are built
-// before the timed loop; one iteration is one pass over a sequence of kScansPerSequence scans, so
-// the warm start and the filter behave as on real data. Counters: time_per_scan (wall clock),
+// before the timed loop; one iteration is one pass over a sequence of scans_per_sequence() scans,
+// so the warm start and the filter behave as on real data. Counters: time_per_scan (wall clock),
 // RMSE per axis against the truth, coverage (emitted / scans), and the median and p95 of the
 // pipeline's own per-scan time (ScanEstimate::runtime_us); items_per_second counts scans.
 #include <benchmark/benchmark.h>
