@@ -11,8 +11,8 @@
 # Build time (CI builds this once per run): UBSan without its object-size check
 # (-fno-sanitize=object-size: an access beyond the object that __builtin_object_size can bound,
 # which ASan's shadow memory catches anyway, on the heap, the stack and globals; the check made
-# the instrumented Eigen code of each file compile about a third longer: rave_core's largest
-# batch 72-79 s -> 58 s; docs/architecture.md has the whole build), -O1 (what the ASan
+# the files heaviest in Eigen compile up to a third longer, rave_core's largest batch 63 s ->
+# 46 s, and the whole build about 4 % longer; docs/architecture.md has the CI), -O1 (what the ASan
 # documentation recommends; it compiles faster than -O2), no libFuzzer coverage in the tests'
 # own code (no fuzzer links it: RAVE_TEST_COMPILE_OPTIONS, tests/CMakeLists.txt; core_test
 # compiles in 45.6 s instead of 49.7 s) and -gline-tables-only (the file:line of every frame in
