@@ -17,7 +17,7 @@ if(TARGET rave_test_dataset_files)
 endif()
 
 # Every benchmark runs once (one iteration each) on sequences of 8 scans instead of 64 (40 s ->
-# ~6 s, the longest test of the suite before): the timings are not checked here
+# ~5 s, the longest test of the suite before): the timings are not checked here
 # (docs/benchmarking.md), only that each benchmark's data and pipeline work. The pipeline
 # benchmarks of the hard scenarios once aborted the whole run on data the bench made the wrong way.
 if(RAVE_BUILD_TESTS)
