@@ -4,5 +4,3 @@
 # (configs/default.toml against the oracle).
 rave_add_test(accuracy_test SOURCES accuracy_test.cpp hard_scenarios_test.cpp LIBRARIES rave::core
               LABELS accuracy)
-target_compile_definitions(accuracy_test PRIVATE
-                           RAVE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

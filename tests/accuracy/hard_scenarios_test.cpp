@@ -28,6 +28,7 @@
 #include "rave/io/scan_source.hpp"
 #include "rave/loader.hpp"
 #include "rave/pipeline/pipeline.hpp"
+#include "tests/harness/shared_data.hpp"
 
 namespace rave {
 namespace {
@@ -109,11 +110,6 @@ TEST_P(HardScenario, FilteredOutputAtLeastAsGoodAsTheOracle) {
   EXPECT_GE(s.coverage, kMinCoverage);
 }
 
-fs::path shared_data() {
-  const char* override_dir = std::getenv("RAVE_SHARED_DATA");
-  return override_dir != nullptr ? fs::path(override_dir) : fs::path(RAVE_SHARED_DATA_DIR);
-}
-
 EvalSummary recorded(const std::string& config_file, const fs::path& sequence) {
   const Config config = load_config(fs::path(RAVE_SOURCE_DIR) / "configs" / config_file);
   Pipeline pipeline(config, test::bundled_registry());
@@ -128,7 +124,7 @@ class RecordedData : public testing::TestWithParam<std::string> {};
 // scans at 11-16 m/s), nuScenes 0103 right 98.1 % and front 99.2 % (100 %: a car alongside holds
 // most detections). The bound guards those measured values (2.2 points on radar4) with a margin.
 TEST_P(RecordedData, NoRegressionAgainstTheDefaultBeforeIssue10) {
-  const fs::path sequence = shared_data() / GetParam();
+  const fs::path sequence = test::shared_data_dir() / GetParam();
   if (!fs::exists(sequence / "scans.csv")) {
     GTEST_SKIP() << "missing " << sequence << " (set RAVE_SHARED_DATA to the shared data)";
   }

@@ -14,6 +14,5 @@ if(RAVE_WITH_ROSBAG)
 endif()
 
 rave_add_test(harness_test SOURCES ${harness_sources} LIBRARIES ${harness_libraries})
-target_compile_definitions(harness_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>"
-                           RAVE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(harness_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>")
 add_dependencies(harness_test rave)

@@ -14,6 +14,7 @@
 #include "rave/synthetic.hpp"
 #include "tests/harness/file_bytes.hpp"
 #include "tests/harness/input_error.hpp"
+#include "tests/harness/shared_data.hpp"
 
 namespace rave::io {
 namespace {
@@ -226,8 +227,7 @@ TEST(BagSource, NonFiniteTruthIsAnErrorNamingTopicAndMessage) {
   fs::remove(file);
 }
 
-const fs::path kTiBag =
-    fs::path(RAVE_SHARED_DATA_DIR) / "ti_mmwave_rosbag/ti_mmwave_rospkg_demo.bag";
+const fs::path kTiBag = test::shared_data_dir() / "ti_mmwave_rosbag/ti_mmwave_rospkg_demo.bag";
 
 TEST(BagSource, RecordedTiMmwaveBagLoadsEveryScanAndPoint) {
   if (!fs::exists(kTiBag)) GTEST_SKIP() << "missing " << kTiBag;

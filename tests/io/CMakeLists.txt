@@ -12,6 +12,5 @@ rave_add_test(io_test
   SOURCES radarscenes_test.cpp nuscenes_test.cpp pcd_test.cpp rig_layout_test.cpp
           sequence_pattern_test.cpp shared_sequences_test.cpp
   LIBRARIES rave_test_dataset_files tomlplusplus::tomlplusplus)
-target_compile_definitions(io_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>"
-                           RAVE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(io_test PRIVATE RAVE_EXECUTABLE="$<TARGET_FILE:rave>")
 add_dependencies(io_test rave)

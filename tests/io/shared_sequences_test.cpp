@@ -16,6 +16,7 @@
 #include "rave/io/radarscenes.hpp"
 #include "tests/harness/file_bytes.hpp"
 #include "tests/harness/sanitized.hpp"
+#include "tests/harness/shared_data.hpp"
 
 namespace rave::test {
 namespace {
@@ -35,9 +36,7 @@ std::vector<Recording> recordings() {
   // in the sanitized build (tests/harness/sanitized.hpp): the excerpts above run the same readers
   // and estimator code, and the whole sequences took 24-26 s per test under ASan.
   if (kSanitized) return list;
-  const char* override_dir = std::getenv("RAVE_SHARED_DATA");
-  const fs::path shared =
-      override_dir != nullptr ? fs::path(override_dir) : fs::path(RAVE_SHARED_DATA_DIR);
+  const fs::path shared = test::shared_data_dir();
   if (fs::exists(shared / "radarscenes_108" / "radars.toml")) {
     list.push_back({"radarscenes", shared / "radarscenes_108" / "radars.toml"});
     list.push_back({"nuscenes", shared / "nuscenes_0061" / "radars.toml"});

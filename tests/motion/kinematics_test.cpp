@@ -7,6 +7,7 @@
 
 #include "rave/io/scan_source.hpp"
 #include "rave/motion/trajectory_io.hpp"
+#include "tests/harness/shared_data.hpp"
 
 namespace rave::motion {
 namespace {
@@ -147,8 +148,7 @@ TEST(Kinematics, CommittedExcerptTruthFollowsFromVehicleMotion) {
 }
 
 TEST(Kinematics, SharedRigsTruthFollowsFromVehicleMotion) {
-  const std::filesystem::path data = std::filesystem::path(RAVE_SOURCE_DIR) / "../shared/data";
-  const std::filesystem::path shared = std::filesystem::exists(data) ? data : "/work/shared/data";
+  const std::filesystem::path shared = test::shared_data_dir();
   if (!std::filesystem::exists(shared / "radarscenes_108/radars.toml")) {
     GTEST_SKIP() << "no shared data at " << shared << ": the committed excerpt covers this";
   }

@@ -22,6 +22,7 @@
 #include "rave/synthetic.hpp"
 #include "ros_harness.hpp"
 #include "tests/harness/sanitized.hpp"
+#include "tests/harness/shared_data.hpp"
 
 namespace rave::test {
 namespace {
@@ -30,13 +31,10 @@ namespace fs = std::filesystem;
 using Twist = geometry_msgs::TwistWithCovarianceStamped;
 constexpr const char* kTiTopic = "/ti_mmwave/radar_scan_pcl";
 
-// The full recorded bag when ../shared is there (or RAVE_SHARED_DATA_DIR says where), else the
+// The full recorded bag when the shared data is there (tests/harness/shared_data.hpp), else the
 // excerpt in tests/data.
 fs::path ti_bag() {
-  const char* env = std::getenv("RAVE_SHARED_DATA_DIR");
-  const fs::path shared =
-      env != nullptr ? fs::path(env) : fs::path(RAVE_SOURCE_DIR) / "../shared/data";
-  const fs::path full = shared / "ti_mmwave_rosbag/ti_mmwave_rospkg_demo.bag";
+  const fs::path full = test::shared_data_dir() / "ti_mmwave_rosbag/ti_mmwave_rospkg_demo.bag";
   return fs::exists(full)
              ? full
              : fs::path(RAVE_TEST_DATA_DIR) / "ti_mmwave_excerpt/ti_mmwave_excerpt.bag";
