@@ -1,14 +1,13 @@
 #include "bench_data.hpp"
 
-#include <charconv>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 
+#include "rave/io/number_parse.hpp"
 #include "rave/io/synthetic_source.hpp"
 #include "rave/synthetic.hpp"
 
@@ -58,15 +57,13 @@ uint32_t scans_per_sequence() {
   static const uint32_t scans = [] {
     const char* text = std::getenv("RAVE_BENCH_SCANS");
     if (text == nullptr) return kScansPerSequence;
-    uint32_t value = 0;
-    const char* end = text + std::strlen(text);
-    const auto [rest, error] = std::from_chars(text, end, value);
-    if (error != std::errc{} || rest != end || value < 1 || value > 100000) {
+    const std::optional<uint32_t> value = io::parse_number<uint32_t>(text);
+    if (!value || *value < 1 || *value > 100000) {
       throw std::invalid_argument(std::string("RAVE_BENCH_SCANS: expected a whole number of scans "
                                               "from 1 to 100000, found '") +
                                   text + "'");
     }
-    return value;
+    return *value;
   }();
   return scans;
 }

@@ -23,12 +23,15 @@
 #include <cstdio>
 #include <cstring>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "inline_callback_queue.hpp"
 #include "messages.hpp"
+#include "rave/io/number_parse.hpp"
 #include "rave/synthetic.hpp"
 #include "ros_harness.hpp"
 
@@ -110,46 +113,89 @@ double percentile(std::vector<double> v, double p) {
                     static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
 }
 
+constexpr const char* kUsage =
+    "usage: rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE]\n"
+    "                        [--queue Q] [--receive inline|spinner]\n";
+
+// A number > 0 (at most `limit`) of option `key`; throws std::invalid_argument naming both.
+template <class T>
+T positive(const std::string& key, const std::string& text, double limit) {
+  const std::optional<T> value = rave::io::parse_number<T>(text);
+  if (!value || !(*value > 0) || static_cast<double>(*value) > limit) {
+    char most[32];
+    std::snprintf(most, sizeof most, "%g", limit);
+    throw std::invalid_argument(key + ": expected a number > 0 and <= " + most + ", found '" +
+                                text + "'");
+  }
+  return *value;
+}
+
 std::vector<double> parse_rates(const std::string& text) {
   std::vector<double> rates;
   std::size_t at = 0;
-  while (at < text.size()) {
+  while (at <= text.size()) {
     const std::size_t comma = text.find(',', at);
-    rates.push_back(std::stod(text.substr(at, comma - at)));
-    at = comma == std::string::npos ? text.size() : comma + 1;
+    rates.push_back(positive<double>("--rates", text.substr(at, comma - at), 1e6));
+    if (comma == std::string::npos) break;
+    at = comma + 1;
   }
   return rates;
+}
+
+struct Options {
+  std::vector<double> rates = {10, 100, 200, 500, 1000, 2000};
+  std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+  std::string queue = "1";  // the node's ~queue_size
+  std::string receive = "inline";
+  double seconds = 10.0;
+  std::size_t detections = 300;
+};
+
+// Throws std::invalid_argument naming the option and what was found.
+Options parse_options(int argc, char** argv) {
+  Options o;
+  for (int k = 1; k < argc; k += 2) {
+    const std::string key = argv[k];
+    if (k + 1 == argc) throw std::invalid_argument(key + ": expected a value, found none");
+    const std::string value = argv[k + 1];
+    if (key == "--rates")
+      o.rates = parse_rates(value);
+    else if (key == "--seconds")
+      o.seconds = positive<double>(key, value, 3600.0);
+    else if (key == "--detections")
+      o.detections = positive<std::size_t>(key, value, 100000.0);
+    else if (key == "--config")
+      o.config = value;
+    else if (key == "--queue")
+      o.queue = value;  // checked by the node, which fails to start on a bad one
+    else if (key == "--receive" && (value == "inline" || value == "spinner"))
+      o.receive = value;
+    else
+      throw std::invalid_argument("unknown option " + key + " " + value);
+  }
+  return o;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string rates_text = "10,100,200,500,1000,2000",
-              config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
-  std::string queue = "1";  // the node's ~queue_size
-  std::string receive = "inline";
-  double seconds = 10.0;
-  std::size_t detections = 300;
-  for (int k = 1; k + 1 < argc; k += 2) {
-    const std::string key = argv[k], value = argv[k + 1];
-    if (key == "--rates")
-      rates_text = value;
-    else if (key == "--seconds")
-      seconds = std::stod(value);
-    else if (key == "--detections")
-      detections = std::stoul(value);
-    else if (key == "--config")
-      config = value;
-    else if (key == "--queue")
-      queue = value;
-    else if (key == "--receive" && (value == "inline" || value == "spinner"))
-      receive = value;
-    else {
-      std::fprintf(stderr, "rave_ros_latency: unknown option %s\n", key.c_str());
-      return 2;
+  for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--help") == 0 || std::strcmp(argv[k], "-h") == 0) {
+      std::fputs(kUsage, stdout);
+      return 0;
     }
   }
-  const std::vector<double> rates = parse_rates(rates_text);
+  Options options;
+  try {
+    options = parse_options(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "rave_ros_latency: %s\n%s", e.what(), kUsage);
+    return 2;
+  }
+  const std::vector<double>& rates = options.rates;
+  const std::string &config = options.config, &queue = options.queue, &receive = options.receive;
+  const double seconds = options.seconds;
+  const std::size_t detections = options.detections;
   rave::test::RosWorld world("rave_latency");
   ros::NodeHandle node;
   std::size_t total = 0;

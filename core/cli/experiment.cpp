@@ -7,7 +7,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -21,6 +20,7 @@
 #include "rave/experiment/runner.hpp"
 #include "rave/experiment/schema.hpp"
 #include "rave/experiment/shard.hpp"
+#include "rave/io/number_parse.hpp"
 
 namespace rave::cli {
 
@@ -98,12 +98,11 @@ struct Options {
 };
 
 int parse_threads(const std::string& text) {
-  char* end = nullptr;
-  const long n = std::strtol(text.c_str(), &end, 10);
-  if (end == text.c_str() || *end != '\0' || n < 1 || n > 256) {
+  const std::optional<int> n = io::parse_number<int>(text);
+  if (!n || *n < 1 || *n > 256) {
     throw UsageError("--threads: expected 1 to 256, found '" + text + "'");
   }
-  return static_cast<int>(n);
+  return *n;
 }
 
 ex::SequenceSpec sequence_of_arguments(const Args& args) {

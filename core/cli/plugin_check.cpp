@@ -1,10 +1,13 @@
 // rave plugin-check: the conformance suite (rave/conformance/suite.hpp) over every plugin of one
 // library, one PASS or FAIL line per check as it finishes; exit 1 when any failed.
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "args.hpp"
 #include "rave/conformance/suite.hpp"
+#include "rave/io/number_parse.hpp"
 
 namespace rave::cli {
 
@@ -41,15 +44,18 @@ constexpr const char* kPluginCheckUsage =
 
 conformance::Options parse_plugin_check_options(const Args& args) {
   conformance::Options options;
-  try {
-    options.tolerance = std::stod(args.value("--tolerance", "0.1"));
-    options.timeout_s = static_cast<unsigned>(std::stoul(args.value("--timeout", "120")));
-  } catch (const std::exception&) {
-    throw UsageError("--tolerance and --timeout take a number");
+  const std::string tolerance = args.value("--tolerance", "0.1");
+  const std::string timeout = args.value("--timeout", "120");
+  const std::optional<double> t = io::parse_number<double>(tolerance);
+  if (!t || !std::isfinite(*t) || !(*t > 0.0)) {
+    throw UsageError("--tolerance: expected a velocity error > 0 [m/s], found '" + tolerance + "'");
   }
-  if (!(options.tolerance > 0.0) || options.timeout_s == 0) {
-    throw UsageError("--tolerance and --timeout must be > 0");
+  const std::optional<unsigned> s = io::parse_number<unsigned>(timeout);
+  if (!s || *s == 0) {
+    throw UsageError("--timeout: expected whole seconds > 0, found '" + timeout + "'");
   }
+  options.tolerance = *t;
+  options.timeout_s = *s;
   return options;
 }
 

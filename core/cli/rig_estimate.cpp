@@ -3,10 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "args.hpp"
 #include "rave/config.hpp"
+#include "rave/io/number_parse.hpp"
 #include "rave/loader.hpp"
 #include "rave/motion/body_csv.hpp"
 #include "rave/motion/rig_estimator.hpp"
@@ -43,12 +43,11 @@ constexpr const char* kRigEstimateUsage =
 
 // A half-width in seconds: a finite number >= 0.
 double parse_window(const std::string& text) {
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(value) || value < 0.0) {
+  const std::optional<double> value = io::parse_number<double>(text);
+  if (!value || !std::isfinite(*value) || *value < 0.0) {
     throw UsageError("--window: expected seconds >= 0, found '" + text + "'");
   }
-  return value;
+  return *value;
 }
 
 }  // namespace

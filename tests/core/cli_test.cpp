@@ -152,6 +152,33 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_THAT(plugins.output, HasSubstr("rejector"));
 }
 
+// A numeric option is the whole of its value (rave/io/number_parse.hpp): "0.1x" or "-1" is a
+// usage error naming the option and the value, not 0.1 or 4294967295 s.
+TEST(Cli, NumericOptionsAreWholeNumbersOrAnErrorNamingThem) {
+  const std::string rig =
+      std::string(RAVE_TEST_DATA_DIR) + "/radarscenes_108_rig_excerpt/radars.toml";
+  const std::filesystem::path out = scratch("numeric_options_body.csv");
+  const struct {
+    std::string arguments, message;
+  } cases[] = {
+      {"plugin-check --tolerance 0.1x lib.so",
+       "--tolerance: expected a velocity error > 0 [m/s], found '0.1x'"},
+      {"plugin-check --timeout -1 lib.so", "--timeout: expected whole seconds > 0, found '-1'"},
+      {"experiment x.toml --out " + scratch("numeric_options_experiment").string() +
+           " --threads 2x",
+       "--threads: expected 1 to 256, found '2x'"},
+      {"estimate --config " + kDefault + " --rig " + rig + " --out " + out.string() +
+           " --window 0.04s",
+       "--window: expected seconds >= 0, found '0.04s'"},
+  };
+  for (const auto& c : cases) {
+    const CommandResult r = run(c.arguments);
+    EXPECT_EQ(r.exit_code, 2) << c.arguments << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message)) << c.arguments;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // --calibrate-yaw names every radar with what it found. The excerpt's radars have fewer usable
 // scans (15-16) than the estimate needs (20), so each yaw stays as configured and the body
 // motion is that of the run without the flag, byte for byte.

@@ -5,11 +5,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "rave/io/estimates_csv.hpp"
+#include "rave/io/number_parse.hpp"
 #include "rave/io/scan_source.hpp"
 #include "tests/harness/file_bytes.hpp"
 #include "tests/harness/input_error.hpp"
@@ -17,6 +20,24 @@
 using ::testing::HasSubstr;
 
 namespace {
+
+// The readers' one rule (rave/io/number_parse.hpp): the number is the whole text.
+TEST(NumberParse, TheWholeTextIsTheNumberOrThereIsNone) {
+  using rave::io::parse_number;
+  EXPECT_EQ(parse_number<double>("-0.25"), -0.25);
+  EXPECT_EQ(parse_number<double>("1e-3"), 1e-3);
+  EXPECT_EQ(parse_number<unsigned>("120"), 120u);
+  EXPECT_EQ(parse_number<long>("-7"), -7);
+  for (const char* text : {"", " 1", "1 ", "+1", "1.5s", "1,5", "0x10", "--1"}) {
+    EXPECT_FALSE(parse_number<double>(text).has_value()) << "'" << text << "'";
+  }
+  EXPECT_FALSE(parse_number<double>("1e400").has_value());  // out of range, not infinity
+  EXPECT_FALSE(parse_number<unsigned>("-1").has_value());   // not 4294967295
+  EXPECT_FALSE(parse_number<uint32_t>("4294967296").has_value());
+  EXPECT_FALSE(parse_number<int>("1.5").has_value());
+  // "nan" and "inf" are numbers to from_chars: a reader that needs a finite one says so.
+  EXPECT_TRUE(std::isnan(*parse_number<double>("nan")));
+}
 
 std::filesystem::path write_file(const std::string& name, const std::string& text) {
   const auto path = rave::test::scratch_root() / name;

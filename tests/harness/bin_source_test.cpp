@@ -115,6 +115,19 @@ TEST(BinSource, ErrorsNameTheFileAndWhatWasExpected) {
               std::string::npos)
         << e.what();
   }
+  // A stamp followed by anything but spaces is an error, not the number it starts with.
+  std::ofstream(dir / "timestamps.txt") << "1.0\n1.1 \r\n";
+  EXPECT_NO_THROW(open_source(dir));
+  std::ofstream(dir / "timestamps.txt") << "1.0\n1.1s\n";
+  try {
+    open_source(dir);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("timestamps.txt:2: expected a stamp in seconds, found "
+                                         "'1.1s'"),
+              std::string::npos)
+        << e.what();
+  }
   fs::remove_all(dir);
 }
 

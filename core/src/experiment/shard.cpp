@@ -1,9 +1,9 @@
 #include "rave/experiment/shard.hpp"
 
 #include <algorithm>
-#include <charconv>
 
 #include "rave/error.hpp"
+#include "rave/io/number_parse.hpp"
 
 namespace rave::experiment {
 
@@ -11,8 +11,10 @@ namespace {
 
 bool parse_count(std::string_view text, std::size_t& value) {
   if (text.empty() || text.front() == '0') return false;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return error == std::errc() && end == text.data() + text.size() && value <= 100000;
+  const std::optional<std::size_t> number = io::parse_number<std::size_t>(text);
+  if (!number || *number > 100000) return false;
+  value = *number;
+  return true;
 }
 
 }  // namespace

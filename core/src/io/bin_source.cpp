@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 
 #include "rave/error.hpp"
+#include "rave/io/number_parse.hpp"
 #include "rave/io/usable_detection.hpp"
 #include "rave/sdk/doppler.hpp"
 
@@ -50,13 +50,16 @@ std::vector<double> read_timestamps(const std::filesystem::path& file, std::size
   std::size_t number = 0;
   while (std::getline(in, line)) {
     ++number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream parse(line);
-    double t = 0.0;
-    if (!(parse >> t) || !std::isfinite(t)) {
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    const std::size_t last = line.find_last_not_of(" \t\r");
+    const std::optional<double> stamp =
+        parse_number<double>(std::string_view(line).substr(first, last + 1 - first));
+    if (!stamp || !std::isfinite(*stamp)) {
       throw InputError(file.string() + ":" + std::to_string(number) +
                        ": expected a stamp in seconds, found '" + line + "'");
     }
+    const double t = *stamp;
     if (!stamps.empty() && !(t > stamps.back())) {
       throw InputError(file.string() + ":" + std::to_string(number) + ": expected a stamp after " +
                        std::to_string(stamps.back()) + ", found " + line);

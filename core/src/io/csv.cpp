@@ -1,9 +1,10 @@
 #include "rave/io/csv.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include "rave/io/number_parse.hpp"
 
 namespace rave::io {
 
@@ -100,31 +101,28 @@ bool CsvReader::next_row() {
 
 double CsvReader::finite_number(int column) const {
   const std::string_view f = field(column);
-  double value = 0;
-  const char* end = f.data() + f.size();
-  const char* begin = f.data();
-  if (begin != end && *begin == '+') ++begin;
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc() || ptr != end || f.empty()) {
+  // A leading '+' is allowed here: spreadsheets and some recorders write one.
+  const std::optional<double> value =
+      parse_number<double>(!f.empty() && f.front() == '+' ? f.substr(1) : f);
+  if (!value) {
     throw CsvRowError(where() + "column '" + header_[static_cast<std::size_t>(column)] +
                       "': expected a number, found " + quoted(f));
   }
-  if (!std::isfinite(value)) {
+  if (!std::isfinite(*value)) {
     throw CsvRowError(where() + "column '" + header_[static_cast<std::size_t>(column)] +
                       "': expected a finite number, found " + quoted(f));
   }
-  return value;
+  return *value;
 }
 
 long CsvReader::integer(int column) const {
   const std::string_view f = field(column);
-  long value = 0;
-  const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), value);
-  if (ec != std::errc() || ptr != f.data() + f.size() || f.empty()) {
+  const std::optional<long> value = parse_number<long>(f);
+  if (!value) {
     throw CsvRowError(where() + "column '" + header_[static_cast<std::size_t>(column)] +
                       "': expected an integer, found " + quoted(f));
   }
-  return value;
+  return *value;
 }
 
 std::string CsvReader::where() const { return name_ + ":" + std::to_string(line_) + ": "; }

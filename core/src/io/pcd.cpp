@@ -2,11 +2,11 @@
 #include "rave/io/pcd.hpp"
 
 #include <bit>
-#include <charconv>
 #include <cstdint>
 #include <cstring>
 
 #include "rave/error.hpp"
+#include "rave/io/number_parse.hpp"
 
 namespace rave::io {
 
@@ -32,12 +32,11 @@ std::vector<std::string_view> words(std::string_view line) {
 }
 
 std::size_t count_value(std::string_view word, const std::string& where) {
-  std::size_t value = 0;
-  const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
-  if (error != std::errc() || end != word.data() + word.size() || value > (1u << 28)) {
+  const std::optional<std::size_t> value = parse_number<std::size_t>(word);
+  if (!value || *value > (1u << 28)) {
     throw InputError(where + ": expected a count, found '" + std::string(word) + "'");
   }
-  return value;
+  return *value;
 }
 
 double read_value(const char* at, const FieldLayout& f) {
@@ -176,14 +175,12 @@ void parse_ascii(std::string_view data, const Header& h, PcdCloud& cloud, const 
     }
     std::size_t word = 0;
     for (std::size_t k = 0; k < h.layout.size(); ++k) {
-      double value = 0.0;
-      const auto [ptr, error] =
-          std::from_chars(w[word].data(), w[word].data() + w[word].size(), value);
-      if (error != std::errc() || ptr != w[word].data() + w[word].size()) {
+      const std::optional<double> value = parse_number<double>(w[word]);
+      if (!value) {
         throw InputError(file + ": point " + std::to_string(p) + ": field '" + h.fields[k] +
                          "': expected a number, found '" + std::string(w[word]) + "'");
       }
-      cloud.columns[k].push_back(value);
+      cloud.columns[k].push_back(*value);
       word += h.layout[k].count;
     }
     position = end == std::string_view::npos ? data.size() : end + 1;

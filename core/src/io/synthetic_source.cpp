@@ -1,12 +1,12 @@
 // Named synthetic scenarios as a ScanSource (rave/io/synthetic_source.hpp).
 #include "rave/io/synthetic_source.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <functional>
 #include <optional>
 
 #include "rave/error.hpp"
+#include "rave/io/number_parse.hpp"
 #include "rave/sdk/random.hpp"
 
 namespace rave::io {
@@ -303,14 +303,13 @@ const SceneScenario& scene_scenario(const std::string& name) {
 }
 
 template <class T>
-T parse_number(std::string_view spec, std::string_view key, std::string_view text) {
-  T value{};
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size()) {
+T spec_number(std::string_view spec, std::string_view key, std::string_view text) {
+  const std::optional<T> value = parse_number<T>(text);
+  if (!value) {
     throw InputError(std::string(spec) + ": key '" + std::string(key) +
                      "': expected a number, found '" + std::string(text) + "'");
   }
-  return value;
+  return *value;
 }
 
 class SyntheticScanSource final : public ScanSource {
@@ -390,19 +389,19 @@ SyntheticSequence parse_synthetic_spec(std::string_view spec) {
     }
     const std::string_view key = item.substr(0, equals), value = item.substr(equals + 1);
     if (key == "seed") {
-      sequence.seed = parse_number<uint64_t>(spec, key, value);
+      sequence.seed = spec_number<uint64_t>(spec, key, value);
     } else if (key == "scans") {
-      sequence.scans = parse_number<uint32_t>(spec, key, value);
+      sequence.scans = spec_number<uint32_t>(spec, key, value);
       if (sequence.scans == 0)
         throw InputError(std::string(spec) + ": key 'scans': expected >= 1, found 0");
     } else if (key == "detections") {
-      sequence.detections = parse_number<uint32_t>(spec, key, value);
+      sequence.detections = spec_number<uint32_t>(spec, key, value);
       if (sequence.detections < 4) {
         throw InputError(std::string(spec) + ": key 'detections': expected >= 4, found " +
                          std::string(value));
       }
     } else if (key == "outliers") {
-      sequence.outliers = parse_number<double>(spec, key, value);
+      sequence.outliers = spec_number<double>(spec, key, value);
       if (!(sequence.outliers >= 0.0 && sequence.outliers < 1.0)) {
         throw InputError(std::string(spec) +
                          ": key 'outliers': expected a fraction in [0, 1), found " +

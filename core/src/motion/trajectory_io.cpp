@@ -1,6 +1,5 @@
 #include "rave/motion/trajectory_io.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,6 +9,7 @@
 #include "rave/error.hpp"
 #include "rave/io/atomic_file.hpp"
 #include "rave/io/csv.hpp"
+#include "rave/io/number_parse.hpp"
 
 namespace rave::motion {
 
@@ -30,13 +30,13 @@ void parse_tum_line(std::string_view line, const std::string& where, double (&va
     std::size_t end = position;
     while (end < line.size() && line[end] != ' ' && line[end] != '\t') ++end;
     const std::string_view field = line.substr(position, end - position);
-    const auto [ptr, error] = std::from_chars(field.data(), field.data() + field.size(), values[k]);
-    if (field.empty() || error != std::errc() || ptr != field.data() + field.size() ||
-        !std::isfinite(values[k])) {
+    const std::optional<double> value = io::parse_number<double>(field);
+    if (!value || !std::isfinite(*value)) {
       throw InputError(where + "field " + std::to_string(k + 1) +
                        " of 'stamp x y z qx qy qz qw': expected a finite number, found '" +
                        std::string(field) + "'");
     }
+    values[k] = *value;
     position = end;
   }
   while (position < line.size() &&
