@@ -167,7 +167,7 @@ Options parse_options(int argc, char** argv) {
     else if (key == "--config")
       o.config = value;
     else if (key == "--queue")
-      o.queue = value;  // checked by the node, which fails to start on a bad one
+      o.queue = std::to_string(positive<int>(key, value, 100000.0));
     else if (key == "--receive" && (value == "inline" || value == "spinner"))
       o.receive = value;
     else
