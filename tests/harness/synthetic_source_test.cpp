@@ -98,9 +98,19 @@ TEST(SyntheticSource, BadSpecsNameTheProblem) {
             std::string::npos);
   EXPECT_NE(message("synthetic:automotive_2d:speed=3").find("unknown key 'speed'"),
             std::string::npos);
-  EXPECT_NE(
-      message("synthetic:automotive_2d:scans=x").find("key 'scans': expected a number, found 'x'"),
-      std::string::npos);
+  EXPECT_NE(message("synthetic:automotive_2d:scans=x")
+                .find("key 'scans': expected a whole number from 0 to 4294967295, found 'x'"),
+            std::string::npos);
+  EXPECT_NE(message("synthetic:automotive_2d:scans=99999999999")
+                .find("key 'scans': expected a whole number from 0 to 4294967295, found "
+                      "'99999999999'"),
+            std::string::npos);
+  EXPECT_NE(message("synthetic:automotive_2d:seed=-1")
+                .find("key 'seed': expected a whole number from 0 to 18446744073709551615"),
+            std::string::npos);
+  EXPECT_NE(message("synthetic:automotive_2d:outliers=0.1x")
+                .find("key 'outliers': expected a number, found '0.1x'"),
+            std::string::npos);
   EXPECT_NE(message("synthetic:automotive_2d:outliers=1.5").find("expected a fraction in [0, 1)"),
             std::string::npos);
   EXPECT_NE(message("synthetic:automotive_2d:scans").find("expected key=value"), std::string::npos);

@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
+#include <type_traits>
 
 #include "rave/error.hpp"
 #include "rave/io/number_parse.hpp"
@@ -306,8 +308,13 @@ template <class T>
 T spec_number(std::string_view spec, std::string_view key, std::string_view text) {
   const std::optional<T> value = parse_number<T>(text);
   if (!value) {
-    throw InputError(std::string(spec) + ": key '" + std::string(key) +
-                     "': expected a number, found '" + std::string(text) + "'");
+    // A count or seed too large for its type is a number, just not one this key can hold.
+    const std::string expected =
+        std::is_integral_v<T>
+            ? "a whole number from 0 to " + std::to_string(std::numeric_limits<T>::max())
+            : std::string("a number");
+    throw InputError(std::string(spec) + ": key '" + std::string(key) + "': expected " + expected +
+                     ", found '" + std::string(text) + "'");
   }
   return *value;
 }
