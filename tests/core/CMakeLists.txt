@@ -14,9 +14,10 @@ set_target_properties(abi_test PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
 # The other host units in one executable.
 set(core_plugins rave_plugin_ransac rave_plugin_ls rave_plugin_none)
 rave_add_test(core_test
-  SOURCES csv_test.cpp config_test.cpp toml_table_test.cpp rig_test.cpp stages_test.cpp
-          eval_test.cpp statistics_test.cpp loader_test.cpp scan_stream_test.cpp cli_test.cpp
-          oracle_test.cpp mode_selection_test.cpp noise_model_test.cpp pipeline_test.cpp
+  SOURCES atomic_file_test.cpp csv_test.cpp config_test.cpp toml_table_test.cpp rig_test.cpp
+          stages_test.cpp eval_test.cpp statistics_test.cpp loader_test.cpp scan_stream_test.cpp
+          cli_test.cpp oracle_test.cpp mode_selection_test.cpp noise_model_test.cpp
+          pipeline_test.cpp
   LIBRARIES rave::core rave::synthetic)
 add_dependencies(core_test rave ${core_plugins})
 target_compile_definitions(core_test PRIVATE RAVE_BINARY="$<TARGET_FILE:rave>")

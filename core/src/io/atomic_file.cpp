@@ -11,6 +11,11 @@
 namespace rave::io {
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
+  // Before any work is done for it: the rename at the end would fail on a folder.
+  std::error_code ignored;
+  if (std::filesystem::is_directory(target_, ignored)) {
+    throw InputError(target_.string() + ": expected an output file, found a folder");
+  }
   temporary_ = target_;
   temporary_ += ".tmp." + std::to_string(::getpid());
   file_ = std::fopen(temporary_.c_str(), "wb");
@@ -45,7 +50,8 @@ void AtomicFile::commit() {
   std::error_code error;
   std::filesystem::rename(temporary_, target_, error);
   if (error) {
-    std::filesystem::remove(temporary_, error);
+    std::error_code ignored;
+    std::filesystem::remove(temporary_, ignored);
     throw InputError(target_.string() +
                      ": cannot rename the finished output into place: " + error.message());
   }
