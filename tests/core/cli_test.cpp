@@ -223,6 +223,13 @@ TEST(Cli, OdometryOfOneRadarPutsItsEstimatesOnTheCarsClock) {
   };
   EXPECT_NEAR(first_stamp(late.string(), "late.tum"),
               first_stamp(excerpt + "/radars.toml", "given.tum") - 0.25, 1e-6);
+  // The same file given as body motion is refused with the options that take it.
+  const CommandResult as_body = run("odometry --quiet --estimates " + estimates.string() +
+                                    " --out " + scratch("as_body.tum").string());
+  EXPECT_EQ(as_body.exit_code, 1) << as_body.output;
+  EXPECT_THAT(as_body.output, HasSubstr("found one radar's estimates (no wz)"));
+  EXPECT_THAT(as_body.output, HasSubstr("--radar-estimates FILE --rig RIG.toml --radar NAME"));
+  EXPECT_FALSE(std::filesystem::exists(scratch("as_body.tum")));
 }
 
 // An experiment of [[rig]]s alone: the odometry table, its files and plots and no cells (no

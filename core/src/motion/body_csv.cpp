@@ -98,6 +98,13 @@ std::string format_body(const BodyEstimate& e) {
 
 std::vector<BodyEstimate> read_body_csv(const std::filesystem::path& file) {
   io::CsvReader csv(file);
+  // One radar's estimates (rave estimate without --rig) have vx, vy, vz but no angular rate.
+  if (csv.column("wz") < 0 && csv.column("vx") >= 0 && csv.column("inliers") >= 0) {
+    throw InputError(file.string() +
+                     ":1: expected body motion (rave estimate --rig: vx ... wz), found one "
+                     "radar's estimates (no wz): rave eval scores those with --truth, rave "
+                     "odometry takes them with --radar-estimates FILE --rig RIG.toml --radar NAME");
+  }
   const int c_stamp = csv.require("stamp");
   int c_motion[6];
   for (int k = 0; k < 6; ++k) c_motion[k] = csv.require(kAxes[k]);
