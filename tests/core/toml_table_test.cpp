@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <limits>
 
 #include "rave/error.hpp"
 #include "tests/harness/input_error.hpp"
@@ -43,6 +44,24 @@ TEST(TomlTable, TypedReadsReturnTheValues) {
   EXPECT_EQ(pipelines[0].require_string("name"), "a");
   EXPECT_EQ(*pipelines[1].numbers("offset", 3), (std::vector<double>{1.0, 2.5, 3.0}));
   EXPECT_FALSE(root.table("absent").present());
+}
+
+// A range names only the bounds it has: no ">= -inf" for a key open below.
+TEST(TomlTable, ARangeErrorNamesOnlyTheBoundsThereAre) {
+  const toml::table document = rave::parse_toml("a = nan\nb = 6\nc = -1\n", "r.toml");
+  rave::TomlTable root(document, "r.toml");
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(toml_error([&] { root.number("a"); }),
+            "r.toml:1: key 'a': expected a number (not nan), found the number nan");
+  EXPECT_EQ(toml_error([&] {
+              root.number("b", {-inf, 5.0});
+            }),
+            "r.toml:2: key 'b': expected a number <= 5, found the integer 6");
+  EXPECT_EQ(toml_error([&] {
+              root.number("c", {0.0, inf, true});
+            }),
+            "r.toml:3: key 'c': expected a number > 0, found the integer -1");
+  EXPECT_EQ(root.number("b", {0.0, inf}), 6.0);
 }
 
 TEST(TomlTable, ErrorsNameFileLineKeyExpectedAndFound) {

@@ -163,9 +163,17 @@ std::optional<double> TomlTable::number(std::string_view key, const NumberRange&
   if (!v) fail(*n, key, "a number", describe_toml(*n));
   const bool above = range.lo_open ? *v > range.lo : *v >= range.lo;
   if (!above || *v > range.hi || std::isnan(*v)) {
-    std::string allowed = std::string(range.lo_open ? "> " : ">= ") + format_toml_number(range.lo);
-    if (!std::isinf(range.hi)) allowed += " and <= " + format_toml_number(range.hi);
-    fail(*n, key, "a number " + allowed, describe_toml(*n));
+    // Only the bounds there are: a key open at both ends refuses nan alone ("expected a number
+    // >= -inf" said nothing).
+    const bool has_lo = !(std::isinf(range.lo) && range.lo < 0 && !range.lo_open);
+    const bool has_hi = !std::isinf(range.hi);
+    std::string allowed = "a number";
+    if (has_lo)
+      allowed += std::string(range.lo_open ? " > " : " >= ") + format_toml_number(range.lo);
+    if (has_hi)
+      allowed += std::string(has_lo ? " and" : "") + " <= " + format_toml_number(range.hi);
+    if (!has_lo && !has_hi) allowed += " (not nan)";
+    fail(*n, key, allowed, describe_toml(*n));
   }
   return v;
 }
