@@ -179,6 +179,24 @@ TEST(Cli, NumericOptionsAreWholeNumbersOrAnErrorNamingThem) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// A rig whose radar folder is missing names the rig and the radar, not only the path.
+TEST(Cli, RigWithAMissingFolderNamesTheRigAndTheRadar) {
+  const std::string excerpt = std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt";
+  std::string rig = rave::test::read_bytes(excerpt + "/radars.toml");
+  rig.replace(rig.find("folder = \"front\""), 16, "folder = \"" + excerpt + "/front\"");
+  rig.replace(rig.find("folder = \"left\""), 15, "folder = \"nosuch\"");
+  const auto file = scratch("missing_folder_radars.toml");
+  rave::test::write_bytes(file, rig);
+  const auto out = scratch("missing_folder_body.csv");
+  const CommandResult r =
+      run("estimate --config " + kDefault + " --rig " + file.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(file.string() + ": radar 'left': expected its folder " +
+                                  (file.parent_path() / "nosuch").string() +
+                                  " (relative to the rig file), found none"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // --calibrate-yaw names every radar with what it found. The excerpt's radars have fewer usable
 // scans (15-16) than the estimate needs (20), so each yaw stays as configured and the body
 // motion is that of the run without the flag, byte for byte.

@@ -1,6 +1,8 @@
 #include "rave/motion/rig_estimator.hpp"
 
+#include <filesystem>
 #include <optional>
+#include <system_error>
 
 #include "rave/error.hpp"
 #include "rave/pipeline/pipeline.hpp"
@@ -33,6 +35,11 @@ FusionMethod parse_fusion_method(const std::string& text, const std::string& whe
 RigScans read_rig_scans(const Rig& rig, const io::SourceOptions& options) {
   RigScans out;
   for (const RadarMount& mount : rig.radars) {
+    std::error_code error;
+    if (!std::filesystem::exists(mount.folder, error)) {
+      throw InputError(rig.file.string() + ": radar '" + mount.name + "': expected its folder " +
+                       mount.folder.string() + " (relative to the rig file), found none");
+    }
     const auto source = io::open_source(mount.folder, options);
     std::vector<Scan>& radar = out.scans.emplace_back(io::read_all(*source));
     // From here on every stamp is the car's clock (rave/rig.hpp: time_offset).
