@@ -97,7 +97,11 @@ TEST(Schema, ErrorsNameLineTableAndKey) {
                                      "radar_rpy_deg = [0, 0]\n"),
               HasSubstr("key 'radar_rpy_deg': expected an array of 3 finite numbers"));
   EXPECT_THAT(error_of("[[pipeline]]\nname = \"a\"\nconfig = \"missing.toml\"\n"),
-              HasSubstr("/x/missing.toml: cannot open config file"));
+              HasSubstr("/x/exp.toml:1: [[pipeline]] 1: key 'config': expected a pipeline config "
+                        "(relative to the experiment file), found none at /x/missing.toml"));
+  EXPECT_THAT(error_of("[[sweep]]\nname = \"s\"\nconfig = \"missing.toml\"\n"),
+              HasSubstr("key 'config': expected a pipeline config (relative to the experiment "
+                        "file), found none at /x/missing.toml"));
 }
 
 TEST(Schema, SequencesMayComeFromTheCommandLine) {

@@ -3,8 +3,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <map>
 #include <numbers>
+#include <system_error>
 
 #include "../config/config_document.hpp"
 #include "rave/config/toml_table.hpp"
@@ -85,6 +87,19 @@ PipelineKeys read_pipeline_keys(TomlTable& table) {
   return k;
 }
 
+// The pipeline config the keys name; a missing one is an error at its key, not only "cannot open"
+// with the path.
+std::filesystem::path config_path(TomlTable& table, const std::filesystem::path& base,
+                                  const PipelineKeys& keys) {
+  const std::filesystem::path config = relative_to(base, keys.config);
+  std::error_code error;
+  if (!std::filesystem::exists(config, error)) {
+    table.fail("config", "a pipeline config (relative to the experiment file)",
+               "none at " + config.string());
+  }
+  return config;
+}
+
 void apply_switches(const PipelineKeys& keys, Config& config) {
   if (keys.filter) config.pipeline.filter.enabled = *keys.filter;
   if (keys.zero_velocity) config.pipeline.zero_velocity.enabled = *keys.zero_velocity;
@@ -96,7 +111,7 @@ PipelineSpec read_pipeline(TomlTable& table, const std::filesystem::path& base) 
   PipelineSpec p;
   p.name = keys.name;
   p.label = keys.label;
-  p.config = load_config(relative_to(base, keys.config));
+  p.config = load_config(config_path(table, base, keys));
   apply_switches(keys, p.config);
   p.seeds = static_cast<int>(keys.seeds.value_or(0));  // 0: the experiment's, set later
   return p;
@@ -252,7 +267,7 @@ void read_pipelines(TomlTable& root, Experiment& ex, const std::filesystem::path
     shared.name = keys.name;
     shared.label = keys.label;
     shared.seeds = static_cast<int>(keys.seeds.value_or(0));
-    std::vector<PipelineSpec> specs = expand_sweep(table, shared, relative_to(base, keys.config));
+    std::vector<PipelineSpec> specs = expand_sweep(table, shared, config_path(table, base, keys));
     table.finish();
     std::vector<std::size_t>& group = sweeps[keys.name];
     for (PipelineSpec& p : specs) {
