@@ -20,6 +20,7 @@
 #include "rave/experiment/runner.hpp"
 #include "rave/experiment/schema.hpp"
 #include "rave/experiment/shard.hpp"
+#include "rave/io/atomic_file.hpp"
 #include "rave/io/number_parse.hpp"
 
 namespace rave::cli {
@@ -211,6 +212,7 @@ int run_experiment(int argc, char** argv) {
   }
   PluginRegistry registry;
   ex::load_plugins(experiment, registry);
+  io::make_output_folder(o.out_dir);  // before any run: `--out FILE` fails here, not at the end
   // An experiment of rigs alone has no cells and writes no results.*.
   if (!experiment.sequences.empty()) run_cells(experiment, registry, o, source);
   if (!experiment.rigs.empty()) run_odometry_table(experiment, registry, o.out_dir);

@@ -67,5 +67,25 @@ TEST(AtomicFile, AFailedRenameSaysWhyAndLeavesNoTemporaryFile) {
   EXPECT_EQ(entries(folder.dir), 1u);  // the folder only
 }
 
+TEST(AtomicFile, AnOutputFolderIsMadeWithItsParentsAndAFileInItsPlaceIsAnError) {
+  const test::TempFolder folder("output_folder");
+  make_output_folder(folder.dir / "a" / "b");
+  EXPECT_TRUE(fs::is_directory(folder.dir / "a" / "b"));
+  make_output_folder(folder.dir / "a" / "b");  // there already: nothing to do
+  std::ofstream(folder.dir / "file") << "x";
+  try {
+    make_output_folder(folder.dir / "file");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("file: expected an output folder, found a file"));
+  }
+  try {
+    make_output_folder(folder.dir / "file" / "sub");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sub: cannot create the output folder: Not a directory"));
+  }
+}
+
 }  // namespace
 }  // namespace rave::io

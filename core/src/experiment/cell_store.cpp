@@ -9,6 +9,7 @@
 #include "rave/config/toml_table.hpp"
 #include "rave/error.hpp"
 #include "rave/experiment/reports.hpp"
+#include "rave/io/atomic_file.hpp"
 
 namespace rave::experiment {
 
@@ -210,14 +211,8 @@ StoredCell parse_cell_record(const Experiment& experiment, const Cell& cell,
 }
 
 void CellStore::create_folders() const {
-  for (const char* sub : {"estimates", "truth", "cells"}) {
-    std::error_code error;
-    std::filesystem::create_directories(dir_ / sub, error);
-    if (error) {
-      throw InputError((dir_ / sub).string() +
-                       ": cannot create the output folder: " + error.message());
-    }
-  }
+  io::make_output_folder(dir_);
+  for (const char* sub : {"estimates", "truth", "cells"}) io::make_output_folder(dir_ / sub);
 }
 
 std::filesystem::path CellStore::record_file(const Experiment& experiment, const Cell& cell) const {

@@ -9,6 +9,7 @@
 #include "rave/error.hpp"
 #include "rave/eval.hpp"
 #include "rave/experiment/reports.hpp"
+#include "rave/io/atomic_file.hpp"
 #include "rave/io/csv.hpp"
 #include "rave/io/estimates_csv.hpp"
 #include "rave/io/number_format.hpp"
@@ -310,7 +311,7 @@ std::string odometry_file_stem(const OdometryRun& run) {
 void write_odometry(const std::filesystem::path& dir, const Experiment& experiment,
                     const OdometryResult& result) {
   const std::filesystem::path folder = dir / "odometry";
-  std::filesystem::create_directories(folder);
+  io::make_output_folder(folder);
   for (std::size_t k = 0; k < experiment.rigs.size() && k < result.truth_poses.size(); ++k) {
     motion::write_tum(folder / (file_name(experiment.rigs[k].name) + "__truth_poses.tum"),
                       result.truth_poses[k]);

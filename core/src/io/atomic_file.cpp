@@ -57,4 +57,15 @@ void AtomicFile::commit() {
   }
 }
 
+void make_output_folder(const std::filesystem::path& dir) {
+  std::error_code error;
+  if (std::filesystem::exists(dir, error) && !std::filesystem::is_directory(dir, error)) {
+    throw InputError(dir.string() + ": expected an output folder, found a file");
+  }
+  std::filesystem::create_directories(dir, error);
+  if (error) {
+    throw InputError(dir.string() + ": cannot create the output folder: " + error.message());
+  }
+}
+
 }  // namespace rave::io

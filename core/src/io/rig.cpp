@@ -38,13 +38,6 @@ void write_text(const std::filesystem::path& file, const std::string& text) {
   out.commit();
 }
 
-void make_folder(const std::filesystem::path& dir) {
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error)
-    throw InputError(dir.string() + ": cannot create the output folder: " + error.message());
-}
-
 }  // namespace
 
 Rig RigRecording::rig() const {
@@ -132,14 +125,14 @@ std::string format_imu_csv(const std::vector<ImuSample>& imu) {
 
 void write_sequence(const std::vector<Scan>& scans, const std::vector<TruthSample>& truth,
                     const std::filesystem::path& dir) {
-  make_folder(dir);
+  make_output_folder(dir);
   write_text(dir / "scans.csv", format_scans_csv(scans));
   if (!truth.empty()) write_text(dir / "truth.csv", format_truth_csv(truth));
 }
 
 void write_rig(const RigRecording& rig, const std::filesystem::path& dir,
                std::string_view comment) {
-  make_folder(dir);
+  make_output_folder(dir);
   for (const RadarRecording& r : rig.radars)
     write_sequence(r.scans, r.truth, dir / r.mounting.name);
   if (!rig.vehicle.empty()) write_text(dir / "vehicle.csv", format_vehicle_csv(rig.vehicle));

@@ -31,4 +31,8 @@ class AtomicFile {
   std::FILE* file_ = nullptr;
 };
 
+// Creates the output folder `dir` and its parents (nothing when it is there); throws InputError
+// naming it when it cannot, or when `dir` is a file (`--out FILE` where a folder is expected).
+void make_output_folder(const std::filesystem::path& dir);
+
 }  // namespace rave::io
