@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "rave/eval/clock_offset.hpp"
@@ -35,6 +36,28 @@ TEST(Eval, RmseMaeAndCoverageOverEmittedEstimates) {
   EXPECT_TRUE(std::isnan(s.errors.rmse.z()));
   EXPECT_EQ(s.rejected, 1u);
   EXPECT_EQ(s.failed, 1u);
+}
+
+// Coverage counts one truth row per scan: a truth of 2 rows against 4 emitted estimates, or one
+// of another time span, gives no coverage to print (it was 200 % here, 4000 % on a real file),
+// and the table says why.
+TEST(Eval, CoverageIsNotMeasuredWithFewerTruthRowsThanEmittedEstimates) {
+  const std::vector<rave::TruthSample> truth = {{10.0, {1, 0, 0}}, {11.0, {1, 0, 0}}};
+  std::vector<rave::EstimateForEval> estimates;
+  for (int k = 0; k < 4; ++k)
+    estimates.push_back({0.1 * k, rave::EstimateStatus::ok, {1, 0, 0}, false});
+  const rave::EvalSummary s = rave::evaluate(estimates, truth);
+  EXPECT_TRUE(std::isnan(s.coverage));
+  EXPECT_EQ(s.scored, 0u);
+  const std::string table = rave::format_summary_table(s);
+  EXPECT_NE(table.find("coverage n/a % (4 emitted of 2 truth rows; 0 scored)"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("more emitted estimates than truth rows"), std::string::npos);
+  EXPECT_NE(table.find("no emitted estimate lies within the truth's time span"), std::string::npos);
+  EXPECT_NE(rave::format_summary_json(s).find("\"coverage\": null"), std::string::npos);
+  // As many truth rows as emitted estimates: a ratio again, 100 %.
+  estimates.resize(2);
+  EXPECT_DOUBLE_EQ(rave::evaluate(estimates, truth).coverage, 1.0);
 }
 
 TEST(Eval, InlierScoreCountsLabelledDetectionsOnly) {

@@ -3,7 +3,8 @@
 // Errors are taken over the emitted estimates (status ok or zero_velocity) whose stamp lies
 // within the truth's time span, the truth linearly interpolated at each estimate's stamp.
 // Coverage = emitted estimates / truth rows: a method that fails or is filtered out on a scan
-// loses coverage instead of hiding its error.
+// loses coverage instead of hiding its error. It counts one truth row per scan, so with more
+// emitted estimates than truth rows it is NaN (not measured), not a ratio over 1.
 #pragma once
 
 #include <Eigen/Core>
@@ -30,7 +31,7 @@ struct EvalSummary {
   std::size_t emitted = 0;  // ok + zero_velocity
   std::size_t ok = 0, zero_velocity = 0, rejected = 0, failed = 0;
   std::size_t scored = 0;  // emitted and inside the truth's time span
-  double coverage = 0.0;   // emitted / truth_rows
+  double coverage = 0.0;   // emitted / truth_rows; NaN when emitted > truth_rows
   AxisErrors errors;
   double speed_rmse = NAN;  // RMSE of |v| (observable axes)
 };

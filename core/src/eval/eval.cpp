@@ -57,8 +57,15 @@ EvalSummary evaluate(std::span<const EstimateForEval> estimates,
                                                : e.velocity.head<2>().norm() - t->head<2>().norm();
     speed_sq += speed_error * speed_error;
   }
-  s.coverage =
-      s.truth_rows > 0 ? static_cast<double>(s.emitted) / static_cast<double>(s.truth_rows) : 0.0;
+  // More emitted estimates than truth rows: the truth is not one row per scan (a sparser
+  // stream, or another sequence's), so the ratio would be no coverage at all (it printed 4000 %).
+  if (s.truth_rows == 0) {
+    s.coverage = 0.0;
+  } else if (s.emitted <= s.truth_rows) {
+    s.coverage = static_cast<double>(s.emitted) / static_cast<double>(s.truth_rows);
+  } else {
+    s.coverage = NAN;
+  }
   if (s.scored > 0) {
     const double n = static_cast<double>(s.scored);
     s.errors.rmse = (sum_sq / n).cwiseSqrt();
@@ -121,11 +128,22 @@ std::string format_summary_table(const EvalSummary& s) {
       "           vx       vy       vz\n" + row("RMSE", s.errors.rmse) + row("MAE", s.errors.mae);
   char line[256];
   std::snprintf(line, sizeof line,
-                "speed RMSE %s m/s\ncoverage %.1f %% (%zu emitted of %zu truth rows; %zu scored)\n"
+                "speed RMSE %s m/s\ncoverage %s %% (%zu emitted of %zu truth rows; %zu scored)\n"
                 "status: %zu ok, %zu zero_velocity, %zu rejected, %zu failed\n",
-                summary_number(s.speed_rmse).c_str(), 100.0 * s.coverage, s.emitted, s.truth_rows,
+                summary_number(s.speed_rmse).c_str(),
+                io::text_number(100.0 * s.coverage, "%.1f").c_str(), s.emitted, s.truth_rows,
                 s.scored, s.ok, s.zero_velocity, s.rejected, s.failed);
   out += line;
+  if (std::isnan(s.coverage)) {
+    out +=
+        "coverage: n/a, more emitted estimates than truth rows (coverage counts one truth row "
+        "per scan)\n";
+  }
+  if (s.scored == 0 && s.emitted > 0) {
+    out +=
+        "no emitted estimate lies within the truth's time span: nothing is scored (are both "
+        "of one sequence, on one clock?)\n";
+  }
   if (!s.errors.vz_observable) out += "vz: not observable (2-D estimates), not scored\n";
   return out;
 }
