@@ -150,7 +150,7 @@ expect_equal "failing: merge job" "- CANCELLED 0:0" "$(job_states "$failing_merg
 scontrol -o show job "$failing_merge" | grep -q ' Reason=DependencyNeverSatisfied ' ||
   fail "failing: the merge was not cancelled for its dependency:" \
     "$(scontrol -o show job "$failing_merge")"
-expect_log_line "$work/failing/logs/shard-3-job$failing_array.out" "cannot create the output folder"
+expect_log_line "$work/failing/logs/shard-3-job$failing_array.out" "shard-3: expected an output folder, found a file"
 [ ! -e "$work/failing/merged" ] || fail "failing: $work/failing/merged exists"
 
 step "resume run failing: only task 3 again, with --resume, then the merge"
