@@ -1,13 +1,16 @@
 #include "rave/io/synthetic_source.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "rave/error.hpp"
 #include "rave/io/scan_source.hpp"
+#include "tests/harness/input_error.hpp"
 
 namespace rave::io {
 namespace {
@@ -85,35 +88,25 @@ TEST(SyntheticSource, KeysOverrideTheScenario) {
 
 TEST(SyntheticSource, BadSpecsNameTheProblem) {
   const auto message = [](const std::string& spec) {
-    try {
-      open_source(spec);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return test::input_error_of([&] { open_source(spec); }, "no error");
   };
-  EXPECT_NE(message("synthetic:mars_rover")
-                .find("unknown synthetic scenario 'mars_rover', expected one of "
-                      "handheld_indoor_3d"),
-            std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:speed=3").find("unknown key 'speed'"),
-            std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:scans=x")
-                .find("key 'scans': expected a whole number from 0 to 4294967295, found 'x'"),
-            std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:scans=99999999999")
-                .find("key 'scans': expected a whole number from 0 to 4294967295, found "
-                      "'99999999999'"),
-            std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:seed=-1")
-                .find("key 'seed': expected a whole number from 0 to 18446744073709551615"),
-            std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:outliers=0.1x")
-                .find("key 'outliers': expected a number, found '0.1x'"),
-            std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:outliers=1.5").find("expected a fraction in [0, 1)"),
-            std::string::npos);
-  EXPECT_NE(message("synthetic:automotive_2d:scans").find("expected key=value"), std::string::npos);
+  const std::pair<const char*, const char*> cases[] = {
+      {"synthetic:mars_rover",
+       "unknown synthetic scenario 'mars_rover', expected one of handheld_indoor_3d"},
+      {"synthetic:automotive_2d:speed=3", "unknown key 'speed'"},
+      {"synthetic:automotive_2d:scans=x",
+       "key 'scans': expected a whole number from 0 to 4294967295, found 'x'"},
+      {"synthetic:automotive_2d:scans=99999999999",
+       "key 'scans': expected a whole number from 0 to 4294967295, found '99999999999'"},
+      {"synthetic:automotive_2d:seed=-1",
+       "key 'seed': expected a whole number from 0 to 18446744073709551615, found '-1'"},
+      {"synthetic:automotive_2d:outliers=0.1x", "key 'outliers': expected a number, found '0.1x'"},
+      {"synthetic:automotive_2d:outliers=1.5", "expected a fraction in [0, 1)"},
+      {"synthetic:automotive_2d:scans", "expected key=value"},
+  };
+  for (const auto& [spec, expected] : cases) {
+    EXPECT_THAT(message(spec), ::testing::HasSubstr(expected)) << spec;
+  }
 }
 
 // --- The hard scenarios -----------------------------------------------------------------------
