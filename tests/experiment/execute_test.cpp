@@ -10,6 +10,7 @@
 
 #include "rave/experiment/reports.hpp"
 #include "tests/harness/file_bytes.hpp"
+#include "tests/harness/input_error.hpp"
 
 namespace ex = rave::experiment;
 namespace fs = std::filesystem;
@@ -159,4 +160,20 @@ TEST(Execute, ResumeReusesFinishedCellsAndRerunsChangedOnes) {
   EXPECT_EQ(execute(changed, o).computed, 1u);
   o.resume = false;
   EXPECT_EQ(execute(changed, o).computed, 4u);
+}
+
+// A sequence that cannot be read stops the run with the sequence's name, not only its path.
+TEST(Execute, AnUnreadableSequenceIsNamed) {
+  const rave::test::TempFolder folder("execute_unreadable");
+  const std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
+  const ex::Experiment experiment =
+      ex::parse_experiment("[[pipeline]]\nname = \"a\"\nconfig = \"" + config +
+                               "\"\n[[sequence]]\nname = \"lab run\"\npath = \"nosuch_folder\"\n",
+                           (folder.dir / "exp.toml").string(), ex::Sequences::required);
+  const std::string message = rave::test::input_error_of(
+      [&] { execute(experiment, options_for(folder.dir / "out")); }, "no error");
+  EXPECT_NE(message.find("sequence 'lab run': " + (folder.dir / "nosuch_folder").string() +
+                         ": no such file"),
+            std::string::npos)
+      << message;
 }

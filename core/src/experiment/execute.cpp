@@ -89,7 +89,11 @@ void load_needed_sequences(Run& run) {
   run.loaded.assign(ex.sequences.size(), false);
   parallel_for(wanted.size(), run.options.threads, [&](std::size_t k) {
     const std::size_t s = wanted[k];
-    run.sequences[s] = load_sequence(ex.sequences[s]);
+    try {
+      run.sequences[s] = load_sequence(ex.sequences[s]);
+    } catch (const InputError& e) {  // which of the experiment's sequences, not only its path
+      throw InputError("sequence '" + ex.sequences[s].name + "': " + e.what());
+    }
     run.prints.sequences[s] = sequence_fingerprint(ex.sequences[s], run.sequences[s]);
   });
   for (std::size_t s : wanted) {
