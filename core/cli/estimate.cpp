@@ -1,8 +1,12 @@
 // rave estimate: one velocity per scan of a sequence.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "args.hpp"
 #include "rave/config.hpp"
@@ -111,8 +115,28 @@ void write_oracle(const Scan& scan, const std::string& scans_path, io::AtomicFil
   out.write(io::format_estimate(oracle_estimate(scan), {}));
 }
 
+// Why scans failed, most common first: without --stats the reason is in no file, and a run
+// where every scan fails on one cause (weights = "snr" on data without SNR) looked like a bad
+// estimator.
+void print_failures(const std::map<std::string, std::size_t>& failures) {
+  std::vector<std::pair<std::size_t, std::string>> by_count;
+  for (const auto& [reason, count] : failures) by_count.emplace_back(count, reason);
+  std::stable_sort(by_count.begin(), by_count.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  constexpr std::size_t kShown = 3;
+  for (std::size_t k = 0; k < by_count.size() && k < kShown; ++k) {
+    std::fprintf(stderr, "rave estimate: %zu failed: %s\n", by_count[k].first,
+                 by_count[k].second.c_str());
+  }
+  if (by_count.size() > kShown) {
+    std::fprintf(stderr, "rave estimate: %zu more reasons (--stats: the failure column)\n",
+                 by_count.size() - kShown);
+  }
+}
+
 void print_summary(const SequenceRun& run, const io::ScanSource& source, double seconds,
-                   const std::string& out_path) {
+                   const std::string& out_path,
+                   const std::map<std::string, std::size_t>& failures) {
   for (const std::string& note : source.notes()) {
     std::fprintf(stderr, "rave estimate: %s\n", note.c_str());
   }
@@ -122,6 +146,7 @@ void print_summary(const SequenceRun& run, const io::ScanSource& source, double 
                "%zu rejected, %zu failed -> %s\n",
                run.scans, run.detections, seconds, s.ok, s.zero_velocity, s.rejected, s.failed,
                out_path.c_str());
+  print_failures(failures);
   if (run.dropped_scans > 0) {
     std::fprintf(stderr, "rave estimate: %zu scans dropped for a stamp not after the last one\n",
                  run.dropped_scans);
@@ -161,9 +186,11 @@ int run_estimate(int argc, char** argv) {
     oracle_out.emplace(args.value("--oracle-out"));
     oracle_out->write(io::estimates_header({}));
   }
+  std::map<std::string, std::size_t> failures;  // reason -> scans
   const SequenceRun run =
       run_sequence(pipeline, *source, [&](const Scan& scan, const ScanEstimate& e) {
         out.write(io::format_estimate(e, columns));
+        if (e.status == EstimateStatus::failed) ++failures[e.failure];
         if (inliers) inliers->write(scan, e);
         if (oracle_out) write_oracle(scan, scans_path, *oracle_out);
       });
@@ -172,7 +199,7 @@ int run_estimate(int argc, char** argv) {
   if (oracle_out) oracle_out->commit();
   if (inliers) inliers->commit();
   const double seconds = seconds_since(start);
-  if (!args.flag("--quiet")) print_summary(run, *source, seconds, out_path);
+  if (!args.flag("--quiet")) print_summary(run, *source, seconds, out_path, failures);
   return 0;
 }
 

@@ -179,6 +179,18 @@ TEST(Cli, NumericOptionsAreWholeNumbersOrAnErrorNamingThem) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// Why scans failed is in the summary, not only in --stats' column: the SNR-weighted pipeline on
+// the excerpt, whose detections carry RCS but no SNR, fails every scan for that one reason.
+TEST(Cli, EstimateSummaryGivesTheReasonsScansFailed) {
+  const CommandResult r =
+      run("estimate --config " + std::string(RAVE_SOURCE_DIR) + "/configs/paper/ransac_wls.toml" +
+          " --scans " + kExcerpt + " --out " + scratch("wls_no_snr.csv").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("0 ok, 0 zero_velocity, 0 rejected, 80 failed"));
+  EXPECT_THAT(r.output, HasSubstr("rave estimate: 80 failed: solver 'ls': invalid data: weights = "
+                                  "\"snr\" but the detections carry no SNR"));
+}
+
 // A rig whose radar folder is missing names the rig and the radar, not only the path.
 TEST(Cli, RigWithAMissingFolderNamesTheRigAndTheRadar) {
   const std::string excerpt = std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt";
