@@ -11,8 +11,8 @@
 // is taken on roscpp's network thread as soon as the twist is read (--receive inline, the
 // default: core/ros/inline_callback_queue.hpp), or in an AsyncSpinner's callback as a node with
 // the global queue would see it (--receive spinner: one thread wake-up more). Prints one line
-// per rate: sent, received, lost, median and p99 latency, and the node's queue drops. Both
-// connections use TCP_NODELAY.
+// per rate: sent, received, lost, median and p99 latency, the node's queue drops, and the node's
+// own mean time from receipt to publish (from its diagnostics). Both connections use TCP_NODELAY.
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -104,6 +104,21 @@ Run run_rate(ros::Publisher& pub, std::mutex& mutex, std::vector<Clock::time_poi
         std::chrono::duration<double, std::micro>(received_at[id] - sent_at[id]).count());
   }
   return run;
+}
+
+// The node's own time from a cloud's receipt to its twist's publish(): the latency_mean_us of the
+// diagnostics reports from the `first` on, weighted by the scans each window estimated; -1 when
+// none did. What the median above has beyond it is the two TCP hops and both processes' roscpp.
+double node_mean_us(const rave::test::DiagnosticsProbe& diagnostics, std::size_t first) {
+  const std::vector<double> latency = diagnostics.history("latency_mean_us");
+  const std::vector<double> rate = diagnostics.history("rate_hz");  // scans per window, scaled
+  double sum = 0.0, scans = 0.0;
+  for (std::size_t k = first; k < std::min(latency.size(), rate.size()); ++k) {
+    if (rate[k] <= 0.0) continue;
+    sum += latency[k] * rate[k];
+    scans += rate[k];
+  }
+  return scans > 0.0 ? sum / scans : -1.0;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -233,16 +248,19 @@ int main(int argc, char** argv) {
   for (uint64_t s = 0; s < 50; ++s) clouds.push_back(synthetic_cloud(detections, 100 + s));
   uint32_t next_id = 1;
   std::printf(
-      "rate_hz,seconds,detections,sent,received,lost,median_us,p99_us,node_queue_dropped\n");
+      "rate_hz,seconds,detections,sent,received,lost,median_us,p99_us,node_queue_dropped,"
+      "node_mean_us\n");
   for (double rate : rates) {
     std::this_thread::sleep_for(std::chrono::milliseconds(600));  // a fresh diagnostics report
     const double dropped_before = std::max(0.0, diagnostics.value("dropped queue_full"));
+    const std::size_t reports_before = diagnostics.history("rate_hz").size();
     const Run run = run_rate(pub, mutex, sent_at, received_at, clouds, rate, seconds, next_id);
     std::this_thread::sleep_for(std::chrono::milliseconds(600));
-    std::printf("%g,%g,%zu,%zu,%zu,%zu,%.1f,%.1f,%.0f\n", rate, seconds, detections, run.sent,
+    std::printf("%g,%g,%zu,%zu,%zu,%zu,%.1f,%.1f,%.0f,%.1f\n", rate, seconds, detections, run.sent,
                 run.received, run.sent - run.received, percentile(run.latency_us, 0.5),
                 percentile(run.latency_us, 0.99),
-                diagnostics.value("dropped queue_full") - dropped_before);
+                diagnostics.value("dropped queue_full") - dropped_before,
+                node_mean_us(diagnostics, reports_before));
     std::fflush(stdout);
   }
   spinner.stop();

@@ -156,20 +156,45 @@ bool spin_until(const std::function<bool()>& done, std::chrono::duration<double>
   return true;
 }
 
+namespace {
+
+double value_in(const std::map<std::string, std::string>& report, const std::string& key) {
+  const auto it = report.find(key);
+  return it == report.end() ? -1.0 : std::stod(it->second);
+}
+
+}  // namespace
+
 DiagnosticsProbe::DiagnosticsProbe(ros::NodeHandle& node) {
   sub_ = node.subscribe<diagnostic_msgs::DiagnosticArray>(
       "/diagnostics", 10, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& array) {
         for (const auto& status : array->status) {
           if (status.name.find("estimator") == std::string::npos) continue;
+          std::map<std::string, std::string> report;
+          for (const auto& kv : status.values) report[kv.key] = kv.value;
+          std::lock_guard<std::mutex> lock(mutex_);
           message_ = status.message;
-          for (const auto& kv : status.values) values_[kv.key] = kv.value;
+          reports_.push_back(std::move(report));
         }
       });
 }
 
 double DiagnosticsProbe::value(const std::string& key) const {
-  const auto it = values_.find(key);
-  return it == values_.end() ? -1.0 : std::stod(it->second);
+  std::lock_guard<std::mutex> lock(mutex_);
+  return reports_.empty() ? -1.0 : value_in(reports_.back(), key);
+}
+
+std::string DiagnosticsProbe::summary() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return message_;
+}
+
+std::vector<double> DiagnosticsProbe::history(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<double> values;
+  values.reserve(reports_.size());
+  for (const auto& report : reports_) values.push_back(value_in(report, key));
+  return values;
 }
 
 }  // namespace rave::test

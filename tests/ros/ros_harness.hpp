@@ -12,6 +12,7 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -51,18 +52,22 @@ class RosWorld {
 // Spins until `done` or the timeout; false on timeout.
 bool spin_until(const std::function<bool()>& done, std::chrono::duration<double> timeout);
 
-// The latest values of the node's diagnostics status ("rave: estimator").
+// The node's diagnostics status ("rave: estimator"): the latest values, and each report's value
+// of a key. Thread-safe: the reports arrive on a spinner thread.
 class DiagnosticsProbe {
  public:
   explicit DiagnosticsProbe(ros::NodeHandle& node);
   // The value of `key` in the latest status, or -1 before one arrived.
   double value(const std::string& key) const;
-  std::string summary() const { return message_; }
+  std::string summary() const;
+  // The value of `key` in every report received so far, oldest first (-1 where it is missing).
+  std::vector<double> history(const std::string& key) const;
 
  private:
-  ros::Subscriber sub_;
-  std::map<std::string, std::string> values_;
+  mutable std::mutex mutex_;
+  std::vector<std::map<std::string, std::string>> reports_;
   std::string message_;
+  ros::Subscriber sub_;  // last: unsubscribed before the members its callback writes go
 };
 
 }  // namespace rave::test
