@@ -16,10 +16,17 @@ set(RAVE_TEST_DEFINITIONS
 # off (e.g. to check that a test includes what it uses).
 # Extra compile options of the tests' own code only (the test executables, their precompiled
 # header and the test-only plugins), never of the library and plugins they test.
-# tests/configure_sanitized.sh takes the libFuzzer coverage off them: no fuzzer links them, and
-# the coverage is 8 % of their compile time there. (-O0 would halve it, but tests such as
-# ModeSelectionOnHardScenarios run their Eigen code in the test file: 19 s -> 251 s.)
+# tests/configure_sanitized.sh takes the libFuzzer coverage off them (no fuzzer links them, and
+# the coverage is 8 % of their compile time there) and their optimisation: at -O0 they compile in
+# 246 s of CPU instead of 411 s, the whole sanitized build in 381 s instead of 471 s on 2 cores,
+# and its ctest takes 87 s instead of 62 s. A test whose own code is a workload (a search written
+# for the test) keeps that code in a library of its own, compiled with
+# RAVE_TEST_WORKLOAD_COMPILE_OPTIONS instead (tests/core/msac_modes.hpp: 5 s at -O1, 208 s at -O0
+# under ASan), whose hot loop uses no inline function that a test file uses too: the linker keeps
+# one copy of such a function, and it may be the test's unoptimised one.
 set(RAVE_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options of the tests' own code only")
+set(RAVE_TEST_WORKLOAD_COMPILE_OPTIONS "" CACHE STRING
+    "Compile options of the workloads written for tests (test libraries that must run fast)")
 
 file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/rave_test_pch.cpp"
   CONTENT "// The target that owns the tests' precompiled header (tests/CMakeLists.txt).\n")

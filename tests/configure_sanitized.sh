@@ -13,12 +13,13 @@
 # which ASan's shadow memory catches anyway, on the heap, the stack and globals; the check made
 # the files heaviest in Eigen compile up to a third longer, rave_core's largest batch 63 s ->
 # 46 s, and the whole build about 4 % longer; docs/architecture.md has the CI), -O1 (what the ASan
-# documentation recommends; it compiles faster than -O2), no libFuzzer coverage in the tests'
-# own code (no fuzzer links it: RAVE_TEST_COMPILE_OPTIONS, tests/CMakeLists.txt; core_test
-# compiles in 45.6 s instead of 49.7 s) and -gline-tables-only (the file:line of every frame in
-# a sanitizer report and a fuzzer crash, without the full debug info of Eigen's and Ceres'
-# templates, which made the objects twice as large), linked by lld when installed (faster than
-# ld.bfd on the 40 test executables).
+# documentation recommends; it compiles faster than -O2), the tests' own code without libFuzzer
+# coverage (no fuzzer links it; core_test compiles in 45.6 s instead of 49.7 s) and at -O0
+# (RAVE_TEST_COMPILE_OPTIONS, tests/CMakeLists.txt: the test executables compile in half the
+# time; the few workloads written for tests keep -O1, RAVE_TEST_WORKLOAD_COMPILE_OPTIONS), and
+# -gline-tables-only (the file:line of every frame in a sanitizer report and a fuzzer crash,
+# without the full debug info of Eigen's and Ceres' templates, which made the objects twice as
+# large), linked by lld when installed (faster than ld.bfd on the 40 test executables).
 # The multi-file targets compile in unity batches like the release build's (RAVE_UNITY_BUILD,
 # ON unless $RAVE_UNITY_BUILD says OFF, e.g. to time the build without them).
 set -eu
@@ -42,6 +43,6 @@ cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_EXE_LINKER_FLAGS="$link" -DCMAKE_MODULE_LINKER_FLAGS="$link" \
   -DCMAKE_SHARED_LINKER_FLAGS="$link" \
   -DRAVE_UNITY_BUILD="${RAVE_UNITY_BUILD:-ON}" \
-  -DRAVE_TEST_COMPILE_OPTIONS="$no_coverage" \
+  -DRAVE_TEST_COMPILE_OPTIONS="$no_coverage;-O0" -DRAVE_TEST_WORKLOAD_COMPILE_OPTIONS="$no_coverage" \
   -DRAVE_BUILD_FUZZERS=ON -DRAVE_BUILD_TESTS=ON -DRAVE_BUILD_BENCHMARKS=OFF > "$build.configure.log" 2>&1 ||
   { cat "$build.configure.log"; exit 1; }

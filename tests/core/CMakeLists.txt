@@ -11,6 +11,14 @@ target_compile_options(abi_test PRIVATE -Werror)
 # Without the tests' precompiled header: this test is the ABI headers compiling on their own.
 set_target_properties(abi_test PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
 
+# The MSAC search that gives the mode selector's test its modes: the test's workload, so compiled
+# with the workloads' options, not the tests' (msac_modes.hpp).
+add_library(rave_test_msac_modes STATIC msac_modes.cpp)
+target_link_libraries(rave_test_msac_modes PUBLIC rave::core)
+target_compile_features(rave_test_msac_modes PUBLIC cxx_std_20)
+target_compile_options(rave_test_msac_modes PRIVATE ${RAVE_TEST_WORKLOAD_COMPILE_OPTIONS})
+rave_set_warnings(rave_test_msac_modes)
+
 # The other host units in one executable.
 set(core_plugins rave_plugin_ransac rave_plugin_ls rave_plugin_none)
 rave_add_test(core_test
@@ -18,7 +26,7 @@ rave_add_test(core_test
           stages_test.cpp eval_test.cpp statistics_test.cpp loader_test.cpp scan_stream_test.cpp
           cli_test.cpp oracle_test.cpp mode_selection_test.cpp noise_model_test.cpp
           pipeline_test.cpp
-  LIBRARIES rave::core rave::synthetic)
+  LIBRARIES rave::core rave::synthetic rave_test_msac_modes)
 add_dependencies(core_test rave ${core_plugins})
 target_compile_definitions(core_test PRIVATE RAVE_BINARY="$<TARGET_FILE:rave>")
 

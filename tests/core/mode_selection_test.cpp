@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "msac_modes.hpp"
 #include "rave/eval/oracle.hpp"
 #include "rave/io/synthetic_source.hpp"
 #include "rave/sdk/random.hpp"
@@ -253,72 +254,7 @@ TEST(ModeSelection, FilteredCovarianceShrinksAndStaysConsistent) {
   EXPECT_LT(mean_nees, 1.5 * 3);
 }
 
-// --- On the hard scenarios, with modes searched here (the ABI does not return them yet) -------
-
-// LS fit of the detections in `members`, with covariance s^2 (A^T A)^-1.
-Mode fit(const Scan& scan, const std::vector<uint32_t>& members, double scale) {
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  for (uint32_t i : members) {
-    const Eigen::Vector3d r = Eigen::Vector3d(scan.x[i], scan.y[i], scan.z[i]).normalized();
-    normal += r * r.transpose();
-    rhs -= r * scan.doppler[i];
-  }
-  Mode m;
-  m.velocity = normal.ldlt().solve(rhs);
-  m.covariance = scale * scale * normal.inverse();
-  m.inliers = static_cast<uint32_t>(members.size());
-  return m;
-}
-
-// Up to three modes, each the best MSAC consensus of 3-point samples among the detections the
-// earlier modes left, with the band 3 s(v), s(v)^2 = sigma_d^2 + |v|^2 sigma_theta^2 (the
-// scenario's noise, known here).
-std::vector<Mode> search_modes(const Scan& scan, double sigma_d, double sigma_theta,
-                               uint64_t seed) {
-  sdk::SplitMix64 rng(seed);
-  std::vector<uint32_t> left(scan.size());
-  for (uint32_t i = 0; i < left.size(); ++i) left[i] = i;
-  std::vector<Mode> modes;
-  while (modes.size() < 3 && left.size() >= 12) {
-    double best_cost = 1e300;
-    std::vector<uint32_t> best;
-    for (int it = 0; it < 150; ++it) {
-      uint32_t pick[3];
-      sdk::sample_distinct(rng, static_cast<uint32_t>(left.size()), 3, pick);
-      const Mode h = fit(scan, {left[pick[0]], left[pick[1]], left[pick[2]]}, 1.0);
-      if (!h.velocity.allFinite()) continue;
-      const double s =
-          std::sqrt(sigma_d * sigma_d + h.velocity.squaredNorm() * sigma_theta * sigma_theta);
-      double cost = 0.0;
-      std::vector<uint32_t> in;
-      for (uint32_t i : left) {
-        const Eigen::Vector3d r = Eigen::Vector3d(scan.x[i], scan.y[i], scan.z[i]).normalized();
-        const double z = (scan.doppler[i] + r.dot(h.velocity)) / s;
-        cost += std::min(z * z, 9.0);
-        if (z * z < 9.0) in.push_back(i);
-      }
-      if (cost < best_cost) best_cost = cost, best = std::move(in);
-    }
-    if (best.size() < 12) break;
-    Mode m = fit(scan, best, 1.0);
-    const double s =
-        std::sqrt(sigma_d * sigma_d + m.velocity.squaredNorm() * sigma_theta * sigma_theta);
-    m = fit(scan, best, s);
-    m.log_likelihood = 0.0;  // MSAC over the whole scan, so that the modes compare
-    for (uint32_t i = 0; i < scan.size(); ++i) {
-      const Eigen::Vector3d r = Eigen::Vector3d(scan.x[i], scan.y[i], scan.z[i]).normalized();
-      const double z = (scan.doppler[i] + r.dot(m.velocity)) / s;
-      m.log_likelihood -= 0.5 * std::min(z * z, 9.0);
-    }
-    modes.push_back(m);
-    std::vector<uint32_t> rest;
-    std::set_difference(left.begin(), left.end(), best.begin(), best.end(),
-                        std::back_inserter(rest));
-    left = std::move(rest);
-  }
-  return modes;
-}
+// --- On the hard scenarios, with modes searched here (msac_modes.hpp) -----------------------
 
 struct Outcome {
   uint32_t scans = 0, captured_single = 0, captured_selected = 0, refused = 0;
@@ -341,7 +277,7 @@ Outcome run_scenario(const std::string& name, double sigma_d, double sigma_theta
     const synthetic::LabeledScan labeled = io::synthetic_sequence_scan(sequence, k, stamp);
     const ScanEstimate oracle = oracle_estimate(labeled.scan);
     const std::vector<Mode> modes =
-        search_modes(labeled.scan, sigma_d, sigma_theta_deg * 0.01745, k);
+        test::msac_modes(labeled.scan, sigma_d, sigma_theta_deg * 0.01745, k);
     if (modes.empty() || oracle.status != EstimateStatus::ok) continue;
     ++out.scans;
     out.captured_single += captured(modes[0].velocity, labeled.velocity, oracle.velocity);
@@ -366,8 +302,9 @@ Outcome run_scenario(const std::string& name, double sigma_d, double sigma_theta
 // The biggest consensus is captured on a few scans of each scenario; choosing among the modes
 // with the tracker removes (nearly) all of them, at a coverage cost of a few refused scans, and
 // its filtered estimate is near the per-scan oracle with an honest covariance. (The modes come
-// from a small MSAC search written here, with the scenario's noise known: a stand-in for the
-// rejector modes of the coming ABI extension, not part of the library.)
+// from a small MSAC search written here, with the scenario's noise known, so that the selector is
+// tested apart from any rejector; tests/accuracy/hard_scenarios_test.cpp runs the whole pipeline,
+// the ransac plugin's modes included.)
 TEST(ModeSelectionOnHardScenarios, FewerCapturedScansThanTheBiggestConsensus) {
   struct Case {
     const char* name;
