@@ -15,16 +15,21 @@ set(RAVE_TEST_DEFINITIONS
 # a change to rave's headers never rebuilds it. -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns it
 # off (e.g. to check that a test includes what it uses).
 # Extra compile options of the tests' own code only (the test executables, their precompiled
-# header and the test-only plugins), never of the library and plugins they test.
-# tests/configure_sanitized.sh takes the libFuzzer coverage off them (no fuzzer links them, and
-# the coverage is 8 % of their compile time there) and their optimisation: at -O0 they compile in
-# 246 s of CPU instead of 411 s, the whole sanitized build in 381 s instead of 471 s on 2 cores,
-# and its ctest takes 87 s instead of 62 s. A test whose own code is a workload (a search written
-# for the test) keeps that code in a library of its own, compiled with
-# RAVE_TEST_WORKLOAD_COMPILE_OPTIONS instead (tests/core/msac_modes.hpp: 5 s at -O1, 208 s at -O0
-# under ASan), whose hot loop uses no inline function that a test file uses too: the linker keeps
-# one copy of such a function, and it may be the test's unoptimised one.
-set(RAVE_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options of the tests' own code only")
+# header and the test-only plugins), never of the library and plugins they test. By default -O0:
+# the tests' own code needs no optimisation, and it is most of the build. In the release build
+# (2 cores, Ninja, no ccache, 2026-12-17) the tests' objects compile in 200 s of CPU instead of
+# 314 s at -O3, the whole build in 312 s instead of 351 s, and ctest takes the same 47 s. The
+# sanitized build (tests/configure_sanitized.sh) also takes the libFuzzer coverage off them (no
+# fuzzer links them; 8 % of their compile time there); at -O0 its tests compile in 246 s of CPU
+# instead of 411 s at -O1, the whole build in 381 s instead of 471 s, and its ctest takes 87 s
+# instead of 62 s. The price: the flow-based warnings (-Wmaybe-uninitialized) need optimisation,
+# so the tests' own code does not get them.
+# A test whose own code is a workload (a search written for the test) keeps that code in a
+# library of its own, compiled with RAVE_TEST_WORKLOAD_COMPILE_OPTIONS instead
+# (tests/core/msac_modes.hpp: 5 s at -O1, 208 s at -O0 under ASan), whose hot loop uses no inline
+# function that a test file uses too: the linker keeps one copy of such a function, and it may be
+# the test's unoptimised one.
+set(RAVE_TEST_COMPILE_OPTIONS "-O0" CACHE STRING "Compile options of the tests' own code only")
 set(RAVE_TEST_WORKLOAD_COMPILE_OPTIONS "" CACHE STRING
     "Compile options of the workloads written for tests (test libraries that must run fast)")
 
