@@ -50,4 +50,10 @@ if(TARGET rave_ros_harness)
   target_compile_definitions(rave_ros_latency PRIVATE RAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(rave_ros_latency rave_ros_node rave_plugin_ransac rave_plugin_ls)
   rave_set_warnings(rave_ros_latency)
+  if(RAVE_BUILD_TESTS)
+    # That it runs and reports (bench/ros_latency_check.sh), not how fast: no CI run measured it.
+    add_test(NAME bench.ros_latency_runs
+             COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/ros_latency_check.sh" $<TARGET_FILE:rave_ros_latency>)
+    set_tests_properties(bench.ros_latency_runs PROPERTIES LABELS "bench;ros" TIMEOUT 120)
+  endif()
 endif()
