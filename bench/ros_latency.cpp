@@ -207,14 +207,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rave_ros_latency: %s\n%s", e.what(), kUsage);
     return 2;
   }
-  const std::vector<double>& rates = options.rates;
-  const std::string &config = options.config, &queue = options.queue, &receive = options.receive;
-  const double seconds = options.seconds;
-  const std::size_t detections = options.detections;
   rave::test::RosWorld world("rave_latency");
   ros::NodeHandle node;
   std::size_t total = 0;
-  for (double r : rates) total += static_cast<std::size_t>(r * seconds);
+  for (double r : options.rates) total += static_cast<std::size_t>(r * options.seconds);
   std::mutex mutex;
   std::vector<Clock::time_point> sent_at(total + 2), received_at(total + 2);
   rave::test::DiagnosticsProbe diagnostics(node);
@@ -228,13 +224,13 @@ int main(int argc, char** argv) {
         if (id < received_at.size()) received_at[id] = now;
       });
   twist_options.transport_hints = ros::TransportHints().tcpNoDelay();
-  if (receive == "inline") twist_options.callback_queue = &inline_queue;
+  if (options.receive == "inline") twist_options.callback_queue = &inline_queue;
   ros::Subscriber sub = node.subscribe(twist_options);
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>("/radar", 1000);
-  world.start_node({{"config", config},
+  world.start_node({{"config", options.config},
                     {"fields", "ti_mmwave"},
                     {"diagnostics_period", "0.5"},
-                    {"queue_size", queue}},
+                    {"queue_size", options.queue}},
                    {"scan:=/radar"});
   if (!rave::test::spin_until(
           [&] { return pub.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; },
@@ -245,20 +241,21 @@ int main(int argc, char** argv) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   std::vector<sensor_msgs::PointCloud2> clouds;
-  for (uint64_t s = 0; s < 50; ++s) clouds.push_back(synthetic_cloud(detections, 100 + s));
+  for (uint64_t s = 0; s < 50; ++s) clouds.push_back(synthetic_cloud(options.detections, 100 + s));
   uint32_t next_id = 1;
   std::printf(
       "rate_hz,seconds,detections,sent,received,lost,median_us,p99_us,node_queue_dropped,"
       "node_mean_us\n");
-  for (double rate : rates) {
+  for (double rate : options.rates) {
     std::this_thread::sleep_for(std::chrono::milliseconds(600));  // a fresh diagnostics report
     const double dropped_before = std::max(0.0, diagnostics.value("dropped queue_full"));
-    const std::size_t reports_before = diagnostics.history("rate_hz").size();
-    const Run run = run_rate(pub, mutex, sent_at, received_at, clouds, rate, seconds, next_id);
+    const std::size_t reports_before = diagnostics.reports();
+    const Run run =
+        run_rate(pub, mutex, sent_at, received_at, clouds, rate, options.seconds, next_id);
     std::this_thread::sleep_for(std::chrono::milliseconds(600));
-    std::printf("%g,%g,%zu,%zu,%zu,%zu,%.1f,%.1f,%.0f,%.1f\n", rate, seconds, detections, run.sent,
-                run.received, run.sent - run.received, percentile(run.latency_us, 0.5),
-                percentile(run.latency_us, 0.99),
+    std::printf("%g,%g,%zu,%zu,%zu,%zu,%.1f,%.1f,%.0f,%.1f\n", rate, options.seconds,
+                options.detections, run.sent, run.received, run.sent - run.received,
+                percentile(run.latency_us, 0.5), percentile(run.latency_us, 0.99),
                 diagnostics.value("dropped queue_full") - dropped_before,
                 node_mean_us(diagnostics, reports_before));
     std::fflush(stdout);

@@ -79,17 +79,19 @@ std::vector<Mode> msac_modes(const Scan& scan, double sigma_d, double sigma_thet
     }
     if (!std::isfinite(best_cost)) break;  // no sample gave a velocity
     std::vector<uint32_t> best;            // the best hypothesis' consensus
+    const Direction best_v = plain(best_velocity);
     const double best_s = band(best_velocity);
     for (uint32_t i : left) {
-      if (z2(scan, r, i, plain(best_velocity), best_s) < 9.0) best.push_back(i);
+      if (z2(scan, r, i, best_v, best_s) < 9.0) best.push_back(i);
     }
     if (best.size() < 12) break;
     Mode m = fit(scan, r, best, 1.0);
     const double s = band(m.velocity);
     m = fit(scan, r, best, s);
     m.log_likelihood = 0.0;
+    const Direction mode_v = plain(m.velocity);
     for (uint32_t i = 0; i < scan.size(); ++i)
-      m.log_likelihood -= 0.5 * std::min(z2(scan, r, i, plain(m.velocity), s), 9.0);
+      m.log_likelihood -= 0.5 * std::min(z2(scan, r, i, mode_v, s), 9.0);
     modes.push_back(m);
     std::vector<uint32_t> rest;
     std::set_difference(left.begin(), left.end(), best.begin(), best.end(),

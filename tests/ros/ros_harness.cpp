@@ -189,6 +189,11 @@ std::string DiagnosticsProbe::summary() const {
   return message_;
 }
 
+std::size_t DiagnosticsProbe::reports() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return reports_.size();
+}
+
 std::vector<double> DiagnosticsProbe::history(const std::string& key) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<double> values;

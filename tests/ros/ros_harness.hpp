@@ -62,6 +62,7 @@ class DiagnosticsProbe {
   std::string summary() const;
   // The value of `key` in every report received so far, oldest first (-1 where it is missing).
   std::vector<double> history(const std::string& key) const;
+  std::size_t reports() const;  // how many have been received
 
  private:
   mutable std::mutex mutex_;
