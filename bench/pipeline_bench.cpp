@@ -4,8 +4,16 @@
 // so the warm start and the filter behave as on real data. Counters: time_per_scan (wall clock),
 // RMSE per axis against the truth, coverage (emitted / scans), and the median and p95 of the
 // pipeline's own per-scan time (ScanEstimate::runtime_us); items_per_second counts scans.
+//
+// pipeline_cold/...: one scan per iteration, each from cold caches, as a live node sees its scans
+// at 10 Hz (docs/benchmarking.md, "Cold scans"): before each scan (untimed) every cache line of a
+// 64 MB buffer is written, more than the L2 and L3 of the machines we measure on. Four passes
+// over the sequence (256 scans; 32 in ctest's RAVE_BENCH_SCANS=8): the eviction takes about 5 ms
+// a scan, so a time-based iteration count would run for minutes.
+// Counters: the median and p95 of the pipeline's own per-scan time (ScanEstimate::runtime_us).
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <vector>
 
 #include "bench_data.hpp"
@@ -50,6 +58,31 @@ void pipeline_benchmark(benchmark::State& state, const NamedConfig* config, std:
       benchmark::Counter(scans, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+void pipeline_cold_benchmark(benchmark::State& state, const NamedConfig* config,
+                             std::string scenario, uint32_t detections) {
+  const Sequence& data = sequence(scenario, detections);
+  std::vector<unsigned char> evictor(std::size_t{64} << 20, 0);
+  auto pipeline = std::make_unique<Pipeline>(config->config, registry());
+  std::vector<double> times;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (k == data.scans.size()) {  // the stamps start again: so does the pipeline
+      pipeline = std::make_unique<Pipeline>(config->config, registry());
+      k = 0;
+    }
+    for (std::size_t i = 0; i < evictor.size(); i += 64) ++evictor[i];
+    benchmark::ClobberMemory();
+    state.ResumeTiming();
+    const ScanEstimate estimate = pipeline->process(data.scans[k], k);
+    benchmark::DoNotOptimize(estimate.velocity.data());
+    times.push_back(estimate.runtime_us);
+    ++k;
+  }
+  state.counters["p50_us"] = quantile(times, 0.5);
+  state.counters["p95_us"] = quantile(times, 0.95);
+}
+
 }  // namespace
 
 void register_pipeline_benchmarks() {
@@ -62,6 +95,15 @@ void register_pipeline_benchmarks() {
             ->Unit(benchmark::kMicrosecond);
       }
     }
+  }
+  // The live node's case (300-detection 3-D scans at 10 Hz, bench/ros_latency.cpp), for the
+  // default and the paper's pipeline.
+  for (const NamedConfig& config : pipelines()) {
+    if (config.name != "default" && config.name != "ransac_ls_filter") continue;
+    register_guarded("pipeline_cold/" + config.name + "/vehicle_urban_3d/n=300",
+                     pipeline_cold_benchmark, &config, std::string("vehicle_urban_3d"), 300u)
+        ->Unit(benchmark::kMicrosecond)
+        ->Iterations(4 * static_cast<int64_t>(scans_per_sequence()));
   }
 }
 
