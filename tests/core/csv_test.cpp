@@ -129,7 +129,16 @@ TEST(CsvScans, SkipBadRowsDropsAndCountsThem) {
   EXPECT_THAT(notes[0], HasSubstr(":3:"));
 }
 
-TEST(CsvScans, HeaderOnlyGivesNoScans) { EXPECT_TRUE(read("stamp,x,y,z,doppler\n").empty()); }
+// No scan at all is bad input for every consumer (open_source refuses it for every format), with
+// the reason when rows were skipped.
+TEST(CsvScans, HeaderOnlyOrEveryRowSkippedIsAnError) {
+  EXPECT_THAT(csv_error("stamp,x,y,z,doppler\n"),
+              HasSubstr("scans.csv: expected at least one scan, found none"));
+  const std::string skipped = rave::test::input_error_of(
+      [&] { read("stamp,x,y,z,doppler\n1,nan,0,0,-1\n", /*skip=*/true); });
+  EXPECT_THAT(skipped, HasSubstr("expected at least one scan, found none; "));
+  EXPECT_THAT(skipped, HasSubstr("skipped 1 bad row(s)"));
+}
 
 TEST(CsvTruth, ReadsSiblingTruthAndChecksOrder) {
   const auto dir = rave::test::fresh_folder("csv_truth");

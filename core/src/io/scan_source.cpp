@@ -46,9 +46,36 @@ std::string known_extensions() {
   return list;
 }
 
-}  // namespace
+// Every consumer of a sequence (estimate, experiment, convert, a rig) needs at least one scan. A
+// header-only CSV, a bag topic without messages or rows that --skip-bad-rows all dropped would
+// otherwise give an empty result with exit status 0; this refuses them where they are read, once
+// for every format.
+class NonEmptySource final : public ScanSource {
+ public:
+  explicit NonEmptySource(std::unique_ptr<ScanSource> source) : source_(std::move(source)) {}
 
-std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
+  bool next(Scan& scan) override {
+    if (source_->next(scan)) {
+      delivered_ = true;
+      return true;
+    }
+    if (!delivered_) {
+      std::string why;
+      for (const std::string& note : source_->notes()) why += "; " + note;
+      throw InputError(source_->name() + ": expected at least one scan, found none" + why);
+    }
+    return false;
+  }
+  const std::vector<TruthSample>* truth() const override { return source_->truth(); }
+  std::vector<std::string> notes() const override { return source_->notes(); }
+  std::string name() const override { return source_->name(); }
+
+ private:
+  std::unique_ptr<ScanSource> source_;
+  bool delivered_ = false;
+};
+
+std::unique_ptr<ScanSource> open_reader(const std::filesystem::path& path,
                                         const SourceOptions& options) {
   if (is_synthetic_spec(path.string())) return open_synthetic(path.string(), options);
   if (is_radarscenes_spec(path.string())) return open_radarscenes(path.string(), options);
@@ -69,6 +96,13 @@ std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
                    known_extensions() +
                    ", a folder holding scans.csv or .bin files, synthetic:NAME, radarscenes:... or "
                    "nuscenes:...");
+}
+
+}  // namespace
+
+std::unique_ptr<ScanSource> open_source(const std::filesystem::path& path,
+                                        const SourceOptions& options) {
+  return std::make_unique<NonEmptySource>(open_reader(path, options));
 }
 
 std::vector<Scan> read_all(ScanSource& source) {

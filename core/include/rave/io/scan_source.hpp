@@ -12,7 +12,9 @@
 //   - `radarscenes:SEQUENCE_DIR:radarN` and `nuscenes:DATAROOT:SCENE:RADAR_FRONT`, one radar of
 //     the data sets as distributed (rave/io/radarscenes.hpp, rave/io/nuscenes.hpp).
 // Readers for further formats register in the table in scan_source.cpp; every `rave` subcommand
-// that reads scans goes through open_source().
+// that reads scans goes through open_source(). A sequence without a single scan (a header-only
+// CSV, a bag topic without messages, every row dropped by skip_bad_rows) is refused: the first
+// next() throws InputError naming the source, with its notes.
 #pragma once
 
 #include <Eigen/Geometry>
