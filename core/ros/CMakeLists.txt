@@ -9,7 +9,8 @@
 # are C++17-clean. rave_bag_source (C++17) holds the PointCloud2 decoder the node calls.
 add_library(rave_ros_core_link INTERFACE)
 target_link_libraries(rave_ros_core_link INTERFACE "$<LINK_ONLY:rave::core>")
-add_library(rave_ros_adapter STATIC body_frame.cpp estimator_node.cpp messages.cpp node_options.cpp)
+add_library(rave_ros_adapter STATIC body_frame.cpp estimator_node.cpp messages.cpp node_options.cpp
+            warm_up.cpp)
 target_include_directories(rave_ros_adapter PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
                            "${PROJECT_SOURCE_DIR}/core/include")
 target_link_libraries(rave_ros_adapter PUBLIC PkgConfig::RaveRos Eigen3::Eigen rave_bag_source

@@ -59,6 +59,14 @@ EstimatorNode::EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node)
       config_(load_config(options_.config)),
       stream_(config_, load_plugins(registry_, config_)),
       updater_(node, private_node) {
+  if (options_.warm_up_lead > 0.0) {
+    try {
+      warm_up_timer_ = WarmUpTimer::start([this] { warm_up(); });
+      warm_stream_.emplace(config_, registry_);
+    } catch (const std::runtime_error& e) {  // the node works without: say so, go on
+      ROS_WARN("rave_ros_node: %s; running without the warm-up (~warm_up_lead)", e.what());
+    }
+  }
   // Received on roscpp's network thread (receive_queue_): the node's queue (enqueue) is the only
   // one where scans wait, and its drops are counted.
   cloud_sub_ = subscribe_inline<sensor_msgs::PointCloud2>(
@@ -91,6 +99,7 @@ EstimatorNode::~EstimatorNode() {
   // First: no callback may run on the network thread once the members below start to go.
   cloud_sub_.shutdown();
   imu_sub_.shutdown();
+  if (warm_up_timer_) warm_up_timer_->stop();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
@@ -134,6 +143,7 @@ void EstimatorNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++counts_.received;
+    arrivals_.arrived(ArrivalClock::Clock::now());
   }
   if (!decode(*cloud, pending.scan)) return;
   pending.header = cloud->header;
@@ -145,10 +155,12 @@ void EstimatorNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
     ++counts_.zero_stamps;
   }
   pending.scan.stamp = pending.header.stamp.toSec();
-  if (claim_inline_estimate())
+  if (claim_inline_estimate()) {
     estimate(pending);
-  else
+    if (warm_stream_) keep_for_warm_up(cloud, pending.header);
+  } else {
     enqueue(std::move(pending));
+  }
 }
 
 // True (and the estimator is this thread's) when nothing waits, nothing is being estimated and
@@ -215,10 +227,64 @@ void EstimatorNode::estimate(const Pending& pending) {
       counts_.window_latency_max_us = std::max(counts_.window_latency_max_us, latency_us);
     }
     slow_estimates_ = cpu > kInlineBudget ? slow_estimates_ + 1 : 0;
+    last_estimate_cpu_ = cpu;
     estimating_ = false;
     waiting = !queue_.empty();
   }
   if (waiting) wake_.notify_one();  // queued while this thread estimated
+}
+
+// After an estimate on the network thread: the warm-up's next cloud is this one, and the timer is
+// set for `~warm_up_lead` before the next cloud is due.
+void EstimatorNode::keep_for_warm_up(const sensor_msgs::PointCloud2::ConstPtr& cloud,
+                                     const std_msgs::Header& header) {
+  const auto lead = std::chrono::duration_cast<ArrivalClock::Clock::duration>(
+      std::chrono::duration<double>(options_.warm_up_lead));
+  std::optional<ArrivalClock::Clock::time_point> at;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    warm_cloud_ = cloud;
+    warm_header_ = header;
+    warm_cloud_of_ = counts_.received;
+    at = arrivals_.warm_up_at(lead);
+  }
+  if (at) warm_up_timer_->arm(*at);
+}
+
+// On the network thread (the warm-up timer): the path of a cloud through the node, but for
+// sending the twist, with the last cloud estimated and a second pipeline: decode, estimate,
+// build and serialize the twist. Skipped when that cloud has been used already, a cloud is being
+// estimated, the next one is due already (a late timer would then only delay it), or the last
+// estimate took longer than the lead: a warm-up as long (it runs from cold caches too) could still
+// be running when the next cloud arrives, which would then wait for it.
+void EstimatorNode::warm_up() {
+  const auto lead = std::chrono::duration_cast<ArrivalClock::Clock::duration>(
+      std::chrono::duration<double>(options_.warm_up_lead));
+  sensor_msgs::PointCloud2::ConstPtr cloud;
+  std_msgs::Header header;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto at = arrivals_.warm_up_at(lead);
+    if (!at || !warm_cloud_ || warm_cloud_of_ == warmed_ || estimating_) return;
+    if (slow_estimates_ > 0 || last_estimate_cpu_ > options_.warm_up_lead) return;
+    warmed_ = warm_cloud_of_;
+    if (ArrivalClock::Clock::now() >= *at + lead) return;
+    cloud = warm_cloud_;
+    header = warm_header_;
+    ++counts_.warm_ups;
+  }
+  warm_scan_.clear();  // decode() appends
+  try {
+    io::CloudDecoder(*cloud, options_.fields).decode(warm_scan_);
+  } catch (const io::CloudLayoutError&) {
+    return;  // not the case: the cloud was decoded once already
+  }
+  warm_scan_.stamp = header.stamp.toSec();
+  const StreamResult& result = warm_stream_->push(warm_scan_);
+  if (!result.estimated() || !result.estimate.emitted()) return;
+  const auto twist = twist_message(header, result.estimate.velocity, result.estimate.covariance);
+  const ros::SerializedMessage bytes = ros::serialization::serializeMessage(twist);
+  (void)bytes;
 }
 
 void EstimatorNode::publish(const Pending& pending, const StreamResult& result) {
@@ -298,6 +364,7 @@ void EstimatorNode::report(diagnostic_updater::DiagnosticStatusWrapper& status) 
   status.add("estimated on receipt", c.estimated_on_receipt);
   status.add("zero stamps (receipt time used)", c.zero_stamps);
   status.add("imu missing", c.imu_missing);
+  status.add("warm-ups", c.warm_ups);
   status.add("rate_hz", static_cast<double>(c.window_scans) / options_.diagnostics_period);
   status.add("latency_mean_us", c.window_scans > 0
                                     ? c.window_latency_sum_us / static_cast<double>(c.window_scans)

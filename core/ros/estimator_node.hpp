@@ -15,6 +15,11 @@
 // Queue policy: at most ~queue_size scans wait; when a scan arrives at a full queue the OLDEST
 // waiting scan is dropped (counted as queue_dropped): under a burst the estimator skips ahead to
 // the newest data instead of falling behind, and the scans it does estimate stay in time order.
+// Warm-up (~warm_up_lead > 0, warm_up.hpp): shortly before the next cloud is due, the network
+// thread (woken by a timerfd in roscpp's poll set) takes the last cloud it estimated through the
+// node's path once more: decode, a second pipeline, the twist built and serialized but not sent.
+// The next cloud, on that same thread, then finds that code in the caches. The second pipeline's
+// results are thrown away; the twists are the first one's, bit for bit.
 // The main thread spins the global queue: the diagnostics timer only.
 // Malformed clouds (a layout defect, a NaN value, no points) are counted by kind, logged at most
 // every 5 s, and get no output; an empty cloud still takes its place in the sequence (as offline,
@@ -39,6 +44,7 @@
 #include "rave/config.hpp"
 #include "rave/loader.hpp"
 #include "rave/pipeline/scan_stream.hpp"
+#include "warm_up.hpp"
 
 namespace rave::ros_node {
 
@@ -64,6 +70,7 @@ struct NodeCounts {
   uint64_t estimated_on_receipt = 0;  // by the network thread (the rest: the estimator thread)
   uint64_t twists = 0;
   uint64_t imu_missing = 0;  // body twist not published: no IMU sample near the scan
+  uint64_t warm_ups = 0;     // runs of the warm-up pipeline (warm_up.hpp)
   StreamStatistics stream;
   // Since the last report: estimated scans and their latency (receipt to twist published).
   uint64_t window_scans = 0;
@@ -94,6 +101,9 @@ class EstimatorNode {
   void enqueue(Pending&& pending);
   void estimate_loop();
   void estimate(const Pending& pending);
+  void keep_for_warm_up(const sensor_msgs::PointCloud2::ConstPtr& cloud,
+                        const std_msgs::Header& header);
+  void warm_up();
   void publish(const Pending& pending, const StreamResult& result);
   void publish_body_twist(const Pending& pending, const ScanEstimate& estimate);
   void report(diagnostic_updater::DiagnosticStatusWrapper& status);
@@ -101,7 +111,10 @@ class EstimatorNode {
   NodeOptions options_;
   Config config_;
   PluginRegistry registry_;
-  ScanStream stream_;                  // only the thread that set estimating_
+  ScanStream stream_;                      // only the thread that set estimating_
+  std::optional<ScanStream> warm_stream_;  // ~warm_up_lead > 0: only the warm-up timer's thread
+  Scan warm_scan_;                         // the same
+  std::shared_ptr<WarmUpTimer> warm_up_timer_;
   InlineCallbackQueue receive_queue_;  // scan and imu: callbacks on roscpp's network thread
   ros::Subscriber cloud_sub_, imu_sub_;
   ros::Publisher twist_pub_, body_twist_pub_, inliers_pub_, outliers_pub_;
@@ -111,12 +124,17 @@ class EstimatorNode {
   std::mutex mutex_;  // guards everything below
   std::condition_variable wake_;
   std::deque<Pending> queue_;
-  bool estimating_ = false;  // a thread is in estimate(): stream_ is its
-  int slow_estimates_ = 0;   // in a row, over kInlineBudget of CPU
+  bool estimating_ = false;         // a thread is in estimate(): stream_ is its
+  int slow_estimates_ = 0;          // in a row, over kInlineBudget of CPU
+  double last_estimate_cpu_ = 0.0;  // [s] of CPU, the last estimate
   bool stopping_ = false;
   NodeCounts counts_;
   AngularRateBuffer rates_;
-  std::thread estimator_;  // last: started when everything else exists
+  ArrivalClock arrivals_;                          // the receipts of clouds
+  sensor_msgs::PointCloud2::ConstPtr warm_cloud_;  // the last cloud estimated on receipt
+  std_msgs::Header warm_header_;                   // its header as the twist has it
+  uint64_t warm_cloud_of_ = 0, warmed_ = 0;        // its receipt number; the last one warmed with
+  std::thread estimator_;                          // last: started when everything else exists
 };
 
 }  // namespace rave::ros_node

@@ -111,6 +111,11 @@ NodeOptions read_node_options(const ros::NodeHandle& node) {
   o.mount = read_mount(node);
   node.param("use_imu", o.use_imu, false);
   node.param("imu_max_age", o.imu_max_age, o.imu_max_age);
+  node.param("warm_up_lead", o.warm_up_lead, o.warm_up_lead);
+  if (!(o.warm_up_lead >= 0.0 && o.warm_up_lead <= 0.1)) {
+    throw InputError(where(node, "warm_up_lead") + ": expected 0 (off) to 0.1 s, found " +
+                     std::to_string(o.warm_up_lead));
+  }
   return o;
 }
 

@@ -23,6 +23,8 @@ struct NodeOptions {
   rave::RadarMount mount;           // ~radar_translation [x,y,z], ~radar_rotation [qx,qy,qz,qw]
   bool use_imu = false;             // ~use_imu: angular rate from the `imu` topic
   double imu_max_age = 0.05;  // ~imu_max_age [s]: the IMU sample must be this close to the scan
+  // ~warm_up_lead [s]: warm the caches this long before the next cloud is due (warm_up.hpp); 0: off
+  double warm_up_lead = 0.0005;
 };
 
 // Reads and checks every parameter; throws InputError naming the parameter, what was expected

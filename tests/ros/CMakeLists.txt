@@ -20,6 +20,7 @@ function(rave_add_ros_test name)
 endfunction()
 
 rave_add_ros_test(body_frame_test SOURCES body_frame_test.cpp LABELS unit)
+rave_add_ros_test(warm_up_test SOURCES warm_up_test.cpp LABELS unit)
 
 add_library(rave_ros_harness STATIC ros_harness.cpp)
 target_link_libraries(rave_ros_harness PUBLIC PkgConfig::RaveRos)

@@ -11,6 +11,7 @@
   <arg name="publish_clouds" default="false" doc="also publish the inliers and outliers clouds"/>
   <arg name="body_frame_id" default="" doc="non-empty: also publish body_twist in this frame"/>
   <arg name="imu" default="" doc="sensor_msgs/Imu topic in the body frame (empty: none)"/>
+  <arg name="warm_up_lead" default="0.0005" doc="s before the next cloud is due to warm the caches; 0: off"/>
 
   <node name="rave" pkg="rave" type="rave_ros_node" output="screen" required="true">
     <remap from="scan" to="$(arg scan)"/>
@@ -22,6 +23,7 @@
     <param name="publish_clouds" value="$(arg publish_clouds)"/>
     <param name="body_frame_id" value="$(arg body_frame_id)"/>
     <param name="use_imu" value="$(eval imu != '')"/>
+    <param name="warm_up_lead" value="$(arg warm_up_lead)"/>
     <!-- The radar's mounting in the body frame: its origin [x, y, z] (m) and the rotation
          radar -> body [qx, qy, qz, qw]. -->
     <rosparam param="radar_translation">[0.0, 0.0, 0.0]</rosparam>
