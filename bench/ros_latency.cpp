@@ -1,7 +1,7 @@
 // rave_ros_latency: publish -> twist received latency of rave_ros_node over the loopback.
 //
 //   rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE]
-//                    [--queue Q] [--receive inline|spinner]
+//                    [--queue Q] [--receive inline|spinner] [--warm-up-lead S]
 //
 // Starts its own rosmaster on a free port and rave_ros_node (tests/ros/ros_harness.hpp), then
 // for each rate publishes synthetic clouds of N detections (a moving radar, 10 % outliers: every
@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -130,7 +131,7 @@ double percentile(std::vector<double> v, double p) {
 
 constexpr const char* kUsage =
     "usage: rave_ros_latency [--rates 10,100,...] [--seconds S] [--detections N] [--config FILE]\n"
-    "                        [--queue Q] [--receive inline|spinner]\n";
+    "                        [--queue Q] [--receive inline|spinner] [--warm-up-lead S]\n";
 
 // A number > 0 (at most `limit`) of option `key`; throws std::invalid_argument naming both.
 template <class T>
@@ -157,11 +158,22 @@ std::vector<double> parse_rates(const std::string& text) {
   return rates;
 }
 
+// The node's ~warm_up_lead [s]: 0 (off) to 0.1, as the node accepts it.
+std::string warm_up_lead(const std::string& text) {
+  const std::optional<double> value = rave::io::parse_number<double>(text);
+  if (!value || !(*value >= 0.0 && *value <= 0.1)) {
+    throw std::invalid_argument("--warm-up-lead: expected seconds from 0 (off) to 0.1, found '" +
+                                text + "'");
+  }
+  return text;
+}
+
 struct Options {
   std::vector<double> rates = {10, 100, 200, 500, 1000, 2000};
   std::string config = std::string(RAVE_SOURCE_DIR) + "/configs/default.toml";
   std::string queue = "1";  // the node's ~queue_size
   std::string receive = "inline";
+  std::string warm_up_lead;  // the node's ~warm_up_lead [s]; empty: the node's default
   double seconds = 10.0;
   std::size_t detections = 300;
 };
@@ -185,6 +197,8 @@ Options parse_options(int argc, char** argv) {
       o.queue = std::to_string(positive<int>(key, value, 100000.0));
     else if (key == "--receive" && (value == "inline" || value == "spinner"))
       o.receive = value;
+    else if (key == "--warm-up-lead")
+      o.warm_up_lead = warm_up_lead(value);
     else
       throw std::invalid_argument("unknown option " + key + " " + value);
   }
@@ -227,11 +241,12 @@ int main(int argc, char** argv) {
   if (options.receive == "inline") twist_options.callback_queue = &inline_queue;
   ros::Subscriber sub = node.subscribe(twist_options);
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>("/radar", 1000);
-  world.start_node({{"config", options.config},
-                    {"fields", "ti_mmwave"},
-                    {"diagnostics_period", "0.5"},
-                    {"queue_size", options.queue}},
-                   {"scan:=/radar"});
+  std::map<std::string, std::string> parameters = {{"config", options.config},
+                                                   {"fields", "ti_mmwave"},
+                                                   {"diagnostics_period", "0.5"},
+                                                   {"queue_size", options.queue}};
+  if (!options.warm_up_lead.empty()) parameters["warm_up_lead"] = options.warm_up_lead;
+  world.start_node(parameters, {"scan:=/radar"});
   if (!rave::test::spin_until(
           [&] { return pub.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; },
           std::chrono::seconds(30))) {
@@ -245,19 +260,21 @@ int main(int argc, char** argv) {
   uint32_t next_id = 1;
   std::printf(
       "rate_hz,seconds,detections,sent,received,lost,median_us,p99_us,node_queue_dropped,"
-      "node_mean_us\n");
+      "node_mean_us,node_warm_ups\n");
   for (double rate : options.rates) {
     std::this_thread::sleep_for(std::chrono::milliseconds(600));  // a fresh diagnostics report
     const double dropped_before = std::max(0.0, diagnostics.value("dropped queue_full"));
+    const double warm_ups_before = std::max(0.0, diagnostics.value("warm-ups"));
     const std::size_t reports_before = diagnostics.reports();
     const Run run =
         run_rate(pub, mutex, sent_at, received_at, clouds, rate, options.seconds, next_id);
     std::this_thread::sleep_for(std::chrono::milliseconds(600));
-    std::printf("%g,%g,%zu,%zu,%zu,%zu,%.1f,%.1f,%.0f,%.1f\n", rate, options.seconds,
+    std::printf("%g,%g,%zu,%zu,%zu,%zu,%.1f,%.1f,%.0f,%.1f,%.0f\n", rate, options.seconds,
                 options.detections, run.sent, run.received, run.sent - run.received,
                 percentile(run.latency_us, 0.5), percentile(run.latency_us, 0.99),
                 diagnostics.value("dropped queue_full") - dropped_before,
-                node_mean_us(diagnostics, reports_before));
+                node_mean_us(diagnostics, reports_before),
+                diagnostics.value("warm-ups") - warm_ups_before);
     std::fflush(stdout);
   }
   spinner.stop();
