@@ -140,9 +140,10 @@ TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit
 }
 
 // With the warm-up (core/ros/warm_up.hpp) running between steady clouds, the twists are still
-// those of `rave estimate`, bit for bit: the warm-up's pipeline is a second one. 40 Hz for 60
-// clouds of the bag; a lead of 5 ms so that the warm-ups also run under the sanitizers, where an
-// estimate takes 0.6-4.7 ms (a warm-up is skipped after an estimate longer than the lead).
+// those of `rave estimate`, bit for bit: the warm-up's pipeline is a second one. The whole bag at
+// 40 Hz (10 s for the full bag's 412 clouds, 1.5 s for the excerpt's 60); a lead of 5 ms so that
+// the warm-ups also run under the sanitizers, where an estimate takes 0.6-4.7 ms (a warm-up is
+// skipped after an estimate longer than the lead).
 TEST(RosNode, WarmUpsBetweenSteadyCloudsLeaveTheTwistsBitForBit) {
   const fs::path bag_file = ti_bag();
   RosWorld world("rave_test_warm");
@@ -156,12 +157,10 @@ TEST(RosNode, WarmUpsBetweenSteadyCloudsLeaveTheTwistsBitForBit) {
                                          {"diagnostics_period", "0.1"}},
                                         {std::string("scan:=") + kTiTopic});
   ASSERT_TRUE(spin_until([&] { return connected(pub, log); }, std::chrono::seconds(30)));
-  constexpr std::size_t kClouds = 60;
   rosbag::Bag bag(bag_file.string());
   std::size_t published = 0;
   auto next = std::chrono::steady_clock::now();
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(kTiTopic))) {
-    if (published == kClouds) break;
     auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
     ASSERT_TRUE(cloud);
     if (cloud->header.stamp.isZero()) cloud->header.stamp = m.getTime();
@@ -169,25 +168,31 @@ TEST(RosNode, WarmUpsBetweenSteadyCloudsLeaveTheTwistsBitForBit) {
     pub.publish(cloud);
     ++published;
   }
-  ASSERT_EQ(published, kClouds);
-  ASSERT_TRUE(spin_until([&] { return diagnostics.value("estimated") == kClouds; },
+  if (bag_file.filename() == "ti_mmwave_rospkg_demo.bag") {
+    EXPECT_EQ(published, 412u);
+  }
+  const double clouds = static_cast<double>(published);
+  ASSERT_TRUE(spin_until([&] { return diagnostics.value("estimated") == clouds; },
                          std::chrono::seconds(60)))
-      << "estimated " << diagnostics.value("estimated") << " of " << kClouds;
+      << "estimated " << diagnostics.value("estimated") << " of " << clouds;
   spin_until([] { return false; }, std::chrono::milliseconds(300));  // the last twists, a report
   // The first four clouds give no period yet; under load some warm-ups are skipped (a timer late
   // or an estimate over the lead). A quarter is far below what runs, far above none.
-  EXPECT_GE(diagnostics.value("warm-ups"), kClouds / 4.0);
-  std::vector<ScanEstimate> offline = offline_estimates(bag_file);
-  const double last_stamp = log.twists.empty() ? 0.0 : log.twists.back().header.stamp.toSec();
-  ASSERT_FALSE(log.twists.empty());
-  while (!offline.empty() && offline.back().stamp > last_stamp) offline.pop_back();
+  EXPECT_GE(diagnostics.value("warm-ups"), clouds / 4.0);
+  const std::vector<ScanEstimate> offline = offline_estimates(bag_file);
   ASSERT_EQ(log.twists.size(), offline.size());
   for (std::size_t k = 0; k < offline.size(); ++k) {
     EXPECT_EQ(log.twists[k].header.stamp.toSec(), offline[k].stamp) << k;
     EXPECT_EQ(log.twists[k].twist.twist.linear.x, offline[k].velocity.x()) << k;
     EXPECT_EQ(log.twists[k].twist.twist.linear.y, offline[k].velocity.y()) << k;
     EXPECT_EQ(log.twists[k].twist.twist.linear.z, offline[k].velocity.z()) << k;
-    EXPECT_EQ(log.twists[k].twist.covariance[0], offline[k].covariance(0, 0)) << k;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(log.twists[k].twist.covariance[static_cast<std::size_t>(6 * r + c)],
+                  offline[k].covariance(r, c))
+            << k;
+      }
+    }
   }
   EXPECT_TRUE(rave.running());
 }
