@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <optional>
 #include <thread>
 
 #include "estimator_node.hpp"
@@ -76,44 +78,62 @@ std::vector<ScanEstimate> offline_estimates(const fs::path& bag) {
   return emitted;
 }
 
-TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit) {
-  const fs::path bag_file = ti_bag();
-  RosWorld world("rave_test_ti");
+// A master and the node on the bag's topic (the default pipeline, the ti_mmwave fields, and
+// `parameters`), a publisher and the twists' log.
+struct TiNode {
+  RosWorld world;
   ros::NodeHandle node;
-  TwistLog log(node, "/twist");
-  DiagnosticsProbe diagnostics(node);
+  TwistLog log{node, "/twist"};
+  DiagnosticsProbe diagnostics{node};
   ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>(kTiTopic, 1000);
-  ChildProcess& rave = world.start_node({{"config", default_config()},
-                                         {"fields", "ti_mmwave"},
-                                         {"queue_size", "1000"},
-                                         {"diagnostics_period", "0.1"}},
-                                        {std::string("scan:=") + kTiTopic});
-  ASSERT_TRUE(spin_until([&] { return connected(pub, log); }, std::chrono::seconds(30)));
+  ChildProcess* rave = nullptr;
 
-  rosbag::Bag bag(bag_file.string());
-  std::size_t published = 0;
-  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(kTiTopic))) {
-    auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
-    ASSERT_TRUE(cloud);
-    // The bag's header stamps are 0; the bag reader then takes the record time: publish with it.
-    if (cloud->header.stamp.isZero()) cloud->header.stamp = m.getTime();
-    pub.publish(cloud);
-    ++published;
-    spin_until([] { return false; }, std::chrono::milliseconds(1));
+  TiNode(const std::string& name, std::map<std::string, std::string> parameters) : world(name) {
+    parameters["config"] = default_config();
+    parameters["fields"] = "ti_mmwave";
+    parameters["diagnostics_period"] = "0.1";
+    rave = &world.start_node(parameters, {std::string("scan:=") + kTiTopic});
   }
-  ASSERT_TRUE(
-      spin_until([&] { return diagnostics.value("estimated") == static_cast<double>(published); },
-                 std::chrono::seconds(60)))
-      << "estimated " << diagnostics.value("estimated") << " of " << published;
-  const std::vector<ScanEstimate> offline = offline_estimates(bag_file);
-  ASSERT_TRUE(
-      spin_until([&] { return log.twists.size() >= offline.size(); }, std::chrono::seconds(10)));
-  if (bag_file.filename() == "ti_mmwave_rospkg_demo.bag") {
-    EXPECT_EQ(published, 412u);
+  bool connect() {
+    return spin_until([&] { return connected(pub, log); }, std::chrono::seconds(30));
   }
-  ASSERT_EQ(log.twists.size(), offline.size());
+  // Every cloud of the bag, `period` apart on a steady clock (none: a 1 ms spin between them).
+  // The bag's header stamps are 0; the bag reader then takes the record time: published with it.
+  std::size_t publish_bag(const fs::path& bag_file,
+                          std::optional<std::chrono::milliseconds> period) {
+    rosbag::Bag bag(bag_file.string());
+    std::size_t published = 0;
+    auto next = std::chrono::steady_clock::now();
+    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(kTiTopic))) {
+      auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
+      if (!cloud) {
+        ADD_FAILURE() << "message " << published << " is not a PointCloud2";
+        break;
+      }
+      if (cloud->header.stamp.isZero()) cloud->header.stamp = m.getTime();
+      if (period) std::this_thread::sleep_until(next += *period);
+      pub.publish(cloud);
+      ++published;
+      if (!period) spin_until([] { return false; }, std::chrono::milliseconds(1));
+    }
+    if (bag_file.filename() == "ti_mmwave_rospkg_demo.bag") {
+      EXPECT_EQ(published, 412u);
+    }
+    return published;
+  }
+  bool all_estimated(std::size_t published) {
+    return spin_until(
+        [&] { return diagnostics.value("estimated") == static_cast<double>(published); },
+        std::chrono::seconds(60));
+  }
+};
+
+// The twists against `rave estimate`'s emitted estimates on the bag, bit for bit.
+void expect_offline_twists(const std::vector<Twist>& twists,
+                           const std::vector<ScanEstimate>& offline) {
+  ASSERT_EQ(twists.size(), offline.size());
   for (std::size_t k = 0; k < offline.size(); ++k) {
-    const Twist& t = log.twists[k];
+    const Twist& t = twists[k];
     const ScanEstimate& e = offline[k];
     EXPECT_EQ(t.header.stamp.toSec(), e.stamp) << k;
     EXPECT_EQ(t.twist.twist.linear.x, e.velocity.x()) << k;
@@ -126,17 +146,30 @@ TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit
     EXPECT_EQ(t.twist.covariance[21], 1e9);  // angular block unknown
     EXPECT_EQ(t.twist.covariance[3], 0.0);
   }
-  EXPECT_EQ(diagnostics.value("malformed"), 0.0);
-  EXPECT_EQ(diagnostics.value("dropped queue_full"), 0.0);
+}
+
+TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit) {
+  const fs::path bag_file = ti_bag();
+  TiNode ti("rave_test_ti", {{"queue_size", "1000"}});
+  ASSERT_TRUE(ti.connect());
+  const std::size_t published = ti.publish_bag(bag_file, std::nullopt);
+  ASSERT_TRUE(ti.all_estimated(published))
+      << "estimated " << ti.diagnostics.value("estimated") << " of " << published;
+  const std::vector<ScanEstimate> offline = offline_estimates(bag_file);
+  ASSERT_TRUE(
+      spin_until([&] { return ti.log.twists.size() >= offline.size(); }, std::chrono::seconds(10)));
+  expect_offline_twists(ti.log.twists, offline);
+  EXPECT_EQ(ti.diagnostics.value("malformed"), 0.0);
+  EXPECT_EQ(ti.diagnostics.value("dropped queue_full"), 0.0);
   // Which thread estimated a scan does not change its twist (checked above, bit for bit). The first
   // scan always finds the network thread free (nothing queued, no slow estimate before it), so it
   // is estimated on receipt; how many more are depends on the pipeline's speed against the 1 ms
   // inline budget, which is the latency benchmark's question (bench/ros_latency.cpp), not this
   // test's: under ASan the default pipeline takes 0.63 ms median and 4.7 ms at the p90 on the
   // excerpt, and with a second test running beside it fewer than half its scans stayed inline.
-  EXPECT_GE(diagnostics.value("estimated on receipt"), 1.0);
-  EXPECT_LE(diagnostics.value("estimated on receipt"), static_cast<double>(published));
-  EXPECT_TRUE(rave.running());
+  EXPECT_GE(ti.diagnostics.value("estimated on receipt"), 1.0);
+  EXPECT_LE(ti.diagnostics.value("estimated on receipt"), static_cast<double>(published));
+  EXPECT_TRUE(ti.rave->running());
 }
 
 // With the warm-up (core/ros/warm_up.hpp) running between steady clouds, the twists are still
@@ -146,55 +179,20 @@ TEST(RosNode, TiMmwaveBagPublishedMessageByMessageGivesTheOfflineTwistsBitForBit
 // skipped after an estimate longer than the lead).
 TEST(RosNode, WarmUpsBetweenSteadyCloudsLeaveTheTwistsBitForBit) {
   const fs::path bag_file = ti_bag();
-  RosWorld world("rave_test_warm");
-  ros::NodeHandle node;
-  TwistLog log(node, "/twist");
-  DiagnosticsProbe diagnostics(node);
-  ros::Publisher pub = node.advertise<sensor_msgs::PointCloud2>(kTiTopic, 1000);
-  ChildProcess& rave = world.start_node({{"config", default_config()},
-                                         {"fields", "ti_mmwave"},
-                                         {"warm_up_lead", "0.005"},
-                                         {"diagnostics_period", "0.1"}},
-                                        {std::string("scan:=") + kTiTopic});
-  ASSERT_TRUE(spin_until([&] { return connected(pub, log); }, std::chrono::seconds(30)));
-  rosbag::Bag bag(bag_file.string());
-  std::size_t published = 0;
-  auto next = std::chrono::steady_clock::now();
-  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(kTiTopic))) {
-    auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
-    ASSERT_TRUE(cloud);
-    if (cloud->header.stamp.isZero()) cloud->header.stamp = m.getTime();
-    std::this_thread::sleep_until(next += std::chrono::milliseconds(25));
-    pub.publish(cloud);
-    ++published;
-  }
-  if (bag_file.filename() == "ti_mmwave_rospkg_demo.bag") {
-    EXPECT_EQ(published, 412u);
-  }
-  const double clouds = static_cast<double>(published);
-  ASSERT_TRUE(spin_until([&] { return diagnostics.value("estimated") == clouds; },
-                         std::chrono::seconds(60)))
-      << "estimated " << diagnostics.value("estimated") << " of " << clouds;
-  spin_until([] { return false; }, std::chrono::milliseconds(300));  // the last twists, a report
+  TiNode ti("rave_test_warm", {{"warm_up_lead", "0.005"}});
+  ASSERT_TRUE(ti.connect());
+  const std::size_t published = ti.publish_bag(bag_file, std::chrono::milliseconds(25));
+  ASSERT_TRUE(ti.all_estimated(published))
+      << "estimated " << ti.diagnostics.value("estimated") << " of " << published;
+  const std::vector<ScanEstimate> offline = offline_estimates(bag_file);
+  ASSERT_TRUE(
+      spin_until([&] { return ti.log.twists.size() >= offline.size(); }, std::chrono::seconds(10)));
+  spin_until([] { return false; }, std::chrono::milliseconds(300));  // a report after the last
   // The first four clouds give no period yet; under load some warm-ups are skipped (a timer late
   // or an estimate over the lead). A quarter is far below what runs, far above none.
-  EXPECT_GE(diagnostics.value("warm-ups"), clouds / 4.0);
-  const std::vector<ScanEstimate> offline = offline_estimates(bag_file);
-  ASSERT_EQ(log.twists.size(), offline.size());
-  for (std::size_t k = 0; k < offline.size(); ++k) {
-    EXPECT_EQ(log.twists[k].header.stamp.toSec(), offline[k].stamp) << k;
-    EXPECT_EQ(log.twists[k].twist.twist.linear.x, offline[k].velocity.x()) << k;
-    EXPECT_EQ(log.twists[k].twist.twist.linear.y, offline[k].velocity.y()) << k;
-    EXPECT_EQ(log.twists[k].twist.twist.linear.z, offline[k].velocity.z()) << k;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        EXPECT_EQ(log.twists[k].twist.covariance[static_cast<std::size_t>(6 * r + c)],
-                  offline[k].covariance(r, c))
-            << k;
-      }
-    }
-  }
-  EXPECT_TRUE(rave.running());
+  EXPECT_GE(ti.diagnostics.value("warm-ups"), static_cast<double>(published) / 4.0);
+  expect_offline_twists(ti.log.twists, offline);
+  EXPECT_TRUE(ti.rave->running());
 }
 
 // A cloud in the ti_mmwave layout (x, y, z, pad, intensity, velocity; point_step 32).
