@@ -63,6 +63,8 @@ EstimatorNode::EstimatorNode(ros::NodeHandle node, ros::NodeHandle private_node)
     try {
       warm_up_timer_ = WarmUpTimer::start([this] { warm_up(); });
       warm_stream_.emplace(config_, registry_);
+      warm_up_lead_ = std::chrono::duration_cast<ArrivalClock::Clock::duration>(
+          std::chrono::duration<double>(options_.warm_up_lead));
     } catch (const std::runtime_error& e) {  // the node works without: say so, go on
       ROS_WARN("rave_ros_node: %s; running without the warm-up (~warm_up_lead)", e.what());
     }
@@ -238,15 +240,13 @@ void EstimatorNode::estimate(const Pending& pending) {
 // set for `~warm_up_lead` before the next cloud is due.
 void EstimatorNode::keep_for_warm_up(const sensor_msgs::PointCloud2::ConstPtr& cloud,
                                      const std_msgs::Header& header) {
-  const auto lead = std::chrono::duration_cast<ArrivalClock::Clock::duration>(
-      std::chrono::duration<double>(options_.warm_up_lead));
   std::optional<ArrivalClock::Clock::time_point> at;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     warm_cloud_ = cloud;
     warm_header_ = header;
     warm_cloud_of_ = counts_.received;
-    at = arrivals_.warm_up_at(lead);
+    at = arrivals_.warm_up_at(warm_up_lead_);
   }
   if (at) warm_up_timer_->arm(*at);
 }
@@ -258,17 +258,15 @@ void EstimatorNode::keep_for_warm_up(const sensor_msgs::PointCloud2::ConstPtr& c
 // estimate took longer than the lead: a warm-up as long (it runs from cold caches too) could still
 // be running when the next cloud arrives, which would then wait for it.
 void EstimatorNode::warm_up() {
-  const auto lead = std::chrono::duration_cast<ArrivalClock::Clock::duration>(
-      std::chrono::duration<double>(options_.warm_up_lead));
   sensor_msgs::PointCloud2::ConstPtr cloud;
   std_msgs::Header header;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto at = arrivals_.warm_up_at(lead);
+    const auto at = arrivals_.warm_up_at(warm_up_lead_);
     if (!at || !warm_cloud_ || warm_cloud_of_ == warmed_ || estimating_) return;
     if (slow_estimates_ > 0 || last_estimate_cpu_ > options_.warm_up_lead) return;
     warmed_ = warm_cloud_of_;
-    if (ArrivalClock::Clock::now() >= *at + lead) return;
+    if (ArrivalClock::Clock::now() >= *at + warm_up_lead_) return;
     cloud = warm_cloud_;
     header = warm_header_;
     ++counts_.warm_ups;

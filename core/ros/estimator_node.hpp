@@ -114,6 +114,7 @@ class EstimatorNode {
   ScanStream stream_;                      // only the thread that set estimating_
   std::optional<ScanStream> warm_stream_;  // ~warm_up_lead > 0: only the warm-up timer's thread
   Scan warm_scan_;                         // the same
+  ArrivalClock::Clock::duration warm_up_lead_{};  // options_.warm_up_lead, as the clock counts
   std::shared_ptr<WarmUpTimer> warm_up_timer_;
   InlineCallbackQueue receive_queue_;  // scan and imu: callbacks on roscpp's network thread
   ros::Subscriber cloud_sub_, imu_sub_;
