@@ -87,11 +87,13 @@ add_library(rave_core STATIC
   src/motion/dead_reckoning.cpp
   src/motion/detection_fusion.cpp
   src/motion/fusion.cpp
+  src/motion/heading_aid.cpp
   src/motion/kinematics.cpp
   src/rig.cpp
   src/motion/mounting_calibration.cpp
   src/motion/rig_estimator.cpp
   src/motion/rig_model.cpp
+  src/motion/scan_registration.cpp
   src/motion/trajectory_io.cpp
   src/pipeline/feasibility_filter.cpp
   src/pipeline/gate.cpp

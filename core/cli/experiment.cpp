@@ -85,8 +85,9 @@ constexpr const char* kExperimentUsage =
     "                \"imu.csv\" (then no [[sequence]] is needed; not with --shard)\n"
     "  [odometry]    pipelines = [...] (default: all), fusion = \"detections\" | \"naive\" |\n"
     "                \"filter\" or a list of them, single_radars = true, calibrate_yaw = false\n"
-    "                (each fusion again with the mounting yaws estimated first), truth_yaw =\n"
-    "                false (each fused row again with the truth's yaw rate, an oracle)\n";
+    "                (each fusion again with the mounting yaws estimated first), unaided =\n"
+    "                false (each fusion again without the heading aid), truth_yaw = false\n"
+    "                (each fused row again with the truth's yaw rate, an oracle)\n";
 
 struct Options {
   std::filesystem::path file, out_dir;

@@ -38,6 +38,8 @@ constexpr const char* kRigEstimateUsage =
     "  --calibrate-yaw    estimate each radar's mounting yaw error first, from the radars' own\n"
     "                     estimates and the no-slip condition (no ground truth), print it and\n"
     "                     fuse with the corrected rig\n"
+    "  --no-heading-aid   keep the fused yaw rate as it is (default on a planar rig: corrected\n"
+    "                     by the heading changes of the registered static detections)\n"
     "  --skip-bad-rows    drop bad detections instead of stopping\n"
     "  --quiet            no summary on stderr\n";
 
@@ -53,9 +55,9 @@ double parse_window(const std::string& text) {
 }  // namespace
 
 int run_rig_estimate(int argc, char** argv) {
-  const Args args(
-      argc, argv, 2, {"--config", "--rig", "--out", "--fusion", "--window"},
-      {"--no-smoother", "--constant-motion", "--calibrate-yaw", "--skip-bad-rows", "--quiet"});
+  const Args args(argc, argv, 2, {"--config", "--rig", "--out", "--fusion", "--window"},
+                  {"--no-smoother", "--constant-motion", "--calibrate-yaw", "--no-heading-aid",
+                   "--skip-bad-rows", "--quiet"});
   if (args.print_help(kRigEstimateUsage)) return 0;
   args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
@@ -68,6 +70,7 @@ int run_rig_estimate(int argc, char** argv) {
   options.detections.filter.smooth = options.filter.smooth;
   options.detections.propagate = !args.flag("--constant-motion");
   options.calibrate_yaw = args.flag("--calibrate-yaw");
+  options.heading_aid = !args.flag("--no-heading-aid");
   if (args.has("--window")) {
     options.detections.window = options.naive.window = parse_window(args.value("--window"));
   }
@@ -77,13 +80,17 @@ int run_rig_estimate(int argc, char** argv) {
   io::SourceOptions source_options;
   source_options.skip_bad_rows = args.flag("--skip-bad-rows");
   const motion::RigScans scans = motion::read_rig_scans(rig, source_options);
-  std::vector<motion::MountingYawError> yaw_errors;
-  const auto body = motion::estimate_rig(config, registry, rig, scans, options, &yaw_errors);
+  motion::RigEstimateReport report;
+  const auto body = motion::estimate_rig(config, registry, rig, scans, options, &report);
   motion::write_body_csv(out_path, body);
 
   if (!args.flag("--quiet")) {
-    for (const motion::MountingYawError& e : yaw_errors)
+    for (const motion::MountingYawError& e : report.yaw_errors)
       std::fprintf(stderr, "rave estimate: %s: %s\n", e.radar.c_str(), describe(e).c_str());
+    if (report.heading_aided) {
+      std::fprintf(stderr, "rave estimate: heading aid: %zu registered heading changes\n",
+                   report.heading_changes.size());
+    }
     std::size_t counts[3] = {0, 0, 0};
     for (const motion::BodyEstimate& e : body) ++counts[static_cast<int>(e.status)];
     const double seconds = seconds_since(start);

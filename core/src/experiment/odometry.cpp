@@ -84,26 +84,36 @@ std::vector<motion::GyroSample> truth_gyro(std::span<const motion::VehicleSample
   return gyro;
 }
 
-// The rig fused with `method` (and the mounting yaws calibrated first when `calibrated`): its
-// row, with the rig's gyro its second, with the truth's yaw rate (`truth_yaw`) its third.
+// How a rig is fused for one row: the method, the mounting yaws calibrated first or not, the
+// heading aid on or off.
+struct FusedVariant {
+  motion::FusionMethod method = motion::FusionMethod::detections;
+  bool calibrated = false;
+  bool aided = true;
+};
+
+// The rig fused as `how` says: its row, with the rig's gyro its second, with the truth's yaw
+// rate (`truth_yaw`) its third.
 void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
-               const PipelineSpec& pipeline, motion::FusionMethod method, bool calibrated,
-               bool truth_yaw, const PluginRegistry& registry,
-               std::span<const motion::GyroSample> gyro,
+               const PipelineSpec& pipeline, const FusedVariant& how, bool truth_yaw,
+               const PluginRegistry& registry, std::span<const motion::GyroSample> gyro,
                std::span<const motion::VehicleSample> truth, OdometryResult& out) {
   motion::RigEstimateOptions options;
-  options.fusion = method;
-  options.calibrate_yaw = calibrated;
-  const std::string name = motion::fusion_method_name(method);
-  const std::string variant = "fused_" + name + (calibrated ? "_calibrated" : "");
-  const std::string motion =
-      "fused (" + name + (calibrated ? ", mounting yaws calibrated" : "") + ")";
+  options.fusion = how.method;
+  options.calibrate_yaw = how.calibrated;
+  options.heading_aid = how.aided;
+  const std::string name = motion::fusion_method_name(how.method);
+  const std::string variant =
+      "fused_" + name + (how.calibrated ? "_calibrated" : "") + (how.aided ? "" : "_unaided");
+  const std::string motion = "fused (" + name +
+                             (how.calibrated ? ", mounting yaws calibrated" : "") +
+                             (how.aided ? "" : ", no heading aid") + ")";
   const auto start = std::chrono::steady_clock::now();
-  std::vector<motion::MountingYawError> yaw_errors;
+  motion::RigEstimateReport report;
   std::vector<motion::BodyEstimate> body =
-      motion::estimate_rig(pipeline.config, registry, rig, scans, options, &yaw_errors);
+      motion::estimate_rig(pipeline.config, registry, rig, scans, options, &report);
   const double seconds = seconds_since(start);
-  for (const motion::MountingYawError& e : yaw_errors) {
+  for (const motion::MountingYawError& e : report.yaw_errors) {
     out.notes.push_back(spec.name + ": " + pipeline.name + ", " + name + ": " + e.radar + ": " +
                         describe(e));
   }
@@ -141,11 +151,13 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
   for (std::size_t p : table.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];
     for (const motion::FusionMethod method : table.fusions) {
-      add_fused(spec, rig, scans, pipeline, method, false, table.truth_yaw, registry, gyro, truth,
-                out);
-      if (table.calibrate_yaw) {
-        add_fused(spec, rig, scans, pipeline, method, true, table.truth_yaw, registry, gyro, truth,
-                  out);
+      for (const bool calibrated : {false, true}) {
+        if (calibrated && !table.calibrate_yaw) continue;
+        for (const bool aided : {true, false}) {
+          if (!aided && !table.unaided) continue;
+          add_fused(spec, rig, scans, pipeline, {method, calibrated, aided}, table.truth_yaw,
+                    registry, gyro, truth, out);
+        }
       }
     }
     if (table.single_radars) {

@@ -96,7 +96,10 @@ std::vector<BodyEstimate> fuse_all_detections(const Config& config, const Plugin
 std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistry& registry,
                                        const Rig& rig, const RigScans& scans,
                                        const RigEstimateOptions& options,
-                                       std::vector<MountingYawError>* yaw_errors) {
+                                       RigEstimateReport* report) {
+  RigEstimateReport local;
+  RigEstimateReport& found = report != nullptr ? *report : local;
+  found = {};
   // The radars' own estimates do not depend on their mountings: computed at most once, they
   // serve the naive and filter fusions and the calibration.
   std::optional<std::vector<std::vector<ScanEstimate>>> estimates;
@@ -110,14 +113,17 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
     }
     return fuse_rig(mounted, radar_estimates(), options);
   };
-  if (!options.calibrate_yaw) return fuse(rig);
-  // The yaw rate comes from the chosen fusion on the rig as configured (the detection fusion's
-  // is the best of the three: 0.0125 rad/s RMSE on nuscenes_0061 against the naive fusion's
-  // 0.014).
-  const std::vector<MountingYawError> errors =
-      estimate_mounting_yaw(rig, radar_estimates(), fuse(rig), options.calibration);
-  if (yaw_errors != nullptr) *yaw_errors = errors;
-  return fuse(corrected_rig(rig, errors));
+  // The calibration's yaw rate comes from the chosen fusion on the rig as configured.
+  const Rig mounted =
+      options.calibrate_yaw
+          ? corrected_rig(rig, found.yaw_errors = estimate_mounting_yaw(
+                                   rig, radar_estimates(), fuse(rig), options.calibration))
+          : rig;
+  std::vector<BodyEstimate> body = fuse(mounted);
+  if (!options.heading_aid || rig_axes(mounted, scans.scans) != BodyAxes::planar) return body;
+  found.heading_aided = true;
+  const std::vector<RigScan> gated = gate_rig_scans(config.pipeline, scans.scans);
+  return aid_heading(mounted, gated, body, options.heading, &found.heading_changes);
 }
 
 }  // namespace rave::motion

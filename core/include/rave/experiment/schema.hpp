@@ -17,7 +17,7 @@
 //                 optional gyro (imu.csv: stamp,gyro_z[,...]): the odometry table's columns
 //   [odometry]    optional pipelines = [...] (default: every pipeline), fusion = "detections" |
 //                 "naive" | "filter" or a list of them (default detections), single_radars = true,
-//                 calibrate_yaw = false, truth_yaw = false
+//                 calibrate_yaw = false, unaided = false, truth_yaw = false
 //                 (rave/experiment/odometry.hpp)
 //
 // An experiment with a [[rig]] needs no [[sequence]]. Paths are relative to the experiment file.
@@ -84,6 +84,7 @@ struct OdometrySpec {
   std::vector<motion::FusionMethod> fusions = {motion::FusionMethod::detections};
   bool single_radars = true;   // each radar alone (with the gyro when the rig has one)
   bool calibrate_yaw = false;  // each fusion also with the mounting yaws calibrated first
+  bool unaided = false;        // each fusion also without the heading aid (heading_aid.hpp)
   bool truth_yaw = false;      // each fused row also with the truth's yaw rate (an oracle)
 };
 

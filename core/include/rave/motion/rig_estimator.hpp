@@ -4,6 +4,8 @@
 //       (the configured rejector + solver on a linear model, detection_fusion.hpp) -> BodyEstimate
 //   naive, filter: per radar: scans -> Pipeline (the configured rejector + solver) ->
 //       RadarVelocity; all radars: merge_in_time -> fuse (fusion.hpp) -> BodyEstimate per step
+//   then, for every fusion of a planar rig (unless heading_aid is off): the yaw rate corrected by
+//       the heading changes of the registered static detections (heading_aid.hpp)
 //
 // estimate_rig() is the one place the fusion is chosen.
 #pragma once
@@ -18,6 +20,7 @@
 #include "rave/loader.hpp"
 #include "rave/motion/detection_fusion.hpp"
 #include "rave/motion/fusion.hpp"
+#include "rave/motion/heading_aid.hpp"
 #include "rave/motion/mounting_calibration.hpp"
 #include "rave/rig.hpp"
 
@@ -42,6 +45,10 @@ struct RigEstimateOptions {
   // again with the corrected rig.
   bool calibrate_yaw = false;
   MountingYawOptions calibration;
+  // Correct the fused yaw rate by registering the static detections (heading_aid.hpp); a rig
+  // that is not planar (rig_axes) is left as fused.
+  bool heading_aid = true;
+  HeadingAidOptions heading;
 };
 
 // Every radar's scans, radar by radar in rig order (scans[r] belongs to rig.radars[r]), their
@@ -63,11 +70,18 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
                                    const std::vector<std::vector<ScanEstimate>>& estimates,
                                    const RigEstimateOptions& options);
 
-// The whole rig with the chosen fusion: the body motion at every output step. With
-// options.calibrate_yaw, `yaw_errors` (when given) receives the mounting errors it corrected.
+// What estimate_rig found on the way, for the caller to report.
+struct RigEstimateReport {
+  std::vector<MountingYawError> yaw_errors;    // with options.calibrate_yaw
+  std::vector<HeadingChange> heading_changes;  // with options.heading_aid on a planar rig
+  bool heading_aided = false;                  // the aid ran (a planar rig)
+};
+
+// The whole rig with the chosen fusion: the body motion at every output step. `report` (when
+// given) receives what the calibration and the heading aid found.
 std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistry& registry,
                                        const Rig& rig, const RigScans& scans,
                                        const RigEstimateOptions& options,
-                                       std::vector<MountingYawError>* yaw_errors = nullptr);
+                                       RigEstimateReport* report = nullptr);
 
 }  // namespace rave::motion
