@@ -6,8 +6,14 @@
 // in order, the motion model starting afresh when the recording wraps around. Counters: p50_us
 // and p95_us of the step (steady clock around DetectionFusion::step), rows per step, solved
 // share. Registered only when ../shared/data holds the rigs.
+//
+// heading_aid/<rig>: the heading aid (rave/motion/heading_aid.hpp) over the whole recording, on
+// the unaided body motion of the default fusion (computed before the timed loop): the clouds,
+// their registrations and the yaw-rate correction. Counters: us_per_step (the pass's time shared
+// out over the recording's output steps) and changes (registered heading changes).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -27,6 +33,7 @@ namespace {
 
 struct RigSteps {
   rave::Rig rig;
+  motion::RigScans raw;
   motion::BodyAxes axes = motion::BodyAxes::planar;
   std::vector<motion::RigScan> scans;
   std::vector<double> stamps;                                // the output steps
@@ -37,9 +44,9 @@ std::unique_ptr<RigSteps> load_steps(const std::filesystem::path& rig_file, cons
                                      double window) {
   auto steps = std::make_unique<RigSteps>();
   steps->rig = rave::load_rig(rig_file);
-  const motion::RigScans raw = motion::read_rig_scans(steps->rig);
-  steps->axes = motion::rig_axes(steps->rig, raw.scans);
-  steps->scans = motion::gate_rig_scans(config.pipeline, raw.scans);
+  steps->raw = motion::read_rig_scans(steps->rig);
+  steps->axes = motion::rig_axes(steps->rig, steps->raw.scans);
+  steps->scans = motion::gate_rig_scans(config.pipeline, steps->raw.scans);
   std::size_t first = 0;
   for (std::size_t k = 0; k < steps->scans.size(); ++k) {
     const double stamp = steps->scans[k].scan.stamp;
@@ -93,6 +100,32 @@ void fused_step_benchmark(benchmark::State& state, const RigSteps* steps, const 
   state.counters["radars"] = static_cast<double>(steps->rig.radars.size());
 }
 
+void heading_aid_benchmark(benchmark::State& state, const RigSteps* steps, const Config* config) {
+  motion::RigEstimateOptions unaided;
+  unaided.heading_aid = false;
+  std::vector<motion::BodyEstimate> body;
+  try {
+    body = motion::estimate_rig(*config, registry(), steps->rig, steps->raw, unaided);
+  } catch (const PluginError& e) {
+    state.SkipWithError(e.what());
+    for (auto _ : state) {
+    }
+    return;
+  }
+  std::vector<motion::HeadingChange> changes;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto aided = motion::aid_heading(steps->rig, steps->scans, body, {}, &changes);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    benchmark::DoNotOptimize(aided.data());
+  }
+  state.counters["us_per_step"] =
+      seconds * 1e6 /
+      static_cast<double>(state.iterations() * std::max<std::size_t>(1, body.size()));
+  state.counters["changes"] = static_cast<double>(changes.size());
+}
+
 }  // namespace
 
 void register_rig_benchmarks() {
@@ -111,6 +144,9 @@ void register_rig_benchmarks() {
         "rig_step/" + config.pipeline.rejector.id + "_" + config.pipeline.solver.id + "/" + name;
     register_guarded(bench_name, fused_step_benchmark, rigs.back().get(), &config)
         ->Unit(benchmark::kMicrosecond);
+    register_guarded(std::string("heading_aid/") + name, heading_aid_benchmark, rigs.back().get(),
+                     &config)
+        ->Unit(benchmark::kMillisecond);
   }
 }
 

@@ -166,9 +166,9 @@ std::optional<Registration> register_clouds(std::span<const Eigen::Vector2d> sou
     out.matches = from.size();
     if (out.matches < options.min_matches) return std::nullopt;
     const PlanarTransform next = procrustes(from, to, weight);
-    const bool settled = progress >= 1.0 && std::abs(next.angle - out.transform.angle) < 1e-9 &&
-                         std::abs(next.x - out.transform.x) < 1e-7 &&
-                         std::abs(next.y - out.transform.y) < 1e-7;
+    const bool settled = progress >= 1.0 && std::abs(next.angle - out.transform.angle) < 1e-6 &&
+                         std::abs(next.x - out.transform.x) < 1e-4 &&
+                         std::abs(next.y - out.transform.y) < 1e-4;
     out.transform = next;
     if (settled) break;
   }

@@ -6,7 +6,8 @@
 // and solves the weighted planar Procrustes problem in closed form. The gate shrinks
 // geometrically from start_gate to end_gate over the first half of the iterations: a wide gate
 // first, so that a start a few metres or a degree off still finds its pairs, then a narrow one,
-// so that the neighbours of a point do not pull it.
+// so that the neighbours of a point do not pull it. It stops early once the gate is narrow and
+// an iteration moves the transform by less than 1e-6 rad and 0.1 mm.
 //
 // Why it is here: a radar's detections of static objects (poles, parked cars, walls) come back at
 // the same places scan after scan (nuScenes' ARS408: the nearest detection of another scan 0.5 to
@@ -30,7 +31,7 @@ struct PlanarTransform {
 };
 
 struct RegistrationOptions {
-  int iterations = 20;
+  int iterations = 12;
   double start_gate = 2.0;       // [m]
   double end_gate = 0.5;         // [m]
   double huber = 0.3;            // [m]
