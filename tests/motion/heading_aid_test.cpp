@@ -6,13 +6,20 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "rave/motion/dead_reckoning.hpp"
 #include "rave/motion/kinematics.hpp"
+#include "rave/motion/rig_estimator.hpp"
+#include "rave/motion/trajectory_io.hpp"
 #include "rave/sdk/random.hpp"
 #include "test_rigs.hpp"
+#include "tests/harness/shared_data.hpp"
 
 namespace rave::motion {
 namespace {
@@ -210,6 +217,77 @@ TEST(HeadingAid, RegisteredPolesMeasureTheTrueHeadingChangeAndCorrectABiasedYawR
   // Away from the ends, where the prior holds part of the correction back.
   for (const BodyEstimate& e : aided) {
     if (e.stamp > 1.5 && e.stamp < 4.5) EXPECT_NEAR(e.motion.angular.z(), kYawRate, 2e-3);
+  }
+}
+
+// The truth's heading (vehicle.csv's yaw, unwrapped) at t.
+double truth_heading(const std::vector<VehicleSample>& truth, double t) {
+  std::vector<double> stamps, yaw;
+  for (const VehicleSample& s : truth) {
+    stamps.push_back(s.pose.stamp);
+    const double y = s.pose.yaw;
+    yaw.push_back(yaw.empty() ? y : yaw.back() + std::remainder(y - yaw.back(), 2.0 * M_PI));
+  }
+  const auto after = std::upper_bound(stamps.begin(), stamps.end(), t);
+  const std::size_t k = std::clamp<std::size_t>(after - stamps.begin(), 1, stamps.size() - 1);
+  const double f = (t - stamps[k - 1]) / (stamps[k] - stamps[k - 1]);
+  return yaw[k - 1] + f * (yaw[k] - yaw[k - 1]);
+}
+
+struct ChangeErrors {
+  std::size_t changes = 0;
+  double measured_rms = 0.0, predicted_rms = 0.0;  // [rad] against the truth's poses
+};
+
+// A recorded rig's heading changes, registered on the truth's own motion (vehicle.csv's speed
+// and yaw rate) with `bias` added to its yaw rate, scored against the truth's poses. The radars'
+// clocks moved by `time_offset` (RadarScenes' radars run 0.1 s behind its odometry).
+ChangeErrors registered_against_truth(const std::filesystem::path& rig_file, double bias,
+                                      double time_offset = 0.0) {
+  Rig rig = load_rig(rig_file);
+  for (RadarMount& mount : rig.radars) mount.time_offset += time_offset;
+  const auto truth = read_vehicle_csv(rig_file.parent_path() / "vehicle.csv");
+  std::vector<BodyEstimate> body = body_from_vehicle(truth);
+  for (BodyEstimate& e : body) e.motion.angular.z() += bias;
+  const RigScans raw = read_rig_scans(rig);
+  const std::vector<RigScan> scans = gate_rig_scans(PipelineOptions{}, raw.scans);
+  ChangeErrors out;
+  for (const HeadingChange& c : measure_heading_changes(rig, scans, body)) {
+    const double change = truth_heading(truth, c.to) - truth_heading(truth, c.from);
+    out.measured_rms += std::pow(c.measured - change, 2);
+    out.predicted_rms += std::pow(c.predicted - change, 2);
+    ++out.changes;
+  }
+  out.measured_rms = std::sqrt(out.measured_rms / std::max<std::size_t>(out.changes, 1));
+  out.predicted_rms = std::sqrt(out.predicted_rms / std::max<std::size_t>(out.changes, 1));
+  return out;
+}
+
+TEST(HeadingAid, RegistersTheCommittedNuScenesExcerptsHeadingChange) {
+  // 1.5 s of the front and left radars of scene-0061: one or two changes.
+  const ChangeErrors e = registered_against_truth(
+      std::filesystem::path(RAVE_TEST_DATA_DIR) / "nuscenes_0061_rig_excerpt/radars.toml", 0.03);
+  ASSERT_GE(e.changes, 1u);
+  EXPECT_NEAR(e.predicted_rms, 0.03, 0.003);  // the added bias, over 1 s
+  // Two radars instead of five and one or two changes: 0.008 rad, against 0.002-0.003 RMS on
+  // the full rigs; a registration that kept the start would be 0.03 off.
+  EXPECT_LT(e.measured_rms, 0.008);
+}
+
+TEST(HeadingAid, RegistersTheRecordedRigsHeadingChanges) {
+  const std::filesystem::path shared = rave::test::shared_data_dir();
+  if (!std::filesystem::exists(shared / "nuscenes_0061/radars.toml")) {
+    GTEST_SKIP() << "no shared data at " << shared << ": the committed excerpt covers this";
+  }
+  for (const char* rig : {"nuscenes_0061", "nuscenes_0103", "radarscenes_108"}) {
+    SCOPED_TRACE(rig);
+    const double clock = std::string(rig) == "radarscenes_108" ? -0.1 : 0.0;
+    const ChangeErrors e = registered_against_truth(shared / rig / "radars.toml", 0.02, clock);
+    EXPECT_GE(e.changes, 30u);
+    EXPECT_GT(e.predicted_rms, 0.015);
+    // Measured 0.0016-0.0030 rad on the fused motion (docs/vehicle-motion.md); 0.005 leaves room
+    // without letting a registration that ignores the clouds (0.02 off) through.
+    EXPECT_LT(e.measured_rms, 0.005);
   }
 }
 

@@ -147,11 +147,15 @@ std::optional<Registration> register_clouds(std::span<const Eigen::Vector2d> sou
   std::vector<Eigen::Vector2d> from, to;
   std::vector<double> weight;
   Registration out{initial, 0};
-  const double shrink_over = std::max(1.0, options.iterations / 2.0);
+  // The gate steps down geometrically from start_gate to end_gate in kGateSteps steps, each
+  // step taken only once the transform has stopped moving at the current gate: a gate narrowed
+  // while the rotation is still off loses the far points' true pairs and leaves the answer
+  // biased towards the start.
+  constexpr int kGateSteps = 4;
+  int step = 0;
   for (int it = 0; it < options.iterations; ++it) {
-    const double progress = std::min(1.0, it / shrink_over);
-    const double gate =
-        options.start_gate * std::pow(options.end_gate / options.start_gate, progress);
+    const double gate = options.start_gate *
+                        std::pow(options.end_gate / options.start_gate, double(step) / kGateSteps);
     from.clear();
     to.clear();
     weight.clear();
@@ -166,11 +170,13 @@ std::optional<Registration> register_clouds(std::span<const Eigen::Vector2d> sou
     out.matches = from.size();
     if (out.matches < options.min_matches) return std::nullopt;
     const PlanarTransform next = procrustes(from, to, weight);
-    const bool settled = progress >= 1.0 && std::abs(next.angle - out.transform.angle) < 1e-6 &&
-                         std::abs(next.x - out.transform.x) < 1e-4 &&
-                         std::abs(next.y - out.transform.y) < 1e-4;
+    // Settled: moved less than 1e-4 rad (a thirtieth of a registration's error) and 1 cm.
+    const bool settled = std::abs(next.angle - out.transform.angle) < 1e-4 &&
+                         std::abs(next.x - out.transform.x) < 1e-2 &&
+                         std::abs(next.y - out.transform.y) < 1e-2;
     out.transform = next;
-    if (settled) break;
+    if (settled && step == kGateSteps) break;
+    if (settled) ++step;
   }
   if (static_cast<double>(out.matches) <
       options.min_match_share * static_cast<double>(source.size())) {

@@ -3,11 +3,14 @@
 //
 // Each iteration pairs every source point, moved by the current transform, with its nearest
 // target point within the gate, down-weights pairs farther apart than `huber` (w = huber / d),
-// and solves the weighted planar Procrustes problem in closed form. The gate shrinks
-// geometrically from start_gate to end_gate over the first half of the iterations: a wide gate
-// first, so that a start a few metres or a degree off still finds its pairs, then a narrow one,
-// so that the neighbours of a point do not pull it. It stops early once the gate is narrow and
-// an iteration moves the transform by less than 1e-6 rad and 0.1 mm.
+// and solves the weighted planar Procrustes problem in closed form. The gate narrows from
+// start_gate to end_gate in four geometric steps, each taken once the transform has settled at
+// the current gate (moved less than 1e-4 rad and 1 cm); it stops when it settles at end_gate or
+// after `iterations`. A wide gate first, so that a start a degree or a metre off still finds its
+// pairs; narrowing only once settled, because a gate narrowed while the rotation is still off
+// drops the far points' true pairs and leaves the answer biased towards the start (by a quarter
+// of a 0.02 rad start error with a fixed schedule of 12 iterations on the recorded rigs; by
+// 1 % with this one).
 //
 // Why it is here: a radar's detections of static objects (poles, parked cars, walls) come back at
 // the same places scan after scan (nuScenes' ARS408: the nearest detection of another scan 0.5 to
@@ -31,7 +34,7 @@ struct PlanarTransform {
 };
 
 struct RegistrationOptions {
-  int iterations = 12;
+  int iterations = 40;           // at most
   double start_gate = 2.0;       // [m]
   double end_gate = 0.5;         // [m]
   double huber = 0.3;            // [m]
