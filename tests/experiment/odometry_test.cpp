@@ -194,6 +194,28 @@ TEST(Odometry, TruthYawAndCalibratedRowsFollowEachFusedRow) {
   EXPECT_THAT(markdown, HasSubstr("| (truth) |"));
 }
 
+// With unaided = true each fused row is followed by the same fusion without the heading aid: the
+// aid moves the yaw rate only (on the excerpt's 1.6 s it registers one or two heading changes).
+TEST(Odometry, UnaidedRowsFollowEachFusedRowAndDifferInTheYawRateOnly) {
+  const rave::test::TempFolder folder("odometry_unaided");
+  const ex::OdometryResult result =
+      run(rig_experiment(folder.dir, "[odometry]\nsingle_radars = false\nunaided = true\n"));
+  std::vector<std::string> variants;
+  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  EXPECT_EQ(variants,
+            (std::vector<std::string>{"floor", "fused_detections", "fused_detections_unaided"}));
+  const auto& aided = row(result, "fused_detections").body_motion;
+  const auto& unaided = row(result, "fused_detections_unaided").body_motion;
+  ASSERT_EQ(aided.size(), unaided.size());
+  double moved = 0.0;
+  for (std::size_t k = 0; k < aided.size(); ++k) {
+    if (!aided[k].usable()) continue;
+    EXPECT_EQ(aided[k].motion.linear, unaided[k].motion.linear);
+    moved = std::max(moved, std::abs(aided[k].motion.angular.z() - unaided[k].motion.angular.z()));
+  }
+  EXPECT_GT(moved, 1e-4);
+}
+
 // A rig's time_offset moves every radar's scans onto the truth's clock: the fused steps are the
 // same motion 0.05 s later (the steps and windows are relative, so only rounding differs). (The
 // excerpt's 1.6 s are too short for the clock offset column: it needs 20 rows 0.55 s inside.)

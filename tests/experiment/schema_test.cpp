@@ -303,7 +303,7 @@ TEST(Schema, RigsNeedNoSequencesAndTheOdometryTableNamesItsPipelines) {
                            "[[rig]]\nname = \"van\"\npath = \"/d/van.toml\"\ntruth = \"/d/v.csv\"\n"
                            "time_offset = -0.1\n"
                            "[odometry]\nfusion = \"filter\"\nsingle_radars = false\n"
-                           "calibrate_yaw = true\ntruth_yaw = true\n";
+                           "calibrate_yaw = true\nunaided = true\ntruth_yaw = true\n";
   const ex::Experiment e = ex::parse_experiment(text, "/x/y/exp.toml", ex::Sequences::required);
   EXPECT_TRUE(e.sequences.empty());
   ASSERT_EQ(e.rigs.size(), 2u);
@@ -317,6 +317,7 @@ TEST(Schema, RigsNeedNoSequencesAndTheOdometryTableNamesItsPipelines) {
             (std::vector<rave::motion::FusionMethod>{rave::motion::FusionMethod::filter}));
   EXPECT_FALSE(e.odometry.single_radars);
   EXPECT_TRUE(e.odometry.calibrate_yaw);
+  EXPECT_TRUE(e.odometry.unaided);
   EXPECT_TRUE(e.odometry.truth_yaw);
   EXPECT_EQ(e.odometry.pipelines, (std::vector<std::size_t>{0}));  // all, by default
 }

@@ -13,6 +13,9 @@
 //                    alone give)
 //   fused (F, mounting yaws calibrated)   with [odometry] calibrate_yaw: each radar's mounting
 //                    yaw estimated first (mounting_calibration.hpp), then the rows above again
+//   fused (F, no heading aid)   with [odometry] unaided: each of those again with the fused yaw
+//                    rate as it is (every fused row has the heading aid otherwise,
+//                    heading_aid.hpp)
 //   <radar> + gyro   each radar alone, its pipeline estimates moved to the car origin through
 //                    its mounting with the gyro's yaw rate; "<radar>, no slip" on a rig without
 //                    a gyro (vy = 0 at the origin gives the yaw rate); with single_radars only,

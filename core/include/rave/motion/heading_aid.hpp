@@ -40,8 +40,10 @@ struct HeadingAidOptions {
   double interval = 1.0;    // [s] between the two keys of a change: a whole multiple of key_spacing
   double cloud_span = 0.1;  // [s] scans within +- this of a key time form its cloud
   double static_band = 0.3;  // [m/s] |doppler - the body motion's prediction| of a static point
-  // A change further than this from the body motion's prediction is a failed registration [rad].
-  double max_angle_error = 0.05;
+  // A change further than this from the body motion's prediction is a failed registration [rad]
+  // (11 deg in 1 s). Wide, because a fusion that has not settled yet can be 0.1 rad off over
+  // its first second (the committed nuScenes excerpt), and then the registration is right.
+  double max_angle_error = 0.2;
   // [s] a change is measured only where consecutive usable steps are at most this far apart.
   double max_step_gap = 0.5;
   RegistrationOptions registration;
