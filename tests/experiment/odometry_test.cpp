@@ -194,8 +194,10 @@ TEST(Odometry, TruthYawAndCalibratedRowsFollowEachFusedRow) {
   EXPECT_THAT(markdown, HasSubstr("| (truth) |"));
 }
 
-// With unaided = true each fused row is followed by the same fusion without the heading aid: the
-// aid moves the yaw rate only (on the excerpt's 1.6 s it registers one or two heading changes).
+// With unaided = true each fused row is followed by the same fusion without the heading aid, and
+// the aid moves nothing but the yaw rate. (How much it moves it is heading_aid_test's: on this
+// 1.6 s excerpt the fused start is 0.1 rad off over the one candidate second, too far for the
+// registration's 40 iterations, so no change is registered here.)
 TEST(Odometry, UnaidedRowsFollowEachFusedRowAndDifferInTheYawRateOnly) {
   const rave::test::TempFolder folder("odometry_unaided");
   const ex::OdometryResult result =
@@ -207,13 +209,17 @@ TEST(Odometry, UnaidedRowsFollowEachFusedRowAndDifferInTheYawRateOnly) {
   const auto& aided = row(result, "fused_detections").body_motion;
   const auto& unaided = row(result, "fused_detections_unaided").body_motion;
   ASSERT_EQ(aided.size(), unaided.size());
-  double moved = 0.0;
+  ASSERT_GT(aided.size(), 20u);
   for (std::size_t k = 0; k < aided.size(); ++k) {
+    EXPECT_EQ(aided[k].status, unaided[k].status);
     if (!aided[k].usable()) continue;
     EXPECT_EQ(aided[k].motion.linear, unaided[k].motion.linear);
-    moved = std::max(moved, std::abs(aided[k].motion.angular.z() - unaided[k].motion.angular.z()));
+    for (int i : rave::motion::kPlanarAxes) {
+      for (int j : rave::motion::kPlanarAxes) {
+        EXPECT_EQ(aided[k].covariance(i, j), unaided[k].covariance(i, j));
+      }
+    }
   }
-  EXPECT_GT(moved, 1e-4);
 }
 
 // A rig's time_offset moves every radar's scans onto the truth's clock: the fused steps are the

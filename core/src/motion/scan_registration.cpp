@@ -178,6 +178,10 @@ std::optional<Registration> register_clouds(std::span<const Eigen::Vector2d> sou
     if (settled && step == kGateSteps) break;
     if (settled) ++step;
   }
+  // Still at a wider gate when the budget ran out: clouds that do not fit together wander there,
+  // and a wide gate pairs a good share of any two clouds. (At the narrow gate a transform may
+  // keep alternating between two pairings 1e-4 rad apart; that is an answer.)
+  if (step < kGateSteps) return std::nullopt;
   if (static_cast<double>(out.matches) <
       options.min_match_share * static_cast<double>(source.size())) {
     return std::nullopt;

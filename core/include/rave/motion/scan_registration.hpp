@@ -53,7 +53,8 @@ struct Registration {
 };
 
 // The transform that moves `source` onto `target`, starting from `initial`; nullopt when an
-// iteration finds fewer than options.min_matches pairs or the last fewer than min_match_share.
+// iteration finds fewer than options.min_matches pairs, when it has not reached end_gate within
+// options.iterations, or when the last iteration pairs fewer than min_match_share.
 std::optional<Registration> register_clouds(std::span<const Eigen::Vector2d> source,
                                             std::span<const Eigen::Vector2d> target,
                                             const PlanarTransform& initial,
