@@ -17,11 +17,12 @@
 // proportional to the speed that stays for seconds (docs/vehicle-motion.md: the slow errors of
 // every fusion on nuScenes). Registering the positions of static detections measures the heading
 // change itself, and a common rotation of a radar turns both of its clouds alike, so mounting
-// yaw errors cancel from it. Over 1 s the registered change is off by 0.0016-0.0030 rad RMS on
-// the three recorded rigs, against 0.006-0.011 rad for the fusions' own yaw rate.
+// yaw errors cancel from it (but for objects that one radar sees first and another later).
+// Over 1 s the registered change is off by 0.0016-0.0030 rad RMS on the three recorded rigs,
+// against 0.006-0.011 rad for the fusions' own yaw rate.
 //
-// The covariance of a corrected step is the fusion's, unchanged: it does not include what the
-// registration added (a conservative report of wz's uncertainty).
+// The covariance of a corrected step is the fusion's, unchanged: it reports the fused wz's
+// uncertainty, not what the registration added.
 #pragma once
 
 #include <cstddef>
