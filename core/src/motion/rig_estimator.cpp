@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <system_error>
 
 #include "rave/error.hpp"
@@ -83,11 +84,10 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
 namespace {
 
 std::vector<BodyEstimate> fuse_all_detections(const Config& config, const PluginRegistry& registry,
-                                              const Rig& rig, const RigScans& scans,
+                                              const Rig& rig, BodyAxes axes,
+                                              std::span<const RigScan> gated,
                                               const DetectionFusionOptions& options) {
-  const BodyAxes axes = rig_axes(rig, scans.scans);
   DetectionFusion fusion(config, registry, rig, axes, options);
-  const std::vector<RigScan> gated = gate_rig_scans(config.pipeline, scans.scans);
   return fuse_detections(fusion, gated);
 }
 
@@ -107,9 +107,18 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
     if (!estimates) estimates = estimate_radars(config, registry, scans);
     return *estimates;
   };
+  // The gated scans serve the detection fusion (once per fuse) and the heading aid: gated at
+  // most once. The axes do not depend on the mounting yaws that the calibration corrects.
+  std::optional<std::vector<RigScan>> gated;
+  auto gated_scans = [&]() -> const std::vector<RigScan>& {
+    if (!gated) gated = gate_rig_scans(config.pipeline, scans.scans);
+    return *gated;
+  };
+  const BodyAxes axes = rig_axes(rig, scans.scans);
   auto fuse = [&](const Rig& mounted) {
     if (options.fusion == FusionMethod::detections) {
-      return fuse_all_detections(config, registry, mounted, scans, options.detections);
+      return fuse_all_detections(config, registry, mounted, axes, gated_scans(),
+                                 options.detections);
     }
     return fuse_rig(mounted, radar_estimates(), options);
   };
@@ -120,10 +129,9 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
                                    rig, radar_estimates(), fuse(rig), options.calibration))
           : rig;
   std::vector<BodyEstimate> body = fuse(mounted);
-  if (!options.heading_aid || rig_axes(mounted, scans.scans) != BodyAxes::planar) return body;
+  if (!options.heading_aid || axes != BodyAxes::planar) return body;
   found.heading_aided = true;
-  const std::vector<RigScan> gated = gate_rig_scans(config.pipeline, scans.scans);
-  return aid_heading(mounted, gated, body, options.heading, &found.heading_changes);
+  return aid_heading(mounted, gated_scans(), body, options.heading, &found.heading_changes);
 }
 
 }  // namespace rave::motion
