@@ -12,6 +12,7 @@ namespace rave {
 namespace {
 
 using motion::Pose2;
+using motion::relative_pose;
 using motion::VehicleSample;
 using motion::wrap_angle;
 
@@ -33,12 +34,6 @@ bool bracket(std::span<const VehicleSample> truth, double stamp, std::size_t& be
   before = static_cast<std::size_t>(after - truth.begin()) - 1;
   a = (stamp - truth[before].pose.stamp) / (after->pose.stamp - truth[before].pose.stamp);
   return true;
-}
-
-// T_i^-1 T_j.
-Pose2 relative(const Pose2& i, const Pose2& j) {
-  const double dx = j.x - i.x, dy = j.y - i.y, c = std::cos(i.yaw), s = std::sin(i.yaw);
-  return {j.stamp - i.stamp, c * dx + s * dy, -s * dx + c * dy, wrap_angle(j.yaw - i.yaw)};
 }
 
 }  // namespace
@@ -102,7 +97,8 @@ SegmentError relative_pose_error(std::span<const Pose2> estimate, std::span<cons
     j = std::max(j, i);
     while (j < truth.size() && distance[j] - distance[i] < length) ++j;
     if (j == truth.size()) break;
-    const Pose2 gt = relative(truth[i], truth[j]), est = relative(estimate[i], estimate[j]);
+    const Pose2 gt = relative_pose(truth[i], truth[j]),
+                est = relative_pose(estimate[i], estimate[j]);
     // E = gt^-1 est: its translation is R(-gt.yaw) (est.t - gt.t).
     const double c = std::cos(gt.yaw), s = std::sin(gt.yaw);
     const double dx = est.x - gt.x, dy = est.y - gt.y;
@@ -141,7 +137,7 @@ TrajectoryScore score_trajectory(std::span<const Pose2> estimate,
   if (paired_truth.size() < 2) return score;
   score.ate_rmse = ate_rmse(paired_estimate, paired_truth);
   // Start the estimate at the truth's first pose: the end is then off by the drift.
-  const Pose2 end = relative(paired_estimate.front(), paired_estimate.back());
+  const Pose2 end = relative_pose(paired_estimate.front(), paired_estimate.back());
   const Pose2& start = paired_truth.front();
   const double c = std::cos(start.yaw), s = std::sin(start.yaw);
   score.end_error = std::hypot(start.x + c * end.x - s * end.y - paired_truth.back().x,

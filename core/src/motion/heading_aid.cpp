@@ -12,6 +12,7 @@
 
 #include "rave/motion/dead_reckoning.hpp"
 #include "rave/motion/kinematics.hpp"
+#include "rave/motion/trajectory_io.hpp"
 
 namespace rave::motion {
 
@@ -152,9 +153,8 @@ std::vector<HeadingChange> measure_heading_changes(const Rig& rig, std::span<con
   for (std::size_t k = keys_apart; k < keys.size(); ++k) {
     const double from = keys[k - keys_apart], to = keys[k];
     if (track.largest_gap(from, to) > options.max_step_gap) continue;
-    const Pose2 a = track.pose(from), b = track.pose(to);
-    const Eigen::Vector2d shift = in_frame(a, Eigen::Vector2d(b.x, b.y));
-    const PlanarTransform initial{b.yaw - a.yaw, shift.x(), shift.y()};
+    const Pose2 start = relative_pose(track.pose(from), track.pose(to));
+    const PlanarTransform initial{start.yaw, start.x, start.y};
     // The later cloud onto the earlier: the transform is the pose at `to` in the frame at `from`.
     const auto registration =
         register_clouds(clouds[k], clouds[k - keys_apart], initial, options.registration);

@@ -55,6 +55,12 @@ double wrap_angle(double angle) {
   return angle <= -std::numbers::pi ? angle + 2.0 * std::numbers::pi : angle;
 }
 
+Pose2 relative_pose(const Pose2& from, const Pose2& to) {
+  const double dx = to.x - from.x, dy = to.y - from.y;
+  const double c = std::cos(from.yaw), s = std::sin(from.yaw);
+  return {to.stamp - from.stamp, c * dx + s * dy, -s * dx + c * dy, wrap_angle(to.yaw - from.yaw)};
+}
+
 std::string format_tum(const std::vector<Pose2>& poses) {
   std::string text = "# stamp x y z qx qy qz qw\n";
   char line[160];

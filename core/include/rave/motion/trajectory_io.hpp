@@ -44,4 +44,8 @@ std::vector<GyroSample> read_gyro_csv(const std::filesystem::path& file);
 // Wraps an angle into (-pi, pi].
 double wrap_angle(double angle);
 
+// T_from^-1 T_to: where `to` lies in the frame of `from` (the stamp is the time between them,
+// the yaw the wrapped heading change).
+Pose2 relative_pose(const Pose2& from, const Pose2& to);
+
 }  // namespace rave::motion
