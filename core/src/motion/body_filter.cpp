@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "option_checks.hpp"
+
 namespace rave::motion {
 
 namespace {
@@ -17,20 +19,14 @@ constexpr double kDeterminedAngularSigma = 0.1;  // [rad/s]
 // The state before any measurement: nothing known (std 100 m/s, 10 rad/s).
 constexpr double kUnknownSpeedVariance = 1e4, kUnknownAngularVariance = 1e2;
 
-void require_positive(double value, const char* field) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("body filter: ") + field +
-                                ": expected a finite number > 0, found " + std::to_string(value));
-  }
-}
-
 }  // namespace
 
 void validate(const BodyFilterOptions& options) {
-  require_positive(options.acceleration_sigma, "acceleration_sigma");
-  require_positive(options.angular_acceleration_sigma, "angular_acceleration_sigma");
-  require_positive(options.max_gap, "max_gap");
-  require_positive(options.rate_span, "rate_span");
+  detail::require_positive("body filter", "acceleration_sigma", options.acceleration_sigma);
+  detail::require_positive("body filter", "angular_acceleration_sigma",
+                           options.angular_acceleration_sigma);
+  detail::require_positive("body filter", "max_gap", options.max_gap);
+  detail::require_positive("body filter", "rate_span", options.rate_span);
   if (!(options.lateral_sigma >= 0.0) || !std::isfinite(options.lateral_sigma)) {
     throw std::invalid_argument(
         "body filter: lateral_sigma: expected a finite number >= 0 (0: off), found " +

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "option_checks.hpp"
 #include "rave/motion/dead_reckoning.hpp"
 #include "rave/motion/kinematics.hpp"
 #include "rave/motion/trajectory_io.hpp"
@@ -17,27 +18,21 @@
 namespace rave::motion {
 
 void validate(const HeadingAidOptions& o) {
-  auto positive = [](double value, const char* name) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(std::string(name) + ": expected a positive number, found " +
-                                  std::to_string(value));
-    }
-  };
-  positive(o.key_spacing, "key_spacing");
-  positive(o.interval, "interval");
-  positive(o.cloud_span, "cloud_span");
-  positive(o.static_band, "static_band");
-  positive(o.max_angle_error, "max_angle_error");
-  positive(o.max_step_gap, "max_step_gap");
-  positive(o.angle_sigma, "angle_sigma");
-  positive(o.drift_sigma, "drift_sigma");
-  positive(o.correction_sigma, "correction_sigma");
-  positive(o.knot_spacing, "knot_spacing");
+  detail::require_positive("heading aid", "key_spacing", o.key_spacing);
+  detail::require_positive("heading aid", "interval", o.interval);
+  detail::require_positive("heading aid", "cloud_span", o.cloud_span);
+  detail::require_positive("heading aid", "static_band", o.static_band);
+  detail::require_positive("heading aid", "max_angle_error", o.max_angle_error);
+  detail::require_positive("heading aid", "max_step_gap", o.max_step_gap);
+  detail::require_positive("heading aid", "angle_sigma", o.angle_sigma);
+  detail::require_positive("heading aid", "drift_sigma", o.drift_sigma);
+  detail::require_positive("heading aid", "correction_sigma", o.correction_sigma);
+  detail::require_positive("heading aid", "knot_spacing", o.knot_spacing);
   const double keys = o.interval / o.key_spacing;
   if (keys < 0.5 || std::abs(keys - std::round(keys)) > 1e-9) {
-    throw std::invalid_argument("interval: expected a whole multiple of key_spacing (" +
-                                std::to_string(o.key_spacing) + " s), found " +
-                                std::to_string(o.interval) + " s");
+    throw std::invalid_argument(
+        "heading aid: interval: expected a whole multiple of key_spacing (" +
+        std::to_string(o.key_spacing) + " s), found " + std::to_string(o.interval) + " s");
   }
   validate(o.registration);
 }

@@ -4,10 +4,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "option_checks.hpp"
 
 namespace rave::motion {
 
@@ -16,30 +17,25 @@ Eigen::Vector2d PlanarTransform::apply(const Eigen::Vector2d& p) const {
 }
 
 void validate(const RegistrationOptions& o) {
-  auto positive = [](double value, const char* name) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(std::string(name) + ": expected a positive number, found " +
-                                  std::to_string(value));
-    }
-  };
   if (o.iterations < 1) {
-    throw std::invalid_argument("iterations: expected at least 1, found " +
+    throw std::invalid_argument("scan registration: iterations: expected at least 1, found " +
                                 std::to_string(o.iterations));
   }
-  positive(o.start_gate, "start_gate");
-  positive(o.end_gate, "end_gate");
-  positive(o.huber, "huber");
+  detail::require_positive("scan registration", "start_gate", o.start_gate);
+  detail::require_positive("scan registration", "end_gate", o.end_gate);
+  detail::require_positive("scan registration", "huber", o.huber);
   if (o.end_gate > o.start_gate) {
-    throw std::invalid_argument("end_gate: expected at most start_gate (" +
+    throw std::invalid_argument("scan registration: end_gate: expected at most start_gate (" +
                                 std::to_string(o.start_gate) + "), found " +
                                 std::to_string(o.end_gate));
   }
   if (!(o.min_match_share >= 0.0 && o.min_match_share <= 1.0)) {
-    throw std::invalid_argument("min_match_share: expected a number in [0, 1], found " +
-                                std::to_string(o.min_match_share));
+    throw std::invalid_argument(
+        "scan registration: min_match_share: expected a number in [0, 1], found " +
+        std::to_string(o.min_match_share));
   }
   if (o.min_matches < 2) {
-    throw std::invalid_argument("min_matches: expected at least 2, found " +
+    throw std::invalid_argument("scan registration: min_matches: expected at least 2, found " +
                                 std::to_string(o.min_matches));
   }
 }
