@@ -39,6 +39,12 @@ void validate(const HeadingAidOptions& o) {
 
 namespace {
 
+// The index of the last stamp <= t (0 when t comes before them all).
+std::size_t last_at_or_before(std::span<const double> stamps, double t) {
+  const auto after = std::upper_bound(stamps.begin(), stamps.end(), t);
+  return after == stamps.begin() ? 0 : static_cast<std::size_t>(after - stamps.begin()) - 1;
+}
+
 // The usable steps of a body motion and their dead-reckoned poses, interpolated between steps.
 class Track {
  public:
@@ -77,10 +83,7 @@ class Track {
  private:
   // The step k with stamps_[k] <= t < stamps_[k + 1] (clamped to the ends) and the fraction.
   std::pair<std::size_t, double> locate(double t) const {
-    const auto after = std::upper_bound(stamps_.begin(), stamps_.end(), t);
-    std::size_t k =
-        after == stamps_.begin() ? 0 : static_cast<std::size_t>(after - stamps_.begin()) - 1;
-    k = std::min(k, stamps_.size() - 2);
+    const std::size_t k = std::min(last_at_or_before(stamps_, t), stamps_.size() - 2);
     const double span = stamps_[k + 1] - stamps_[k];
     const double f = span > 0.0 ? std::clamp((t - stamps_[k]) / span, 0.0, 1.0) : 0.0;
     return {k, f};
@@ -218,10 +221,8 @@ std::vector<BodyEstimate> correct_yaw_rate(std::span<const BodyEstimate> body,
   std::map<std::size_t, double> row;
   for (const HeadingChange& change : changes) {
     row.clear();
-    const auto after = std::upper_bound(stamps.begin(), stamps.end(), change.from);
-    std::size_t k =
-        after == stamps.begin() ? 0 : static_cast<std::size_t>(after - stamps.begin()) - 1;
-    for (; k + 1 < stamps.size() && stamps[k] < change.to; ++k) {
+    for (std::size_t k = last_at_or_before(stamps, change.from);
+         k + 1 < stamps.size() && stamps[k] < change.to; ++k) {
       const double overlap = std::min(stamps[k + 1], change.to) - std::max(stamps[k], change.from);
       if (!(overlap > 0.0)) continue;
       for (const auto& [j, hat] : knots.at(stamps[k])) row[j] += overlap * hat;
