@@ -62,15 +62,20 @@ std::unique_ptr<RigSteps> load_steps(const std::filesystem::path& rig_file, cons
   return steps;
 }
 
+// A config whose plugins do not serve linear models (ABI 1.1): the benchmark is skipped with the
+// plugin's message, not failed.
+void skip_without_linear_models(benchmark::State& state, const PluginError& e) {
+  state.SkipWithError(e.what());
+  for (auto _ : state) {
+  }
+}
+
 void fused_step_benchmark(benchmark::State& state, const RigSteps* steps, const Config* config) {
   std::optional<motion::DetectionFusion> made;
   try {
     made.emplace(*config, registry(), steps->rig, steps->axes);
   } catch (const PluginError& e) {
-    // configs/default.toml's plugins before they serve linear models (ABI 1.1).
-    state.SkipWithError(e.what());
-    for (auto _ : state) {
-    }
+    skip_without_linear_models(state, e);
     return;
   }
   motion::DetectionFusion& fusion = *made;
@@ -107,9 +112,7 @@ void heading_aid_benchmark(benchmark::State& state, const RigSteps* steps, const
   try {
     body = motion::estimate_rig(*config, registry(), steps->rig, steps->raw, unaided);
   } catch (const PluginError& e) {
-    state.SkipWithError(e.what());
-    for (auto _ : state) {
-    }
+    skip_without_linear_models(state, e);
     return;
   }
   std::vector<motion::HeadingChange> changes;
