@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rave/eval/trajectory.hpp"
 #include "rave/motion/dead_reckoning.hpp"
 #include "rave/motion/kinematics.hpp"
 #include "rave/motion/rig_estimator.hpp"
@@ -220,18 +221,11 @@ TEST(HeadingAid, RegisteredPolesMeasureTheTrueHeadingChangeAndCorrectABiasedYawR
   }
 }
 
-// The truth's heading (vehicle.csv's yaw, unwrapped) at t.
-double truth_heading(const std::vector<VehicleSample>& truth, double t) {
-  std::vector<double> stamps, yaw;
-  for (const VehicleSample& s : truth) {
-    stamps.push_back(s.pose.stamp);
-    const double y = s.pose.yaw;
-    yaw.push_back(yaw.empty() ? y : yaw.back() + std::remainder(y - yaw.back(), 2.0 * M_PI));
-  }
-  const auto after = std::upper_bound(stamps.begin(), stamps.end(), t);
-  const std::size_t k = std::clamp<std::size_t>(after - stamps.begin(), 1, stamps.size() - 1);
-  const double f = (t - stamps[k - 1]) / (stamps[k] - stamps[k - 1]);
-  return yaw[k - 1] + f * (yaw[k] - yaw[k - 1]);
+// The truth's heading change over [from, to] (its poses interpolated, eval/trajectory.hpp).
+double truth_heading_change(const std::vector<VehicleSample>& truth, double from, double to) {
+  Pose2 a, b;
+  EXPECT_TRUE(interpolate_vehicle_pose(truth, from, a) && interpolate_vehicle_pose(truth, to, b));
+  return relative_pose(a, b).yaw;
 }
 
 struct ChangeErrors {
@@ -253,7 +247,7 @@ ChangeErrors registered_against_truth(const std::filesystem::path& rig_file, dou
   const std::vector<RigScan> scans = gate_rig_scans(PipelineOptions{}, raw.scans);
   ChangeErrors out;
   for (const HeadingChange& c : measure_heading_changes(rig, scans, body)) {
-    const double change = truth_heading(truth, c.to) - truth_heading(truth, c.from);
+    const double change = truth_heading_change(truth, c.from, c.to);
     out.measured_rms += std::pow(c.measured - change, 2);
     out.predicted_rms += std::pow(c.predicted - change, 2);
     ++out.changes;
