@@ -90,13 +90,13 @@ std::vector<BodyEstimate> body_with(Truth truth, Error error) {
   return body;
 }
 
-// The Euler heading of `body` (wz_k over [t_k, t_k+1]) at a step boundary t.
+// The dead-reckoned (Euler, dead_reckoning.hpp) heading of `body` at its step stamped t.
 double heading_at(const std::vector<BodyEstimate>& body, double t) {
-  double heading = 0.0;
-  for (std::size_t k = 0; k + 1 < body.size() && body[k + 1].stamp <= t + 1e-12; ++k) {
-    heading += body[k].motion.angular.z() * (body[k + 1].stamp - body[k].stamp);
+  for (const Pose2& pose : integrate(body)) {
+    if (std::abs(pose.stamp - t) < 1e-9) return pose.yaw;
   }
-  return heading;
+  ADD_FAILURE() << "no step at " << t;
+  return NAN;
 }
 
 TEST(HeadingAid, ExactHeadingChangesRemoveASlowYawRateError) {
