@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -220,6 +221,19 @@ TEST(Odometry, UnaidedRowsFollowEachFusedRowAndDifferInTheYawRateOnly) {
       }
     }
   }
+}
+
+// The unaided rows repeat their aided row's calibration: its errors are noted once.
+TEST(Odometry, UnaidedCalibratedRowsDoNotRepeatTheMountingNotes) {
+  const rave::test::TempFolder folder("odometry_unaided_notes");
+  const ex::OdometryResult result = run(rig_experiment(
+      folder.dir, "[odometry]\nsingle_radars = false\ncalibrate_yaw = true\nunaided = true\n"));
+  EXPECT_EQ(std::count_if(result.notes.begin(), result.notes.end(),
+                          [](const std::string& note) {
+                            return note.find("n61: default, detections: front: mounting yaw") !=
+                                   std::string::npos;
+                          }),
+            1);
 }
 
 // A rig's time_offset moves every radar's scans onto the truth's clock: the fused steps are the

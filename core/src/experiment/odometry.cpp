@@ -113,9 +113,13 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
   std::vector<motion::BodyEstimate> body =
       motion::estimate_rig(pipeline.config, registry, rig, scans, options, &report);
   const double seconds = seconds_since(start);
-  for (const motion::MountingYawError& e : report.yaw_errors) {
-    out.notes.push_back(spec.name + ": " + pipeline.name + ", " + name + ": " + e.radar + ": " +
-                        describe(e));
+  // An unaided row follows the aided row of the same variant, whose calibration (the heading aid
+  // comes after it) found the same errors: they are noted once.
+  if (how.aided) {
+    for (const motion::MountingYawError& e : report.yaw_errors) {
+      out.notes.push_back(spec.name + ": " + pipeline.name + ", " + name + ": " + e.radar + ": " +
+                          describe(e));
+    }
   }
   const std::size_t fused_row = out.runs.size();
   const BodyMotionScore body_score = score_body_motion(body, truth);
