@@ -3,6 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <optional>
+#include <string>
 
 #include "args.hpp"
 #include "rave/config.hpp"
@@ -38,6 +41,10 @@ constexpr const char* kRigEstimateUsage =
     "  --calibrate-yaw    estimate each radar's mounting yaw error first, from the radars' own\n"
     "                     estimates and the no-slip condition (no ground truth), print it and\n"
     "                     fuse with the corrected rig\n"
+    "  --track-angle-sigma DEG\n"
+    "                     calibrate-yaw: prior sd of the car's own track angle, which shares the\n"
+    "                     radars' common error out (default 0.25; 0: no slip exactly; inf: keep\n"
+    "                     the configured common yaw; docs/vehicle-motion.md)\n"
     "  --no-heading-aid   keep the fused yaw rate as it is (default on a planar rig: corrected\n"
     "                     by the heading changes of the registered static detections)\n"
     "  --skip-bad-rows    drop bad detections instead of stopping\n"
@@ -52,10 +59,20 @@ double parse_window(const std::string& text) {
   return *value;
 }
 
+// Degrees >= 0 (inf allowed), returned in radians.
+double parse_track_angle_sigma(const std::string& text) {
+  const std::optional<double> value = io::parse_number<double>(text);
+  if (!value || !(*value >= 0.0)) {
+    throw UsageError("--track-angle-sigma: expected degrees >= 0 (or inf), found '" + text + "'");
+  }
+  return *value * std::numbers::pi / 180.0;
+}
+
 }  // namespace
 
 int run_rig_estimate(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--config", "--rig", "--out", "--fusion", "--window"},
+  const Args args(argc, argv, 2,
+                  {"--config", "--rig", "--out", "--fusion", "--window", "--track-angle-sigma"},
                   {"--no-smoother", "--constant-motion", "--calibrate-yaw", "--no-heading-aid",
                    "--skip-bad-rows", "--quiet"});
   if (args.print_help(kRigEstimateUsage)) return 0;
@@ -71,6 +88,10 @@ int run_rig_estimate(int argc, char** argv) {
   options.detections.propagate = !args.flag("--constant-motion");
   options.calibrate_yaw = args.flag("--calibrate-yaw");
   options.heading_aid = !args.flag("--no-heading-aid");
+  if (args.has("--track-angle-sigma")) {
+    options.calibration.track_angle_sigma =
+        parse_track_angle_sigma(args.value("--track-angle-sigma"));
+  }
   if (args.has("--window")) {
     options.detections.window = options.naive.window = parse_window(args.value("--window"));
   }
@@ -85,8 +106,11 @@ int run_rig_estimate(int argc, char** argv) {
   motion::write_body_csv(out_path, body);
 
   if (!args.flag("--quiet")) {
-    for (const motion::MountingYawError& e : report.yaw_errors)
-      std::fprintf(stderr, "rave estimate: %s: %s\n", e.radar.c_str(), describe(e).c_str());
+    if (options.calibrate_yaw) {
+      for (const motion::MountingYawError& e : report.calibration.radars)
+        std::fprintf(stderr, "rave estimate: %s: %s\n", e.radar.c_str(), describe(e).c_str());
+      std::fprintf(stderr, "rave estimate: %s\n", describe(report.calibration).c_str());
+    }
     if (report.heading_aided) {
       std::fprintf(stderr, "rave estimate: heading aid: %zu registered heading changes\n",
                    report.heading_changes.size());

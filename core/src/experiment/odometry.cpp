@@ -115,11 +115,11 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
   const double seconds = seconds_since(start);
   // An unaided row follows the aided row of the same variant, whose calibration (the heading aid
   // comes after it) found the same errors: they are noted once.
-  if (how.aided) {
-    for (const motion::MountingYawError& e : report.yaw_errors) {
-      out.notes.push_back(spec.name + ": " + pipeline.name + ", " + name + ": " + e.radar + ": " +
-                          describe(e));
-    }
+  if (how.aided && how.calibrated) {
+    const std::string where = spec.name + ": " + pipeline.name + ", " + name + ": ";
+    for (const motion::MountingYawError& e : report.calibration.radars)
+      out.notes.push_back(where + e.radar + ": " + describe(e));
+    out.notes.push_back(where + describe(report.calibration));
   }
   const std::size_t fused_row = out.runs.size();
   const BodyMotionScore body_score = score_body_motion(body, truth);

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
+#include "option_checks.hpp"
 #include "rave/eval/statistics.hpp"  // upper_median
 
 namespace rave::motion {
@@ -30,12 +33,58 @@ bool yaw_rate_at(const std::vector<BodyEstimate>& body, double stamp, double tol
   return std::isfinite(yaw_rate);
 }
 
+// Shares the common part of the radars' no-slip errors out between the mountings and the car's
+// track angle (the posterior mean of the header), and sets each radar's yaw_error.
+void share_common_error(MountingYawCalibration& calibration, double track_angle_sigma) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const MountingYawError& e : calibration.radars) {
+    if (!e.estimated) continue;
+    sum += e.no_slip_error;
+    ++n;
+  }
+  calibration.estimated = n;
+  if (n == 0) return;
+  const double mean = sum / static_cast<double>(n);
+  calibration.mean_no_slip_error = mean;
+  if (n >= 2 && track_angle_sigma > 0.0) {
+    double squares = 0.0;
+    for (const MountingYawError& e : calibration.radars) {
+      if (e.estimated) squares += (e.no_slip_error - mean) * (e.no_slip_error - mean);
+    }
+    // s^2 / n with the unbiased sample variance s^2 of the radars' errors.
+    const double mean_variance = squares / static_cast<double>(n - 1) / static_cast<double>(n);
+    calibration.mean_error_sigma = std::sqrt(mean_variance);
+    const double prior = track_angle_sigma * track_angle_sigma;
+    // An infinite sigma keeps the configured common yaw whole: the share is 1.
+    const double share = std::isinf(prior) ? 1.0 : prior / (prior + mean_variance);
+    calibration.track_angle = -mean * share;
+  }
+  for (MountingYawError& e : calibration.radars) {
+    if (e.estimated) e.yaw_error = e.no_slip_error + calibration.track_angle;
+  }
+}
+
 }  // namespace
 
-std::vector<MountingYawError> estimate_mounting_yaw(
+void validate(const MountingYawOptions& options) {
+  constexpr const char* kModule = "mounting yaw calibration";
+  detail::require_positive(kModule, "min_speed", options.min_speed);
+  detail::require_positive(kModule, "max_yaw_rate", options.max_yaw_rate);
+  detail::require_positive(kModule, "max_stamp_gap", options.max_stamp_gap);
+  if (!(options.track_angle_sigma >= 0.0)) {
+    throw std::invalid_argument(std::string(kModule) +
+                                ": track_angle_sigma: expected a number >= 0, found " +
+                                std::to_string(options.track_angle_sigma));
+  }
+}
+
+MountingYawCalibration estimate_mounting_yaw(
     const Rig& rig, const std::vector<std::vector<ScanEstimate>>& estimates,
     const std::vector<BodyEstimate>& body, const MountingYawOptions& options) {
-  std::vector<MountingYawError> errors;
+  validate(options);
+  MountingYawCalibration calibration;
+  std::vector<MountingYawError>& errors = calibration.radars;
   for (std::size_t r = 0; r < rig.radars.size(); ++r) {
     const RadarMount& mount = rig.radars[r];
     MountingYawError& error = errors.emplace_back();
@@ -62,15 +111,17 @@ std::vector<MountingYawError> estimate_mounting_yaw(
     }
     error.scans = scan_errors.size();
     if (scan_errors.size() < std::max<std::size_t>(options.min_scans, 1)) continue;
-    error.yaw_error = upper_median(scan_errors);
-    for (double& d : scan_errors) d = std::abs(d - error.yaw_error);
+    error.no_slip_error = upper_median(scan_errors);
+    for (double& d : scan_errors) d = std::abs(d - error.no_slip_error);
     error.spread = upper_median(scan_errors);
     error.estimated = true;
   }
-  return errors;
+  share_common_error(calibration, options.track_angle_sigma);
+  return calibration;
 }
 
-Rig corrected_rig(const Rig& rig, const std::vector<MountingYawError>& errors) {
+Rig corrected_rig(const Rig& rig, const MountingYawCalibration& calibration) {
+  const std::vector<MountingYawError>& errors = calibration.radars;
   Rig out = rig;
   for (std::size_t r = 0; r < out.radars.size() && r < errors.size(); ++r) {
     if (!errors[r].estimated) continue;
@@ -85,11 +136,22 @@ std::string describe(const MountingYawError& e) {
   constexpr double kDegrees = 180.0 / std::numbers::pi;
   char text[128];
   if (e.estimated) {
-    std::snprintf(text, sizeof text, "mounting yaw %+.3f deg (spread %.3f deg, %zu scans)",
-                  e.yaw_error * kDegrees, e.spread * kDegrees, e.scans);
+    std::snprintf(text, sizeof text,
+                  "mounting yaw %+.3f deg (no slip %+.3f deg, spread %.3f deg, %zu scans)",
+                  e.yaw_error * kDegrees, e.no_slip_error * kDegrees, e.spread * kDegrees, e.scans);
   } else {
     std::snprintf(text, sizeof text, "mounting yaw not estimated (%zu usable scans)", e.scans);
   }
+  return text;
+}
+
+std::string describe(const MountingYawCalibration& c) {
+  constexpr double kDegrees = 180.0 / std::numbers::pi;
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "track angle %+.3f deg (mean no-slip error %+.3f +- %.3f deg over %zu radars)",
+                c.track_angle * kDegrees, c.mean_no_slip_error * kDegrees,
+                c.mean_error_sigma * kDegrees, c.estimated);
   return text;
 }
 

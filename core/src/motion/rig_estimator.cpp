@@ -125,7 +125,7 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
   // The calibration's yaw rate comes from the chosen fusion on the rig as configured.
   const Rig mounted =
       options.calibrate_yaw
-          ? corrected_rig(rig, found.yaw_errors = estimate_mounting_yaw(
+          ? corrected_rig(rig, found.calibration = estimate_mounting_yaw(
                                    rig, radar_estimates(), fuse(rig), options.calibration))
           : rig;
   std::vector<BodyEstimate> body = fuse(mounted);

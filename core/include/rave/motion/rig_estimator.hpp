@@ -72,7 +72,7 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
 
 // What estimate_rig found on the way, for the caller to report.
 struct RigEstimateReport {
-  std::vector<MountingYawError> yaw_errors;    // with options.calibrate_yaw
+  MountingYawCalibration calibration;          // with options.calibrate_yaw
   std::vector<HeadingChange> heading_changes;  // with options.heading_aid on a planar rig
   bool heading_aided = false;                  // the aid ran (a planar rig)
 };
