@@ -13,6 +13,7 @@
 #include "rave/loader.hpp"
 #include "rave/motion/body_csv.hpp"
 #include "rave/motion/rig_estimator.hpp"
+#include "rave/motion/trajectory_io.hpp"
 
 namespace rave::cli {
 
@@ -45,6 +46,8 @@ constexpr const char* kRigEstimateUsage =
     "                     calibrate-yaw: prior sd of the car's own track angle, which shares the\n"
     "                     radars' common error out (default 0.25; 0: no slip exactly; inf: keep\n"
     "                     the configured common yaw; docs/vehicle-motion.md)\n"
+    "  --gyro FILE        detections, filter: the vehicle's gyro (stamp,gyro_z[,...]) also\n"
+    "                     measures the yaw rate at every step (sd 0.005 rad/s)\n"
     "  --no-heading-aid   keep the fused yaw rate as it is (default on a planar rig: corrected\n"
     "                     by the heading changes of the registered static detections)\n"
     "  --skip-bad-rows    drop bad detections instead of stopping\n"
@@ -71,10 +74,11 @@ double parse_track_angle_sigma(const std::string& text) {
 }  // namespace
 
 int run_rig_estimate(int argc, char** argv) {
-  const Args args(argc, argv, 2,
-                  {"--config", "--rig", "--out", "--fusion", "--window", "--track-angle-sigma"},
-                  {"--no-smoother", "--constant-motion", "--calibrate-yaw", "--no-heading-aid",
-                   "--skip-bad-rows", "--quiet"});
+  const Args args(
+      argc, argv, 2,
+      {"--config", "--rig", "--out", "--fusion", "--window", "--track-angle-sigma", "--gyro"},
+      {"--no-smoother", "--constant-motion", "--calibrate-yaw", "--no-heading-aid",
+       "--skip-bad-rows", "--quiet"});
   if (args.print_help(kRigEstimateUsage)) return 0;
   args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
@@ -94,6 +98,15 @@ int run_rig_estimate(int argc, char** argv) {
   }
   if (args.has("--window")) {
     options.detections.window = options.naive.window = parse_window(args.value("--window"));
+  }
+
+  std::vector<motion::GyroSample> gyro;
+  if (args.has("--gyro")) {
+    if (options.fusion == motion::FusionMethod::naive) {
+      throw UsageError("--gyro: the naive fusion takes no gyro (detections and filter do)");
+    }
+    gyro = motion::read_gyro_csv(args.value("--gyro"));
+    options.gyro.samples = gyro;
   }
 
   PluginRegistry registry;

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "rave/motion/trajectory_io.hpp"
 #include "tests/harness/file_bytes.hpp"
 
 using ::testing::HasSubstr;
@@ -226,6 +227,42 @@ TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   EXPECT_THAT(with.output, HasSubstr("left: mounting yaw not estimated (16 usable scans)"));
   EXPECT_THAT(without.output, ::testing::Not(HasSubstr("mounting yaw")));
   EXPECT_EQ(rave::test::read_bytes(calibrated), rave::test::read_bytes(plain));
+  EXPECT_THAT(with.output, HasSubstr("track angle +0.000 deg (mean no-slip error +0.000 +- 0.000 "
+                                     "deg over 0 radars)"));
+}
+
+// --gyro changes the fused yaw rate (the gyro is a measurement in the fusion's filter); the naive
+// fusion refuses it, and a bad --track-angle-sigma is refused by name. Neither writes the output.
+TEST(Cli, RigEstimateTakesAGyroAndRefusesItForNaive) {
+  const std::string excerpt = std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt";
+  const std::string rig = excerpt + "/radars.toml";
+  const auto plain = scratch("body_no_gyro.csv"), with_gyro = scratch("body_gyro.csv");
+  const std::string gyro = (scratch("excerpt_gyro.csv")).string();
+  // The truth's yaw rate as the gyro.
+  std::string text = "stamp,gyro_z\n";
+  for (const auto& v : rave::motion::read_vehicle_csv(excerpt + "/vehicle.csv")) {
+    text += std::to_string(v.pose.stamp) + "," + std::to_string(v.yaw_rate) + "\n";
+  }
+  rave::test::write_bytes(gyro, text);
+  ASSERT_EQ(
+      run("estimate --config " + kDefault + " --rig " + rig + " --out " + plain.string()).exit_code,
+      0);
+  const CommandResult fused = run("estimate --config " + kDefault + " --rig " + rig + " --out " +
+                                  with_gyro.string() + " --gyro " + gyro);
+  ASSERT_EQ(fused.exit_code, 0) << fused.output;
+  EXPECT_NE(rave::test::read_bytes(with_gyro), rave::test::read_bytes(plain));
+
+  const auto refused = scratch("body_refused.csv");
+  const CommandResult naive = run("estimate --config " + kDefault + " --rig " + rig + " --out " +
+                                  refused.string() + " --fusion naive --gyro " + gyro);
+  EXPECT_EQ(naive.exit_code, 2);
+  EXPECT_THAT(naive.output, HasSubstr("--gyro: the naive fusion takes no gyro"));
+  const CommandResult sigma = run("estimate --config " + kDefault + " --rig " + rig + " --out " +
+                                  refused.string() + " --calibrate-yaw --track-angle-sigma nan");
+  EXPECT_EQ(sigma.exit_code, 2);
+  EXPECT_THAT(sigma.output,
+              HasSubstr("--track-angle-sigma: expected degrees >= 0 (or inf), found 'nan'"));
+  EXPECT_FALSE(std::filesystem::exists(refused));
 }
 
 // One radar's estimates (stamped by the radar's clock, `rave estimate --scans`) dead-reckoned

@@ -95,23 +95,26 @@ TEST(Odometry, ARigWithoutAGyroHasTheFloorTheFusedRigAndEachRadarWithoutSlip) {
   EXPECT_TRUE(std::isnan(row(result, "front_noslip").body.lateral_rmse));
 }
 
-// With a gyro the heading is the gyro's: a gyro equal to the truth's yaw rate gives the floor's
-// rotation error, 0.012 deg/m (within 0.005 deg/m: the integration steps are the scans', not the
-// truth's; measured 0.011 fused, 0.013 front), a gyro 0.1 rad/s off turns the trajectory by about
-// 6 deg over the 10 m segments (0.66 deg/m measured).
-TEST(Odometry, TheGyroRowsTakeTheHeadingFromTheGyro) {
+// With a gyro the fused rows fuse it (sd 0.005 rad/s at every step). The excerpt's two radars
+// alone give a poor yaw rate (0.16 rad/s RMS); a gyro equal to the truth's yaw rate brings it to
+// 0.0065 and the rotation error to 0.026 deg/m against the floor's 0.012. Its bias is not a
+// state: a gyro 0.1 rad/s off moves the fused yaw rate by about as much (0.101 RMS), as the
+// excerpt is too short for the heading aid. The single radars take their heading from it.
+TEST(Odometry, TheGyroRowsFuseTheGyro) {
   const rave::test::TempFolder folder("odometry_gyro");
   const ex::OdometryResult exact =
       run(rig_experiment(folder.dir, "gyro = \"" + write_gyro(folder.dir, 0.0).string() + "\"\n"));
   const ex::OdometryResult biased =
       run(rig_experiment(folder.dir, "gyro = \"" + write_gyro(folder.dir, 0.1).string() + "\"\n"));
-  EXPECT_NEAR(r_rel_10(row(exact, "fused_detections_gyro").trajectory),
-              r_rel_10(row(exact, "floor").trajectory), 0.005);
+  const ex::OdometryRun& without = row(exact, "fused_detections");
+  const ex::OdometryRun& with = row(exact, "fused_detections_gyro");
+  EXPECT_FALSE(with.yaw_from_gyro);  // the fused yaw rate's, with the gyro in it
+  EXPECT_GT(without.body.yaw_rate_rmse, 0.1);
+  EXPECT_LT(with.body.yaw_rate_rmse, 0.01);
+  EXPECT_NEAR(r_rel_10(with.trajectory), r_rel_10(row(exact, "floor").trajectory), 0.03);
+  EXPECT_NEAR(row(biased, "fused_detections_gyro").body.yaw_rate_rmse, 0.1, 0.03);
   EXPECT_NEAR(r_rel_10(row(exact, "front_gyro").trajectory),
               r_rel_10(row(exact, "floor").trajectory), 0.005);
-  EXPECT_GT(r_rel_10(row(biased, "fused_detections_gyro").trajectory), 0.4);
-  EXPECT_TRUE(
-      std::isnan(row(exact, "fused_detections_gyro").body.yaw_rate_rmse));  // the gyro's, not ours
   // The fused motion without the gyro is the same in both.
   EXPECT_EQ(t_rel_10(row(exact, "fused_detections").trajectory),
             t_rel_10(row(biased, "fused_detections").trajectory));

@@ -113,6 +113,27 @@ TEST(BodyFilter, NoSlipPullsTheLateralVelocityToZero) {
   EXPECT_NEAR(with.finish().back().motion.linear.x(), 8.0, 1e-3);
 }
 
+// A gyro's yaw rate after each accepted step: with 0.002 rad/s against the measurements' 0.05
+// it dominates wz, leaves vx alone, and a step whose measurement was refused takes none.
+TEST(BodyFilter, AGyroPullsTheYawRateToItsRate) {
+  BodyFilter filter(BodyAxes::planar);
+  const SolutionCovariance r = diagonal(0.1, 0.05);
+  const Solution z = state(8.0, 0.0, 0.3);  // the measurements' yaw rate 0.1 rad/s too high
+  for (int k = 0; k < 20; ++k) {
+    filter.step(0.02 * k, &z, &r);
+    filter.measure_yaw_rate(0.2, 0.002);
+  }
+  const auto out = filter.finish();
+  EXPECT_NEAR(out.back().motion.angular.z(), 0.2, 0.002);
+  EXPECT_NEAR(out.back().motion.linear.x(), 8.0, 1e-3);
+  EXPECT_LT(out.back().covariance(5, 5), 0.002 * 0.002);
+
+  const Solution far = state(30.0, 0.0, 0.2);  // refused by the gate
+  EXPECT_FALSE(filter.step(0.4, &far, &r));
+  filter.measure_yaw_rate(5.0, 0.002);  // not taken: that step kept the prediction
+  EXPECT_NEAR(filter.finish().back().motion.angular.z(), 0.2, 0.002);
+}
+
 TEST(BodyFilter, FullAxesReportTheSixVector) {
   BodyFilter filter(BodyAxes::full);
   Solution z(6);

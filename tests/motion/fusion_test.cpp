@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "rave/motion/kinematics.hpp"
+#include "rave/sdk/random.hpp"
 #include "test_rigs.hpp"
 
 namespace rave::motion {
@@ -102,6 +106,46 @@ TEST(Fusion, FilterPredictsOverAGapAndFailsBeyondMaxGap) {
   const auto body = fuse_filter(rig, merged);
   EXPECT_EQ(body[body.size() - 2].status, BodyStatus::predicted);
   EXPECT_EQ(body.back().status, BodyStatus::failed);
+}
+
+// The radars' velocities with 0.1 m/s of noise: on this rig's 1-2 m lever arms that is a yaw
+// rate about 0.02 rad/s off at worst after the smoother. An exact gyro at 200 Hz (sd 0.005 rad/s at
+// each step) brings the yaw rate to the gyro's; past the gyro's last sample the filter goes on
+// without it.
+TEST(Fusion, FilterTakesTheGyrosYawRate) {
+  const Rig rig = test::three_radars();
+  const Eigen::Vector3d truth(6.0, 0.0, 0.2);
+  auto merged = constant_motion(rig, truth, 60);
+  sdk::SplitMix64 rng(3);
+  for (RadarVelocity& m : merged) {
+    m.velocity += 0.1 * Eigen::Vector2d(rng.normal(), rng.normal());
+    m.covariance = Eigen::Matrix2d::Identity() * 0.1 * 0.1;
+  }
+  std::vector<GyroSample> samples;
+  for (int k = 0; k <= 600; ++k) samples.push_back({0.005 * k, truth.z()});  // up to 3 s
+  const auto without = fuse_filter(rig, merged);
+  const auto with = fuse_filter(rig, merged, {}, GyroMeasurement{samples});
+  ASSERT_EQ(with.size(), without.size());
+  double worst_without = 0.0, worst_with = 0.0;
+  for (std::size_t k = 10; k < with.size(); ++k) {
+    if (with[k].stamp > 2.5) continue;
+    worst_without = std::max(worst_without, std::abs(without[k].motion.angular.z() - truth.z()));
+    worst_with = std::max(worst_with, std::abs(with[k].motion.angular.z() - truth.z()));
+  }
+  EXPECT_GT(worst_without, 0.015);
+  EXPECT_LT(worst_with, 0.005);
+  // Beyond the samples (3 s on) the gyro measures nothing: the filter's own covariance grows
+  // back above the gyro's.
+  EXPECT_GT(with.back().covariance(5, 5), 0.005 * 0.005);
+}
+
+TEST(Fusion, AGyroMeasuresOnlyWithinItsSamples) {
+  const std::vector<GyroSample> samples = {{1.0, 0.1}, {2.0, 0.3}};
+  const GyroMeasurement gyro{samples};
+  EXPECT_FALSE(gyro.rate_at(0.99).has_value());
+  EXPECT_NEAR(*gyro.rate_at(1.5), 0.2, 1e-12);
+  EXPECT_FALSE(gyro.rate_at(2.01).has_value());
+  EXPECT_FALSE(GyroMeasurement{}.rate_at(1.5).has_value());
 }
 
 }  // namespace

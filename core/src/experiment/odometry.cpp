@@ -92,8 +92,8 @@ struct FusedVariant {
   bool aided = true;
 };
 
-// The rig fused as `how` says: its row, with the rig's gyro its second, with the truth's yaw
-// rate (`truth_yaw`) its third.
+// The rig fused as `how` says: its row; fused again with the rig's gyro in the fusion (not for
+// naive) its second; with the truth's yaw rate as the heading (`truth_yaw`) its third.
 void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
                const PipelineSpec& pipeline, const FusedVariant& how, bool truth_yaw,
                const PluginRegistry& registry, std::span<const motion::GyroSample> gyro,
@@ -131,7 +131,18 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
     out.runs.back().oracle = suffix == "_truthyaw";
   };
   add("", "", {});
-  if (!gyro.empty()) add("_gyro", " + gyro", gyro);
+  // With the gyro the rig is fused again, the gyro measuring wz in the fusion's filter; the
+  // heading is the fused (and aided) yaw rate's. The naive fusion has no filter to take it.
+  if (!gyro.empty() && how.method != motion::FusionMethod::naive) {
+    options.gyro.samples = gyro;
+    const auto gyro_start = std::chrono::steady_clock::now();
+    std::vector<motion::BodyEstimate> with_gyro =
+        motion::estimate_rig(pipeline.config, registry, rig, scans, options);
+    out.runs.push_back(scored(spec.name, &pipeline, variant + "_gyro", motion + " + gyro",
+                              with_gyro, score_body_motion(with_gyro, truth), {}, truth));
+    out.runs.back().seconds = seconds_since(gyro_start);
+    out.runs.back().body_motion = std::move(with_gyro);
+  }
   if (truth_yaw) add("_truthyaw", " + the truth's yaw rate", truth_gyro(truth));
   out.runs[fused_row].body_motion = std::move(body);  // written once, with the fused row
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "axis_update.hpp"
 #include "option_checks.hpp"
 
 namespace rave::motion {
@@ -138,12 +139,14 @@ bool BodyFilter::step(double stamp, const Solution* measurement,
 // The scalar update with vy = 0, R = lateral_sigma^2 (vy is unknown 1 on both axes).
 void BodyFilter::measure_no_slip(Step& step) const {
   if (options_.lateral_sigma <= 0.0) return;
-  const double s = step.covariance(1, 1) + options_.lateral_sigma * options_.lateral_sigma;
-  const Solution gain = step.covariance.col(1) / s;
-  const double innovation = -step.state(1);
-  step.state += gain * innovation;
-  step.covariance -= gain * step.covariance.row(1);
-  step.covariance = 0.5 * (step.covariance + step.covariance.transpose()).eval();
+  detail::measure_axis(step.state, step.covariance, 1, 0.0, options_.lateral_sigma);
+}
+
+void BodyFilter::measure_yaw_rate(double rate, double sigma) {
+  if (steps_.empty() || !steps_.back().accepted) return;
+  Step& step = steps_.back();
+  const Eigen::Index wz = axes_ == BodyAxes::planar ? 2 : 5;
+  detail::measure_axis(step.state, step.covariance, wz, rate, sigma);
 }
 
 BodyEstimate BodyFilter::to_estimate(const Step& step, const Solution& state,

@@ -17,6 +17,13 @@ double gyro_rate_at(std::span<const GyroSample> gyro, double stamp) {
   return (1.0 - a) * before->yaw_rate + a * after->yaw_rate;
 }
 
+std::optional<double> GyroMeasurement::rate_at(double stamp) const {
+  if (samples.empty() || !(stamp >= samples.front().stamp) || !(stamp <= samples.back().stamp)) {
+    return std::nullopt;
+  }
+  return gyro_rate_at(samples, stamp);
+}
+
 double integrate_gyro(std::span<const GyroSample> gyro, double from, double to) {
   // Trapezoids between `from`, every sample strictly inside (from, to), and `to`.
   double sum = 0.0, t = from, rate = gyro_rate_at(gyro, from);

@@ -108,6 +108,9 @@ const FusedStep& DetectionFusion::step(double stamp, std::span<const RigScan* co
     last_.accepted =
         filter_.step(stamp, &last_.solution, &last_.covariance, last_.radars, last_.scans);
     if (!last_.accepted) last_.failure = "refused by the motion model's gate";
+    if (const std::optional<double> rate = gyro_.rate_at(stamp); last_.accepted && rate) {
+      filter_.measure_yaw_rate(*rate, gyro_.sigma);
+    }
   } else {
     filter_.step(stamp, nullptr, nullptr);
   }

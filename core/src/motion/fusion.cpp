@@ -5,8 +5,10 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
+#include "axis_update.hpp"
 #include "rave/motion/kinematics.hpp"
 
 namespace rave::motion {
@@ -135,7 +137,8 @@ bool update(const Matrix23& h, const RadarVelocity& m, const FilterFusionOptions
 }
 
 std::vector<FilterStep> forward_filter(const Rig& rig, std::span<const RadarVelocity> merged,
-                                       const FilterFusionOptions& options) {
+                                       const FilterFusionOptions& options,
+                                       const GyroMeasurement& gyro) {
   const std::vector<Matrix23> j = jacobians(rig);
   const Eigen::Vector3d noise(options.acceleration_sigma * options.acceleration_sigma,
                               options.acceleration_sigma * options.acceleration_sigma,
@@ -167,7 +170,12 @@ std::vector<FilterStep> forward_filter(const Rig& rig, std::span<const RadarVelo
         step.radars.insert(m.radar);
       }
     }
-    if (step.accepted > 0) last_update = step.stamp;
+    if (step.accepted > 0) {
+      last_update = step.stamp;
+      if (const std::optional<double> rate = gyro.rate_at(step.stamp)) {
+        detail::measure_axis(x, p, 2, *rate, gyro.sigma);
+      }
+    }
     step.since_update = step.stamp - last_update;
     step.state = x;
     step.covariance = p;
@@ -191,8 +199,9 @@ void smooth(std::vector<FilterStep>& steps) {
 }  // namespace
 
 std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
-                                      const FilterFusionOptions& options) {
-  std::vector<FilterStep> steps = forward_filter(rig, merged, options);
+                                      const FilterFusionOptions& options,
+                                      const GyroMeasurement& gyro) {
+  std::vector<FilterStep> steps = forward_filter(rig, merged, options, gyro);
   if (options.smooth && !steps.empty()) smooth(steps);
   std::vector<BodyEstimate> out;
   out.reserve(steps.size());

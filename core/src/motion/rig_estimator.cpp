@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <system_error>
 
 #include "rave/error.hpp"
@@ -75,9 +76,12 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
   const std::vector<RadarVelocity> merged = merge_in_time(per_radar);
   switch (options.fusion) {
     case FusionMethod::naive:
+      if (!options.gyro.samples.empty()) {
+        throw std::invalid_argument("the naive fusion takes no gyro (detections and filter do)");
+      }
       return fuse_naive(rig, merged, options.naive);
     default:
-      return fuse_filter(rig, merged, options.filter);
+      return fuse_filter(rig, merged, options.filter, options.gyro);
   }
 }
 
@@ -86,8 +90,10 @@ namespace {
 std::vector<BodyEstimate> fuse_all_detections(const Config& config, const PluginRegistry& registry,
                                               const Rig& rig, BodyAxes axes,
                                               std::span<const RigScan> gated,
-                                              const DetectionFusionOptions& options) {
+                                              const DetectionFusionOptions& options,
+                                              const GyroMeasurement& gyro) {
   DetectionFusion fusion(config, registry, rig, axes, options);
+  fusion.use_gyro(gyro);
   return fuse_detections(fusion, gated);
 }
 
@@ -117,8 +123,8 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
   const BodyAxes axes = rig_axes(rig, scans.scans);
   auto fuse = [&](const Rig& mounted) {
     if (options.fusion == FusionMethod::detections) {
-      return fuse_all_detections(config, registry, mounted, axes, gated_scans(),
-                                 options.detections);
+      return fuse_all_detections(config, registry, mounted, axes, gated_scans(), options.detections,
+                                 options.gyro);
     }
     return fuse_rig(mounted, radar_estimates(), options);
   };

@@ -57,6 +57,9 @@ class BodyFilter {
   // by the gate; `radars` and `measurements` are reported as given for an accepted one.
   bool step(double stamp, const Solution* measurement, const SolutionCovariance* covariance,
             uint32_t radars = 0, uint32_t measurements = 0);
+  // A gyro's yaw rate at the last step's stamp [rad/s], with its standard deviation: one scalar
+  // update of wz, when that step accepted its measurement (as the no-slip update).
+  void measure_yaw_rate(double rate, double sigma);
   // Every step as a body estimate (smoothed when options.smooth): ok for an accepted
   // measurement, predicted for a step without, failed before the state is determined.
   std::vector<BodyEstimate> finish() const;

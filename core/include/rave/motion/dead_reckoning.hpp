@@ -12,6 +12,7 @@
 // One pose per usable estimate.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -33,6 +34,17 @@ std::vector<Pose2> integrate(std::span<const BodyEstimate> body,
 double gyro_rate_at(std::span<const GyroSample> gyro, double stamp);
 // The integral of the (linearly interpolated) gyro over [from, to].
 double integrate_gyro(std::span<const GyroSample> gyro, double from, double to);
+
+// A gyro as a measurement of the body's yaw rate in the fusions' filters (rave estimate --rig
+// --gyro): every step that accepted a radar measurement also measures wz, the gyro's rate at
+// its stamp, with `sigma`. The gyro's bias is not a state: the heading aid that follows takes
+// out slow yaw-rate errors, the bias among them (docs/vehicle-motion.md).
+struct GyroMeasurement {
+  std::span<const GyroSample> samples;  // in time order; empty: no gyro
+  double sigma = 0.005;                 // [rad/s]
+  // The rate at `stamp`, or nothing when the samples do not span it.
+  std::optional<double> rate_at(double stamp) const;
+};
 
 // A single radar's per-scan estimates (its own frame) as body motion: with a gyro, wz from it and
 // v = R v_r - w x t; without, assuming no sideways slip at the car origin (vy = 0,

@@ -29,6 +29,7 @@
 #include "rave/config.hpp"
 #include "rave/loader.hpp"
 #include "rave/motion/body_filter.hpp"
+#include "rave/motion/dead_reckoning.hpp"
 #include "rave/motion/rig_model.hpp"
 #include "rave/plugins/client.hpp"
 #include "rave/rig.hpp"
@@ -86,6 +87,9 @@ class DetectionFusion {
   // Every step so far, through the smoother when options.filter.smooth.
   std::vector<BodyEstimate> finish() const { return filter_.finish(); }
   const DetectionFusionOptions& options() const { return options_; }
+  // From the next step on, every accepted step also measures wz with `gyro` (its samples must
+  // outlive the fusion's steps).
+  void use_gyro(const GyroMeasurement& gyro) { gyro_ = gyro; }
   // Forgets the motion model's history (a new sequence).
   void reset() { filter_ = BodyFilter(model_.axes(), options_.filter); }
 
@@ -102,6 +106,7 @@ class DetectionFusion {
   PluginInstance rejector_;
   PluginInstance solver_;
   BodyFilter filter_;
+  GyroMeasurement gyro_;
   RigModel model_;
   FusedStep last_;
   RejectResult rejection_;

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "rave/motion/body_csv.hpp"
+#include "rave/motion/dead_reckoning.hpp"
 #include "rave/pipeline/pipeline.hpp"
 #include "rave/rig.hpp"
 
@@ -68,7 +69,9 @@ struct FilterFusionOptions {
   bool smooth = true;    // run the RTS smoother after the forward filter
 };
 
+// `gyro` (when it has samples) also measures wz at every step with an accepted update.
 std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
-                                      const FilterFusionOptions& options = {});
+                                      const FilterFusionOptions& options = {},
+                                      const GyroMeasurement& gyro = {});
 
 }  // namespace rave::motion

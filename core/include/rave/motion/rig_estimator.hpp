@@ -49,6 +49,9 @@ struct RigEstimateOptions {
   // that is not planar (rig_axes) is left as fused.
   bool heading_aid = true;
   HeadingAidOptions heading;
+  // The vehicle's gyro (rave estimate --gyro; its samples are not owned): the detection and filter
+  // fusions measure wz with it at every step, the naive fusion refuses it (std::invalid_argument).
+  GyroMeasurement gyro;
 };
 
 // Every radar's scans, radar by radar in rig order (scans[r] belongs to rig.radars[r]), their
