@@ -11,6 +11,10 @@
 // the unaided body motion of the default fusion (computed before the timed loop): the clouds,
 // their registrations and the yaw-rate correction. Counters: us_per_step (the pass's time shared
 // out over the recording's output steps) and changes (registered heading changes).
+//
+// rig_estimate/<fusion>[_calibrated]/<rig>: the whole offline estimate, estimate_rig() on the
+// scans as read (every radar's pipeline or the detection fusion, the calibration's extra fusion,
+// the heading aid), per output step. Reading the files is not timed. Counter: us_per_step.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -129,6 +133,27 @@ void heading_aid_benchmark(benchmark::State& state, const RigSteps* steps, const
   state.counters["changes"] = static_cast<double>(changes.size());
 }
 
+void rig_estimate_benchmark(benchmark::State& state, const RigSteps* steps, const Config* config,
+                            motion::RigEstimateOptions options) {
+  std::size_t outputs = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    std::vector<motion::BodyEstimate> body;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      body = motion::estimate_rig(*config, registry(), steps->rig, steps->raw, options);
+    } catch (const PluginError& e) {
+      state.SkipWithError(e.what());
+      break;
+    }
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    outputs += body.size();
+    benchmark::DoNotOptimize(body.data());
+  }
+  state.counters["us_per_step"] =
+      seconds * 1e6 / static_cast<double>(std::max<std::size_t>(1, outputs));
+}
+
 }  // namespace
 
 void register_rig_benchmarks() {
@@ -150,6 +175,19 @@ void register_rig_benchmarks() {
     register_guarded(std::string("heading_aid/") + name, heading_aid_benchmark, rigs.back().get(),
                      &config)
         ->Unit(benchmark::kMillisecond);
+    for (const motion::FusionMethod fusion :
+         {motion::FusionMethod::detections, motion::FusionMethod::filter}) {
+      for (const bool calibrated : {false, true}) {
+        motion::RigEstimateOptions options;
+        options.fusion = fusion;
+        options.calibrate_yaw = calibrated;
+        const std::string label = std::string("rig_estimate/") +
+                                  motion::fusion_method_name(fusion) +
+                                  (calibrated ? "_calibrated/" : "/") + name;
+        register_guarded(label, rig_estimate_benchmark, rigs.back().get(), &config, options)
+            ->Unit(benchmark::kMillisecond);
+      }
+    }
   }
 }
 
