@@ -227,8 +227,7 @@ TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   EXPECT_THAT(with.output, HasSubstr("left: mounting yaw not estimated (16 usable scans)"));
   EXPECT_THAT(without.output, ::testing::Not(HasSubstr("mounting yaw")));
   EXPECT_EQ(rave::test::read_bytes(calibrated), rave::test::read_bytes(plain));
-  EXPECT_THAT(with.output, HasSubstr("track angle +0.000 deg (mean no-slip error +0.000 +- 0.000 "
-                                     "deg over 0 radars)"));
+  EXPECT_THAT(with.output, HasSubstr("track angle not estimated (no radar's yaw was)"));
 }
 
 // --gyro changes the fused yaw rate (the gyro is a measurement in the fusion's filter); the naive

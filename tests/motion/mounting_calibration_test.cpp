@@ -205,6 +205,11 @@ TEST(MountingYaw, DescribedInDegreesWithItsSpreadAndScans) {
   rig.estimated = 5;
   EXPECT_EQ(describe(rig),
             "track angle -0.437 deg (mean no-slip error +0.475 +- 0.074 deg over 5 radars)");
+  rig.estimated = 1;
+  EXPECT_EQ(describe(rig),
+            "track angle not estimated (one radar: its whole no-slip error is its mounting's)");
+  rig.estimated = 0;
+  EXPECT_EQ(describe(rig), "track angle not estimated (no radar's yaw was)");
 }
 
 }  // namespace

@@ -147,6 +147,10 @@ std::string describe(const MountingYawError& e) {
 
 std::string describe(const MountingYawCalibration& c) {
   constexpr double kDegrees = 180.0 / std::numbers::pi;
+  if (c.estimated == 0) return "track angle not estimated (no radar's yaw was)";
+  if (c.estimated == 1) {
+    return "track angle not estimated (one radar: its whole no-slip error is its mounting's)";
+  }
   char text[160];
   std::snprintf(text, sizeof text,
                 "track angle %+.3f deg (mean no-slip error %+.3f +- %.3f deg over %zu radars)",

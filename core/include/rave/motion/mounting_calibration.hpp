@@ -76,7 +76,7 @@ struct MountingYawCalibration {
 // What was found, as rave estimate and the odometry experiment report it: "mounting yaw +0.534
 // deg (no slip +0.600 deg, spread 0.210 deg, 180 scans)" or "mounting yaw not estimated (12
 // usable scans)"; for the rig "track angle -0.437 deg (mean no-slip error +0.475 +- 0.074 deg
-// over 5 radars)".
+// over 5 radars)", or "track angle not estimated (...)" with fewer than two estimated radars.
 std::string describe(const MountingYawError& error);
 std::string describe(const MountingYawCalibration& calibration);
 
