@@ -87,7 +87,8 @@ constexpr const char* kExperimentUsage =
     "                \"filter\" or a list of them, single_radars = true, calibrate_yaw = false\n"
     "                (each fusion again with the mounting yaws estimated first), unaided =\n"
     "                false (each fusion again without the heading aid), truth_yaw = false\n"
-    "                (each fused row again with the truth's yaw rate, an oracle)\n";
+    "                (each fused row and each radar alone again with the truth's yaw rate,\n"
+    "                an oracle)\n";
 
 struct Options {
   std::filesystem::path file, out_dir;

@@ -198,6 +198,26 @@ TEST(Odometry, TruthYawAndCalibratedRowsFollowEachFusedRow) {
   EXPECT_THAT(markdown, HasSubstr("| (truth) |"));
 }
 
+// Each radar alone with the truth's yaw rate: the issue's "best single radar (with the true yaw
+// rate)". It follows the radar's own row, takes the floor's heading (r_rel within 0.005 deg/m, as
+// the gyro rows), measures its lateral velocity (no slip is not assumed) and is an oracle row.
+TEST(Odometry, TruthYawAddsEachRadarWithTheTruthsYawRate) {
+  const rave::test::TempFolder folder("odometry_single_oracle");
+  const ex::OdometryResult result =
+      run(rig_experiment(folder.dir, "[odometry]\ntruth_yaw = true\n"));
+  std::vector<std::string> variants;
+  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  EXPECT_EQ(variants, (std::vector<std::string>{"floor", "fused_detections",
+                                                "fused_detections_truthyaw", "front_noslip",
+                                                "front_truthyaw", "left_noslip", "left_truthyaw"}));
+  const ex::OdometryRun& front = row(result, "front_truthyaw");
+  EXPECT_TRUE(front.oracle);
+  EXPECT_FALSE(front.no_slip);
+  EXPECT_TRUE(std::isfinite(front.body.lateral_rmse));
+  EXPECT_NEAR(r_rel_10(front.trajectory), r_rel_10(row(result, "floor").trajectory), 0.005);
+  EXPECT_FALSE(row(result, "front_noslip").oracle);
+}
+
 // With unaided = true each fused row is followed by the same fusion without the heading aid, and
 // the aid moves nothing but the yaw rate. (How much it moves it is heading_aid_test's: on this
 // 1.6 s excerpt the fused start is 0.1 rad off over the one candidate second, too far for the

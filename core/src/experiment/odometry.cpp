@@ -42,16 +42,28 @@ OdometryRun scored(std::string rig, const PipelineSpec* pipeline, std::string va
   return run;
 }
 
-// Each radar alone: its pipeline's estimates moved to the car origin through its mounting.
+// The rig's yaw rate from the truth, as a gyro: the oracle rows' heading.
+std::vector<motion::GyroSample> truth_gyro(std::span<const motion::VehicleSample> truth) {
+  std::vector<motion::GyroSample> gyro;
+  gyro.reserve(truth.size());
+  for (const motion::VehicleSample& s : truth) gyro.push_back({s.pose.stamp, s.yaw_rate});
+  return gyro;
+}
+
+// Each radar alone: its pipeline's estimates moved to the car origin through its mounting, with
+// the rig's gyro or without slip; with `truth_yaw` also with the truth's yaw rate (an oracle: the
+// issue's "best single radar with the true yaw rate").
 void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
                        const PipelineSpec& pipeline, const PluginRegistry& registry,
-                       std::span<const motion::GyroSample> gyro,
+                       std::span<const motion::GyroSample> gyro, bool truth_yaw,
                        std::span<const motion::VehicleSample> truth, OdometryResult& out) {
   const auto start = std::chrono::steady_clock::now();
   const auto estimates = motion::estimate_radars(pipeline.config, registry, scans);
   const double seconds = seconds_since(start);
   std::size_t total_scans = 0;
   for (const std::vector<Scan>& radar : scans.scans) total_scans += radar.size();
+  const std::vector<motion::GyroSample> oracle =
+      truth_yaw ? truth_gyro(truth) : std::vector<motion::GyroSample>{};
   for (std::size_t r = 0; r < rig.radars.size(); ++r) {
     const RadarMount& mount = rig.radars[r];
     if (!mount.planar()) {
@@ -62,26 +74,26 @@ void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigSca
     std::vector<io::EstimateRow> rows;
     rows.reserve(estimates[r].size());
     for (const ScanEstimate& e : estimates[r]) rows.push_back(io::estimate_row(e));
-    const auto body = motion::body_from_radar_estimates(mount, rows, gyro);
-    OdometryRun run =
-        scored(spec.name, &pipeline, mount.name + (gyro.empty() ? "_noslip" : "_gyro"),
-               mount.name + (gyro.empty() ? ", no slip" : " + gyro"), body,
-               score_body_motion(body, truth), gyro, truth);
-    run.no_slip = gyro.empty();
-    if (run.no_slip) run.body.lateral_rmse = NAN;  // vy = 0 by assumption, not measured
-    // The pipelines' time is shared out by scans: each radar's pipeline ran on its own scans.
-    run.seconds = seconds * static_cast<double>(scans.scans[r].size()) /
-                  static_cast<double>(std::max<std::size_t>(1, total_scans));
-    out.runs.push_back(std::move(run));
+    const auto add = [&](const std::string& suffix, const std::string& what,
+                         std::span<const motion::GyroSample> heading) {
+      const auto body = motion::body_from_radar_estimates(mount, rows, heading);
+      OdometryRun run = scored(spec.name, &pipeline, mount.name + suffix, mount.name + what, body,
+                               score_body_motion(body, truth), heading, truth);
+      run.no_slip = heading.empty();
+      if (run.no_slip) run.body.lateral_rmse = NAN;  // vy = 0 by assumption, not measured
+      run.oracle = suffix == "_truthyaw";
+      // The pipelines' time is shared out by scans: each radar's pipeline ran on its own scans.
+      run.seconds = seconds * static_cast<double>(scans.scans[r].size()) /
+                    static_cast<double>(std::max<std::size_t>(1, total_scans));
+      out.runs.push_back(std::move(run));
+    };
+    if (gyro.empty()) {
+      add("_noslip", ", no slip", {});
+    } else {
+      add("_gyro", " + gyro", gyro);
+    }
+    if (truth_yaw) add("_truthyaw", " + the truth's yaw rate", oracle);
   }
-}
-
-// The rig's yaw rate from the truth, as a gyro: the oracle rows' heading.
-std::vector<motion::GyroSample> truth_gyro(std::span<const motion::VehicleSample> truth) {
-  std::vector<motion::GyroSample> gyro;
-  gyro.reserve(truth.size());
-  for (const motion::VehicleSample& s : truth) gyro.push_back({s.pose.stamp, s.yaw_rate});
-  return gyro;
 }
 
 // How a rig is fused for one row: the method, the mounting yaws calibrated first or not, the
@@ -176,7 +188,7 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
       }
     }
     if (table.single_radars) {
-      add_single_radars(spec, rig, scans, pipeline, registry, gyro, truth, out);
+      add_single_radars(spec, rig, scans, pipeline, registry, gyro, table.truth_yaw, truth, out);
     }
   }
 }

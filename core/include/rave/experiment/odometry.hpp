@@ -7,7 +7,8 @@
 //                    scored against the truth's poses
 //   fused (F)        per pipeline and [odometry] fusion F: estimate_rig() (rig_estimator.hpp),
 //                    the yaw from the fusion's own yaw rate
-//   fused (F) + gyro the same body motion, the yaw from the rig's gyro (rigs with a gyro)
+//   fused (F) + gyro per fusion F but naive, the rig fused again with its gyro in the fusion
+//                    (RigEstimateOptions::gyro; rigs with a gyro)
 //   ... + the truth's yaw rate   with [odometry] truth_yaw: the same body motion, the yaw from
 //                    vehicle.csv's yaw rate (an oracle: what the speed and lateral velocity
 //                    alone give)
@@ -19,7 +20,8 @@
 //   <radar> + gyro   each radar alone, its pipeline estimates moved to the car origin through
 //                    its mounting with the gyro's yaw rate; "<radar>, no slip" on a rig without
 //                    a gyro (vy = 0 at the origin gives the yaw rate); with single_radars only,
-//                    for planar mountings
+//                    for planar mountings; with truth_yaw each also with vehicle.csv's yaw rate
+//                    (an oracle: the "best single radar with the true yaw rate")
 // Every trajectory is integrated by the Euler rule from the origin (`rave odometry`'s default), so
 // a row is what `rave estimate --rig`, `rave odometry` and `rave eval --trajectory` give, up to
 // the 6 digits those files keep. Rigs run one after the other, each pipeline once per rig.

@@ -85,7 +85,7 @@ struct OdometrySpec {
   bool single_radars = true;   // each radar alone (with the gyro when the rig has one)
   bool calibrate_yaw = false;  // each fusion also with the mounting yaws calibrated first
   bool unaided = false;        // each fusion also without the heading aid (heading_aid.hpp)
-  bool truth_yaw = false;      // each fused row also with the truth's yaw rate (an oracle)
+  bool truth_yaw = false;  // each fused row and radar alone also with the truth's yaw rate (oracle)
 };
 
 struct TableSpec {
