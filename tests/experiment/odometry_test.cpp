@@ -49,6 +49,13 @@ const ex::OdometryRun& row(const ex::OdometryResult& result, const std::string& 
   throw std::runtime_error("no row " + variant);
 }
 
+// The rows' variants in the table's order.
+std::vector<std::string> variants_of(const ex::OdometryResult& result) {
+  std::vector<std::string> variants;
+  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  return variants;
+}
+
 double t_rel_10(const rave::TrajectoryScore& s) { return s.rpe.at(0).t_rel; }
 double r_rel_10(const rave::TrajectoryScore& s) { return s.rpe.at(0).r_rel; }
 
@@ -73,8 +80,7 @@ fs::path write_gyro(const fs::path& folder, double bias) {
 TEST(Odometry, ARigWithoutAGyroHasTheFloorTheFusedRigAndEachRadarWithoutSlip) {
   const rave::test::TempFolder folder("odometry_rows");
   const ex::OdometryResult result = run(rig_experiment(folder.dir));
-  std::vector<std::string> variants;
-  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  const std::vector<std::string> variants = variants_of(result);
   EXPECT_EQ(variants,
             (std::vector<std::string>{"floor", "fused_detections", "front_noslip", "left_noslip"}));
 
@@ -158,8 +164,7 @@ TEST(Odometry, EachFusionMethodHasItsRows) {
   const ex::OdometryResult result = run(
       rig_experiment(folder.dir, "gyro = \"" + write_gyro(folder.dir, 0.0).string() +
                                      "\"\n[odometry]\nfusion = [\"detections\", \"filter\"]\n"));
-  std::vector<std::string> variants;
-  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  const std::vector<std::string> variants = variants_of(result);
   EXPECT_EQ(variants, (std::vector<std::string>{"floor", "fused_detections",
                                                 "fused_detections_gyro", "fused_filter",
                                                 "fused_filter_gyro", "front_gyro", "left_gyro"}));
@@ -177,8 +182,7 @@ TEST(Odometry, TruthYawAndCalibratedRowsFollowEachFusedRow) {
   const ex::Experiment experiment = rig_experiment(
       folder.dir, "[odometry]\nsingle_radars = false\ncalibrate_yaw = true\ntruth_yaw = true\n");
   const ex::OdometryResult result = run(experiment);
-  std::vector<std::string> variants;
-  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  const std::vector<std::string> variants = variants_of(result);
   EXPECT_EQ(variants, (std::vector<std::string>{
                           "floor", "fused_detections", "fused_detections_truthyaw",
                           "fused_detections_calibrated", "fused_detections_calibrated_truthyaw"}));
@@ -205,8 +209,7 @@ TEST(Odometry, TruthYawAddsEachRadarWithTheTruthsYawRate) {
   const rave::test::TempFolder folder("odometry_single_oracle");
   const ex::OdometryResult result =
       run(rig_experiment(folder.dir, "[odometry]\ntruth_yaw = true\n"));
-  std::vector<std::string> variants;
-  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  const std::vector<std::string> variants = variants_of(result);
   EXPECT_EQ(variants, (std::vector<std::string>{"floor", "fused_detections",
                                                 "fused_detections_truthyaw", "front_noslip",
                                                 "front_truthyaw", "left_noslip", "left_truthyaw"}));
@@ -226,8 +229,7 @@ TEST(Odometry, UnaidedRowsFollowEachFusedRowAndDifferInTheYawRateOnly) {
   const rave::test::TempFolder folder("odometry_unaided");
   const ex::OdometryResult result =
       run(rig_experiment(folder.dir, "[odometry]\nsingle_radars = false\nunaided = true\n"));
-  std::vector<std::string> variants;
-  for (const ex::OdometryRun& r : result.runs) variants.push_back(r.variant);
+  const std::vector<std::string> variants = variants_of(result);
   EXPECT_EQ(variants,
             (std::vector<std::string>{"floor", "fused_detections", "fused_detections_unaided"}));
   const auto& aided = row(result, "fused_detections").body_motion;
