@@ -51,19 +51,18 @@ std::vector<motion::GyroSample> truth_gyro(std::span<const motion::VehicleSample
 }
 
 // Each radar alone: its pipeline's estimates moved to the car origin through its mounting, with
-// the rig's gyro or without slip; with `truth_yaw` also with the truth's yaw rate (an oracle: the
-// issue's "best single radar with the true yaw rate").
+// the rig's gyro or without slip; with an `oracle` (truth_gyro, for [odometry] truth_yaw) also
+// with the truth's yaw rate (the "best single radar with the true yaw rate").
 void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
                        const PipelineSpec& pipeline, const PluginRegistry& registry,
-                       std::span<const motion::GyroSample> gyro, bool truth_yaw,
+                       std::span<const motion::GyroSample> gyro,
+                       std::span<const motion::GyroSample> oracle,
                        std::span<const motion::VehicleSample> truth, OdometryResult& out) {
   const auto start = std::chrono::steady_clock::now();
   const auto estimates = motion::estimate_radars(pipeline.config, registry, scans);
   const double seconds = seconds_since(start);
   std::size_t total_scans = 0;
   for (const std::vector<Scan>& radar : scans.scans) total_scans += radar.size();
-  const std::vector<motion::GyroSample> oracle =
-      truth_yaw ? truth_gyro(truth) : std::vector<motion::GyroSample>{};
   for (std::size_t r = 0; r < rig.radars.size(); ++r) {
     const RadarMount& mount = rig.radars[r];
     if (!mount.planar()) {
@@ -92,7 +91,7 @@ void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigSca
     } else {
       add("_gyro", " + gyro", gyro);
     }
-    if (truth_yaw) add("_truthyaw", " + the truth's yaw rate", oracle);
+    if (!oracle.empty()) add("_truthyaw", " + the truth's yaw rate", oracle);
   }
 }
 
@@ -105,10 +104,11 @@ struct FusedVariant {
 };
 
 // The rig fused as `how` says: its row; fused again with the rig's gyro in the fusion (not for
-// naive) its second; with the truth's yaw rate as the heading (`truth_yaw`) its third.
+// naive) its second; with the truth's yaw rate as the heading (a non-empty `oracle`) its third.
 void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
-               const PipelineSpec& pipeline, const FusedVariant& how, bool truth_yaw,
-               const PluginRegistry& registry, std::span<const motion::GyroSample> gyro,
+               const PipelineSpec& pipeline, const FusedVariant& how,
+               std::span<const motion::GyroSample> oracle, const PluginRegistry& registry,
+               std::span<const motion::GyroSample> gyro,
                std::span<const motion::VehicleSample> truth, OdometryResult& out) {
   motion::RigEstimateOptions options;
   options.fusion = how.method;
@@ -155,7 +155,7 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
     out.runs.back().seconds = seconds_since(gyro_start);
     out.runs.back().body_motion = std::move(with_gyro);
   }
-  if (truth_yaw) add("_truthyaw", " + the truth's yaw rate", truth_gyro(truth));
+  if (!oracle.empty()) add("_truthyaw", " + the truth's yaw rate", oracle);
   out.runs[fused_row].body_motion = std::move(body);  // written once, with the fused row
 }
 
@@ -175,6 +175,9 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
   out.runs.push_back(scored(spec.name, nullptr, "floor", "speed + yaw rate (the floor)", floor,
                             score_body_motion(floor, truth), {}, truth));
   const OdometrySpec& table = experiment.odometry;
+  // The truth's yaw rate as a gyro, for the oracle rows; built once per rig.
+  const std::vector<motion::GyroSample> oracle =
+      table.truth_yaw ? truth_gyro(truth) : std::vector<motion::GyroSample>{};
   for (std::size_t p : table.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];
     for (const motion::FusionMethod method : table.fusions) {
@@ -182,13 +185,13 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
         if (calibrated && !table.calibrate_yaw) continue;
         for (const bool aided : {true, false}) {
           if (!aided && !table.unaided) continue;
-          add_fused(spec, rig, scans, pipeline, {method, calibrated, aided}, table.truth_yaw,
-                    registry, gyro, truth, out);
+          add_fused(spec, rig, scans, pipeline, {method, calibrated, aided}, oracle, registry, gyro,
+                    truth, out);
         }
       }
     }
     if (table.single_radars) {
-      add_single_radars(spec, rig, scans, pipeline, registry, gyro, table.truth_yaw, truth, out);
+      add_single_radars(spec, rig, scans, pipeline, registry, gyro, oracle, truth, out);
     }
   }
 }
