@@ -135,17 +135,19 @@ void heading_aid_benchmark(benchmark::State& state, const RigSteps* steps, const
 
 void rig_estimate_benchmark(benchmark::State& state, const RigSteps* steps, const Config* config,
                             motion::RigEstimateOptions options) {
+  // One untimed run first: a config whose plugins cannot serve the rig is skipped as above.
+  try {
+    motion::estimate_rig(*config, registry(), steps->rig, steps->raw, options);
+  } catch (const PluginError& e) {
+    skip_without_linear_models(state, e);
+    return;
+  }
   std::size_t outputs = 0;
   double seconds = 0.0;
   for (auto _ : state) {
-    std::vector<motion::BodyEstimate> body;
     const auto start = std::chrono::steady_clock::now();
-    try {
-      body = motion::estimate_rig(*config, registry(), steps->rig, steps->raw, options);
-    } catch (const PluginError& e) {
-      state.SkipWithError(e.what());
-      break;
-    }
+    const std::vector<motion::BodyEstimate> body =
+        motion::estimate_rig(*config, registry(), steps->rig, steps->raw, options);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     outputs += body.size();
     benchmark::DoNotOptimize(body.data());
