@@ -102,7 +102,7 @@ int run_rig_estimate(int argc, char** argv) {
 
   std::vector<motion::GyroSample> gyro;
   if (args.has("--gyro")) {
-    if (options.fusion == motion::FusionMethod::naive) {
+    if (!motion::takes_gyro(options.fusion)) {
       throw UsageError("--gyro: the naive fusion takes no gyro (detections and filter do)");
     }
     gyro = motion::read_gyro_csv(args.value("--gyro"));

@@ -145,7 +145,7 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
   add("", "", {});
   // With the gyro the rig is fused again, the gyro measuring wz in the fusion's filter; the
   // heading is the fused (and aided) yaw rate's. The naive fusion has no filter to take it.
-  if (!gyro.empty() && how.method != motion::FusionMethod::naive) {
+  if (!gyro.empty() && motion::takes_gyro(how.method)) {
     options.gyro.samples = gyro;
     const auto gyro_start = std::chrono::steady_clock::now();
     std::vector<motion::BodyEstimate> with_gyro =

@@ -68,6 +68,9 @@ std::vector<std::vector<ScanEstimate>> estimate_radars(const Config& config,
 std::vector<BodyEstimate> fuse_rig(const Rig& rig,
                                    const std::vector<std::vector<ScanEstimate>>& estimates,
                                    const RigEstimateOptions& options) {
+  if (!takes_gyro(options.fusion) && !options.gyro.samples.empty()) {
+    throw std::invalid_argument("the naive fusion takes no gyro (detections and filter do)");
+  }
   std::vector<std::vector<RadarVelocity>> per_radar(estimates.size());
   for (std::size_t r = 0; r < estimates.size(); ++r) {
     for (const ScanEstimate& e : estimates[r])
@@ -76,9 +79,6 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
   const std::vector<RadarVelocity> merged = merge_in_time(per_radar);
   switch (options.fusion) {
     case FusionMethod::naive:
-      if (!options.gyro.samples.empty()) {
-        throw std::invalid_argument("the naive fusion takes no gyro (detections and filter do)");
-      }
       return fuse_naive(rig, merged, options.naive);
     default:
       return fuse_filter(rig, merged, options.filter, options.gyro);

@@ -34,6 +34,9 @@ std::optional<FusionMethod> fusion_method_named(std::string_view name);
 const char* fusion_method_name(FusionMethod method);
 // fusion_method_named(text); throws InputError naming `where` otherwise.
 FusionMethod parse_fusion_method(const std::string& text, const std::string& where);
+// Whether the method measures a gyro (RigEstimateOptions::gyro): the detection and filter fusions
+// do in their Kalman filters; the naive fusion has none and refuses it.
+constexpr bool takes_gyro(FusionMethod method) { return method != FusionMethod::naive; }
 
 struct RigEstimateOptions {
   FusionMethod fusion = FusionMethod::detections;
