@@ -9,13 +9,12 @@
 #include <string>
 
 #include "option_checks.hpp"
-#include "rave/eval/statistics.hpp"  // upper_median
+#include "rave/eval/statistics.hpp"       // upper_median
+#include "rave/motion/trajectory_io.hpp"  // wrap_angle
 
 namespace rave::motion {
 
 namespace {
-
-double wrapped(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
 
 // The body's yaw rate at `stamp`: that of the nearest usable body estimate, if one lies within
 // `tolerance` seconds.
@@ -107,7 +106,7 @@ MountingYawCalibration estimate_mounting_yaw(
       const double along =
           std::copysign(std::sqrt(speed * speed - lateral * lateral), measured.x());
       const double predicted = std::atan2(lateral, along);
-      scan_errors.push_back(wrapped(predicted - std::atan2(measured.y(), measured.x())));
+      scan_errors.push_back(wrap_angle(predicted - std::atan2(measured.y(), measured.x())));
     }
     error.scans = scan_errors.size();
     if (scan_errors.size() < std::max<std::size_t>(options.min_scans, 1)) continue;
@@ -126,7 +125,7 @@ Rig corrected_rig(const Rig& rig, const MountingYawCalibration& calibration) {
   for (std::size_t r = 0; r < out.radars.size() && r < errors.size(); ++r) {
     if (!errors[r].estimated) continue;
     RadarMount& m = out.radars[r];
-    m.yaw = wrapped(m.yaw + errors[r].yaw_error);
+    m.yaw = wrap_angle(m.yaw + errors[r].yaw_error);
     m.rotation = mount_rotation(m.roll, m.pitch, m.yaw);
   }
   return out;
