@@ -16,6 +16,8 @@ namespace rave::motion {
 
 namespace {
 
+constexpr double kDegrees = 180.0 / std::numbers::pi;  // what describe() prints
+
 // The body's yaw rate at `stamp`: that of the nearest usable body estimate, if one lies within
 // `tolerance` seconds.
 bool yaw_rate_at(const std::vector<BodyEstimate>& body, double stamp, double tolerance,
@@ -132,7 +134,6 @@ Rig corrected_rig(const Rig& rig, const MountingYawCalibration& calibration) {
 }
 
 std::string describe(const MountingYawError& e) {
-  constexpr double kDegrees = 180.0 / std::numbers::pi;
   char text[128];
   if (e.estimated) {
     std::snprintf(text, sizeof text,
@@ -145,7 +146,6 @@ std::string describe(const MountingYawError& e) {
 }
 
 std::string describe(const MountingYawCalibration& c) {
-  constexpr double kDegrees = 180.0 / std::numbers::pi;
   if (c.estimated == 0) return "track angle not estimated (no radar's yaw was)";
   if (c.estimated == 1) {
     return "track angle not estimated (one radar: its whole no-slip error is its mounting's)";
