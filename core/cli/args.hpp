@@ -5,11 +5,13 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "rave/io/number_parse.hpp"
 #include "rave/seconds_since.hpp"
 
 namespace rave::cli {
@@ -62,6 +64,18 @@ class Args {
   std::string require(const std::string& name) const {
     if (!has(name)) throw UsageError("missing required option " + name);
     return value(name);
+  }
+  // A numeric option's value (`fallback` when not given), parsed whole and accepted by
+  // `valid`; otherwise "NAME: expected EXPECTED, found 'TEXT'". One wording for every option.
+  template <class T, class Valid>
+  T number(const std::string& name, const std::string& fallback, const std::string& expected,
+           Valid valid) const {
+    const std::string text = value(name, fallback);
+    const std::optional<T> parsed = io::parse_number<T>(text);
+    if (!parsed || !valid(*parsed)) {
+      throw UsageError(name + ": expected " + expected + ", found '" + text + "'");
+    }
+    return *parsed;
   }
   const std::vector<std::string>& positional() const { return positional_; }
 

@@ -21,7 +21,6 @@
 #include "rave/experiment/schema.hpp"
 #include "rave/experiment/shard.hpp"
 #include "rave/io/atomic_file.hpp"
-#include "rave/io/number_parse.hpp"
 
 namespace rave::cli {
 
@@ -100,14 +99,6 @@ struct Options {
   bool isolate = false;
 };
 
-int parse_threads(const std::string& text) {
-  const std::optional<int> n = io::parse_number<int>(text);
-  if (!n || *n < 1 || *n > 256) {
-    throw UsageError("--threads: expected 1 to 256, found '" + text + "'");
-  }
-  return *n;
-}
-
 ex::SequenceSpec sequence_of_arguments(const Args& args) {
   if (args.has("--truth") && args.has("--truth-topic")) {
     throw UsageError("--truth and --truth-topic: expected one source of ground truth, found both");
@@ -135,7 +126,10 @@ Options parse_experiment_options(const Args& args) {
   }
   if (args.has("--scans")) o.one_sequence = sequence_of_arguments(args);
   o.out_dir = args.require("--out");
-  if (args.has("--threads")) o.threads = parse_threads(args.value("--threads"));
+  if (args.has("--threads")) {
+    o.threads =
+        args.number<int>("--threads", "", "1 to 256", [](int n) { return n >= 1 && n <= 256; });
+  }
   o.plots = args.flag("--plots");
   o.resume = args.flag("--resume");
   o.isolate = args.flag("--isolate");

@@ -2,12 +2,10 @@
 // library, one PASS or FAIL line per check as it finishes; exit 1 when any failed.
 #include <cmath>
 #include <cstdio>
-#include <optional>
 #include <string>
 
 #include "args.hpp"
 #include "rave/conformance/suite.hpp"
-#include "rave/io/number_parse.hpp"
 
 namespace rave::cli {
 
@@ -44,18 +42,10 @@ constexpr const char* kPluginCheckUsage =
 
 conformance::Options parse_plugin_check_options(const Args& args) {
   conformance::Options options;
-  const std::string tolerance = args.value("--tolerance", "0.1");
-  const std::string timeout = args.value("--timeout", "120");
-  const std::optional<double> t = io::parse_number<double>(tolerance);
-  if (!t || !std::isfinite(*t) || !(*t > 0.0)) {
-    throw UsageError("--tolerance: expected a velocity error > 0 [m/s], found '" + tolerance + "'");
-  }
-  const std::optional<unsigned> s = io::parse_number<unsigned>(timeout);
-  if (!s || *s == 0) {
-    throw UsageError("--timeout: expected whole seconds > 0, found '" + timeout + "'");
-  }
-  options.tolerance = *t;
-  options.timeout_s = *s;
+  options.tolerance = args.number<double>("--tolerance", "0.1", "a velocity error > 0 [m/s]",
+                                          [](double t) { return std::isfinite(t) && t > 0.0; });
+  options.timeout_s = args.number<unsigned>("--timeout", "120", "whole seconds > 0",
+                                            [](unsigned s) { return s > 0; });
   return options;
 }
 

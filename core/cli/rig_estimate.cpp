@@ -4,12 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-#include <optional>
 #include <string>
 
 #include "args.hpp"
 #include "rave/config.hpp"
-#include "rave/io/number_parse.hpp"
 #include "rave/loader.hpp"
 #include "rave/motion/body_csv.hpp"
 #include "rave/motion/rig_estimator.hpp"
@@ -53,24 +51,6 @@ constexpr const char* kRigEstimateUsage =
     "  --skip-bad-rows    drop bad detections instead of stopping\n"
     "  --quiet            no summary on stderr\n";
 
-// A half-width in seconds: a finite number >= 0.
-double parse_window(const std::string& text) {
-  const std::optional<double> value = io::parse_number<double>(text);
-  if (!value || !std::isfinite(*value) || *value < 0.0) {
-    throw UsageError("--window: expected seconds >= 0, found '" + text + "'");
-  }
-  return *value;
-}
-
-// Degrees >= 0 (inf allowed), returned in radians.
-double parse_track_angle_sigma(const std::string& text) {
-  const std::optional<double> value = io::parse_number<double>(text);
-  if (!value || !(*value >= 0.0)) {
-    throw UsageError("--track-angle-sigma: expected degrees >= 0 (or inf), found '" + text + "'");
-  }
-  return *value * std::numbers::pi / 180.0;
-}
-
 }  // namespace
 
 int run_rig_estimate(int argc, char** argv) {
@@ -92,12 +72,15 @@ int run_rig_estimate(int argc, char** argv) {
   options.detections.propagate = !args.flag("--constant-motion");
   options.calibrate_yaw = args.flag("--calibrate-yaw");
   options.heading_aid = !args.flag("--no-heading-aid");
-  if (args.has("--track-angle-sigma")) {
+  if (args.has("--track-angle-sigma")) {  // degrees (inf allowed), kept in radians
     options.calibration.track_angle_sigma =
-        parse_track_angle_sigma(args.value("--track-angle-sigma"));
+        args.number<double>("--track-angle-sigma", "", "degrees >= 0 (or inf)",
+                            [](double sigma) { return sigma >= 0.0; }) *
+        std::numbers::pi / 180.0;
   }
   if (args.has("--window")) {
-    options.detections.window = options.naive.window = parse_window(args.value("--window"));
+    options.detections.window = options.naive.window = args.number<double>(
+        "--window", "", "seconds >= 0", [](double w) { return std::isfinite(w) && w >= 0.0; });
   }
 
   std::vector<motion::GyroSample> gyro;
