@@ -91,6 +91,7 @@ add_library(rave_core STATIC
   src/motion/kinematics.cpp
   src/rig.cpp
   src/motion/mounting_calibration.cpp
+  src/motion/planar_transform.cpp
   src/motion/rig_estimator.cpp
   src/motion/rig_model.cpp
   src/motion/scan_registration.cpp

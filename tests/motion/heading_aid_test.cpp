@@ -1,6 +1,6 @@
-// The heading aid: planar ICP (scan_registration.hpp) and the yaw rate corrected by registered
-// heading changes (heading_aid.hpp), on synthetic clouds and a simulated drive through a field of
-// static objects.
+// The heading aid: the planar transform fit (planar_transform.hpp), planar ICP
+// (scan_registration.hpp) and the yaw rate corrected by registered heading changes
+// (heading_aid.hpp), on synthetic clouds and a simulated drive through a field of static objects.
 #include "rave/motion/heading_aid.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +16,7 @@
 #include "rave/eval/trajectory.hpp"
 #include "rave/motion/dead_reckoning.hpp"
 #include "rave/motion/kinematics.hpp"
+#include "rave/motion/planar_transform.hpp"
 #include "rave/motion/rig_estimator.hpp"
 #include "rave/motion/trajectory_io.hpp"
 #include "rave/sdk/random.hpp"
@@ -31,6 +32,30 @@ std::vector<Eigen::Vector2d> random_cloud(std::size_t count, sdk::SplitMix64& rn
     cloud.emplace_back(rng.uniform(-60.0, 60.0), rng.uniform(0.0, 80.0));
   }
   return cloud;
+}
+
+TEST(PlanarTransformFit, RecoversAKnownTransformAndHonoursTheWeights) {
+  sdk::SplitMix64 rng(11);
+  const std::vector<Eigen::Vector2d> a = random_cloud(50, rng);
+  const PlanarTransform truth{0.3, -2.0, 7.5};
+  std::vector<Eigen::Vector2d> b;
+  for (const Eigen::Vector2d& p : a) b.push_back(truth.apply(p));
+  const PlanarTransform exact = fit_planar_transform(a, b);
+  EXPECT_NEAR(exact.angle, 0.3, 1e-12);
+  EXPECT_NEAR(exact.x, -2.0, 1e-9);
+  EXPECT_NEAR(exact.y, 7.5, 1e-9);
+  // Ten pairs moved 5 m: with unit weights they pull the fit off; weighted zero they drop out
+  // and the fit is exact again.
+  std::vector<double> weights(a.size(), 1.0);
+  for (std::size_t i = 0; i < 10; ++i) {
+    b[i] += Eigen::Vector2d(5.0, 0.0);
+    weights[i] = 0.0;
+  }
+  EXPECT_GT(std::abs(fit_planar_transform(a, b).x - -2.0), 0.5);
+  const PlanarTransform weighted = fit_planar_transform(a, b, weights);
+  EXPECT_NEAR(weighted.angle, 0.3, 1e-12);
+  EXPECT_NEAR(weighted.x, -2.0, 1e-9);
+  EXPECT_NEAR(weighted.y, 7.5, 1e-9);
 }
 
 TEST(ScanRegistration, RecoversAKnownMotionFromAStartOffByADegreeAndHalfAMetre) {

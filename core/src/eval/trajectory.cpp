@@ -1,5 +1,6 @@
 #include "rave/eval/trajectory.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -49,29 +50,19 @@ bool interpolate_vehicle_pose(std::span<const VehicleSample> truth, double stamp
   return true;
 }
 
-Se2 align_se2(std::span<const Pose2> from, std::span<const Pose2> to) {
-  const double n = static_cast<double>(from.size());
-  double fx = 0.0, fy = 0.0, tx = 0.0, ty = 0.0;
-  for (std::size_t k = 0; k < from.size(); ++k) {
-    fx += from[k].x / n, fy += from[k].y / n, tx += to[k].x / n, ty += to[k].y / n;
-  }
-  double dot = 0.0, cross = 0.0;
-  for (std::size_t k = 0; k < from.size(); ++k) {
-    const double ax = from[k].x - fx, ay = from[k].y - fy, bx = to[k].x - tx, by = to[k].y - ty;
-    dot += ax * bx + ay * by;
-    cross += ax * by - ay * bx;
-  }
-  Se2 t;
-  t.angle = std::atan2(cross, dot);
-  const double c = std::cos(t.angle), s = std::sin(t.angle);
-  t.x = tx - (c * fx - s * fy);
-  t.y = ty - (s * fx + c * fy);
-  return t;
+motion::PlanarTransform align_se2(std::span<const Pose2> from, std::span<const Pose2> to) {
+  auto positions = [](std::span<const Pose2> poses) {
+    std::vector<Eigen::Vector2d> p;
+    p.reserve(poses.size());
+    for (const Pose2& pose : poses) p.emplace_back(pose.x, pose.y);
+    return p;
+  };
+  return motion::fit_planar_transform(positions(from), positions(to));
 }
 
 double ate_rmse(std::span<const Pose2> estimate, std::span<const Pose2> truth) {
   if (estimate.empty()) return NAN;
-  const Se2 t = align_se2(estimate, truth);
+  const motion::PlanarTransform t = align_se2(estimate, truth);
   const double c = std::cos(t.angle), s = std::sin(t.angle);
   double sum = 0.0;
   for (std::size_t k = 0; k < estimate.size(); ++k) {

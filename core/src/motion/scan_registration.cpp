@@ -12,10 +12,6 @@
 
 namespace rave::motion {
 
-Eigen::Vector2d PlanarTransform::apply(const Eigen::Vector2d& p) const {
-  return Eigen::Rotation2Dd(angle) * p + Eigen::Vector2d(x, y);
-}
-
 void validate(const RegistrationOptions& o) {
   if (o.iterations < 1) {
     throw std::invalid_argument("scan registration: iterations: expected at least 1, found " +
@@ -104,32 +100,6 @@ class Grid {
   std::vector<std::size_t> start_, order_;
 };
 
-// The weighted least-squares rotation and translation taking a_i onto b_i (2-D Kabsch).
-PlanarTransform procrustes(std::span<const Eigen::Vector2d> a, std::span<const Eigen::Vector2d> b,
-                           std::span<const double> w) {
-  double total = 0.0;
-  Eigen::Vector2d ca = Eigen::Vector2d::Zero(), cb = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    total += w[i];
-    ca += w[i] * a[i];
-    cb += w[i] * b[i];
-  }
-  ca /= total;
-  cb /= total;
-  double cosine = 0.0, sine = 0.0;  // sum of w (a . b) and w (a x b), centred
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const Eigen::Vector2d p = a[i] - ca, q = b[i] - cb;
-    cosine += w[i] * p.dot(q);
-    sine += w[i] * (p.x() * q.y() - p.y() * q.x());
-  }
-  PlanarTransform t;
-  t.angle = std::atan2(sine, cosine);
-  const Eigen::Vector2d shift = cb - Eigen::Rotation2Dd(t.angle) * ca;
-  t.x = shift.x();
-  t.y = shift.y();
-  return t;
-}
-
 }  // namespace
 
 std::optional<Registration> register_clouds(std::span<const Eigen::Vector2d> source,
@@ -165,7 +135,7 @@ std::optional<Registration> register_clouds(std::span<const Eigen::Vector2d> sou
     }
     out.matches = from.size();
     if (out.matches < options.min_matches) return std::nullopt;
-    const PlanarTransform next = procrustes(from, to, weight);
+    const PlanarTransform next = fit_planar_transform(from, to, weight);
     // Settled: moved less than 1e-4 rad (a thirtieth of a registration's error) and 1 cm.
     const bool settled = std::abs(next.angle - out.transform.angle) < 1e-4 &&
                          std::abs(next.x - out.transform.x) < 1e-2 &&

@@ -25,6 +25,7 @@
 
 #include "rave/eval/clock_offset.hpp"
 #include "rave/motion/body_csv.hpp"
+#include "rave/motion/planar_transform.hpp"
 #include "rave/motion/trajectory_io.hpp"
 
 namespace rave {
@@ -52,11 +53,10 @@ struct TrajectoryScore {
 bool interpolate_vehicle_pose(std::span<const motion::VehicleSample> truth, double stamp,
                               motion::Pose2& pose);
 
-// Rotation angle and translation of the SE(2) alignment a -> b minimising sum |R a + t - b|^2.
-struct Se2 {
-  double angle = 0.0, x = 0.0, y = 0.0;
-};
-Se2 align_se2(std::span<const motion::Pose2> from, std::span<const motion::Pose2> to);
+// The SE(2) alignment of the positions `from` -> `to` minimising sum |R a + t - b|^2
+// (motion::fit_planar_transform on the poses' positions; their yaws do not enter).
+motion::PlanarTransform align_se2(std::span<const motion::Pose2> from,
+                                  std::span<const motion::Pose2> to);
 
 // Scores `estimate` against paired truth poses (same size, same stamps).
 double ate_rmse(std::span<const motion::Pose2> estimate, std::span<const motion::Pose2> truth);

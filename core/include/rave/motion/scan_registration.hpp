@@ -23,15 +23,9 @@
 #include <optional>
 #include <span>
 
+#include "rave/motion/planar_transform.hpp"
+
 namespace rave::motion {
-
-// p -> R(angle) p + (x, y).
-struct PlanarTransform {
-  double angle = 0.0;       // [rad]
-  double x = 0.0, y = 0.0;  // [m]
-
-  Eigen::Vector2d apply(const Eigen::Vector2d& p) const;
-};
 
 struct RegistrationOptions {
   int iterations = 40;           // at most
