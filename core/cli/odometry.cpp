@@ -68,6 +68,7 @@ int run_odometry(int argc, char** argv) {
   std::vector<motion::GyroSample> gyro;
   if (args.has("--gyro")) gyro = motion::read_gyro_csv(args.value("--gyro"));
   const auto body = read_body_motion(args, gyro);
+  if (!gyro.empty()) motion::check_gyro_span(gyro, body, args.value("--gyro"));
   const std::string rule = args.value("--integration", "euler");
   if (rule != "euler" && rule != "midpoint") {
     throw UsageError("--integration: expected euler or midpoint, found '" + rule + "'");
@@ -75,7 +76,12 @@ int run_odometry(int argc, char** argv) {
   const auto poses = motion::integrate(
       body, gyro, rule == "euler" ? motion::Integration::euler : motion::Integration::midpoint);
   if (poses.empty()) {
-    throw InputError("expected at least one usable body-motion step to integrate, found none of " +
+    const std::string input =
+        args.value(args.has("--estimates")
+                       ? "--estimates"
+                       : (args.has("--truth-vehicle") ? "--truth-vehicle" : "--radar-estimates"));
+    throw InputError(input + ": expected at least one usable body-motion step to integrate" +
+                     (gyro.empty() ? "" : " within the gyro's samples") + ", found none of " +
                      std::to_string(body.size()));
   }
   motion::write_tum(out_path, poses);

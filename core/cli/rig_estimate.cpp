@@ -99,6 +99,7 @@ int run_rig_estimate(int argc, char** argv) {
   const motion::RigScans scans = motion::read_rig_scans(rig, source_options);
   motion::RigEstimateReport report;
   const auto body = motion::estimate_rig(config, registry, rig, scans, options, &report);
+  if (!gyro.empty()) motion::check_gyro_span(gyro, body, args.value("--gyro"));
   motion::write_body_csv(out_path, body);
 
   if (!args.flag("--quiet")) {

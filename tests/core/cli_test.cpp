@@ -298,6 +298,20 @@ TEST(Cli, OdometryOfOneRadarPutsItsEstimatesOnTheCarsClock) {
   EXPECT_FALSE(std::filesystem::exists(scratch("as_body.tum")));
 }
 
+// A gyro of another drive's clock gives the yaw of no step: refused by name, no trajectory.
+TEST(Cli, OdometryRefusesAGyroThatDoesNotSpanTheMotion) {
+  const std::string vehicle =
+      std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt/vehicle.csv";
+  const auto gyro = scratch("far_imu.csv"), tum = scratch("far_gyro.tum");
+  rave::test::write_bytes(gyro, "stamp,gyro_z\n1000.0,0.1\n1001.0,0.1\n");
+  const CommandResult r = run("odometry --truth-vehicle " + vehicle + " --gyro " + gyro.string() +
+                              " --out " + tum.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(gyro.string() + ": expected gyro samples over ["));
+  EXPECT_THAT(r.output, HasSubstr("found [1000.000, 1001.000] s"));
+  EXPECT_FALSE(std::filesystem::exists(tum));
+}
+
 // An experiment of [[rig]]s alone: the odometry table, its files and plots and no cells (no
 // results.*); sharding it is refused, since the table is not sharded.
 TEST(Cli, ExperimentWithARigWritesTheOdometryTable) {

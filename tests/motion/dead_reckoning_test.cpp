@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
+
+#include "rave/error.hpp"
 
 namespace rave::motion {
 namespace {
@@ -62,6 +65,30 @@ TEST(DeadReckoning, GyroReplacesTheEstimatedYawRate) {
   const auto poses = integrate(body, gyro);
   EXPECT_NEAR(poses.back().yaw, 0.2, 1e-12);
   EXPECT_GT(poses.back().y, 0.0);
+}
+
+TEST(DeadReckoning, AGyroMustSpanTheStepsToWithinASecond) {
+  // Steps from 0 to 10 s; a gyro over [0.5, 9.5] s holds its ends for 0.5 s: accepted.
+  const auto body = constant(5.0, 0.0, 1.0, 11);
+  std::vector<GyroSample> gyro;
+  for (int k = 5; k <= 95; ++k) gyro.push_back({k * 0.1, 0.0});
+  EXPECT_NO_THROW(check_gyro_span(gyro, body, "imu.csv"));
+  // Ending 1.5 s early, or from another drive's clock: refused, naming the file and both spans.
+  std::vector<GyroSample> early(gyro.begin(), gyro.end() - 10);
+  EXPECT_THROW(check_gyro_span(early, body, "imu.csv"), InputError);
+  for (GyroSample& g : gyro) g.stamp += 1000.0;
+  try {
+    check_gyro_span(gyro, body, "imu.csv");
+    FAIL() << "a gyro of another clock was accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "imu.csv: expected gyro samples over [0.000, 10.000] s (to within 1 s at either "
+                 "end), found [1000.500, 1009.500] s");
+  }
+  // Steps that are none of them usable ask nothing of the gyro.
+  auto failed = body;
+  for (BodyEstimate& e : failed) e.status = BodyStatus::failed;
+  EXPECT_NO_THROW(check_gyro_span(gyro, failed, "imu.csv"));
 }
 
 TEST(DeadReckoning, SingleRadarMovesToTheCarOrigin) {

@@ -165,7 +165,13 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
   for (RadarMount& mount : rig.radars) mount.time_offset += spec.time_offset;
   const std::vector<motion::VehicleSample> truth = motion::read_vehicle_csv(spec.truth);
   std::vector<motion::GyroSample> gyro;
-  if (!spec.gyro.empty()) gyro = motion::read_gyro_csv(spec.gyro);
+  if (!spec.gyro.empty()) {
+    gyro = motion::read_gyro_csv(spec.gyro);
+    if (!truth.empty()) {
+      motion::check_gyro_span(gyro, truth.front().pose.stamp, truth.back().pose.stamp,
+                              spec.gyro.string());
+    }
+  }
   const motion::RigScans scans = motion::read_rig_scans(rig);
   for (const std::string& note : scans.notes) out.notes.push_back(spec.name + ": " + note);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rave/error.hpp"
+#include "rave/io/number_format.hpp"
 #include "rave/motion/kinematics.hpp"
 
 namespace rave::motion {
@@ -15,6 +17,30 @@ double gyro_rate_at(std::span<const GyroSample> gyro, double stamp) {
   const auto before = after - 1;
   const double a = (stamp - before->stamp) / (after->stamp - before->stamp);
   return (1.0 - a) * before->yaw_rate + a * after->yaw_rate;
+}
+
+void check_gyro_span(std::span<const GyroSample> gyro, double first, double last,
+                     const std::string& gyro_file) {
+  if (!gyro.empty() && gyro.front().stamp <= first + kGyroMaxHold &&
+      gyro.back().stamp >= last - kGyroMaxHold) {
+    return;
+  }
+  const std::string found = gyro.empty()
+                                ? std::string("no samples")
+                                : "[" + io::text_number(gyro.front().stamp, "%.3f") + ", " +
+                                      io::text_number(gyro.back().stamp, "%.3f") + "] s";
+  throw InputError(gyro_file + ": expected gyro samples over [" + io::text_number(first, "%.3f") +
+                   ", " + io::text_number(last, "%.3f") + "] s (to within " +
+                   io::text_number(kGyroMaxHold, "%.0f") + " s at either end), found " + found);
+}
+
+void check_gyro_span(std::span<const GyroSample> gyro, std::span<const BodyEstimate> body,
+                     const std::string& gyro_file) {
+  const auto usable = [](const BodyEstimate& e) { return e.usable(); };
+  const auto first = std::find_if(body.begin(), body.end(), usable);
+  if (first == body.end()) return;
+  const auto last = std::find_if(body.rbegin(), body.rend(), usable);
+  check_gyro_span(gyro, first->stamp, last->stamp, gyro_file);
 }
 
 std::optional<double> GyroMeasurement::rate_at(double stamp) const {

@@ -14,6 +14,7 @@
 
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "rave/io/estimates_csv.hpp"
@@ -32,6 +33,18 @@ std::vector<Pose2> integrate(std::span<const BodyEstimate> body,
 
 // The gyro's yaw rate linearly interpolated at `stamp` (held at its ends).
 double gyro_rate_at(std::span<const GyroSample> gyro, double stamp);
+
+// How far past its samples a gyro's end value may be held [s]: the few milliseconds by which a
+// recorded gyro and the radars start and stop apart (nuScenes: 6-26 ms), not a gyro of another
+// drive or clock, whose yaw would otherwise be one held number for the whole run.
+inline constexpr double kGyroMaxHold = 1.0;
+// Throws InputError naming `gyro_file` unless the samples span [first, last] to within
+// kGyroMaxHold at either end (what a gyro is asked to give: the yaw of every usable step).
+void check_gyro_span(std::span<const GyroSample> gyro, double first, double last,
+                     const std::string& gyro_file);
+// The same over the stamps of `body`'s usable steps (none: nothing to check).
+void check_gyro_span(std::span<const GyroSample> gyro, std::span<const BodyEstimate> body,
+                     const std::string& gyro_file);
 // The integral of the (linearly interpolated) gyro over [from, to].
 double integrate_gyro(std::span<const GyroSample> gyro, double from, double to);
 
