@@ -312,6 +312,18 @@ TEST(Cli, OdometryRefusesAGyroThatDoesNotSpanTheMotion) {
   EXPECT_FALSE(std::filesystem::exists(tum));
 }
 
+// A BODY.csv with no usable step has nothing to integrate: refused naming the file.
+TEST(Cli, OdometryOfNoUsableStepNamesTheFile) {
+  const auto body = scratch("header_only_body.csv"), tum = scratch("header_only.tum");
+  rave::test::write_bytes(body, "stamp,vx,vy,vz,wx,wy,wz,status\n");
+  const CommandResult r = run("odometry --estimates " + body.string() + " --out " + tum.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(body.string() +
+                                  ": expected at least one usable body-motion step to integrate, "
+                                  "found none of 0"));
+  EXPECT_FALSE(std::filesystem::exists(tum));
+}
+
 // An experiment of [[rig]]s alone: the odometry table, its files and plots and no cells (no
 // results.*); sharding it is refused, since the table is not sharded.
 TEST(Cli, ExperimentWithARigWritesTheOdometryTable) {
