@@ -32,24 +32,30 @@ constexpr const char* kOdometryUsage =
     "  --gyro FILE             stamp,gyro_z[,...] (imu.csv): the yaw rate [rad/s]\n"
     "  --out FILE              the TUM trajectory to write\n";
 
-std::vector<motion::BodyEstimate> read_body_motion(const Args& args,
-                                                   const std::vector<motion::GyroSample>& gyro) {
+// The one option that gives the body motion; a usage error unless exactly one is given.
+std::string body_motion_option(const Args& args) {
   const int inputs =
       args.has("--estimates") + args.has("--radar-estimates") + args.has("--truth-vehicle");
   if (inputs != 1) {
     throw UsageError("give exactly one of --estimates, --radar-estimates, --truth-vehicle");
   }
-  if (args.has("--estimates")) return motion::read_body_csv(args.value("--estimates"));
-  if (args.has("--truth-vehicle")) {
-    return motion::body_from_vehicle(motion::read_vehicle_csv(args.value("--truth-vehicle")));
-  }
+  if (args.has("--estimates")) return "--estimates";
+  return args.has("--truth-vehicle") ? "--truth-vehicle" : "--radar-estimates";
+}
+
+std::vector<motion::BodyEstimate> read_body_motion(const Args& args,
+                                                   const std::vector<motion::GyroSample>& gyro) {
+  const std::string option = body_motion_option(args);
+  const std::string file = args.value(option);
+  if (option == "--estimates") return motion::read_body_csv(file);
+  if (option == "--truth-vehicle") return motion::body_from_vehicle(motion::read_vehicle_csv(file));
   const Rig rig = load_rig(args.require("--rig"));
   const RadarMount& mount = rig.radar(args.require("--radar"));
   if (!mount.planar()) {
     throw InputError(rig.file.string() + ": radar '" + mount.name +
                      "': expected a planar mounting (roll = pitch = 0) for planar odometry");
   }
-  auto rows = io::read_estimates_csv(args.value("--radar-estimates"));
+  auto rows = io::read_estimates_csv(file);
   // `rave estimate --scans` stamps with the radar's clock; the gyro's is the car's.
   for (io::EstimateRow& row : rows) row.stamp += mount.time_offset;
   return motion::body_from_radar_estimates(mount, rows, gyro);
@@ -76,13 +82,10 @@ int run_odometry(int argc, char** argv) {
   const auto poses = motion::integrate(
       body, gyro, rule == "euler" ? motion::Integration::euler : motion::Integration::midpoint);
   if (poses.empty()) {
-    const std::string input =
-        args.value(args.has("--estimates")
-                       ? "--estimates"
-                       : (args.has("--truth-vehicle") ? "--truth-vehicle" : "--radar-estimates"));
-    throw InputError(input + ": expected at least one usable body-motion step to integrate" +
-                     (gyro.empty() ? "" : " within the gyro's samples") + ", found none of " +
-                     std::to_string(body.size()));
+    throw InputError(
+        args.value(body_motion_option(args)) +
+        ": expected at least one usable body-motion step to integrate, found none of " +
+        std::to_string(body.size()));
   }
   motion::write_tum(out_path, poses);
   if (!args.flag("--quiet")) {
