@@ -1,17 +1,23 @@
 // rave estimate --rig: the vehicle's motion from all the radars of a rig (rave estimate
 // dispatches here when --rig is given).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "args.hpp"
 #include "rave/config.hpp"
 #include "rave/loader.hpp"
 #include "rave/motion/body_csv.hpp"
+#include "rave/motion/dead_reckoning.hpp"
 #include "rave/motion/rig_estimator.hpp"
 #include "rave/motion/trajectory_io.hpp"
+#include "rave/scan.hpp"
 
 namespace rave::cli {
 
@@ -50,6 +56,19 @@ constexpr const char* kRigEstimateUsage =
     "                     by the heading changes of the registered static detections)\n"
     "  --skip-bad-rows    drop bad detections instead of stopping\n"
     "  --quiet            no summary on stderr\n";
+
+// Refuses a gyro that does not span the rig's scans (the output steps are their stamps), before
+// any radar is estimated.
+void check_gyro_covers_scans(std::span<const motion::GyroSample> gyro,
+                             const motion::RigScans& scans, const std::string& gyro_file) {
+  double first = std::numeric_limits<double>::infinity(), last = -first;
+  for (const std::vector<Scan>& radar : scans.scans) {
+    if (radar.empty()) continue;
+    first = std::min(first, radar.front().stamp);
+    last = std::max(last, radar.back().stamp);
+  }
+  if (first <= last) motion::check_gyro_span(gyro, first, last, gyro_file);
+}
 
 }  // namespace
 
@@ -97,9 +116,9 @@ int run_rig_estimate(int argc, char** argv) {
   io::SourceOptions source_options;
   source_options.skip_bad_rows = args.flag("--skip-bad-rows");
   const motion::RigScans scans = motion::read_rig_scans(rig, source_options);
+  if (!gyro.empty()) check_gyro_covers_scans(gyro, scans, args.value("--gyro"));
   motion::RigEstimateReport report;
   const auto body = motion::estimate_rig(config, registry, rig, scans, options, &report);
-  if (!gyro.empty()) motion::check_gyro_span(gyro, body, args.value("--gyro"));
   motion::write_body_csv(out_path, body);
 
   if (!args.flag("--quiet")) {

@@ -312,6 +312,20 @@ TEST(Cli, OdometryRefusesAGyroThatDoesNotSpanTheMotion) {
   EXPECT_FALSE(std::filesystem::exists(tum));
 }
 
+// The same gyro given to rave estimate --rig: refused before any radar is estimated.
+TEST(Cli, RigEstimateRefusesAGyroThatDoesNotSpanTheScans) {
+  const std::string rig =
+      std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt/radars.toml";
+  const auto gyro = scratch("far_imu_rig.csv"), body = scratch("far_gyro_body.csv");
+  rave::test::write_bytes(gyro, "stamp,gyro_z\n1000.0,0.1\n1001.0,0.1\n");
+  const CommandResult r =
+      run("estimate --config " + kDefault + " --rig " + rig + " --fusion filter --gyro " +
+          gyro.string() + " --out " + body.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(gyro.string() + ": expected gyro samples over ["));
+  EXPECT_FALSE(std::filesystem::exists(body));
+}
+
 // A BODY.csv with no usable step has nothing to integrate: refused naming the file.
 TEST(Cli, OdometryOfNoUsableStepNamesTheFile) {
   const auto body = scratch("header_only_body.csv"), tum = scratch("header_only.tum");
