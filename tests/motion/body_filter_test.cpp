@@ -69,6 +69,52 @@ TEST(BodyFilter, GateRefusesAContradictingMeasurementOnceDetermined) {
   EXPECT_EQ(filter.finish().back().status, BodyStatus::predicted);
 }
 
+// Two radars' rows of one step, one update each, end where one update of the stacked rows
+// does: the sequential Kalman update of independent measurements is the batch update. And a
+// step with rows only is reported as the caller counted it.
+TEST(BodyFilter, RowMeasurementsOneByOneEqualTheirStackedUpdate) {
+  Eigen::MatrixXd left(2, 3), right(2, 3);
+  left << 1.0, 0.0, -0.8, 0.0, 1.0, 3.5;  // a radar's velocity Jacobian (no mounting yaw)
+  right << 0.0, -1.0, 0.5, 1.0, 0.0, 1.2;
+  const Eigen::Vector3d truth(6.0, 0.2, 0.15);
+  const Eigen::Vector2d z_left = left * truth + Eigen::Vector2d(0.03, -0.02);
+  const Eigen::Vector2d z_right = right * truth + Eigen::Vector2d(-0.01, 0.04);
+  const Eigen::Matrix2d r = 0.05 * 0.05 * Eigen::Matrix2d::Identity();
+  Eigen::MatrixXd stacked(4, 3);
+  stacked << left, right;
+  Eigen::VectorXd z(4);
+  z << z_left, z_right;
+  const Eigen::MatrixXd r_stacked = 0.05 * 0.05 * Eigen::MatrixXd::Identity(4, 4);
+  BodyFilter one_by_one(BodyAxes::planar), batch(BodyAxes::planar);
+  for (int k = 0; k < 5; ++k) {
+    one_by_one.begin_step(0.05 * k);
+    ASSERT_TRUE(one_by_one.measure(left, z_left, r));
+    ASSERT_TRUE(one_by_one.measure(right, z_right, r));
+    one_by_one.end_step(2, 2);
+    batch.begin_step(0.05 * k);
+    ASSERT_TRUE(batch.measure(stacked, z, r_stacked));
+    batch.end_step(2, 2);
+  }
+  const auto a = one_by_one.finish(), b = batch.finish();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].status, BodyStatus::ok);
+    EXPECT_EQ(a[k].radars, 2u);
+    EXPECT_LT((planar_motion(a[k]) - planar_motion(b[k])).norm(), 1e-9) << k;
+    for (const int i : {0, 1, 5}) {  // vx, vy, wz: a planar estimate leaves the rest NaN
+      for (const int j : {0, 1, 5}) {
+        EXPECT_NEAR(a[k].covariance(i, j), b[k].covariance(i, j), 1e-12) << k;
+      }
+    }
+    EXPECT_LT((planar_motion(a[k]) - truth).norm(), 0.05) << k;
+  }
+  // Once determined, a radar's rows far from the state are refused and change nothing.
+  one_by_one.begin_step(0.3);
+  EXPECT_FALSE(one_by_one.measure(left, z_left + Eigen::Vector2d(2.0, 0.0), r));
+  one_by_one.end_step(1, 1);
+  EXPECT_EQ(one_by_one.finish().back().status, BodyStatus::predicted);
+}
+
 TEST(BodyFilter, RestartsAfterAGap) {
   BodyFilterOptions options;
   options.max_gap = 0.5;

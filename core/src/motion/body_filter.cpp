@@ -43,8 +43,25 @@ void validate(const BodyFilterOptions& options) {
 BodyFilter::BodyFilter(BodyAxes axes, const BodyFilterOptions& options)
     : axes_(axes), options_(options) {
   validate(options);
-  gate_ = options.gate > 0.0 ? options.gate : (axes == BodyAxes::planar ? 16.27 : 22.46);
 }
+
+namespace {
+
+// The 99.9 % quantile of chi^2 with `rows` degrees of freedom (the measurements' sizes).
+double default_gate(Eigen::Index rows) {
+  switch (rows) {
+    case 1:
+      return 10.83;
+    case 2:
+      return 13.82;
+    case 3:
+      return 16.27;
+    default:
+      return 22.46;  // 6 (a 3-D body); 4 and 5 do not occur
+  }
+}
+
+}  // namespace
 
 bool BodyFilter::well_determined(const SolutionCovariance& covariance) const {
   for (int k = 0; k < covariance.rows(); ++k) {
@@ -93,6 +110,15 @@ std::optional<BodyPrediction> BodyFilter::predict(double stamp) const {
 bool BodyFilter::step(double stamp, const Solution* measurement,
                       const SolutionCovariance* covariance, uint32_t radars,
                       uint32_t measurements) {
+  begin_step(stamp);
+  const int n = unknown_count(axes_);
+  const bool accepted = measurement == nullptr ||
+                        measure(SolutionCovariance::Identity(n, n), *measurement, *covariance);
+  end_step(radars, measurements);
+  return accepted;
+}
+
+void BodyFilter::begin_step(double stamp) {
   const int n = unknown_count(axes_);
   Step s;
   s.stamp = stamp;
@@ -112,28 +138,44 @@ bool BodyFilter::step(double stamp, const Solution* measurement,
   }
   s.state = s.predicted_state;
   s.covariance = s.predicted_covariance;
-  if (measurement != nullptr) {
-    const SolutionCovariance innovation_covariance = s.covariance + *covariance;
-    const Eigen::LDLT<SolutionCovariance> solver(innovation_covariance);
-    const Solution innovation = *measurement - s.state;
-    const bool gated = well_determined(s.covariance) && !s.restarted;
-    if (!gated || innovation.dot(solver.solve(innovation)) <= gate_) {
-      // H = I: K = P S^-1, and the Joseph form keeps P symmetric positive semi-definite.
-      const SolutionCovariance gain = solver.solve(s.covariance).transpose();
-      const SolutionCovariance i_k = SolutionCovariance::Identity(n, n) - gain;
-      s.state += gain * innovation;
-      s.covariance = i_k * s.covariance * i_k.transpose() + gain * *covariance * gain.transpose();
-      s.accepted = true;
-      s.radars = radars;
-      s.measurements = measurements;
-      last_update_ = stamp;
-      has_update_ = true;
-    }
-  }
-  if (s.accepted) measure_no_slip(s);
-  s.since_update = has_update_ ? stamp - last_update_ : options_.max_gap + 1.0;
   steps_.push_back(std::move(s));
-  return measurement == nullptr || steps_.back().accepted;
+}
+
+bool BodyFilter::measure(const Eigen::Ref<const Eigen::MatrixXd>& h,
+                         const Eigen::Ref<const Eigen::VectorXd>& z,
+                         const Eigen::Ref<const Eigen::MatrixXd>& r) {
+  // Sized at most the state's: no allocation per update.
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, RAVE_MAX_UNKNOWNS,
+                             RAVE_MAX_UNKNOWNS>;
+  Step& s = steps_.back();
+  const Rows hp = h * s.covariance;
+  const Eigen::LDLT<Rows> solver(hp * h.transpose() + r);
+  const Solution innovation = z - h * s.state;
+  // Gated only once determined: before that the prediction is no reference.
+  const double gate = options_.gate > 0.0 ? options_.gate : default_gate(z.size());
+  if (well_determined(s.covariance) && innovation.dot(solver.solve(innovation)) > gate) {
+    return false;
+  }
+  // K = P H^T S^-1, and the Joseph form keeps P symmetric positive semi-definite.
+  const Rows gain = solver.solve(hp).transpose();
+  const SolutionCovariance i_kh =
+      SolutionCovariance::Identity(s.covariance.rows(), s.covariance.cols()) - gain * h;
+  s.state += gain * innovation;
+  s.covariance = i_kh * s.covariance * i_kh.transpose() + gain * r * gain.transpose();
+  s.accepted = true;
+  last_update_ = s.stamp;
+  has_update_ = true;
+  return true;
+}
+
+void BodyFilter::end_step(uint32_t radars, uint32_t measurements) {
+  Step& s = steps_.back();
+  if (s.accepted) {
+    s.radars = radars;
+    s.measurements = measurements;
+    measure_no_slip(s);
+  }
+  s.since_update = has_update_ ? s.stamp - last_update_ : options_.max_gap + 1.0;
 }
 
 // The scalar update with vy = 0, R = lateral_sigma^2 (vy is unknown 1 on both axes).

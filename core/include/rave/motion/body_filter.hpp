@@ -1,11 +1,13 @@
-// rave/motion/body_filter.hpp - the motion model over time of the multi-radar estimator.
+// rave/motion/body_filter.hpp - the motion model over time of both multi-radar fusions.
 //
 // A Kalman filter on the body motion x (BodyAxes: (vx, vy, wz) or (v, w)) with the
 // constant-velocity model of ModeSelector (rave/pipeline/mode_selection.hpp; Bar-Shalom, Li,
 // Kirubarajan 2001, sec. 6.3): x is a random walk driven by white accelerations, Q = q dt with
 // spectral densities acceleration_sigma^2 on the linear and angular_acceleration_sigma^2 on the
-// angular axes. Each output step is one measurement of x (the robust solve of the step's
-// problem, with its covariance); a measurement further than the chi-square `gate` from the
+// angular axes. Each output step takes linear measurements z = H x + e, e ~ N(0, R): the
+// detection fusion gives one per step, the whole of x (H = I: the robust solve of the step's
+// problem, with its covariance); the filter fusion one per radar scan at the step's stamp (H =
+// the radar's 2x3 velocity Jacobian). A measurement further than the chi-square `gate` from the
 // prediction is refused once the state is well determined; after `max_gap` without an accepted
 // measurement the filter starts again from nothing. It also serves the prediction (the
 // rejector's prior and the rows' propagation rate: the recent slope of the filtered state).
@@ -26,8 +28,9 @@ namespace rave::motion {
 struct BodyFilterOptions {
   double acceleration_sigma = 0.5;          // [m/s^2/sqrt(Hz)]
   double angular_acceleration_sigma = 0.1;  // [rad/s^2/sqrt(Hz)]
-  double gate = 0.0;                        // chi^2; 0: the 99.9 % quantile for the axes
-  double max_gap = 0.5;                     // [s]
+  // chi^2; 0: the 99.9 % quantile for the measurement's rows (2: 13.82, 3: 16.27, 6: 22.46)
+  double gate = 0.0;
+  double max_gap = 0.5;    // [s]
   double rate_span = 0.2;  // [s]: the rate of change is the slope of the state over this span
   // A car does not slide sideways at its rear axle (the car-frame origin of RadarScenes and
   // nuScenes): each step also measures vy = 0 with this standard deviation [m/s]; 0: off.
@@ -52,11 +55,21 @@ class BodyFilter {
   // The prediction at `stamp` (not before the last step); nullopt before the first accepted
   // measurement or after a gap longer than max_gap.
   std::optional<BodyPrediction> predict(double stamp) const;
-  // One output step at `stamp` (>= the last): with a measurement (n values, n x n covariance),
-  // or without (nullptr: the prediction only). Returns false when the measurement was refused
-  // by the gate; `radars` and `measurements` are reported as given for an accepted one.
+  // One output step at `stamp` (>= the last) with a measurement of the whole state (n values,
+  // n x n covariance), or without (nullptr: the prediction only): begin_step, measure with
+  // H = I, end_step. Returns false when the measurement was refused by the gate; `radars` and
+  // `measurements` are reported as given for an accepted one.
   bool step(double stamp, const Solution* measurement, const SolutionCovariance* covariance,
             uint32_t radars = 0, uint32_t measurements = 0);
+  // The same step in parts, for any number of measurements of fewer rows than the state:
+  // begin_step(stamp), measure() for each, end_step(). measure() returns false when the gate
+  // refuses z = h x (h: m x n, r: m x m); end_step reports `radars` and `measurements` when
+  // the step accepted any.
+  void begin_step(double stamp);
+  bool measure(const Eigen::Ref<const Eigen::MatrixXd>& h,
+               const Eigen::Ref<const Eigen::VectorXd>& z,
+               const Eigen::Ref<const Eigen::MatrixXd>& r);
+  void end_step(uint32_t radars, uint32_t measurements);
   // A gyro's yaw rate at the last step's stamp [rad/s], with its standard deviation: one scalar
   // update of wz, when that step accepted its measurement (as the no-slip update).
   void measure_yaw_rate(double rate, double sigma);
@@ -83,7 +96,6 @@ class BodyFilter {
 
   BodyAxes axes_;
   BodyFilterOptions options_;
-  double gate_ = 0.0;
   std::vector<Step> steps_;
   double last_update_ = 0.0;
   bool has_update_ = false;
