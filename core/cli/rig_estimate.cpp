@@ -86,8 +86,8 @@ int run_rig_estimate(int argc, char** argv) {
   const std::string out_path = args.require("--out");
   motion::RigEstimateOptions options;
   options.fusion = motion::parse_fusion_method(args.value("--fusion", "detections"), "--fusion");
-  options.filter.smooth = !args.flag("--no-smoother");
-  options.detections.filter.smooth = options.filter.smooth;
+  options.filter.motion_model.smooth = !args.flag("--no-smoother");
+  options.detections.motion_model.smooth = options.filter.motion_model.smooth;
   options.detections.propagate = !args.flag("--constant-motion");
   options.calibrate_yaw = args.flag("--calibrate-yaw");
   options.heading_aid = !args.flag("--no-heading-aid");

@@ -80,7 +80,7 @@ TEST(Fusion, FilterConvergesAndRefusesAFailedRadar) {
   }
   for (const bool smooth : {false, true}) {
     FilterFusionOptions options;
-    options.smooth = smooth;
+    options.motion_model.smooth = smooth;
     const auto body = fuse_filter(rig, merged, options);
     ASSERT_EQ(body.size(), merged.size());
     int predicted = 0;

@@ -53,7 +53,7 @@ void validate(const DetectionFusionOptions& options) {
   require(options.floor_speed_sigma >= 0.0, "floor_speed_sigma", ">= 0", options.floor_speed_sigma);
   require(options.floor_angular_sigma >= 0.0, "floor_angular_sigma", ">= 0",
           options.floor_angular_sigma);
-  validate(options.filter);
+  validate(options.motion_model);
 }
 
 DetectionFusion::DetectionFusion(const Config& config, const PluginRegistry& registry,
@@ -73,7 +73,7 @@ DetectionFusion::DetectionFusion(PluginInstance rejector, PluginInstance solver,
       options_(options),
       rejector_(std::move(rejector)),
       solver_(std::move(solver)),
-      filter_(axes, options.filter),
+      filter_(axes, options.motion_model),
       model_(axes) {
   validate(options);
   for (const PluginInstance* plugin : {&rejector_, &solver_}) {

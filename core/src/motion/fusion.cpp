@@ -1,6 +1,5 @@
 #include "rave/motion/fusion.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
@@ -8,7 +7,6 @@
 #include <optional>
 #include <set>
 
-#include "axis_update.hpp"
 #include "rave/motion/kinematics.hpp"
 
 namespace rave::motion {
@@ -16,19 +14,6 @@ namespace rave::motion {
 namespace {
 
 using Matrix23 = Eigen::Matrix<double, 2, 3>;
-
-// Below these (smoothed or filtered) standard deviations the state counts as estimated:
-// before that, one radar's two equations have not yet pinned down all three unknowns.
-constexpr double kEstimatedSpeedSigma = 1.0;    // [m/s]
-constexpr double kEstimatedYawRateSigma = 0.1;  // [rad/s]
-// The state before any measurement: nothing known (std 100 m/s, 10 rad/s).
-const Eigen::Matrix3d kUnknown = Eigen::Vector3d(1e4, 1e4, 1e2).asDiagonal();
-
-bool well_determined(const Eigen::Matrix3d& covariance) {
-  return covariance(0, 0) < kEstimatedSpeedSigma * kEstimatedSpeedSigma &&
-         covariance(1, 1) < kEstimatedSpeedSigma * kEstimatedSpeedSigma &&
-         covariance(2, 2) < kEstimatedYawRateSigma * kEstimatedYawRateSigma;
-}
 
 std::vector<Matrix23> jacobians(const Rig& rig) {
   std::vector<Matrix23> j;
@@ -107,115 +92,32 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
   return out;
 }
 
-namespace {
-
-struct FilterStep {
-  double stamp = 0.0;
-  Eigen::Vector3d predicted_state, state;
-  Eigen::Matrix3d predicted_covariance, covariance;
-  bool restarted = false;  // the filter was reset here: do not smooth across
-  double since_update = 0.0;
-  uint32_t accepted = 0;
-  std::set<std::size_t> radars;
-};
-
-// Adds one radar estimate to the state; false when it is refused by the gate.
-bool update(const Matrix23& h, const RadarVelocity& m, const FilterFusionOptions& options,
-            bool gating, Eigen::Vector3d& x, Eigen::Matrix3d& p) {
-  const Eigen::Matrix2d r = m.covariance + options.measurement_floor_sigma *
-                                               options.measurement_floor_sigma *
-                                               Eigen::Matrix2d::Identity();
-  const Eigen::Matrix2d s = h * p * h.transpose() + r;
-  const Eigen::Vector2d innovation = m.velocity - h * x;
-  const Eigen::LDLT<Eigen::Matrix2d> s_solver(s);
-  if (gating && innovation.dot(s_solver.solve(innovation)) > options.gate) return false;
-  const Eigen::Matrix<double, 3, 2> gain = s_solver.solve(h * p).transpose();
-  x += gain * innovation;
-  const Eigen::Matrix3d i_kh = Eigen::Matrix3d::Identity() - gain * h;
-  p = i_kh * p * i_kh.transpose() + gain * r * gain.transpose();  // Joseph form: stays PSD
-  return true;
-}
-
-std::vector<FilterStep> forward_filter(const Rig& rig, std::span<const RadarVelocity> merged,
-                                       const FilterFusionOptions& options,
-                                       const GyroMeasurement& gyro) {
-  const std::vector<Matrix23> j = jacobians(rig);
-  const Eigen::Vector3d noise(options.acceleration_sigma * options.acceleration_sigma,
-                              options.acceleration_sigma * options.acceleration_sigma,
-                              options.yaw_acceleration_sigma * options.yaw_acceleration_sigma);
-  std::vector<FilterStep> steps;
-  Eigen::Vector3d x = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d p = kUnknown;
-  double last_update = -kInfinity;
-  std::size_t k = 0;
-  while (k < merged.size()) {
-    FilterStep step;
-    step.stamp = merged[k].stamp;
-    if (step.stamp - last_update > options.max_gap) {
-      // Lost (or never had) the motion: start again from nothing rather than gating against a
-      // stale state.
-      x.setZero();
-      p = kUnknown;
-      step.restarted = true;
-    } else if (!steps.empty()) {
-      p += (noise * (step.stamp - steps.back().stamp)).asDiagonal();
-    }
-    step.predicted_state = x;
-    step.predicted_covariance = p;
-    for (; k < merged.size() && merged[k].stamp == step.stamp; ++k) {
-      const RadarVelocity& m = merged[k];
-      if (!m.usable) continue;
-      if (update(j[m.radar], m, options, well_determined(p), x, p)) {
-        ++step.accepted;
-        step.radars.insert(m.radar);
-      }
-    }
-    if (step.accepted > 0) {
-      last_update = step.stamp;
-      if (const std::optional<double> rate = gyro.rate_at(step.stamp)) {
-        detail::measure_axis(x, p, 2, *rate, gyro.sigma);
-      }
-    }
-    step.since_update = step.stamp - last_update;
-    step.state = x;
-    step.covariance = p;
-    steps.push_back(std::move(step));
-  }
-  return steps;
-}
-
-// Rauch-Tung-Striebel with the identity transition: every state also learns from the future.
-void smooth(std::vector<FilterStep>& steps) {
-  for (std::size_t k = steps.size() - 1; k-- > 0;) {
-    const FilterStep& next = steps[k + 1];
-    if (next.restarted) continue;
-    FilterStep& step = steps[k];
-    const Eigen::Matrix3d gain = step.covariance * next.predicted_covariance.inverse();
-    step.state += gain * (next.state - next.predicted_state);
-    step.covariance += gain * (next.covariance - next.predicted_covariance) * gain.transpose();
-  }
-}
-
-}  // namespace
-
 std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
                                       const FilterFusionOptions& options,
                                       const GyroMeasurement& gyro) {
-  std::vector<FilterStep> steps = forward_filter(rig, merged, options, gyro);
-  if (options.smooth && !steps.empty()) smooth(steps);
-  std::vector<BodyEstimate> out;
-  out.reserve(steps.size());
-  for (const FilterStep& step : steps) {
-    BodyStatus status = step.accepted > 0 ? BodyStatus::ok : BodyStatus::predicted;
-    if (step.since_update > options.max_gap || !well_determined(step.covariance)) {
-      status = BodyStatus::failed;
+  const std::vector<Matrix23> j = jacobians(rig);
+  const Eigen::Matrix2d floor = options.measurement_floor_sigma * options.measurement_floor_sigma *
+                                Eigen::Matrix2d::Identity();
+  BodyFilter filter(BodyAxes::planar, options.motion_model);
+  // One filter step per distinct stamp: every radar scan at that stamp is one update of it.
+  for (std::size_t k = 0; k < merged.size();) {
+    const double stamp = merged[k].stamp;
+    filter.begin_step(stamp);
+    std::set<std::size_t> radars;
+    uint32_t accepted = 0;
+    for (; k < merged.size() && merged[k].stamp == stamp; ++k) {
+      const RadarVelocity& m = merged[k];
+      if (m.usable && filter.measure(j[m.radar], m.velocity, m.covariance + floor)) {
+        ++accepted;
+        radars.insert(m.radar);
+      }
     }
-    BodyEstimate e = planar_body_estimate(step.stamp, status, step.state, step.covariance);
-    e.radars = static_cast<uint32_t>(step.radars.size());
-    e.measurements = step.accepted;
-    out.push_back(e);
+    filter.end_step(static_cast<uint32_t>(radars.size()), accepted);
+    if (const std::optional<double> rate = gyro.rate_at(stamp)) {
+      filter.measure_yaw_rate(*rate, gyro.sigma);
+    }
   }
-  return out;
+  return filter.finish();
 }
 
 }  // namespace rave::motion

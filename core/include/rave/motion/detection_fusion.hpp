@@ -45,7 +45,7 @@ struct DetectionFusionOptions {
   // least-squares covariance knows nothing of the model errors (mounting, timing, multipath).
   double floor_speed_sigma = 0.02;
   double floor_angular_sigma = 0.005;
-  BodyFilterOptions filter;
+  BodyFilterOptions motion_model;
 };
 
 // Throws std::invalid_argument naming the bad field.
@@ -84,14 +84,14 @@ class DetectionFusion {
   // One output step at `stamp` (not before the previous) from `window`, the gated scans of the
   // step's window (radars in any order). `step_index` seeds the rejector.
   const FusedStep& step(double stamp, std::span<const RigScan* const> window, uint64_t step_index);
-  // Every step so far, through the smoother when options.filter.smooth.
+  // Every step so far, through the smoother when options.motion_model.smooth.
   std::vector<BodyEstimate> finish() const { return filter_.finish(); }
   const DetectionFusionOptions& options() const { return options_; }
   // From the next step on, every accepted step also measures wz with `gyro` (its samples must
   // outlive the fusion's steps).
   void use_gyro(const GyroMeasurement& gyro) { gyro_ = gyro; }
   // Forgets the motion model's history (a new sequence).
-  void reset() { filter_ = BodyFilter(model_.axes(), options_.filter); }
+  void reset() { filter_ = BodyFilter(model_.axes(), options_.motion_model); }
 
  private:
   void build_model(double stamp, std::span<const RigScan* const> window,

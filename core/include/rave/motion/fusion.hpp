@@ -12,12 +12,13 @@
 //   (40 ms) is taken as if it were at the step's time, and (vx, vy, wz) solved by unweighted
 //   least squares over their rows. Needs two radars' worth of rank (3); one radar alone fails
 //   the step.
-// - fuse_filter(): a Kalman filter with a constant-velocity, constant-yaw-rate motion model
-//   (random-walk process noise on vx, vy, wz), each radar estimate an update at its own stamp
-//   weighted by its covariance (plus a floor), updates further than `gate` (chi^2, 2 dof) from
-//   the prediction refused (a side radar's failure), then a Rauch-Tung-Striebel smoother (the
-//   run is offline: the whole sequence is known). Asynchronous radars thus need no common time:
-//   the motion model carries the state between their stamps.
+// - fuse_filter(): the body filter (body_filter.hpp) with its constant-velocity,
+//   constant-yaw-rate motion model (random-walk process noise on vx, vy, wz), each radar
+//   estimate an update at its own stamp weighted by its covariance (plus a floor), updates
+//   further than `gate` (chi^2, 2 dof) from the prediction refused (a side radar's failure),
+//   then a Rauch-Tung-Striebel smoother (the run is offline: the whole sequence is known).
+//   Asynchronous radars thus need no common time: the motion model carries the state between
+//   their stamps.
 // Both are causal in nothing but the filter's forward pass; the smoother uses the future too.
 #pragma once
 
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "rave/motion/body_csv.hpp"
+#include "rave/motion/body_filter.hpp"
 #include "rave/motion/dead_reckoning.hpp"
 #include "rave/pipeline/pipeline.hpp"
 #include "rave/rig.hpp"
@@ -57,16 +59,13 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
                                      const NaiveFusionOptions& options = {});
 
 struct FilterFusionOptions {
-  // Process noise: white accelerations, spectral densities [m/s^2/sqrt(Hz)] and
-  // [rad/s^2/sqrt(Hz)]. Chosen on the three recorded rigs (docs/vehicle-motion.md).
-  double acceleration_sigma = 0.5;
-  double yaw_acceleration_sigma = 0.1;
+  // The motion model, gate, gap and smoother (body_filter.hpp). Its process noise was chosen on
+  // the three recorded rigs (docs/vehicle-motion.md); the gate is chi^2 with 2 dof at 99.97 %
+  // (a radar's velocity has two rows).
+  BodyFilterOptions motion_model{.gate = 16.0};
   // Added in quadrature to each radar estimate's own sigma [m/s]: the per-scan covariance of
   // a least-squares fit does not know about the model errors (multipath, mounting, timing).
   double measurement_floor_sigma = 0.1;
-  double gate = 16.0;    // chi^2 with 2 dof (16 = 99.97 %): refuse updates beyond it
-  double max_gap = 0.5;  // [s]: steps further than this from an accepted update fail
-  bool smooth = true;    // run the RTS smoother after the forward filter
 };
 
 // `gyro` (when it has samples) also measures wz at every step with an accepted update.
