@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "rave/motion/kinematics.hpp"
 #include "rave/sdk/random.hpp"
@@ -92,6 +93,28 @@ TEST(Fusion, FilterConvergesAndRefusesAFailedRadar) {
     }
     EXPECT_EQ(predicted, 10);
   }
+}
+
+TEST(Fusion, FilterRefusesABadOption) {
+  const Rig rig = test::three_radars();
+  const std::vector<RadarVelocity> merged = constant_motion(rig, {5, 0, 0}, 3);
+  FilterFusionOptions floor;
+  floor.measurement_floor_sigma = NAN;
+  EXPECT_THROW(
+      {
+        try {
+          fuse_filter(rig, merged, floor);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_STREQ(e.what(),
+                       "filter fusion: measurement_floor_sigma: expected a finite number >= 0, "
+                       "found nan");
+          throw;
+        }
+      },
+      std::invalid_argument);
+  FilterFusionOptions gap;
+  gap.motion_model.max_gap = -1.0;  // the body filter checks its own fields
+  EXPECT_THROW(fuse_filter(rig, merged, gap), std::invalid_argument);
 }
 
 TEST(Fusion, FilterPredictsOverAGapAndFailsBeyondMaxGap) {

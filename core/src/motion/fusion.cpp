@@ -6,6 +6,8 @@
 #include <cmath>
 #include <optional>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "rave/motion/kinematics.hpp"
 
@@ -95,6 +97,12 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
 std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
                                       const FilterFusionOptions& options,
                                       const GyroMeasurement& gyro) {
+  if (!(options.measurement_floor_sigma >= 0.0) ||
+      !std::isfinite(options.measurement_floor_sigma)) {
+    throw std::invalid_argument(
+        "filter fusion: measurement_floor_sigma: expected a finite number >= 0, found " +
+        std::to_string(options.measurement_floor_sigma));
+  }
   const std::vector<Matrix23> j = jacobians(rig);
   const Eigen::Matrix2d floor = options.measurement_floor_sigma * options.measurement_floor_sigma *
                                 Eigen::Matrix2d::Identity();

@@ -68,7 +68,8 @@ struct FilterFusionOptions {
   double measurement_floor_sigma = 0.1;
 };
 
-// `gyro` (when it has samples) also measures wz at every step with an accepted update.
+// `gyro` (when it has samples) also measures wz at every step with an accepted update. Throws
+// std::invalid_argument naming a bad option (the floor, or a field of motion_model).
 std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
                                       const FilterFusionOptions& options = {},
                                       const GyroMeasurement& gyro = {});
