@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "rave/sdk/random.hpp"
 
@@ -113,6 +114,33 @@ TEST(BodyFilter, RowMeasurementsOneByOneEqualTheirStackedUpdate) {
   EXPECT_FALSE(one_by_one.measure(left, z_left + Eigen::Vector2d(2.0, 0.0), r));
   one_by_one.end_step(1, 1);
   EXPECT_EQ(one_by_one.finish().back().status, BodyStatus::predicted);
+}
+
+// A measurement of a shape the filter cannot take is refused, not read past its end.
+TEST(BodyFilter, MeasureRefusesAWrongShapeAndACallBeforeAStep) {
+  BodyFilter filter(BodyAxes::planar);
+  const Eigen::MatrixXd h = Eigen::MatrixXd::Ones(2, 3);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(2);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Identity(2, 2);
+  EXPECT_THROW(filter.measure(h, z, r), std::logic_error);
+  EXPECT_THROW(filter.end_step(0, 0), std::logic_error);
+  filter.begin_step(0.0);
+  EXPECT_THROW(filter.measure(Eigen::MatrixXd::Ones(2, 6), z, r), std::invalid_argument);
+  EXPECT_THROW(filter.measure(h, Eigen::VectorXd::Zero(3), r), std::invalid_argument);
+  EXPECT_THROW(filter.measure(h, z, Eigen::MatrixXd::Identity(3, 3)), std::invalid_argument);
+  EXPECT_THROW(filter.measure(Eigen::MatrixXd::Ones(7, 3), Eigen::VectorXd::Zero(7),
+                              Eigen::MatrixXd::Identity(7, 7)),
+               std::invalid_argument);
+  try {
+    filter.measure(Eigen::MatrixXd::Ones(7, 3), Eigen::VectorXd::Zero(7),
+                   Eigen::MatrixXd::Identity(7, 7));
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "body filter: measure(): expected h of 1 to 6 rows and 3 columns, z and r of "
+                 "its rows; found h 7x3, z 7, r 7x7");
+  }
+  EXPECT_TRUE(filter.measure(h, z, r));  // the refused calls left the step usable
+  filter.end_step(1, 1);
 }
 
 TEST(BodyFilter, RestartsAfterAGap) {

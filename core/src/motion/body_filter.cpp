@@ -47,18 +47,10 @@ BodyFilter::BodyFilter(BodyAxes axes, const BodyFilterOptions& options)
 
 namespace {
 
-// The 99.9 % quantile of chi^2 with `rows` degrees of freedom (the measurements' sizes).
+// The 99.9 % quantile of chi^2 with `rows` (1 to RAVE_MAX_UNKNOWNS = 6) degrees of freedom.
 double default_gate(Eigen::Index rows) {
-  switch (rows) {
-    case 1:
-      return 10.83;
-    case 2:
-      return 13.82;
-    case 3:
-      return 16.27;
-    default:
-      return 22.46;  // 6 (a 3-D body); 4 and 5 do not occur
-  }
+  constexpr double kQuantile[] = {10.83, 13.82, 16.27, 18.47, 20.52, 22.46};
+  return kQuantile[rows - 1];
 }
 
 }  // namespace
@@ -144,10 +136,20 @@ void BodyFilter::begin_step(double stamp) {
 bool BodyFilter::measure(const Eigen::Ref<const Eigen::MatrixXd>& h,
                          const Eigen::Ref<const Eigen::VectorXd>& z,
                          const Eigen::Ref<const Eigen::MatrixXd>& r) {
-  // Sized at most the state's: no allocation per update.
+  // At most RAVE_MAX_UNKNOWNS rows: no allocation per update.
   using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, RAVE_MAX_UNKNOWNS,
                              RAVE_MAX_UNKNOWNS>;
+  if (steps_.empty()) throw std::logic_error("body filter: measure() before any begin_step()");
   Step& s = steps_.back();
+  const Eigen::Index m = h.rows();
+  if (m < 1 || m > RAVE_MAX_UNKNOWNS || h.cols() != s.state.size() || z.size() != m ||
+      r.rows() != m || r.cols() != m) {
+    throw std::invalid_argument(
+        "body filter: measure(): expected h of 1 to " + std::to_string(RAVE_MAX_UNKNOWNS) +
+        " rows and " + std::to_string(s.state.size()) + " columns, z and r of its rows; found h " +
+        std::to_string(m) + "x" + std::to_string(h.cols()) + ", z " + std::to_string(z.size()) +
+        ", r " + std::to_string(r.rows()) + "x" + std::to_string(r.cols()));
+  }
   const Rows hp = h * s.covariance;
   const Eigen::LDLT<Rows> solver(hp * h.transpose() + r);
   const Solution innovation = z - h * s.state;
@@ -169,6 +171,7 @@ bool BodyFilter::measure(const Eigen::Ref<const Eigen::MatrixXd>& h,
 }
 
 void BodyFilter::end_step(uint32_t radars, uint32_t measurements) {
+  if (steps_.empty()) throw std::logic_error("body filter: end_step() before any begin_step()");
   Step& s = steps_.back();
   if (s.accepted) {
     s.radars = radars;

@@ -61,10 +61,11 @@ class BodyFilter {
   // `measurements` are reported as given for an accepted one.
   bool step(double stamp, const Solution* measurement, const SolutionCovariance* covariance,
             uint32_t radars = 0, uint32_t measurements = 0);
-  // The same step in parts, for any number of measurements of fewer rows than the state:
+  // The same step in parts, for any number of measurements of part of the state (or more):
   // begin_step(stamp), measure() for each, end_step(). measure() returns false when the gate
-  // refuses z = h x (h: m x n, r: m x m); end_step reports `radars` and `measurements` when
-  // the step accepted any.
+  // refuses z = h x (h: m x n with 1 <= m <= RAVE_MAX_UNKNOWNS, r: m x m; other shapes throw
+  // std::invalid_argument, and either call before begin_step std::logic_error); end_step
+  // reports `radars` and `measurements` when the step accepted any.
   void begin_step(double stamp);
   bool measure(const Eigen::Ref<const Eigen::MatrixXd>& h,
                const Eigen::Ref<const Eigen::VectorXd>& z,
