@@ -28,11 +28,7 @@ void validate(const BodyFilterOptions& options) {
                            options.angular_acceleration_sigma);
   detail::require_positive("body filter", "max_gap", options.max_gap);
   detail::require_positive("body filter", "rate_span", options.rate_span);
-  if (!(options.lateral_sigma >= 0.0) || !std::isfinite(options.lateral_sigma)) {
-    throw std::invalid_argument(
-        "body filter: lateral_sigma: expected a finite number >= 0 (0: off), found " +
-        std::to_string(options.lateral_sigma));
-  }
+  detail::require_non_negative("body filter", "lateral_sigma", options.lateral_sigma, " (0: off)");
   if (!(options.gate >= 0.0)) {
     throw std::invalid_argument(
         "body filter: gate: expected >= 0 (0: the 99.9 % quantile), found " +

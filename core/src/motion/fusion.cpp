@@ -6,9 +6,8 @@
 #include <cmath>
 #include <optional>
 #include <set>
-#include <stdexcept>
-#include <string>
 
+#include "option_checks.hpp"
 #include "rave/motion/kinematics.hpp"
 
 namespace rave::motion {
@@ -97,12 +96,8 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
 std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
                                       const FilterFusionOptions& options,
                                       const GyroMeasurement& gyro) {
-  if (!(options.measurement_floor_sigma >= 0.0) ||
-      !std::isfinite(options.measurement_floor_sigma)) {
-    throw std::invalid_argument(
-        "filter fusion: measurement_floor_sigma: expected a finite number >= 0, found " +
-        std::to_string(options.measurement_floor_sigma));
-  }
+  detail::require_non_negative("filter fusion", "measurement_floor_sigma",
+                               options.measurement_floor_sigma);
   const std::vector<Matrix23> j = jacobians(rig);
   const Eigen::Matrix2d floor = options.measurement_floor_sigma * options.measurement_floor_sigma *
                                 Eigen::Matrix2d::Identity();
