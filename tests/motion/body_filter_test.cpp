@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "rave/sdk/random.hpp"
@@ -114,6 +116,47 @@ TEST(BodyFilter, RowMeasurementsOneByOneEqualTheirStackedUpdate) {
   EXPECT_FALSE(one_by_one.measure(left, z_left + Eigen::Vector2d(2.0, 0.0), r));
   one_by_one.end_step(1, 1);
   EXPECT_EQ(one_by_one.finish().back().status, BodyStatus::predicted);
+}
+
+// The log-likelihood grows by log N(innovation; 0, S) per measurement of a determined state,
+// S = H P H^T + R from the prediction; a measurement beyond the gate counts as one on it, and
+// before the state is determined nothing counts.
+TEST(BodyFilter, LogLikelihoodIsTheInnovationsGaussianDensityCappedAtTheGate) {
+  BodyFilterOptions options;
+  options.gate = 9.0;
+  BodyFilter filter(BodyAxes::planar, options);
+  const SolutionCovariance r = diagonal(0.05, 0.01);
+  const Solution first = state(8.0, 0.0, 0.1);
+  ASSERT_TRUE(filter.step(0.0, &first, &r));
+  EXPECT_EQ(filter.log_likelihood(), 0.0);  // the first step met no determined prediction
+
+  Eigen::MatrixXd h(2, 3);
+  h << 1.0, 0.0, -0.8, 0.0, 1.0, 3.5;
+  const Eigen::Vector2d z(8.1, 0.4);
+  const Eigen::Matrix2d rz = 0.04 * 0.04 * Eigen::Matrix2d::Identity();
+  const auto log_density = [&](double stamp, const Eigen::Vector2d& zz, double* distance) {
+    const BodyPrediction p = *filter.predict(stamp);
+    const Eigen::Matrix2d s = h * p.covariance * h.transpose() + rz;
+    const Eigen::Vector2d e = zz - h * p.state;
+    *distance = e.dot(s.inverse() * e);
+    return -0.5 * (std::min(*distance, 9.0) + std::log(s.determinant()) +
+                   2.0 * std::log(2.0 * std::numbers::pi));
+  };
+  double distance = 0.0;
+  const double expected = log_density(0.05, z, &distance);
+  ASSERT_LT(distance, 9.0);
+  filter.begin_step(0.05);
+  ASSERT_TRUE(filter.measure(h, z, rz));
+  filter.end_step(1, 1);
+  EXPECT_NEAR(filter.log_likelihood(), expected, 1e-9);
+
+  const Eigen::Vector2d far = z + Eigen::Vector2d(3.0, 0.0);
+  const double capped = log_density(0.1, far, &distance);
+  ASSERT_GT(distance, 9.0);
+  filter.begin_step(0.1);
+  EXPECT_FALSE(filter.measure(h, far, rz));
+  filter.end_step(0, 0);
+  EXPECT_NEAR(filter.log_likelihood(), expected + capped, 1e-9);
 }
 
 // A measurement of a shape the filter cannot take is refused, not read past its end.

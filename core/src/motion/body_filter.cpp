@@ -2,7 +2,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -110,9 +112,10 @@ void BodyFilter::begin_step(double stamp) {
   const int n = unknown_count(axes_);
   Step s;
   s.stamp = stamp;
-  if (const auto prediction = predict(stamp)) {
-    s.predicted_state = prediction->state;
-    s.predicted_covariance = prediction->covariance;
+  // predict()'s state and covariance; its rate is for the callers of predict() only.
+  if (has_update_ && stamp - last_update_ <= options_.max_gap) {
+    s.predicted_state = steps_.back().state;
+    s.predicted_covariance = steps_.back().covariance + process_noise(stamp - steps_.back().stamp);
   } else {
     // Lost (or never had) the motion: start again from nothing rather than gate against a
     // stale state.
@@ -151,8 +154,11 @@ bool BodyFilter::measure(const Eigen::Ref<const Eigen::MatrixXd>& h,
   const Solution innovation = z - h * s.state;
   // Gated only once determined: before that the prediction is no reference.
   const double gate = options_.gate > 0.0 ? options_.gate : default_gate(z.size());
-  if (well_determined(s.covariance) && innovation.dot(solver.solve(innovation)) > gate) {
-    return false;
+  if (well_determined(s.covariance)) {
+    const double distance = innovation.dot(solver.solve(innovation));
+    log_likelihood_ -= 0.5 * (std::min(distance, gate) + solver.vectorD().array().log().sum() +
+                              static_cast<double>(m) * std::log(2.0 * std::numbers::pi));
+    if (distance > gate) return false;
   }
   // K = P H^T S^-1, and the Joseph form keeps P symmetric positive semi-definite.
   const Rows gain = solver.solve(hp).transpose();

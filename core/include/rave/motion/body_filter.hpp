@@ -77,6 +77,13 @@ class BodyFilter {
   // Every step as a body estimate (smoothed when options.smooth): ok for an accepted
   // measurement, predicted for a step without, failed before the state is determined.
   std::vector<BodyEstimate> finish() const;
+  // The log-likelihood of every measurement so far (the prediction error decomposition,
+  // Schweppe 1965): the sum of log N(z - H x_pred; 0, H P H^T + R) over the measurements of a
+  // well-determined state (before that the prediction is no reference), each squared distance
+  // capped at the measurement's gate, so that a refused measurement counts as one on the gate
+  // and an outlier cannot dominate. Maximising it over the noise model identifies that model
+  // (fusion.hpp: identify_filter_noise).
+  double log_likelihood() const { return log_likelihood_; }
 
  private:
   struct Step {
@@ -100,6 +107,7 @@ class BodyFilter {
   std::vector<Step> steps_;
   double last_update_ = 0.0;
   bool has_update_ = false;
+  double log_likelihood_ = 0.0;
 };
 
 }  // namespace rave::motion
