@@ -4,9 +4,12 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
-#include <set>
+#include <stdexcept>
+#include <string>
 
+#include "nelder_mead.hpp"
 #include "option_checks.hpp"
 #include "rave/motion/kinematics.hpp"
 
@@ -93,34 +96,124 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
   return out;
 }
 
-std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
-                                      const FilterFusionOptions& options,
-                                      const GyroMeasurement& gyro) {
+namespace {
+
+void validate(const FilterFusionOptions& options) {
+  detail::require_positive("filter fusion", "covariance_scale", options.covariance_scale);
   detail::require_non_negative("filter fusion", "measurement_floor_sigma",
                                options.measurement_floor_sigma);
-  const std::vector<Matrix23> j = jacobians(rig);
+  motion::validate(options.motion_model);
+}
+
+// The filter's forward pass: one step per distinct stamp, every radar scan at that stamp one
+// update of it, then the gyro's (when it has a sample there).
+BodyFilter run_filter(const std::vector<Matrix23>& j, std::span<const RadarVelocity> merged,
+                      const FilterFusionOptions& options, const GyroMeasurement& gyro) {
   const Eigen::Matrix2d floor = options.measurement_floor_sigma * options.measurement_floor_sigma *
                                 Eigen::Matrix2d::Identity();
+  const double scale = options.covariance_scale * options.covariance_scale;
   BodyFilter filter(BodyAxes::planar, options.motion_model);
-  // One filter step per distinct stamp: every radar scan at that stamp is one update of it.
+  std::vector<bool> updated(j.size());  // which radars updated this step
   for (std::size_t k = 0; k < merged.size();) {
     const double stamp = merged[k].stamp;
     filter.begin_step(stamp);
-    std::set<std::size_t> radars;
-    uint32_t accepted = 0;
+    std::fill(updated.begin(), updated.end(), false);
+    uint32_t accepted = 0, radars = 0;
     for (; k < merged.size() && merged[k].stamp == stamp; ++k) {
       const RadarVelocity& m = merged[k];
-      if (m.usable && filter.measure(j[m.radar], m.velocity, m.covariance + floor)) {
+      if (m.usable && filter.measure(j[m.radar], m.velocity, scale * m.covariance + floor)) {
         ++accepted;
-        radars.insert(m.radar);
+        radars += !updated[m.radar];
+        updated[m.radar] = true;
       }
     }
-    filter.end_step(static_cast<uint32_t>(radars.size()), accepted);
+    filter.end_step(radars, accepted);
     if (const std::optional<double> rate = gyro.rate_at(stamp)) {
       filter.measure_yaw_rate(*rate, gyro.sigma);
     }
   }
-  return filter.finish();
+  return filter;
+}
+
+// The identified values, in the order of the search's unknowns (their logarithms).
+constexpr int kNoiseUnknowns = 4;
+
+void set_noise(FilterFusionOptions& options, const Eigen::Vector4d& value) {
+  options.covariance_scale = value(0);
+  options.measurement_floor_sigma = value(1);
+  options.motion_model.acceleration_sigma = value(2);
+  options.motion_model.angular_acceleration_sigma = value(3);
+}
+
+Eigen::Vector4d noise_of(const FilterFusionOptions& options) {
+  return {options.covariance_scale, options.measurement_floor_sigma,
+          options.motion_model.acceleration_sigma, options.motion_model.angular_acceleration_sigma};
+}
+
+}  // namespace
+
+std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
+                                      const FilterFusionOptions& options,
+                                      const GyroMeasurement& gyro) {
+  validate(options);
+  return run_filter(jacobians(rig), merged, options, gyro).finish();
+}
+
+FilterNoiseIdentification identify_filter_noise(const Rig& rig,
+                                                std::span<const RadarVelocity> merged,
+                                                const FilterFusionOptions& start,
+                                                const FilterNoiseBounds& bounds) {
+  validate(start);
+  const Eigen::Vector4d low(bounds.min_covariance_scale, bounds.min_floor_sigma,
+                            bounds.min_acceleration_sigma, bounds.min_angular_sigma);
+  const Eigen::Vector4d high(bounds.max_covariance_scale, bounds.max_floor_sigma,
+                             bounds.max_acceleration_sigma, bounds.max_angular_sigma);
+  const Eigen::Vector4d first = noise_of(start);
+  const char* names[kNoiseUnknowns] = {"covariance_scale", "measurement_floor_sigma",
+                                       "motion_model.acceleration_sigma",
+                                       "motion_model.angular_acceleration_sigma"};
+  for (int i = 0; i < kNoiseUnknowns; ++i) {
+    if (!(low(i) > 0.0 && low(i) <= first(i) && first(i) <= high(i))) {
+      throw std::invalid_argument("filter noise identification: " + std::string(names[i]) +
+                                  ": expected a start within [" + std::to_string(low(i)) + ", " +
+                                  std::to_string(high(i)) + "], found " + std::to_string(first(i)));
+    }
+  }
+  const std::vector<Matrix23> j = jacobians(rig);
+  FilterFusionOptions trial = start;
+  trial.motion_model.smooth = false;  // the likelihood is the forward pass's
+  auto clamped = [&](const Eigen::VectorXd& log_value) -> Eigen::Vector4d {
+    return log_value.array().exp().max(low.array()).min(high.array()).matrix();
+  };
+  auto negative_log_likelihood = [&](const Eigen::VectorXd& log_value) {
+    set_noise(trial, clamped(log_value));
+    return -run_filter(j, merged, trial, {}).log_likelihood();
+  };
+  // Steps of a factor 2 at first; converged within 2 % on every value and half a unit of
+  // log-likelihood (a likelihood-ratio interval well inside one standard deviation).
+  const detail::SimplexMinimum found = detail::minimize_simplex(
+      negative_log_likelihood, first.array().log().matrix(),
+      {.step = std::log(2.0), .max_evaluations = 300, .x_tolerance = 0.02, .f_tolerance = 0.5});
+  FilterNoiseIdentification out;
+  out.options = start;
+  set_noise(out.options, clamped(found.x));
+  out.log_likelihood = -found.value;
+  out.evaluations = found.evaluations;
+  out.converged = found.converged;
+  return out;
+}
+
+std::string describe(const FilterNoiseIdentification& noise) {
+  const FilterFusionOptions& o = noise.options;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "filter noise identified: covariance scale %.3g, floor %.3g m/s, acceleration "
+                "%.3g m/s^2/sqrt(Hz), angular acceleration %.3g rad/s^2/sqrt(Hz) "
+                "(log-likelihood %.1f after %d filter runs%s)",
+                o.covariance_scale, o.measurement_floor_sigma, o.motion_model.acceleration_sigma,
+                o.motion_model.angular_acceleration_sigma, noise.log_likelihood, noise.evaluations,
+                noise.converged ? "" : ", not converged");
+  return text;
 }
 
 }  // namespace rave::motion

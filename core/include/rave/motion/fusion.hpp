@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "rave/motion/body_csv.hpp"
@@ -63,15 +64,51 @@ struct FilterFusionOptions {
   // the three recorded rigs (docs/vehicle-motion.md); the gate is chi^2 with 2 dof at 99.97 %
   // (a radar's velocity has two rows).
   BodyFilterOptions motion_model{.gate = 16.0};
-  // Added in quadrature to each radar estimate's own sigma [m/s]: the per-scan covariance of
-  // a least-squares fit does not know about the model errors (multipath, mounting, timing).
+  // Each radar estimate's noise is R = covariance_scale^2 C + measurement_floor_sigma^2 I, C its
+  // own covariance. The floor [m/s] stands for the model errors that the per-scan covariance of
+  // a least-squares fit does not know about (multipath, mounting, timing); the scale for how far
+  // that covariance is off.
+  double covariance_scale = 1.0;
   double measurement_floor_sigma = 0.1;
 };
 
 // `gyro` (when it has samples) also measures wz at every step with an accepted update. Throws
-// std::invalid_argument naming a bad option (the floor, or a field of motion_model).
+// std::invalid_argument naming a bad option (the scale, the floor, or a field of motion_model).
 std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVelocity> merged,
                                       const FilterFusionOptions& options = {},
                                       const GyroMeasurement& gyro = {});
+
+// The filter fusion's noise model identified from the drive itself, without any truth: the
+// four numbers that maximise the likelihood of the radars' estimates under the filter
+// (BodyFilter::log_likelihood, the prediction error decomposition), found by the downhill
+// simplex over their logarithms. The four are the measurement noise's covariance_scale and
+// measurement_floor_sigma and the motion model's acceleration_sigma and
+// angular_acceleration_sigma; every other option is taken from `start`, whose four values are
+// where the search begins. The identification runs the forward filter only (the smoother does
+// not change the likelihood) and without a gyro: a gyro's error is a slowly varying bias, which
+// a likelihood of white noise would read as no noise at all.
+struct FilterNoiseIdentification {
+  FilterFusionOptions options;  // `start` with the four identified values
+  double log_likelihood = 0.0;  // at `options`
+  int evaluations = 0;          // filter runs over the drive
+  bool converged = false;       // within 2 % on every value before the evaluations ran out
+};
+
+// The search keeps each value within these bounds (a value beyond one is evaluated at it).
+struct FilterNoiseBounds {
+  double min_covariance_scale = 0.01, max_covariance_scale = 100.0;
+  double min_floor_sigma = 1e-4, max_floor_sigma = 10.0;                 // [m/s]
+  double min_acceleration_sigma = 1e-3, max_acceleration_sigma = 100.0;  // [m/s^2/sqrt(Hz)]
+  double min_angular_sigma = 1e-4, max_angular_sigma = 10.0;             // [rad/s^2/sqrt(Hz)]
+};
+
+// Throws std::invalid_argument naming a bad option of `start` (as fuse_filter) or a start
+// value outside `bounds`.
+FilterNoiseIdentification identify_filter_noise(const Rig& rig,
+                                                std::span<const RadarVelocity> merged,
+                                                const FilterFusionOptions& start = {},
+                                                const FilterNoiseBounds& bounds = {});
+// "filter noise identified: covariance scale 1.99, floor 0.0051 m/s, ..." for rave estimate.
+std::string describe(const FilterNoiseIdentification& noise);
 
 }  // namespace rave::motion
