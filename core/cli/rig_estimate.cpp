@@ -50,6 +50,9 @@ constexpr const char* kRigEstimateUsage =
     "                     calibrate-yaw: prior sd of the car's own track angle, which shares the\n"
     "                     radars' common error out (default 0.25; 0: no slip exactly; inf: keep\n"
     "                     the configured common yaw; docs/vehicle-motion.md)\n"
+    "  --identify-noise   filter: identify the filter's measurement and process noise from the\n"
+    "                     drive itself first (maximum likelihood of the radars' estimates, no\n"
+    "                     ground truth), print it and fuse with it\n"
     "  --gyro FILE        detections, filter: the vehicle's gyro (stamp,gyro_z[,...]) also\n"
     "                     measures the yaw rate at every step (sd 0.005 rad/s)\n"
     "  --no-heading-aid   keep the fused yaw rate as it is (default on a planar rig: corrected\n"
@@ -76,8 +79,8 @@ int run_rig_estimate(int argc, char** argv) {
   const Args args(
       argc, argv, 2,
       {"--config", "--rig", "--out", "--fusion", "--window", "--track-angle-sigma", "--gyro"},
-      {"--no-smoother", "--constant-motion", "--calibrate-yaw", "--no-heading-aid",
-       "--skip-bad-rows", "--quiet"});
+      {"--no-smoother", "--constant-motion", "--calibrate-yaw", "--identify-noise",
+       "--no-heading-aid", "--skip-bad-rows", "--quiet"});
   if (args.print_help(kRigEstimateUsage)) return 0;
   args.refuse_positional();
   const auto start = std::chrono::steady_clock::now();
@@ -91,6 +94,11 @@ int run_rig_estimate(int argc, char** argv) {
   options.detections.propagate = !args.flag("--constant-motion");
   options.calibrate_yaw = args.flag("--calibrate-yaw");
   options.heading_aid = !args.flag("--no-heading-aid");
+  options.identify_noise = args.flag("--identify-noise");
+  if (options.identify_noise && options.fusion != motion::FusionMethod::filter) {
+    throw UsageError(std::string("--identify-noise: the filter fusion only, found --fusion ") +
+                     motion::fusion_method_name(options.fusion));
+  }
   if (args.has("--track-angle-sigma")) {  // degrees (inf allowed), kept in radians
     options.calibration.track_angle_sigma =
         args.number<double>("--track-angle-sigma", "", "degrees >= 0 (or inf)",
@@ -127,6 +135,7 @@ int run_rig_estimate(int argc, char** argv) {
         std::fprintf(stderr, "rave estimate: %s: %s\n", e.radar.c_str(), describe(e).c_str());
       std::fprintf(stderr, "rave estimate: %s\n", describe(report.calibration).c_str());
     }
+    if (report.noise) std::fprintf(stderr, "rave estimate: %s\n", describe(*report.noise).c_str());
     if (report.heading_aided) {
       std::fprintf(stderr, "rave estimate: heading aid: %zu registered heading changes\n",
                    report.heading_changes.size());

@@ -230,6 +230,29 @@ TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   EXPECT_THAT(with.output, HasSubstr("track angle not estimated (no radar's yaw was)"));
 }
 
+// --identify-noise prints the noise it found and fuses with it (another body motion than the
+// filter fusion's defaults); it serves the filter fusion only, and a refusal writes nothing.
+TEST(Cli, RigEstimateIdentifiesTheFilterNoiseAndRefusesItForOtherFusions) {
+  const std::string rig =
+      std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt/radars.toml";
+  const auto plain = scratch("body_filter_plain.csv"), identified = scratch("body_identified.csv");
+  const std::string filter = "estimate --config " + kDefault + " --rig " + rig + " --fusion filter";
+  ASSERT_EQ(run(filter + " --out " + plain.string()).exit_code, 0);
+  const CommandResult with = run(filter + " --out " + identified.string() + " --identify-noise");
+  ASSERT_EQ(with.exit_code, 0) << with.output;
+  EXPECT_THAT(with.output, HasSubstr("filter noise identified: covariance scale "));
+  EXPECT_THAT(with.output, HasSubstr(" filter runs"));
+  EXPECT_NE(rave::test::read_bytes(identified), rave::test::read_bytes(plain));
+
+  const auto refused = scratch("body_identify_refused.csv");
+  const CommandResult detections = run("estimate --config " + kDefault + " --rig " + rig +
+                                       " --out " + refused.string() + " --identify-noise");
+  EXPECT_EQ(detections.exit_code, 2);
+  EXPECT_THAT(detections.output,
+              HasSubstr("--identify-noise: the filter fusion only, found --fusion detections"));
+  EXPECT_FALSE(std::filesystem::exists(refused));
+}
+
 // --gyro changes the fused yaw rate (the gyro is a measurement in the fusion's filter); the naive
 // fusion refuses it, and a bad --track-angle-sigma is refused by name. Neither writes the output.
 TEST(Cli, RigEstimateTakesAGyroAndRefusesItForNaive) {

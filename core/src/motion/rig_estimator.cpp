@@ -4,6 +4,7 @@
 #include <optional>
 #include <span>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 
 #include "rave/error.hpp"
@@ -65,12 +66,27 @@ std::vector<std::vector<ScanEstimate>> estimate_radars(const Config& config,
   return estimates;
 }
 
-std::vector<BodyEstimate> fuse_rig(const Rig& rig,
-                                   const std::vector<std::vector<ScanEstimate>>& estimates,
-                                   const RigEstimateOptions& options) {
+namespace {
+
+// What a fusion method does not take: std::invalid_argument naming it.
+void check_fusion_options(const RigEstimateOptions& options) {
   if (!takes_gyro(options.fusion) && !options.gyro.samples.empty()) {
     throw std::invalid_argument("the naive fusion takes no gyro (detections and filter do)");
   }
+  if (options.identify_noise && options.fusion != FusionMethod::filter) {
+    throw std::invalid_argument(std::string("the noise identification serves the filter fusion "
+                                            "only, found the ") +
+                                fusion_method_name(options.fusion) + " fusion");
+  }
+}
+
+}  // namespace
+
+std::vector<BodyEstimate> fuse_rig(const Rig& rig,
+                                   const std::vector<std::vector<ScanEstimate>>& estimates,
+                                   const RigEstimateOptions& options,
+                                   FilterNoiseIdentification* identified) {
+  check_fusion_options(options);
   std::vector<std::vector<RadarVelocity>> per_radar(estimates.size());
   for (std::size_t r = 0; r < estimates.size(); ++r) {
     for (const ScanEstimate& e : estimates[r])
@@ -80,8 +96,12 @@ std::vector<BodyEstimate> fuse_rig(const Rig& rig,
   switch (options.fusion) {
     case FusionMethod::naive:
       return fuse_naive(rig, merged, options.naive);
-    default:
-      return fuse_filter(rig, merged, options.filter, options.gyro);
+    default: {
+      if (!options.identify_noise) return fuse_filter(rig, merged, options.filter, options.gyro);
+      const FilterNoiseIdentification noise = identify_filter_noise(rig, merged, options.filter);
+      if (identified != nullptr) *identified = noise;
+      return fuse_filter(rig, merged, noise.options, options.gyro);
+    }
   }
 }
 
@@ -103,6 +123,7 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
                                        const Rig& rig, const RigScans& scans,
                                        const RigEstimateOptions& options,
                                        RigEstimateReport* report) {
+  check_fusion_options(options);
   RigEstimateReport local;
   RigEstimateReport& found = report != nullptr ? *report : local;
   found = {};
@@ -126,7 +147,11 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
       return fuse_all_detections(config, registry, mounted, axes, gated_scans(), options.detections,
                                  options.gyro);
     }
-    return fuse_rig(mounted, radar_estimates(), options);
+    if (!options.identify_noise) return fuse_rig(mounted, radar_estimates(), options);
+    FilterNoiseIdentification noise;
+    std::vector<BodyEstimate> body = fuse_rig(mounted, radar_estimates(), options, &noise);
+    found.noise = noise;  // each fusion identifies its own; the last one's is reported
+    return body;
   };
   // The calibration's yaw rate comes from the chosen fusion on the rig as configured.
   const Rig mounted =

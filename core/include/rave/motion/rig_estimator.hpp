@@ -43,6 +43,11 @@ struct RigEstimateOptions {
   DetectionFusionOptions detections;
   NaiveFusionOptions naive;
   FilterFusionOptions filter;
+  // The filter fusion's noise identified from the radars' estimates of this drive first
+  // (identify_filter_noise in fusion.hpp), starting from `filter`; every fusion of the run (the
+  // calibration's too) identifies its own. The filter fusion only: the others refuse it
+  // (std::invalid_argument).
+  bool identify_noise = false;
   // Estimate each radar's mounting yaw error first (mounting_calibration.hpp: from the radars'
   // own pipeline estimates and the yaw rate of this fusion on the configured rig) and fuse
   // again with the corrected rig.
@@ -72,13 +77,18 @@ std::vector<std::vector<ScanEstimate>> estimate_radars(const Config& config,
                                                        const PluginRegistry& registry,
                                                        const RigScans& scans);
 
+// The naive or the filter fusion of the radars' estimates; with options.identify_noise the
+// filter's noise is identified first and, when `identified` is given, stored there.
 std::vector<BodyEstimate> fuse_rig(const Rig& rig,
                                    const std::vector<std::vector<ScanEstimate>>& estimates,
-                                   const RigEstimateOptions& options);
+                                   const RigEstimateOptions& options,
+                                   FilterNoiseIdentification* identified = nullptr);
 
 // What estimate_rig found on the way, for the caller to report.
 struct RigEstimateReport {
-  MountingYawCalibration calibration;          // with options.calibrate_yaw
+  MountingYawCalibration calibration;  // with options.calibrate_yaw
+  // With options.identify_noise: the noise the final fusion used (after the calibration's).
+  std::optional<FilterNoiseIdentification> noise;
   std::vector<HeadingChange> heading_changes;  // with options.heading_aid on a planar rig
   bool heading_aided = false;                  // the aid ran (a planar rig)
 };
