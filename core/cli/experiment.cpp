@@ -85,7 +85,9 @@ constexpr const char* kExperimentUsage =
     "  [odometry]    pipelines = [...] (default: all), fusion = \"detections\" | \"naive\" |\n"
     "                \"filter\" or a list of them, single_radars = true, calibrate_yaw = false\n"
     "                (each fusion again with the mounting yaws estimated first), unaided =\n"
-    "                false (each fusion again without the heading aid), truth_yaw = false\n"
+    "                false (each fusion again without the heading aid), identify_noise =\n"
+    "                false (each filter fusion again with its noise identified first),\n"
+    "                truth_yaw = false\n"
     "                (each fused row and each radar alone again with the truth's yaw rate,\n"
     "                an oracle)\n";
 

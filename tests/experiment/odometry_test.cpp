@@ -248,6 +248,29 @@ TEST(Odometry, UnaidedRowsFollowEachFusedRowAndDifferInTheYawRateOnly) {
   }
 }
 
+// identify_noise = true repeats the filter fusion's rows with the noise identified first (and
+// notes what it found), not the other fusions'; the identified rows are rows of their own.
+TEST(Odometry, IdentifiedNoiseRowsFollowTheFilterFusionsOnly) {
+  const rave::test::TempFolder folder("odometry_identified");
+  const ex::OdometryResult result = run(
+      rig_experiment(folder.dir,
+                     "[odometry]\nsingle_radars = false\nfusion = [\"detections\", \"filter\"]\n"
+                     "identify_noise = true\n"));
+  EXPECT_EQ(variants_of(result),
+            (std::vector<std::string>{"floor", "fused_detections", "fused_filter",
+                                      "fused_filter_identified"}));
+  EXPECT_EQ(row(result, "fused_filter_identified").motion, "fused (filter, noise identified)");
+  EXPECT_NE(row(result, "fused_filter_identified").body_motion[30].motion.linear,
+            row(result, "fused_filter").body_motion[30].motion.linear);
+  EXPECT_EQ(std::count_if(result.notes.begin(), result.notes.end(),
+                          [](const std::string& note) {
+                            return note.find(
+                                       "n61: default, filter (noise identified): filter "
+                                       "noise identified: covariance scale") != std::string::npos;
+                          }),
+            1);
+}
+
 // The unaided rows repeat their aided row's calibration: its errors are noted once.
 TEST(Odometry, UnaidedCalibratedRowsDoNotRepeatTheMountingNotes) {
   const rave::test::TempFolder folder("odometry_unaided_notes");

@@ -95,10 +95,11 @@ void add_single_radars(const RigSpec& spec, const Rig& rig, const motion::RigSca
   }
 }
 
-// How a rig is fused for one row: the method, the mounting yaws calibrated first or not, the
-// heading aid on or off.
+// How a rig is fused for one row: the method, its noise identified first or not (the filter
+// fusion), the mounting yaws calibrated first or not, the heading aid on or off.
 struct FusedVariant {
   motion::FusionMethod method = motion::FusionMethod::detections;
+  bool identified = false;
   bool calibrated = false;
   bool aided = true;
 };
@@ -112,12 +113,13 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
                std::span<const motion::VehicleSample> truth, OdometryResult& out) {
   motion::RigEstimateOptions options;
   options.fusion = how.method;
+  options.identify_noise = how.identified;
   options.calibrate_yaw = how.calibrated;
   options.heading_aid = how.aided;
   const std::string name = motion::fusion_method_name(how.method);
-  const std::string variant =
-      "fused_" + name + (how.calibrated ? "_calibrated" : "") + (how.aided ? "" : "_unaided");
-  const std::string motion = "fused (" + name +
+  const std::string variant = "fused_" + name + (how.identified ? "_identified" : "") +
+                              (how.calibrated ? "_calibrated" : "") + (how.aided ? "" : "_unaided");
+  const std::string motion = "fused (" + name + (how.identified ? ", noise identified" : "") +
                              (how.calibrated ? ", mounting yaws calibrated" : "") +
                              (how.aided ? "" : ", no heading aid") + ")";
   const auto start = std::chrono::steady_clock::now();
@@ -127,11 +129,16 @@ void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scan
   const double seconds = seconds_since(start);
   // An unaided row follows the aided row of the same variant, whose calibration (the heading aid
   // comes after it) found the same errors: they are noted once.
+  const std::string where = spec.name + ": " + pipeline.name + ", " + name +
+                            (how.identified ? " (noise identified)" : "") + ": ";
   if (how.aided && how.calibrated) {
-    const std::string where = spec.name + ": " + pipeline.name + ", " + name + ": ";
     for (const motion::MountingYawError& e : report.calibration.radars)
       out.notes.push_back(where + e.radar + ": " + describe(e));
     out.notes.push_back(where + describe(report.calibration));
+  }
+  if (how.aided && report.noise) {
+    out.notes.push_back(where + (how.calibrated ? "calibrated rig: " : "") +
+                        describe(*report.noise));
   }
   const std::size_t fused_row = out.runs.size();
   const BodyMotionScore body_score = score_body_motion(body, truth);
@@ -187,12 +194,16 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
   for (std::size_t p : table.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];
     for (const motion::FusionMethod method : table.fusions) {
-      for (const bool calibrated : {false, true}) {
-        if (calibrated && !table.calibrate_yaw) continue;
-        for (const bool aided : {true, false}) {
-          if (!aided && !table.unaided) continue;
-          add_fused(spec, rig, scans, pipeline, {method, calibrated, aided}, oracle, registry, gyro,
-                    truth, out);
+      for (const bool identified : {false, true}) {
+        if (identified && !(table.identify_noise && method == motion::FusionMethod::filter))
+          continue;
+        for (const bool calibrated : {false, true}) {
+          if (calibrated && !table.calibrate_yaw) continue;
+          for (const bool aided : {true, false}) {
+            if (!aided && !table.unaided) continue;
+            add_fused(spec, rig, scans, pipeline, {method, identified, calibrated, aided}, oracle,
+                      registry, gyro, truth, out);
+          }
         }
       }
     }

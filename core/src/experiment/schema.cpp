@@ -345,6 +345,7 @@ void read_odometry(TomlTable& root, Experiment& ex, const std::vector<std::strin
   table.read("single_radars", ex.odometry.single_radars);
   table.read("calibrate_yaw", ex.odometry.calibrate_yaw);
   table.read("unaided", ex.odometry.unaided);
+  table.read("identify_noise", ex.odometry.identify_noise);
   table.read("truth_yaw", ex.odometry.truth_yaw);
   table.finish();
 }

@@ -14,6 +14,9 @@
 //                    alone give)
 //   fused (F, mounting yaws calibrated)   with [odometry] calibrate_yaw: each radar's mounting
 //                    yaw estimated first (mounting_calibration.hpp), then the rows above again
+//   fused (filter, noise identified)   with [odometry] identify_noise: the filter fusion's
+//                    rows again with its noise identified from the drive first (fusion.hpp's
+//                    identify_filter_noise)
 //   fused (F, no heading aid)   with [odometry] unaided: each of those again with the fused yaw
 //                    rate as it is (every fused row has the heading aid otherwise,
 //                    heading_aid.hpp)
@@ -43,8 +46,8 @@ struct OdometryRun {
   std::string rig;       // RigSpec::name
   std::string pipeline;  // PipelineSpec::name; empty for the truth row
   std::string label;     // the pipeline's label, "truth" for the truth row
-  // For file names: floor, fused_<F>[_calibrated][_gyro | _truthyaw] (F: detections, naive,
-  // filter), <radar>_gyro, <radar>_noslip.
+  // For file names: floor, fused_<F>[_identified][_calibrated][_unaided][_gyro | _truthyaw]
+  // (F: detections, naive, filter), <radar>_gyro, <radar>_noslip.
   std::string variant;
   std::string motion;  // for tables: "fused (detections)", "front + gyro", ...
   bool yaw_from_gyro = false;

@@ -17,8 +17,8 @@
 //                 optional gyro (imu.csv: stamp,gyro_z[,...]): the odometry table's columns
 //   [odometry]    optional pipelines = [...] (default: every pipeline), fusion = "detections" |
 //                 "naive" | "filter" or a list of them (default detections), single_radars = true,
-//                 calibrate_yaw = false, unaided = false, truth_yaw = false
-//                 (rave/experiment/odometry.hpp)
+//                 calibrate_yaw = false, unaided = false, identify_noise = false,
+//                 truth_yaw = false (rave/experiment/odometry.hpp)
 //
 // An experiment with a [[rig]] needs no [[sequence]]. Paths are relative to the experiment file.
 // Every error names the file, the line, the table
@@ -85,6 +85,8 @@ struct OdometrySpec {
   bool single_radars = true;   // each radar alone (with the gyro when the rig has one)
   bool calibrate_yaw = false;  // each fusion also with the mounting yaws calibrated first
   bool unaided = false;        // each fusion also without the heading aid (heading_aid.hpp)
+  // each filter fusion also with its noise identified first (rig_estimator.hpp: identify_noise)
+  bool identify_noise = false;
   bool truth_yaw = false;  // each fused row and radar alone also with the truth's yaw rate (oracle)
 };
 
