@@ -190,6 +190,14 @@ void register_rig_benchmarks() {
             ->Unit(benchmark::kMillisecond);
       }
     }
+    // The recommended configuration: the filter fusion with its noise identified first (each
+    // of its two fusions identifies its own) and the mounting yaws calibrated.
+    motion::RigEstimateOptions identified;
+    identified.fusion = motion::FusionMethod::filter;
+    identified.calibrate_yaw = identified.identify_noise = true;
+    register_guarded(std::string("rig_estimate/filter_identified_calibrated/") + name,
+                     rig_estimate_benchmark, rigs.back().get(), &config, identified)
+        ->Unit(benchmark::kMillisecond);
   }
 }
 
