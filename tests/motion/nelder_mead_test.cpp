@@ -56,6 +56,29 @@ TEST(NelderMead, NeverKeepsAPointWhereTheFunctionIsNotANumber) {
   EXPECT_TRUE(std::isfinite(m.value));
 }
 
+// A minimum beyond a bound is found on the bound, and the search converges there instead of
+// wandering where f would be flat if it were clamped (what the noise identification's floor does
+// on radarscenes_108); a first step that would leave the box goes the other way.
+TEST(NelderMead, StopsOnABoundThatHoldsTheMinimumBack) {
+  const auto f = [](const Eigen::VectorXd& x) {
+    return std::pow(x(0) + 3.0, 2) + std::pow(x(1) - 0.5, 2);
+  };
+  SimplexOptions options{.step = 0.7, .x_tolerance = 1e-4, .f_tolerance = 1e-8};
+  options.lower = Eigen::Vector2d(-1.0, -1.0);
+  options.upper = Eigen::Vector2d(1.0, 0.8);
+  int outside = 0;
+  const auto counted = [&](const Eigen::VectorXd& x) {
+    outside +=
+        (x.array() < options.lower.array()).any() || (x.array() > options.upper.array()).any();
+    return f(x);
+  };
+  const SimplexMinimum m = minimize_simplex(counted, Eigen::Vector2d(0.5, 0.5), options);
+  EXPECT_TRUE(m.converged);
+  EXPECT_EQ(outside, 0);
+  EXPECT_DOUBLE_EQ(m.x(0), -1.0);
+  EXPECT_NEAR(m.x(1), 0.5, 1e-3);
+}
+
 // The evaluation budget is kept: it stops without converging.
 TEST(NelderMead, StopsAtItsEvaluationBudget) {
   const auto f = [](const Eigen::VectorXd& x) { return x.squaredNorm(); };

@@ -182,21 +182,23 @@ FilterNoiseIdentification identify_filter_noise(const Rig& rig,
   const std::vector<Matrix23> j = jacobians(rig);
   FilterFusionOptions trial = start;
   trial.motion_model.smooth = false;  // the likelihood is the forward pass's
-  auto clamped = [&](const Eigen::VectorXd& log_value) -> Eigen::Vector4d {
-    return log_value.array().exp().max(low.array()).min(high.array()).matrix();
-  };
   auto negative_log_likelihood = [&](const Eigen::VectorXd& log_value) {
-    set_noise(trial, clamped(log_value));
+    set_noise(trial, log_value.array().exp().matrix());
     return -run_filter(j, merged, trial, {}).log_likelihood();
   };
   // Steps of a factor 2 at first; converged within 2 % on every value and half a unit of
   // log-likelihood (a likelihood-ratio interval well inside one standard deviation).
-  const detail::SimplexMinimum found = detail::minimize_simplex(
-      negative_log_likelihood, first.array().log().matrix(),
-      {.step = std::log(2.0), .max_evaluations = 300, .x_tolerance = 0.02, .f_tolerance = 0.5});
+  const detail::SimplexMinimum found =
+      detail::minimize_simplex(negative_log_likelihood, first.array().log().matrix(),
+                               {.step = std::log(2.0),
+                                .max_evaluations = 300,
+                                .x_tolerance = 0.02,
+                                .f_tolerance = 0.5,
+                                .lower = low.array().log().matrix(),
+                                .upper = high.array().log().matrix()});
   FilterNoiseIdentification out;
   out.options = start;
-  set_noise(out.options, clamped(found.x));
+  set_noise(out.options, found.x.array().exp().min(high.array()).max(low.array()).matrix());
   out.log_likelihood = -found.value;
   out.evaluations = found.evaluations;
   out.converged = found.converged;

@@ -28,6 +28,9 @@ struct SimplexOptions {
   // f_tolerance of its value.
   double x_tolerance = 1e-3;
   double f_tolerance = 1e-6;
+  // Bounds on x (both empty: none): every point the search tries is projected into the box, so a
+  // minimum on a bound is reached and converged on rather than searched for beyond it.
+  Eigen::VectorXd lower, upper;
 };
 
 // The minimum of f: R^n -> R near `start`. A non-finite f(x) counts as +infinity, so a point
@@ -36,15 +39,26 @@ template <class Function>
 SimplexMinimum minimize_simplex(Function&& f, const Eigen::VectorXd& start,
                                 const SimplexOptions& options = {}) {
   const Eigen::Index n = start.size();
+  const bool bounded = options.lower.size() == n && options.upper.size() == n;
+  auto project = [&](Eigen::VectorXd x) -> Eigen::VectorXd {
+    if (bounded) x = x.cwiseMax(options.lower).cwiseMin(options.upper);
+    return x;
+  };
   int evaluations = 0;
   auto value_at = [&](const Eigen::VectorXd& x) {
     ++evaluations;
     const double v = f(x);
     return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
   };
-  std::vector<Eigen::VectorXd> vertex(static_cast<std::size_t>(n) + 1, start);
+  std::vector<Eigen::VectorXd> vertex(static_cast<std::size_t>(n) + 1, project(start));
   std::vector<double> value(vertex.size());
-  for (Eigen::Index i = 0; i < n; ++i) vertex[static_cast<std::size_t>(i) + 1](i) += options.step;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    // Along each axis by `step`, or back from it where the upper bound is closer.
+    Eigen::VectorXd& v = vertex[static_cast<std::size_t>(i) + 1];
+    const bool back = bounded && v(i) + options.step > options.upper(i);
+    v(i) += back ? -options.step : options.step;
+    v = project(v);
+  }
   for (std::size_t i = 0; i < vertex.size(); ++i) value[i] = value_at(vertex[i]);
   std::vector<std::size_t> order(vertex.size());
   bool converged = false;
@@ -64,14 +78,14 @@ SimplexMinimum minimize_simplex(Function&& f, const Eigen::VectorXd& start,
     for (std::size_t i : order)
       if (i != worst) centroid += vertex[i];
     centroid /= static_cast<double>(n);
-    const Eigen::VectorXd reflected = centroid + (centroid - vertex[worst]);
+    const Eigen::VectorXd reflected = project(centroid + (centroid - vertex[worst]));
     const double f_reflected = value_at(reflected);
     auto replace_worst = [&](const Eigen::VectorXd& x, double v) {
       vertex[worst] = x;
       value[worst] = v;
     };
     if (f_reflected < value[best]) {
-      const Eigen::VectorXd expanded = centroid + 2.0 * (centroid - vertex[worst]);
+      const Eigen::VectorXd expanded = project(centroid + 2.0 * (centroid - vertex[worst]));
       const double f_expanded = value_at(expanded);
       if (f_expanded < f_reflected) {
         replace_worst(expanded, f_expanded);
@@ -86,6 +100,7 @@ SimplexMinimum minimize_simplex(Function&& f, const Eigen::VectorXd& start,
     }
     // Contract: outside (towards the reflected point) when it beat the worst, else inside.
     const bool outside = f_reflected < value[worst];
+    // (Both lie between points of the box: no projection needed.)
     const Eigen::VectorXd contracted =
         outside ? Eigen::VectorXd(centroid + 0.5 * (reflected - centroid))
                 : Eigen::VectorXd(centroid + 0.5 * (vertex[worst] - centroid));

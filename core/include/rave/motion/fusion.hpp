@@ -94,7 +94,7 @@ struct FilterNoiseIdentification {
   bool converged = false;       // within 2 % on every value before the evaluations ran out
 };
 
-// The search keeps each value within these bounds (a value beyond one is evaluated at it).
+// The search keeps each value within these bounds (a minimum on one stops there).
 struct FilterNoiseBounds {
   double min_covariance_scale = 0.01, max_covariance_scale = 100.0;
   double min_floor_sigma = 1e-4, max_floor_sigma = 10.0;                 // [m/s]
