@@ -33,32 +33,55 @@ struct SimplexOptions {
   Eigen::VectorXd lower, upper;
 };
 
+// x moved into the box of options.lower and .upper (unchanged without bounds).
+inline Eigen::VectorXd project_into_bounds(Eigen::VectorXd x, const SimplexOptions& options) {
+  if (options.lower.size() == x.size() && options.upper.size() == x.size())
+    x = x.cwiseMax(options.lower).cwiseMin(options.upper);
+  return x;
+}
+
+// start and a step along each axis, or back from it where the upper bound is closer.
+inline std::vector<Eigen::VectorXd> first_simplex(const Eigen::VectorXd& start,
+                                                  const SimplexOptions& options) {
+  const Eigen::Index n = start.size();
+  std::vector<Eigen::VectorXd> vertex(static_cast<std::size_t>(n) + 1,
+                                      project_into_bounds(start, options));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::VectorXd& v = vertex[static_cast<std::size_t>(i) + 1];
+    const bool back = options.upper.size() == n && v(i) + options.step > options.upper(i);
+    v(i) += back ? -options.step : options.step;
+    v = project_into_bounds(v, options);
+  }
+  return vertex;
+}
+
+// Every vertex within x_tolerance of the best on every axis and f_tolerance of its value.
+inline bool simplex_converged(const std::vector<Eigen::VectorXd>& vertex,
+                              const std::vector<double>& value, std::size_t best,
+                              const SimplexOptions& options) {
+  for (std::size_t i = 0; i < vertex.size(); ++i) {
+    if ((vertex[i] - vertex[best]).cwiseAbs().maxCoeff() > options.x_tolerance ||
+        std::abs(value[i] - value[best]) > options.f_tolerance)
+      return false;
+  }
+  return true;
+}
+
 // The minimum of f: R^n -> R near `start`. A non-finite f(x) counts as +infinity, so a point
 // that f cannot evaluate is never kept.
 template <class Function>
 SimplexMinimum minimize_simplex(Function&& f, const Eigen::VectorXd& start,
                                 const SimplexOptions& options = {}) {
   const Eigen::Index n = start.size();
-  const bool bounded = options.lower.size() == n && options.upper.size() == n;
-  auto project = [&](Eigen::VectorXd x) -> Eigen::VectorXd {
-    if (bounded) x = x.cwiseMax(options.lower).cwiseMin(options.upper);
-    return x;
-  };
+  auto project = [&](const Eigen::VectorXd& x) { return project_into_bounds(x, options); };
   int evaluations = 0;
   auto value_at = [&](const Eigen::VectorXd& x) {
     ++evaluations;
     const double v = f(x);
     return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
   };
-  std::vector<Eigen::VectorXd> vertex(static_cast<std::size_t>(n) + 1, project(start));
+  std::vector<Eigen::VectorXd> vertex = first_simplex(start, options);
   std::vector<double> value(vertex.size());
-  for (Eigen::Index i = 0; i < n; ++i) {
-    // Along each axis by `step`, or back from it where the upper bound is closer.
-    Eigen::VectorXd& v = vertex[static_cast<std::size_t>(i) + 1];
-    const bool back = bounded && v(i) + options.step > options.upper(i);
-    v(i) += back ? -options.step : options.step;
-    v = project(v);
-  }
   for (std::size_t i = 0; i < vertex.size(); ++i) value[i] = value_at(vertex[i]);
   std::vector<std::size_t> order(vertex.size());
   bool converged = false;
@@ -67,12 +90,7 @@ SimplexMinimum minimize_simplex(Function&& f, const Eigen::VectorXd& start,
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return value[a] < value[b]; });
     const std::size_t best = order.front(), worst = order.back(), second = order[order.size() - 2];
-    double x_spread = 0.0, f_spread = 0.0;
-    for (std::size_t i : order) {
-      x_spread = std::max(x_spread, (vertex[i] - vertex[best]).cwiseAbs().maxCoeff());
-      f_spread = std::max(f_spread, std::abs(value[i] - value[best]));
-    }
-    converged = x_spread <= options.x_tolerance && f_spread <= options.f_tolerance;
+    converged = simplex_converged(vertex, value, best, options);
     if (converged || evaluations >= options.max_evaluations) break;
     Eigen::VectorXd centroid = Eigen::VectorXd::Zero(n);
     for (std::size_t i : order)
