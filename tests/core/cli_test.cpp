@@ -230,8 +230,11 @@ TEST(Cli, RigEstimateCalibratingTheYawsReportsEachRadar) {
   EXPECT_THAT(with.output, HasSubstr("track angle not estimated (no radar's yaw was)"));
 }
 
-// --identify-noise prints the noise it found and fuses with it (another body motion than the
-// filter fusion's defaults); it serves the filter fusion only, and a refusal writes nothing.
+// --identify-noise prints what it found. The excerpt (1.6 s of two radars) is too short to
+// identify from (36 estimates, fewer than kMinNoiseMeasurements): it says so and fuses with the
+// configured noise, byte for byte the plain filter fusion. (The identification itself is
+// fusion_test's, on a drive of known noise.) It serves the filter fusion only, and a refusal
+// writes nothing.
 TEST(Cli, RigEstimateIdentifiesTheFilterNoiseAndRefusesItForOtherFusions) {
   const std::string rig =
       std::string(RAVE_TEST_DATA_DIR) + "/nuscenes_0061_rig_excerpt/radars.toml";
@@ -240,9 +243,10 @@ TEST(Cli, RigEstimateIdentifiesTheFilterNoiseAndRefusesItForOtherFusions) {
   ASSERT_EQ(run(filter + " --out " + plain.string()).exit_code, 0);
   const CommandResult with = run(filter + " --out " + identified.string() + " --identify-noise");
   ASSERT_EQ(with.exit_code, 0) << with.output;
-  EXPECT_THAT(with.output, HasSubstr("filter noise identified: covariance scale "));
-  EXPECT_THAT(with.output, HasSubstr(" filter runs"));
-  EXPECT_NE(rave::test::read_bytes(identified), rave::test::read_bytes(plain));
+  EXPECT_THAT(with.output,
+              HasSubstr("filter noise not identified: 36 radar estimates met a determined "
+                        "prediction, fewer than 50; the configured noise is kept"));
+  EXPECT_EQ(rave::test::read_bytes(identified), rave::test::read_bytes(plain));
 
   const auto refused = scratch("body_identify_refused.csv");
   const CommandResult detections = run("estimate --config " + kDefault + " --rig " + rig +

@@ -249,7 +249,9 @@ TEST(Odometry, UnaidedRowsFollowEachFusedRowAndDifferInTheYawRateOnly) {
 }
 
 // identify_noise = true repeats the filter fusion's rows with the noise identified first (and
-// notes what it found), not the other fusions'; the identified rows are rows of their own.
+// notes what it found), not the other fusions'. The excerpt is too short to identify from
+// (Cli.RigEstimateIdentifiesTheFilterNoise...): the note says so and the rows equal the plain
+// filter fusion's.
 TEST(Odometry, IdentifiedNoiseRowsFollowTheFilterFusionsOnly) {
   const rave::test::TempFolder folder("odometry_identified");
   const ex::OdometryResult result = run(
@@ -260,13 +262,14 @@ TEST(Odometry, IdentifiedNoiseRowsFollowTheFilterFusionsOnly) {
             (std::vector<std::string>{"floor", "fused_detections", "fused_filter",
                                       "fused_filter_identified"}));
   EXPECT_EQ(row(result, "fused_filter_identified").motion, "fused (filter, noise identified)");
-  EXPECT_NE(row(result, "fused_filter_identified").body_motion[30].motion.linear,
+  EXPECT_EQ(row(result, "fused_filter_identified").body_motion[30].motion.linear,
             row(result, "fused_filter").body_motion[30].motion.linear);
   EXPECT_EQ(std::count_if(result.notes.begin(), result.notes.end(),
                           [](const std::string& note) {
                             return note.find(
                                        "n61: default, filter (noise identified): filter "
-                                       "noise identified: covariance scale") != std::string::npos;
+                                       "noise not identified: 36 radar estimates") !=
+                                   std::string::npos;
                           }),
             1);
 }

@@ -129,6 +129,7 @@ TEST(BodyFilter, LogLikelihoodIsTheInnovationsGaussianDensityCappedAtTheGate) {
   const Solution first = state(8.0, 0.0, 0.1);
   ASSERT_TRUE(filter.step(0.0, &first, &r));
   EXPECT_EQ(filter.log_likelihood(), 0.0);  // the first step met no determined prediction
+  EXPECT_EQ(filter.likelihood_measurements(), 0u);
 
   Eigen::MatrixXd h(2, 3);
   h << 1.0, 0.0, -0.8, 0.0, 1.0, 3.5;
@@ -149,6 +150,7 @@ TEST(BodyFilter, LogLikelihoodIsTheInnovationsGaussianDensityCappedAtTheGate) {
   ASSERT_TRUE(filter.measure(h, z, rz));
   filter.end_step(1, 1);
   EXPECT_NEAR(filter.log_likelihood(), expected, 1e-9);
+  EXPECT_EQ(filter.likelihood_measurements(), 1u);
 
   const Eigen::Vector2d far = z + Eigen::Vector2d(3.0, 0.0);
   const double capped = log_density(0.1, far, &distance);
@@ -157,6 +159,7 @@ TEST(BodyFilter, LogLikelihoodIsTheInnovationsGaussianDensityCappedAtTheGate) {
   EXPECT_FALSE(filter.measure(h, far, rz));
   filter.end_step(0, 0);
   EXPECT_NEAR(filter.log_likelihood(), expected + capped, 1e-9);
+  EXPECT_EQ(filter.likelihood_measurements(), 2u);
 }
 
 // A measurement of a shape the filter cannot take is refused, not read past its end.

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "rave/motion/kinematics.hpp"
+#include "rave/motion/rig_estimator.hpp"
 #include "rave/sdk/random.hpp"
 #include "test_rigs.hpp"
 
@@ -246,7 +247,49 @@ TEST(Fusion, NoiseIdentificationFindsTheNoiseADriveWasMadeWith) {
   const double with_found = rmse(fuse_filter(rig, drive.merged, found.options));
   EXPECT_LT(with_found, 1.01 * rmse(fuse_filter(rig, drive.merged, true_noise)));
   EXPECT_LT(with_found, 0.97 * rmse(fuse_filter(rig, drive.merged)));
+  EXPECT_TRUE(found.identified);
+  EXPECT_GT(found.measurements, 2900u);  // 3000 estimates, but those before the state is known
   EXPECT_THAT(describe(found), ::testing::HasSubstr("filter noise identified: covariance scale "));
+}
+
+// The noise identification is the filter fusion's: the naive fusion refuses it by name.
+TEST(Fusion, OnlyTheFilterFusionTakesTheNoiseIdentification) {
+  const Rig rig = test::three_radars();
+  RigEstimateOptions options;
+  options.fusion = FusionMethod::naive;
+  options.identify_noise = true;
+  EXPECT_THROW(
+      {
+        try {
+          fuse_rig(rig, std::vector<std::vector<ScanEstimate>>(3), options);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_STREQ(e.what(),
+                       "the noise identification serves the filter fusion only, found the naive "
+                       "fusion");
+          throw;
+        }
+      },
+      std::invalid_argument);
+  options.fusion = FusionMethod::filter;
+  EXPECT_TRUE(fuse_rig(rig, std::vector<std::vector<ScanEstimate>>(3), options).empty());
+}
+
+// Too short a drive identifies nothing: the start is kept, and said to be.
+TEST(Fusion, NoiseIdentificationKeepsTheStartOnTooShortADrive) {
+  const Rig rig = test::three_radars();
+  const std::vector<RadarVelocity> merged = constant_motion(rig, {5, 0, 0.1}, 10);
+  FilterFusionOptions start;
+  start.covariance_scale = 1.5;
+  const FilterNoiseIdentification found = identify_filter_noise(rig, merged, start);
+  EXPECT_FALSE(found.identified);
+  EXPECT_LT(found.measurements, kMinNoiseMeasurements);
+  EXPECT_EQ(found.options.covariance_scale, 1.5);
+  EXPECT_EQ(found.options.measurement_floor_sigma, start.measurement_floor_sigma);
+  EXPECT_EQ(found.evaluations, 1);
+  EXPECT_THAT(
+      describe(found),
+      ::testing::HasSubstr("filter noise not identified: " + std::to_string(found.measurements) +
+                           " radar estimates met a determined prediction, fewer than 50"));
 }
 
 // A start outside the search's bounds and a bad option are refused by name.

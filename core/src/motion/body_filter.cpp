@@ -158,6 +158,7 @@ bool BodyFilter::measure(const Eigen::Ref<const Eigen::MatrixXd>& h,
     const double distance = innovation.dot(solver.solve(innovation));
     log_likelihood_ -= 0.5 * (std::min(distance, gate) + solver.vectorD().array().log().sum() +
                               static_cast<double>(m) * std::log(2.0 * std::numbers::pi));
+    ++likelihood_measurements_;
     if (distance > gate) return false;
   }
   // K = P H^T S^-1, and the Joseph form keeps P symmetric positive semi-definite.

@@ -182,6 +182,13 @@ FilterNoiseIdentification identify_filter_noise(const Rig& rig,
   const std::vector<Matrix23> j = jacobians(rig);
   FilterFusionOptions trial = start;
   trial.motion_model.smooth = false;  // the likelihood is the forward pass's
+  FilterNoiseIdentification out;
+  out.options = start;
+  const BodyFilter at_start = run_filter(j, merged, trial, {});
+  out.measurements = at_start.likelihood_measurements();
+  out.log_likelihood = at_start.log_likelihood();
+  out.evaluations = 1;
+  if (out.measurements < kMinNoiseMeasurements) return out;
   auto negative_log_likelihood = [&](const Eigen::VectorXd& log_value) {
     set_noise(trial, log_value.array().exp().matrix());
     return -run_filter(j, merged, trial, {}).log_likelihood();
@@ -196,11 +203,10 @@ FilterNoiseIdentification identify_filter_noise(const Rig& rig,
                                 .f_tolerance = 0.5,
                                 .lower = low.array().log().matrix(),
                                 .upper = high.array().log().matrix()});
-  FilterNoiseIdentification out;
-  out.options = start;
   set_noise(out.options, found.x.array().exp().min(high.array()).max(low.array()).matrix());
+  out.identified = true;
   out.log_likelihood = -found.value;
-  out.evaluations = found.evaluations;
+  out.evaluations += found.evaluations;
   out.converged = found.converged;
   return out;
 }
@@ -208,13 +214,20 @@ FilterNoiseIdentification identify_filter_noise(const Rig& rig,
 std::string describe(const FilterNoiseIdentification& noise) {
   const FilterFusionOptions& o = noise.options;
   char text[320];
+  if (!noise.identified) {
+    std::snprintf(text, sizeof text,
+                  "filter noise not identified: %zu radar estimates met a determined prediction, "
+                  "fewer than %zu; the configured noise is kept",
+                  noise.measurements, kMinNoiseMeasurements);
+    return text;
+  }
   std::snprintf(text, sizeof text,
                 "filter noise identified: covariance scale %.3g, floor %.3g m/s, acceleration "
                 "%.3g m/s^2/sqrt(Hz), angular acceleration %.3g rad/s^2/sqrt(Hz) "
-                "(log-likelihood %.1f after %d filter runs%s)",
+                "(log-likelihood %.1f of %zu radar estimates after %d filter runs%s)",
                 o.covariance_scale, o.measurement_floor_sigma, o.motion_model.acceleration_sigma,
-                o.motion_model.angular_acceleration_sigma, noise.log_likelihood, noise.evaluations,
-                noise.converged ? "" : ", not converged");
+                o.motion_model.angular_acceleration_sigma, noise.log_likelihood, noise.measurements,
+                noise.evaluations, noise.converged ? "" : ", not converged");
   return text;
 }
 

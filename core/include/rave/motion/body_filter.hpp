@@ -16,6 +16,7 @@
 // finish() runs the Rauch-Tung-Striebel smoother (the run is offline) unless `smooth` is off.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -84,6 +85,8 @@ class BodyFilter {
   // and an outlier cannot dominate. Maximising it over the noise model identifies that model
   // (fusion.hpp: identify_filter_noise).
   double log_likelihood() const { return log_likelihood_; }
+  // How many measurements log_likelihood() counts.
+  std::size_t likelihood_measurements() const { return likelihood_measurements_; }
 
  private:
   struct Step {
@@ -108,6 +111,7 @@ class BodyFilter {
   double last_update_ = 0.0;
   bool has_update_ = false;
   double log_likelihood_ = 0.0;
+  std::size_t likelihood_measurements_ = 0;
 };
 
 }  // namespace rave::motion

@@ -87,12 +87,17 @@ std::vector<BodyEstimate> fuse_filter(const Rig& rig, std::span<const RadarVeloc
 // where the search begins. The identification runs the forward filter only (the smoother does
 // not change the likelihood) and without a gyro: a gyro's error is a slowly varying bias, which
 // a likelihood of white noise would read as no noise at all.
+// A drive whose likelihood counts fewer than kMinNoiseMeasurements radar estimates (about a
+// second of a rig) identifies nothing: `start` is kept and `identified` is false.
 struct FilterNoiseIdentification {
-  FilterFusionOptions options;  // `start` with the four identified values
-  double log_likelihood = 0.0;  // at `options`
-  int evaluations = 0;          // filter runs over the drive
-  bool converged = false;       // within 2 % on every value before the evaluations ran out
+  FilterFusionOptions options;   // `start` with the four identified values
+  bool identified = false;       // enough estimates to identify from
+  std::size_t measurements = 0;  // the radar estimates the likelihood counts (at `start`)
+  double log_likelihood = 0.0;   // at `options`
+  int evaluations = 0;           // filter runs over the drive
+  bool converged = false;        // within 2 % on every value before the evaluations ran out
 };
+inline constexpr std::size_t kMinNoiseMeasurements = 50;
 
 // The search keeps each value within these bounds (a minimum on one stops there).
 struct FilterNoiseBounds {
