@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "rave/error.hpp"
+#include "rave/sdk/random.hpp"
 
 namespace rave {
 namespace {
@@ -146,6 +148,59 @@ TEST(BodyMotionScore, TheSpeedAgainstThePosesIgnoresAScaledSpeedColumn) {
   EXPECT_NEAR(s.speed_rmse, 0.2, 1e-9);
   EXPECT_EQ(s.pose_speed_scored, 2u);
   EXPECT_NEAR(s.pose_speed_rmse, 0.0, 1e-9);
+}
+
+// The straight drive estimated at `hz` with the speed off by white noise of `sigma` [m/s].
+std::vector<motion::BodyEstimate> noisy_speed(double hz, double sigma, uint64_t seed) {
+  sdk::SplitMix64 rng(seed);
+  std::vector<motion::BodyEstimate> body;
+  for (double t = 0.3; t < 29.7; t += 1.0 / hz) {
+    body.push_back(motion::planar_body_estimate(t, motion::BodyStatus::ok,
+                                                {10.0 + sigma * rng.normal(), 0.0, 0.0},
+                                                Eigen::Matrix3d::Constant(NAN)));
+  }
+  return body;
+}
+
+double rms(const std::vector<SpeedError>& errors, double SpeedError::*of) {
+  double sum = 0.0;
+  for (const SpeedError& e : errors) sum += e.*of * (e.*of);
+  return std::sqrt(sum / static_cast<double>(errors.size()));
+}
+
+// The rows' speed errors are the terms of the body-motion score's two speed RMSEs.
+TEST(SpeedErrors, AreTheTermsOfTheBodyMotionScoresSpeedRmse) {
+  auto truth = straight_truth();
+  for (VehicleSample& s : truth) s.speed *= 0.98;  // a column off the poses, as on nuScenes
+  const auto body = noisy_speed(13.0, 0.05, 3);
+  const std::vector<SpeedError> errors = speed_errors(body, truth);
+  ASSERT_EQ(errors.size(), body.size());
+  const BodyMotionScore score = score_body_motion(body, truth);
+  EXPECT_NEAR(rms(errors, &SpeedError::column), score.speed_rmse, 1e-12);
+  EXPECT_NEAR(rms(errors, &SpeedError::poses), score.pose_speed_rmse, 1e-12);
+}
+
+// A motion against itself differs by nothing, sure of it; one with half the noise of another
+// (at another rate, on other stamps) is told apart by a 30 s drive; two of the same noise are
+// not.
+TEST(SpeedErrors, ComparedWithAPairedBlockBootstrap) {
+  const auto truth = straight_truth();
+  const auto a = speed_errors(noisy_speed(20.0, 0.05, 1), truth);
+  const SpeedDifference same = compare_speed(a, a);
+  EXPECT_EQ(same.column, 0.0);
+  EXPECT_EQ(same.column_low, 0.0);
+  EXPECT_EQ(same.column_high, 0.0);
+  const auto worse = speed_errors(noisy_speed(13.0, 0.10, 2), truth);
+  const SpeedDifference better = compare_speed(a, worse);
+  EXPECT_NEAR(better.column, -0.05, 0.01);
+  EXPECT_LT(better.column_high, 0.0);
+  EXPECT_LT(better.poses_high, 0.0);
+  EXPECT_LE(better.column_low, better.column);
+  const auto alike = speed_errors(noisy_speed(13.0, 0.05, 4), truth);
+  const SpeedDifference tie = compare_speed(a, alike);
+  EXPECT_LT(tie.column_low, 0.0);
+  EXPECT_GT(tie.column_high, 0.0);
+  EXPECT_TRUE(std::isnan(compare_speed(a, {}).column));
 }
 
 // A drive along x whose speed swings 8 +- 3 m/s (period 2 pi s), sampled at 50 Hz for 30 s.

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "rave/eval/statistics.hpp"
 #include "rave/io/number_format.hpp"
 
 namespace rave {
@@ -168,6 +169,106 @@ ClockOffset estimate_clock_offset(std::span<const motion::BodyEstimate> body,
   });
 }
 
+namespace {
+
+// The truth's speed column at `stamp`, linear between the samples k and k + 1 (bracket()).
+double column_speed(std::span<const VehicleSample> truth, std::size_t k, double a) {
+  const VehicleSample& s0 = truth[k];
+  const VehicleSample& s1 = truth[std::min(k + 1, truth.size() - 1)];
+  return s0.speed + a * (s1.speed - s0.speed);
+}
+
+}  // namespace
+
+std::vector<SpeedError> speed_errors(std::span<const motion::BodyEstimate> body,
+                                     std::span<const VehicleSample> truth) {
+  std::vector<SpeedError> out;
+  for (const motion::BodyEstimate& e : body) {
+    if (!e.usable()) continue;
+    std::size_t k = 0;
+    double a = 0.0;
+    if (!bracket(truth, e.stamp, k, a)) continue;
+    const double estimated_speed = std::hypot(e.motion.linear.x(), e.motion.linear.y());
+    out.push_back({e.stamp, estimated_speed - column_speed(truth, k, a),
+                   estimated_speed - pose_speed(truth, e.stamp)});
+  }
+  return out;
+}
+
+SpeedDifference compare_speed(std::span<const SpeedError> a, std::span<const SpeedError> b,
+                              double block_seconds, double confidence) {
+  // One time line: every stamp of either, each with its squared errors (NaN: none there).
+  struct Step {
+    double stamp;
+    double a_column = NAN, a_poses = NAN, b_column = NAN, b_poses = NAN;
+  };
+  std::vector<Step> steps;
+  for (const SpeedError& e : a) steps.push_back({e.stamp, e.column * e.column, e.poses * e.poses});
+  for (const SpeedError& e : b) {
+    steps.push_back({e.stamp, NAN, NAN, e.column * e.column, e.poses * e.poses});
+  }
+  std::stable_sort(steps.begin(), steps.end(),
+                   [](const Step& x, const Step& y) { return x.stamp < y.stamp; });
+  // A row of b at a stamp of a's is the same step: resampled together, always.
+  std::vector<Step> merged;
+  for (const Step& step : steps) {
+    if (!merged.empty() && merged.back().stamp == step.stamp &&
+        std::isnan(merged.back().b_column) && std::isnan(merged.back().b_poses) &&
+        std::isnan(step.a_column) && std::isnan(step.a_poses)) {
+      merged.back().b_column = step.b_column;
+      merged.back().b_poses = step.b_poses;
+    } else {
+      merged.push_back(step);
+    }
+  }
+  steps = std::move(merged);
+  SpeedDifference out;
+  if (steps.empty()) return out;
+  const double span = steps.back().stamp - steps.front().stamp;
+  BootstrapOptions options;
+  options.confidence = confidence;
+  options.block_length =
+      span > 0.0
+          ? std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(
+                                         block_seconds * static_cast<double>(steps.size()) / span)))
+          : 1;
+  // RMSE(a) - RMSE(b) over the drawn steps, for one reference (the pointers pick its fields).
+  auto difference = [&](double Step::*of_a, double Step::*of_b) {
+    return [&, of_a, of_b](std::span<const std::size_t> drawn) {
+      double sa = 0.0, sb = 0.0;
+      std::size_t na = 0, nb = 0;
+      for (const std::size_t i : drawn) {
+        if (std::isfinite(steps[i].*of_a)) {
+          sa += steps[i].*of_a;
+          ++na;
+        }
+        if (std::isfinite(steps[i].*of_b)) {
+          sb += steps[i].*of_b;
+          ++nb;
+        }
+      }
+      return na > 0 && nb > 0
+                 ? std::sqrt(sa / static_cast<double>(na)) - std::sqrt(sb / static_cast<double>(nb))
+                 : NAN;
+    };
+  };
+  std::vector<std::size_t> all(steps.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const auto column = difference(&Step::a_column, &Step::b_column);
+  const auto poses = difference(&Step::a_poses, &Step::b_poses);
+  out.column = column(all);
+  out.poses = poses(all);
+  // Fewer than kMinSpeedBootstrapBlocks blocks cannot be resampled into another drive.
+  if (!(span >= kMinSpeedBootstrapBlocks * block_seconds)) return out;
+  const BootstrapInterval c = moving_block_bootstrap(steps.size(), column, options);
+  const BootstrapInterval p = moving_block_bootstrap(steps.size(), poses, options);
+  out.column_low = c.low;
+  out.column_high = c.high;
+  out.poses_low = p.low;
+  out.poses_high = p.high;
+  return out;
+}
+
 BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
                                   std::span<const VehicleSample> truth) {
   BodyMotionScore score;
@@ -181,7 +282,7 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
     if (!bracket(truth, e.stamp, k, a)) continue;
     const VehicleSample& s0 = truth[k];
     const VehicleSample& s1 = truth[std::min(k + 1, truth.size() - 1)];
-    const double true_speed = s0.speed + a * (s1.speed - s0.speed);
+    const double true_speed = column_speed(truth, k, a);
     const double true_yaw_rate = s0.yaw_rate + a * (s1.yaw_rate - s0.yaw_rate);
     const double estimated_speed = std::hypot(e.motion.linear.x(), e.motion.linear.y());
     speed += std::pow(estimated_speed - true_speed, 2);

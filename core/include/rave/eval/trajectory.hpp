@@ -18,6 +18,7 @@
 //   rows; and the clock offset of the estimates against the truth (estimate_clock_offset).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -95,6 +96,33 @@ ClockOffset estimate_clock_offset(std::span<const motion::BodyEstimate> body,
 
 BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
                                   std::span<const motion::VehicleSample> truth);
+
+// One usable row's speed error |(vx, vy)| - truth against the truth's speed column and against
+// its poses (pose_speed), NaN where that truth does not reach: the terms of score_body_motion's
+// speed_rmse and pose_speed_rmse.
+struct SpeedError {
+  double stamp = 0.0;
+  double column = NAN, poses = NAN;  // [m/s]
+};
+std::vector<SpeedError> speed_errors(std::span<const motion::BodyEstimate> body,
+                                     std::span<const motion::VehicleSample> truth);
+
+// RMSE(a) - RMSE(b) of two motions' speed errors against each reference, with the percentile
+// interval of a paired moving-block bootstrap (statistics.hpp): the rows of both on one time
+// line (their stamps merged), resampled in blocks of about `block_seconds`, the same resample for
+// both, so that what they share (the truth's own errors, the stretch of road) is not counted as
+// a difference. A drive tells two motions' speed apart only where the interval excludes 0. A
+// drive shorter than kMinSpeedBootstrapBlocks blocks has no interval (NaN).
+struct SpeedDifference {
+  double column = NAN, column_low = NAN, column_high = NAN;  // [m/s]
+  double poses = NAN, poses_low = NAN, poses_high = NAN;
+};
+inline constexpr double kSpeedBootstrapBlockSeconds = 2.0;
+inline constexpr double kSpeedBootstrapConfidence = 0.9;
+inline constexpr double kMinSpeedBootstrapBlocks = 5.0;
+SpeedDifference compare_speed(std::span<const SpeedError> a, std::span<const SpeedError> b,
+                              double block_seconds = kSpeedBootstrapBlockSeconds,
+                              double confidence = kSpeedBootstrapConfidence);
 
 std::string format_trajectory_table(const TrajectoryScore& score);
 std::string format_trajectory_json(const TrajectoryScore& score);
