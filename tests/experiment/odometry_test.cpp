@@ -221,6 +221,34 @@ TEST(Odometry, TruthYawAddsEachRadarWithTheTruthsYawRate) {
   EXPECT_FALSE(row(result, "front_noslip").oracle);
 }
 
+// With truth_yaw the fused rows are compared with the best single radar with the truth's yaw
+// rate: the difference of their speed RMSEs (with its bootstrap interval on a drive long enough:
+// trajectory_test's) in the csv and in a table of its own; the single rows carry none.
+TEST(Odometry, FusedRowsAreComparedWithTheBestSingleRadar) {
+  const rave::test::TempFolder folder("odometry_best_single");
+  const ex::Experiment experiment = rig_experiment(folder.dir, "[odometry]\ntruth_yaw = true\n");
+  const ex::OdometryResult result = run(experiment);
+  const ex::OdometryRun& fused = row(result, "fused_detections");
+  const ex::OdometryRun& front = row(result, "front_truthyaw");
+  const ex::OdometryRun& left = row(result, "left_truthyaw");
+  const ex::OdometryRun& best = front.body.speed_rmse < left.body.speed_rmse ? front : left;
+  const ex::OdometryRun& best_poses =
+      front.body.pose_speed_rmse < left.body.pose_speed_rmse ? front : left;
+  EXPECT_EQ(fused.best_single_column, best.motion);
+  EXPECT_EQ(fused.best_single_poses, best_poses.motion);
+  const rave::SpeedDifference& d = fused.speed_vs_best_single;
+  EXPECT_NEAR(d.column, fused.body.speed_rmse - best.body.speed_rmse, 1e-12);
+  EXPECT_NEAR(d.poses, fused.body.pose_speed_rmse - best_poses.body.pose_speed_rmse, 1e-12);
+  // The excerpt's 1.6 s are less than five of the bootstrap's 2 s blocks: no interval.
+  EXPECT_TRUE(std::isnan(d.column_low));
+  EXPECT_TRUE(std::isnan(d.poses_high));
+  EXPECT_TRUE(row(result, "fused_detections_truthyaw").best_single_column.empty());  // an oracle
+  EXPECT_TRUE(best.best_single_column.empty());
+  EXPECT_THAT(ex::odometry_csv(result), HasSubstr(",best_single,speed_minus_best_single,"));
+  EXPECT_THAT(ex::odometry_markdown(experiment, result),
+              HasSubstr("| default | fused (detections) | +0."));
+}
+
 // With unaided = true each fused row is followed by the same fusion without the heading aid, and
 // the aid moves nothing but the yaw rate. (How much it moves it is heading_aid_test's: on this
 // 1.6 s excerpt the fused start is 0.1 rad off over the one candidate second, too far for the

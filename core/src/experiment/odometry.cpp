@@ -39,7 +39,43 @@ OdometryRun scored(std::string rig, const PipelineSpec* pipeline, std::string va
   run.trajectory = score_trajectory(run.poses, truth);
   run.body = body_score;
   if (run.yaw_from_gyro) run.body.yaw_rate_rmse = NAN;
+  run.speed_errors = speed_errors(body, truth);
   return run;
+}
+
+// Each fused row of one pipeline on one rig (runs[first..]) against its best single radar with
+// the truth's yaw rate, against each reference, when the rows have one.
+void compare_with_best_single(std::span<OdometryRun> runs) {
+  const OdometryRun *column = nullptr, *poses = nullptr;
+  for (const OdometryRun& r : runs) {
+    if (!r.oracle || r.variant.starts_with("fused")) continue;
+    if (std::isfinite(r.body.speed_rmse) &&
+        (column == nullptr || r.body.speed_rmse < column->body.speed_rmse)) {
+      column = &r;
+    }
+    if (std::isfinite(r.body.pose_speed_rmse) &&
+        (poses == nullptr || r.body.pose_speed_rmse < poses->body.pose_speed_rmse)) {
+      poses = &r;
+    }
+  }
+  for (OdometryRun& r : runs) {
+    if (r.oracle || !r.variant.starts_with("fused")) continue;
+    SpeedDifference& d = r.speed_vs_best_single;
+    if (column != nullptr) {
+      const SpeedDifference c = compare_speed(r.speed_errors, column->speed_errors);
+      r.best_single_column = column->motion;
+      d.column = c.column;
+      d.column_low = c.column_low;
+      d.column_high = c.column_high;
+    }
+    if (poses != nullptr) {
+      const SpeedDifference p = compare_speed(r.speed_errors, poses->speed_errors);
+      r.best_single_poses = poses->motion;
+      d.poses = p.poses;
+      d.poses_low = p.poses_low;
+      d.poses_high = p.poses_high;
+    }
+  }
 }
 
 // The rig's yaw rate from the truth, as a gyro: the oracle rows' heading.
@@ -193,6 +229,7 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
       table.truth_yaw ? truth_gyro(truth) : std::vector<motion::GyroSample>{};
   for (std::size_t p : table.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];
+    const std::size_t first_row = out.runs.size();
     for (const motion::FusionMethod method : table.fusions) {
       for (const bool identified : {false, true}) {
         if (identified && !(table.identify_noise && method == motion::FusionMethod::filter))
@@ -210,6 +247,7 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
     if (table.single_radars) {
       add_single_radars(spec, rig, scans, pipeline, registry, gyro, oracle, truth, out);
     }
+    compare_with_best_single(std::span(out.runs).subspan(first_row));
   }
 }
 
@@ -283,6 +321,38 @@ std::size_t segments(const OdometryRun& r, double length) {
 // Whether a row takes part in the bold: an estimate, neither the truth's floor nor an oracle.
 bool competes(const OdometryRun& r) { return !r.pipeline.empty() && !r.oracle; }
 
+// "-0.0013 (-0.0039 .. +0.0017) against radar3 + ...": a difference, its interval, its radar.
+std::string difference_cell(double value, double low, double high, const std::string& radar) {
+  return io::text_number(value, "%+.4f") + " (" + io::text_number(low, "%+.4f") + " .. " +
+         io::text_number(high, "%+.4f") + ") against " + radar;
+}
+
+// The fused rows' speed against their best single radar (compare_with_best_single); empty
+// without such rows.
+std::string best_single_table(const std::vector<const OdometryRun*>& rows) {
+  std::string text;
+  for (const OdometryRun* row : rows) {
+    const OdometryRun& r = *row;
+    if (r.best_single_column.empty()) continue;
+    if (text.empty()) {
+      text =
+          "Fused speed RMSE minus the best single radar's (with the truth's yaw rate) [m/s], "
+          "with the " +
+          io::text_number(100.0 * kSpeedBootstrapConfidence, "%.0f") +
+          " % interval of a paired moving-block bootstrap over the drive (" +
+          io::text_number(kSpeedBootstrapBlockSeconds, "%.0f") +
+          " s blocks): the drive tells the two apart only where the interval excludes 0.\n\n"
+          "| pipeline | motion | vs the speed column | vs the poses |\n"
+          "|---|---|---|---|\n";
+    }
+    const SpeedDifference& d = r.speed_vs_best_single;
+    text += "| " + r.label + " | " + r.motion + " | " +
+            difference_cell(d.column, d.column_low, d.column_high, r.best_single_column) + " | " +
+            difference_cell(d.poses, d.poses_low, d.poses_high, r.best_single_poses) + " |\n";
+  }
+  return text.empty() ? text : text + "\n";
+}
+
 std::string rig_table(const RigSpec& rig, const std::vector<const OdometryRun*>& rows) {
   std::string header = "| pipeline | motion |", rule = "|---|---|";
   for (const Column& c : kColumns) {
@@ -320,7 +390,7 @@ std::string rig_table(const RigSpec& rig, const std::vector<const OdometryRun*>&
     }
     text += "\n";
   }
-  return text + "\n";
+  return text + "\n" + best_single_table(rows);
 }
 
 }  // namespace
@@ -328,7 +398,11 @@ std::string rig_table(const RigSpec& rig, const std::vector<const OdometryRun*>&
 std::string odometry_csv(const OdometryResult& result) {
   std::string text = "rig,pipeline,label,variant,motion,yaw_from_gyro,steps,poses";
   for (const Column& c : kColumns) text += std::string(",") + c.csv;
-  text += ",segments_20,segments_50,truth_length_m,seconds\n";
+  text +=
+      ",segments_20,segments_50,truth_length_m,seconds,best_single,speed_minus_best_single,"
+      "speed_minus_best_single_low,speed_minus_best_single_high,best_single_vs_poses,"
+      "pose_speed_minus_best_single,pose_speed_minus_best_single_low,"
+      "pose_speed_minus_best_single_high\n";
   for (const OdometryRun& r : result.runs) {
     text += io::csv_field(r.rig) + ',' + io::csv_field(r.pipeline) + ',' + io::csv_field(r.label) +
             ',' + io::csv_field(r.variant) + ',' + io::csv_field(r.motion) + ',' +
@@ -339,7 +413,15 @@ std::string odometry_csv(const OdometryResult& result) {
     }
     text += ',' + std::to_string(segments(r, 20.0)) + ',' + std::to_string(segments(r, 50.0)) +
             ',' + io::format_number(r.trajectory.truth_length, "%.3f", io::Medium::csv) + ',' +
-            io::format_number(r.pipeline.empty() ? NAN : r.seconds, "%.3f", io::Medium::csv) + '\n';
+            io::format_number(r.pipeline.empty() ? NAN : r.seconds, "%.3f", io::Medium::csv) + ',' +
+            io::csv_field(r.best_single_column);
+    const SpeedDifference& d = r.speed_vs_best_single;
+    for (const double v : {d.column, d.column_low, d.column_high})
+      text += ',' + io::format_number(v, "%.6g", io::Medium::csv);
+    text += ',' + io::csv_field(r.best_single_poses);
+    for (const double v : {d.poses, d.poses_low, d.poses_high})
+      text += ',' + io::format_number(v, "%.6g", io::Medium::csv);
+    text += '\n';
   }
   return text;
 }
