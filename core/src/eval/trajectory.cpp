@@ -256,16 +256,16 @@ SpeedDifference compare_speed(std::span<const SpeedError> a, std::span<const Spe
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   const auto column = difference(&Step::a_column, &Step::b_column);
   const auto poses = difference(&Step::a_poses, &Step::b_poses);
-  out.column = column(all);
-  out.poses = poses(all);
+  out.column.value = column(all);
+  out.poses.value = poses(all);
   // Fewer than kMinSpeedBootstrapBlocks blocks cannot be resampled into another drive.
   if (!(span >= kMinSpeedBootstrapBlocks * block_seconds)) return out;
   const BootstrapInterval c = moving_block_bootstrap(steps.size(), column, options);
   const BootstrapInterval p = moving_block_bootstrap(steps.size(), poses, options);
-  out.column_low = c.low;
-  out.column_high = c.high;
-  out.poses_low = p.low;
-  out.poses_high = p.high;
+  out.column.low = c.low;
+  out.column.high = c.high;
+  out.poses.low = p.low;
+  out.poses.high = p.high;
   return out;
 }
 

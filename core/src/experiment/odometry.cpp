@@ -47,33 +47,26 @@ OdometryRun scored(std::string rig, const PipelineSpec* pipeline, std::string va
 // the truth's yaw rate, against each reference, when the rows have one.
 void compare_with_best_single(std::span<OdometryRun> runs) {
   const OdometryRun *column = nullptr, *poses = nullptr;
+  const auto keep_lower = [](const OdometryRun*& best, const OdometryRun& r,
+                             double BodyMotionScore::*rmse) {
+    if (std::isfinite(r.body.*rmse) && (best == nullptr || r.body.*rmse < best->body.*rmse)) {
+      best = &r;
+    }
+  };
   for (const OdometryRun& r : runs) {
     if (!r.oracle || r.variant.starts_with("fused")) continue;
-    if (std::isfinite(r.body.speed_rmse) &&
-        (column == nullptr || r.body.speed_rmse < column->body.speed_rmse)) {
-      column = &r;
-    }
-    if (std::isfinite(r.body.pose_speed_rmse) &&
-        (poses == nullptr || r.body.pose_speed_rmse < poses->body.pose_speed_rmse)) {
-      poses = &r;
-    }
+    keep_lower(column, r, &BodyMotionScore::speed_rmse);
+    keep_lower(poses, r, &BodyMotionScore::pose_speed_rmse);
   }
   for (OdometryRun& r : runs) {
     if (r.oracle || !r.variant.starts_with("fused")) continue;
-    SpeedDifference& d = r.speed_vs_best_single;
     if (column != nullptr) {
-      const SpeedDifference c = compare_speed(r.speed_errors, column->speed_errors);
       r.best_single_column = column->motion;
-      d.column = c.column;
-      d.column_low = c.column_low;
-      d.column_high = c.column_high;
+      r.speed_vs_best_single.column = compare_speed(r.speed_errors, column->speed_errors).column;
     }
     if (poses != nullptr) {
-      const SpeedDifference p = compare_speed(r.speed_errors, poses->speed_errors);
       r.best_single_poses = poses->motion;
-      d.poses = p.poses;
-      d.poses_low = p.poses_low;
-      d.poses_high = p.poses_high;
+      r.speed_vs_best_single.poses = compare_speed(r.speed_errors, poses->speed_errors).poses;
     }
   }
 }
@@ -322,9 +315,9 @@ std::size_t segments(const OdometryRun& r, double length) {
 bool competes(const OdometryRun& r) { return !r.pipeline.empty() && !r.oracle; }
 
 // "-0.0013 (-0.0039 .. +0.0017) against radar3 + ...": a difference, its interval, its radar.
-std::string difference_cell(double value, double low, double high, const std::string& radar) {
-  return io::text_number(value, "%+.4f") + " (" + io::text_number(low, "%+.4f") + " .. " +
-         io::text_number(high, "%+.4f") + ") against " + radar;
+std::string difference_cell(const RmseDifference& d, const std::string& radar) {
+  return io::text_number(d.value, "%+.4f") + " (" + io::text_number(d.low, "%+.4f") + " .. " +
+         io::text_number(d.high, "%+.4f") + ") against " + radar;
 }
 
 // The fused rows' speed against their best single radar (compare_with_best_single); empty
@@ -347,8 +340,8 @@ std::string best_single_table(const std::vector<const OdometryRun*>& rows) {
     }
     const SpeedDifference& d = r.speed_vs_best_single;
     text += "| " + r.label + " | " + r.motion + " | " +
-            difference_cell(d.column, d.column_low, d.column_high, r.best_single_column) + " | " +
-            difference_cell(d.poses, d.poses_low, d.poses_high, r.best_single_poses) + " |\n";
+            difference_cell(d.column, r.best_single_column) + " | " +
+            difference_cell(d.poses, r.best_single_poses) + " |\n";
   }
   return text.empty() ? text : text + "\n";
 }
@@ -416,11 +409,12 @@ std::string odometry_csv(const OdometryResult& result) {
             io::format_number(r.pipeline.empty() ? NAN : r.seconds, "%.3f", io::Medium::csv) + ',' +
             io::csv_field(r.best_single_column);
     const SpeedDifference& d = r.speed_vs_best_single;
-    for (const double v : {d.column, d.column_low, d.column_high})
-      text += ',' + io::format_number(v, "%.6g", io::Medium::csv);
-    text += ',' + io::csv_field(r.best_single_poses);
-    for (const double v : {d.poses, d.poses_low, d.poses_high})
-      text += ',' + io::format_number(v, "%.6g", io::Medium::csv);
+    const auto numbers = [](const RmseDifference& x) {
+      return ',' + io::format_number(x.value, "%.6g", io::Medium::csv) + ',' +
+             io::format_number(x.low, "%.6g", io::Medium::csv) + ',' +
+             io::format_number(x.high, "%.6g", io::Medium::csv);
+    };
+    text += numbers(d.column) + ',' + io::csv_field(r.best_single_poses) + numbers(d.poses);
     text += '\n';
   }
   return text;

@@ -113,9 +113,11 @@ std::vector<SpeedError> speed_errors(std::span<const motion::BodyEstimate> body,
 // both, so that what they share (the truth's own errors, the stretch of road) is not counted as
 // a difference. A drive tells two motions' speed apart only where the interval excludes 0. A
 // drive shorter than kMinSpeedBootstrapBlocks blocks has no interval (NaN).
+struct RmseDifference {
+  double value = NAN, low = NAN, high = NAN;  // [m/s]
+};
 struct SpeedDifference {
-  double column = NAN, column_low = NAN, column_high = NAN;  // [m/s]
-  double poses = NAN, poses_low = NAN, poses_high = NAN;
+  RmseDifference column, poses;  // against the truth's speed column, against its poses
 };
 inline constexpr double kSpeedBootstrapBlockSeconds = 2.0;
 inline constexpr double kSpeedBootstrapConfidence = 0.9;
