@@ -86,12 +86,17 @@ Solution BodyFilter::recent_rate() const {
   return Solution::Zero(n);
 }
 
-std::optional<BodyPrediction> BodyFilter::predict(double stamp) const {
-  if (!has_update_ || stamp - last_update_ > options_.max_gap) return std::nullopt;
+bool BodyFilter::propagate(double stamp, Solution& state, SolutionCovariance& covariance) const {
+  if (!has_update_ || stamp - last_update_ > options_.max_gap) return false;
   const Step& last = steps_.back();
+  state = last.state;
+  covariance = last.covariance + process_noise(stamp - last.stamp);
+  return true;
+}
+
+std::optional<BodyPrediction> BodyFilter::predict(double stamp) const {
   BodyPrediction p;
-  p.state = last.state;
-  p.covariance = last.covariance + process_noise(stamp - last.stamp);
+  if (!propagate(stamp, p.state, p.covariance)) return std::nullopt;
   p.well_determined = well_determined(p.covariance);
   p.rate = recent_rate();
   return p;
@@ -112,11 +117,7 @@ void BodyFilter::begin_step(double stamp) {
   const int n = unknown_count(axes_);
   Step s;
   s.stamp = stamp;
-  // predict()'s state and covariance; its rate is for the callers of predict() only.
-  if (has_update_ && stamp - last_update_ <= options_.max_gap) {
-    s.predicted_state = steps_.back().state;
-    s.predicted_covariance = steps_.back().covariance + process_noise(stamp - steps_.back().stamp);
-  } else {
+  if (!propagate(stamp, s.predicted_state, s.predicted_covariance)) {
     // Lost (or never had) the motion: start again from nothing rather than gate against a
     // stale state.
     s.restarted = true;

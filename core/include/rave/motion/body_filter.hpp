@@ -101,6 +101,10 @@ class BodyFilter {
   bool well_determined(const SolutionCovariance& covariance) const;
   void measure_no_slip(Step& step) const;
   SolutionCovariance process_noise(double dt) const;
+  // The last step's state and covariance carried to `stamp` by the motion model (predict()
+  // without its rate, which begin_step does not need); false when the motion is lost (nothing
+  // accepted yet, or a gap longer than max_gap).
+  bool propagate(double stamp, Solution& state, SolutionCovariance& covariance) const;
   Solution recent_rate() const;
   BodyEstimate to_estimate(const Step& step, const Solution& state,
                            const SolutionCovariance& covariance) const;
