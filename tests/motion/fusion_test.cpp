@@ -16,6 +16,9 @@
 namespace rave::motion {
 namespace {
 
+using ::testing::StrEq;
+using ::testing::ThrowsMessage;
+
 // Radar r's exact velocity for the planar motion x, at `stamp`.
 RadarVelocity measure(const Rig& rig, std::size_t r, double stamp, const Eigen::Vector3d& x) {
   RadarVelocity m;
@@ -103,18 +106,10 @@ TEST(Fusion, FilterRefusesABadOption) {
   const std::vector<RadarVelocity> merged = constant_motion(rig, {5, 0, 0}, 3);
   FilterFusionOptions floor;
   floor.measurement_floor_sigma = NAN;
-  EXPECT_THROW(
-      {
-        try {
-          fuse_filter(rig, merged, floor);
-        } catch (const std::invalid_argument& e) {
-          EXPECT_STREQ(e.what(),
-                       "filter fusion: measurement_floor_sigma: expected a finite number >= 0, "
-                       "found nan");
-          throw;
-        }
-      },
-      std::invalid_argument);
+  EXPECT_THAT([&] { fuse_filter(rig, merged, floor); },
+              ThrowsMessage<std::invalid_argument>(
+                  StrEq("filter fusion: measurement_floor_sigma: expected a finite number >= 0, "
+                        "found nan")));
   FilterFusionOptions gap;
   gap.motion_model.max_gap = -1.0;  // the body filter checks its own fields
   EXPECT_THROW(fuse_filter(rig, merged, gap), std::invalid_argument);
@@ -258,18 +253,10 @@ TEST(Fusion, OnlyTheFilterFusionTakesTheNoiseIdentification) {
   RigEstimateOptions options;
   options.fusion = FusionMethod::naive;
   options.identify_noise = true;
-  EXPECT_THROW(
-      {
-        try {
-          fuse_rig(rig, std::vector<std::vector<ScanEstimate>>(3), options);
-        } catch (const std::invalid_argument& e) {
-          EXPECT_STREQ(e.what(),
-                       "the noise identification serves the filter fusion only, found the naive "
-                       "fusion");
-          throw;
-        }
-      },
-      std::invalid_argument);
+  EXPECT_THAT([&] { fuse_rig(rig, std::vector<std::vector<ScanEstimate>>(3), options); },
+              ThrowsMessage<std::invalid_argument>(
+                  StrEq("the noise identification serves the filter fusion only, found the naive "
+                        "fusion")));
   options.fusion = FusionMethod::filter;
   EXPECT_TRUE(fuse_rig(rig, std::vector<std::vector<ScanEstimate>>(3), options).empty());
 }
@@ -298,18 +285,10 @@ TEST(Fusion, NoiseIdentificationRefusesABadStart) {
   const std::vector<RadarVelocity> merged = constant_motion(rig, {5, 0, 0}, 3);
   FilterFusionOptions zero_floor;
   zero_floor.measurement_floor_sigma = 0.0;
-  EXPECT_THROW(
-      {
-        try {
-          identify_filter_noise(rig, merged, zero_floor);
-        } catch (const std::invalid_argument& e) {
-          EXPECT_STREQ(e.what(),
-                       "filter noise identification: measurement_floor_sigma: expected a start "
-                       "within [0.000100, 10.000000], found 0.000000");
-          throw;
-        }
-      },
-      std::invalid_argument);
+  EXPECT_THAT([&] { identify_filter_noise(rig, merged, zero_floor); },
+              ThrowsMessage<std::invalid_argument>(
+                  StrEq("filter noise identification: measurement_floor_sigma: expected a start "
+                        "within [0.000100, 10.000000], found 0.000000")));
   FilterFusionOptions scale;
   scale.covariance_scale = -1.0;
   EXPECT_THROW(identify_filter_noise(rig, merged, scale), std::invalid_argument);
