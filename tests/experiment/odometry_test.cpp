@@ -236,12 +236,13 @@ TEST(Odometry, FusedRowsAreComparedWithTheBestSingleRadar) {
       front.body.pose_speed_rmse < left.body.pose_speed_rmse ? front : left;
   EXPECT_EQ(fused.best_single_column, best.motion);
   EXPECT_EQ(fused.best_single_poses, best_poses.motion);
-  const rave::SpeedDifference& d = fused.speed_vs_best_single;
-  EXPECT_NEAR(d.column.value, fused.body.speed_rmse - best.body.speed_rmse, 1e-12);
-  EXPECT_NEAR(d.poses.value, fused.body.pose_speed_rmse - best_poses.body.pose_speed_rmse, 1e-12);
+  const rave::RmseDifference& column = fused.speed_vs_best_single;
+  const rave::RmseDifference& poses = fused.pose_speed_vs_best_single;
+  EXPECT_NEAR(column.value, fused.body.speed_rmse - best.body.speed_rmse, 1e-12);
+  EXPECT_NEAR(poses.value, fused.body.pose_speed_rmse - best_poses.body.pose_speed_rmse, 1e-12);
   // The excerpt's 1.6 s are less than five of the bootstrap's 2 s blocks: no interval.
-  EXPECT_TRUE(std::isnan(d.column.low));
-  EXPECT_TRUE(std::isnan(d.poses.high));
+  EXPECT_TRUE(std::isnan(column.low));
+  EXPECT_TRUE(std::isnan(poses.high));
   EXPECT_TRUE(row(result, "fused_detections_truthyaw").best_single_column.empty());  // an oracle
   EXPECT_TRUE(best.best_single_column.empty());
   EXPECT_THAT(ex::odometry_csv(result), HasSubstr(",best_single,speed_minus_best_single,"));

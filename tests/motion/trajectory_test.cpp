@@ -186,21 +186,21 @@ TEST(SpeedErrors, AreTheTermsOfTheBodyMotionScoresSpeedRmse) {
 TEST(SpeedErrors, ComparedWithAPairedBlockBootstrap) {
   const auto truth = straight_truth();
   const auto a = speed_errors(noisy_speed(20.0, 0.05, 1), truth);
-  const SpeedDifference same = compare_speed(a, a);
-  EXPECT_EQ(same.column.value, 0.0);
-  EXPECT_EQ(same.column.low, 0.0);
-  EXPECT_EQ(same.column.high, 0.0);
+  const RmseDifference same = compare_speed(a, a, &SpeedError::column);
+  EXPECT_EQ(same.value, 0.0);
+  EXPECT_EQ(same.low, 0.0);
+  EXPECT_EQ(same.high, 0.0);
   const auto worse = speed_errors(noisy_speed(13.0, 0.10, 2), truth);
-  const SpeedDifference better = compare_speed(a, worse);
-  EXPECT_NEAR(better.column.value, -0.05, 0.01);
-  EXPECT_LT(better.column.high, 0.0);
-  EXPECT_LT(better.poses.high, 0.0);
-  EXPECT_LE(better.column.low, better.column.value);
+  const RmseDifference better = compare_speed(a, worse, &SpeedError::column);
+  EXPECT_NEAR(better.value, -0.05, 0.01);
+  EXPECT_LT(better.high, 0.0);
+  EXPECT_LT(compare_speed(a, worse, &SpeedError::poses).high, 0.0);
+  EXPECT_LE(better.low, better.value);
   const auto alike = speed_errors(noisy_speed(13.0, 0.05, 4), truth);
-  const SpeedDifference tie = compare_speed(a, alike);
-  EXPECT_LT(tie.column.low, 0.0);
-  EXPECT_GT(tie.column.high, 0.0);
-  EXPECT_TRUE(std::isnan(compare_speed(a, {}).column.value));
+  const RmseDifference tie = compare_speed(a, alike, &SpeedError::column);
+  EXPECT_LT(tie.low, 0.0);
+  EXPECT_GT(tie.high, 0.0);
+  EXPECT_TRUE(std::isnan(compare_speed(a, {}, &SpeedError::column).value));
 }
 
 // A drive along x whose speed swings 8 +- 3 m/s (period 2 pi s), sampled at 50 Hz for 30 s.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <numeric>
 
 #include "rave/eval/statistics.hpp"
 #include "rave/io/number_format.hpp"
@@ -195,77 +196,65 @@ std::vector<SpeedError> speed_errors(std::span<const motion::BodyEstimate> body,
   return out;
 }
 
-SpeedDifference compare_speed(std::span<const SpeedError> a, std::span<const SpeedError> b,
-                              double block_seconds, double confidence) {
-  // One time line: every stamp of either, each with its squared errors (NaN: none there).
+RmseDifference compare_speed(std::span<const SpeedError> a, std::span<const SpeedError> b,
+                             double SpeedError::*reference, double block_seconds,
+                             double confidence) {
+  // One time line: every stamp of either, each with the squared errors it has (NaN: none).
   struct Step {
     double stamp;
-    double a_column = NAN, a_poses = NAN, b_column = NAN, b_poses = NAN;
+    double a = NAN, b = NAN;
   };
   std::vector<Step> steps;
-  for (const SpeedError& e : a) steps.push_back({e.stamp, e.column * e.column, e.poses * e.poses});
-  for (const SpeedError& e : b) {
-    steps.push_back({e.stamp, NAN, NAN, e.column * e.column, e.poses * e.poses});
-  }
+  for (const SpeedError& e : a) steps.push_back({e.stamp, e.*reference * (e.*reference), NAN});
+  for (const SpeedError& e : b) steps.push_back({e.stamp, NAN, e.*reference * (e.*reference)});
   std::stable_sort(steps.begin(), steps.end(),
                    [](const Step& x, const Step& y) { return x.stamp < y.stamp; });
   // A row of b at a stamp of a's is the same step: resampled together, always.
   std::vector<Step> merged;
   for (const Step& step : steps) {
-    if (!merged.empty() && merged.back().stamp == step.stamp &&
-        std::isnan(merged.back().b_column) && std::isnan(merged.back().b_poses) &&
-        std::isnan(step.a_column) && std::isnan(step.a_poses)) {
-      merged.back().b_column = step.b_column;
-      merged.back().b_poses = step.b_poses;
+    if (!merged.empty() && merged.back().stamp == step.stamp && std::isnan(merged.back().b) &&
+        std::isnan(step.a)) {
+      merged.back().b = step.b;
     } else {
       merged.push_back(step);
     }
   }
-  steps = std::move(merged);
-  SpeedDifference out;
-  if (steps.empty()) return out;
-  const double span = steps.back().stamp - steps.front().stamp;
+  RmseDifference out;
+  if (merged.empty()) return out;
+  const double span = merged.back().stamp - merged.front().stamp;
   BootstrapOptions options;
   options.confidence = confidence;
   options.block_length =
-      span > 0.0
-          ? std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(
-                                         block_seconds * static_cast<double>(steps.size()) / span)))
-          : 1;
-  // RMSE(a) - RMSE(b) over the drawn steps, for one reference (the pointers pick its fields).
-  auto difference = [&](double Step::*of_a, double Step::*of_b) {
-    return [&, of_a, of_b](std::span<const std::size_t> drawn) {
-      double sa = 0.0, sb = 0.0;
-      std::size_t na = 0, nb = 0;
-      for (const std::size_t i : drawn) {
-        if (std::isfinite(steps[i].*of_a)) {
-          sa += steps[i].*of_a;
-          ++na;
-        }
-        if (std::isfinite(steps[i].*of_b)) {
-          sb += steps[i].*of_b;
-          ++nb;
-        }
+      span > 0.0 ? std::max<std::size_t>(
+                       1, static_cast<std::size_t>(std::lround(
+                              block_seconds * static_cast<double>(merged.size()) / span)))
+                 : 1;
+  // RMSE(a) - RMSE(b) over the drawn steps.
+  const auto difference = [&](std::span<const std::size_t> drawn) {
+    double sa = 0.0, sb = 0.0;
+    std::size_t na = 0, nb = 0;
+    for (const std::size_t i : drawn) {
+      if (std::isfinite(merged[i].a)) {
+        sa += merged[i].a;
+        ++na;
       }
-      return na > 0 && nb > 0
-                 ? std::sqrt(sa / static_cast<double>(na)) - std::sqrt(sb / static_cast<double>(nb))
-                 : NAN;
-    };
+      if (std::isfinite(merged[i].b)) {
+        sb += merged[i].b;
+        ++nb;
+      }
+    }
+    return na > 0 && nb > 0
+               ? std::sqrt(sa / static_cast<double>(na)) - std::sqrt(sb / static_cast<double>(nb))
+               : NAN;
   };
-  std::vector<std::size_t> all(steps.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  const auto column = difference(&Step::a_column, &Step::b_column);
-  const auto poses = difference(&Step::a_poses, &Step::b_poses);
-  out.column.value = column(all);
-  out.poses.value = poses(all);
+  std::vector<std::size_t> all(merged.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  out.value = difference(all);
   // Fewer than kMinSpeedBootstrapBlocks blocks cannot be resampled into another drive.
   if (!(span >= kMinSpeedBootstrapBlocks * block_seconds)) return out;
-  const BootstrapInterval c = moving_block_bootstrap(steps.size(), column, options);
-  const BootstrapInterval p = moving_block_bootstrap(steps.size(), poses, options);
-  out.column.low = c.low;
-  out.column.high = c.high;
-  out.poses.low = p.low;
-  out.poses.high = p.high;
+  const BootstrapInterval interval = moving_block_bootstrap(merged.size(), difference, options);
+  out.low = interval.low;
+  out.high = interval.high;
   return out;
 }
 

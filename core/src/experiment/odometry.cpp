@@ -62,11 +62,13 @@ void compare_with_best_single(std::span<OdometryRun> runs) {
     if (r.oracle || !r.variant.starts_with("fused")) continue;
     if (column != nullptr) {
       r.best_single_column = column->motion;
-      r.speed_vs_best_single.column = compare_speed(r.speed_errors, column->speed_errors).column;
+      r.speed_vs_best_single =
+          compare_speed(r.speed_errors, column->speed_errors, &SpeedError::column);
     }
     if (poses != nullptr) {
       r.best_single_poses = poses->motion;
-      r.speed_vs_best_single.poses = compare_speed(r.speed_errors, poses->speed_errors).poses;
+      r.pose_speed_vs_best_single =
+          compare_speed(r.speed_errors, poses->speed_errors, &SpeedError::poses);
     }
   }
 }
@@ -338,10 +340,9 @@ std::string best_single_table(const std::vector<const OdometryRun*>& rows) {
           "| pipeline | motion | vs the speed column | vs the poses |\n"
           "|---|---|---|---|\n";
     }
-    const SpeedDifference& d = r.speed_vs_best_single;
     text += "| " + r.label + " | " + r.motion + " | " +
-            difference_cell(d.column, r.best_single_column) + " | " +
-            difference_cell(d.poses, r.best_single_poses) + " |\n";
+            difference_cell(r.speed_vs_best_single, r.best_single_column) + " | " +
+            difference_cell(r.pose_speed_vs_best_single, r.best_single_poses) + " |\n";
   }
   return text.empty() ? text : text + "\n";
 }
@@ -408,13 +409,13 @@ std::string odometry_csv(const OdometryResult& result) {
             ',' + io::format_number(r.trajectory.truth_length, "%.3f", io::Medium::csv) + ',' +
             io::format_number(r.pipeline.empty() ? NAN : r.seconds, "%.3f", io::Medium::csv) + ',' +
             io::csv_field(r.best_single_column);
-    const SpeedDifference& d = r.speed_vs_best_single;
     const auto numbers = [](const RmseDifference& x) {
       return ',' + io::format_number(x.value, "%.6g", io::Medium::csv) + ',' +
              io::format_number(x.low, "%.6g", io::Medium::csv) + ',' +
              io::format_number(x.high, "%.6g", io::Medium::csv);
     };
-    text += numbers(d.column) + ',' + io::csv_field(r.best_single_poses) + numbers(d.poses);
+    text += numbers(r.speed_vs_best_single) + ',' + io::csv_field(r.best_single_poses) +
+            numbers(r.pose_speed_vs_best_single);
     text += '\n';
   }
   return text;

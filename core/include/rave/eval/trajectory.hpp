@@ -107,24 +107,23 @@ struct SpeedError {
 std::vector<SpeedError> speed_errors(std::span<const motion::BodyEstimate> body,
                                      std::span<const motion::VehicleSample> truth);
 
-// RMSE(a) - RMSE(b) of two motions' speed errors against each reference, with the percentile
-// interval of a paired moving-block bootstrap (statistics.hpp): the rows of both on one time
-// line (their stamps merged), resampled in blocks of about `block_seconds`, the same resample for
-// both, so that what they share (the truth's own errors, the stretch of road) is not counted as
-// a difference. A drive tells two motions' speed apart only where the interval excludes 0. A
-// drive shorter than kMinSpeedBootstrapBlocks blocks has no interval (NaN).
+// RMSE(a) - RMSE(b) of two motions' speed errors against one reference (`reference`:
+// &SpeedError::column or &SpeedError::poses), with the percentile interval of a paired
+// moving-block bootstrap (statistics.hpp): the rows of both on one time line (their stamps
+// merged), resampled in blocks of about `block_seconds`, the same resample for both, so that what
+// they share (the truth's own errors, the stretch of road) is not counted as a difference. A
+// drive tells two motions' speed apart only where the interval excludes 0. A drive shorter than
+// kMinSpeedBootstrapBlocks blocks has no interval (NaN).
 struct RmseDifference {
   double value = NAN, low = NAN, high = NAN;  // [m/s]
-};
-struct SpeedDifference {
-  RmseDifference column, poses;  // against the truth's speed column, against its poses
 };
 inline constexpr double kSpeedBootstrapBlockSeconds = 2.0;
 inline constexpr double kSpeedBootstrapConfidence = 0.9;
 inline constexpr double kMinSpeedBootstrapBlocks = 5.0;
-SpeedDifference compare_speed(std::span<const SpeedError> a, std::span<const SpeedError> b,
-                              double block_seconds = kSpeedBootstrapBlockSeconds,
-                              double confidence = kSpeedBootstrapConfidence);
+RmseDifference compare_speed(std::span<const SpeedError> a, std::span<const SpeedError> b,
+                             double SpeedError::*reference,
+                             double block_seconds = kSpeedBootstrapBlockSeconds,
+                             double confidence = kSpeedBootstrapConfidence);
 
 std::string format_trajectory_table(const TrajectoryScore& score);
 std::string format_trajectory_json(const TrajectoryScore& score);

@@ -61,10 +61,10 @@ struct OdometryRun {
   std::vector<SpeedError> speed_errors;  // the body motion's, per usable row (speed_errors())
   // Fused rows, with [odometry] truth_yaw: the speed against the best single radar with the
   // truth's yaw rate (of the same pipeline; the rig's <radar>_truthyaw row of the lowest speed
-  // RMSE against the column, and the one against the poses), with the paired block-bootstrap
-  // interval (compare_speed): the column fields against the first, the poses fields the second.
+  // RMSE against the column, and the one against the poses), each with its paired
+  // block-bootstrap interval (compare_speed).
   std::string best_single_column, best_single_poses;  // their `motion`
-  SpeedDifference speed_vs_best_single;
+  RmseDifference speed_vs_best_single, pose_speed_vs_best_single;
   std::vector<motion::BodyEstimate> body_motion;  // fused rows only (written as BODY.csv)
   std::vector<motion::Pose2> poses;
   double seconds = 0.0;  // wall time of the estimation (fused: the whole rig; single: its share)
