@@ -159,7 +159,9 @@ TEST(HeadingAid, NoChangesOrFailedStepsLeaveTheMotionAsItWas) {
   fused[40].motion.angular.z() = NAN;
   const auto same = correct_yaw_rate(fused, {});
   for (std::size_t k = 0; k < fused.size(); ++k) {
-    if (k != 40) EXPECT_EQ(same[k].motion.angular.z(), fused[k].motion.angular.z()) << k;
+    if (k != 40) {
+      EXPECT_EQ(same[k].motion.angular.z(), fused[k].motion.angular.z()) << k;
+    }
   }
   const std::vector<HeadingChange> one{{1.0, 2.0, 0.12, 0.1, 100}};
   const auto corrected = correct_yaw_rate(fused, one);
@@ -242,7 +244,9 @@ TEST(HeadingAid, RegisteredPolesMeasureTheTrueHeadingChangeAndCorrectABiasedYawR
   }
   // Away from the ends, where the prior holds part of the correction back.
   for (const BodyEstimate& e : aided) {
-    if (e.stamp > 1.5 && e.stamp < 4.5) EXPECT_NEAR(e.motion.angular.z(), kYawRate, 2e-3);
+    if (e.stamp > 1.5 && e.stamp < 4.5) {
+      EXPECT_NEAR(e.motion.angular.z(), kYawRate, 2e-3);
+    }
   }
 }
 

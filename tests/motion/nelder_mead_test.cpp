@@ -9,15 +9,25 @@
 namespace rave::motion::detail {
 namespace {
 
+// The search's options without bounds (designated initializers that leave out the bounds would
+// draw -Wmissing-field-initializers).
+SimplexOptions unbounded(double step, int max_evaluations, double x_tolerance, double f_tolerance) {
+  SimplexOptions options;
+  options.step = step;
+  options.max_evaluations = max_evaluations;
+  options.x_tolerance = x_tolerance;
+  options.f_tolerance = f_tolerance;
+  return options;
+}
+
 // Rosenbrock's valley from its classic start (-1.2, 1): a curved, badly scaled minimum at
 // (1, 1) that a simplex reaches in a few hundred evaluations.
 TEST(NelderMead, FindsRosenbrocksMinimum) {
   const auto rosenbrock = [](const Eigen::VectorXd& x) {
     return 100.0 * std::pow(x(1) - x(0) * x(0), 2) + std::pow(1.0 - x(0), 2);
   };
-  const SimplexMinimum m = minimize_simplex(
-      rosenbrock, Eigen::Vector2d(-1.2, 1.0),
-      {.step = 0.5, .max_evaluations = 1000, .x_tolerance = 1e-6, .f_tolerance = 1e-12});
+  const SimplexMinimum m =
+      minimize_simplex(rosenbrock, Eigen::Vector2d(-1.2, 1.0), unbounded(0.5, 1000, 1e-6, 1e-12));
   EXPECT_TRUE(m.converged);
   EXPECT_NEAR(m.x(0), 1.0, 1e-4);
   EXPECT_NEAR(m.x(1), 1.0, 1e-4);
@@ -31,9 +41,8 @@ TEST(NelderMead, FindsTheMinimumOfAScaledQuadraticInFourUnknowns) {
   const auto f = [&](const Eigen::VectorXd& x) {
     return (weight.array() * (x - centre).array().square()).sum();
   };
-  const SimplexMinimum m = minimize_simplex(
-      f, Eigen::Vector4d::Zero(),
-      {.step = 0.7, .max_evaluations = 2000, .x_tolerance = 1e-5, .f_tolerance = 1e-10});
+  const SimplexMinimum m =
+      minimize_simplex(f, Eigen::Vector4d::Zero(), unbounded(0.7, 2000, 1e-5, 1e-10));
   EXPECT_TRUE(m.converged);
   EXPECT_LT((m.x - centre).cwiseAbs().maxCoeff(), 1e-3);
 }
@@ -63,7 +72,7 @@ TEST(NelderMead, StopsOnABoundThatHoldsTheMinimumBack) {
   const auto f = [](const Eigen::VectorXd& x) {
     return std::pow(x(0) + 3.0, 2) + std::pow(x(1) - 0.5, 2);
   };
-  SimplexOptions options{.step = 0.7, .x_tolerance = 1e-4, .f_tolerance = 1e-8};
+  SimplexOptions options = unbounded(0.7, SimplexOptions{}.max_evaluations, 1e-4, 1e-8);
   options.lower = Eigen::Vector2d(-1.0, -1.0);
   options.upper = Eigen::Vector2d(1.0, 0.8);
   int outside = 0;
@@ -82,8 +91,9 @@ TEST(NelderMead, StopsOnABoundThatHoldsTheMinimumBack) {
 // The evaluation budget is kept: it stops without converging.
 TEST(NelderMead, StopsAtItsEvaluationBudget) {
   const auto f = [](const Eigen::VectorXd& x) { return x.squaredNorm(); };
-  const SimplexMinimum m =
-      minimize_simplex(f, Eigen::Vector3d(5, 5, 5), {.step = 0.1, .max_evaluations = 12});
+  const SimplexMinimum m = minimize_simplex(
+      f, Eigen::Vector3d(5, 5, 5),
+      unbounded(0.1, 12, SimplexOptions{}.x_tolerance, SimplexOptions{}.f_tolerance));
   EXPECT_FALSE(m.converged);
   EXPECT_LE(m.evaluations, 12 + 3);  // a shrink evaluates every vertex but the best
   EXPECT_LT(m.value, 75.0);

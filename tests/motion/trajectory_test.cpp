@@ -150,6 +150,35 @@ TEST(BodyMotionScore, TheSpeedAgainstThePosesIgnoresAScaledSpeedColumn) {
   EXPECT_NEAR(s.pose_speed_rmse, 0.0, 1e-9);
 }
 
+// A speed read 1 % high against the poses, and so 3.06 % high against a column 2 % below them:
+// the scale is found against each reference, and without it nothing is left of the error (the
+// drive's speed is constant, so a scale and an offset are one). White noise on top is what the
+// RMSE without the scale keeps.
+TEST(BodyMotionScore, TheSpeedScaleAgainstEachReferenceAndTheErrorWithoutIt) {
+  auto truth = straight_truth();
+  for (VehicleSample& s : truth) s.speed *= 0.98;
+  std::vector<motion::BodyEstimate> body;
+  for (double t = 1.0; t < 29.0; t += 0.5) {
+    body.push_back(motion::planar_body_estimate(t, motion::BodyStatus::ok, {10.1, 0.0, 0.0},
+                                                Eigen::Matrix3d::Constant(NAN)));
+  }
+  const BodyMotionScore s = score_body_motion(body, truth);
+  EXPECT_NEAR(s.pose_speed_scale, 1.0, 1e-9);
+  EXPECT_NEAR(s.speed_scale, 100.0 * (10.1 / 9.8 - 1.0), 1e-9);
+  EXPECT_NEAR(s.pose_speed_rmse, 0.1, 1e-9);
+  EXPECT_NEAR(s.pose_speed_rmse_without_scale, 0.0, 1e-6);
+  EXPECT_NEAR(s.speed_rmse_without_scale, 0.0, 1e-6);
+
+  sdk::SplitMix64 rng(7);
+  for (motion::BodyEstimate& e : body) e.motion.linear.x() += 0.05 * rng.normal();
+  const BodyMotionScore noisy = score_body_motion(body, truth);
+  EXPECT_NEAR(noisy.pose_speed_scale, 1.0, 0.2);  // 3 sd: 0.05 m/s / sqrt(56) / 10 m/s = 0.07 %
+  EXPECT_NEAR(noisy.pose_speed_rmse_without_scale, 0.05, 0.015);
+  EXPECT_LT(noisy.pose_speed_rmse_without_scale, noisy.pose_speed_rmse);
+  // Without rows, no scale.
+  EXPECT_TRUE(std::isnan(score_body_motion({}, truth).pose_speed_scale));
+}
+
 // The straight drive estimated at `hz` with the speed off by white noise of `sigma` [m/s].
 std::vector<motion::BodyEstimate> noisy_speed(double hz, double sigma, uint64_t seed) {
   sdk::SplitMix64 rng(seed);

@@ -258,11 +258,40 @@ RmseDifference compare_speed(std::span<const SpeedError> a, std::span<const Spee
   return out;
 }
 
+namespace {
+
+// An estimated speed against one reference speed: the sums that give its RMSE, its least-squares
+// scale (estimated = (1 + scale) x reference) and the RMSE left after that scale.
+struct SpeedSums {
+  std::size_t n = 0;
+  double error = 0.0;                                    // sum (e - r)^2
+  double estimated = 0.0, cross = 0.0, reference = 0.0;  // sum e^2, e r, r^2
+
+  void add(double e, double r) {
+    ++n;
+    error += (e - r) * (e - r);
+    estimated += e * e;
+    cross += e * r;
+    reference += r * r;
+  }
+  double rmse() const { return n > 0 ? std::sqrt(error / static_cast<double>(n)) : NAN; }
+  double scale_percent() const {
+    return n > 0 && reference > 0.0 ? 100.0 * (cross / reference - 1.0) : NAN;
+  }
+  double rmse_without_scale() const {
+    if (n == 0 || !(reference > 0.0)) return NAN;
+    return std::sqrt(std::max(0.0, estimated - cross * cross / reference) / static_cast<double>(n));
+  }
+};
+
+}  // namespace
+
 BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
                                   std::span<const VehicleSample> truth) {
   BodyMotionScore score;
   score.rows = body.size();
-  double speed = 0.0, lateral = 0.0, yaw_rate = 0.0, speed_vs_poses = 0.0;
+  double lateral = 0.0, yaw_rate = 0.0;
+  SpeedSums speed, speed_vs_poses;
   for (const motion::BodyEstimate& e : body) {
     if (!e.usable()) continue;
     ++score.usable;
@@ -274,10 +303,9 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
     const double true_speed = column_speed(truth, k, a);
     const double true_yaw_rate = s0.yaw_rate + a * (s1.yaw_rate - s0.yaw_rate);
     const double estimated_speed = std::hypot(e.motion.linear.x(), e.motion.linear.y());
-    speed += std::pow(estimated_speed - true_speed, 2);
+    speed.add(estimated_speed, true_speed);
     if (const double from_poses = pose_speed(truth, e.stamp); std::isfinite(from_poses)) {
-      speed_vs_poses += std::pow(estimated_speed - from_poses, 2);
-      ++score.pose_speed_scored;
+      speed_vs_poses.add(estimated_speed, from_poses);
     }
     lateral += std::pow(e.motion.linear.y(), 2);
     yaw_rate += std::pow(e.motion.angular.z() - true_yaw_rate, 2);
@@ -287,14 +315,16 @@ BodyMotionScore score_body_motion(std::span<const motion::BodyEstimate> body,
       score.rows > 0 ? static_cast<double>(score.usable) / static_cast<double>(score.rows) : 0.0;
   if (score.scored > 0) {
     const double n = static_cast<double>(score.scored);
-    score.speed_rmse = std::sqrt(speed / n);
     score.lateral_rmse = std::sqrt(lateral / n);
     score.yaw_rate_rmse = std::sqrt(yaw_rate / n);
   }
-  if (score.pose_speed_scored > 0) {
-    score.pose_speed_rmse =
-        std::sqrt(speed_vs_poses / static_cast<double>(score.pose_speed_scored));
-  }
+  score.speed_rmse = speed.rmse();
+  score.speed_scale = speed.scale_percent();
+  score.speed_rmse_without_scale = speed.rmse_without_scale();
+  score.pose_speed_scored = speed_vs_poses.n;
+  score.pose_speed_rmse = speed_vs_poses.rmse();
+  score.pose_speed_scale = speed_vs_poses.scale_percent();
+  score.pose_speed_rmse_without_scale = speed_vs_poses.rmse_without_scale();
   const ClockOffset clock = estimate_clock_offset(body, truth);
   score.clock_offset = clock.offset;
   score.clock_offset_speed_rmse = clock.rmse;
@@ -347,7 +377,11 @@ std::string format_body_motion_table(const BodyMotionScore& s) {
          std::to_string(s.scored) + ", coverage " + text_number(100.0 * s.coverage, "%.1f") +
          " %\n" + "speed rmse      " + text_number(s.speed_rmse, "%.4f") + " m/s\n" +
          "  vs the poses  " + text_number(s.pose_speed_rmse, "%.4f") + " m/s\n" +
-         "lateral rmse    " + text_number(s.lateral_rmse, "%.4f") + " m/s\n" + "yaw rate rmse   " +
+         "speed scale     " + text_number(s.speed_scale, "%+.2f") + " % (rmse without it " +
+         text_number(s.speed_rmse_without_scale, "%.4f") + " m/s)\n" + "  vs the poses  " +
+         text_number(s.pose_speed_scale, "%+.2f") + " % (rmse without it " +
+         text_number(s.pose_speed_rmse_without_scale, "%.4f") + " m/s)\n" + "lateral rmse    " +
+         text_number(s.lateral_rmse, "%.4f") + " m/s\n" + "yaw rate rmse   " +
          text_number(s.yaw_rate_rmse, "%.4f") + " rad/s\n" + "clock offset    " +
          text_number(s.clock_offset, "%+.3f") + " s (speed vs the poses " +
          text_number(s.clock_offset_speed_rmse, "%.4f") +
@@ -360,6 +394,10 @@ std::string format_body_motion_json(const BodyMotionScore& s) {
          ", \"coverage\": " + json_number(s.coverage) +
          ", \"speed_rmse\": " + json_number(s.speed_rmse) +
          ", \"pose_speed_rmse\": " + json_number(s.pose_speed_rmse) +
+         ", \"speed_scale_percent\": " + json_number(s.speed_scale) +
+         ", \"speed_rmse_without_scale\": " + json_number(s.speed_rmse_without_scale) +
+         ", \"pose_speed_scale_percent\": " + json_number(s.pose_speed_scale) +
+         ", \"pose_speed_rmse_without_scale\": " + json_number(s.pose_speed_rmse_without_scale) +
          ", \"lateral_rmse\": " + json_number(s.lateral_rmse) +
          ", \"yaw_rate_rmse\": " + json_number(s.yaw_rate_rmse) +
          ", \"clock_offset_s\": " + json_number(s.clock_offset) +

@@ -285,6 +285,9 @@ const Column kColumns[] = {
      [](const OdometryRun& r) { return r.body.speed_rmse; }, true},
     {"speed RMSE vs poses [m/s]", "pose_speed_rmse", "%.3f",
      [](const OdometryRun& r) { return r.body.pose_speed_rmse; }, true},
+    // Signed, not an error to rank: a scale common to the radars is not observable without truth.
+    {"speed scale vs poses [%]", "pose_speed_scale_percent", "%+.2f",
+     [](const OdometryRun& r) { return r.body.pose_speed_scale; }, false},
     {"lateral RMSE [m/s]", "lateral_rmse", "%.3f",
      [](const OdometryRun& r) { return r.body.lateral_rmse; }, true},
     {"coverage", "coverage", "%.3f", [](const OdometryRun& r) { return r.body.coverage; }, false},
@@ -396,7 +399,7 @@ std::string odometry_csv(const OdometryResult& result) {
       ",segments_20,segments_50,truth_length_m,seconds,best_single,speed_minus_best_single,"
       "speed_minus_best_single_low,speed_minus_best_single_high,best_single_vs_poses,"
       "pose_speed_minus_best_single,pose_speed_minus_best_single_low,"
-      "pose_speed_minus_best_single_high\n";
+      "pose_speed_minus_best_single_high,pose_speed_rmse_without_scale\n";
   for (const OdometryRun& r : result.runs) {
     text += io::csv_field(r.rig) + ',' + io::csv_field(r.pipeline) + ',' + io::csv_field(r.label) +
             ',' + io::csv_field(r.variant) + ',' + io::csv_field(r.motion) + ',' +
@@ -415,7 +418,8 @@ std::string odometry_csv(const OdometryResult& result) {
              io::format_number(x.high, "%.6g", io::Medium::csv);
     };
     text += numbers(r.speed_vs_best_single) + ',' + io::csv_field(r.best_single_poses) +
-            numbers(r.pose_speed_vs_best_single);
+            numbers(r.pose_speed_vs_best_single) + ',' +
+            io::format_number(r.body.pose_speed_rmse_without_scale, "%.6g", io::Medium::csv);
     text += '\n';
   }
   return text;

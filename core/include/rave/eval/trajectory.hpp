@@ -78,6 +78,14 @@ struct BodyMotionScore {
   // (median over the samples above 2 m/s), and the trajectories are scored against the poses.
   double pose_speed_rmse = NAN;
   std::size_t pose_speed_scored = 0;
+  // The speed's scale against each reference, and what is left without it: the estimated speed
+  // as (1 + scale) x the reference's by least squares over the same rows as the RMSE, in %, and
+  // the RMSE after that scale. A scale error is what dead reckoning turns into drift. It also
+  // shows when two motions' speed RMSEs differ by their scale alone: on nuscenes_0103 every
+  // radar reads 1.2-1.7 % above the column, which is below the poses, so the radar that reads
+  // lowest is nearest the column (docs/vehicle-motion.md).
+  double speed_scale = NAN, pose_speed_scale = NAN;                            // [%]
+  double speed_rmse_without_scale = NAN, pose_speed_rmse_without_scale = NAN;  // [m/s]
   // The estimates' clock against the truth's (estimate_clock_offset); NaN when not found.
   double clock_offset = NAN;             // [s]
   double clock_offset_speed_rmse = NAN;  // speed vs the poses at stamp + clock_offset [m/s]
