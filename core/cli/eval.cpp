@@ -29,10 +29,11 @@ constexpr const char* kEvalUsage =
     "  --json            print JSON instead of a table\n"
     "\n"
     "usage: rave eval (--trajectory TRAJ.tum | --estimates BODY.csv) --truth-vehicle vehicle.csv\n"
-    "Scores a trajectory (ATE, RPE over 10/20/50/100 m, drift) or a body-motion file (speed,\n"
-    "lateral-velocity and yaw-rate RMSE, coverage, and the clock offset: the shift of\n"
-    "the stamps that best matches the speed to the truth's poses, a rig's time_offset)\n"
-    "against the car's truth (docs/vehicle-motion.md).\n";
+    "Scores a trajectory (ATE, RPE over 10/20/50/100 m, drift) or a body-motion file (speed\n"
+    "RMSE and scale against the truth's speed column and its poses, lateral-velocity and\n"
+    "yaw-rate RMSE, coverage, and the clock offset: the shift of the stamps that best\n"
+    "matches the speed to the truth's poses, a rig's time_offset) against the car's truth\n"
+    "(docs/vehicle-motion.md).\n";
 }
 
 int run_eval(int argc, char** argv) {
