@@ -63,12 +63,13 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
   const std::vector<Matrix23> j = jacobians(rig);
   std::vector<BodyEstimate> out;
   std::size_t first = 0;
+  std::vector<bool> in_window(j.size());  // which radars have an estimate in this step's window
   for (const double step : output_steps(merged)) {
     while (first < merged.size() && merged[first].stamp < step - options.window) ++first;
     Eigen::Matrix3d normal = Eigen::Matrix3d::Zero(), spread = Eigen::Matrix3d::Zero();
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-    std::set<std::size_t> radars;
-    uint32_t used = 0;
+    std::fill(in_window.begin(), in_window.end(), false);
+    uint32_t used = 0, radars = 0;
     for (std::size_t k = first; k < merged.size() && merged[k].stamp <= step + options.window;
          ++k) {
       const RadarVelocity& m = merged[k];
@@ -77,7 +78,8 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
       normal += jr.transpose() * jr;
       rhs += jr.transpose() * m.velocity;
       spread += jr.transpose() * m.covariance * jr;
-      radars.insert(m.radar);
+      radars += !in_window[m.radar];
+      in_window[m.radar] = true;
       ++used;
     }
     BodyEstimate e;
@@ -89,7 +91,7 @@ std::vector<BodyEstimate> fuse_naive(const Rig& rig, std::span<const RadarVeloci
       const Eigen::Matrix3d inverse = normal.inverse();
       e = planar_body_estimate(step, BodyStatus::ok, inverse * rhs, inverse * spread * inverse);
     }
-    e.radars = static_cast<uint32_t>(radars.size());
+    e.radars = radars;
     e.measurements = used;
     out.push_back(e);
   }
