@@ -135,6 +135,26 @@ struct FusedVariant {
   bool aided = true;
 };
 
+// The fused rows the table asks for, in the order of its tables: per fusion method, the noise
+// identified (the filter fusion only), then the mounting yaws calibrated, then without the
+// heading aid, each only when asked for.
+std::vector<FusedVariant> fused_variants(const OdometrySpec& table) {
+  std::vector<FusedVariant> out;
+  for (const motion::FusionMethod method : table.fusions) {
+    const bool identifiable = table.identify_noise && method == motion::FusionMethod::filter;
+    for (const bool identified : {false, true}) {
+      if (identified && !identifiable) continue;
+      for (const bool calibrated : {false, true}) {
+        if (calibrated && !table.calibrate_yaw) continue;
+        for (const bool aided : {true, false}) {
+          if (aided || table.unaided) out.push_back({method, identified, calibrated, aided});
+        }
+      }
+    }
+  }
+  return out;
+}
+
 // The rig fused as `how` says: its row; fused again with the rig's gyro in the fusion (not for
 // naive) its second; with the truth's yaw rate as the heading (a non-empty `oracle`) its third.
 void add_fused(const RigSpec& spec, const Rig& rig, const motion::RigScans& scans,
@@ -222,22 +242,12 @@ void run_rig(const Experiment& experiment, const RigSpec& spec, const PluginRegi
   // The truth's yaw rate as a gyro, for the oracle rows; built once per rig.
   const std::vector<motion::GyroSample> oracle =
       table.truth_yaw ? truth_gyro(truth) : std::vector<motion::GyroSample>{};
+  const std::vector<FusedVariant> variants = fused_variants(table);
   for (std::size_t p : table.pipelines) {
     const PipelineSpec& pipeline = experiment.pipelines[p];
     const std::size_t first_row = out.runs.size();
-    for (const motion::FusionMethod method : table.fusions) {
-      for (const bool identified : {false, true}) {
-        if (identified && !(table.identify_noise && method == motion::FusionMethod::filter))
-          continue;
-        for (const bool calibrated : {false, true}) {
-          if (calibrated && !table.calibrate_yaw) continue;
-          for (const bool aided : {true, false}) {
-            if (!aided && !table.unaided) continue;
-            add_fused(spec, rig, scans, pipeline, {method, identified, calibrated, aided}, oracle,
-                      registry, gyro, truth, out);
-          }
-        }
-      }
+    for (const FusedVariant& how : variants) {
+      add_fused(spec, rig, scans, pipeline, how, oracle, registry, gyro, truth, out);
     }
     if (table.single_radars) {
       add_single_radars(spec, rig, scans, pipeline, registry, gyro, oracle, truth, out);
