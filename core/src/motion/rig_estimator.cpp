@@ -147,10 +147,10 @@ std::vector<BodyEstimate> estimate_rig(const Config& config, const PluginRegistr
       return fuse_all_detections(config, registry, mounted, axes, gated_scans(), options.detections,
                                  options.gyro);
     }
-    if (!options.identify_noise) return fuse_rig(mounted, radar_estimates(), options);
+    // Each fusion identifies its own noise; the report keeps the last, the final fusion's.
     FilterNoiseIdentification noise;
     std::vector<BodyEstimate> body = fuse_rig(mounted, radar_estimates(), options, &noise);
-    found.noise = noise;  // each fusion identifies its own; the last one's is reported
+    if (options.identify_noise) found.noise = noise;
     return body;
   };
   // The calibration's yaw rate comes from the chosen fusion on the rig as configured.
